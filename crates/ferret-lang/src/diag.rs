@@ -1,0 +1,128 @@
+//! Diagnostics: what is wrong with a source text, where, and why.
+//!
+//! Parsing and checking never stop at the first problem and never panic:
+//! they return every [`Diagnostic`] they found. [`Diagnostic::render`] shows
+//! one as `file:line:col` with the offending line and a caret (ariadne,
+//! without colour so the text is stable); [`Diagnostic::to_json`] gives the
+//! machine-readable form used by `ferret check --json`.
+
+use crate::ast::Span;
+
+/// How serious a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Severity {
+    /// The file is rejected.
+    Error,
+    /// The file is accepted, but something is probably not what was meant.
+    Warning,
+}
+
+/// What kind of problem a diagnostic reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum DiagnosticKind {
+    /// The text does not follow the grammar.
+    Syntax,
+    /// A feature is used but never declared.
+    UnknownFeature,
+    /// A feature names a template that is never declared.
+    UnknownTemplate,
+    /// A value is not among the values the feature declares.
+    UnknownValue,
+    /// A generator other than `locations` is used.
+    UnknownGenerator,
+    /// A feature, template or generator is given the wrong number of arguments.
+    WrongArity,
+    /// A variable is used where it is not bound.
+    UnboundVariable,
+    /// A probability is outside `[0, 1]`, or the priors of one feature sum past 1.
+    ProbabilityOutOfRange,
+    /// A conditional prior leaves a value of its conditioning feature uncovered.
+    UncoveredCase,
+    /// A complex feature is defined in terms of itself, directly or not.
+    RecursiveFeature,
+    /// A name is declared twice.
+    Duplicate,
+    /// A declaration is well formed but cannot be used as written
+    /// (e.g. a prior on a complex feature, a negated complex feature).
+    Invalid,
+    /// Something unused or suspicious; never an error.
+    Unused,
+}
+
+impl DiagnosticKind {
+    /// A stable kebab-case code, used in JSON output.
+    pub fn code(self) -> &'static str {
+        match self {
+            DiagnosticKind::Syntax => "syntax",
+            DiagnosticKind::UnknownFeature => "unknown-feature",
+            DiagnosticKind::UnknownTemplate => "unknown-template",
+            DiagnosticKind::UnknownValue => "unknown-value",
+            DiagnosticKind::UnknownGenerator => "unknown-generator",
+            DiagnosticKind::WrongArity => "wrong-arity",
+            DiagnosticKind::UnboundVariable => "unbound-variable",
+            DiagnosticKind::ProbabilityOutOfRange => "probability-out-of-range",
+            DiagnosticKind::UncoveredCase => "uncovered-case",
+            DiagnosticKind::RecursiveFeature => "recursive-feature",
+            DiagnosticKind::Duplicate => "duplicate",
+            DiagnosticKind::Invalid => "invalid",
+            DiagnosticKind::Unused => "unused",
+        }
+    }
+}
+
+/// One problem found in a source text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    /// Error or warning.
+    pub severity: Severity,
+    /// The kind of problem.
+    pub kind: DiagnosticKind,
+    /// One sentence saying what is wrong, e.g. "unknown feature `colour`".
+    pub message: String,
+    /// The primary location.
+    pub span: Span,
+    /// Secondary locations with a short note each (e.g. "first declared here").
+    pub labels: Vec<(Span, String)>,
+    /// A hint on how to fix it, if there is a useful one.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// An error of `kind` at `span`.
+    pub fn error(kind: DiagnosticKind, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Error,
+            kind,
+            message: message.into(),
+            span,
+            labels: Vec::new(),
+            help: None,
+        }
+    }
+
+    /// A warning of `kind` at `span`.
+    pub fn warning(kind: DiagnosticKind, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(kind, span, message)
+        }
+    }
+
+    /// Adds a secondary label.
+    pub fn with_label(mut self, span: Span, note: impl Into<String>) -> Diagnostic {
+        self.labels.push((span, note.into()));
+        self
+    }
+
+    /// Adds a help line.
+    pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Whether this diagnostic rejects the file.
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}

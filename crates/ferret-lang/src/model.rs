@@ -1,0 +1,272 @@
+//! The checked, resolved form of a domain: what the engine consumes.
+//!
+//! A [`Domain`] is produced only by [`crate::check`] (or [`Domain::parse`]),
+//! so every reference in it is known to resolve: feature and template ids are
+//! valid indices, arities match, every variable is bound, every probability
+//! is in `[0, 1]`, every conditional prior covers every case, and no complex
+//! feature is defined in terms of itself.
+
+use std::collections::BTreeMap;
+
+/// Index of a feature in [`Domain::features`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FeatureId(pub u32);
+
+/// Index of a template in [`Domain::templates`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TemplateId(pub u32);
+
+/// The value every boolean feature takes when it holds.
+pub const TRUE: &str = "true";
+/// The value every boolean feature takes when it does not hold.
+pub const FALSE: &str = "false";
+
+/// Observation locations generated per object when a `locations(?x)`
+/// generator gives no count: 3, as in the paper's experiments.
+pub const DEFAULT_LOCATIONS: u32 = 3;
+
+/// A checked domain: templates, features with their priors, action costs and
+/// named queries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Domain {
+    /// The name from `domain NAME;`, if any.
+    pub name: Option<String>,
+    /// Observation-action templates, indexed by [`TemplateId`].
+    pub templates: Vec<Template>,
+    /// Features, indexed by [`FeatureId`], in declaration order.
+    pub features: Vec<Feature>,
+    /// Named queries, in declaration order.
+    pub queries: Vec<Query>,
+    /// Cost of each robot action that has one, by action name.
+    pub costs: BTreeMap<String, f64>,
+}
+
+impl Domain {
+    /// The feature called `name`.
+    pub fn feature_id(&self, name: &str) -> Option<FeatureId> {
+        self.features
+            .iter()
+            .position(|f| f.name == name)
+            .map(|i| FeatureId(i as u32))
+    }
+
+    /// The feature with id `id`.
+    ///
+    /// # Panics
+    /// If `id` does not come from this domain.
+    pub fn feature(&self, id: FeatureId) -> &Feature {
+        &self.features[id.0 as usize]
+    }
+
+    /// The template with id `id`.
+    ///
+    /// # Panics
+    /// If `id` does not come from this domain.
+    pub fn template(&self, id: TemplateId) -> &Template {
+        &self.templates[id.0 as usize]
+    }
+
+    /// The query called `name`.
+    pub fn query(&self, name: &str) -> Option<&Query> {
+        self.queries.iter().find(|q| q.name == name)
+    }
+
+    /// The cost of robot action `action`: its declared cost, else 0.
+    pub fn cost(&self, action: &str) -> f64 {
+        self.costs.get(action).copied().unwrap_or(0.0)
+    }
+}
+
+/// An observation-action template:
+/// `smell-of(?obj : object){ robot-actions: (approach(?obj);smell(?obj)) }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Template {
+    /// The template's name.
+    pub name: String,
+    /// Its parameters.
+    pub params: Vec<Param>,
+    /// The robot actions, in execution order; every variable is a parameter.
+    pub actions: Vec<ActionPattern>,
+}
+
+/// A typed parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// The variable's name, without `?`.
+    pub name: String,
+    /// The type, e.g. `object` or `location`.
+    pub ty: String,
+}
+
+/// One robot action of a template, e.g. `approach(?obj)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActionPattern {
+    /// The primitive robot action.
+    pub name: String,
+    /// Its arguments; variables are template parameters.
+    pub args: Vec<Term>,
+}
+
+/// An argument in resolved form.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Term {
+    /// A variable, by name without `?`; always bound where it appears.
+    Var(String),
+    /// A symbol such as `cup`.
+    Symbol(String),
+    /// A number.
+    Number(f64),
+}
+
+/// A feature: simple (checked by a template) or complex (an expression).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Feature {
+    /// The feature's name.
+    pub name: String,
+    /// Its parameters; the first is the object the feature is about.
+    pub params: Vec<Param>,
+    /// Simple or complex.
+    pub kind: FeatureKind,
+}
+
+/// The two kinds of feature.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FeatureKind {
+    /// Checked in the world by an observation action.
+    Simple(SimpleFeature),
+    /// An `and` / `or` of other features.
+    Complex(ComplexFeature),
+}
+
+/// A simple feature.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimpleFeature {
+    /// The values it can take. For a boolean feature exactly
+    /// `[TRUE, FALSE]`, in that order.
+    pub values: Vec<String>,
+    /// Whether the feature was declared boolean (no value list).
+    pub boolean: bool,
+    /// The template that checks it.
+    pub template: TemplateId,
+    /// The template's arguments; variables are the feature's parameters.
+    pub template_args: Vec<Term>,
+    /// The prior of each value, index for index with `values`.
+    pub priors: Vec<ValuePrior>,
+}
+
+impl SimpleFeature {
+    /// Index of `value` in [`SimpleFeature::values`].
+    pub fn value_index(&self, value: &str) -> Option<usize> {
+        self.values.iter().position(|v| v == value)
+    }
+}
+
+/// The prior probability that a simple feature takes one value.
+///
+/// The checker fills one entry per value: values without a declared prior
+/// share what the declared unconditional priors leave, equally
+/// (for a boolean feature without any prior: 1/2 each). For a boolean
+/// feature the `false` entry is always the complement of the `true` entry.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ValuePrior {
+    /// An unconditional probability.
+    Fixed(f64),
+    /// A probability conditioned on another simple feature of the same object.
+    Given(GivenPrior),
+}
+
+/// `given shape(?x) { cup: 0.8, otherwise: 0.1 }`, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GivenPrior {
+    /// The conditioning simple feature. Its own priors are unconditional.
+    pub on: FeatureId,
+    /// Its arguments: indices into the conditioned feature's parameters.
+    pub on_args: Vec<usize>,
+    /// The probability for each value of `on`, index for index with that
+    /// feature's values (`otherwise` already spread over the missing ones).
+    pub cases: Vec<f64>,
+}
+
+/// A complex feature.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ComplexFeature {
+    /// The value variable (`?v` in `contains(?x) = ?v := ...`), bound to the
+    /// value a query atom asks for; `None` for a boolean complex feature.
+    pub value_param: Option<String>,
+    /// The definition; its free variables are the parameters and `value_param`.
+    pub body: Expr,
+}
+
+/// `and` or `or`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Junction {
+    /// Conjunction.
+    And,
+    /// Disjunction.
+    Or,
+}
+
+/// A resolved feature expression. Plain parentheses are gone.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    /// `<f(args) = value>`.
+    Atom(Atom),
+    /// A conjunction or disjunction of at least one sub-expression.
+    Junction(Junction, Vec<Expr>),
+    /// A junction over bindings generated at run time.
+    Each(Each),
+}
+
+/// `<f(args) = value>`, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Atom {
+    /// The feature.
+    pub feature: FeatureId,
+    /// Its arguments, one per parameter.
+    pub args: Vec<Term>,
+    /// The required value: a symbol (`true` when left out) or, inside a
+    /// valued complex feature, its value variable. For a simple feature a
+    /// symbol value is one of its values; a complex feature without a value
+    /// parameter is only ever asked for `true`.
+    pub value: Term,
+}
+
+/// `(or for ?l in locations(?x, 3) : body)`, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Each {
+    /// How the instances combine.
+    pub junction: Junction,
+    /// The bound variable's name.
+    pub var: String,
+    /// Where the bindings come from.
+    pub generator: Generator,
+    /// The instantiated expression.
+    pub body: Box<Expr>,
+}
+
+/// A run-time binding generator.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Generator {
+    /// `locations(?x)` / `locations(?x, N)`: N observation locations around
+    /// the object bound to the variable `around`, determined when the object
+    /// is perceived.
+    Locations {
+        /// The object variable.
+        around: String,
+        /// How many locations; [`DEFAULT_LOCATIONS`] when not written.
+        count: u32,
+    },
+}
+
+/// A named query, `find(class(?var)):(body)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Query {
+    /// The query's name (`query NAME = ...`); `"query"` for a query parsed alone.
+    pub name: String,
+    /// The class sought; `object` matches every class.
+    pub class: String,
+    /// The object variable.
+    pub var: String,
+    /// The description, whose only free variable is `var`.
+    pub body: Expr,
+}

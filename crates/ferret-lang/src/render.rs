@@ -1,0 +1,1 @@
+//! Rendering diagnostics with ariadne, and as JSON. (owned by the parser work)
