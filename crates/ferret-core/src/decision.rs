@@ -1,0 +1,167 @@
+//! What the engine asks the robot to do next.
+
+use glam::Vec2;
+use std::fmt;
+
+/// Identifies an issued action; the matching [`crate::Engine::report`] names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ActionId(pub u32);
+
+impl fmt::Display for ActionId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "#{}", self.0)
+    }
+}
+
+/// The engine's answer to "what now?" ([`crate::Engine::next_decision`]).
+///
+/// `Check` and `Explore` issue an action that the robot executes and closes
+/// with [`crate::Engine::report`]; `Found` and `Failed` end the search. A
+/// search ending is a value, not an error.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Decision {
+    /// Check one undecided simple feature of a candidate.
+    Check(Check),
+    /// No candidate can be checked: explore a sector not yet visited.
+    Explore(Explore),
+    /// A candidate is a complete match: the answer.
+    Found(Found),
+    /// No candidate and no unvisited sector is left.
+    Failed(Failed),
+}
+
+impl Decision {
+    /// The action to report on, for `Check` and `Explore`.
+    pub fn action(&self) -> Option<ActionId> {
+        match self {
+            Decision::Check(c) => Some(c.action),
+            Decision::Explore(e) => Some(e.action),
+            Decision::Found(_) | Decision::Failed(_) => None,
+        }
+    }
+
+    /// Whether the search has ended.
+    pub fn is_terminal(&self) -> bool {
+        matches!(self, Decision::Found(_) | Decision::Failed(_))
+    }
+}
+
+/// An instantiated observation action: check `leaf` of `candidate`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    /// The id to report the result under.
+    pub action: ActionId,
+    /// The candidate object's id.
+    pub candidate: String,
+    /// The chosen undecided feature of the query, e.g. `marked(gb-1)`.
+    pub feature: String,
+    /// The chain of sub-features chosen inside it, down to the simple
+    /// feature checked (the last element, equal to `leaf`).
+    pub path: Vec<String>,
+    /// The simple feature instance checked, e.g. `observed-mark(gb-1, gb-1/l1)`.
+    pub leaf: String,
+    /// The simple feature's name, e.g. `observed-mark`.
+    pub simple_feature: String,
+    /// Its arguments as names, as an [`crate::Observation`] names them.
+    pub args: Vec<String>,
+    /// The observation-action template instantiated.
+    pub template: String,
+    /// The robot actions to execute, in order.
+    pub robot_actions: Vec<RobotAction>,
+    /// The sum of the declared costs of the robot actions (travel excluded).
+    pub cost: f64,
+}
+
+/// A primitive robot action with bound arguments, e.g. `approach(cup-1)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotAction {
+    /// The primitive, e.g. `approach`.
+    pub name: String,
+    /// Bound arguments.
+    pub args: Vec<ActionArg>,
+}
+
+impl fmt::Display for RobotAction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}(", self.name)?;
+        for (i, a) in self.args.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            write!(f, "{a}")?;
+        }
+        f.write_str(")")
+    }
+}
+
+/// A bound argument of a robot action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ActionArg {
+    /// An object, with its last known position.
+    Object {
+        /// The object's id.
+        id: String,
+        /// Its position, if known.
+        at: Option<Vec2>,
+    },
+    /// An observation location.
+    Location {
+        /// Its name, e.g. `gb-1/l2`.
+        name: String,
+        /// Its position, if the object's position is known.
+        at: Option<Vec2>,
+    },
+    /// A symbol.
+    Symbol(String),
+    /// A number.
+    Number(f64),
+}
+
+impl ActionArg {
+    /// The position the argument refers to, if any.
+    pub fn position(&self) -> Option<Vec2> {
+        match self {
+            ActionArg::Object { at, .. } | ActionArg::Location { at, .. } => *at,
+            ActionArg::Symbol(_) | ActionArg::Number(_) => None,
+        }
+    }
+}
+
+impl fmt::Display for ActionArg {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ActionArg::Object { id, .. } => f.write_str(id),
+            ActionArg::Location { name, .. } => f.write_str(name),
+            ActionArg::Symbol(s) => f.write_str(s),
+            ActionArg::Number(n) => write!(f, "{n}"),
+        }
+    }
+}
+
+/// Explore a sector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Explore {
+    /// The id to report under once the sector has been visited.
+    pub action: ActionId,
+    /// The sector's name.
+    pub sector: String,
+    /// Where to go.
+    pub at: Vec2,
+}
+
+/// The answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Found {
+    /// The id of the object that completely matches the query.
+    pub object: String,
+}
+
+/// Why the search failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failed {
+    /// Every candidate was eliminated (or none was ever perceived) and every sector visited.
+    NoCandidate,
+    /// Candidates remain, but each has only features that stayed undecided
+    /// after the allowed number of tries, and every sector was visited.
+    Undecidable,
+}

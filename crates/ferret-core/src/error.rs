@@ -1,0 +1,76 @@
+//! The engine's errors: bad input, refused with the state unchanged.
+
+use crate::decision::ActionId;
+
+/// What kind of bad input an [`EngineError`] reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum EngineErrorKind {
+    /// A report for an action that is not awaiting one.
+    UnknownAction,
+    /// A percept names a feature the domain does not declare, or a
+    /// complex feature where only simple features can be observed.
+    UnknownFeature,
+    /// A percept gives a feature the wrong number of arguments.
+    WrongArity,
+    /// A percept gives a value the feature cannot take.
+    UnknownValue,
+    /// A percept is about an object never perceived.
+    UnknownObject,
+    /// A probability outside `[0, 1]` (or NaN).
+    ProbabilityOutOfRange,
+    /// A position that is not finite.
+    InvalidPosition,
+    /// A percept is malformed in another way (an empty id, say).
+    Invalid,
+}
+
+/// Bad input to the engine. The engine's state is unchanged when a call
+/// returns one: percepts are validated as a whole before any is applied.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{message}")]
+pub struct EngineError {
+    kind: EngineErrorKind,
+    message: String,
+    percept: Option<usize>,
+    action: Option<ActionId>,
+}
+
+impl EngineError {
+    pub(crate) fn percept(index: usize, kind: EngineErrorKind, what: String) -> EngineError {
+        EngineError {
+            kind,
+            message: format!("percept {index}: {what}"),
+            percept: Some(index),
+            action: None,
+        }
+    }
+
+    pub(crate) fn unknown_action(action: ActionId, pending: Option<ActionId>) -> EngineError {
+        let message = match pending {
+            Some(p) => format!("no action {action} awaits a report; the pending action is {p}"),
+            None => format!("no action {action} awaits a report; no action is pending"),
+        };
+        EngineError {
+            kind: EngineErrorKind::UnknownAction,
+            message,
+            percept: None,
+            action: Some(action),
+        }
+    }
+
+    /// The kind of error.
+    pub fn kind(&self) -> EngineErrorKind {
+        self.kind
+    }
+
+    /// The index of the offending percept in the batch, if a percept was at fault.
+    pub fn percept_index(&self) -> Option<usize> {
+        self.percept
+    }
+
+    /// The action id of a refused report.
+    pub fn action(&self) -> Option<ActionId> {
+        self.action
+    }
+}

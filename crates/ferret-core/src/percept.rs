@@ -1,0 +1,141 @@
+//! Percepts: what the robot's sensors and world model report to the engine.
+
+use glam::Vec2;
+
+/// One report from the robot's perception or world model.
+///
+/// Percepts are plain data so that a simulator, a log replayer and a robot
+/// bridge produce them alike. They are accepted at any time by
+/// [`crate::Engine::perceive`] and with the result of an action by
+/// [`crate::Engine::report`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Percept {
+    /// The robot's current position, in metres in the map frame.
+    Robot {
+        /// Position.
+        at: Vec2,
+    },
+    /// A map sector (room, corridor, ...) that exploration may visit.
+    Sector {
+        /// The sector's name; perceiving a known name again updates its position.
+        name: String,
+        /// Where the robot goes to explore it.
+        at: Vec2,
+    },
+    /// An object was detected (or detected again).
+    Object(ObjectPercept),
+    /// The result of observing one simple feature of an object.
+    Observation(Observation),
+    /// A graded belief about a simple feature, e.g. a detector's confidence:
+    /// it replaces the feature's prior for this object.
+    Belief {
+        /// The simple feature.
+        feature: String,
+        /// Its arguments; the first is the object's id.
+        args: Vec<String>,
+        /// The value the probability is about.
+        value: String,
+        /// P(feature = value), in `[0, 1]`.
+        p: f64,
+    },
+}
+
+/// A detected object.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ObjectPercept {
+    /// A stable identifier, e.g. `gb-1`.
+    pub id: String,
+    /// The object's class; a query `find(object(?x))` accepts every class,
+    /// `find(cup(?x))` only `cup`.
+    pub class: String,
+    /// Its position in metres, if known.
+    pub at: Option<Vec2>,
+    /// Properties observed with the detection, as `(simple feature, value)`;
+    /// e.g. `("shape", "gas-bottle")`. Each is about this object alone.
+    pub properties: Vec<(String, String)>,
+    /// Observation locations chosen by the world model. When `None`, the
+    /// engine places the number a `locations(?x, N)` generator asks for on a
+    /// circle around the object (see [`crate::EngineConfig::viewpoint_radius`]).
+    /// Only the first detection of an object sets its locations.
+    pub viewpoints: Option<Vec<Vec2>>,
+}
+
+impl ObjectPercept {
+    /// An object of `class` called `id`, with nothing else known.
+    pub fn new(id: impl Into<String>, class: impl Into<String>) -> ObjectPercept {
+        ObjectPercept {
+            id: id.into(),
+            class: class.into(),
+            ..ObjectPercept::default()
+        }
+    }
+
+    /// Sets the position.
+    pub fn at(mut self, at: Vec2) -> ObjectPercept {
+        self.at = Some(at);
+        self
+    }
+
+    /// Adds an observed property.
+    pub fn with(mut self, feature: impl Into<String>, value: impl Into<String>) -> ObjectPercept {
+        self.properties.push((feature.into(), value.into()));
+        self
+    }
+
+    /// Sets the observation locations.
+    pub fn viewpoints(mut self, viewpoints: Vec<Vec2>) -> ObjectPercept {
+        self.viewpoints = Some(viewpoints);
+        self
+    }
+}
+
+impl From<ObjectPercept> for Percept {
+    fn from(o: ObjectPercept) -> Percept {
+        Percept::Object(o)
+    }
+}
+
+/// The outcome of observing a simple feature instance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Observation {
+    /// The simple feature, e.g. `observed-mark`.
+    pub feature: String,
+    /// Its arguments as names: the object's id first, then e.g. an
+    /// observation location's name (`gb-1/l2`).
+    pub args: Vec<String>,
+    /// What was observed.
+    pub value: Observed,
+}
+
+impl Observation {
+    /// `feature(args) = value`.
+    pub fn new(feature: &str, args: &[&str], value: Observed) -> Observation {
+        Observation {
+            feature: feature.to_owned(),
+            args: args.iter().map(|a| (*a).to_owned()).collect(),
+            value,
+        }
+    }
+}
+
+impl From<Observation> for Percept {
+    fn from(o: Observation) -> Percept {
+        Percept::Observation(o)
+    }
+}
+
+/// An observed value, or none.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Observed {
+    /// The feature has this value (`true` / `false` for a boolean feature).
+    Value(String),
+    /// The observation could not decide (occlusion, sensor failure): u.
+    Undecided,
+}
+
+impl Observed {
+    /// `true` or `false`.
+    pub fn bool(b: bool) -> Observed {
+        Observed::Value(if b { "true" } else { "false" }.to_owned())
+    }
+}

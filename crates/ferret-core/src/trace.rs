@@ -1,0 +1,140 @@
+//! The decision trace: one record per event, serialisable as JSON lines.
+//!
+//! These records are the engine's report to the outside world (the data of
+//! the paper's Figure 3 chart), built from engine state at the moment of the
+//! event; they are plain data, separate from the engine's internals.
+
+use serde::Serialize;
+
+use crate::truth::Truth;
+
+/// One event of a search.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "kebab-case")]
+pub enum TraceEvent {
+    /// Percepts were applied.
+    Perceived {
+        /// Decisions made so far.
+        step: u32,
+        /// Objects perceived for the first time.
+        new_objects: Vec<String>,
+        /// Those of them that became candidates, with their P(c).
+        new_candidates: Vec<CandidateRecord>,
+        /// Candidates that stopped being candidates (eliminated or matched).
+        decided: Vec<CandidateRecord>,
+        /// Node evaluations the percepts caused.
+        evaluations: u64,
+    },
+    /// The engine chose what to do.
+    Decided {
+        /// This decision's number, from 1.
+        step: u32,
+        /// Observations (checks) reported before it: the x-axis of Figure 3.
+        observation: u32,
+        /// Every candidate with its P(c), in perception order.
+        candidates: Vec<CandidateRecord>,
+        /// What was decided.
+        decision: DecisionRecord,
+        /// Why: the strategy, its scores and how ties were broken.
+        reason: String,
+    },
+    /// A check was reported.
+    Checked {
+        /// Decisions made so far.
+        step: u32,
+        /// The action.
+        action: u32,
+        /// This observation's number, from 1.
+        observation: u32,
+        /// The candidate.
+        candidate: String,
+        /// The simple feature checked.
+        leaf: String,
+        /// Its result.
+        result: Truth,
+        /// Table 1 upwards: each enclosing feature and its truth after folding.
+        folded: Vec<FeatureRecord>,
+        /// The candidate's P(c) afterwards.
+        p: f64,
+        /// The candidate's truth afterwards.
+        truth: Truth,
+    },
+    /// An exploration was reported done.
+    Explored {
+        /// Decisions made so far.
+        step: u32,
+        /// The action.
+        action: u32,
+        /// The sector, now visited.
+        sector: String,
+    },
+}
+
+impl TraceEvent {
+    /// The event as one line of JSON (no trailing newline).
+    pub fn to_json_line(&self) -> String {
+        // Serialising plain data with string keys cannot fail.
+        serde_json::to_string(self).unwrap_or_default()
+    }
+}
+
+/// A candidate and its probability at one moment.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CandidateRecord {
+    /// The object's id.
+    pub object: String,
+    /// P(c), Eq. (1).
+    pub p: f64,
+    /// Its truth: u while a candidate, 1 when matched, 0 when eliminated.
+    pub truth: Truth,
+    /// Whether it can still be checked (false once every undecided feature
+    /// has used up its tries).
+    pub checkable: bool,
+}
+
+/// A feature's truth at one moment.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FeatureRecord {
+    /// The feature's label.
+    pub feature: String,
+    /// Its truth.
+    pub truth: Truth,
+    /// Its probability.
+    pub p: f64,
+}
+
+/// A decision, in trace form.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum DecisionRecord {
+    /// A check.
+    Check {
+        /// The action id.
+        action: u32,
+        /// The candidate.
+        candidate: String,
+        /// The query feature chosen.
+        feature: String,
+        /// The chain of sub-features down to the leaf.
+        path: Vec<String>,
+        /// The robot actions, written out.
+        robot_actions: Vec<String>,
+    },
+    /// An exploration.
+    Explore {
+        /// The action id.
+        action: u32,
+        /// The sector.
+        sector: String,
+    },
+    /// The answer.
+    Found {
+        /// The object.
+        object: String,
+    },
+    /// The search failed.
+    Failed {
+        /// Why, in words.
+        reason: String,
+    },
+}

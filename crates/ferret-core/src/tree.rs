@@ -1,0 +1,327 @@
+//! A candidate's instantiated feature tree, with truth, probability and
+//! "still checkable" kept up to date incrementally.
+//!
+//! The root is the conjunction of the query's features; its children are the
+//! paper's `sat(c) ∪ undec(c)` (children with truth 1 are `sat`, those with u
+//! are `undec`). Leaves are simple feature instances, each reading one
+//! interned [`crate::world::Fact`].
+
+use ferret_lang::Domain;
+use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term, ValuePrior};
+
+use crate::EngineConfig;
+use crate::truth::{Truth, junction_truth};
+use crate::world::{ArgKey, FactKey, LeafRef, World, simple};
+
+/// Marks the root's missing parent.
+pub(crate) const NO_PARENT: u32 = u32::MAX;
+
+/// One node of a candidate's tree.
+#[derive(Clone, Debug)]
+pub(crate) struct Node {
+    pub kind: NodeKind,
+    pub parent: u32,
+    /// Human-readable name, e.g. `marked(gb-1)` or `shape(cup-1) = cup`.
+    pub label: String,
+    pub truth: Truth,
+    /// P(node holds): Eq. (1) at the root, Eq. (2) at junctions, the prior at
+    /// undecided leaves, 1 or 0 at decided ones.
+    pub p: f64,
+    /// Undecided leaves under undecided nodes that may still be checked.
+    pub open: u32,
+}
+
+/// What a node is.
+#[derive(Clone, Debug)]
+pub(crate) enum NodeKind {
+    /// A simple feature instance that must take value `wanted`.
+    Leaf { fact: u32, wanted: u32 },
+    /// An `and` / `or` of the children (node indices).
+    Junction(Junction, Vec<u32>),
+}
+
+/// A candidate's tree; node 0 is the root.
+#[derive(Clone, Debug)]
+pub(crate) struct Tree {
+    pub nodes: Vec<Node>,
+}
+
+/// A variable binding during instantiation.
+#[derive(Clone, Debug)]
+enum Bound {
+    Arg(ArgKey),
+    /// A value symbol (a query atom's value bound to a complex feature's value parameter).
+    Value(String),
+}
+
+struct Builder<'a> {
+    domain: &'a Domain,
+    config: &'a EngineConfig,
+    world: &'a mut World,
+    candidate: u32,
+    nodes: Vec<Node>,
+}
+
+impl Tree {
+    /// Instantiates `query` for object `object`, registering every leaf with
+    /// its fact (and every conditioned prior with the fact it depends on),
+    /// and evaluates the tree once. Returns the tree and the number of node
+    /// evaluations performed.
+    pub fn instantiate(
+        domain: &Domain,
+        config: &EngineConfig,
+        query: &Query,
+        world: &mut World,
+        object: u32,
+        candidate: u32,
+    ) -> (Tree, u64) {
+        let mut b = Builder {
+            domain,
+            config,
+            world,
+            candidate,
+            nodes: Vec::new(),
+        };
+        let env = vec![(query.var.clone(), Bound::Arg(ArgKey::Object(object)))];
+        let label = format!("query({})", b.world.objects[object as usize].id);
+        let root = b.push(label, NO_PARENT);
+        // The query's features are the items of a top-level `and`.
+        let top: Vec<&Expr> = match &query.body {
+            Expr::Junction(Junction::And, items) => items.iter().collect(),
+            other => vec![other],
+        };
+        let children = top.iter().map(|e| b.expr(e, &env, root)).collect();
+        b.nodes[root as usize].kind = NodeKind::Junction(Junction::And, children);
+        let mut tree = Tree { nodes: b.nodes };
+        // Parents precede children, so the reverse order evaluates bottom-up.
+        let mut evaluations = 0;
+        for n in (0..tree.nodes.len()).rev() {
+            tree.eval(domain, config, world, n as u32);
+            evaluations += 1;
+        }
+        (tree, evaluations)
+    }
+
+    /// Re-evaluates node `n` and its ancestors after a change below or at
+    /// `n`; returns the number of node evaluations.
+    pub fn propagate(&mut self, domain: &Domain, config: &EngineConfig, world: &World, mut n: u32) -> u64 {
+        let mut evaluations = 0;
+        while n != NO_PARENT {
+            self.eval(domain, config, world, n);
+            evaluations += 1;
+            n = self.nodes[n as usize].parent;
+        }
+        evaluations
+    }
+
+    /// Evaluates node `n` from its fact or its children.
+    fn eval(&mut self, domain: &Domain, config: &EngineConfig, world: &World, n: u32) {
+        let (truth, p, open) = match &self.nodes[n as usize].kind {
+            NodeKind::Leaf { fact, wanted } => {
+                let f = &world.facts[*fact as usize];
+                match f.value {
+                    Some(v) if v == *wanted => (Truth::True, 1.0, 0),
+                    Some(_) => (Truth::False, 0.0, 0),
+                    None => {
+                        let open = u32::from(f.tries < config.max_undecided);
+                        (Truth::Undecided, world.prior(domain, *fact, *wanted), open)
+                    }
+                }
+            }
+            NodeKind::Junction(j, children) => {
+                let kids = children.iter().map(|&c| &self.nodes[c as usize]);
+                let truth = junction_truth(*j, kids.clone().map(|k| k.truth));
+                let p = match j {
+                    Junction::And => kids.clone().map(|k| k.p).product(),
+                    Junction::Or => 1.0 - kids.clone().map(|k| 1.0 - k.p).product::<f64>(),
+                };
+                let open = if truth.is_decided() {
+                    0
+                } else {
+                    kids.map(|k| k.open).sum()
+                };
+                (truth, p, open)
+            }
+        };
+        let node = &mut self.nodes[n as usize];
+        node.truth = truth;
+        node.p = p;
+        node.open = open;
+    }
+
+    /// The root: the candidate as a whole.
+    pub fn root(&self) -> &Node {
+        &self.nodes[0]
+    }
+
+    /// The children of node `n` (none for a leaf).
+    pub fn children(&self, n: u32) -> &[u32] {
+        match &self.nodes[n as usize].kind {
+            NodeKind::Leaf { .. } => &[],
+            NodeKind::Junction(_, c) => c,
+        }
+    }
+}
+
+impl Builder<'_> {
+    fn push(&mut self, label: String, parent: u32) -> u32 {
+        self.nodes.push(Node {
+            kind: NodeKind::Junction(Junction::And, Vec::new()),
+            parent,
+            label,
+            truth: Truth::Undecided,
+            p: 1.0,
+            open: 0,
+        });
+        (self.nodes.len() - 1) as u32
+    }
+
+    fn expr(&mut self, e: &Expr, env: &[(String, Bound)], parent: u32) -> u32 {
+        match e {
+            Expr::Atom(atom) => {
+                let args: Vec<ArgKey> = atom.args.iter().map(|t| self.arg(t, env)).collect();
+                let value = match &atom.value {
+                    Term::Var(v) => match lookup(env, v) {
+                        Bound::Value(s) => s.clone(),
+                        Bound::Arg(a) => self.world.arg_name(a),
+                    },
+                    Term::Symbol(s) => s.clone(),
+                    Term::Number(x) => x.to_string(),
+                };
+                let feature = self.domain.feature(atom.feature);
+                let call = self.call_label(&feature.name, &args);
+                match &feature.kind {
+                    FeatureKind::Simple(s) => {
+                        let label = if s.boolean && value == "true" {
+                            call
+                        } else {
+                            format!("{call} = {value}")
+                        };
+                        let n = self.push(label, parent);
+                        self.leaf(n, atom.feature, args, s.value_index(&value));
+                        n
+                    }
+                    FeatureKind::Complex(c) => {
+                        let label = if c.value_param.is_some() {
+                            format!("{call} = {value}")
+                        } else {
+                            call
+                        };
+                        let mut inner: Vec<(String, Bound)> = feature
+                            .params
+                            .iter()
+                            .zip(args)
+                            .map(|(p, a)| (p.name.clone(), Bound::Arg(a)))
+                            .collect();
+                        if let Some(v) = &c.value_param {
+                            inner.push((v.clone(), Bound::Value(value)));
+                        }
+                        let n = self.expr(&c.body, &inner, parent);
+                        // The complex feature names its defining node.
+                        self.nodes[n as usize].label = label;
+                        n
+                    }
+                }
+            }
+            Expr::Junction(j, items) => {
+                let n = self.push(String::new(), parent);
+                let children: Vec<u32> = items.iter().map(|i| self.expr(i, env, n)).collect();
+                self.nodes[n as usize].label = self.junction_label(*j, &children);
+                self.nodes[n as usize].kind = NodeKind::Junction(*j, children);
+                n
+            }
+            Expr::Each(each) => {
+                let Generator::Locations { around, count } = &each.generator;
+                let n = self.push(String::new(), parent);
+                let children: Vec<u32> = match lookup(env, around) {
+                    Bound::Arg(ArgKey::Object(o)) => {
+                        let o = *o;
+                        let have = self.world.ensure_viewpoints(o, *count, self.config.viewpoint_radius);
+                        (0..have)
+                            .map(|k| {
+                                let mut inner = env.to_vec();
+                                inner.push((
+                                    each.var.clone(),
+                                    Bound::Arg(ArgKey::Location { object: o, index: k }),
+                                ));
+                                self.expr(&each.body, &inner, n)
+                            })
+                            .collect()
+                    }
+                    // Locations exist only around objects; anything else
+                    // generates no binding.
+                    _ => Vec::new(),
+                };
+                self.nodes[n as usize].label = self.junction_label(each.junction, &children);
+                self.nodes[n as usize].kind = NodeKind::Junction(each.junction, children);
+                n
+            }
+        }
+    }
+
+    /// Makes node `n` a leaf reading fact `feature(args)`. A value the
+    /// feature cannot take makes a leaf that can never hold.
+    fn leaf(&mut self, n: u32, feature: FeatureId, args: Vec<ArgKey>, wanted: Option<usize>) {
+        let Some(wanted) = wanted else {
+            // Why: the checker rejects unknown symbol values; a value bound at
+            // run time that the feature lacks simply never matches: an empty
+            // `or` is 0.
+            self.nodes[n as usize].kind = NodeKind::Junction(Junction::Or, Vec::new());
+            return;
+        };
+        let fact = self.world.intern(FactKey { feature, args });
+        let at = LeafRef {
+            candidate: self.candidate,
+            node: n,
+        };
+        self.world.facts[fact as usize].leaves.push(at);
+        if let ValuePrior::Given(g) = &simple(self.domain, feature).priors[wanted] {
+            let args = g
+                .on_args
+                .iter()
+                .map(|&i| self.world.facts[fact as usize].key.args[i].clone())
+                .collect();
+            let on = self.world.intern(FactKey { feature: g.on, args });
+            self.world.facts[on as usize].dependents.push(at);
+        }
+        self.nodes[n as usize].kind = NodeKind::Leaf {
+            fact,
+            wanted: wanted as u32,
+        };
+    }
+
+    fn arg(&self, t: &Term, env: &[(String, Bound)]) -> ArgKey {
+        match t {
+            Term::Var(v) => match lookup(env, v) {
+                Bound::Arg(a) => a.clone(),
+                Bound::Value(s) => ArgKey::Symbol(s.clone()),
+            },
+            Term::Symbol(s) => self.world.arg_key(s),
+            Term::Number(x) => ArgKey::Symbol(x.to_string()),
+        }
+    }
+
+    fn call_label(&self, name: &str, args: &[ArgKey]) -> String {
+        let args: Vec<String> = args.iter().map(|a| self.world.arg_name(a)).collect();
+        format!("{name}({})", args.join(", "))
+    }
+
+    fn junction_label(&self, j: Junction, children: &[u32]) -> String {
+        let op = match j {
+            Junction::And => "and",
+            Junction::Or => "or",
+        };
+        let items: Vec<&str> = children.iter().map(|&c| self.nodes[c as usize].label.as_str()).collect();
+        format!("({op} {})", items.join(", "))
+    }
+}
+
+fn lookup<'e>(env: &'e [(String, Bound)], var: &str) -> &'e Bound {
+    env.iter()
+        .rev()
+        .find(|(name, _)| name == var)
+        .map(|(_, b)| b)
+        // The checker guarantees every variable is bound.
+        .expect("ferret-lang checked that every variable is bound")
+}
+
