@@ -1,12 +1,669 @@
-//! Static checks and name resolution: [`crate::ast::File`] to [`crate::Domain`]. (owned by the checker work)
-use crate::ast;
-use crate::diag::Diagnostic;
-use crate::model::Domain;
+//! Static checks and name resolution: [`crate::ast::File`] to [`crate::Domain`].
+//!
+//! [`check`] resolves every name of a parsed file (features, templates,
+//! values, variables, generators), checks arities, probabilities, the
+//! coverage of conditional priors and the absence of recursive complex
+//! features, and fills in what the file leaves implicit (default priors,
+//! `otherwise` cases, omitted atom values, the default number of generated
+//! locations). It never stops at the first problem: it reports all of them.
+
+mod expr;
+mod priors;
+mod util;
+
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+use expr::{Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
+use util::{count, suggest};
+
+use crate::ast::{self, Span};
+use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::model::{self, Domain, FALSE, TRUE, TemplateId};
 
 /// Checks a parsed file and resolves it into a [`Domain`].
 ///
 /// Returns the domain when there is no error, and every diagnostic found
-/// (warnings included) either way.
-pub fn check(_file: &ast::File) -> (Option<Domain>, Vec<Diagnostic>) {
-    todo!()
+/// (warnings included) either way, ordered by position in the source.
+pub fn check(file: &ast::File) -> (Option<Domain>, Vec<Diagnostic>) {
+    let mut diags = Vec::new();
+    let domain = Checker::default().run(file, &mut diags);
+    diags.sort_by_key(|d| (d.span.start, d.span.end));
+    let ok = !diags.iter().any(Diagnostic::is_error);
+    (domain.filter(|_| ok), diags)
+}
+
+impl Domain {
+    /// Parses and checks a whole domain file.
+    ///
+    /// On failure the error holds every diagnostic: the syntax errors, or
+    /// the errors and warnings of the check.
+    pub fn parse(src: &str) -> Result<Domain, Vec<Diagnostic>> {
+        let file = crate::parse(src)?;
+        match check(&file) {
+            (Some(domain), _) => Ok(domain),
+            (None, diags) => Err(diags),
+        }
+    }
+
+    /// Resolves a parsed query against this domain's features, naming it `name`.
+    ///
+    /// The query's only free variable is its object variable; values are
+    /// checked as in a domain file.
+    pub fn resolve_query(
+        &self,
+        q: &ast::Query,
+        name: &str,
+    ) -> Result<model::Query, Vec<Diagnostic>> {
+        let sigs: Vec<Sig> = self.features.iter().map(Sig::of).collect();
+        let mut by_name = HashMap::new();
+        for (i, s) in sigs.iter().enumerate() {
+            by_name.entry(s.name.clone()).or_insert(i);
+        }
+        let mut diags = Vec::new();
+        let mut r = Resolver {
+            sigs: &sigs,
+            by_name: &by_name,
+            diags: &mut diags,
+            refs: Vec::new(),
+            pending: Vec::new(),
+        };
+        let query = resolve_query(&mut r, q, name);
+        let pending = std::mem::take(&mut r.pending);
+        let bodies: Vec<Option<&model::Expr>> = self
+            .features
+            .iter()
+            .map(|f| match &f.kind {
+                model::FeatureKind::Complex(c) => Some(&c.body),
+                model::FeatureKind::Simple(_) => None,
+            })
+            .collect();
+        let domains = value_domains(&sigs, &bodies);
+        check_pending(&pending, &sigs, &domains, &mut diags);
+        diags.sort_by_key(|d| (d.span.start, d.span.end));
+        match query {
+            Some(q) if !diags.iter().any(Diagnostic::is_error) => Ok(q),
+            _ => Err(diags),
+        }
+    }
+
+    /// Parses a query alone, such as `find(object(?x)):(<marked(?x)>)`, and
+    /// resolves it against this domain; the query is named `"query"`.
+    pub fn parse_query(&self, src: &str) -> Result<model::Query, Vec<Diagnostic>> {
+        let q = crate::parse_query(src)?;
+        self.resolve_query(&q, "query")
+    }
+}
+
+fn resolve_query(r: &mut Resolver<'_>, q: &ast::Query, name: &str) -> Option<model::Query> {
+    let mut scope = Scope {
+        vars: vec![q.var.name.clone()],
+        value_param: None,
+    };
+    let body = r.expr(&q.body, &mut scope)?;
+    Some(model::Query {
+        name: name.to_string(),
+        class: q.class.text.clone(),
+        var: q.var.name.clone(),
+        body,
+    })
+}
+
+/// The declarations of a file, grouped by kind, first declarations only.
+#[derive(Default)]
+struct Checker<'a> {
+    templates: Vec<&'a ast::TemplateDecl>,
+    template_ids: HashMap<String, usize>,
+    features: Vec<&'a ast::FeatureDecl>,
+    feature_ids: HashMap<String, usize>,
+    /// Robot actions some template performs.
+    used_actions: HashSet<String>,
+    /// Templates some feature uses.
+    used_templates: HashSet<String>,
+}
+
+fn first_declared(d: Diagnostic, first: Span) -> Diagnostic {
+    d.with_label(first, "first declared here")
+}
+
+/// Checks that parameters exist and are distinct; `what` is e.g. "template `t`".
+fn check_params(
+    params: &[ast::Param],
+    name: &ast::Name,
+    what: &str,
+    diags: &mut Vec<Diagnostic>,
+) -> bool {
+    let mut ok = true;
+    if params.is_empty() {
+        ok = false;
+        diags.push(
+            Diagnostic::error(K::Invalid, name.span, format!("{what} has no parameters"))
+                .with_help("the first parameter is the object it is about, e.g. `(?x : object)`"),
+        );
+    }
+    for (i, p) in params.iter().enumerate() {
+        if let Some(first) = params[..i].iter().find(|o| o.var.name == p.var.name) {
+            ok = false;
+            diags.push(first_declared(
+                Diagnostic::error(
+                    K::Duplicate,
+                    p.var.span,
+                    format!("parameter `?{}` is declared twice", p.var.name),
+                ),
+                first.var.span,
+            ));
+        }
+    }
+    ok
+}
+
+fn model_params(params: &[ast::Param]) -> Vec<model::Param> {
+    params
+        .iter()
+        .map(|p| model::Param {
+            name: p.var.name.clone(),
+            ty: p.ty.text.clone(),
+        })
+        .collect()
+}
+
+/// Resolves call arguments whose variables must be among `bound`.
+fn call_args(
+    args: &[ast::Term],
+    bound: &[String],
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Vec<model::Term>> {
+    let mut ok = true;
+    let mut out = Vec::with_capacity(args.len());
+    for t in args {
+        match t {
+            ast::Term::Var(v) if bound.contains(&v.name) => {
+                out.push(model::Term::Var(v.name.clone()))
+            }
+            ast::Term::Var(v) => {
+                ok = false;
+                diags.push(unbound(v, bound));
+            }
+            ast::Term::Symbol(s) => out.push(model::Term::Symbol(s.text.clone())),
+            ast::Term::Number(n) => out.push(model::Term::Number(n.value)),
+        }
+    }
+    ok.then_some(out)
+}
+
+impl<'a> Checker<'a> {
+    fn run(mut self, file: &'a ast::File, diags: &mut Vec<Diagnostic>) -> Option<Domain> {
+        let mut domain_decl: Option<&ast::DomainDecl> = None;
+        let mut priors: Vec<&ast::PriorDecl> = Vec::new();
+        let mut costs: Vec<&ast::CostDecl> = Vec::new();
+        let mut queries: Vec<&ast::QueryDecl> = Vec::new();
+        let mut extra_templates: Vec<&ast::TemplateDecl> = Vec::new();
+        let mut extra_features: Vec<&ast::FeatureDecl> = Vec::new();
+
+        for item in &file.items {
+            match item {
+                ast::Item::Domain(d) => match domain_decl {
+                    Some(first) => diags.push(first_declared(
+                        Diagnostic::error(
+                            K::Duplicate,
+                            d.name.span,
+                            "the domain name is declared twice",
+                        ),
+                        first.name.span,
+                    )),
+                    None => domain_decl = Some(d),
+                },
+                ast::Item::Template(t) => match self.template_ids.get(&t.name.text) {
+                    Some(&first) => {
+                        diags.push(first_declared(
+                            Diagnostic::error(
+                                K::Duplicate,
+                                t.name.span,
+                                format!("template `{}` is declared twice", t.name.text),
+                            ),
+                            self.templates[first].name.span,
+                        ));
+                        extra_templates.push(t);
+                    }
+                    None => {
+                        self.template_ids
+                            .insert(t.name.text.clone(), self.templates.len());
+                        self.templates.push(t);
+                    }
+                },
+                ast::Item::Feature(f) => match self.feature_ids.get(&f.name.text) {
+                    Some(&first) => {
+                        diags.push(first_declared(
+                            Diagnostic::error(
+                                K::Duplicate,
+                                f.name.span,
+                                format!("feature `{}` is declared twice", f.name.text),
+                            ),
+                            self.features[first].name.span,
+                        ));
+                        extra_features.push(f);
+                    }
+                    None => {
+                        self.feature_ids
+                            .insert(f.name.text.clone(), self.features.len());
+                        self.features.push(f);
+                    }
+                },
+                ast::Item::Prior(p) => priors.push(p),
+                ast::Item::Cost(c) => costs.push(c),
+                ast::Item::Query(q) => queries.push(q),
+            }
+        }
+
+        // Templates.
+        let templates: Vec<Option<model::Template>> = self
+            .templates
+            .clone()
+            .into_iter()
+            .map(|t| self.template(t, diags))
+            .collect();
+        for t in extra_templates {
+            self.template(t, diags);
+        }
+
+        // Feature signatures.
+        let sigs: Vec<Sig> = self.features.iter().map(|f| self.sig(f, diags)).collect();
+        for f in &extra_features {
+            self.sig(f, diags);
+        }
+
+        // Simple features' templates, complex features' bodies.
+        let mut r = Resolver {
+            sigs: &sigs,
+            by_name: &self.feature_ids,
+            diags,
+            refs: Vec::new(),
+            pending: Vec::new(),
+        };
+        let mut kinds: Vec<Option<Kind>> = Vec::with_capacity(self.features.len());
+        let mut edges: Vec<Vec<(usize, Span)>> = Vec::with_capacity(self.features.len());
+        for f in self.features.iter().chain(&extra_features) {
+            let kind = match &f.body {
+                ast::FeatureBody::Simple { by, .. } => {
+                    self.used_templates.insert(by.name.text.clone());
+                    Self::simple_by(f, by, &self.template_ids, &self.templates, r.diags)
+                        .map(Kind::Simple)
+                }
+                ast::FeatureBody::Complex { value, expr } => {
+                    let mut scope = Scope {
+                        vars: f.params.iter().map(|p| p.var.name.clone()).collect(),
+                        value_param: value.as_ref().map(|v| v.name.clone()),
+                    };
+                    r.expr(expr, &mut scope).map(Kind::Complex)
+                }
+            };
+            let refs = std::mem::take(&mut r.refs);
+            if kinds.len() < self.features.len() {
+                kinds.push(kind);
+                edges.push(
+                    refs.into_iter()
+                        .filter(|(t, _)| matches!(sigs[*t].kind, SigKind::Complex { .. }))
+                        .collect(),
+                );
+            }
+        }
+
+        // Queries.
+        let mut query_names: HashMap<&str, Span> = HashMap::new();
+        let mut model_queries = Vec::with_capacity(queries.len());
+        for q in &queries {
+            if let Some(first) = query_names.get(q.name.text.as_str()) {
+                r.diags.push(first_declared(
+                    Diagnostic::error(
+                        K::Duplicate,
+                        q.name.span,
+                        format!("query `{}` is declared twice", q.name.text),
+                    ),
+                    *first,
+                ));
+            } else {
+                query_names.insert(&q.name.text, q.name.span);
+            }
+            model_queries.push(resolve_query(&mut r, &q.query, &q.name.text));
+        }
+        let pending = std::mem::take(&mut r.pending);
+
+        // Values asked of valued complex features.
+        let bodies: Vec<Option<&model::Expr>> = kinds
+            .iter()
+            .map(|k| match k {
+                Some(Kind::Complex(e)) => Some(e),
+                _ => None,
+            })
+            .collect();
+        let domains = value_domains(&sigs, &bodies);
+        check_pending(&pending, &sigs, &domains, diags);
+
+        self.cycles(&sigs, &edges, diags);
+
+        let filled = priors::resolve(&priors, &sigs, &self.feature_ids, diags);
+
+        let costs = self.costs(&costs, diags);
+
+        for t in &self.templates {
+            if !self.used_templates.contains(&t.name.text) {
+                diags.push(
+                    Diagnostic::warning(
+                        K::Unused,
+                        t.name.span,
+                        format!("template `{}` is not used by any feature", t.name.text),
+                    )
+                    .with_help(format!(
+                        "use it in a simple feature: `feature f(?x : object) by {}(?x);`",
+                        t.name.text
+                    )),
+                );
+            }
+        }
+
+        // Assemble; any error above left a `None` somewhere or a diagnostic.
+        let templates: Vec<model::Template> = templates.into_iter().collect::<Option<_>>()?;
+        let mut features = Vec::with_capacity(self.features.len());
+        for ((f, kind), priors) in self.features.iter().zip(kinds).zip(filled) {
+            let kind = match (kind?, &f.body) {
+                (
+                    Kind::Simple((template, template_args)),
+                    ast::FeatureBody::Simple { values, .. },
+                ) => {
+                    let (values, boolean) = match values {
+                        Some(vs) => (vs.iter().map(|v| v.text.clone()).collect(), false),
+                        None => (vec![TRUE.to_string(), FALSE.to_string()], true),
+                    };
+                    model::FeatureKind::Simple(model::SimpleFeature {
+                        values,
+                        boolean,
+                        template,
+                        template_args,
+                        priors: priors?,
+                    })
+                }
+                (Kind::Complex(body), ast::FeatureBody::Complex { value, .. }) => {
+                    model::FeatureKind::Complex(model::ComplexFeature {
+                        value_param: value.as_ref().map(|v| v.name.clone()),
+                        body,
+                    })
+                }
+                _ => return None,
+            };
+            features.push(model::Feature {
+                name: f.name.text.clone(),
+                params: model_params(&f.params),
+                kind,
+            });
+        }
+        let queries: Vec<model::Query> = model_queries.into_iter().collect::<Option<_>>()?;
+        Some(Domain {
+            name: domain_decl.map(|d| d.name.text.clone()),
+            templates,
+            features,
+            queries,
+            costs,
+        })
+    }
+
+    fn template(
+        &mut self,
+        t: &ast::TemplateDecl,
+        diags: &mut Vec<Diagnostic>,
+    ) -> Option<model::Template> {
+        let mut ok = check_params(
+            &t.params,
+            &t.name,
+            &format!("template `{}`", t.name.text),
+            diags,
+        );
+        if t.actions.is_empty() {
+            ok = false;
+            diags.push(Diagnostic::error(
+                K::Invalid,
+                t.name.span,
+                format!("template `{}` has no robot actions", t.name.text),
+            ));
+        }
+        let bound: Vec<String> = t.params.iter().map(|p| p.var.name.clone()).collect();
+        let mut actions = Vec::with_capacity(t.actions.len());
+        for a in &t.actions {
+            self.used_actions.insert(a.name.text.clone());
+            match call_args(&a.args, &bound, diags) {
+                Some(args) => actions.push(model::ActionPattern {
+                    name: a.name.text.clone(),
+                    args,
+                }),
+                None => ok = false,
+            }
+        }
+        ok.then(|| model::Template {
+            name: t.name.text.clone(),
+            params: model_params(&t.params),
+            actions,
+        })
+    }
+
+    /// The feature's signature; reports problems of its head.
+    fn sig(&self, f: &ast::FeatureDecl, diags: &mut Vec<Diagnostic>) -> Sig {
+        check_params(
+            &f.params,
+            &f.name,
+            &format!("feature `{}`", f.name.text),
+            diags,
+        );
+        let kind = match &f.body {
+            ast::FeatureBody::Simple { values: None, .. } => SigKind::Simple {
+                values: vec![TRUE.to_string(), FALSE.to_string()],
+                boolean: true,
+            },
+            ast::FeatureBody::Simple {
+                values: Some(vs), ..
+            } => {
+                for (i, v) in vs.iter().enumerate() {
+                    if let Some(first) = vs[..i].iter().find(|o| o.text == v.text) {
+                        diags.push(
+                            Diagnostic::error(
+                                K::Duplicate,
+                                v.span,
+                                format!("value `{}` is listed twice", v.text),
+                            )
+                            .with_label(first.span, "first listed here"),
+                        );
+                    }
+                }
+                if vs.is_empty() {
+                    diags.push(
+                        Diagnostic::error(
+                            K::Invalid,
+                            f.name.span,
+                            format!("feature `{}` has no values", f.name.text),
+                        )
+                        .with_help("leave the value list out for a boolean feature"),
+                    );
+                }
+                SigKind::Simple {
+                    values: vs.iter().map(|v| v.text.clone()).collect(),
+                    boolean: false,
+                }
+            }
+            ast::FeatureBody::Complex { value, .. } => {
+                if let Some(v) = value
+                    && let Some(p) = f.params.iter().find(|p| p.var.name == v.name)
+                {
+                    diags.push(first_declared(
+                        Diagnostic::error(
+                            K::Duplicate,
+                            v.span,
+                            format!("value variable `?{}` is also a parameter", v.name),
+                        )
+                        .with_help("give the value variable its own name, e.g. `?v`"),
+                        p.var.span,
+                    ));
+                }
+                SigKind::Complex {
+                    value_param: value.as_ref().map(|v| v.name.clone()),
+                }
+            }
+        };
+        Sig {
+            name: f.name.text.clone(),
+            arity: f.params.len(),
+            kind,
+            decl: Some(f.name.span),
+        }
+    }
+
+    /// Resolves the `by` template of a simple feature.
+    fn simple_by(
+        f: &ast::FeatureDecl,
+        by: &ast::Call,
+        ids: &HashMap<String, usize>,
+        templates: &[&ast::TemplateDecl],
+        diags: &mut Vec<Diagnostic>,
+    ) -> Option<(TemplateId, Vec<model::Term>)> {
+        let bound: Vec<String> = f.params.iter().map(|p| p.var.name.clone()).collect();
+        let args = call_args(&by.args, &bound, diags);
+        let Some(&tid) = ids.get(&by.name.text) else {
+            let mut d = Diagnostic::error(
+                K::UnknownTemplate,
+                by.name.span,
+                format!("unknown template `{}`", by.name.text),
+            );
+            if let Some(help) = suggest(&by.name.text, ids.keys().map(String::as_str), "template") {
+                d = d.with_help(help);
+            }
+            diags.push(d);
+            return None;
+        };
+        let t = templates[tid];
+        if t.params.len() != by.args.len() {
+            diags.push(
+                Diagnostic::error(
+                    K::WrongArity,
+                    by.name.span,
+                    format!(
+                        "template `{}` takes {}, given {}",
+                        t.name.text,
+                        count(t.params.len(), "argument"),
+                        by.args.len()
+                    ),
+                )
+                .with_label(t.name.span, "declared here"),
+            );
+            return None;
+        }
+        Some((TemplateId(tid as u32), args?))
+    }
+
+    /// Reports every cycle among complex features.
+    fn cycles(&self, sigs: &[Sig], edges: &[Vec<(usize, Span)>], diags: &mut Vec<Diagnostic>) {
+        let n = edges.len();
+        let mut color = vec![0u8; n];
+        let mut stack = Vec::new();
+        for start in 0..n {
+            if color[start] == 0 {
+                dfs(start, sigs, edges, &mut color, &mut stack, diags);
+            }
+        }
+
+        fn dfs(
+            u: usize,
+            sigs: &[Sig],
+            edges: &[Vec<(usize, Span)>],
+            color: &mut [u8],
+            stack: &mut Vec<usize>,
+            diags: &mut Vec<Diagnostic>,
+        ) {
+            color[u] = 1;
+            stack.push(u);
+            let mut seen = HashSet::new();
+            for &(v, _) in &edges[u] {
+                if v >= edges.len() || !seen.insert(v) {
+                    continue;
+                }
+                match color[v] {
+                    0 => dfs(v, sigs, edges, color, stack, diags),
+                    1 => {
+                        let pos = stack.iter().position(|&x| x == v).unwrap_or(0);
+                        let mut cycle: Vec<usize> = stack[pos..].to_vec();
+                        cycle.push(v);
+                        let path: Vec<&str> =
+                            cycle.iter().map(|&i| sigs[i].name.as_str()).collect();
+                        let mut d = Diagnostic::error(
+                            K::RecursiveFeature,
+                            sigs[v].decl.unwrap_or_default(),
+                            format!(
+                                "complex feature `{}` is defined in terms of itself: {}",
+                                sigs[v].name,
+                                path.join(" -> ")
+                            ),
+                        )
+                        .with_help("a complex feature must bottom out in simple features");
+                        for w in cycle.windows(2) {
+                            if let Some(&(_, span)) = edges[w[0]].iter().find(|(t, _)| *t == w[1]) {
+                                d = d.with_label(
+                                    span,
+                                    format!(
+                                        "`{}` uses `{}` here",
+                                        sigs[w[0]].name, sigs[w[1]].name
+                                    ),
+                                );
+                            }
+                        }
+                        diags.push(d);
+                    }
+                    _ => {}
+                }
+            }
+            stack.pop();
+            color[u] = 2;
+        }
+    }
+
+    fn costs(
+        &self,
+        costs: &[&ast::CostDecl],
+        diags: &mut Vec<Diagnostic>,
+    ) -> BTreeMap<String, f64> {
+        let mut out = BTreeMap::new();
+        let mut first: HashMap<&str, Span> = HashMap::new();
+        for c in costs {
+            if let Some(f) = first.get(c.action.text.as_str()) {
+                diags.push(first_declared(
+                    Diagnostic::error(
+                        K::Duplicate,
+                        c.action.span,
+                        format!("cost of `{}` is declared twice", c.action.text),
+                    ),
+                    *f,
+                ));
+                continue;
+            }
+            first.insert(&c.action.text, c.action.span);
+            if !self.used_actions.contains(&c.action.text) {
+                let mut actions: Vec<&str> = self.used_actions.iter().map(String::as_str).collect();
+                actions.sort_unstable();
+                let mut d = Diagnostic::warning(
+                    K::Unused,
+                    c.action.span,
+                    format!(
+                        "no template uses robot action `{}`, so its cost is never paid",
+                        c.action.text
+                    ),
+                );
+                if let Some(help) = suggest(&c.action.text, actions, "robot action") {
+                    d = d.with_help(help);
+                }
+                diags.push(d);
+            }
+            out.insert(c.action.text.clone(), c.cost.value);
+        }
+        out
+    }
+}
+
+/// A feature body, resolved.
+enum Kind {
+    Simple((TemplateId, Vec<model::Term>)),
+    Complex(model::Expr),
 }

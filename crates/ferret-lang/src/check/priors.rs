@@ -1,0 +1,590 @@
+//! Checking `prior` items and filling each simple feature's priors.
+
+use std::collections::HashMap;
+
+use super::expr::{Sig, SigKind, unbound};
+use super::util::{count, list, prob, suggest};
+use crate::ast::{self, Span};
+use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::model::{FeatureId, GivenPrior, TRUE, ValuePrior};
+
+/// Tolerance for sums of probabilities written as decimals.
+const EPS: f64 = 1e-9;
+
+/// One checked `prior` item.
+struct Entry<'a> {
+    decl: &'a ast::PriorDecl,
+    feature: usize,
+    /// Index of the value in the feature's values (for a boolean feature
+    /// always the `true` entry).
+    value: usize,
+    /// A boolean feature's `= false` prior: the `true` entry is its complement.
+    negated: bool,
+    /// `None` when the right-hand side has an error.
+    body: Option<Body>,
+}
+
+enum Body {
+    Fixed(f64),
+    Given(GivenPrior),
+}
+
+fn simple_values(sig: &Sig) -> Option<(&[String], bool)> {
+    match &sig.kind {
+        SigKind::Simple { values, boolean } => Some((values, *boolean)),
+        SigKind::Complex { .. } => None,
+    }
+}
+
+fn check_p(n: &ast::Number, diags: &mut Vec<Diagnostic>) -> bool {
+    if (0.0..=1.0).contains(&n.value) {
+        true
+    } else {
+        diags.push(
+            Diagnostic::error(
+                K::ProbabilityOutOfRange,
+                n.span,
+                format!("probability {} is outside [0, 1]", n.value),
+            )
+            .with_help("a probability is a number from 0 to 1, such as 0.25"),
+        );
+        false
+    }
+}
+
+fn unknown_feature(name: &ast::Name, sigs: &[Sig]) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        K::UnknownFeature,
+        name.span,
+        format!("unknown feature `{}`", name.text),
+    );
+    if let Some(help) = suggest(&name.text, sigs.iter().map(|s| s.name.as_str()), "feature") {
+        d = d.with_help(help);
+    }
+    d
+}
+
+fn with_decl(d: Diagnostic, sig: &Sig) -> Diagnostic {
+    match sig.decl {
+        Some(span) => d.with_label(span, "declared here"),
+        None => d,
+    }
+}
+
+/// Checks every prior and returns, for each feature, its filled priors
+/// (`Some` for each simple feature whose priors have no error).
+pub(super) fn resolve(
+    decls: &[&ast::PriorDecl],
+    sigs: &[Sig],
+    by_name: &HashMap<String, usize>,
+    diags: &mut Vec<Diagnostic>,
+) -> Vec<Option<Vec<ValuePrior>>> {
+    let mut entries: Vec<Entry> = Vec::new();
+    let mut failed = vec![false; sigs.len()];
+    for decl in decls {
+        if let Some(e) = entry(decl, sigs, by_name, diags) {
+            if e.body.is_none() {
+                failed[e.feature] = true;
+            }
+            let first = entries
+                .iter()
+                .find(|o| o.feature == e.feature && o.value == e.value);
+            if let Some(first) = first {
+                failed[e.feature] = true;
+                let sig = &sigs[e.feature];
+                let (values, boolean) = simple_values(sig).unwrap_or((&[], false));
+                let what = if boolean {
+                    format!("duplicate prior for `{}`", sig.name)
+                } else {
+                    format!(
+                        "duplicate prior for `{}` = `{}`",
+                        sig.name,
+                        values.get(e.value).map(String::as_str).unwrap_or("?")
+                    )
+                };
+                let mut d = Diagnostic::error(K::Duplicate, decl.feature.span, what)
+                    .with_label(first.decl.feature.span, "first declared here");
+                if boolean {
+                    d = d.with_help(format!(
+                        "`{}` is boolean: one prior gives P(true), and P(false) is its complement",
+                        sig.name
+                    ));
+                }
+                diags.push(d);
+            } else {
+                entries.push(e);
+            }
+        } else if let Some(&fid) = by_name.get(&decl.feature.text) {
+            failed[fid] = true;
+        }
+    }
+
+    // The conditioning feature's own priors must be unconditional.
+    for e in &entries {
+        let (Some(Body::Given(g)), ast::PriorBody::Given { on, .. }) = (&e.body, &e.decl.body)
+        else {
+            continue;
+        };
+        let on_id = g.on.0 as usize;
+        if let Some(cond) = entries
+            .iter()
+            .find(|o| o.feature == on_id && matches!(o.body, Some(Body::Given(_))))
+        {
+            failed[e.feature] = true;
+            diags.push(
+                Diagnostic::error(
+                    K::Invalid,
+                    on.span,
+                    format!(
+                        "conditioning feature `{}` must be a simple feature with unconditional priors, but its prior is conditional",
+                        on.text
+                    ),
+                )
+                .with_label(cond.decl.span, "conditional prior declared here")
+                .with_help("condition on a feature whose priors are plain numbers"),
+            );
+        }
+    }
+
+    let mut out = Vec::with_capacity(sigs.len());
+    for (fid, sig) in sigs.iter().enumerate() {
+        let Some((values, boolean)) = simple_values(sig) else {
+            out.push(None);
+            continue;
+        };
+        if failed[fid] {
+            out.push(None);
+            continue;
+        }
+        let mine: Vec<&Entry> = entries.iter().filter(|e| e.feature == fid).collect();
+        out.push(fill(sigs, sig, values, boolean, &mine, diags));
+    }
+    out
+}
+
+/// Checks one prior item; `None` when it cannot even be attached to a value.
+fn entry<'a>(
+    decl: &'a ast::PriorDecl,
+    sigs: &[Sig],
+    by_name: &HashMap<String, usize>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Entry<'a>> {
+    // The right-hand side is checked in any case, so that every error shows.
+    let Some(&fid) = by_name.get(&decl.feature.text) else {
+        diags.push(unknown_feature(&decl.feature, sigs));
+        check_body(decl, sigs, by_name, diags);
+        return None;
+    };
+    let sig = &sigs[fid];
+    let Some((values, boolean)) = simple_values(sig) else {
+        diags.push(with_decl(
+            Diagnostic::error(
+                K::Invalid,
+                decl.feature.span,
+                format!(
+                    "prior on complex feature `{}`: priors are given for simple features only",
+                    sig.name
+                ),
+            )
+            .with_help("the probability of a complex feature follows from its sub-features"),
+            sig,
+        ));
+        check_body(decl, sigs, by_name, diags);
+        return None;
+    };
+    let mut ok = true;
+    if decl.args.len() != sig.arity {
+        ok = false;
+        diags.push(with_decl(
+            Diagnostic::error(
+                K::WrongArity,
+                decl.feature.span,
+                format!(
+                    "feature `{}` takes {}, given {}",
+                    sig.name,
+                    count(sig.arity, "argument"),
+                    decl.args.len()
+                ),
+            ),
+            sig,
+        ));
+    }
+    for (i, v) in decl.args.iter().enumerate() {
+        if let Some(first) = decl.args[..i].iter().find(|o| o.name == v.name) {
+            ok = false;
+            diags.push(
+                Diagnostic::error(
+                    K::Duplicate,
+                    v.span,
+                    format!(
+                        "variable `?{}` appears twice in the prior's arguments",
+                        v.name
+                    ),
+                )
+                .with_label(first.span, "first used here")
+                .with_help("each argument of a prior is a distinct variable"),
+            );
+        }
+    }
+    let (value, negated) = match &decl.value {
+        None if boolean || values.iter().any(|v| v == TRUE) => {
+            (values.iter().position(|v| v == TRUE).unwrap_or(0), false)
+        }
+        None => {
+            diags.push(with_decl(
+                Diagnostic::error(
+                    K::UnknownValue,
+                    decl.feature.span,
+                    format!(
+                        "feature `{}` is not boolean: say which value the prior is for",
+                        sig.name
+                    ),
+                )
+                .with_help(format!(
+                    "write `prior {}(...) = VALUE : P;` with VALUE one of: {}",
+                    sig.name,
+                    list(values)
+                )),
+                sig,
+            ));
+            check_body(decl, sigs, by_name, diags);
+            return None;
+        }
+        Some(v) => match values.iter().position(|x| *x == v.text) {
+            Some(i) if boolean => (0, i == 1),
+            Some(i) => (i, false),
+            None => {
+                let help = if boolean {
+                    format!(
+                        "`{}` is boolean: its values are `true` and `false`",
+                        sig.name
+                    )
+                } else {
+                    format!("`{}` takes one of: {}", sig.name, list(values))
+                };
+                diags.push(with_decl(
+                    Diagnostic::error(
+                        K::UnknownValue,
+                        v.span,
+                        format!("unknown value `{}` for feature `{}`", v.text, sig.name),
+                    )
+                    .with_help(help),
+                    sig,
+                ));
+                check_body(decl, sigs, by_name, diags);
+                return None;
+            }
+        },
+    };
+    let body = check_body(decl, sigs, by_name, diags);
+    let body = match body {
+        Some(Body::Given(g)) if g.on.0 as usize == fid => {
+            let ast::PriorBody::Given { on, .. } = &decl.body else {
+                unreachable!("a Given body comes from a Given prior")
+            };
+            diags.push(Diagnostic::error(
+                K::Invalid,
+                on.span,
+                format!(
+                    "the prior of `{}` cannot be conditioned on `{}` itself",
+                    sig.name, on.text
+                ),
+            ));
+            None
+        }
+        other => other,
+    };
+    Some(Entry {
+        decl,
+        feature: fid,
+        value,
+        negated,
+        body: if ok { body } else { None },
+    })
+}
+
+/// Checks the right-hand side of a prior.
+fn check_body(
+    decl: &ast::PriorDecl,
+    sigs: &[Sig],
+    by_name: &HashMap<String, usize>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Body> {
+    let (on, on_args, cases) = match &decl.body {
+        ast::PriorBody::Fixed(n) => return check_p(n, diags).then_some(Body::Fixed(n.value)),
+        ast::PriorBody::Given { on, on_args, cases } => (on, on_args, cases),
+    };
+    let mut ok = true;
+    // Arguments must be among the prior's own arguments.
+    let bound: Vec<String> = decl.args.iter().map(|v| v.name.clone()).collect();
+    let mut arg_ix = Vec::with_capacity(on_args.len());
+    for v in on_args {
+        match bound.iter().position(|b| *b == v.name) {
+            Some(i) => arg_ix.push(i),
+            None => {
+                ok = false;
+                diags.push(unbound(v, &bound));
+            }
+        }
+    }
+    let mut probs_ok = true;
+    for c in cases {
+        probs_ok &= check_p(&c.p, diags);
+    }
+    let Some(&on_id) = by_name.get(&on.text) else {
+        diags.push(unknown_feature(on, sigs));
+        return None;
+    };
+    let sig = &sigs[on_id];
+    let Some((values, _)) = simple_values(sig) else {
+        diags.push(with_decl(
+            Diagnostic::error(
+                K::Invalid,
+                on.span,
+                format!(
+                    "conditioning feature `{}` must be a simple feature with unconditional priors, but it is complex",
+                    on.text
+                ),
+            ),
+            sig,
+        ));
+        return None;
+    };
+    if on_args.len() != sig.arity {
+        ok = false;
+        diags.push(with_decl(
+            Diagnostic::error(
+                K::WrongArity,
+                on.span,
+                format!(
+                    "feature `{}` takes {}, given {}",
+                    sig.name,
+                    count(sig.arity, "argument"),
+                    on_args.len()
+                ),
+            ),
+            sig,
+        ));
+    }
+    let mut table: Vec<Option<f64>> = vec![None; values.len()];
+    let mut otherwise: Option<&ast::PriorCase> = None;
+    let mut seen: Vec<(usize, Span)> = Vec::new();
+    for c in cases {
+        match &c.value {
+            None => {
+                if let Some(first) = otherwise {
+                    ok = false;
+                    diags.push(
+                        Diagnostic::error(K::Duplicate, c.span, "`otherwise` is given twice")
+                            .with_label(first.span, "first given here"),
+                    );
+                } else {
+                    otherwise = Some(c);
+                }
+            }
+            Some(v) => match values.iter().position(|x| *x == v.text) {
+                None => {
+                    ok = false;
+                    diags.push(with_decl(
+                        Diagnostic::error(
+                            K::UnknownValue,
+                            v.span,
+                            format!("unknown value `{}` for feature `{}`", v.text, sig.name),
+                        )
+                        .with_help(format!(
+                            "`{}` takes one of: {}",
+                            sig.name,
+                            list(values)
+                        )),
+                        sig,
+                    ));
+                }
+                Some(i) => {
+                    if let Some((_, first)) = seen.iter().find(|(j, _)| *j == i) {
+                        ok = false;
+                        diags.push(
+                            Diagnostic::error(
+                                K::Duplicate,
+                                v.span,
+                                format!("case `{}` is given twice", v.text),
+                            )
+                            .with_label(*first, "first given here"),
+                        );
+                    } else {
+                        seen.push((i, v.span));
+                        table[i] = Some(c.p.value);
+                    }
+                }
+            },
+        }
+    }
+    let missing: Vec<String> = values
+        .iter()
+        .zip(&table)
+        .filter(|(_, p)| p.is_none())
+        .map(|(v, _)| format!("`{v}`"))
+        .collect();
+    if otherwise.is_none() && !missing.is_empty() {
+        ok = false;
+        diags.push(
+            Diagnostic::error(
+                K::UncoveredCase,
+                on.span,
+                format!(
+                    "conditional prior of `{}` given `{}` does not cover {}; add a case or `otherwise`",
+                    decl.feature.text,
+                    on.text,
+                    missing.join(", ")
+                ),
+            )
+            .with_help(format!(
+                "`{}` takes one of: {}; give a case for each, or end with `otherwise: P`",
+                on.text,
+                list(values)
+            )),
+        );
+    }
+    if !(ok && probs_ok) {
+        return None;
+    }
+    let fallback = otherwise.map(|c| c.p.value).unwrap_or(0.0);
+    Some(Body::Given(GivenPrior {
+        on: FeatureId(on_id as u32),
+        on_args: arg_ix,
+        cases: table.into_iter().map(|p| p.unwrap_or(fallback)).collect(),
+    }))
+}
+
+fn complement(g: &GivenPrior) -> GivenPrior {
+    GivenPrior {
+        on: g.on,
+        on_args: g.on_args.clone(),
+        cases: g.cases.iter().map(|p| 1.0 - p).collect(),
+    }
+}
+
+/// Fills one prior per value, as [`ValuePrior`] documents.
+fn fill(
+    sigs: &[Sig],
+    sig: &Sig,
+    values: &[String],
+    boolean: bool,
+    entries: &[&Entry],
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Vec<ValuePrior>> {
+    if boolean {
+        let Some(e) = entries.first() else {
+            return Some(vec![ValuePrior::Fixed(0.5), ValuePrior::Fixed(0.5)]);
+        };
+        let (t, f) = match e.body.as_ref()? {
+            Body::Fixed(p) => (ValuePrior::Fixed(*p), ValuePrior::Fixed(1.0 - p)),
+            Body::Given(g) => (
+                ValuePrior::Given(g.clone()),
+                ValuePrior::Given(complement(g)),
+            ),
+        };
+        return Some(if e.negated { vec![f, t] } else { vec![t, f] });
+    }
+    let mut out: Vec<Option<ValuePrior>> = vec![None; values.len()];
+    let mut fixed_sum = 0.0;
+    let mut fixed: Vec<&Entry> = Vec::new();
+    for e in entries {
+        match e.body.as_ref()? {
+            Body::Fixed(p) => {
+                fixed_sum += p;
+                fixed.push(e);
+                out[e.value] = Some(ValuePrior::Fixed(*p));
+            }
+            Body::Given(g) => out[e.value] = Some(ValuePrior::Given(g.clone())),
+        }
+    }
+    let mut ok = true;
+    if fixed_sum > 1.0 + EPS {
+        ok = false;
+        let last = fixed
+            .last()
+            .map(|e| e.decl.feature.span)
+            .unwrap_or_default();
+        let mut d = Diagnostic::error(
+            K::ProbabilityOutOfRange,
+            last,
+            format!(
+                "unconditional priors of `{}` sum to {}, more than 1",
+                sig.name,
+                prob(fixed_sum)
+            ),
+        )
+        .with_help("the priors of one feature's values are a distribution: they sum to at most 1");
+        for e in &fixed {
+            if let ast::PriorBody::Fixed(n) = &e.decl.body {
+                d = d.with_label(n.span, format!("`{}`: {}", values[e.value], n.value));
+            }
+        }
+        diags.push(d);
+    }
+    // Several conditional priors on the same feature: each case must still sum to at most 1.
+    let mut groups: Vec<(&GivenPrior, Vec<&Entry>)> = Vec::new();
+    for e in entries {
+        if let Some(Body::Given(g)) = &e.body {
+            match groups
+                .iter_mut()
+                .find(|(h, _)| h.on == g.on && h.on_args == g.on_args)
+            {
+                Some((_, es)) => es.push(e),
+                None => groups.push((g, vec![e])),
+            }
+        }
+    }
+    for (g, es) in &groups {
+        if es.len() < 2 {
+            continue;
+        }
+        for case in 0..g.cases.len() {
+            let sum: f64 = fixed_sum
+                + es.iter()
+                    .map(|e| match &e.body {
+                        Some(Body::Given(h)) => h.cases[case],
+                        _ => 0.0,
+                    })
+                    .sum::<f64>();
+            if sum > 1.0 + EPS {
+                ok = false;
+                let last = es.last().map(|e| e.decl.feature.span).unwrap_or_default();
+                let on = &sigs[g.on.0 as usize];
+                let case_value = simple_values(on)
+                    .and_then(|(vs, _)| vs.get(case))
+                    .map(String::as_str)
+                    .unwrap_or("?");
+                diags.push(
+                    Diagnostic::error(
+                        K::ProbabilityOutOfRange,
+                        last,
+                        format!(
+                            "priors of `{}` sum to {} when `{}` is `{}`, more than 1",
+                            sig.name,
+                            prob(sum),
+                            on.name,
+                            case_value
+                        ),
+                    )
+                    .with_label(es[0].decl.span, "first conditional prior here"),
+                );
+                break;
+            }
+        }
+    }
+    if !ok {
+        return None;
+    }
+    let undeclared = out.iter().filter(|p| p.is_none()).count();
+    let share = if undeclared == 0 {
+        0.0
+    } else {
+        (1.0 - fixed_sum).max(0.0) / undeclared as f64
+    };
+    Some(
+        out.into_iter()
+            .map(|p| p.unwrap_or(ValuePrior::Fixed(share)))
+            .collect(),
+    )
+}

@@ -1,0 +1,109 @@
+//! Small helpers shared by the checks: message formatting and suggestions.
+
+/// `1 argument`, `2 arguments`.
+pub(super) fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("{n} {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// `?x, ?l`, or `none` when nothing is bound.
+pub(super) fn bound_list(vars: &[String]) -> String {
+    if vars.is_empty() {
+        "none".to_string()
+    } else {
+        vars.iter()
+            .map(|v| format!("?{v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// `cup, box, gas-bottle`.
+pub(super) fn list(names: &[String]) -> String {
+    names.join(", ")
+}
+
+/// Formats a probability (or a sum of them) without floating-point noise.
+pub(super) fn prob(p: f64) -> String {
+    let rounded = (p * 1e9).round() / 1e9;
+    format!("{rounded}")
+}
+
+/// Edit distance between two short names.
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            let subst = prev + usize::from(ca != *cb);
+            row[j + 1] = subst.min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// A help line for an unknown name: the closest known name if there is a
+/// plausible one, else the list of known names when it is short.
+pub(super) fn suggest<'a>(
+    unknown: &str,
+    known: impl IntoIterator<Item = &'a str>,
+    what: &str,
+) -> Option<String> {
+    let known: Vec<&str> = known.into_iter().collect();
+    let limit = (unknown.chars().count() / 3).max(1);
+    let best = known
+        .iter()
+        .map(|k| (distance(unknown, k), *k))
+        .filter(|(d, _)| *d <= limit)
+        .min();
+    if let Some((_, name)) = best {
+        return Some(format!("did you mean `{name}`?"));
+    }
+    match known.len() {
+        0 => Some(format!("no {what} is declared")),
+        1..=12 => Some(format!("declared {what}s: {}", known.join(", "))),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_counts_edits() {
+        assert_eq!(distance("colour", "color"), 1);
+        assert_eq!(distance("shape", "shape"), 0);
+        assert_eq!(distance("", "abc"), 3);
+        assert_eq!(distance("smell-of", "smel-off"), 2);
+    }
+
+    #[test]
+    fn suggest_prefers_close_names() {
+        assert_eq!(
+            suggest("colour", ["color", "shape"], "feature").as_deref(),
+            Some("did you mean `color`?")
+        );
+        assert_eq!(
+            suggest("zzz", ["color", "shape"], "feature").as_deref(),
+            Some("declared features: color, shape")
+        );
+        assert_eq!(
+            suggest("zzz", [], "feature").as_deref(),
+            Some("no feature is declared")
+        );
+    }
+
+    #[test]
+    fn probabilities_print_without_noise() {
+        assert_eq!(prob(0.6 + 0.5 + 0.1), "1.2");
+        assert_eq!(prob(1.0 - 0.8), "0.2");
+    }
+}
