@@ -1,23 +1,25 @@
 //! The engine: the paper's monitoring, Active-Inference and Check-Feature
 //! processes as a step-driven state machine.
 
-use std::collections::BTreeSet;
 use std::sync::Arc;
 
 use ferret_lang::Domain;
-use ferret_lang::model::{FeatureKind, Query, Term};
+use ferret_lang::model::{FeatureKind, Query};
 use glam::Vec2;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 
-use crate::decision::{ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction};
-use crate::error::{EngineError, EngineErrorKind};
-use crate::percept::{ObjectPercept, Observed, Percept};
-use crate::strategy::{CandidateView, Context, FeatureView, Pick, Probability, Strategy, TieBreak, Ties};
+use crate::decision::{ActionId, Decision, Found};
+use crate::error::EngineError;
+use crate::percept::Percept;
+use crate::strategy::{Probability, Strategy, TieBreak};
 use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
-use crate::tree::{NO_PARENT, NodeKind, Tree};
+use crate::tree::{NO_PARENT, Tree};
 use crate::truth::Truth;
-use crate::world::{ArgKey, FactKey, LeafRef, Object, Sector, World, location_name, simple};
+use crate::world::{World, location_name};
+
+mod monitor;
+mod select;
 
 /// Settings of an [`Engine`].
 #[derive(Clone, Debug, PartialEq)]
@@ -121,7 +123,11 @@ struct Candidate {
 }
 
 enum Target {
-    Leaf { candidate: u32, node: u32, fact: u32 },
+    Leaf {
+        candidate: u32,
+        node: u32,
+        fact: u32,
+    },
     Sector(u32),
 }
 
@@ -301,7 +307,10 @@ impl Engine {
     }
 
     /// Records percepts. All are validated first: on error none is applied.
-    pub fn perceive(&mut self, percepts: impl IntoIterator<Item = Percept>) -> Result<(), EngineError> {
+    pub fn perceive(
+        &mut self,
+        percepts: impl IntoIterator<Item = Percept>,
+    ) -> Result<(), EngineError> {
         let percepts: Vec<Percept> = percepts.into_iter().collect();
         self.validate(&percepts)?;
         self.apply(&percepts);
@@ -338,7 +347,11 @@ impl Engine {
                 }
                 Ok(None)
             }
-            Target::Leaf { candidate, node, fact } => {
+            Target::Leaf {
+                candidate,
+                node,
+                fact,
+            } => {
                 self.observations += 1;
                 if self.world.facts[fact as usize].value.is_none() {
                     // Undecided: count the try; the leaf may now be given up.
@@ -417,171 +430,6 @@ impl Engine {
         decision
     }
 
-    /// The paper's Active-Inference steps 2–4 and Check-Feature's descent:
-    /// best candidate, best feature, best sub-feature down to a simple one.
-    fn choose_check(&mut self) -> Option<(Check, Target, String)> {
-        let ctx = Context {
-            domain: &self.domain,
-            world: &self.world,
-            leaf_costs: &self.leaf_costs,
-        };
-        let (indices, views): (Vec<u32>, Vec<CandidateView<'_>>) = self
-            .candidates
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.tree.root().truth == Truth::Undecided && c.tree.root().open > 0)
-            .map(|(i, c)| {
-                let view = CandidateView {
-                    ctx,
-                    tree: &c.tree,
-                    object: c.object,
-                };
-                (i as u32, view)
-            })
-            .unzip();
-        if views.is_empty() {
-            return None;
-        }
-        let mut ties = Ties {
-            rng: &mut self.rng,
-            mode: self.config.tie_break,
-        };
-        let strategy = &mut self.strategy;
-        let name = strategy.name().to_owned();
-        let pick = strategy.best_candidate(&views, &mut ties);
-        let cand = views[pick.index];
-        let mut reason = format!("{name}: candidate {}{}", cand.object(), explain(&pick, views.len()));
-        let features = cand.root().open_children();
-        let fpick = strategy.best_feature(&cand, &features, &mut ties);
-        let top: FeatureView<'_> = features[fpick.index];
-        reason.push_str(&format!("; feature {}{}", top.label(), explain(&fpick, features.len())));
-        let mut node = top;
-        let mut path = vec![node.label().to_owned()];
-        while node.junction().is_some() {
-            let subs = node.open_children();
-            let spick = strategy.best_sub_feature(&cand, &node, &subs, &mut ties);
-            node = subs[spick.index];
-            path.push(node.label().to_owned());
-            reason.push_str(&format!("; sub-feature {}{}", node.label(), explain(&spick, subs.len())));
-        }
-        let NodeKind::Leaf { fact, .. } = cand.tree.nodes[node.node as usize].kind else {
-            return None;
-        };
-        let candidate = indices[pick.index];
-        let (object, feature, leaf) = (cand.object().to_owned(), top.label().to_owned(), node.node);
-        let check = self.instantiate(fact, &object, &feature, path);
-        Some((
-            check,
-            Target::Leaf {
-                candidate,
-                node: leaf,
-                fact,
-            },
-            reason,
-        ))
-    }
-
-    /// The paper's `instantiate-action`: binds the simple feature's template.
-    fn instantiate(&mut self, fact: u32, candidate: &str, feature: &str, path: Vec<String>) -> Check {
-        let key = &self.world.facts[fact as usize].key;
-        let s = simple(&self.domain, key.feature);
-        let f = self.domain.feature(key.feature);
-        let template = self.domain.template(s.template);
-        let bind = |t: &Term, params: &[(String, ActionArg)]| -> ActionArg {
-            match t {
-                Term::Var(v) => params
-                    .iter()
-                    .find(|(n, _)| n == v)
-                    .map(|(_, a)| a.clone())
-                    .unwrap_or_else(|| ActionArg::Symbol(v.clone())),
-                Term::Symbol(s) => ActionArg::Symbol(s.clone()),
-                Term::Number(x) => ActionArg::Number(*x),
-            }
-        };
-        let feature_params: Vec<(String, ActionArg)> = f
-            .params
-            .iter()
-            .zip(&key.args)
-            .map(|(p, a)| (p.name.clone(), self.action_arg(a)))
-            .collect();
-        let template_params: Vec<(String, ActionArg)> = template
-            .params
-            .iter()
-            .zip(&s.template_args)
-            .map(|(p, t)| (p.name.clone(), bind(t, &feature_params)))
-            .collect();
-        let robot_actions: Vec<RobotAction> = template
-            .actions
-            .iter()
-            .map(|a| RobotAction {
-                name: a.name.clone(),
-                args: a.args.iter().map(|t| bind(t, &template_params)).collect(),
-            })
-            .collect();
-        let args: Vec<String> = key.args.iter().map(|a| self.world.arg_name(a)).collect();
-        let leaf = path.last().cloned().unwrap_or_default();
-        let action = ActionId(self.next_action);
-        self.next_action += 1;
-        Check {
-            action,
-            candidate: candidate.to_owned(),
-            feature: feature.to_owned(),
-            path,
-            leaf,
-            simple_feature: f.name.clone(),
-            args,
-            template: template.name.clone(),
-            cost: robot_actions.iter().map(|a| self.domain.cost(&a.name)).sum(),
-            robot_actions,
-        }
-    }
-
-    fn action_arg(&self, a: &ArgKey) -> ActionArg {
-        match a {
-            ArgKey::Object(_) => ActionArg::Object {
-                id: self.world.arg_name(a),
-                at: self.world.arg_position(a),
-            },
-            ArgKey::Location { .. } => ActionArg::Location {
-                name: self.world.arg_name(a),
-                at: self.world.arg_position(a),
-            },
-            ArgKey::Symbol(s) => ActionArg::Symbol(s.clone()),
-        }
-    }
-
-    /// No candidate can be checked: the paper's exploration task, or failure.
-    fn explore_or_fail(&mut self) -> (Decision, Option<Target>, String) {
-        let robot = self.world.robot;
-        let unvisited = self.world.sectors.iter().enumerate().filter(|(_, s)| !s.visited);
-        let best = match robot {
-            Some(r) => unvisited.min_by(|a, b| a.1.at.distance(r).total_cmp(&b.1.at.distance(r))),
-            None => unvisited.min_by_key(|(i, _)| *i),
-        };
-        if let Some((i, sector)) = best {
-            let action = ActionId(self.next_action);
-            self.next_action += 1;
-            let reason = match robot {
-                Some(_) => format!("no checkable candidate: explore the nearest unvisited sector {}", sector.name),
-                None => format!("no checkable candidate: explore unvisited sector {}", sector.name),
-            };
-            let decision = Decision::Explore(Explore {
-                action,
-                sector: sector.name.clone(),
-                at: sector.at,
-            });
-            return (decision, Some(Target::Sector(i as u32)), reason);
-        }
-        let undecidable = self.candidates.iter().any(|c| c.tree.root().truth == Truth::Undecided);
-        if undecidable {
-            let reason = "every remaining candidate has only features that stayed undecided, and no sector is left".to_owned();
-            (Decision::Failed(Failed::Undecidable), None, reason)
-        } else {
-            let reason = "no candidate is left and every sector was visited".to_owned();
-            (Decision::Failed(Failed::NoCandidate), None, reason)
-        }
-    }
-
     fn decision_record(&self, d: &Decision) -> DecisionRecord {
         match d {
             Decision::Check(c) => DecisionRecord::Check {
@@ -605,7 +453,10 @@ impl Engine {
     }
 
     fn candidate_records(&self) -> Vec<CandidateRecord> {
-        self.candidates.iter().map(|c| self.candidate_record(c)).collect()
+        self.candidates
+            .iter()
+            .map(|c| self.candidate_record(c))
+            .collect()
     }
 
     fn candidate_record(&self, c: &Candidate) -> CandidateRecord {
@@ -616,272 +467,4 @@ impl Engine {
             checkable: c.tree.root().open > 0,
         }
     }
-
-    // ---- percepts ----------------------------------------------------------
-
-    /// Checks every percept against the domain and the world model without
-    /// changing anything.
-    fn validate(&self, percepts: &[Percept]) -> Result<(), EngineError> {
-        let mut new_objects = BTreeSet::new();
-        for (i, p) in percepts.iter().enumerate() {
-            let err = |kind, what: String| Err(EngineError::percept(i, kind, what));
-            match p {
-                Percept::Robot { at } => finite(i, "the robot's position", *at)?,
-                Percept::Sector { name, at } => {
-                    if name.is_empty() {
-                        return err(EngineErrorKind::Invalid, "a sector has an empty name".into());
-                    }
-                    finite(i, &format!("sector `{name}`'s position"), *at)?;
-                }
-                Percept::Object(o) => {
-                    if o.id.is_empty() {
-                        return err(EngineErrorKind::Invalid, "an object has an empty id".into());
-                    }
-                    if let Some(at) = o.at {
-                        finite(i, &format!("object `{}`'s position", o.id), at)?;
-                    }
-                    for v in o.viewpoints.iter().flatten() {
-                        finite(i, &format!("a viewpoint of `{}`", o.id), *v)?;
-                    }
-                    for (feature, value) in &o.properties {
-                        self.validate_fact(i, feature, 1, Some(value))?;
-                    }
-                    new_objects.insert(o.id.as_str());
-                }
-                Percept::Observation(obs) => {
-                    let value = match &obs.value {
-                        Observed::Value(v) => Some(v.as_str()),
-                        Observed::Undecided => None,
-                    };
-                    self.validate_fact(i, &obs.feature, obs.args.len(), value)?;
-                    self.validate_object(i, &obs.args[0], &new_objects)?;
-                }
-                Percept::Belief { feature, args, value, p } => {
-                    self.validate_fact(i, feature, args.len(), Some(value))?;
-                    self.validate_object(i, &args[0], &new_objects)?;
-                    if !(0.0..=1.0).contains(p) {
-                        return err(
-                            EngineErrorKind::ProbabilityOutOfRange,
-                            format!("probability {p} of `{feature}` = {value} is outside [0, 1]"),
-                        );
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// `feature` is simple, takes `arity` arguments, and can take `value`.
-    fn validate_fact(&self, i: usize, feature: &str, arity: usize, value: Option<&str>) -> Result<(), EngineError> {
-        let err = |kind, what: String| Err(EngineError::percept(i, kind, what));
-        let Some(id) = self.domain.feature_id(feature) else {
-            return err(EngineErrorKind::UnknownFeature, format!("unknown feature `{feature}`"));
-        };
-        let f = self.domain.feature(id);
-        let FeatureKind::Simple(s) = &f.kind else {
-            return err(
-                EngineErrorKind::UnknownFeature,
-                format!("`{feature}` is a complex feature; only simple features are observed"),
-            );
-        };
-        if f.params.len() != arity {
-            return err(
-                EngineErrorKind::WrongArity,
-                format!("feature `{feature}` takes {} argument(s), the percept gives {arity}", f.params.len()),
-            );
-        }
-        if let Some(v) = value
-            && s.value_index(v).is_none()
-        {
-            return err(
-                EngineErrorKind::UnknownValue,
-                format!("`{v}` is not a value of `{feature}` (values: {})", s.values.join(", ")),
-            );
-        }
-        Ok(())
-    }
-
-    fn validate_object(&self, i: usize, id: &str, new_objects: &BTreeSet<&str>) -> Result<(), EngineError> {
-        if self.world.by_id.contains_key(id) || new_objects.contains(id) {
-            Ok(())
-        } else {
-            Err(EngineError::percept(
-                i,
-                EngineErrorKind::UnknownObject,
-                format!("object `{id}` was never perceived"),
-            ))
-        }
-    }
-
-    /// Applies validated percepts.
-    fn apply(&mut self, percepts: &[Percept]) {
-        let before = self.evaluations;
-        let candidates_before = self.candidates.len();
-        let mut new_objects = Vec::new();
-        let mut touched = BTreeSet::new();
-        for p in percepts {
-            match p {
-                Percept::Robot { at } => self.world.robot = Some(*at),
-                Percept::Sector { name, at } => match self.world.sectors.iter_mut().find(|s| &s.name == name) {
-                    Some(s) => s.at = *at,
-                    None => self.world.sectors.push(Sector {
-                        name: name.clone(),
-                        at: *at,
-                        visited: false,
-                    }),
-                },
-                Percept::Object(o) => {
-                    if !self.world.by_id.contains_key(&o.id) {
-                        new_objects.push(o.id.clone());
-                    }
-                    self.perceive_object(o, &mut touched);
-                }
-                Percept::Observation(obs) => {
-                    if let Observed::Value(v) = &obs.value {
-                        let fact = self.fact(&obs.feature, &obs.args);
-                        self.observe(fact, v, &mut touched);
-                    }
-                }
-                Percept::Belief { feature, args, value, p } => {
-                    let fact = self.fact(feature, args);
-                    let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
-                    let v = s.value_index(value).unwrap_or(0) as u32;
-                    self.world.facts[fact as usize].belief = Some((v, *p));
-                    touched.extend(self.refresh_fact(fact));
-                }
-            }
-        }
-        for &c in &touched {
-            let root = self.candidates[c as usize].tree.root();
-            if root.truth == Truth::True && self.found.is_none() {
-                self.found = Some(self.candidates[c as usize].object);
-            }
-        }
-        if self.config.record_trace && (!new_objects.is_empty() || !touched.is_empty()) {
-            let new_candidates = self.candidates[candidates_before..]
-                .iter()
-                .map(|c| self.candidate_record(c))
-                .collect();
-            let decided = touched
-                .iter()
-                .map(|&c| &self.candidates[c as usize])
-                .filter(|c| c.tree.root().truth.is_decided())
-                .map(|c| self.candidate_record(c))
-                .collect();
-            self.trace.push(TraceEvent::Perceived {
-                step: self.decisions,
-                new_objects,
-                new_candidates,
-                decided,
-                evaluations: self.evaluations - before,
-            });
-        }
-    }
-
-    fn perceive_object(&mut self, o: &ObjectPercept, touched: &mut BTreeSet<u32>) {
-        let idx = match self.world.by_id.get(&o.id) {
-            Some(&idx) => {
-                let obj = &mut self.world.objects[idx as usize];
-                if o.at.is_some() {
-                    obj.at = o.at;
-                }
-                idx
-            }
-            None => {
-                let idx = self.world.objects.len() as u32;
-                let viewpoints: Vec<Option<Vec2>> = o.viewpoints.iter().flatten().map(|v| Some(*v)).collect();
-                self.world.objects.push(Object {
-                    id: o.id.clone(),
-                    class: o.class.clone(),
-                    at: o.at,
-                    explicit_viewpoints: o.viewpoints.is_some(),
-                    viewpoints,
-                    candidate: None,
-                });
-                self.world.by_id.insert(o.id.clone(), idx);
-                idx
-            }
-        };
-        for (feature, value) in &o.properties {
-            let fact = self.fact(feature, std::slice::from_ref(&o.id));
-            self.observe(fact, value, touched);
-        }
-        let obj = &self.world.objects[idx as usize];
-        let fits = self.query.class == "object" || self.query.class == obj.class;
-        if obj.candidate.is_none() && fits && !self.candidates.iter().any(|c| c.object == idx) {
-            // The monitoring process: match the new object against the query.
-            let c = self.candidates.len() as u32;
-            let (tree, evaluations) =
-                Tree::instantiate(&self.domain, &self.config, &self.query, &mut self.world, idx, c);
-            self.world.objects[idx as usize].candidate = Some(c);
-            self.evaluations += evaluations;
-            self.candidates.push(Candidate {
-                object: idx,
-                tree,
-                evaluations,
-            });
-            touched.insert(c);
-        }
-    }
-
-    /// The fact `feature(args)`, interned; the percept was validated.
-    fn fact(&mut self, feature: &str, args: &[String]) -> u32 {
-        let feature = self.domain.feature_id(feature).unwrap_or(ferret_lang::model::FeatureId(0));
-        let args = args.iter().map(|a| self.world.arg_key(a)).collect();
-        self.world.intern(FactKey { feature, args })
-    }
-
-    /// Records an observed value. The first observed value of a fact stands:
-    /// with the paper's perfect checks, facts do not change.
-    fn observe(&mut self, fact: u32, value: &str, touched: &mut BTreeSet<u32>) {
-        let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
-        let Some(v) = s.value_index(value) else { return };
-        if self.world.facts[fact as usize].value.is_some() {
-            return;
-        }
-        self.world.facts[fact as usize].value = Some(v as u32);
-        touched.extend(self.refresh_fact(fact));
-    }
-
-    /// Re-evaluates every leaf reading `fact` or conditioned on it; returns
-    /// the candidates touched.
-    fn refresh_fact(&mut self, fact: u32) -> Vec<u32> {
-        let f = &self.world.facts[fact as usize];
-        let leaves: Vec<LeafRef> = f.leaves.iter().chain(&f.dependents).copied().collect();
-        let mut touched = Vec::new();
-        for LeafRef { candidate, node } in leaves {
-            let c = &mut self.candidates[candidate as usize];
-            let n = c.tree.propagate(&self.domain, &self.config, &self.world, node);
-            c.evaluations += n;
-            self.evaluations += n;
-            if !touched.contains(&candidate) {
-                touched.push(candidate);
-            }
-        }
-        touched
-    }
-}
-
-fn finite(i: usize, what: &str, at: Vec2) -> Result<(), EngineError> {
-    if at.is_finite() {
-        Ok(())
-    } else {
-        Err(EngineError::percept(
-            i,
-            EngineErrorKind::InvalidPosition,
-            format!("{what} ({}, {}) is not finite", at.x, at.y),
-        ))
-    }
-}
-
-fn explain(pick: &Pick, options: usize) -> String {
-    let mut s = format!(" (score {:.4}", pick.score);
-    if options > 1 {
-        s.push_str(&format!(", best of {options}"));
-    }
-    if pick.tied > 1 {
-        s.push_str(&format!(", tie among {} broken", pick.tied));
-    }
-    s.push(')');
-    s
 }

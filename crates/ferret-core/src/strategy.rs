@@ -159,7 +159,11 @@ impl<'a> FeatureView<'a> {
         best.is_finite().then_some(best as f32)
     }
 
-    fn fold_open_leaves(&self, init: f64, mut f: impl FnMut(f64, FeatureView<'a>, u32) -> f64) -> f64 {
+    fn fold_open_leaves(
+        &self,
+        init: f64,
+        mut f: impl FnMut(f64, FeatureView<'a>, u32) -> f64,
+    ) -> f64 {
         let mut acc = init;
         let mut stack = vec![self.node];
         while let Some(n) = stack.pop() {
@@ -168,7 +172,9 @@ impl<'a> FeatureView<'a> {
                 continue;
             }
             match &node.kind {
-                NodeKind::Leaf { fact, .. } => acc = f(acc, FeatureView { node: n, ..*self }, *fact),
+                NodeKind::Leaf { fact, .. } => {
+                    acc = f(acc, FeatureView { node: n, ..*self }, *fact)
+                }
                 NodeKind::Junction(_, children) => stack.extend(children.iter().rev()),
             }
         }
@@ -232,8 +238,16 @@ impl Ties<'_> {
     /// relative 1e-12 are tied. `scores` must not be empty.
     pub fn best(&mut self, scores: &[f64]) -> Pick {
         let clean = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
-        let max = scores.iter().copied().map(clean).fold(f64::NEG_INFINITY, f64::max);
-        let eps = if max.is_finite() { 1e-12 * max.abs().max(1.0) } else { 0.0 };
+        let max = scores
+            .iter()
+            .copied()
+            .map(clean)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let eps = if max.is_finite() {
+            1e-12 * max.abs().max(1.0)
+        } else {
+            0.0
+        };
         let tied: Vec<usize> = (0..scores.len())
             .filter(|&i| {
                 let s = clean(scores[i]);
@@ -265,7 +279,10 @@ pub trait Strategy {
 
     /// Chooses among the candidates that can still be checked (never empty).
     fn best_candidate(&mut self, candidates: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
-        let scores: Vec<f64> = candidates.iter().map(|c| self.score(&Choice::Candidate(c))).collect();
+        let scores: Vec<f64> = candidates
+            .iter()
+            .map(|c| self.score(&Choice::Candidate(c)))
+            .collect();
         ties.best(&scores)
     }
 
@@ -314,7 +331,9 @@ impl Strategy for Probability {
     fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
         match choice {
             Choice::Candidate(c) => c.probability(),
-            Choice::Feature { feature, .. } | Choice::SubFeature { feature, .. } => feature.probability(),
+            Choice::Feature { feature, .. } | Choice::SubFeature { feature, .. } => {
+                feature.probability()
+            }
         }
     }
 
@@ -333,7 +352,9 @@ impl Strategy for Nearest {
     fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
         let distance = match choice {
             Choice::Candidate(c) => c.root().nearest_from_robot(),
-            Choice::Feature { feature, .. } | Choice::SubFeature { feature, .. } => feature.nearest_from_robot(),
+            Choice::Feature { feature, .. } | Choice::SubFeature { feature, .. } => {
+                feature.nearest_from_robot()
+            }
         };
         distance.map_or(f64::NEG_INFINITY, |d| -f64::from(d))
     }

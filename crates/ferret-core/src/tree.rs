@@ -7,7 +7,9 @@
 //! interned [`crate::world::Fact`].
 
 use ferret_lang::Domain;
-use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term, ValuePrior};
+use ferret_lang::model::{
+    Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term, ValuePrior,
+};
 
 use crate::EngineConfig;
 use crate::truth::{Truth, junction_truth};
@@ -104,7 +106,13 @@ impl Tree {
 
     /// Re-evaluates node `n` and its ancestors after a change below or at
     /// `n`; returns the number of node evaluations.
-    pub fn propagate(&mut self, domain: &Domain, config: &EngineConfig, world: &World, mut n: u32) -> u64 {
+    pub fn propagate(
+        &mut self,
+        domain: &Domain,
+        config: &EngineConfig,
+        world: &World,
+        mut n: u32,
+    ) -> u64 {
         let mut evaluations = 0;
         while n != NO_PARENT {
             self.eval(domain, config, world, n);
@@ -236,13 +244,18 @@ impl Builder<'_> {
                 let children: Vec<u32> = match lookup(env, around) {
                     Bound::Arg(ArgKey::Object(o)) => {
                         let o = *o;
-                        let have = self.world.ensure_viewpoints(o, *count, self.config.viewpoint_radius);
+                        let have =
+                            self.world
+                                .ensure_viewpoints(o, *count, self.config.viewpoint_radius);
                         (0..have)
                             .map(|k| {
                                 let mut inner = env.to_vec();
                                 inner.push((
                                     each.var.clone(),
-                                    Bound::Arg(ArgKey::Location { object: o, index: k }),
+                                    Bound::Arg(ArgKey::Location {
+                                        object: o,
+                                        index: k,
+                                    }),
                                 ));
                                 self.expr(&each.body, &inner, n)
                             })
@@ -281,7 +294,10 @@ impl Builder<'_> {
                 .iter()
                 .map(|&i| self.world.facts[fact as usize].key.args[i].clone())
                 .collect();
-            let on = self.world.intern(FactKey { feature: g.on, args });
+            let on = self.world.intern(FactKey {
+                feature: g.on,
+                args,
+            });
             self.world.facts[on as usize].dependents.push(at);
         }
         self.nodes[n as usize].kind = NodeKind::Leaf {
@@ -311,7 +327,10 @@ impl Builder<'_> {
             Junction::And => "and",
             Junction::Or => "or",
         };
-        let items: Vec<&str> = children.iter().map(|&c| self.nodes[c as usize].label.as_str()).collect();
+        let items: Vec<&str> = children
+            .iter()
+            .map(|&c| self.nodes[c as usize].label.as_str())
+            .collect();
         format!("({op} {})", items.join(", "))
     }
 }
@@ -324,4 +343,3 @@ fn lookup<'e>(env: &'e [(String, Bound)], var: &str) -> &'e Bound {
         // The checker guarantees every variable is bound.
         .expect("ferret-lang checked that every variable is bound")
 }
-

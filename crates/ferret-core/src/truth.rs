@@ -92,7 +92,11 @@ pub fn evaluate_truth(
             all_neutral = false;
         }
     }
-    if all_neutral { neutral } else { Truth::Undecided }
+    if all_neutral {
+        neutral
+    } else {
+        Truth::Undecided
+    }
 }
 
 /// The truth of a junction of `children` (Kleene's three-valued AND / OR).

@@ -127,7 +127,9 @@ impl World {
     pub fn arg_name(&self, arg: &ArgKey) -> String {
         match arg {
             ArgKey::Object(o) => self.objects[*o as usize].id.clone(),
-            ArgKey::Location { object, index } => location_name(&self.objects[*object as usize].id, *index),
+            ArgKey::Location { object, index } => {
+                location_name(&self.objects[*object as usize].id, *index)
+            }
             ArgKey::Symbol(s) => s.clone(),
         }
     }
@@ -149,7 +151,10 @@ impl World {
     /// else its first object argument.
     pub fn fact_site(&self, fact: u32) -> Option<Vec2> {
         let key = &self.facts[fact as usize].key;
-        let located = key.args.iter().find(|a| matches!(a, ArgKey::Location { .. }));
+        let located = key
+            .args
+            .iter()
+            .find(|a| matches!(a, ArgKey::Location { .. }));
         located
             .or_else(|| key.args.iter().find(|a| matches!(a, ArgKey::Object(_))))
             .and_then(|a| self.arg_position(a))

@@ -1,0 +1,230 @@
+//! The paper's Active-Inference and Check-Feature choices: best candidate,
+//! best feature, best sub-feature, the instantiated action; exploration.
+
+use ferret_lang::model::Term;
+
+use super::{Engine, Target};
+use crate::decision::{ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction};
+use crate::strategy::{CandidateView, Context, FeatureView, Pick, TieBreak, Ties};
+use crate::tree::NodeKind;
+use crate::truth::Truth;
+use crate::world::{ArgKey, simple};
+
+impl Engine {
+    /// The paper's Active-Inference steps 2–4 and Check-Feature's descent:
+    /// best candidate, best feature, best sub-feature down to a simple one.
+    pub(super) fn choose_check(&mut self) -> Option<(Check, Target, String)> {
+        let ctx = Context {
+            domain: &self.domain,
+            world: &self.world,
+            leaf_costs: &self.leaf_costs,
+        };
+        let (indices, views): (Vec<u32>, Vec<CandidateView<'_>>) = self
+            .candidates
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.tree.root().truth == Truth::Undecided && c.tree.root().open > 0)
+            .map(|(i, c)| {
+                let view = CandidateView {
+                    ctx,
+                    tree: &c.tree,
+                    object: c.object,
+                };
+                (i as u32, view)
+            })
+            .unzip();
+        if views.is_empty() {
+            return None;
+        }
+        let mode = self.config.tie_break;
+        let mut ties = Ties {
+            rng: &mut self.rng,
+            mode,
+        };
+        let strategy = &mut self.strategy;
+        let name = strategy.name().to_owned();
+        let pick = strategy.best_candidate(&views, &mut ties);
+        let cand = views[pick.index];
+        let mut reason = format!(
+            "{name}: candidate {}{}",
+            cand.object(),
+            explain(&pick, views.len(), mode)
+        );
+        let features = cand.root().open_children();
+        let fpick = strategy.best_feature(&cand, &features, &mut ties);
+        let top: FeatureView<'_> = features[fpick.index];
+        reason.push_str(&format!(
+            "; feature {}{}",
+            top.label(),
+            explain(&fpick, features.len(), mode)
+        ));
+        let mut node = top;
+        let mut path = vec![node.label().to_owned()];
+        while node.junction().is_some() {
+            let subs = node.open_children();
+            let spick = strategy.best_sub_feature(&cand, &node, &subs, &mut ties);
+            node = subs[spick.index];
+            path.push(node.label().to_owned());
+            reason.push_str(&format!(
+                "; sub-feature {}{}",
+                node.label(),
+                explain(&spick, subs.len(), mode)
+            ));
+        }
+        let NodeKind::Leaf { fact, .. } = cand.tree.nodes[node.node as usize].kind else {
+            return None;
+        };
+        let candidate = indices[pick.index];
+        let (object, feature, leaf) = (cand.object().to_owned(), top.label().to_owned(), node.node);
+        let check = self.instantiate(fact, &object, &feature, path);
+        Some((
+            check,
+            Target::Leaf {
+                candidate,
+                node: leaf,
+                fact,
+            },
+            reason,
+        ))
+    }
+
+    /// The paper's `instantiate-action`: binds the simple feature's template.
+    pub(super) fn instantiate(
+        &mut self,
+        fact: u32,
+        candidate: &str,
+        feature: &str,
+        path: Vec<String>,
+    ) -> Check {
+        let key = &self.world.facts[fact as usize].key;
+        let s = simple(&self.domain, key.feature);
+        let f = self.domain.feature(key.feature);
+        let template = self.domain.template(s.template);
+        let bind = |t: &Term, params: &[(String, ActionArg)]| -> ActionArg {
+            match t {
+                Term::Var(v) => params
+                    .iter()
+                    .find(|(n, _)| n == v)
+                    .map(|(_, a)| a.clone())
+                    .unwrap_or_else(|| ActionArg::Symbol(v.clone())),
+                Term::Symbol(s) => ActionArg::Symbol(s.clone()),
+                Term::Number(x) => ActionArg::Number(*x),
+            }
+        };
+        let feature_params: Vec<(String, ActionArg)> = f
+            .params
+            .iter()
+            .zip(&key.args)
+            .map(|(p, a)| (p.name.clone(), self.action_arg(a)))
+            .collect();
+        let template_params: Vec<(String, ActionArg)> = template
+            .params
+            .iter()
+            .zip(&s.template_args)
+            .map(|(p, t)| (p.name.clone(), bind(t, &feature_params)))
+            .collect();
+        let robot_actions: Vec<RobotAction> = template
+            .actions
+            .iter()
+            .map(|a| RobotAction {
+                name: a.name.clone(),
+                args: a.args.iter().map(|t| bind(t, &template_params)).collect(),
+            })
+            .collect();
+        let args: Vec<String> = key.args.iter().map(|a| self.world.arg_name(a)).collect();
+        let leaf = path.last().cloned().unwrap_or_default();
+        let action = ActionId(self.next_action);
+        self.next_action += 1;
+        Check {
+            action,
+            candidate: candidate.to_owned(),
+            feature: feature.to_owned(),
+            path,
+            leaf,
+            simple_feature: f.name.clone(),
+            args,
+            template: template.name.clone(),
+            cost: robot_actions
+                .iter()
+                .map(|a| self.domain.cost(&a.name))
+                .sum(),
+            robot_actions,
+        }
+    }
+
+    pub(super) fn action_arg(&self, a: &ArgKey) -> ActionArg {
+        match a {
+            ArgKey::Object(_) => ActionArg::Object {
+                id: self.world.arg_name(a),
+                at: self.world.arg_position(a),
+            },
+            ArgKey::Location { .. } => ActionArg::Location {
+                name: self.world.arg_name(a),
+                at: self.world.arg_position(a),
+            },
+            ArgKey::Symbol(s) => ActionArg::Symbol(s.clone()),
+        }
+    }
+
+    /// No candidate can be checked: the paper's exploration task, or failure.
+    pub(super) fn explore_or_fail(&mut self) -> (Decision, Option<Target>, String) {
+        let robot = self.world.robot;
+        let unvisited = self
+            .world
+            .sectors
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !s.visited);
+        let best = match robot {
+            Some(r) => unvisited.min_by(|a, b| a.1.at.distance(r).total_cmp(&b.1.at.distance(r))),
+            None => unvisited.min_by_key(|(i, _)| *i),
+        };
+        if let Some((i, sector)) = best {
+            let action = ActionId(self.next_action);
+            self.next_action += 1;
+            let reason = match robot {
+                Some(_) => format!(
+                    "no checkable candidate: explore the nearest unvisited sector {}",
+                    sector.name
+                ),
+                None => format!(
+                    "no checkable candidate: explore unvisited sector {}",
+                    sector.name
+                ),
+            };
+            let decision = Decision::Explore(Explore {
+                action,
+                sector: sector.name.clone(),
+                at: sector.at,
+            });
+            return (decision, Some(Target::Sector(i as u32)), reason);
+        }
+        let undecidable = self
+            .candidates
+            .iter()
+            .any(|c| c.tree.root().truth == Truth::Undecided);
+        if undecidable {
+            let reason = "every remaining candidate has only features that stayed undecided, and no sector is left".to_owned();
+            (Decision::Failed(Failed::Undecidable), None, reason)
+        } else {
+            let reason = "no candidate is left and every sector was visited".to_owned();
+            (Decision::Failed(Failed::NoCandidate), None, reason)
+        }
+    }
+}
+
+fn explain(pick: &Pick, options: usize, mode: TieBreak) -> String {
+    let mut s = format!(" (score {:.4}", pick.score);
+    if options > 1 {
+        s.push_str(&format!(", best of {options}"));
+    }
+    if pick.tied > 1 {
+        let how = match mode {
+            TieBreak::Random => "at random",
+            TieBreak::First => "by order",
+        };
+        s.push_str(&format!(", tie among {} broken {how}", pick.tied));
+    }
+    s.push(')');
+    s
+}
