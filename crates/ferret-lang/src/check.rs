@@ -14,7 +14,7 @@ mod util;
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use expr::{Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
-use util::{count, suggest};
+use util::{closest, count, suggest};
 
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
@@ -651,9 +651,13 @@ impl<'a> Checker<'a> {
                         c.action.text
                     ),
                 );
-                if let Some(help) = suggest(&c.action.text, actions, "robot action") {
-                    d = d.with_help(help);
-                }
+                d = d.with_help(match closest(&c.action.text, actions.iter().copied()) {
+                    Some(name) => format!("did you mean `{name}`?"),
+                    None if actions.is_empty() => {
+                        "no template performs any robot action".to_string()
+                    }
+                    None => format!("the templates perform: {}", actions.join(", ")),
+                });
                 diags.push(d);
             }
             out.insert(c.action.text.clone(), c.cost.value);

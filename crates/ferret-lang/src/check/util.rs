@@ -49,6 +49,20 @@ fn distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
+/// The known name closest to `unknown`, if it is plausibly a misspelling.
+pub(super) fn closest<'a>(
+    unknown: &str,
+    known: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
+    let limit = (unknown.chars().count() / 3).max(1);
+    known
+        .into_iter()
+        .map(|k| (distance(unknown, k), k))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map(|(_, k)| k)
+}
+
 /// A help line for an unknown name: the closest known name if there is a
 /// plausible one, else the list of known names when it is short.
 pub(super) fn suggest<'a>(
@@ -57,13 +71,7 @@ pub(super) fn suggest<'a>(
     what: &str,
 ) -> Option<String> {
     let known: Vec<&str> = known.into_iter().collect();
-    let limit = (unknown.chars().count() / 3).max(1);
-    let best = known
-        .iter()
-        .map(|k| (distance(unknown, k), *k))
-        .filter(|(d, _)| *d <= limit)
-        .min();
-    if let Some((_, name)) = best {
+    if let Some(name) = closest(unknown, known.iter().copied()) {
         return Some(format!("did you mean `{name}`?"));
     }
     match known.len() {
