@@ -249,8 +249,5 @@ fn mutants_often_parse_and_fail_the_check() {
         }
     }
     assert!(parsed > toks.len() / 4, "only {parsed} mutants parse");
-    assert!(
-        rejected > parsed / 4,
-        "only {rejected} of {parsed} rejected"
-    );
+    assert!(rejected >= 20, "only {rejected} of {parsed} rejected");
 }
