@@ -41,8 +41,14 @@ fn ceil_boundary(src: &str, offset: usize) -> usize {
 }
 
 /// `span` made valid for `src`: inside it, on char boundaries, start <= end.
+/// A span starting at the very end of a text that ends with a line break is
+/// moved onto that line break, so that it shows at the end of the last line
+/// (as ariadne shows it) rather than on an empty line after it.
 fn clamp(src: &str, span: Span) -> Range<usize> {
-    let start = floor_boundary(src, span.start);
+    let mut start = floor_boundary(src, span.start);
+    if start == src.len() && src.ends_with('\n') {
+        start -= 1;
+    }
     let end = ceil_boundary(src, span.end.max(start));
     start..end
 }
@@ -132,5 +138,44 @@ impl Diagnostic {
             "labels": labels,
             "help": self.help,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_lines_and_characters() {
+        let src = "ab\ncé☕d\n\nx";
+        let cases = [
+            (0, (1, 1)),
+            (1, (1, 2)),
+            (2, (1, 3)),
+            (3, (2, 1)),
+            (4, (2, 2)),
+            (6, (2, 3)), // after `é` (2 bytes)
+            (9, (2, 4)), // after `☕` (3 bytes)
+            (7, (2, 3)), // inside `☕`: its start
+            (11, (3, 1)),
+            (12, (4, 1)),
+            (13, (4, 2)), // the end
+            (99, (4, 2)), // past the end
+        ];
+        for (offset, expected) in cases {
+            assert_eq!(line_col(src, offset), expected, "offset {offset}");
+        }
+        assert_eq!(line_col("", 5), (1, 1));
+    }
+
+    #[test]
+    fn clamp_keeps_spans_inside_the_text() {
+        let s = |a, b| Span::new(a, b);
+        assert_eq!(clamp("abc", s(1, 2)), 1..2);
+        assert_eq!(clamp("abc", s(2, 1)), 2..2);
+        assert_eq!(clamp("abc", s(7, 9)), 3..3);
+        assert_eq!(clamp("abc\n", s(4, 4)), 3..4);
+        assert_eq!(clamp("é", s(1, 1)), 0..2);
+        assert_eq!(clamp("", s(1, 1)), 0..0);
     }
 }

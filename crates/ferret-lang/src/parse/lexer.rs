@@ -27,7 +27,8 @@ pub(crate) enum Tok {
     ColonEq,
     Dot,
     Eq,
-    /// The end of the input; always the last token.
+    /// The end of the input; always the last token, placed right after the
+    /// last real token.
     Eof,
 }
 
@@ -170,6 +171,9 @@ pub(crate) fn lex(src: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
             }
         }
     }
-    push(&mut toks, Tok::Eof, bytes.len(), bytes.len());
+    // Why: "found end of input" is best shown right after the last token,
+    // not lines below it after trailing blank lines and comments.
+    let end = toks.last().map_or(0, |t| t.span.end);
+    push(&mut toks, Tok::Eof, end, end);
     toks
 }
