@@ -1,1 +1,64 @@
-fn main() {}
+//! `ferret`: find an object that fits a description.
+//!
+//! Subcommands live in their own modules; this file parses the command line
+//! and is the only place that turns outcomes into exit codes.
+
+mod check;
+mod explain;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// The paper's domain, bundled so that `ferret` works from any directory.
+pub const PAPER_DOMAIN: &str = include_str!("../../../domains/paper.fer");
+/// The name the bundled domain is reported under.
+pub const PAPER_DOMAIN_NAME: &str = "domains/paper.fer";
+
+#[derive(Parser)]
+#[command(
+    name = "ferret",
+    version,
+    about = "Find an object that fits a description (Bouguerra's reactive approach, and beyond)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check domain files: print diagnostics; exit 0 when clean, 1 on errors.
+    Check(check::Args),
+    /// Explain a domain: its templates, features, priors and queries, and how
+    /// the engine instantiates each query for an example object.
+    Explain(explain::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Check(args)) => check::run(&args, &mut std::io::stdout().lock()),
+        Some(Command::Explain(args)) => explain::run(&args, &mut std::io::stdout().lock()),
+        // The main job, until the simulator exists: check and explain the
+        // bundled paper domain.
+        None => explain::run(&explain::Args::default(), &mut std::io::stdout().lock()),
+    };
+    match result {
+        Ok(Outcome::Clean) => ExitCode::SUCCESS,
+        Ok(Outcome::Rejected) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("ferret: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// How a command ended, when it could run at all.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Everything checked.
+    Clean,
+    /// The input has errors (already reported).
+    Rejected,
+}

@@ -176,7 +176,8 @@ struct Pending {
 /// engine.perceive([ObjectPercept::new("gb-1", "gas-bottle").into()]).unwrap();
 /// let Decision::Check(check) = engine.next_decision() else { panic!() };
 /// assert_eq!(check.candidate, "gb-1");
-/// assert_eq!(check.robot_actions[0].to_string(), "move-to(gb-1/l1)");
+/// assert_eq!(check.template, "look-for-mark");
+/// assert!(check.robot_actions[0].to_string().starts_with("move-to(gb-1/l")); // one of 3 locations
 ///
 /// let seen = Observation::new("observed-mark", &["gb-1", &check.args[1]], Observed::bool(true));
 /// engine.report(check.action, [seen.into()]).unwrap();

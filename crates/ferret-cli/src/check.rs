@@ -1,0 +1,81 @@
+//! `ferret check FILE...`
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use ferret_lang::{Diagnostic, Severity};
+use serde_json::json;
+
+use crate::Outcome;
+
+/// Arguments of `ferret check`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Domain files to check.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Print machine-readable diagnostics (one JSON document) instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The diagnostics of one source text: parse errors, else the checker's.
+pub fn diagnose(src: &str) -> Vec<Diagnostic> {
+    match ferret_lang::parse(src) {
+        Ok(file) => ferret_lang::check(&file).1,
+        Err(diagnostics) => diagnostics,
+    }
+}
+
+/// Runs the command, writing the report to `out`.
+pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
+    let mut reports = Vec::new();
+    let (mut errors, mut warnings) = (0, 0);
+    for path in &args.files {
+        let src = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let name = path.display().to_string();
+        let diagnostics = diagnose(&src);
+        errors += diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count();
+        warnings += diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Warning)
+            .count();
+        reports.push((name, src, diagnostics));
+    }
+    if args.json {
+        let files: Vec<_> = reports
+            .iter()
+            .map(|(name, src, ds)| {
+                json!({"file": name, "diagnostics": ds.iter().map(|d| d.to_json(name, src)).collect::<Vec<_>>()})
+            })
+            .collect();
+        let doc = json!({"files": files, "errors": errors, "warnings": warnings});
+        writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
+    } else {
+        for (name, src, ds) in &reports {
+            for d in ds {
+                write!(out, "{}", d.render(name, src))?;
+            }
+            if ds.is_empty() {
+                writeln!(out, "{name}: ok")?;
+            }
+        }
+        if errors + warnings > 0 {
+            writeln!(
+                out,
+                "{errors} error(s), {warnings} warning(s) in {} file(s)",
+                reports.len()
+            )?;
+        }
+    }
+    Ok(if errors > 0 {
+        Outcome::Rejected
+    } else {
+        Outcome::Clean
+    })
+}

@@ -1,0 +1,178 @@
+//! `ferret explain [FILE]`: what a domain declares and what the engine makes of it.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use ferret_core::{Decision, Engine, EngineConfig, ObjectPercept, Percept, TieBreak, Vec2};
+use ferret_lang::ast::{File, Item};
+use ferret_lang::model::FeatureKind;
+use ferret_lang::{Domain, Severity};
+
+use crate::{Outcome, PAPER_DOMAIN, PAPER_DOMAIN_NAME};
+
+/// Arguments of `ferret explain`.
+#[derive(clap::Args, Default)]
+pub struct Args {
+    /// The domain file; the bundled paper domain when left out.
+    file: Option<PathBuf>,
+    /// Explain only this query.
+    #[arg(long)]
+    query: Option<String>,
+}
+
+/// Runs the command, writing the explanation to `out`.
+pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
+    let (name, src) = match &args.file {
+        Some(path) => {
+            let src = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            (path.display().to_string(), src)
+        }
+        None => (PAPER_DOMAIN_NAME.to_owned(), PAPER_DOMAIN.to_owned()),
+    };
+    let diagnostics = crate::check::diagnose(&src);
+    for d in &diagnostics {
+        write!(out, "{}", d.render(&name, &src))?;
+    }
+    if diagnostics.iter().any(|d| d.severity == Severity::Error) {
+        return Ok(Outcome::Rejected);
+    }
+    let (Ok(file), Ok(domain)) = (ferret_lang::parse(&src), Domain::parse(&src)) else {
+        bail!("{name} checked clean but could not be loaded");
+    };
+    if let Some(q) = &args.query
+        && domain.query(q).is_none()
+    {
+        let known: Vec<&str> = domain.queries.iter().map(|q| q.name.as_str()).collect();
+        bail!(
+            "{name} has no query `{q}`; its queries: {}",
+            known.join(", ")
+        );
+    }
+    writeln!(
+        out,
+        "{name}: checked, no errors ({} warning(s))",
+        diagnostics.len()
+    )?;
+    describe(&file, &domain, out)?;
+    for query in &domain.queries {
+        if args.query.as_ref().is_some_and(|q| q != &query.name) {
+            continue;
+        }
+        first_step(&file, &domain, &query.name, out)?;
+    }
+    Ok(Outcome::Clean)
+}
+
+fn item_text(item: &Item) -> String {
+    ferret_lang::print(&File {
+        items: vec![item.clone()],
+    })
+    .trim()
+    .to_owned()
+}
+
+fn describe(file: &File, domain: &Domain, out: &mut impl Write) -> Result<()> {
+    writeln!(
+        out,
+        "\nObservation-action templates (cost = sum of the robot actions' costs):"
+    )?;
+    for t in &domain.templates {
+        let cost: f64 = t.actions.iter().map(|a| domain.cost(&a.name)).sum();
+        let actions: Vec<&str> = t.actions.iter().map(|a| a.name.as_str()).collect();
+        writeln!(
+            out,
+            "  {:<16} {} -> cost {cost}",
+            t.name,
+            actions.join("; ")
+        )?;
+    }
+    writeln!(out, "\nFeatures:")?;
+    for f in &domain.features {
+        match &f.kind {
+            FeatureKind::Simple(s) => {
+                let template = &domain.template(s.template).name;
+                let values = if s.boolean {
+                    "boolean".to_owned()
+                } else {
+                    format!("{{{}}}", s.values.join(", "))
+                };
+                writeln!(
+                    out,
+                    "  {:<16} simple, {values}, checked by {template}",
+                    f.name
+                )?;
+            }
+            FeatureKind::Complex(_) => {
+                let text = file
+                    .items
+                    .iter()
+                    .find(|i| matches!(i, Item::Feature(d) if d.name.text == f.name))
+                    .map(item_text)
+                    .unwrap_or_default();
+                writeln!(out, "  {:<16} complex: {text}", f.name)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Shows how the engine instantiates `query` for one perceived object, and
+/// the first check it would make.
+fn first_step(file: &File, domain: &Domain, query: &str, out: &mut impl Write) -> Result<()> {
+    let text = file
+        .items
+        .iter()
+        .find(|i| matches!(i, Item::Query(q) if q.name.text == query))
+        .map(item_text)
+        .unwrap_or_default();
+    writeln!(out, "\n{text}")?;
+    let Some(q) = domain.query(query) else {
+        return Ok(());
+    };
+    let config = EngineConfig {
+        tie_break: TieBreak::First,
+        ..EngineConfig::default()
+    };
+    let mut engine = Engine::builder(domain.clone(), q.clone())
+        .config(config)
+        .build();
+    let class = if q.class == "object" {
+        "thing"
+    } else {
+        q.class.as_str()
+    };
+    engine
+        .perceive([
+            Percept::Robot { at: Vec2::ZERO },
+            ObjectPercept::new("obj-1", class)
+                .at(Vec2::new(3.0, 0.0))
+                .into(),
+        ])
+        .context("the example object was refused")?;
+    let Some(c) = engine.candidates().into_iter().next() else {
+        writeln!(out, "  an object of class `{class}` does not match")?;
+        return Ok(());
+    };
+    writeln!(
+        out,
+        "  an object obj-1 perceived with nothing else known: P(c) = {:.4} (Eq. 1)",
+        c.p
+    )?;
+    match engine.next_decision() {
+        Decision::Check(check) => {
+            let actions: Vec<String> = check.robot_actions.iter().map(|a| a.to_string()).collect();
+            writeln!(
+                out,
+                "  first check: {} via {}: {}",
+                check.path.join(" > "),
+                check.template,
+                actions.join("; ")
+            )?;
+        }
+        Decision::Found(_) => writeln!(out, "  it matches completely: answered at once")?,
+        other => writeln!(out, "  next: {other:?}")?,
+    }
+    Ok(())
+}

@@ -1,0 +1,119 @@
+//! The `ferret` binary, end to end: exit codes and output.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn ferret(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ferret"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("ferret runs")
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A scratch file under the target directory, unique per test.
+fn scratch(name: &str, text: &str) -> String {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn check_accepts_the_paper_domain() {
+    let o = ferret(&["check", "domains/paper.fer"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+    assert_eq!(stdout(&o), "domains/paper.fer: ok\n");
+}
+
+const BAD: &str = "smell-of(?obj : object){ robot-actions: (approach(?obj);smell(?obj)) }
+feature smell(?x : object) : {ethanol, none} by smell-of(?x);
+prior smell(?x) = ethanol : 1.5;
+query q = find(object(?x)):(<colour(?x) = red>).
+";
+
+#[test]
+fn check_reports_errors_with_file_line_col_and_exits_1() {
+    let path = scratch("bad.fer", BAD);
+    let o = ferret(&["check", &path]);
+    assert_eq!(o.status.code(), Some(1));
+    let out = stdout(&o).replace(&path, "bad.fer");
+    assert!(
+        out.contains("bad.fer:3:29: error[probability-out-of-range]"),
+        "{out}"
+    );
+    assert!(
+        out.contains("bad.fer:4:30: error[unknown-feature]"),
+        "{out}"
+    );
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn check_json_is_machine_readable() {
+    let path = scratch("bad-json.fer", BAD);
+    let o = ferret(&["check", "--json", &path, "domains/paper.fer"]);
+    assert_eq!(o.status.code(), Some(1));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(doc["errors"], 2);
+    assert_eq!(doc["files"].as_array().unwrap().len(), 2);
+    let first = &doc["files"][0]["diagnostics"][0];
+    assert_eq!(first["line"], 3);
+    assert_eq!(first["code"], "probability-out-of-range");
+    assert_eq!(doc["files"][1]["diagnostics"].as_array().unwrap().len(), 0);
+}
+
+#[test]
+fn syntax_errors_exit_1_too() {
+    let path = scratch("syntax.fer", "feature shape(?x : object) by;\n");
+    let o = ferret(&["check", &path]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stdout(&o).contains("error[syntax]"), "{}", stdout(&o));
+}
+
+#[test]
+fn missing_file_is_an_error_exit_2() {
+    let o = ferret(&["check", "no/such/file.fer"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("cannot read no/such/file.fer"), "{err}");
+}
+
+#[test]
+fn no_arguments_explains_the_bundled_paper_domain() {
+    let o = ferret(&[]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = stdout(&o);
+    assert!(
+        out.starts_with("domains/paper.fer: checked, no errors"),
+        "{out}"
+    );
+    for q in [
+        "marked",
+        "marked-gas-bottle",
+        "ethanol-container",
+        "tea-cup",
+    ] {
+        assert!(
+            out.contains(&format!("query {q} = find(object(?x))")),
+            "{q} missing:\n{out}"
+        );
+    }
+    // Example 2's arithmetic for an object with 3 locations: 1 - (1/2)^3.
+    assert!(out.contains("P(c) = 0.8750"), "{out}");
+}
+
+#[test]
+fn explain_rejects_an_unknown_query() {
+    let o = ferret(&["explain", "--query", "nope"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has no query `nope`"));
+}
