@@ -112,10 +112,11 @@ impl<'s> Parser<'s> {
         let (lexical, syntax) = self.diags.split_at(self.lexical);
         // Why: a syntax error right at or after a bad character is almost
         // always a consequence of it; showing both is noise.
+        // The lexer reports in source order, with disjoint spans: only the
+        // last lexical error starting at or before `d` can cover it.
         let follows_lexical = |d: &Diagnostic| {
-            lexical
-                .iter()
-                .any(|l| d.span.start >= l.span.start && d.span.start <= l.span.end)
+            let n = lexical.partition_point(|l| l.span.start <= d.span.start);
+            n > 0 && d.span.start <= lexical[n - 1].span.end
         };
         let mut diags: Vec<Diagnostic> = lexical.to_vec();
         diags.extend(syntax.iter().filter(|d| !follows_lexical(d)).cloned());

@@ -731,3 +731,13 @@ fn the_mutation_base_is_valid() {
     assert!(parse(SAMPLE).is_ok());
     assert_eq!(sample_tokens().concat(), SAMPLE);
 }
+
+#[test]
+fn many_errors_stay_fast_and_ordered() {
+    let src = "€ domain ; ".repeat(20_000);
+    let start = std::time::Instant::now();
+    let diags = parse(&src).unwrap_err();
+    assert!(start.elapsed() < std::time::Duration::from_secs(5));
+    assert_eq!(diags.len(), 40_000);
+    assert!(diags.windows(2).all(|w| w[0].span.start <= w[1].span.start));
+}
