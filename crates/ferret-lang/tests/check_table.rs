@@ -211,6 +211,14 @@ const CASES: &[Case] = &[
         "conditioning feature `marked` must be a simple feature with unconditional priors, but its prior is conditional",
         "marked",
     ),
+    err(
+        "feature smell3(?x : object) : {ethanol, garbage, none} by sniff(?x);\n\
+         prior smell3(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.1 };\n\
+         prior smell3(?x) = garbage given shape(?x) { cup: 0.5, otherwise: 0.1 };",
+        K::ProbabilityOutOfRange,
+        "priors of `smell3` sum to 1.3 when `shape` is `cup`, more than 1",
+        "smell3",
+    ),
     // Recursion.
     err(
         "feature a(?x : object) := (and <b(?x)>, <marked(?x)>);\n\
@@ -291,6 +299,18 @@ const CASES: &[Case] = &[
         K::Duplicate,
         "cost of `look-at` is declared twice",
         "look-at",
+    ),
+    err(
+        "domain a;\ndomain b;",
+        K::Duplicate,
+        "the domain name is declared twice",
+        "b",
+    ),
+    err(
+        "feature c(?x : object) = ?x := (<shape(?x) = cup>);",
+        K::Duplicate,
+        "value variable `?x` is also a parameter",
+        "?x",
     ),
     // Invalid declarations.
     err(
