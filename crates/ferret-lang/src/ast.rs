@@ -12,7 +12,7 @@ use std::fmt;
 /// Spans are location metadata: they never take part in equality, so that a
 /// tree printed and parsed again compares equal to the original
 /// (`parse(print(ast)) == ast`).
-#[derive(Clone, Copy, Default, Eq, Hash)]
+#[derive(Clone, Copy, Default, Eq)]
 pub struct Span {
     /// Byte offset of the first byte.
     pub start: usize,
@@ -31,6 +31,12 @@ impl PartialEq for Span {
     fn eq(&self, _other: &Span) -> bool {
         // Why: spans are metadata, see the type's documentation.
         true
+    }
+}
+
+impl std::hash::Hash for Span {
+    fn hash<H: std::hash::Hasher>(&self, _state: &mut H) {
+        // Consistent with `PartialEq`: every span is equal to every other.
     }
 }
 

@@ -15,4 +15,5 @@ pub use check::check;
 pub use diag::{Diagnostic, DiagnosticKind, Severity};
 pub use model::Domain;
 pub use parse::{parse, parse_query};
-pub use print::print;
+pub use print::{print, print_expr, print_query};
+pub use render::line_col;

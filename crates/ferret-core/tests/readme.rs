@@ -1,0 +1,44 @@
+//! The README's example, verbatim, so that it cannot rot.
+
+#[test]
+fn readme_example() {
+    use ferret_core::{Decision, Engine, ObjectPercept, Observation, Observed};
+    use ferret_lang::Domain;
+
+    let domain = Domain::parse(include_str!("../../../domains/paper.fer")).expect("checks");
+    let query = domain.query("marked").unwrap().clone();
+    let mut engine = Engine::builder(domain, query).seed(7).build();
+
+    engine
+        .perceive([ObjectPercept::new("gb-1", "gas-bottle").into()])
+        .unwrap();
+    while let Decision::Check(check) = engine.next_decision() {
+        // Execute check.robot_actions on the robot, then report what was seen.
+        let (object, location) = (check.args[0].as_str(), check.args[1].as_str());
+        let seen = Observed::bool(location == "gb-1/l2");
+        let result = Observation::new("observed-mark", &[object, location], seen);
+        engine.report(check.action, [result.into()]).unwrap();
+    }
+    assert!(matches!(engine.next_decision(), Decision::Found(f) if f.object == "gb-1"));
+}
+
+/// The README's Rust block and this test's body must stay the same text.
+#[test]
+fn readme_block_matches_this_test() {
+    let readme = include_str!("../../../README.md");
+    let start = readme.find("```rust\n").expect("README has a rust block") + "```rust\n".len();
+    let block = &readme[start..start + readme[start..].find("```").unwrap()];
+    // Compare without whitespace: rustfmt may wrap the test's lines.
+    let squash = |s: &str| s.split_whitespace().collect::<String>();
+    let this = squash(include_str!("readme.rs"));
+    for line in block.lines().filter(|l| !l.trim().is_empty()) {
+        let line = line.replace(
+            "include_str!(\"domains/paper.fer\")",
+            "include_str!(\"../../../domains/paper.fer\")",
+        );
+        assert!(
+            this.contains(&squash(&line)),
+            "README line not in the test: {line}"
+        );
+    }
+}
