@@ -41,9 +41,9 @@
 #![deny(missing_docs)]
 
 pub mod ast;
+mod check;
 pub mod diag;
 pub mod model;
-mod check;
 mod parse;
 mod print;
 mod render;
