@@ -164,9 +164,12 @@ impl SimpleFeature {
 /// The prior probability that a simple feature takes one value.
 ///
 /// The checker fills one entry per value: values without a declared prior
-/// share what the declared unconditional priors leave, equally
-/// (for a boolean feature without any prior: 1/2 each). For a boolean
-/// feature the `false` entry is always the complement of the `true` entry.
+/// share what the declared priors leave, equally (for a boolean feature
+/// without any prior: 1/2 each). When the declared conditional priors of a
+/// feature are all conditioned on the same feature, the share is computed
+/// case by case (a [`ValuePrior::Given`]), so that every case sums to 1;
+/// otherwise it is what the unconditional ones leave. For a boolean feature
+/// the `false` entry is always the complement of the `true` entry.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ValuePrior {
     /// An unconditional probability.

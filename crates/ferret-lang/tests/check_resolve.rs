@@ -103,8 +103,18 @@ fn conditional_prior_fills_otherwise() {
             cases: vec![0.8, 0.05, 0.3, 0.05],
         })
     );
-    // `garbage` has no prior: the remainder of the (absent) unconditional ones.
-    assert_eq!(s.priors[1], ValuePrior::Fixed(1.0));
+    // `garbage` has no prior: it gets what `ethanol` leaves, case by case.
+    let ValuePrior::Given(g) = &s.priors[1] else {
+        panic!("{:?}", s.priors[1])
+    };
+    let expected = [0.2, 0.95, 0.7, 0.95];
+    assert!(
+        g.cases
+            .iter()
+            .zip(expected)
+            .all(|(a, b)| (a - b).abs() < 1e-12),
+        "{g:?}"
+    );
 }
 
 #[test]
@@ -239,4 +249,33 @@ fn domain_parse_returns_syntax_errors_and_check_errors() {
     assert_eq!(kinds, [K::Unused, K::ProbabilityOutOfRange]);
     // Warnings alone do not reject a domain.
     assert!(Domain::parse(&format!("{BASE}cost jump = 1;")).is_ok());
+}
+
+/// Values without a prior share, case by case, what a conditional prior
+/// leaves: every case of the conditioned feature is a distribution.
+#[test]
+fn undeclared_values_share_the_conditional_remainder_case_by_case() {
+    let d = ferret_lang::Domain::parse(
+        "view(?o : object){ robot-actions: (look-at(?o)) }
+         feature shape(?x : object) : {cup, can, box} by view(?x);
+         feature smell(?x : object) : {ethanol, garbage, none} by view(?x);
+         prior smell(?x) = ethanol given shape(?x) { cup: 0.6, can: 0.2, otherwise: 0.1 };",
+    )
+    .unwrap();
+    let id = d.feature_id("smell").unwrap();
+    let ferret_lang::model::FeatureKind::Simple(s) = &d.feature(id).kind else {
+        panic!()
+    };
+    let cases = |i: usize| match &s.priors[i] {
+        ferret_lang::model::ValuePrior::Given(g) => g.cases.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(cases(0), [0.6, 0.2, 0.1]);
+    for i in [1, 2] {
+        let c = cases(i);
+        assert!(
+            (c[0] - 0.2).abs() < 1e-12 && (c[1] - 0.4).abs() < 1e-12 && (c[2] - 0.45).abs() < 1e-12,
+            "{c:?}"
+        );
+    }
 }

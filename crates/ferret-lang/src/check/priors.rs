@@ -536,7 +536,7 @@ fn fill(
         }
     }
     for (g, es) in &groups {
-        if es.len() < 2 {
+        if es.len() < 2 && fixed.is_empty() {
             continue;
         }
         for case in 0..g.cases.len() {
@@ -577,14 +577,39 @@ fn fill(
         return None;
     }
     let undeclared = out.iter().filter(|p| p.is_none()).count();
-    let share = if undeclared == 0 {
-        0.0
-    } else {
-        (1.0 - fixed_sum).max(0.0) / undeclared as f64
+    let remainder = |declared: f64| {
+        if undeclared == 0 {
+            0.0
+        } else {
+            (1.0 - declared).max(0.0) / undeclared as f64
+        }
+    };
+    // Values without a prior share what the declared ones leave. When the
+    // declared conditional priors are all conditioned on the same feature,
+    // they leave a different remainder in each case: share it case by case,
+    // so that every case is a distribution.
+    let filler = match groups.as_slice() {
+        [(g, es)] => ValuePrior::Given(GivenPrior {
+            on: g.on,
+            on_args: g.on_args.clone(),
+            cases: (0..g.cases.len())
+                .map(|case| {
+                    let given: f64 = es
+                        .iter()
+                        .map(|e| match &e.body {
+                            Some(Body::Given(h)) => h.cases[case],
+                            _ => 0.0,
+                        })
+                        .sum();
+                    remainder(fixed_sum + given)
+                })
+                .collect(),
+        }),
+        _ => ValuePrior::Fixed(remainder(fixed_sum)),
     };
     Some(
         out.into_iter()
-            .map(|p| p.unwrap_or(ValuePrior::Fixed(share)))
+            .map(|p| p.unwrap_or_else(|| filler.clone()))
             .collect(),
     )
 }
