@@ -139,8 +139,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(dir.join("ferret-map.png"), map().png(1000, 700)?)?;
     std::fs::write(dir.join("ferret-map.svg"), map().svg()?)?;
     std::fs::write(dir.join("ferret-bars.png"), bars().png(800, 500)?)?;
+    std::fs::write(dir.join("ferret-chart-small.png"), chart().png(420, 280)?)?;
     println!(
-        "wrote ferret-{{chart,map,bars}}.{{png,svg}} to {}",
+        "wrote ferret-{{chart,map,bars}}.{{png,svg}}, ferret-chart-small.png to {}",
         dir.display()
     );
     Ok(())

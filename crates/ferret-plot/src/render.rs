@@ -350,9 +350,21 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
     if title.trim().is_empty() {
         return Ok(0);
     }
-    let style = text(22.0).pos(Pos::new(HPos::Center, VPos::Top));
     let (w, _) = root.dim_in_pixel();
-    root.draw(&Text::new(title.to_string(), (w as i32 / 2, 10), style))
+    let room = w.saturating_sub(20);
+    // Shrink the font to fit, then cut the title with an ellipsis.
+    let mut size = 22.0;
+    while size > 12.0 && text_size(title, &text(size))?.0 > room {
+        size -= 1.0;
+    }
+    let mut chars: Vec<char> = title.chars().take(300).collect();
+    let mut shown: String = chars.iter().collect();
+    while !chars.is_empty() && text_size(&shown, &text(size))?.0 > room {
+        chars.pop();
+        shown = chars.iter().collect::<String>() + "…";
+    }
+    let style = text(size).pos(Pos::new(HPos::Center, VPos::Top));
+    root.draw(&Text::new(shown, (w as i32 / 2, 10), style))
         .map_err(backend)?;
     Ok(40)
 }
