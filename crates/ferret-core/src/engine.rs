@@ -9,7 +9,7 @@ use glam::Vec2;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 
-use crate::decision::{ActionId, Decision, Found};
+use crate::decision::{ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
 use crate::percept::Percept;
 use crate::strategy::{Probability, Strategy, TieBreak};
@@ -20,6 +20,7 @@ use crate::world::{World, location_name};
 
 mod monitor;
 mod select;
+mod validate;
 
 /// Settings of an [`Engine`].
 #[derive(Clone, Debug, PartialEq)]
@@ -82,7 +83,26 @@ impl EngineBuilder {
     }
 
     /// The engine, with no percept yet.
+    ///
+    /// # Panics
+    /// If the query does not belong to the domain or the settings are
+    /// invalid; [`EngineBuilder::try_build`] returns the reason instead. A
+    /// query from [`Domain::query`] or [`Domain::parse_query`] of the same
+    /// domain always belongs to it.
     pub fn build(self) -> Engine {
+        match self.try_build() {
+            Ok(engine) => engine,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The engine, or why the query or the settings are refused: a query
+    /// naming features not in the domain, with wrong arities, unbound
+    /// variables, or generators around anything but an object; a
+    /// `max_undecided` of 0; a viewpoint radius that is not a positive number.
+    pub fn try_build(self) -> Result<Engine, EngineError> {
+        validate::query(&self.domain, &self.query)?;
+        validate::config(&self.config)?;
         let leaf_costs = self
             .domain
             .features
@@ -95,23 +115,29 @@ impl EngineBuilder {
                 FeatureKind::Complex(_) => 0.0,
             })
             .collect();
-        Engine {
+        let world = World {
+            viewpoint_radius: self.config.viewpoint_radius,
+            ..World::default()
+        };
+        Ok(Engine {
             domain: self.domain,
             query: self.query,
             config: self.config,
             strategy: self.strategy,
             rng: ChaCha8Rng::seed_from_u64(self.seed),
-            world: World::default(),
+            world,
             candidates: Vec::new(),
             leaf_costs,
             pending: None,
             next_action: 1,
             found: None,
+            found_traced: false,
+            failed: None,
             decisions: 0,
             observations: 0,
             evaluations: 0,
             trace: Vec::new(),
-        }
+        })
     }
 }
 
@@ -196,6 +222,10 @@ pub struct Engine {
     pending: Option<Pending>,
     next_action: u32,
     found: Option<u32>,
+    /// Whether the `Found` decision has been traced (it is traced once).
+    found_traced: bool,
+    /// A failure already decided and traced, until new percepts arrive.
+    failed: Option<Failed>,
     decisions: u32,
     observations: u32,
     evaluations: u64,
@@ -298,12 +328,12 @@ impl Engine {
     /// The observation locations of object `id`, by name, with positions
     /// where known.
     pub fn viewpoints(&self, id: &str) -> Vec<(String, Option<Vec2>)> {
-        let Some(&o) = self.world.by_id.get(id) else {
+        let Some(o) = self.world.object(id) else {
             return Vec::new();
         };
         let obj = &self.world.objects[o as usize];
         (0..obj.viewpoints.len() as u32)
-            .map(|k| (location_name(&obj.id, k), obj.viewpoints[k as usize]))
+            .map(|k| (location_name(&obj.id, k), self.world.viewpoint(o, k)))
             .collect()
     }
 
@@ -357,7 +387,7 @@ impl Engine {
                 if self.world.facts[fact as usize].value.is_none() {
                     // Undecided: count the try; the leaf may now be given up.
                     self.world.facts[fact as usize].tries += 1;
-                    self.refresh_fact(fact);
+                    self.refresh_fact(fact, &mut Default::default());
                 }
                 let c = &self.candidates[candidate as usize];
                 let result = c.tree.nodes[node as usize].truth;
@@ -395,40 +425,63 @@ impl Engine {
     /// reported; `Found` once an object completely matches.
     pub fn next_decision(&mut self) -> Decision {
         if let Some(o) = self.found {
-            if self.pending.is_some() {
-                // A complete match makes the pending action moot.
-                self.pending = None;
-            }
-            return Decision::Found(Found {
-                object: self.world.objects[o as usize].id.clone(),
-            });
+            return self.found_decision(o);
         }
         if let Some(p) = &self.pending {
             return p.decision.clone();
+        }
+        if let Some(f) = self.failed {
+            return Decision::Failed(f);
         }
         self.decisions += 1;
         let (decision, target, reason) = match self.choose_check() {
             Some((check, target, reason)) => (Decision::Check(check), Some(target), reason),
             None => self.explore_or_fail(),
         };
+        self.trace_decision(&decision, reason);
+        match (target, &decision) {
+            (Some(target), _) => {
+                self.pending = Some(Pending {
+                    decision: decision.clone(),
+                    target,
+                });
+            }
+            (None, Decision::Failed(f)) => self.failed = Some(*f),
+            (None, _) => {}
+        }
+        decision
+    }
+
+    /// `Found`, traced the first time; a pending action is moot.
+    fn found_decision(&mut self, o: u32) -> Decision {
+        let decision = Decision::Found(Found {
+            object: self.world.objects[o as usize].id.clone(),
+        });
+        if !self.found_traced {
+            self.found_traced = true;
+            self.decisions += 1;
+            let reason = match self.pending.take().and_then(|p| p.decision.action()) {
+                Some(a) => {
+                    format!("a complete match: the answer (pending action {a} is cancelled)")
+                }
+                None => "a complete match: the answer".to_owned(),
+            };
+            self.trace_decision(&decision, reason);
+        }
+        decision
+    }
+
+    fn trace_decision(&mut self, decision: &Decision, reason: String) {
         if self.config.record_trace {
-            let record = self.decision_record(&decision);
             let event = TraceEvent::Decided {
                 step: self.decisions,
                 observation: self.observations,
                 candidates: self.candidate_records(),
-                decision: record,
+                decision: self.decision_record(decision),
                 reason,
             };
             self.trace.push(event);
         }
-        if let Some(target) = target {
-            self.pending = Some(Pending {
-                decision: decision.clone(),
-                target,
-            });
-        }
-        decision
     }
 
     fn decision_record(&self, d: &Decision) -> DecisionRecord {
@@ -448,7 +501,11 @@ impl Engine {
                 object: f.object.clone(),
             },
             Decision::Failed(f) => DecisionRecord::Failed {
-                reason: format!("{f:?}"),
+                reason: match f {
+                    Failed::NoCandidate => "no-candidate",
+                    Failed::Undecidable => "undecidable",
+                }
+                .to_owned(),
             },
         }
     }

@@ -23,6 +23,10 @@ pub enum EngineErrorKind {
     InvalidPosition,
     /// A percept is malformed in another way (an empty id, say).
     Invalid,
+    /// The query given to the builder does not belong to the domain.
+    InvalidQuery,
+    /// The builder's settings make no sense (e.g. `max_undecided` of 0).
+    InvalidConfig,
 }
 
 /// Bad input to the engine. The engine's state is unchanged when a call
@@ -42,6 +46,15 @@ impl EngineError {
             kind,
             message: format!("percept {index}: {what}"),
             percept: Some(index),
+            action: None,
+        }
+    }
+
+    pub(crate) fn build(kind: EngineErrorKind, message: String) -> EngineError {
+        EngineError {
+            kind,
+            message,
+            percept: None,
             action: None,
         }
     }

@@ -7,13 +7,11 @@
 //! interned [`crate::world::Fact`].
 
 use ferret_lang::Domain;
-use ferret_lang::model::{
-    Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term, ValuePrior,
-};
+use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term};
 
 use crate::EngineConfig;
 use crate::truth::{Truth, junction_truth};
-use crate::world::{ArgKey, FactKey, LeafRef, World, simple};
+use crate::world::{ArgKey, FactKey, LeafRef, World};
 
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
@@ -36,8 +34,13 @@ pub(crate) struct Node {
 /// What a node is.
 #[derive(Clone, Debug)]
 pub(crate) enum NodeKind {
-    /// A simple feature instance that must take value `wanted`.
-    Leaf { fact: u32, wanted: u32 },
+    /// A simple feature instance that must take value `wanted`; `given` is
+    /// the fact its prior is conditioned on, if it is.
+    Leaf {
+        fact: u32,
+        wanted: u32,
+        given: Option<u32>,
+    },
     /// An `and` / `or` of the children (node indices).
     Junction(Junction, Vec<u32>),
 }
@@ -58,7 +61,6 @@ enum Bound {
 
 struct Builder<'a> {
     domain: &'a Domain,
-    config: &'a EngineConfig,
     world: &'a mut World,
     candidate: u32,
     nodes: Vec<Node>,
@@ -79,12 +81,17 @@ impl Tree {
     ) -> (Tree, u64) {
         let mut b = Builder {
             domain,
-            config,
             world,
             candidate,
             nodes: Vec::new(),
         };
-        let env = vec![(query.var.clone(), Bound::Arg(ArgKey::Object(object)))];
+        let name = b.world.objects[object as usize].name;
+        let env = vec![(query.var.clone(), Bound::Arg(ArgKey::Name(name)))];
+        // Place the observation locations once, for the largest generator.
+        let most = max_locations(domain, &query.body, 0);
+        if most > 0 {
+            b.world.ensure_viewpoints(object, most);
+        }
         let label = format!("query({})", b.world.objects[object as usize].id);
         let root = b.push(label, NO_PARENT);
         // The query's features are the items of a top-level `and`.
@@ -125,14 +132,19 @@ impl Tree {
     /// Evaluates node `n` from its fact or its children.
     fn eval(&mut self, domain: &Domain, config: &EngineConfig, world: &World, n: u32) {
         let (truth, p, open) = match &self.nodes[n as usize].kind {
-            NodeKind::Leaf { fact, wanted } => {
+            NodeKind::Leaf {
+                fact,
+                wanted,
+                given,
+            } => {
                 let f = &world.facts[*fact as usize];
                 match f.value {
                     Some(v) if v == *wanted => (Truth::True, 1.0, 0),
                     Some(_) => (Truth::False, 0.0, 0),
                     None => {
                         let open = u32::from(f.tries < config.max_undecided);
-                        (Truth::Undecided, world.prior(domain, *fact, *wanted), open)
+                        let p = world.prior(domain, *fact, *wanted, *given);
+                        (Truth::Undecided, p, open)
                     }
                 }
             }
@@ -143,7 +155,13 @@ impl Tree {
                     Junction::And => kids.clone().map(|k| k.p).product(),
                     Junction::Or => 1.0 - kids.clone().map(|k| 1.0 - k.p).product::<f64>(),
                 };
-                let open = if truth.is_decided() {
+                // An AND with an undecided child that can no longer be
+                // checked can never hold: checking its siblings is futile.
+                let stuck = *j == Junction::And
+                    && kids
+                        .clone()
+                        .any(|k| k.truth == Truth::Undecided && k.open == 0);
+                let open = if truth.is_decided() || stuck {
                     0
                 } else {
                     kids.map(|k| k.open).sum()
@@ -241,29 +259,28 @@ impl Builder<'_> {
             Expr::Each(each) => {
                 let Generator::Locations { around, count } = &each.generator;
                 let n = self.push(String::new(), parent);
-                let children: Vec<u32> = match lookup(env, around) {
-                    Bound::Arg(ArgKey::Object(o)) => {
-                        let o = *o;
-                        let have =
-                            self.world
-                                .ensure_viewpoints(o, *count, self.config.viewpoint_radius);
+                let around = match lookup(env, around) {
+                    Bound::Arg(a) => self.world.arg_object(a),
+                    Bound::Value(_) => None,
+                };
+                // Locations exist only around objects; the engine's query
+                // check refuses generators around anything else.
+                let children: Vec<u32> = match around {
+                    Some(o) => {
+                        let have = self.world.ensure_viewpoints(o, *count);
                         (0..have)
                             .map(|k| {
                                 let mut inner = env.to_vec();
-                                inner.push((
-                                    each.var.clone(),
-                                    Bound::Arg(ArgKey::Location {
-                                        object: o,
-                                        index: k,
-                                    }),
-                                ));
+                                let location = ArgKey::Location {
+                                    object: o,
+                                    index: k,
+                                };
+                                inner.push((each.var.clone(), Bound::Arg(location)));
                                 self.expr(&each.body, &inner, n)
                             })
                             .collect()
                     }
-                    // Locations exist only around objects; anything else
-                    // generates no binding.
-                    _ => Vec::new(),
+                    None => Vec::new(),
                 };
                 self.nodes[n as usize].label = self.junction_label(each.junction, &children);
                 self.nodes[n as usize].kind = NodeKind::Junction(each.junction, children);
@@ -288,32 +305,25 @@ impl Builder<'_> {
             node: n,
         };
         self.world.facts[fact as usize].leaves.push(at);
-        if let ValuePrior::Given(g) = &simple(self.domain, feature).priors[wanted] {
-            let args = g
-                .on_args
-                .iter()
-                .map(|&i| self.world.facts[fact as usize].key.args[i].clone())
-                .collect();
-            let on = self.world.intern(FactKey {
-                feature: g.on,
-                args,
-            });
+        let given = self.world.given_fact(self.domain, fact, wanted as u32);
+        if let Some(on) = given {
             self.world.facts[on as usize].dependents.push(at);
         }
         self.nodes[n as usize].kind = NodeKind::Leaf {
             fact,
             wanted: wanted as u32,
+            given,
         };
     }
 
-    fn arg(&self, t: &Term, env: &[(String, Bound)]) -> ArgKey {
+    fn arg(&mut self, t: &Term, env: &[(String, Bound)]) -> ArgKey {
         match t {
             Term::Var(v) => match lookup(env, v) {
                 Bound::Arg(a) => a.clone(),
-                Bound::Value(s) => ArgKey::Symbol(s.clone()),
+                Bound::Value(s) => ArgKey::Name(self.world.name(s)),
             },
-            Term::Symbol(s) => self.world.arg_key(s),
-            Term::Number(x) => ArgKey::Symbol(x.to_string()),
+            Term::Symbol(s) => ArgKey::Name(self.world.name(s)),
+            Term::Number(x) => ArgKey::Name(self.world.name(&x.to_string())),
         }
     }
 
@@ -332,6 +342,29 @@ impl Builder<'_> {
             .map(|&c| self.nodes[c as usize].label.as_str())
             .collect();
         format!("({op} {})", items.join(", "))
+    }
+}
+
+/// The largest `locations(?x, N)` count in `e`, through complex features.
+fn max_locations(domain: &Domain, e: &Expr, depth: u32) -> u32 {
+    // The checker refuses recursive features; the bound guards hand-made domains.
+    if depth > 64 {
+        return 0;
+    }
+    match e {
+        Expr::Atom(a) => match &domain.features.get(a.feature.0 as usize).map(|f| &f.kind) {
+            Some(FeatureKind::Complex(c)) => max_locations(domain, &c.body, depth + 1),
+            _ => 0,
+        },
+        Expr::Junction(_, items) => items
+            .iter()
+            .map(|i| max_locations(domain, i, depth + 1))
+            .max()
+            .unwrap_or(0),
+        Expr::Each(each) => {
+            let Generator::Locations { count, .. } = &each.generator;
+            (*count).max(max_locations(domain, &each.body, depth + 1))
+        }
     }
 }
 

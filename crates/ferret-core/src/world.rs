@@ -13,14 +13,18 @@ use ferret_lang::model::{FeatureId, FeatureKind, SimpleFeature, ValuePrior};
 use glam::Vec2;
 
 /// An argument of a fact, resolved to the world model.
+///
+/// Arguments are resolved by the type of the parameter they fill: a
+/// `location` parameter takes an observation location (`OBJECT/lK`), any
+/// other parameter a name (an object's id or a symbol), interned, so that a
+/// symbol written in a query before the object of that name was perceived
+/// still denotes it.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub(crate) enum ArgKey {
-    /// A perceived object, by index.
-    Object(u32),
+    /// An interned name: an object's id or any other symbol.
+    Name(u32),
     /// Observation location `index` of object `object`.
     Location { object: u32, index: u32 },
-    /// Any other symbol.
-    Symbol(String),
 }
 
 /// A simple feature instance, e.g. `observed-mark(gb-1, gb-1/l2)`.
@@ -29,6 +33,9 @@ pub(crate) struct FactKey {
     pub feature: FeatureId,
     pub args: Vec<ArgKey>,
 }
+
+/// The parameter type whose arguments are observation locations.
+pub(crate) const LOCATION: &str = "location";
 
 /// A leaf of a candidate's tree: candidate index and node index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,14 +64,26 @@ pub(crate) struct Fact {
 #[derive(Clone, Debug)]
 pub(crate) struct Object {
     pub id: String,
+    /// The interned name of `id`.
+    pub name: u32,
     pub class: String,
     pub at: Option<Vec2>,
-    /// Observation locations; `None` entries when the object's position is unknown.
-    pub viewpoints: Vec<Option<Vec2>>,
+    /// Observation locations.
+    pub viewpoints: Vec<Viewpoint>,
     /// Whether the world model chose the viewpoints (then their number is fixed).
     pub explicit_viewpoints: bool,
     /// The object's candidate, if its class fits the query.
     pub candidate: Option<u32>,
+}
+
+/// An observation location of an object.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Viewpoint {
+    /// Chosen by the world model.
+    Fixed(Vec2),
+    /// Generated: on the circle around the object at this angle (radians),
+    /// wherever the object is now.
+    Around(f32),
 }
 
 /// A map sector that exploration may visit.
@@ -80,6 +99,13 @@ pub(crate) struct Sector {
 pub(crate) struct World {
     pub objects: Vec<Object>,
     pub by_id: BTreeMap<String, u32>,
+    /// Interned names, by id.
+    pub names: Vec<String>,
+    pub name_index: BTreeMap<String, u32>,
+    /// The object a name denotes, by name id.
+    pub object_of_name: Vec<Option<u32>>,
+    /// Radius of the circle generated viewpoints lie on.
+    pub viewpoint_radius: f32,
     pub facts: Vec<Fact>,
     pub fact_index: BTreeMap<FactKey, u32>,
     pub sectors: Vec<Sector>,
@@ -105,45 +131,79 @@ impl World {
         i
     }
 
-    /// Resolves a name used as a fact argument: an object id, a location
-    /// name `OBJECT/lK` (K from 1), or else a symbol.
-    pub fn arg_key(&self, name: &str) -> ArgKey {
-        if let Some(&o) = self.by_id.get(name) {
-            return ArgKey::Object(o);
+    /// The id of name `name`, interned if new.
+    pub fn name(&mut self, name: &str) -> u32 {
+        if let Some(&n) = self.name_index.get(name) {
+            return n;
         }
-        if let Some((obj, k)) = name.rsplit_once("/l")
-            && let (Some(&o), Ok(k)) = (self.by_id.get(obj), k.parse::<u32>())
-            && k >= 1
-        {
-            return ArgKey::Location {
-                object: o,
-                index: k - 1,
-            };
+        let n = self.names.len() as u32;
+        self.names.push(name.to_owned());
+        self.name_index.insert(name.to_owned(), n);
+        self.object_of_name.push(None);
+        n
+    }
+
+    /// The object called `id`.
+    pub fn object(&self, id: &str) -> Option<u32> {
+        self.by_id.get(id).copied()
+    }
+
+    /// Parses an observation location's name `OBJECT/lK` (K from 1):
+    /// the object's index and the location index, if the object exists.
+    pub fn parse_location(&self, name: &str) -> Option<(u32, u32)> {
+        let (obj, k) = name.rsplit_once("/l")?;
+        let k: u32 = k.parse().ok().filter(|&k| k >= 1 && !k_has_sign(name))?;
+        Some((self.object(obj)?, k - 1))
+    }
+
+    /// Resolves a percept's argument `name` for a parameter of type `ty`;
+    /// `None` for a location that does not exist.
+    pub fn resolve(&mut self, ty: &str, name: &str) -> Option<ArgKey> {
+        if ty == LOCATION {
+            let (object, index) = self.parse_location(name)?;
+            let have = self.objects[object as usize].viewpoints.len() as u32;
+            (index < have).then_some(ArgKey::Location { object, index })
+        } else {
+            Some(ArgKey::Name(self.name(name)))
         }
-        ArgKey::Symbol(name.to_owned())
     }
 
     /// The name of a fact argument, as percepts and actions write it.
     pub fn arg_name(&self, arg: &ArgKey) -> String {
         match arg {
-            ArgKey::Object(o) => self.objects[*o as usize].id.clone(),
+            ArgKey::Name(n) => self.names[*n as usize].clone(),
             ArgKey::Location { object, index } => {
                 location_name(&self.objects[*object as usize].id, *index)
             }
-            ArgKey::Symbol(s) => s.clone(),
+        }
+    }
+
+    /// The object a fact argument denotes, if any.
+    pub fn arg_object(&self, arg: &ArgKey) -> Option<u32> {
+        match arg {
+            ArgKey::Name(n) => self.object_of_name[*n as usize],
+            ArgKey::Location { .. } => None,
         }
     }
 
     /// Where a fact argument is, if it is a place.
     pub fn arg_position(&self, arg: &ArgKey) -> Option<Vec2> {
         match arg {
-            ArgKey::Object(o) => self.objects[*o as usize].at,
-            ArgKey::Location { object, index } => self.objects[*object as usize]
-                .viewpoints
-                .get(*index as usize)
-                .copied()
-                .flatten(),
-            ArgKey::Symbol(_) => None,
+            ArgKey::Name(_) => self
+                .arg_object(arg)
+                .and_then(|o| self.objects[o as usize].at),
+            ArgKey::Location { object, index } => self.viewpoint(*object, *index),
+        }
+    }
+
+    /// Where observation location `index` of `object` is now.
+    pub fn viewpoint(&self, object: u32, index: u32) -> Option<Vec2> {
+        let obj = &self.objects[object as usize];
+        match obj.viewpoints.get(index as usize)? {
+            Viewpoint::Fixed(at) => Some(*at),
+            Viewpoint::Around(angle) => obj
+                .at
+                .map(|c| c + self.viewpoint_radius * Vec2::from_angle(*angle)),
         }
     }
 
@@ -156,76 +216,93 @@ impl World {
             .iter()
             .find(|a| matches!(a, ArgKey::Location { .. }));
         located
-            .or_else(|| key.args.iter().find(|a| matches!(a, ArgKey::Object(_))))
+            .or_else(|| key.args.iter().find(|a| self.arg_object(a).is_some()))
             .and_then(|a| self.arg_position(a))
     }
 
     /// Makes sure object `o` has at least `count` observation locations
-    /// (unless the world model fixed them) and returns how many it has.
+    /// (unless the world model fixed them) and returns how many a
+    /// `locations(?x, count)` generator binds: all the fixed ones, or `count`.
     ///
-    /// Generated locations lie on a circle of `radius` around the object,
-    /// evenly spaced, the first one on the side facing the robot.
-    pub fn ensure_viewpoints(&mut self, o: u32, count: u32, radius: f32) -> u32 {
+    /// Generated locations lie on a circle around the object, evenly spaced,
+    /// the first one on the side facing the robot (as seen when generated).
+    pub fn ensure_viewpoints(&mut self, o: u32, count: u32) -> u32 {
         let robot = self.robot;
         let obj = &mut self.objects[o as usize];
         if obj.explicit_viewpoints {
             return obj.viewpoints.len() as u32;
         }
+        if obj.viewpoints.len() as u32 >= count {
+            return count;
+        }
         let start = match (obj.at, robot) {
             (Some(at), Some(r)) if r.distance_squared(at) > 0.0 => (r - at).to_angle(),
             _ => 0.0,
         };
-        while (obj.viewpoints.len() as u32) < count {
-            let k = obj.viewpoints.len() as f32;
-            let angle = start + std::f32::consts::TAU * k / count as f32;
-            let at = obj.at.map(|c| c + radius * Vec2::from_angle(angle));
-            obj.viewpoints.push(at);
-        }
+        // Why regenerate all: points spaced for a smaller count would
+        // crowd; generation happens before any leaf refers to them.
+        obj.viewpoints = (0..count)
+            .map(|k| Viewpoint::Around(start + std::f32::consts::TAU * k as f32 / count as f32))
+            .collect();
         count
     }
 
-    /// The prior probability that fact `fact` takes value `wanted`, conditioned
-    /// on what is known of the object.
-    pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32) -> f64 {
+    /// The prior probability that fact `fact` takes value `wanted`,
+    /// conditioned on what is known of the object: `given` is the fact a
+    /// conditional prior of that value depends on (see [`World::given_fact`]).
+    pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
         let f = &self.facts[fact as usize];
         let feature = simple(domain, f.key.feature);
         if let Some((v, p)) = f.belief {
             return spread(p, v == wanted, feature.values.len());
         }
-        match &feature.priors[wanted as usize] {
-            ValuePrior::Fixed(p) => *p,
-            ValuePrior::Given(g) => {
-                let args = g.on_args.iter().map(|&i| f.key.args[i].clone()).collect();
-                let key = FactKey {
-                    feature: g.on,
-                    args,
-                };
-                let on = simple_feature_values(domain, g.on);
-                match self.fact_index.get(&key).map(|&i| &self.facts[i as usize]) {
-                    Some(Fact { value: Some(v), .. }) => g.cases[*v as usize],
-                    Some(Fact {
-                        belief: Some((bv, bp)),
-                        ..
-                    }) => (0..on)
-                        .map(|k| spread(*bp, k as u32 == *bv, on) * g.cases[k])
+        match (&feature.priors[wanted as usize], given) {
+            (ValuePrior::Fixed(p), _) => *p,
+            (ValuePrior::Given(g), Some(on)) => {
+                let on = &self.facts[on as usize];
+                let n = g.cases.len();
+                match (on.value, on.belief) {
+                    (Some(v), _) => g.cases[v as usize],
+                    (None, Some((bv, bp))) => (0..n)
+                        .map(|k| spread(bp, k as u32 == bv, n) * g.cases[k])
                         .sum(),
-                    _ => {
-                        // Marginalise over the conditioning feature's own
-                        // (unconditional, checked by ferret-lang) priors.
-                        let on_feature = simple(domain, g.on);
-                        on_feature
-                            .priors
-                            .iter()
-                            .zip(&g.cases)
-                            .map(|(p, c)| match p {
-                                ValuePrior::Fixed(p) => p * c,
-                                ValuePrior::Given(_) => c / on as f64,
-                            })
-                            .sum()
-                    }
+                    // Marginalise over the conditioning feature's own
+                    // (unconditional, checked by ferret-lang) priors.
+                    (None, None) => simple(domain, g.on)
+                        .priors
+                        .iter()
+                        .zip(&g.cases)
+                        .map(|(p, c)| match p {
+                            ValuePrior::Fixed(p) => p * c,
+                            ValuePrior::Given(_) => c / n as f64,
+                        })
+                        .sum(),
                 }
             }
+            // Unreachable for leaves built by the tree: a conditional prior
+            // always gets its conditioning fact. Stay neutral rather than panic.
+            (ValuePrior::Given(g), None) => {
+                g.cases.iter().sum::<f64>() / g.cases.len().max(1) as f64
+            }
         }
+    }
+
+    /// The fact a conditional prior of value `wanted` of fact `fact` depends
+    /// on, interned; `None` when that prior is unconditional.
+    pub fn given_fact(&mut self, domain: &Domain, fact: u32, wanted: u32) -> Option<u32> {
+        let key = &self.facts[fact as usize].key;
+        let ValuePrior::Given(g) = &simple(domain, key.feature).priors[wanted as usize] else {
+            return None;
+        };
+        let args = g
+            .on_args
+            .iter()
+            .filter_map(|&i| key.args.get(i).cloned())
+            .collect();
+        Some(self.intern(FactKey {
+            feature: g.on,
+            args,
+        }))
     }
 }
 
@@ -241,10 +318,6 @@ fn spread(p: f64, same: bool, n: usize) -> f64 {
     }
 }
 
-fn simple_feature_values(domain: &Domain, id: FeatureId) -> usize {
-    simple(domain, id).values.len()
-}
-
 /// The simple feature `id`. Facts are only ever made of simple features.
 pub(crate) fn simple(domain: &Domain, id: FeatureId) -> &SimpleFeature {
     match &domain.feature(id).kind {
@@ -256,4 +329,11 @@ pub(crate) fn simple(domain: &Domain, id: FeatureId) -> &SimpleFeature {
 /// The name of observation location `index` (from 0) of object `object`: `gb-1/l1`.
 pub(crate) fn location_name(object: &str, index: u32) -> String {
     format!("{object}/l{}", index + 1)
+}
+
+/// Whether the location index of `name` is written with a sign (`l+1`),
+/// which is not the canonical spelling.
+fn k_has_sign(name: &str) -> bool {
+    name.rsplit_once("/l")
+        .is_some_and(|(_, k)| k.starts_with('+') || k.starts_with('0'))
 }

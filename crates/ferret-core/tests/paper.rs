@@ -127,6 +127,8 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
         (2, vec![0.75, 0.75, 0.875]),
         (3, vec![0.75, 0.75, 0.75]),
         (4, vec![0.75, 0.5, 0.75]),
+        // The answer: gb-3 is a complete match after the fifth observation.
+        (5, vec![0.75, 0.5, 1.0]),
     ];
     assert_eq!(series, expected);
     assert_eq!(order, ["gb-2", "gb-3", "gb-2", "gb-3"]);

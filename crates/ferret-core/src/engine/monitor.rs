@@ -2,7 +2,7 @@
 //! recorded; a new object is matched against the query; a new fact touches
 //! only the leaves that read it.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 use ferret_lang::model::{FeatureId, FeatureKind};
 use glam::Vec2;
@@ -13,7 +13,10 @@ use crate::percept::{ObjectPercept, Observed, Percept};
 use crate::trace::TraceEvent;
 use crate::tree::Tree;
 use crate::truth::Truth;
-use crate::world::{FactKey, LeafRef, Object, Sector, simple};
+use crate::world::{FactKey, LOCATION, LeafRef, Object, Sector, Viewpoint, simple};
+
+/// The candidates a batch of percepts touched, with their truth before it.
+type Touched = BTreeMap<u32, Truth>;
 
 impl Engine {
     /// Checks every percept against the domain and the world model without
@@ -40,8 +43,17 @@ impl Engine {
                     if let Some(at) = o.at {
                         finite(i, &format!("object `{}`'s position", o.id), at)?;
                     }
-                    for v in o.viewpoints.iter().flatten() {
-                        finite(i, &format!("a viewpoint of `{}`", o.id), *v)?;
+                    if let Some(vs) = &o.viewpoints {
+                        let new = !self.world.by_id.contains_key(&o.id);
+                        if new && vs.is_empty() {
+                            return err(
+                                EngineErrorKind::Invalid,
+                                format!("object `{}` comes with an empty list of viewpoints", o.id),
+                            );
+                        }
+                        for v in vs {
+                            finite(i, &format!("a viewpoint of `{}`", o.id), *v)?;
+                        }
                     }
                     for (feature, value) in &o.properties {
                         self.validate_fact(i, feature, 1, Some(value))?;
@@ -54,7 +66,7 @@ impl Engine {
                         Observed::Undecided => None,
                     };
                     self.validate_fact(i, &obs.feature, obs.args.len(), value)?;
-                    self.validate_object(i, &obs.args[0], &new_objects)?;
+                    self.validate_args(i, &obs.feature, &obs.args, &new_objects)?;
                 }
                 Percept::Belief {
                     feature,
@@ -63,7 +75,7 @@ impl Engine {
                     p,
                 } => {
                     self.validate_fact(i, feature, args.len(), Some(value))?;
-                    self.validate_object(i, &args[0], &new_objects)?;
+                    self.validate_args(i, feature, args, &new_objects)?;
                     if !(0.0..=1.0).contains(p) {
                         return err(
                             EngineErrorKind::ProbabilityOutOfRange,
@@ -77,7 +89,7 @@ impl Engine {
     }
 
     /// `feature` is simple, takes `arity` arguments, and can take `value`.
-    pub(super) fn validate_fact(
+    fn validate_fact(
         &self,
         i: usize,
         feature: &str,
@@ -98,7 +110,7 @@ impl Engine {
                 format!("`{feature}` is a complex feature; only simple features are observed"),
             );
         };
-        if f.params.len() != arity {
+        if f.params.len() != arity || arity == 0 {
             return err(
                 EngineErrorKind::WrongArity,
                 format!(
@@ -121,21 +133,46 @@ impl Engine {
         Ok(())
     }
 
-    pub(super) fn validate_object(
+    /// The first argument is a perceived object; every location argument
+    /// names an observation location of a perceived object.
+    fn validate_args(
         &self,
         i: usize,
-        id: &str,
+        feature: &str,
+        args: &[String],
         new_objects: &BTreeSet<&str>,
     ) -> Result<(), EngineError> {
-        if self.world.by_id.contains_key(id) || new_objects.contains(id) {
-            Ok(())
-        } else {
-            Err(EngineError::percept(
+        let known = |id: &str| self.world.by_id.contains_key(id) || new_objects.contains(id);
+        let first = args.first().map(String::as_str).unwrap_or_default();
+        if !known(first) {
+            return Err(EngineError::percept(
                 i,
                 EngineErrorKind::UnknownObject,
-                format!("object `{id}` was never perceived"),
-            ))
+                format!("object `{first}` was never perceived"),
+            ));
         }
+        let id = self.domain.feature_id(feature).unwrap_or(FeatureId(0));
+        for (param, arg) in self.domain.feature(id).params.iter().zip(args) {
+            if param.ty != LOCATION {
+                continue;
+            }
+            let exists = match self.world.parse_location(arg) {
+                Some((o, k)) => (k as usize) < self.world.objects[o as usize].viewpoints.len(),
+                // A location of an object new in this batch: its locations
+                // are placed when it is perceived, so only the name is checked.
+                None => arg.rsplit_once("/l").is_some_and(|(o, k)| {
+                    new_objects.contains(o) && k.parse::<u32>().is_ok_and(|k| k >= 1)
+                }),
+            };
+            if !exists {
+                return Err(EngineError::percept(
+                    i,
+                    EngineErrorKind::UnknownObject,
+                    format!("`{arg}` is not an observation location of a perceived object"),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Applies validated percepts.
@@ -143,20 +180,11 @@ impl Engine {
         let before = self.evaluations;
         let candidates_before = self.candidates.len();
         let mut new_objects = Vec::new();
-        let mut touched = BTreeSet::new();
+        let mut touched = Touched::new();
         for p in percepts {
             match p {
                 Percept::Robot { at } => self.world.robot = Some(*at),
-                Percept::Sector { name, at } => {
-                    match self.world.sectors.iter_mut().find(|s| &s.name == name) {
-                        Some(s) => s.at = *at,
-                        None => self.world.sectors.push(Sector {
-                            name: name.clone(),
-                            at: *at,
-                            visited: false,
-                        }),
-                    }
-                }
+                Percept::Sector { name, at } => self.perceive_sector(name, *at),
                 Percept::Object(o) => {
                     if !self.world.by_id.contains_key(&o.id) {
                         new_objects.push(o.id.clone());
@@ -164,8 +192,9 @@ impl Engine {
                     self.perceive_object(o, &mut touched);
                 }
                 Percept::Observation(obs) => {
-                    if let Observed::Value(v) = &obs.value {
-                        let fact = self.fact(&obs.feature, &obs.args);
+                    if let (Observed::Value(v), Some(fact)) =
+                        (&obs.value, self.fact(&obs.feature, &obs.args))
+                    {
                         self.observe(fact, v, &mut touched);
                     }
                 }
@@ -175,15 +204,20 @@ impl Engine {
                     value,
                     p,
                 } => {
-                    let fact = self.fact(feature, args);
-                    let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
-                    let v = s.value_index(value).unwrap_or(0) as u32;
-                    self.world.facts[fact as usize].belief = Some((v, *p));
-                    touched.extend(self.refresh_fact(fact));
+                    if let Some(fact) = self.fact(feature, args) {
+                        let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
+                        let v = s.value_index(value).unwrap_or(0) as u32;
+                        self.world.facts[fact as usize].belief = Some((v, *p));
+                        self.refresh_fact(fact, &mut touched);
+                    }
                 }
             }
         }
-        for &c in &touched {
+        if !percepts.is_empty() {
+            // New information may give a failed search something to do.
+            self.failed = None;
+        }
+        for &c in touched.keys() {
             let root = self.candidates[c as usize].tree.root();
             if root.truth == Truth::True && self.found.is_none() {
                 self.found = Some(self.candidates[c as usize].object);
@@ -194,9 +228,11 @@ impl Engine {
                 .iter()
                 .map(|c| self.candidate_record(c))
                 .collect();
+            // Candidates this batch decided (new ones included).
             let decided = touched
                 .iter()
-                .map(|&c| &self.candidates[c as usize])
+                .filter(|&(_, was)| *was == Truth::Undecided)
+                .map(|(&c, _)| &self.candidates[c as usize])
                 .filter(|c| c.tree.root().truth.is_decided())
                 .map(|c| self.candidate_record(c))
                 .collect();
@@ -210,7 +246,18 @@ impl Engine {
         }
     }
 
-    pub(super) fn perceive_object(&mut self, o: &ObjectPercept, touched: &mut BTreeSet<u32>) {
+    fn perceive_sector(&mut self, name: &str, at: Vec2) {
+        match self.world.sectors.iter_mut().find(|s| s.name == name) {
+            Some(s) => s.at = at,
+            None => self.world.sectors.push(Sector {
+                name: name.to_owned(),
+                at,
+                visited: false,
+            }),
+        }
+    }
+
+    fn perceive_object(&mut self, o: &ObjectPercept, touched: &mut Touched) {
         let idx = match self.world.by_id.get(&o.id) {
             Some(&idx) => {
                 let obj = &mut self.world.objects[idx as usize];
@@ -219,29 +266,16 @@ impl Engine {
                 }
                 idx
             }
-            None => {
-                let idx = self.world.objects.len() as u32;
-                let viewpoints: Vec<Option<Vec2>> =
-                    o.viewpoints.iter().flatten().map(|v| Some(*v)).collect();
-                self.world.objects.push(Object {
-                    id: o.id.clone(),
-                    class: o.class.clone(),
-                    at: o.at,
-                    explicit_viewpoints: o.viewpoints.is_some(),
-                    viewpoints,
-                    candidate: None,
-                });
-                self.world.by_id.insert(o.id.clone(), idx);
-                idx
-            }
+            None => self.new_object(o),
         };
         for (feature, value) in &o.properties {
-            let fact = self.fact(feature, std::slice::from_ref(&o.id));
-            self.observe(fact, value, touched);
+            if let Some(fact) = self.fact(feature, std::slice::from_ref(&o.id)) {
+                self.observe(fact, value, touched);
+            }
         }
         let obj = &self.world.objects[idx as usize];
         let fits = self.query.class == "object" || self.query.class == obj.class;
-        if obj.candidate.is_none() && fits && !self.candidates.iter().any(|c| c.object == idx) {
+        if obj.candidate.is_none() && fits {
             // The monitoring process: match the new object against the query.
             let c = self.candidates.len() as u32;
             let (tree, evaluations) = Tree::instantiate(
@@ -259,20 +293,48 @@ impl Engine {
                 tree,
                 evaluations,
             });
-            touched.insert(c);
+            touched.insert(c, Truth::Undecided);
         }
     }
 
-    /// The fact `feature(args)`, interned; the percept was validated.
-    pub(super) fn fact(&mut self, feature: &str, args: &[String]) -> u32 {
-        let feature = self.domain.feature_id(feature).unwrap_or(FeatureId(0));
-        let args = args.iter().map(|a| self.world.arg_key(a)).collect();
-        self.world.intern(FactKey { feature, args })
+    fn new_object(&mut self, o: &ObjectPercept) -> u32 {
+        let idx = self.world.objects.len() as u32;
+        let name = self.world.name(&o.id);
+        self.world.object_of_name[name as usize] = Some(idx);
+        self.world.objects.push(Object {
+            id: o.id.clone(),
+            name,
+            class: o.class.clone(),
+            at: o.at,
+            explicit_viewpoints: o.viewpoints.is_some(),
+            viewpoints: o
+                .viewpoints
+                .iter()
+                .flatten()
+                .map(|v| Viewpoint::Fixed(*v))
+                .collect(),
+            candidate: None,
+        });
+        self.world.by_id.insert(o.id.clone(), idx);
+        idx
+    }
+
+    /// The fact `feature(args)`, interned, arguments resolved by their
+    /// parameters' types; `None` only for input validation refused.
+    fn fact(&mut self, feature: &str, args: &[String]) -> Option<u32> {
+        let feature = self.domain.feature_id(feature)?;
+        let params = &self.domain.feature(feature).params;
+        let args = params
+            .iter()
+            .zip(args)
+            .map(|(p, a)| self.world.resolve(&p.ty, a))
+            .collect::<Option<Vec<_>>>()?;
+        Some(self.world.intern(FactKey { feature, args }))
     }
 
     /// Records an observed value. The first observed value of a fact stands:
     /// with the paper's perfect checks, facts do not change.
-    pub(super) fn observe(&mut self, fact: u32, value: &str, touched: &mut BTreeSet<u32>) {
+    fn observe(&mut self, fact: u32, value: &str, touched: &mut Touched) {
         let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
         let Some(v) = s.value_index(value) else {
             return;
@@ -281,27 +343,29 @@ impl Engine {
             return;
         }
         self.world.facts[fact as usize].value = Some(v as u32);
-        touched.extend(self.refresh_fact(fact));
+        self.refresh_fact(fact, touched);
     }
 
-    /// Re-evaluates every leaf reading `fact` or conditioned on it; returns
-    /// the candidates touched.
-    pub(super) fn refresh_fact(&mut self, fact: u32) -> Vec<u32> {
+    /// Re-evaluates every leaf reading `fact` or conditioned on it, noting
+    /// the candidates touched with their truth before.
+    pub(super) fn refresh_fact(&mut self, fact: u32, touched: &mut Touched) {
         let f = &self.world.facts[fact as usize];
-        let leaves: Vec<LeafRef> = f.leaves.iter().chain(&f.dependents).copied().collect();
-        let mut touched = Vec::new();
-        for LeafRef { candidate, node } in leaves {
+        let (reading, conditioned) = (f.leaves.len(), f.dependents.len());
+        for k in 0..reading + conditioned {
+            let f = &self.world.facts[fact as usize];
+            let LeafRef { candidate, node } = if k < reading {
+                f.leaves[k]
+            } else {
+                f.dependents[k - reading]
+            };
             let c = &mut self.candidates[candidate as usize];
+            touched.entry(candidate).or_insert(c.tree.root().truth);
             let n = c
                 .tree
                 .propagate(&self.domain, &self.config, &self.world, node);
             c.evaluations += n;
             self.evaluations += n;
-            if !touched.contains(&candidate) {
-                touched.push(candidate);
-            }
         }
-        touched
     }
 }
 

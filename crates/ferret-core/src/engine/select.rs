@@ -37,39 +37,47 @@ impl Engine {
             return None;
         }
         let mode = self.config.tie_break;
+        let traced = self.config.record_trace;
         let mut ties = Ties {
             rng: &mut self.rng,
             mode,
         };
         let strategy = &mut self.strategy;
-        let name = strategy.name().to_owned();
-        let pick = strategy.best_candidate(&views, &mut ties);
+        // Why only when traced: mass simulation runs with the trace off.
+        let mut reason = String::new();
+        let mut note = |what: &str, label: &str, pick: &Pick, options: usize| {
+            if traced {
+                let sep = if reason.is_empty() { "" } else { "; " };
+                reason.push_str(&format!(
+                    "{sep}{what} {label}{}",
+                    explain(pick, options, mode)
+                ));
+            }
+        };
+        let pick = clamp(strategy.best_candidate(&views, &mut ties), views.len());
         let cand = views[pick.index];
-        let mut reason = format!(
-            "{name}: candidate {}{}",
-            cand.object(),
-            explain(&pick, views.len(), mode)
-        );
+        note("candidate", cand.object(), &pick, views.len());
         let features = cand.root().open_children();
-        let fpick = strategy.best_feature(&cand, &features, &mut ties);
-        let top: FeatureView<'_> = features[fpick.index];
-        reason.push_str(&format!(
-            "; feature {}{}",
-            top.label(),
-            explain(&fpick, features.len(), mode)
-        ));
+        let fpick = clamp(
+            strategy.best_feature(&cand, &features, &mut ties),
+            features.len(),
+        );
+        let top: FeatureView<'_> = *features.get(fpick.index)?;
+        note("feature", top.label(), &fpick, features.len());
         let mut node = top;
         let mut path = vec![node.label().to_owned()];
         while node.junction().is_some() {
             let subs = node.open_children();
-            let spick = strategy.best_sub_feature(&cand, &node, &subs, &mut ties);
-            node = subs[spick.index];
+            let spick = clamp(
+                strategy.best_sub_feature(&cand, &node, &subs, &mut ties),
+                subs.len(),
+            );
+            node = *subs.get(spick.index)?;
             path.push(node.label().to_owned());
-            reason.push_str(&format!(
-                "; sub-feature {}{}",
-                node.label(),
-                explain(&spick, subs.len(), mode)
-            ));
+            note("sub-feature", node.label(), &spick, subs.len());
+        }
+        if traced {
+            reason = format!("{}: {reason}", strategy.name());
         }
         let NodeKind::Leaf { fact, .. } = cand.tree.nodes[node.node as usize].kind else {
             return None;
@@ -154,15 +162,15 @@ impl Engine {
 
     pub(super) fn action_arg(&self, a: &ArgKey) -> ActionArg {
         match a {
-            ArgKey::Object(_) => ActionArg::Object {
-                id: self.world.arg_name(a),
-                at: self.world.arg_position(a),
-            },
             ArgKey::Location { .. } => ActionArg::Location {
                 name: self.world.arg_name(a),
                 at: self.world.arg_position(a),
             },
-            ArgKey::Symbol(s) => ActionArg::Symbol(s.clone()),
+            ArgKey::Name(_) if self.world.arg_object(a).is_some() => ActionArg::Object {
+                id: self.world.arg_name(a),
+                at: self.world.arg_position(a),
+            },
+            ArgKey::Name(_) => ActionArg::Symbol(self.world.arg_name(a)),
         }
     }
 
@@ -227,4 +235,10 @@ fn explain(pick: &Pick, options: usize, mode: TieBreak) -> String {
     }
     s.push(')');
     s
+}
+
+/// A strategy's pick, kept inside the options it was given.
+fn clamp(mut pick: Pick, options: usize) -> Pick {
+    pick.index = pick.index.min(options.saturating_sub(1));
+    pick
 }
