@@ -491,6 +491,8 @@ impl Engine {
                 candidate: c.candidate.clone(),
                 feature: c.feature.clone(),
                 path: c.path.clone(),
+                simple_feature: c.simple_feature.clone(),
+                args: c.args.clone(),
                 robot_actions: c.robot_actions.iter().map(|a| a.to_string()).collect(),
             },
             Decision::Explore(e) => DecisionRecord::Explore {

@@ -117,6 +117,10 @@ pub enum DecisionRecord {
         feature: String,
         /// The chain of sub-features down to the leaf.
         path: Vec<String>,
+        /// The simple feature checked and its arguments, as an observation names them.
+        simple_feature: String,
+        /// The arguments (object id first, then e.g. a location name).
+        args: Vec<String>,
         /// The robot actions, written out.
         robot_actions: Vec<String>,
     },
