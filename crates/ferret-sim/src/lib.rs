@@ -1,1 +1,54 @@
-//! x
+//! A simulated robot world that drives the ferret engine through its public
+//! step API, as a robot bridge will.
+//!
+//! The principal type is [`Scenario`]: a validated world (an occupancy
+//! grid, named sectors, objects with their ground truth, the robot, the true
+//! sensor models) plus the domain and query the engine is given. Load one
+//! from TOML ([`load`], [`load_file`]; the format is in docs/scenarios.md),
+//! take an embedded paper experiment ([`builtin`]) or generate one following
+//! the paper's protocol ([`generate()`]), then run an episode with
+//! [`run_episode`]:
+//!
+//! ```
+//! use ferret_sim::{EpisodeOptions, Outcome, builtin, run_episode};
+//!
+//! let scenario = builtin("gas-bottles").expect("embedded");
+//! let report = run_episode(&scenario, 7, &EpisodeOptions::default());
+//! assert_eq!(report.outcome, Outcome::Found { object: "gb-3".into(), correct: true });
+//! // The engine's trace and the simulator's events, as JSON lines.
+//! assert!(report.to_json_lines().lines().count() > 10);
+//! ```
+//!
+//! Collaborators: [`World`] (the robot, camera and nose of one episode; it
+//! executes the robot actions of the engine's decisions and reports
+//! percepts, and never decides anything), [`map::Grid`] (the occupancy grid,
+//! line of sight and A* navigation), [`EpisodeReport`] (outcome, costs,
+//! trajectory, sightings, the interleaved event log).
+//!
+//! **Determinism.** The only randomness is a `ChaCha8Rng` seeded from the
+//! episode seed: the same scenario and seed give the same percepts, hence a
+//! byte-identical engine trace.
+#![deny(missing_docs)]
+
+mod builtin;
+mod episode;
+mod event;
+mod file;
+pub mod generate;
+pub mod map;
+mod scenario;
+mod truth;
+mod validate;
+mod world;
+
+pub use builtin::{builtin, builtin_names, builtin_source};
+pub use episode::{EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, drive, run_episode};
+pub use event::{LogEvent, SimEvent};
+pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, PAPER_DOMAIN, load, load_file};
+pub use generate::{GeneratorConfig, generate};
+pub use scenario::{
+    CameraModel, EngineSettings, Invalid, NoseModel, ObjectSpec, PRIMITIVES, PROFILES, Part,
+    RobotSpec, Scenario, ScenarioError, ScenarioErrorKind, ScenarioParts, SectorSpec, Sensing,
+    SensorModel,
+};
+pub use world::{Sighting, World, angle_between, mark_faces, segment_hits_disc};

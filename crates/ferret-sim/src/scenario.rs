@@ -2,8 +2,9 @@
 //! robot, the sensors, and the search to run.
 //!
 //! These are the simulator's own types. The TOML file format lives in
-//! [`crate::file`] and is converted to them, with every problem reported as
-//! a [`ScenarioError`] naming the file, the line and the reason.
+//! the `file` module (serde wire types) and is converted to them, with every
+//! problem reported as a [`ScenarioError`] naming the file, the line and the
+//! reason.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -12,13 +13,31 @@ use ferret_lang::Domain;
 use ferret_lang::model::Query;
 use glam::Vec2;
 
-use crate::map::Grid;
+use crate::map::{Grid, Nav};
 
-/// A ready-to-run scenario. Build one with [`crate::load`] (TOML text),
-/// [`crate::builtin`] (the embedded paper experiments) or
-/// [`crate::generate::generate`] (random, paper protocol).
+/// A ready-to-run, validated scenario. Build one with [`crate::load`]
+/// (TOML text), [`crate::load_file`], [`crate::builtin`] (the embedded paper
+/// experiments) or [`crate::generate()`] (random, paper protocol); every
+/// constructor validates, so a `Scenario` can always be run.
 #[derive(Clone, Debug)]
 pub struct Scenario {
+    pub(crate) name: String,
+    pub(crate) description: String,
+    pub(crate) domain: Arc<Domain>,
+    pub(crate) query: Query,
+    pub(crate) map: Grid,
+    pub(crate) sectors: Vec<SectorSpec>,
+    pub(crate) objects: Vec<ObjectSpec>,
+    pub(crate) robot: RobotSpec,
+    pub(crate) sensors: SensorModel,
+    pub(crate) sensing: BTreeMap<String, Sensing>,
+    pub(crate) engine: EngineSettings,
+    pub(crate) nav: Nav,
+}
+
+/// The parts of a scenario before validation ([`Scenario::new`]).
+#[derive(Clone, Debug)]
+pub struct ScenarioParts {
     /// Its name, e.g. `gas-bottles`.
     pub name: String,
     /// One or two sentences for people.
@@ -37,10 +56,191 @@ pub struct Scenario {
     pub robot: RobotSpec,
     /// The simulator's true sensor models (the engine knows nothing of them).
     pub sensors: SensorModel,
-    /// How the simulator answers each simple feature of the domain.
+    /// How the simulator answers simple features; missing ones get the
+    /// defaults of [`Sensing::default_for`].
     pub sensing: BTreeMap<String, Sensing>,
-    /// Engine settings the scenario asks for.
+    /// Engine settings.
     pub engine: EngineSettings,
+}
+
+/// Which part of a scenario a validation problem is about.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The scenario as a whole.
+    Whole,
+    /// The robot's start.
+    Start,
+    /// Object number `i` (0-based, in declaration order).
+    Object(usize),
+    /// Sector number `i`.
+    Sector(usize),
+    /// The sensor model field with this name (e.g. `camera.mark-miss`).
+    Sensor(&'static str),
+    /// The engine settings.
+    Engine,
+    /// The sensing rule of this feature.
+    Sensing(String),
+}
+
+/// A validation problem: where, what kind, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Invalid {
+    /// The part it is about.
+    pub part: Part,
+    /// The kind of problem.
+    pub kind: ScenarioErrorKind,
+    /// Why, in one sentence.
+    pub message: String,
+}
+
+/// The robot primitives the simulator executes.
+pub const PRIMITIVES: &[&str] = &[
+    "move-to",
+    "look-at",
+    "approach",
+    "smell",
+    "look-around",
+    "look-from",
+];
+
+impl Scenario {
+    /// Validates `parts`: placements, reachability, sensing rules, sensor
+    /// probabilities and the primitives the domain's templates name.
+    pub fn new(parts: ScenarioParts) -> Result<Scenario, Invalid> {
+        let mut parts = parts;
+        crate::validate::fill_sensing(&parts.domain, &mut parts.sensing);
+        crate::validate::check(&parts)?;
+        let object_cells: Vec<usize> = parts
+            .objects
+            .iter()
+            .filter_map(|o| parts.map.index_of(o.at))
+            .collect();
+        let nav = Nav::new(
+            &parts.map,
+            &object_cells,
+            parts.map.index_of(parts.robot.start),
+        );
+        crate::validate::check_reachable(&parts, &nav)?;
+        let ScenarioParts {
+            name,
+            description,
+            domain,
+            query,
+            map,
+            sectors,
+            objects,
+            robot,
+            sensors,
+            sensing,
+            engine,
+        } = parts;
+        Ok(Scenario {
+            name,
+            description,
+            domain,
+            query,
+            map,
+            sectors,
+            objects,
+            robot,
+            sensors,
+            sensing,
+            engine,
+            nav,
+        })
+    }
+
+    /// Its name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Its description.
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// The domain the engine uses.
+    pub fn domain(&self) -> &Arc<Domain> {
+        &self.domain
+    }
+
+    /// The query.
+    pub fn query(&self) -> &Query {
+        &self.query
+    }
+
+    /// The occupancy grid.
+    pub fn map(&self) -> &Grid {
+        &self.map
+    }
+
+    /// The sectors.
+    pub fn sectors(&self) -> &[SectorSpec] {
+        &self.sectors
+    }
+
+    /// The objects with their ground truth.
+    pub fn objects(&self) -> &[ObjectSpec] {
+        &self.objects
+    }
+
+    /// The object called `id`.
+    pub fn object(&self, id: &str) -> Option<&ObjectSpec> {
+        self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &RobotSpec {
+        &self.robot
+    }
+
+    /// The true sensor model.
+    pub fn sensors(&self) -> &SensorModel {
+        &self.sensors
+    }
+
+    /// The sensing rule of each simple feature.
+    pub fn sensing(&self) -> &BTreeMap<String, Sensing> {
+        &self.sensing
+    }
+
+    /// The engine settings.
+    pub fn engine_settings(&self) -> &EngineSettings {
+        &self.engine
+    }
+
+    /// The same scenario with other sensors (e.g. for a noise sweep).
+    pub fn with_sensors(&self, sensors: SensorModel) -> Result<Scenario, Invalid> {
+        crate::validate::check_sensors(&sensors)?;
+        let mut s = self.clone();
+        s.sensors = sensors;
+        Ok(s)
+    }
+
+    /// The same scenario with other engine settings.
+    pub fn with_engine(&self, engine: EngineSettings) -> Result<Scenario, Invalid> {
+        crate::validate::check_engine(&engine)?;
+        let mut s = self.clone();
+        s.engine = engine;
+        Ok(s)
+    }
+
+    /// The ground truth: whether object `id` answers the query. See
+    /// [`crate::truth`] for the exact definition.
+    pub fn matches(&self, id: &str) -> bool {
+        self.object(id)
+            .is_some_and(|o| crate::truth::matches(self, o))
+    }
+
+    /// The ids of every object that answers the query, by ground truth.
+    pub fn answers(&self) -> Vec<&str> {
+        self.objects
+            .iter()
+            .filter(|o| crate::truth::matches(self, o))
+            .map(|o| o.id.as_str())
+            .collect()
+    }
 }
 
 /// A named map sector.
@@ -189,14 +389,88 @@ impl SensorModel {
                 detect_near: 1.0,
                 detect_far: 1.0,
                 misclassify: 0.0,
-                mark_window: 60f32.to_radians(),
+                mark_window: 80f32.to_radians(),
                 mark_miss: 0.0,
                 mark_false_positive: 0.0,
             },
             nose: NoseModel {
-                reach: 0.6,
+                reach: 0.8,
                 accuracy: 1.0,
                 undecided: 0.0,
+            },
+        }
+    }
+}
+
+impl SensorModel {
+    /// The `paper-noise` profile: a camera that sometimes misses objects
+    /// (more often far away), misses marks and misreads shapes, and a nose
+    /// that is sometimes wrong or undetermined. Calibrated so that the
+    /// paper-faithful engine succeeds on 60%–90% of generated gas-bottle
+    /// scenarios (docs/scenarios.md tells how).
+    pub fn paper_noise() -> SensorModel {
+        let mut m = SensorModel::perfect();
+        m.camera.detect_near = PAPER_NOISE.detect_near;
+        m.camera.detect_far = PAPER_NOISE.detect_far;
+        m.camera.misclassify = PAPER_NOISE.misclassify;
+        m.camera.mark_miss = PAPER_NOISE.mark_miss;
+        m.camera.mark_false_positive = PAPER_NOISE.mark_false_positive;
+        m.nose.accuracy = PAPER_NOISE.nose_accuracy;
+        m.nose.undecided = PAPER_NOISE.nose_undecided;
+        m
+    }
+
+    /// The profile called `name` (`perfect` or `paper-noise`).
+    pub fn profile(name: &str) -> Option<SensorModel> {
+        match name {
+            "perfect" => Some(SensorModel::perfect()),
+            "paper-noise" => Some(SensorModel::paper_noise()),
+            _ => None,
+        }
+    }
+}
+
+/// The names of the sensor profiles.
+pub const PROFILES: &[&str] = &["perfect", "paper-noise"];
+
+struct NoiseFigures {
+    detect_near: f64,
+    detect_far: f64,
+    misclassify: f64,
+    mark_miss: f64,
+    mark_false_positive: f64,
+    nose_accuracy: f64,
+    nose_undecided: f64,
+}
+
+const PAPER_NOISE: NoiseFigures = NoiseFigures {
+    detect_near: 0.9,
+    detect_far: 0.3,
+    misclassify: 0.03,
+    mark_miss: 0.2,
+    mark_false_positive: 0.03,
+    nose_accuracy: 0.9,
+    nose_undecided: 0.1,
+};
+
+impl Sensing {
+    /// The default rule for a simple feature of the paper domain:
+    /// `shape` → camera, `observed-mark` → the mark detector, `smell` and
+    /// `content` → the nose, `empty` → the camera telling whether `content`
+    /// is `none`; any other feature → the camera reading the property of
+    /// the same name.
+    pub fn default_for(feature: &str) -> Sensing {
+        match feature {
+            "observed-mark" => Sensing::Mark,
+            "smell" | "content" => Sensing::Nose {
+                property: feature.to_owned(),
+            },
+            "empty" => Sensing::CameraEquals {
+                property: "content".into(),
+                value: "none".into(),
+            },
+            _ => Sensing::Camera {
+                property: feature.to_owned(),
             },
         }
     }
@@ -234,6 +508,8 @@ pub enum ScenarioErrorKind {
     UnknownPrimitive,
     /// A probability outside [0, 1], a negative range, speed or size.
     OutOfRange,
-    /// Anything else: a duplicate id, a feature with no sensing rule.
+    /// Anything else: a duplicate id, an unknown sensor or profile.
     Invalid,
+    /// A file could not be read.
+    Io,
 }

@@ -1,0 +1,422 @@
+//! The occupancy grid: cells, line of sight, and A* navigation.
+//!
+//! Coordinates are metres in the map frame: the origin is the bottom-left
+//! corner of the map, x grows to the right (columns), y grows upwards; the
+//! first row of the ASCII art is the top of the map.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use glam::Vec2;
+
+/// What a grid cell holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cell {
+    /// Free floor (`.` or a space in the art).
+    Free,
+    /// A wall or tall obstacle (`#`): blocks motion and sight.
+    Wall,
+    /// Low furniture (`x`, e.g. a table): blocks motion, not sight.
+    Furniture,
+}
+
+impl Cell {
+    /// The cell a map character stands for.
+    pub fn from_char(c: char) -> Option<Cell> {
+        match c {
+            '.' | ' ' => Some(Cell::Free),
+            '#' => Some(Cell::Wall),
+            'x' => Some(Cell::Furniture),
+            _ => None,
+        }
+    }
+
+    /// The map character of the cell.
+    pub fn to_char(self) -> char {
+        match self {
+            Cell::Free => '.',
+            Cell::Wall => '#',
+            Cell::Furniture => 'x',
+        }
+    }
+}
+
+/// An occupancy grid of square cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    width: usize,
+    height: usize,
+    cell: f32,
+    /// Row-major from the bottom row (y = 0) upwards.
+    cells: Vec<Cell>,
+}
+
+/// Why map art was refused: the 0-based art row and the reason.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapError {
+    /// 0-based row of the art (top row first).
+    pub row: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl Grid {
+    /// Parses ASCII art (first line = top row). Leading and trailing blank
+    /// lines are ignored; every row must have the same width.
+    pub fn parse(art: &str, cell: f32) -> Result<Grid, MapError> {
+        let rows: Vec<&str> = art.lines().collect();
+        let first = rows.iter().position(|r| !r.trim().is_empty());
+        let last = rows.iter().rposition(|r| !r.trim().is_empty());
+        let (Some(first), Some(last)) = (first, last) else {
+            return Err(MapError {
+                row: 0,
+                message: "the map is empty".into(),
+            });
+        };
+        let rows = &rows[first..=last];
+        let width = rows[0].trim_end().chars().count();
+        let mut top_down = Vec::with_capacity(width * rows.len());
+        for (r, row) in rows.iter().enumerate() {
+            let row = row.trim_end();
+            let w = row.chars().count();
+            if w != width {
+                return Err(MapError {
+                    row: first + r,
+                    message: format!(
+                        "map row {} is {w} cells wide, the first row is {width}",
+                        r + 1
+                    ),
+                });
+            }
+            for (c, ch) in row.chars().enumerate() {
+                let Some(cell) = Cell::from_char(ch) else {
+                    return Err(MapError {
+                        row: first + r,
+                        message: format!(
+                            "unknown map character `{ch}` in row {}, column {} (use `.` free, `#` wall, `x` furniture)",
+                            r + 1,
+                            c + 1
+                        ),
+                    });
+                };
+                top_down.push(cell);
+            }
+        }
+        Ok(Grid::from_rows_top_down(width, rows.len(), cell, top_down))
+    }
+
+    fn from_rows_top_down(width: usize, height: usize, cell: f32, top_down: Vec<Cell>) -> Grid {
+        let mut cells = Vec::with_capacity(top_down.len());
+        for r in (0..height).rev() {
+            cells.extend_from_slice(&top_down[r * width..(r + 1) * width]);
+        }
+        Grid {
+            width,
+            height,
+            cell,
+            cells,
+        }
+    }
+
+    /// A grid of `width` × `height` free cells.
+    pub fn free(width: usize, height: usize, cell: f32) -> Grid {
+        Grid {
+            width,
+            height,
+            cell,
+            cells: vec![Cell::Free; width * height],
+        }
+    }
+
+    /// Width in cells.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height in cells.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The side of a cell in metres.
+    pub fn cell_size(&self) -> f32 {
+        self.cell
+    }
+
+    /// The map's size in metres.
+    pub fn size(&self) -> Vec2 {
+        Vec2::new(self.width as f32, self.height as f32) * self.cell
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Whether the grid has no cell.
+    pub fn is_empty(&self) -> bool {
+        self.cells.is_empty()
+    }
+
+    /// The cell at column `x`, row `y` (from the bottom).
+    pub fn get(&self, x: usize, y: usize) -> Option<Cell> {
+        (x < self.width && y < self.height).then(|| self.cells[y * self.width + x])
+    }
+
+    /// Sets the cell at column `x`, row `y` (from the bottom); ignored off the map.
+    pub fn set(&mut self, x: usize, y: usize, cell: Cell) {
+        if x < self.width && y < self.height {
+            self.cells[y * self.width + x] = cell;
+        }
+    }
+
+    /// The cell with index `i` (row-major from the bottom).
+    pub fn cell(&self, i: usize) -> Cell {
+        self.cells[i]
+    }
+
+    /// Index of the cell containing `p`, if on the map.
+    pub fn index_of(&self, p: Vec2) -> Option<usize> {
+        if !p.is_finite() || p.x < 0.0 || p.y < 0.0 {
+            return None;
+        }
+        let (x, y) = ((p.x / self.cell) as usize, (p.y / self.cell) as usize);
+        (x < self.width && y < self.height).then_some(y * self.width + x)
+    }
+
+    /// The centre of cell `i`.
+    pub fn centre(&self, i: usize) -> Vec2 {
+        let (x, y) = (i % self.width, i / self.width);
+        (Vec2::new(x as f32, y as f32) + 0.5) * self.cell
+    }
+
+    /// Whether nothing but walls stands between `a` and `b` (the cells
+    /// crossed by the segment are walked exactly; furniture does not block).
+    pub fn line_of_sight(&self, a: Vec2, b: Vec2) -> bool {
+        let (Some(_), Some(_)) = (self.index_of(a), self.index_of(b)) else {
+            return false;
+        };
+        let (pa, pb) = (a / self.cell, b / self.cell);
+        let (mut x, mut y) = (pa.x.floor() as i64, pa.y.floor() as i64);
+        let (tx, ty) = (pb.x.floor() as i64, pb.y.floor() as i64);
+        let d = pb - pa;
+        let (sx, sy) = (d.x.signum() as i64, d.y.signum() as i64);
+        let next = |p: f32, s: i64, c: i64| {
+            if s > 0 {
+                (c + 1) as f32 - p
+            } else {
+                p - c as f32
+            }
+        };
+        let (dx, dy) = (d.x.abs().max(1e-9), d.y.abs().max(1e-9));
+        let mut t_max_x = if d.x == 0.0 {
+            f32::INFINITY
+        } else {
+            next(pa.x, sx, x) / dx
+        };
+        let mut t_max_y = if d.y == 0.0 {
+            f32::INFINITY
+        } else {
+            next(pa.y, sy, y) / dy
+        };
+        let (t_dx, t_dy) = (1.0 / dx, 1.0 / dy);
+        let steps = (tx - x).abs() + (ty - y).abs();
+        for _ in 0..=steps {
+            if self.get(x as usize, y as usize) == Some(Cell::Wall) {
+                return false;
+            }
+            if x == tx && y == ty {
+                return true;
+            }
+            if t_max_x < t_max_y {
+                t_max_x += t_dx;
+                x += sx;
+            } else {
+                t_max_y += t_dy;
+                y += sy;
+            }
+            if x < 0 || y < 0 {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// Navigation data of a scenario: which cells the robot may enter, which
+/// it can reach from its start, and a shared cache of A* paths.
+#[derive(Clone, Debug)]
+pub(crate) struct Nav {
+    pub width: usize,
+    pub cell: f32,
+    /// Per cell: the robot may not enter it (wall, furniture, an object).
+    pub blocked: Vec<bool>,
+    /// Per cell: reachable from the start cell.
+    pub reachable: Vec<bool>,
+    cache: Arc<Mutex<PathCache>>,
+}
+
+#[derive(Debug, Default)]
+struct PathCache {
+    paths: HashMap<(u32, u32), Arc<[u32]>>,
+    nearest: HashMap<u32, u32>,
+}
+
+/// The cache holds at most this many paths; it is cleared when full.
+const CACHE_LIMIT: usize = 200_000;
+
+impl Nav {
+    /// Navigation over `grid` with `obstacles` (cells objects stand on) blocked,
+    /// reachability computed from `start`.
+    pub fn new(grid: &Grid, obstacles: &[usize], start: Option<usize>) -> Nav {
+        let mut blocked: Vec<bool> = grid.cells.iter().map(|c| *c != Cell::Free).collect();
+        for &o in obstacles {
+            if let Some(b) = blocked.get_mut(o) {
+                *b = true;
+            }
+        }
+        let mut nav = Nav {
+            width: grid.width,
+            cell: grid.cell,
+            reachable: vec![false; blocked.len()],
+            blocked,
+            cache: Arc::default(),
+        };
+        if let Some(s) = start {
+            nav.flood(s);
+        }
+        nav
+    }
+
+    fn flood(&mut self, start: usize) {
+        let mut stack = vec![start as u32];
+        self.reachable[start] = true;
+        while let Some(c) = stack.pop() {
+            for (n, _) in self.neighbours(c) {
+                if !self.reachable[n as usize] {
+                    self.reachable[n as usize] = true;
+                    stack.push(n);
+                }
+            }
+        }
+    }
+
+    /// 8-connected free neighbours of `c` with step costs in millimetres;
+    /// a diagonal step needs both orthogonal cells free (no corner cutting).
+    fn neighbours(&self, c: u32) -> std::iter::Take<std::array::IntoIter<(u32, u32), 8>> {
+        let mut out = [(0u32, 0u32); 8];
+        let mut n = 0;
+        let w = self.width as i64;
+        let h = (self.blocked.len() / self.width) as i64;
+        let (x, y) = (c as i64 % w, c as i64 / w);
+        let free = |x: i64, y: i64| {
+            x >= 0 && y >= 0 && x < w && y < h && !self.blocked[(y * w + x) as usize]
+        };
+        let ortho = (self.cell * 1000.0) as u32;
+        let diag = (self.cell * 1414.2136) as u32;
+        for (dx, dy) in [
+            (1, 0),
+            (-1, 0),
+            (0, 1),
+            (0, -1),
+            (1, 1),
+            (1, -1),
+            (-1, 1),
+            (-1, -1),
+        ] {
+            let (nx, ny) = (x + dx, y + dy);
+            if !free(nx, ny) {
+                continue;
+            }
+            if dx != 0 && dy != 0 && !(free(x + dx, y) && free(x, y + dy)) {
+                continue;
+            }
+            out[n] = (
+                (ny * w + nx) as u32,
+                if dx != 0 && dy != 0 { diag } else { ortho },
+            );
+            n += 1;
+        }
+        out.into_iter().take(n)
+    }
+
+    fn centre(&self, i: u32) -> Vec2 {
+        let w = self.width as u32;
+        (Vec2::new((i % w) as f32, (i / w) as f32) + 0.5) * self.cell
+    }
+
+    /// The reachable cell nearest to `p` (`p`'s own cell when reachable).
+    pub fn nearest_reachable(&self, p: Vec2, p_cell: Option<usize>) -> Option<u32> {
+        if let Some(c) = p_cell
+            && self.reachable[c]
+        {
+            return Some(c as u32);
+        }
+        let key = p_cell.map(|c| c as u32);
+        if let Some(k) = key
+            && let Some(&n) = self.lock().nearest.get(&k)
+        {
+            return Some(n);
+        }
+        let best = (0..self.reachable.len() as u32)
+            .filter(|&i| self.reachable[i as usize])
+            .min_by(|&a, &b| {
+                let (da, db) = (
+                    self.centre(a).distance_squared(p),
+                    self.centre(b).distance_squared(p),
+                );
+                da.total_cmp(&db).then(a.cmp(&b))
+            });
+        if let (Some(k), Some(n)) = (key, best) {
+            self.lock().nearest.insert(k, n);
+        }
+        best
+    }
+
+    /// The reachable cell nearest to `p` other than `p`'s own cell, for
+    /// approaching an object standing there.
+    pub fn nearest_beside(&self, p: Vec2, p_cell: Option<usize>) -> Option<u32> {
+        (0..self.reachable.len() as u32)
+            .filter(|&i| self.reachable[i as usize] && Some(i as usize) != p_cell)
+            .min_by(|&a, &b| {
+                let (da, db) = (
+                    self.centre(a).distance_squared(p),
+                    self.centre(b).distance_squared(p),
+                );
+                da.total_cmp(&db).then(a.cmp(&b))
+            })
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, PathCache> {
+        self.cache.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The cells of a shortest path from `from` to `to` (both included), or
+    /// `None` when `to` cannot be reached. Cached per (from, to).
+    pub fn path(&self, from: u32, to: u32) -> Option<Arc<[u32]>> {
+        if let Some(p) = self.lock().paths.get(&(from, to)) {
+            return Some(p.clone());
+        }
+        let (ortho, diag) = ((self.cell * 1000.0) as u32, (self.cell * 1414.2136) as u32);
+        let w = self.width as u32;
+        let (gx, gy) = (to % w, to / w);
+        let heuristic = move |&c: &u32| {
+            let (dx, dy) = ((c % w).abs_diff(gx), (c / w).abs_diff(gy));
+            let (lo, hi) = (dx.min(dy), dx.max(dy));
+            lo * diag + (hi - lo) * ortho
+        };
+        let (cells, _) = pathfinding::directed::astar::astar(
+            &from,
+            |&c| self.neighbours(c),
+            heuristic,
+            |&c| c == to,
+        )?;
+        let cells: Arc<[u32]> = cells.into();
+        let mut cache = self.lock();
+        if cache.paths.len() >= CACHE_LIMIT {
+            cache.paths.clear();
+        }
+        cache.paths.insert((from, to), cells.clone());
+        Some(cells)
+    }
+}

@@ -1,0 +1,318 @@
+//! Validation of scenario parts: what [`crate::Scenario::new`] refuses.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use ferret_lang::Domain;
+use ferret_lang::model::FeatureKind;
+
+use crate::map::{Cell, Nav};
+use crate::scenario::{
+    EngineSettings, Invalid, PRIMITIVES, Part, ScenarioErrorKind, ScenarioParts, Sensing,
+    SensorModel,
+};
+
+fn invalid(part: Part, kind: ScenarioErrorKind, message: impl Into<String>) -> Invalid {
+    Invalid {
+        part,
+        kind,
+        message: message.into(),
+    }
+}
+
+/// Adds the default sensing rule of every simple feature without one.
+pub(crate) fn fill_sensing(domain: &Domain, sensing: &mut BTreeMap<String, Sensing>) {
+    for f in &domain.features {
+        if matches!(f.kind, FeatureKind::Simple(_)) && !sensing.contains_key(&f.name) {
+            sensing.insert(f.name.clone(), Sensing::default_for(&f.name));
+        }
+    }
+}
+
+/// The first template action naming a primitive the simulator lacks.
+pub(crate) fn unknown_primitive(domain: &Domain) -> Option<(String, String)> {
+    domain.templates.iter().find_map(|t| {
+        t.actions
+            .iter()
+            .find(|a| !PRIMITIVES.contains(&a.name.as_str()))
+            .map(|a| (t.name.clone(), a.name.clone()))
+    })
+}
+
+/// The message for a template naming an unknown primitive.
+pub(crate) fn primitive_message(template: &str, primitive: &str) -> String {
+    format!(
+        "template `{template}` names robot primitive `{primitive}`, which the simulator does not implement (known: {})",
+        PRIMITIVES.join(", ")
+    )
+}
+
+/// Everything but reachability.
+pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
+    use ScenarioErrorKind as K;
+    if let Some((t, a)) = unknown_primitive(&p.domain) {
+        return Err(invalid(
+            Part::Whole,
+            K::UnknownPrimitive,
+            primitive_message(&t, &a),
+        ));
+    }
+    let cell = p.map.cell_size();
+    if !(cell.is_finite() && cell > 0.0) {
+        return Err(invalid(
+            Part::Whole,
+            K::OutOfRange,
+            format!("cell size {cell} must be a positive number of metres"),
+        ));
+    }
+    if p.map.is_empty() {
+        return Err(invalid(Part::Whole, K::Map, "the map is empty"));
+    }
+    check_robot(p)?;
+    check_objects(p)?;
+    for (i, s) in p.sectors.iter().enumerate() {
+        free_cell(p, s.at, Part::Sector(i), &format!("sector `{}`", s.name))?;
+    }
+    let mut names = BTreeSet::new();
+    for (i, s) in p.sectors.iter().enumerate() {
+        if !names.insert(s.name.as_str()) {
+            return Err(invalid(
+                Part::Sector(i),
+                K::Invalid,
+                format!("sector `{}` is declared twice", s.name),
+            ));
+        }
+    }
+    check_sensing(p)?;
+    check_sensors(&p.sensors)?;
+    check_engine(&p.engine)
+}
+
+fn check_robot(p: &ScenarioParts) -> Result<(), Invalid> {
+    use ScenarioErrorKind as K;
+    let r = &p.robot;
+    if !(r.speed.is_finite() && r.speed > 0.0) {
+        return Err(invalid(
+            Part::Start,
+            K::OutOfRange,
+            format!(
+                "robot speed {} must be a positive number of metres per second",
+                r.speed
+            ),
+        ));
+    }
+    if !r.heading.is_finite() {
+        return Err(invalid(
+            Part::Start,
+            K::OutOfRange,
+            "the robot's heading must be a finite angle",
+        ));
+    }
+    free_cell(p, r.start, Part::Start, "the robot's start")?;
+    if let Some(o) = p
+        .objects
+        .iter()
+        .find(|o| p.map.index_of(o.at) == p.map.index_of(r.start))
+    {
+        return Err(invalid(
+            Part::Start,
+            K::Placement,
+            format!("the robot's start is on the cell of object `{}`", o.id),
+        ));
+    }
+    Ok(())
+}
+
+fn check_objects(p: &ScenarioParts) -> Result<(), Invalid> {
+    use ScenarioErrorKind as K;
+    let mut ids = BTreeSet::new();
+    for (i, o) in p.objects.iter().enumerate() {
+        if o.id.is_empty() || o.class.is_empty() {
+            return Err(invalid(
+                Part::Object(i),
+                K::Invalid,
+                "an object needs a non-empty id and class",
+            ));
+        }
+        if !ids.insert(o.id.as_str()) {
+            return Err(invalid(
+                Part::Object(i),
+                K::Invalid,
+                format!("object `{}` is declared twice", o.id),
+            ));
+        }
+        if !(o.radius.is_finite() && o.radius > 0.0) {
+            return Err(invalid(
+                Part::Object(i),
+                K::OutOfRange,
+                format!(
+                    "object `{}` has radius {}: it must be positive",
+                    o.id, o.radius
+                ),
+            ));
+        }
+        if o.mark.is_some_and(|m| !m.is_finite()) {
+            return Err(invalid(
+                Part::Object(i),
+                K::OutOfRange,
+                format!("object `{}` has a mark direction that is not finite", o.id),
+            ));
+        }
+        free_cell(p, o.at, Part::Object(i), &format!("object `{}`", o.id))?;
+    }
+    Ok(())
+}
+
+fn free_cell(p: &ScenarioParts, at: glam::Vec2, part: Part, what: &str) -> Result<(), Invalid> {
+    use ScenarioErrorKind as K;
+    let Some(i) = p.map.index_of(at) else {
+        let size = p.map.size();
+        return Err(invalid(
+            part,
+            K::Placement,
+            format!(
+                "{what} at ({}, {}) is off the map (0..{} × 0..{} m)",
+                at.x, at.y, size.x, size.y
+            ),
+        ));
+    };
+    match p.map.cell(i) {
+        Cell::Free => Ok(()),
+        Cell::Wall => Err(invalid(
+            part,
+            K::Placement,
+            format!("{what} at ({}, {}) is inside a wall", at.x, at.y),
+        )),
+        Cell::Furniture => Err(invalid(
+            part,
+            K::Placement,
+            format!("{what} at ({}, {}) is inside furniture", at.x, at.y),
+        )),
+    }
+}
+
+fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
+    for (feature, _) in p.sensing.iter() {
+        let known = p
+            .domain
+            .feature_id(feature)
+            .is_some_and(|id| matches!(p.domain.feature(id).kind, FeatureKind::Simple(_)));
+        if !known {
+            return Err(invalid(
+                Part::Sensing(feature.clone()),
+                ScenarioErrorKind::Invalid,
+                format!(
+                    "sensing rule for `{feature}`, which is not a simple feature of the domain"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every probability in [0, 1], range, reach and angles sensible.
+pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
+    let c = &s.camera;
+    let probabilities: [(&'static str, f64); 7] = [
+        ("camera.detect-near", c.detect_near),
+        ("camera.detect-far", c.detect_far),
+        ("camera.misclassify", c.misclassify),
+        ("camera.mark-miss", c.mark_miss),
+        ("camera.mark-false-positive", c.mark_false_positive),
+        ("nose.accuracy", s.nose.accuracy),
+        ("nose.undecided", s.nose.undecided),
+    ];
+    for (name, p) in probabilities {
+        if !(0.0..=1.0).contains(&p) {
+            return Err(invalid(
+                Part::Sensor(name),
+                ScenarioErrorKind::OutOfRange,
+                format!("probability {name} = {p} is outside [0, 1]"),
+            ));
+        }
+    }
+    let lengths: [(&'static str, f32); 4] = [
+        ("camera.range", c.range),
+        ("camera.fov", c.fov),
+        ("camera.mark-window", c.mark_window),
+        ("nose.reach", s.nose.reach),
+    ];
+    for (name, v) in lengths {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(invalid(
+                Part::Sensor(name),
+                ScenarioErrorKind::OutOfRange,
+                format!("{name} = {v} must be positive"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Viewpoint radius positive, tries and decisions at least 1.
+pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
+    let bad = |m: String| Err(invalid(Part::Engine, ScenarioErrorKind::OutOfRange, m));
+    if !(e.viewpoint_radius.is_finite() && e.viewpoint_radius > 0.0) {
+        return bad(format!(
+            "viewpoint-radius = {} must be positive",
+            e.viewpoint_radius
+        ));
+    }
+    if e.max_undecided == 0 {
+        return bad("max-undecided must be at least 1".into());
+    }
+    if e.max_decisions == 0 {
+        return bad("max-decisions must be at least 1".into());
+    }
+    Ok(())
+}
+
+/// Every sector reachable from the start, and every object approachable.
+pub(crate) fn check_reachable(p: &ScenarioParts, nav: &Nav) -> Result<(), Invalid> {
+    use ScenarioErrorKind as K;
+    for (i, s) in p.sectors.iter().enumerate() {
+        let reachable = p.map.index_of(s.at).is_some_and(|c| nav.reachable[c]);
+        if !reachable {
+            return Err(invalid(
+                Part::Sector(i),
+                K::Unreachable,
+                format!(
+                    "sector `{}` cannot be reached from the robot's start",
+                    s.name
+                ),
+            ));
+        }
+    }
+    for (i, o) in p.objects.iter().enumerate() {
+        let Some(c) = p.map.index_of(o.at) else {
+            continue;
+        };
+        if !approachable(nav, c) {
+            return Err(invalid(
+                Part::Object(i),
+                K::Unreachable,
+                format!(
+                    "object `{}` cannot be approached: no cell next to it is reachable from the robot's start",
+                    o.id
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn approachable(nav: &Nav, c: usize) -> bool {
+    let w = nav.width as i64;
+    let h = (nav.reachable.len() / nav.width) as i64;
+    let (x, y) = (c as i64 % w, c as i64 / w);
+    (-1..=1).any(|dy| {
+        (-1..=1).any(|dx| {
+            let (nx, ny) = (x + dx, y + dy);
+            (dx, dy) != (0, 0)
+                && nx >= 0
+                && ny >= 0
+                && nx < w
+                && ny < h
+                && nav.reachable[(ny * w + nx) as usize]
+        })
+    })
+}
