@@ -207,17 +207,16 @@ impl World {
         }
     }
 
-    /// Where checking a fact takes the robot: its first location argument,
-    /// else its first object argument.
+    /// Where checking a fact takes the robot: its first location argument
+    /// with a known position, else its first object argument with one.
     pub fn fact_site(&self, fact: u32) -> Option<Vec2> {
-        let key = &self.facts[fact as usize].key;
-        let located = key
-            .args
-            .iter()
-            .find(|a| matches!(a, ArgKey::Location { .. }));
-        located
-            .or_else(|| key.args.iter().find(|a| self.arg_object(a).is_some()))
-            .and_then(|a| self.arg_position(a))
+        let args = &self.facts[fact as usize].key.args;
+        let located = |want_location: bool| {
+            args.iter()
+                .filter(|a| matches!(a, ArgKey::Location { .. }) == want_location)
+                .find_map(|a| self.arg_position(a))
+        };
+        located(true).or_else(|| located(false))
     }
 
     /// Makes sure object `o` has at least `count` observation locations
