@@ -96,6 +96,7 @@ struct CameraFile {
     detect_near: Option<Spanned<f64>>,
     detect_far: Option<Spanned<f64>>,
     misclassify: Option<Spanned<f64>>,
+    miss_object: Option<Spanned<f64>>,
     mark_window: Option<Spanned<f32>>,
     mark_miss: Option<Spanned<f64>>,
     mark_false_positive: Option<Spanned<f64>>,
@@ -434,6 +435,7 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioErr
         &c.misclassify,
         &mut m.camera.misclassify,
     )?;
+    prob("camera.miss-object", &c.miss_object, &mut m.camera.miss_object)?;
     prob("camera.mark-miss", &c.mark_miss, &mut m.camera.mark_miss)?;
     prob(
         "camera.mark-false-positive",

@@ -354,6 +354,9 @@ pub struct CameraModel {
     pub detect_near: f64,
     /// Probability of detecting a visible object at `range`; linear in between.
     pub detect_far: f64,
+    /// Probability that the vision system never detects an object in an
+    /// episode, wherever it is seen from (drawn once per object and episode).
+    pub miss_object: f64,
     /// Probability that a detected object's shape is reported as another
     /// shape (uniformly among the others in the scenario).
     pub misclassify: f64,
@@ -388,6 +391,7 @@ impl SensorModel {
                 fov: 120f32.to_radians(),
                 detect_near: 1.0,
                 detect_far: 1.0,
+                miss_object: 0.0,
                 misclassify: 0.0,
                 mark_window: 80f32.to_radians(),
                 mark_miss: 0.0,
@@ -413,6 +417,7 @@ impl SensorModel {
         m.camera.detect_near = PAPER_NOISE.detect_near;
         m.camera.detect_far = PAPER_NOISE.detect_far;
         m.camera.misclassify = PAPER_NOISE.misclassify;
+        m.camera.miss_object = PAPER_NOISE.miss_object;
         m.camera.mark_miss = PAPER_NOISE.mark_miss;
         m.camera.mark_false_positive = PAPER_NOISE.mark_false_positive;
         m.nose.accuracy = PAPER_NOISE.nose_accuracy;
@@ -437,6 +442,7 @@ struct NoiseFigures {
     detect_near: f64,
     detect_far: f64,
     misclassify: f64,
+    miss_object: f64,
     mark_miss: f64,
     mark_false_positive: f64,
     nose_accuracy: f64,
@@ -446,9 +452,10 @@ struct NoiseFigures {
 const PAPER_NOISE: NoiseFigures = NoiseFigures {
     detect_near: 0.9,
     detect_far: 0.3,
-    misclassify: 0.03,
-    mark_miss: 0.2,
-    mark_false_positive: 0.03,
+    misclassify: 0.02,
+    miss_object: 0.05,
+    mark_miss: 0.15,
+    mark_false_positive: 0.01,
     nose_accuracy: 0.9,
     nose_undecided: 0.1,
 };

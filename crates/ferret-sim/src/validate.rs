@@ -212,7 +212,8 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
 /// Every probability in [0, 1], range, reach and angles sensible.
 pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
     let c = &s.camera;
-    let probabilities: [(&'static str, f64); 7] = [
+    let probabilities: [(&'static str, f64); 8] = [
+        ("camera.miss-object", c.miss_object),
         ("camera.detect-near", c.detect_near),
         ("camera.detect-far", c.detect_far),
         ("camera.misclassify", c.misclassify),

@@ -70,6 +70,8 @@ pub struct World<'s> {
     action_cost: f64,
     record: bool,
     events: Vec<SimEvent>,
+    /// Objects the vision system will never detect in this episode.
+    undetectable: Vec<bool>,
     /// Line of sight through walls from cell centre to object: 0 unknown, 1 clear, 2 blocked.
     los: Vec<u8>,
 }
@@ -80,9 +82,17 @@ impl<'s> World<'s> {
     pub fn new(scenario: &'s Scenario, seed: u64, record: bool) -> World<'s> {
         let start = scenario.robot.start;
         let cell = scenario.map.index_of(start).map_or(0, |c| c as u32);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ WORLD_SEED_MIX);
+        let miss = scenario.sensors.camera.miss_object;
+        let undetectable = scenario
+            .objects
+            .iter()
+            .map(|_| rng.random::<f64>() < miss)
+            .collect();
         World {
             scenario,
-            rng: ChaCha8Rng::seed_from_u64(seed ^ WORLD_SEED_MIX),
+            rng,
+            undetectable,
             pos: start,
             cell,
             heading: scenario.robot.heading,
@@ -303,7 +313,7 @@ impl<'s> World<'s> {
     fn perceive(&mut self, view: View, out: &mut Vec<Percept>) {
         let mut robot_sent = false;
         for k in 0..self.scenario.objects.len() {
-            if self.first_seen[k].is_some() || !self.in_view(k, view) {
+            if self.first_seen[k].is_some() || self.undetectable[k] || !self.in_view(k, view) {
                 continue;
             }
             let o = &self.scenario.objects[k];

@@ -1,0 +1,55 @@
+//! The sweep that chose the `paper-noise` profile: success rate (found and
+//! correct) of the paper's engine over seeded generated gas-bottle scenarios.
+//!
+//! `cargo run --release -p ferret-sim --example calibrate [EPISODES]`
+
+use ferret_sim::{EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate, run_episode};
+
+fn rate(sensors: &SensorModel, episodes: u64) -> (f64, [u64; 4]) {
+    let config = GeneratorConfig {
+        sensors: sensors.clone(),
+        ..GeneratorConfig::default()
+    };
+    let mut counts = [0u64; 4]; // success, wrong object, failed, limit/refused
+    for seed in 0..episodes {
+        let s = generate(&config, seed);
+        let r = run_episode(&s, seed, &EpisodeOptions::fast());
+        let k = match r.outcome {
+            Outcome::Found { correct: true, .. } => 0,
+            Outcome::Found { correct: false, .. } => 1,
+            Outcome::Failed(_) => 2,
+            _ => 3,
+        };
+        counts[k] += 1;
+    }
+    (counts[0] as f64 / episodes as f64, counts)
+}
+
+fn main() {
+    let episodes: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(2000);
+    let (p, c) = rate(&SensorModel::perfect(), episodes);
+    println!("perfect: success {:.1}% {c:?}", 100.0 * p);
+    let (p, c) = rate(&SensorModel::paper_noise(), episodes);
+    println!("paper-noise: success {:.1}% {c:?}", 100.0 * p);
+    println!("sweep of the mark miss rate (other paper-noise figures fixed):");
+    for miss in [0.0, 0.1, 0.15, 0.2, 0.3, 0.4] {
+        let mut m = SensorModel::paper_noise();
+        m.camera.mark_miss = miss;
+        let (p, c) = rate(&m, episodes);
+        println!("  mark-miss {miss:.1}: success {:.1}% {c:?}", 100.0 * p);
+    }
+    println!("sweep of undetected objects (miss-object), other figures as in paper-noise:");
+    for miss in [0.0, 0.05, 0.1, 0.2] {
+        let mut m = SensorModel::paper_noise();
+        m.camera.miss_object = miss;
+        let (p, c) = rate(&m, episodes);
+        println!("  miss-object {miss:.2}: success {:.1}% {c:?}", 100.0 * p);
+    }
+    println!("sweep of false positives (mark-false-positive):");
+    for fp in [0.0, 0.01, 0.03, 0.05] {
+        let mut m = SensorModel::paper_noise();
+        m.camera.mark_false_positive = fp;
+        let (p, c) = rate(&m, episodes);
+        println!("  mark-false-positive {fp:.2}: success {:.1}% {c:?}", 100.0 * p);
+    }
+}
