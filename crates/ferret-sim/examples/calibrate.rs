@@ -26,7 +26,10 @@ fn rate(sensors: &SensorModel, episodes: u64) -> (f64, [u64; 4]) {
 }
 
 fn main() {
-    let episodes: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(2000);
+    let episodes: u64 = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(2000);
     let (p, c) = rate(&SensorModel::perfect(), episodes);
     println!("perfect: success {:.1}% {c:?}", 100.0 * p);
     let (p, c) = rate(&SensorModel::paper_noise(), episodes);
@@ -50,6 +53,9 @@ fn main() {
         let mut m = SensorModel::paper_noise();
         m.camera.mark_false_positive = fp;
         let (p, c) = rate(&m, episodes);
-        println!("  mark-false-positive {fp:.2}: success {:.1}% {c:?}", 100.0 * p);
+        println!(
+            "  mark-false-positive {fp:.2}: success {:.1}% {c:?}",
+            100.0 * p
+        );
     }
 }

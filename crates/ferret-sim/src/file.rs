@@ -435,7 +435,11 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioErr
         &c.misclassify,
         &mut m.camera.misclassify,
     )?;
-    prob("camera.miss-object", &c.miss_object, &mut m.camera.miss_object)?;
+    prob(
+        "camera.miss-object",
+        &c.miss_object,
+        &mut m.camera.miss_object,
+    )?;
     prob("camera.mark-miss", &c.mark_miss, &mut m.camera.mark_miss)?;
     prob(
         "camera.mark-false-positive",

@@ -98,22 +98,38 @@ pub fn generate(config: &GeneratorConfig, seed: u64) -> Scenario {
     crate::builtin("gas-bottles").expect("the embedded gas-bottles scenario loads (tested)")
 }
 
-fn attempt_layout(config: &GeneratorConfig, seed: u64, plain: bool, rng: &mut ChaCha8Rng) -> Option<Scenario> {
+fn attempt_layout(
+    config: &GeneratorConfig,
+    seed: u64,
+    plain: bool,
+    rng: &mut ChaCha8Rng,
+) -> Option<Scenario> {
     let domain = paper_domain()?;
     let query = domain.query("marked-gas-bottle")?.clone();
     let (w, h) = (config.width.clamp(16, 80), config.height.clamp(12, 80));
-    let cell = if config.cell.is_finite() { config.cell.clamp(0.2, 2.0) } else { 0.5 };
+    let cell = if config.cell.is_finite() {
+        config.cell.clamp(0.2, 2.0)
+    } else {
+        0.5
+    };
     let mut map = Grid::free(w, h, cell);
     border(&mut map);
     let partition = !plain && rng.random_bool(0.8);
-    let sectors_at = if partition { partition_wall(&mut map, rng) } else { vec![map.size() / 2.0] };
+    let sectors_at = if partition {
+        partition_wall(&mut map, rng)
+    } else {
+        vec![map.size() / 2.0]
+    };
     if !plain {
         stub_wall(&mut map, rng);
         furniture(&mut map, rng);
     }
     let clear = config.engine.viewpoint_radius + CLEAR_MARGIN;
     let start = random_free(&map, rng, &[], 1.0, 1.0)?;
-    let (lo, hi) = (config.min_candidates.clamp(1, 8), config.max_candidates.clamp(1, 8));
+    let (lo, hi) = (
+        config.min_candidates.clamp(1, 8),
+        config.max_candidates.clamp(1, 8),
+    );
     let candidates = rng.random_range(lo.min(hi)..=hi);
     let distractors = rng.random_range(0..=config.max_distractors.min(4));
     let mut taken = vec![start];
@@ -188,7 +204,10 @@ fn partition_wall(map: &mut Grid, rng: &mut ChaCha8Rng) -> Vec<Vec2> {
     }
     let c = map.cell_size();
     let mid = len as f32 * c / 2.0;
-    let (a, b) = (at as f32 * c / 2.0, (at as f32 + 1.0 + across as f32) * c / 2.0);
+    let (a, b) = (
+        at as f32 * c / 2.0,
+        (at as f32 + 1.0 + across as f32) * c / 2.0,
+    );
     if vertical {
         vec![Vec2::new(a, mid), Vec2::new(b, mid)]
     } else {
@@ -213,7 +232,10 @@ fn furniture(map: &mut Grid, rng: &mut ChaCha8Rng) {
     let (w, h) = (map.width(), map.height());
     for _ in 0..rng.random_range(1..=3) {
         let (fw, fh) = (rng.random_range(1..=3), rng.random_range(1..=3));
-        let (x0, y0) = (rng.random_range(2..w - 2 - fw), rng.random_range(2..h - 2 - fh));
+        let (x0, y0) = (
+            rng.random_range(2..w - 2 - fw),
+            rng.random_range(2..h - 2 - fh),
+        );
         for y in y0..y0 + fh {
             for x in x0..x0 + fw {
                 if map.get(x, y) == Some(Cell::Free) {
@@ -226,7 +248,13 @@ fn furniture(map: &mut Grid, rng: &mut ChaCha8Rng) {
 
 /// A random free cell centre with only free cells within `clear` metres
 /// and at least `spacing` from every point in `taken`.
-fn random_free(map: &Grid, rng: &mut ChaCha8Rng, taken: &[Vec2], clear: f32, spacing: f32) -> Option<Vec2> {
+fn random_free(
+    map: &Grid,
+    rng: &mut ChaCha8Rng,
+    taken: &[Vec2],
+    clear: f32,
+    spacing: f32,
+) -> Option<Vec2> {
     for _ in 0..200 {
         let i = rng.random_range(0..map.len());
         let p = map.centre(i);
@@ -285,8 +313,16 @@ fn sectors(map: &Grid, points: &[Vec2]) -> Vec<SectorSpec> {
         .filter_map(|(k, p)| {
             let best = (0..map.len())
                 .filter(|&i| map.cell(i) == Cell::Free)
-                .min_by(|&a, &b| map.centre(a).distance_squared(*p).total_cmp(&map.centre(b).distance_squared(*p)))?;
-            let name = if points.len() == 1 { "room" } else { names[k.min(1)] };
+                .min_by(|&a, &b| {
+                    map.centre(a)
+                        .distance_squared(*p)
+                        .total_cmp(&map.centre(b).distance_squared(*p))
+                })?;
+            let name = if points.len() == 1 {
+                "room"
+            } else {
+                names[k.min(1)]
+            };
             Some(SectorSpec {
                 name: name.to_owned(),
                 at: map.centre(best),

@@ -28,12 +28,37 @@ fn line_of_sight_table() {
         // (from, to, clear, why)
         (v(1.5, 1.5), v(7.5, 1.5), true, "open bottom row"),
         (v(1.5, 3.5), v(7.5, 3.5), false, "through the pillar"),
-        (v(1.5, 4.5), v(7.5, 4.5), false, "through the pillar, upper cell"),
+        (
+            v(1.5, 4.5),
+            v(7.5, 4.5),
+            false,
+            "through the pillar, upper cell",
+        ),
         (v(1.5, 5.5), v(7.5, 5.5), true, "above the pillar"),
-        (v(1.5, 2.5), v(7.5, 2.5), true, "over the furniture (low: does not block sight)"),
-        (v(2.5, 1.5), v(6.5, 5.5), false, "diagonal through the pillar"),
-        (v(1.5, 5.5), v(7.5, 5.2), true, "shallow diagonal passing above the pillar"),
-        (v(1.5, 5.5), v(7.5, 2.5), false, "steep diagonal crossing the pillar"),
+        (
+            v(1.5, 2.5),
+            v(7.5, 2.5),
+            true,
+            "over the furniture (low: does not block sight)",
+        ),
+        (
+            v(2.5, 1.5),
+            v(6.5, 5.5),
+            false,
+            "diagonal through the pillar",
+        ),
+        (
+            v(1.5, 5.5),
+            v(7.5, 5.2),
+            true,
+            "shallow diagonal passing above the pillar",
+        ),
+        (
+            v(1.5, 5.5),
+            v(7.5, 2.5),
+            false,
+            "steep diagonal crossing the pillar",
+        ),
         (v(1.5, 1.5), v(1.5, 1.5), true, "same point"),
         (v(1.5, 1.5), v(0.5, 1.5), false, "into the border wall"),
         (v(1.5, 1.5), v(20.0, 1.5), false, "off the map"),
@@ -53,7 +78,12 @@ fn mark_visibility_table() {
         (0.0, v(6.0, 5.0), true, "mark faces the viewer"),
         (0.0, v(4.0, 5.0), false, "mark on the far side"),
         (90.0, v(5.0, 7.0), true, "facing north, viewer north"),
-        (90.0, v(6.0, 6.0), true, "45 degrees off: inside the 60 degree window"),
+        (
+            90.0,
+            v(6.0, 6.0),
+            true,
+            "45 degrees off: inside the 60 degree window",
+        ),
         (90.0, v(6.0, 5.2), false, "about 79 degrees off: outside"),
         (350.0, v(6.0, 5.1), true, "window wraps around 0"),
         (180.0, v(5.0, 5.0), false, "viewer on the object"),
@@ -69,10 +99,38 @@ fn angles_and_occluding_discs() {
     assert!((angle_between(0.1, std::f32::consts::TAU - 0.1) - 0.2).abs() < 1e-5);
     assert!((angle_between(3.0, -3.0) - (std::f32::consts::TAU - 6.0)).abs() < 1e-5);
     let cases = [
-        (v(0.0, 0.0), v(4.0, 0.0), v(2.0, 0.1), 0.2, true, "disc across the segment"),
-        (v(0.0, 0.0), v(4.0, 0.0), v(2.0, 0.5), 0.2, false, "disc beside the segment"),
-        (v(0.0, 0.0), v(4.0, 0.0), v(5.0, 0.0), 0.5, false, "disc beyond the end"),
-        (v(0.0, 0.0), v(4.0, 0.0), v(-1.0, 0.0), 2.0, false, "disc behind the viewer"),
+        (
+            v(0.0, 0.0),
+            v(4.0, 0.0),
+            v(2.0, 0.1),
+            0.2,
+            true,
+            "disc across the segment",
+        ),
+        (
+            v(0.0, 0.0),
+            v(4.0, 0.0),
+            v(2.0, 0.5),
+            0.2,
+            false,
+            "disc beside the segment",
+        ),
+        (
+            v(0.0, 0.0),
+            v(4.0, 0.0),
+            v(5.0, 0.0),
+            0.5,
+            false,
+            "disc beyond the end",
+        ),
+        (
+            v(0.0, 0.0),
+            v(4.0, 0.0),
+            v(-1.0, 0.0),
+            2.0,
+            false,
+            "disc behind the viewer",
+        ),
     ];
     for (a, b, c, r, hit, why) in cases {
         assert_eq!(segment_hits_disc(a, b, c, r), hit, "{why}");

@@ -41,11 +41,18 @@ fn gas_bottles_reproduces_figure_3_story() {
         let TraceEvent::Perceived { new_candidates, .. } = first else {
             panic!("first engine event is the start's perception: {first:?}")
         };
-        let start: Vec<(&str, f64)> = new_candidates.iter().map(|c| (c.object.as_str(), c.p)).collect();
+        let start: Vec<(&str, f64)> = new_candidates
+            .iter()
+            .map(|c| (c.object.as_str(), c.p))
+            .collect();
         assert_eq!(start, [("gb-1", 0.875)], "seed {seed}");
         for id in ["gb-2", "gb-3"] {
             let o = r.objects.iter().find(|o| o.id == id).unwrap();
-            assert_eq!(o.perceived_at_decision, Some(1), "{id} is seen during the first check, seed {seed}");
+            assert_eq!(
+                o.perceived_at_decision,
+                Some(1),
+                "{id} is seen during the first check, seed {seed}"
+            );
             assert_eq!(o.perceived_at_observation, Some(0));
         }
         let detected_while_driving = r
@@ -53,8 +60,18 @@ fn gas_bottles_reproduces_figure_3_story() {
             .filter(|e| matches!(e, SimEvent::Detected { object, during: "driving", .. } if object != "gb-1" && object != "box-1"))
             .count();
         assert_eq!(detected_while_driving, 2, "seed {seed}");
-        assert!(r.observations >= 2 && r.observations <= 9, "seed {seed}: {}", r.observations);
-        assert_eq!(r.viewpoints.iter().find(|(o, _)| o == "gb-1").map(|(_, v)| v.len()), Some(3));
+        assert!(
+            r.observations >= 2 && r.observations <= 9,
+            "seed {seed}: {}",
+            r.observations
+        );
+        assert_eq!(
+            r.viewpoints
+                .iter()
+                .find(|(o, _)| o == "gb-1")
+                .map(|(_, v)| v.len()),
+            Some(3)
+        );
     }
 }
 
@@ -77,7 +94,10 @@ fn ethanol_smells_cups_first_and_finds_the_right_object() {
         assert!(last_cup < first_can, "seed {seed}: {smelled:?}");
         assert_eq!(&smelled[..2], ["cup-1", "cup-2"], "seed {seed}");
         let gc2 = r.objects.iter().find(|o| o.id == "gc-2").unwrap();
-        assert!(gc2.perceived_at_decision > Some(0), "gc-2 is hidden at first");
+        assert!(
+            gc2.perceived_at_decision > Some(0),
+            "gc-2 is hidden at first"
+        );
     }
 }
 
@@ -89,7 +109,10 @@ fn builtins_find_the_right_object_with_perfect_sensors() {
             let r = run(name, seed);
             assert!(r.success(), "{name} seed {seed}: {:?}", r.outcome);
             assert!(r.path_length > 0.0 && r.travel_time > 0.0 && r.action_cost > 0.0);
-            assert_eq!(r.trajectory.first(), Some(&builtin(name).unwrap().robot().start));
+            assert_eq!(
+                r.trajectory.first(),
+                Some(&builtin(name).unwrap().robot().start)
+            );
         }
     }
 }
@@ -121,7 +144,10 @@ fn fast_runs_record_nothing_and_agree_with_recorded_runs() {
         let fast = run_episode(&s, seed, &EpisodeOptions::fast());
         let full = run_episode(&s, seed, &EpisodeOptions::default());
         assert!(fast.events.is_empty());
-        assert_eq!((fast.outcome, fast.observations, fast.path_length), (full.outcome, full.observations, full.path_length));
+        assert_eq!(
+            (fast.outcome, fast.observations, fast.path_length),
+            (full.outcome, full.observations, full.path_length)
+        );
     }
 }
 
@@ -170,7 +196,10 @@ fn exploration_reaches_an_object_hidden_in_another_sector() {
         let explored = r.trace().any(|e| matches!(e, TraceEvent::Explored { .. }));
         assert!(explored);
         let from = o.perceived_from.unwrap();
-        assert!(from.x > 3.0, "seen at or through the door, not from the start: {from}");
+        assert!(
+            from.x > 3.0,
+            "seen at or through the door, not from the start: {from}"
+        );
     }
 }
 
@@ -181,10 +210,18 @@ fn perception_while_moving_adds_candidates() {
     let r = run("gas-bottles", 3);
     let mut events = r.trace();
     let first_check_perception = events.find_map(|e| match e {
-        TraceEvent::Perceived { step: 1, new_candidates, .. } => Some(new_candidates.clone()),
+        TraceEvent::Perceived {
+            step: 1,
+            new_candidates,
+            ..
+        } => Some(new_candidates.clone()),
         _ => None,
     });
-    let mut ids: Vec<String> = first_check_perception.unwrap().iter().map(|c| c.object.clone()).collect();
+    let mut ids: Vec<String> = first_check_perception
+        .unwrap()
+        .iter()
+        .map(|c| c.object.clone())
+        .collect();
     ids.sort();
     assert_eq!(ids, ["gb-2", "gb-3"]);
 }

@@ -1,0 +1,229 @@
+//! Bad scenarios are refused with file:line and the reason, never a panic.
+
+use ferret_sim::{ScenarioErrorKind as K, builtin_source, load};
+use proptest::prelude::*;
+
+const BASE: &str = r#"name = "t"
+query = "marked-gas-bottle"
+cell = 1.0
+map = """
+#######
+#.....#
+#.....#
+#######
+"""
+[robot]
+start = [1.5, 1.5]
+[[sector]]
+name = "room"
+at = [3.5, 1.5]
+[[object]]
+id = "gb-1"
+class = "gas-bottle"
+at = [4.5, 2.5]
+shape = "gas-bottle"
+mark = 0
+"#;
+
+#[test]
+fn the_base_scenario_loads() {
+    let s = load(BASE, "base.toml").expect("loads");
+    assert_eq!(s.answers(), ["gb-1"]);
+}
+
+#[test]
+fn bad_scenarios_are_refused_with_kind_line_and_reason() {
+    let domain_with_bad_template = BASE.replace(
+        "query = \"marked-gas-bottle\"",
+        "query = \"q\"\ndomain-source = \"\"\"\nfly(?o : object){ robot-actions: (fly-to(?o)) }\nfeature shape(?x : object) : {a, b} by fly(?x);\nquery q = find(object(?x)):(<shape(?x) = a>).\n\"\"\"",
+    );
+    let enclosed = BASE.replace(
+        "#######\n#.....#\n#.....#\n#######",
+        "#######\n#..#..#\n#..#..#\n#######",
+    );
+    let cases: Vec<(&str, String, K, usize, &str)> = vec![
+        (
+            "malformed TOML",
+            BASE.replace("name = \"t\"", "name = \"t"),
+            K::Toml,
+            1,
+            "",
+        ),
+        (
+            "unknown field",
+            BASE.replace("cell = 1.0", "cell = 1.0\ncolour = 3"),
+            K::Toml,
+            4,
+            "unknown field `colour`",
+        ),
+        (
+            "map row of the wrong width",
+            BASE.replace("#.....#\n#######", "#....#\n#######"),
+            K::Map,
+            7,
+            "map row 3 is 6 cells wide, the first row is 7",
+        ),
+        (
+            "unknown map character",
+            BASE.replace("#.....#\n#######", "#..?..#\n#######"),
+            K::Map,
+            7,
+            "unknown map character `?`",
+        ),
+        (
+            "object inside a wall",
+            BASE.replace("at = [4.5, 2.5]", "at = [6.5, 2.5]"),
+            K::Placement,
+            18,
+            "object `gb-1` at (6.5, 2.5) is inside a wall",
+        ),
+        (
+            "object off the map",
+            BASE.replace("at = [4.5, 2.5]", "at = [40.0, 2.5]"),
+            K::Placement,
+            18,
+            "is off the map",
+        ),
+        (
+            "start inside a wall",
+            BASE.replace("start = [1.5, 1.5]", "start = [0.5, 1.5]"),
+            K::Placement,
+            11,
+            "the robot's start at (0.5, 1.5) is inside a wall",
+        ),
+        (
+            "unreachable sector",
+            enclosed
+                .replace("at = [3.5, 1.5]", "at = [4.5, 1.5]")
+                .replace("at = [4.5, 2.5]", "at = [2.5, 2.5]"),
+            K::Unreachable,
+            14,
+            "sector `room` cannot be reached from the robot's start",
+        ),
+        (
+            "unreachable object",
+            enclosed.replace("at = [3.5, 1.5]", "at = [2.5, 1.5]"),
+            K::Unreachable,
+            18,
+            "object `gb-1` cannot be approached",
+        ),
+        (
+            "template naming an unknown primitive",
+            domain_with_bad_template,
+            K::UnknownPrimitive,
+            4,
+            "template `fly` names robot primitive `fly-to`, which the simulator does not implement",
+        ),
+        (
+            "probability above 1",
+            format!("{BASE}[sensors.camera]\nmark-miss = 1.5\n"),
+            K::OutOfRange,
+            22,
+            "probability camera.mark-miss = 1.5 is outside [0, 1]",
+        ),
+        (
+            "negative probability",
+            format!("{BASE}[sensors.nose]\naccuracy = -0.1\n"),
+            K::OutOfRange,
+            22,
+            "probability nose.accuracy = -0.1 is outside [0, 1]",
+        ),
+        (
+            "unknown profile",
+            format!("{BASE}[sensors]\nprofile = \"fuzzy\"\n"),
+            K::Invalid,
+            22,
+            "unknown sensor profile `fuzzy`",
+        ),
+        (
+            "unknown query",
+            BASE.replace("query = \"marked-gas-bottle\"", "query = \"nope\""),
+            K::Domain,
+            2,
+            "the domain has no query `nope`",
+        ),
+        (
+            "zero cell size",
+            BASE.replace("cell = 1.0", "cell = 0.0"),
+            K::OutOfRange,
+            3,
+            "cell size 0 must be a positive number of metres",
+        ),
+        (
+            "missing domain file",
+            BASE.replace("cell = 1.0", "cell = 1.0\ndomain = \"no-such.fer\""),
+            K::Domain,
+            4,
+            "cannot read domain",
+        ),
+        (
+            "duplicate object",
+            format!("{BASE}[[object]]\nid = \"gb-1\"\nclass = \"box\"\nat = [2.5, 2.5]\n"),
+            K::Invalid,
+            22,
+            "object `gb-1` is declared twice",
+        ),
+        (
+            "zero engine tries",
+            format!("{BASE}[engine]\nmax-undecided = 0\n"),
+            K::OutOfRange,
+            22,
+            "max-undecided = 0 must be between 1 and 100000",
+        ),
+    ];
+    for (what, text, kind, line, message) in cases {
+        let e = match load(&text, "bad.toml") {
+            Ok(_) => panic!("{what}: accepted"),
+            Err(e) => e,
+        };
+        assert_eq!(e.kind, kind, "{what}: {e}");
+        assert_eq!(e.line, line, "{what}: {e}");
+        assert_eq!(e.file, "bad.toml", "{what}");
+        assert!(
+            e.message.contains(message),
+            "{what}: `{}` lacks `{message}`",
+            e.message
+        );
+        assert!(
+            e.to_string().starts_with(&format!("bad.toml:{line}: ")),
+            "{what}: {e}"
+        );
+    }
+}
+
+fn mutate(text: &str, edits: &[(usize, u8, u8)]) -> String {
+    let mut bytes = text.as_bytes().to_vec();
+    for &(pos, op, b) in edits {
+        if bytes.is_empty() {
+            break;
+        }
+        let i = pos % bytes.len();
+        let c = b" .#x=[]\"\n0123456789-.,{}abcz"[b as usize % 28];
+        match op % 3 {
+            0 => bytes[i] = c,
+            1 => {
+                bytes.remove(i);
+            }
+            _ => bytes.insert(i, c),
+        }
+    }
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Random byte-level mutations of the embedded scenarios load or are
+    /// refused, never panic; errors always name a line within the file.
+    #[test]
+    fn loading_mutated_scenarios_never_panics(
+        which in 0usize..2,
+        edits in proptest::collection::vec((any::<usize>(), any::<u8>(), any::<u8>()), 1..6),
+    ) {
+        let name = ["gas-bottles", "ethanol"][which];
+        let text = mutate(builtin_source(name).unwrap(), &edits);
+        if let Err(e) = load(&text, "mutated.toml") {
+            prop_assert!(e.line <= text.lines().count() + 1, "{e}");
+        }
+    }
+}
