@@ -55,6 +55,10 @@ pub enum Outcome {
     Refused(String),
 }
 
+/// An object's observation locations as the engine names and places them
+/// ([`Engine::viewpoints`]).
+pub type Viewpoints = Vec<(String, Option<Vec2>)>;
+
 /// When an object was first perceived.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectRecord {
@@ -97,7 +101,7 @@ pub struct EpisodeReport {
     /// Every object of the scenario, in scenario order.
     pub objects: Vec<ObjectRecord>,
     /// The observation locations the engine used, per perceived object.
-    pub viewpoints: Vec<(String, Vec<(String, Option<Vec2>)>)>,
+    pub viewpoints: Vec<(String, Viewpoints)>,
     /// The engine's trace and the simulator's events, interleaved in order
     /// (empty unless [`EpisodeOptions::record`]).
     pub events: Vec<LogEvent>,

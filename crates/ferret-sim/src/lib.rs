@@ -42,7 +42,9 @@ mod validate;
 mod world;
 
 pub use builtin::{builtin, builtin_names, builtin_source};
-pub use episode::{EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, drive, run_episode};
+pub use episode::{
+    EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, Viewpoints, drive, run_episode,
+};
 pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, PAPER_DOMAIN, load, load_file};
 pub use generate::{GeneratorConfig, generate};
