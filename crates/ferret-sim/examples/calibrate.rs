@@ -39,7 +39,7 @@ fn main() {
         let mut m = SensorModel::paper_noise();
         m.camera.mark_miss = miss;
         let (p, c) = rate(&m, episodes);
-        println!("  mark-miss {miss:.1}: success {:.1}% {c:?}", 100.0 * p);
+        println!("  mark-miss {miss:.2}: success {:.1}% {c:?}", 100.0 * p);
     }
     println!("sweep of undetected objects (miss-object), other figures as in paper-noise:");
     for miss in [0.0, 0.05, 0.1, 0.2] {
