@@ -5,6 +5,9 @@
 
 mod check;
 mod explain;
+mod figures;
+mod narrate;
+mod run;
 
 use std::process::ExitCode;
 
@@ -33,6 +36,8 @@ enum Command {
     /// Explain a domain: its templates, features, priors and queries, and how
     /// the engine instantiates each query for an example object.
     Explain(explain::Args),
+    /// Run one simulated search, narrated; write its trace, chart and map.
+    Run(run::Args),
 }
 
 fn main() -> ExitCode {
@@ -40,9 +45,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Check(args)) => check::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Explain(args)) => explain::run(&args, &mut std::io::stdout().lock()),
-        // The main job, until the simulator exists: check and explain the
-        // bundled paper domain.
-        None => explain::run(&explain::Args::default(), &mut std::io::stdout().lock()),
+        Some(Command::Run(args)) => run::run(&args, &mut std::io::stdout().lock()),
+        // The main job: the paper's first experiment, simulated.
+        None => run::run(&run::Args::default(), &mut std::io::stdout().lock()),
     };
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,

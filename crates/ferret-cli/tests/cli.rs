@@ -88,8 +88,8 @@ fn missing_file_is_an_error_exit_2() {
 }
 
 #[test]
-fn no_arguments_explains_the_bundled_paper_domain() {
-    let o = ferret(&[]);
+fn explain_without_a_file_explains_the_bundled_paper_domain() {
+    let o = ferret(&["explain"]);
     assert_eq!(o.status.code(), Some(0));
     let out = stdout(&o);
     assert!(
@@ -109,6 +109,27 @@ fn no_arguments_explains_the_bundled_paper_domain() {
     }
     // Example 2's arithmetic for an object with 3 locations: 1 - (1/2)^3.
     assert!(out.contains("P(c) = 0.8750"), "{out}");
+}
+
+/// `cargo run --release` with no arguments: the gas-bottles demo, written
+/// to ./ferret-out.
+#[test]
+fn no_arguments_runs_the_gas_bottles_demo() {
+    let cwd = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("no-args");
+    let _ = std::fs::remove_dir_all(&cwd);
+    std::fs::create_dir_all(&cwd).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_ferret"))
+        .current_dir(&cwd)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout(&o).starts_with("gas-bottles: "), "{}", stdout(&o));
+    assert!(cwd.join("ferret-out/trace.jsonl").exists());
 }
 
 #[test]

@@ -1,0 +1,188 @@
+//! A narrated trace a person can follow, written from an episode's log.
+
+use std::fmt::Write as _;
+
+use ferret_core::TraceEvent;
+use ferret_core::trace::{CandidateRecord, DecisionRecord};
+use ferret_sim::{LogEvent, SimEvent};
+
+/// The whole narration, one line per event worth telling.
+pub fn narrate(events: &[LogEvent]) -> String {
+    let mut out = String::new();
+    for e in events {
+        match e {
+            LogEvent::Sim(s) => sim(&mut out, s),
+            LogEvent::Engine(t) => engine(&mut out, t),
+        }
+    }
+    out
+}
+
+fn xy(p: [f32; 2]) -> String {
+    format!("({:.1}, {:.1})", p[0], p[1])
+}
+
+fn sim(out: &mut String, e: &SimEvent) {
+    let _ = match e {
+        SimEvent::Start {
+            at,
+            heading,
+            sectors,
+        } => writeln!(
+            out,
+            "The robot starts at {} facing {heading:.0}°; map sectors: {}.",
+            xy(*at),
+            if sectors.is_empty() {
+                "none".to_owned()
+            } else {
+                sectors.join(", ")
+            }
+        ),
+        SimEvent::Executed { primitive, .. } => writeln!(out, "    robot: {primitive}"),
+        SimEvent::Moved {
+            to, length, time, ..
+        } => {
+            writeln!(
+                out,
+                "    robot: drove {length:.1} m in {time:.1} s to {}",
+                xy(*to)
+            )
+        }
+        SimEvent::Detected {
+            object,
+            class,
+            at,
+            distance,
+            during,
+            properties,
+            ..
+        } => {
+            let props: Vec<String> = properties
+                .iter()
+                .map(|(f, v)| format!("{f} = {v}"))
+                .collect();
+            let props = if props.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", props.join(", "))
+            };
+            writeln!(
+                out,
+                "    perceived {object}, a {class}{props}, at {}, {distance:.1} m away while {during}",
+                xy(*at)
+            )
+        }
+        SimEvent::Reading {
+            feature,
+            args,
+            value,
+            why,
+            ..
+        } => writeln!(
+            out,
+            "    sensor: {feature}({}) = {} ({why})",
+            args.join(", "),
+            value.as_deref().unwrap_or("undetermined")
+        ),
+    };
+}
+
+fn candidates(cs: &[CandidateRecord]) -> String {
+    let live: Vec<String> = cs
+        .iter()
+        .filter(|c| !c.truth.is_decided())
+        .map(|c| format!("{} {:.3}", c.object, c.p))
+        .collect();
+    if live.is_empty() {
+        "none".to_owned()
+    } else {
+        live.join(", ")
+    }
+}
+
+fn engine(out: &mut String, e: &TraceEvent) {
+    let _ = match e {
+        TraceEvent::Perceived {
+            new_candidates,
+            decided,
+            ..
+        } => {
+            for c in new_candidates {
+                let _ = match c.truth {
+                    ferret_core::Truth::Undecided => {
+                        writeln!(out, "  new candidate {}: P = {:.3}", c.object, c.p)
+                    }
+                    ferret_core::Truth::True => writeln!(out, "  {} matches completely", c.object),
+                    ferret_core::Truth::False => writeln!(out, "  {} does not match", c.object),
+                };
+            }
+            for c in decided
+                .iter()
+                .filter(|d| !new_candidates.iter().any(|n| n.object == d.object))
+            {
+                let now = if c.truth == ferret_core::Truth::True {
+                    "a complete match"
+                } else {
+                    "eliminated"
+                };
+                let _ = writeln!(out, "  {} is now {now}", c.object);
+            }
+            Ok(())
+        }
+        TraceEvent::Decided {
+            step,
+            observation,
+            candidates: cs,
+            decision,
+            reason,
+        } => match decision {
+            DecisionRecord::Check {
+                candidate, path, ..
+            } => writeln!(
+                out,
+                "\nDecision {step} (after {observation} observations). Candidates: {}.\n  Check {candidate}: {}\n  why: {reason}",
+                candidates(cs),
+                path.join(" > ")
+            ),
+            DecisionRecord::Explore { sector, .. } => writeln!(
+                out,
+                "\nDecision {step}: no candidate left to check; explore sector {sector}.\n  why: {reason}"
+            ),
+            DecisionRecord::Found { object } => writeln!(
+                out,
+                "\nDecision {step} (after {observation} observations): {object} is the answer. Candidates: {}.",
+                candidates(cs)
+            ),
+            DecisionRecord::Failed { reason: r } => {
+                writeln!(
+                    out,
+                    "\nDecision {step}: the search failed ({r}).\n  why: {reason}"
+                )
+            }
+        },
+        TraceEvent::Checked {
+            observation,
+            leaf,
+            result,
+            folded,
+            candidate,
+            p,
+            ..
+        } => {
+            let folds: Vec<String> = folded
+                .iter()
+                .map(|f| format!("{} is {}", f.feature, f.truth))
+                .collect();
+            let folds = if folds.is_empty() {
+                String::new()
+            } else {
+                format!("; by Table 1 {}", folds.join(", "))
+            };
+            writeln!(
+                out,
+                "  observation {observation}: {leaf} is {result}{folds}; P({candidate}) = {p:.3}"
+            )
+        }
+        TraceEvent::Explored { sector, .. } => writeln!(out, "  sector {sector} explored"),
+    };
+}

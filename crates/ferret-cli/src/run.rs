@@ -1,0 +1,164 @@
+//! `ferret run [SCENARIO] [--seed N] [--out DIR]`: one simulated search,
+//! narrated, with its trace, chart and map written to a directory.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use ferret_core::{Nearest, Probability, Strategy};
+use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, World};
+
+use crate::Outcome as Exit;
+use crate::figures::{map_view, probability_chart};
+use crate::narrate::narrate;
+
+/// The scenario `ferret run` runs when none is named.
+pub const DEFAULT_SCENARIO: &str = "gas-bottles";
+/// The seed it uses when none is given; with it the demo unfolds as the
+/// paper's Figure 3 run (gb-2 is picked at the first tie).
+pub const DEFAULT_SEED: u64 = 2;
+
+/// Arguments of `ferret run`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// A built-in scenario (`gas-bottles`, `ethanol`) or a scenario TOML file.
+    #[arg(default_value = DEFAULT_SCENARIO)]
+    scenario: String,
+    /// The seed of the engine's tie-breaks and of the simulated sensors' noise.
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+    /// Where to write trace.jsonl, chart.svg/png and map.svg/png.
+    #[arg(long, default_value = "ferret-out")]
+    out: PathBuf,
+    /// The selection criterion: `paper` (the paper's probability criterion) or `nearest`.
+    #[arg(long, default_value = "paper")]
+    strategy: String,
+    /// Print only the summary, not the narration.
+    #[arg(long)]
+    quiet: bool,
+}
+
+impl Default for Args {
+    fn default() -> Args {
+        Args {
+            scenario: DEFAULT_SCENARIO.to_owned(),
+            seed: DEFAULT_SEED,
+            out: PathBuf::from("ferret-out"),
+            strategy: "paper".to_owned(),
+            quiet: false,
+        }
+    }
+}
+
+/// The strategy called `name`.
+pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
+    Ok(match name {
+        "paper" => Box::new(Probability),
+        "nearest" => Box::new(Nearest),
+        other => bail!("unknown strategy `{other}`; known: paper, nearest"),
+    })
+}
+
+/// A built-in scenario by name, or a scenario file.
+pub fn scenario(name: &str) -> Result<Scenario> {
+    if let Some(s) = ferret_sim::builtin(name) {
+        return Ok(s);
+    }
+    let path = Path::new(name);
+    if !path.exists() {
+        bail!(
+            "no built-in scenario `{name}` (built-in: {}) and no such file",
+            ferret_sim::builtin_names().join(", ")
+        );
+    }
+    Ok(ferret_sim::load_file(path)?)
+}
+
+/// Runs the command, narrating to `out`.
+pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
+    let scenario = scenario(&args.scenario)?;
+    let strategy = strategy(&args.strategy)?;
+    let options = EpisodeOptions::default();
+    let mut engine = scenario
+        .engine_builder(args.seed, true)
+        .boxed_strategy(strategy)
+        .try_build()
+        .context("the scenario's query does not fit its domain")?;
+    let mut world = World::new(&scenario, args.seed, true);
+    let report = ferret_sim::drive(&mut engine, &mut world, args.seed, &options);
+
+    writeln!(out, "{}: {}", scenario.name(), scenario.description())?;
+    writeln!(out, "query: {}", query_text(&scenario))?;
+    if !args.quiet {
+        write!(out, "\n{}", narrate(&report.events))?;
+    }
+    summary(&scenario, &report, out)?;
+    write_outputs(&scenario, &report, &args.out)?;
+    writeln!(
+        out,
+        "wrote {}/{{trace.jsonl, chart.svg, chart.png, map.svg, map.png}}",
+        args.out.display()
+    )?;
+    Ok(Exit::Clean)
+}
+
+fn query_text(scenario: &Scenario) -> String {
+    let q = scenario.query();
+    format!(
+        "{} ({})",
+        q.name,
+        scenario.domain().name.as_deref().unwrap_or("domain")
+    )
+}
+
+fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) -> Result<()> {
+    let verdict = match &report.outcome {
+        Outcome::Found {
+            object,
+            correct: true,
+        } => format!("found {object}, which is right"),
+        Outcome::Found {
+            object,
+            correct: false,
+        } => {
+            format!(
+                "answered {object}, which is WRONG (the answer: {})",
+                scenario.answers().join(", ")
+            )
+        }
+        Outcome::Failed(f) => format!("failed ({f:?})"),
+        Outcome::DecisionLimit => "stopped at the decision limit".to_owned(),
+        Outcome::Refused(m) => format!("stopped: the engine refused a report: {m}"),
+    };
+    writeln!(
+        out,
+        "\nResult: {verdict}. {} observations, {} explorations, {:.1} m driven, cost {:.1} s.",
+        report.observations,
+        report.explorations,
+        report.path_length,
+        report.total_cost()
+    )?;
+    Ok(())
+}
+
+fn write_outputs(scenario: &Scenario, report: &EpisodeReport, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
+    };
+    write("trace.jsonl", report.to_json_lines().as_bytes())?;
+    let chart = probability_chart(scenario, report);
+    write(
+        "chart.svg",
+        chart.svg().context("drawing the chart")?.as_bytes(),
+    )?;
+    write(
+        "chart.png",
+        &chart.png(900, 560).context("drawing the chart")?,
+    )?;
+    let map = map_view(scenario, report);
+    write("map.svg", map.svg().context("drawing the map")?.as_bytes())?;
+    write("map.png", &map.png(900, 700).context("drawing the map")?)?;
+    Ok(())
+}

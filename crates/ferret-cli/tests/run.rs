@@ -1,0 +1,134 @@
+//! `ferret run`: the narrated demo and the files it writes.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn ferret(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ferret"))
+        .args(args)
+        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .output()
+        .expect("ferret runs")
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The default run is the paper's first experiment: gb-1 alone at first,
+/// gb-2 and gb-3 perceived on the way, gb-2 picked at random, gb-3 found at
+/// the fifth observation.
+#[test]
+fn default_run_tells_the_story_of_figure_3() {
+    let dir = out_dir("default");
+    let o = ferret(&["run", "--out", dir.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = stdout(&o);
+    let checks: Vec<&str> = out
+        .lines()
+        .filter_map(|l| l.strip_prefix("  Check "))
+        .map(|l| l.split(':').next().unwrap())
+        .collect();
+    assert_eq!(checks, ["gb-1", "gb-2", "gb-3", "gb-1", "gb-3"], "{out}");
+    assert!(out.contains("new candidate gb-1: P = 0.875"), "{out}");
+    assert!(
+        out.contains("Result: found gb-3, which is right. 5 observations"),
+        "{out}"
+    );
+    // gb-2 and gb-3 are perceived while driving to gb-1's first location.
+    let first_drive = out.find("robot: move-to(gb-1/").unwrap();
+    let seen = out.find("perceived gb-2").unwrap();
+    assert!(
+        seen > first_drive && seen < out.find("observation 1:").unwrap(),
+        "{out}"
+    );
+}
+
+#[test]
+fn run_writes_trace_chart_and_map() {
+    let dir = out_dir("files");
+    let o = ferret(&[
+        "run",
+        "ethanol",
+        "--seed",
+        "3",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for name in ["chart.png", "map.png"] {
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+    }
+    for name in ["chart.svg", "map.svg"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(text.starts_with("<svg"), "{name}");
+    }
+    let trace = std::fs::read_to_string(dir.join("trace.jsonl")).unwrap();
+    for line in trace.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).expect("every line is JSON");
+        assert!(v["event"].is_string(), "{line}");
+    }
+    assert!(trace.lines().any(|l| l.contains(r#""kind":"found""#)));
+}
+
+#[test]
+fn the_same_seed_gives_a_byte_identical_trace() {
+    let (a, b, c) = (out_dir("same-a"), out_dir("same-b"), out_dir("other"));
+    for (dir, seed) in [(&a, "5"), (&b, "5"), (&c, "6")] {
+        let o = ferret(&[
+            "run",
+            "--quiet",
+            "--seed",
+            seed,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0));
+    }
+    let read = |d: &PathBuf| std::fs::read(d.join("trace.jsonl")).unwrap();
+    assert_eq!(read(&a), read(&b));
+    assert_ne!(read(&a), read(&c), "the seed matters");
+}
+
+#[test]
+fn unknown_scenario_and_strategy_are_errors() {
+    let o = ferret(&[
+        "run",
+        "no-such-scenario",
+        "--out",
+        out_dir("x").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no built-in scenario `no-such-scenario` (built-in: "),
+        "{err}"
+    );
+    let o = ferret(&[
+        "run",
+        "--strategy",
+        "magic",
+        "--out",
+        out_dir("y").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown strategy `magic`"));
+}
