@@ -1,0 +1,142 @@
+//! Exact policy evaluation: the programme of [`crate::Optimum`] with the
+//! policy's choice in place of the minimum. No sampling.
+
+use crate::dp::{Memo, SolveOptions};
+use crate::error::{SolveError, SolveErrorKind};
+use crate::instance::{Instance, TestId};
+use crate::state::{State, resolve};
+
+/// The exact expected cost of a policy, and how many states it reached.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The expected cost.
+    pub cost: f64,
+    /// The number of distinct canonical states (memoised evaluation) or
+    /// policy calls (tree evaluation) it took.
+    pub states: usize,
+}
+
+/// The exact expected cost of `policy` from the initial state.
+///
+/// Memoised on the canonical state (resolved mask, position): the policy
+/// is called once per canonical state, with the canonical [`State`], so
+/// it must be deterministic and depend only on what the canonical state
+/// shows (the residual formula, the position). Every policy of
+/// [`crate::policy`] does. Otherwise use [`evaluate_tree`].
+///
+/// Fails when the policy chooses a test that is not relevant
+/// ([`SolveErrorKind::InvalidChoice`]).
+pub fn evaluate(
+    inst: &Instance,
+    policy: &mut dyn FnMut(&State<'_>) -> TestId,
+) -> Result<f64, SolveError> {
+    evaluate_with(inst, SolveOptions::default(), policy).map(|e| e.cost)
+}
+
+/// [`evaluate`] within limits, also counting the states reached.
+pub fn evaluate_with(
+    inst: &Instance,
+    opts: SolveOptions,
+    policy: &mut dyn FnMut(&State<'_>) -> TestId,
+) -> Result<Evaluation, SolveError> {
+    let mut e = Memoised {
+        inst,
+        memo: Memo::new(inst, false, opts),
+        policy,
+    };
+    let s = State::initial(inst);
+    let cost = e.v(s.key().0, s.key().1)?;
+    Ok(Evaluation {
+        cost,
+        states: e.memo.len(),
+    })
+}
+
+struct Memoised<'a, 'p> {
+    inst: &'a Instance,
+    memo: Memo,
+    policy: &'p mut dyn FnMut(&State<'_>) -> TestId,
+}
+
+impl Memoised<'_, '_> {
+    fn v(&mut self, r: u64, pos: u32) -> Result<f64, SolveError> {
+        let inst = self.inst;
+        if r == inst.full() {
+            return Ok(0.0);
+        }
+        if let Some(v) = self.memo.get((r, pos)) {
+            return Ok(v);
+        }
+        let state = State::from_canonical(inst, r, pos);
+        let f = (self.policy)(&state);
+        check_choice(&state, f)?;
+        let t = inst.test(f);
+        let next = inst.moves_to[f.index()].unwrap_or(pos);
+        let mut q = state.step_cost(f);
+        if t.p() > 0.0 {
+            q += t.p() * self.v(resolve(inst, r, f, true), next)?;
+        }
+        if t.p() < 1.0 {
+            q += (1.0 - t.p()) * self.v(resolve(inst, r, f, false), next)?;
+        }
+        self.memo.insert((r, pos), q, inst)?;
+        Ok(q)
+    }
+}
+
+fn check_choice(state: &State<'_>, f: TestId) -> Result<(), SolveError> {
+    let inst = state.instance();
+    if f.index() >= inst.tests().len() {
+        return Err(SolveError::new(
+            SolveErrorKind::InvalidChoice,
+            format!("the policy chose test #{}, which does not exist", f.index()),
+        ));
+    }
+    if !state.is_relevant(f) {
+        return Err(SolveError::new(
+            SolveErrorKind::InvalidChoice,
+            format!(
+                "the policy chose test `{}`, which is already known or can no longer matter",
+                inst.test(f).name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The exact expected cost of `policy`, walking its whole decision tree
+/// with the actual σ (no memoisation, no canonical form): for policies
+/// whose choice depends on more than the canonical state. At most 2^N
+/// leaves; the policy is called in depth-first order, the 1-branch first.
+pub fn evaluate_tree(
+    inst: &Instance,
+    policy: &mut dyn FnMut(&State<'_>) -> TestId,
+) -> Result<Evaluation, SolveError> {
+    fn go(
+        state: &State<'_>,
+        policy: &mut dyn FnMut(&State<'_>) -> TestId,
+        calls: &mut usize,
+    ) -> Result<f64, SolveError> {
+        if state.is_terminal() {
+            return Ok(0.0);
+        }
+        *calls += 1;
+        let f = policy(state);
+        check_choice(state, f)?;
+        let p = state.instance().test(f).p();
+        let mut q = state.step_cost(f);
+        if p > 0.0 {
+            q += p * go(&state.after(f, true), policy, calls)?;
+        }
+        if p < 1.0 {
+            q += (1.0 - p) * go(&state.after(f, false), policy, calls)?;
+        }
+        Ok(q)
+    }
+    let mut calls = 0;
+    let cost = go(&State::initial(inst), policy, &mut calls)?;
+    Ok(Evaluation {
+        cost,
+        states: calls,
+    })
+}

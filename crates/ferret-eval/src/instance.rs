@@ -1,0 +1,513 @@
+//! The validated instance: tests, candidates and their feature trees,
+//! flattened into an arena, plus the travel geometry the solver needs.
+
+use std::collections::HashMap;
+
+use crate::error::{InstanceError, InstanceErrorKind as K};
+use crate::wire::{CandidateJson, FeatureJson, InstanceJson, Point, TestJson, TestsJson};
+
+/// A test, by its index in declaration order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct TestId(pub(crate) u32);
+
+impl TestId {
+    /// Its index in declaration order (`0..instance.tests().len()`).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A node of the formula arena ([`Instance::node`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct NodeId(pub(crate) u32);
+
+impl NodeId {
+    /// Its index in the arena (`0..instance.nodes().len()`; 0 is the root).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A validated test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Test {
+    name: String,
+    p: f64,
+    cost: f64,
+    at: Option<Point>,
+}
+
+impl Test {
+    /// Its name, as declared.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The probability that it comes out true, in `[0, 1]`.
+    pub fn p(&self) -> f64 {
+        self.p
+    }
+    /// Its cost (travel excluded), finite and non-negative.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+    /// Where it is performed, if anywhere in particular.
+    pub fn at(&self) -> Option<Point> {
+        self.at
+    }
+}
+
+/// What a formula node is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NodeKind {
+    /// A leaf: one test.
+    Test(TestId),
+    /// A conjunction of its children (at least two after flattening).
+    And,
+    /// A disjunction of its children. The root is the disjunction of the
+    /// candidates.
+    Or,
+}
+
+/// A node of the formula: the root (an OR over the candidates' roots),
+/// a junction, or a leaf.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    pub(crate) kind: NodeKind,
+    pub(crate) parent: Option<NodeId>,
+    pub(crate) children: Vec<NodeId>,
+    pub(crate) mask: u64,
+}
+
+impl Node {
+    /// What it is.
+    pub fn kind(&self) -> NodeKind {
+        self.kind
+    }
+    /// Its parent (`None` for the root).
+    pub fn parent(&self) -> Option<NodeId> {
+        self.parent
+    }
+    /// Its children in declaration order (none for a leaf).
+    pub fn children(&self) -> &[NodeId] {
+        &self.children
+    }
+    /// The tests under it, as a bit mask (bit `i` is test `i`).
+    pub fn tests_mask(&self) -> u64 {
+        self.mask
+    }
+}
+
+/// A candidate: a name and the root of its (flattened) feature tree.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    name: String,
+    root: NodeId,
+}
+
+impl Candidate {
+    /// Its name, as declared.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The root node of its feature tree.
+    pub fn root(&self) -> NodeId {
+        self.root
+    }
+}
+
+/// A validated instance: independent, perfect Bernoulli tests; candidates
+/// whose feature trees are read-once AND/OR formulas over them; and, when
+/// `start` is given, the plane in which the robot travels.
+///
+/// Nested junctions of the same type are flattened (`and(and(a, b), c)` is
+/// `and(a, b, c)`) and junctions with one child are replaced by it; order
+/// is preserved everywhere, since ties go to the first declared.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    start: Option<Point>,
+    tests: Vec<Test>,
+    candidates: Vec<Candidate>,
+    nodes: Vec<Node>,
+    leaf: Vec<Option<NodeId>>,
+    /// Mask of the tests some candidate uses.
+    pub(crate) used: u64,
+    /// Positions of the robot: 0 is `start`, then each located test in
+    /// declaration order. Without `start`, one dummy position.
+    pub(crate) positions: usize,
+    /// The position performing test `i` leaves the robot at (`None`: it stays).
+    pub(crate) moves_to: Vec<Option<u32>>,
+    /// `dist[pos * n + i]`: travel from position `pos` to test `i`'s `at`.
+    pub(crate) dist: Vec<f64>,
+    points: Vec<Point>,
+}
+
+/// Normalised feature tree during validation.
+enum Norm {
+    Leaf(usize),
+    And(Vec<Norm>),
+    Or(Vec<Norm>),
+}
+
+impl Instance {
+    /// The most tests an instance may have: the solver represents
+    /// assignments as 64-bit masks. (What fits in memory is less: see
+    /// [`crate::SolveOptions`].)
+    pub const MAX_TESTS: usize = 64;
+
+    /// Parses and validates an instance from JSON.
+    pub fn from_json(json: &str) -> Result<Instance, InstanceError> {
+        let wire: InstanceJson =
+            serde_json::from_str(json).map_err(|e| InstanceError::new(K::Json, e.to_string()))?;
+        Instance::from_wire(wire)
+    }
+
+    /// Validates an instance in wire form.
+    pub fn from_wire(wire: InstanceJson) -> Result<Instance, InstanceError> {
+        let InstanceJson {
+            start,
+            tests: TestsJson(wire_tests),
+            candidates: wire_candidates,
+        } = wire;
+        if let Some(s) = start {
+            check_point(s, "start")?;
+        }
+        if wire_tests.len() > Instance::MAX_TESTS {
+            return Err(InstanceError::new(
+                K::TooManyTests,
+                format!(
+                    "{} tests declared; the solver represents at most {} (and what fits in memory is less: about 22 with the default budget)",
+                    wire_tests.len(),
+                    Instance::MAX_TESTS
+                ),
+            ));
+        }
+        let mut index = HashMap::new();
+        let mut tests = Vec::with_capacity(wire_tests.len());
+        for (name, TestJson { p, cost, at }) in wire_tests {
+            if name.is_empty() {
+                return Err(InstanceError::new(K::EmptyName, "a test has an empty name"));
+            }
+            if index.insert(name.clone(), tests.len()).is_some() {
+                return Err(InstanceError::new(
+                    K::DuplicateTest,
+                    format!("test `{name}` is declared twice"),
+                ));
+            }
+            if !(0.0..=1.0).contains(&p) {
+                return Err(InstanceError::new(
+                    K::ProbabilityOutOfRange,
+                    format!("test `{name}`: p = {p} is outside [0, 1]"),
+                ));
+            }
+            if !cost.is_finite() || cost < 0.0 {
+                return Err(InstanceError::new(
+                    K::InvalidCost,
+                    format!("test `{name}`: cost = {cost} is not a finite, non-negative number"),
+                ));
+            }
+            if let Some(a) = at {
+                check_point(a, &format!("test `{name}`: at"))?;
+            }
+            tests.push(Test { name, p, cost, at });
+        }
+        if wire_candidates.is_empty() {
+            return Err(InstanceError::new(K::NoCandidates, "`candidates` is empty"));
+        }
+        let mut user: Vec<Option<String>> = vec![None; tests.len()];
+        let mut names = HashMap::new();
+        let mut norms = Vec::with_capacity(wire_candidates.len());
+        for CandidateJson { name, feature } in wire_candidates {
+            if name.is_empty() {
+                return Err(InstanceError::new(
+                    K::EmptyName,
+                    "a candidate has an empty name",
+                ));
+            }
+            if names.insert(name.clone(), ()).is_some() {
+                return Err(InstanceError::new(
+                    K::DuplicateCandidate,
+                    format!("candidate `{name}` is declared twice"),
+                ));
+            }
+            let norm = normalise(&feature, &name, &index, &mut user)?;
+            norms.push((name, norm));
+        }
+        Ok(Instance::build(start, tests, norms))
+    }
+
+    fn build(start: Option<Point>, tests: Vec<Test>, norms: Vec<(String, Norm)>) -> Instance {
+        let n = tests.len();
+        let mut nodes = vec![Node {
+            kind: NodeKind::Or,
+            parent: None,
+            children: vec![],
+            mask: 0,
+        }];
+        let mut leaf = vec![None; n];
+        let mut candidates = Vec::with_capacity(norms.len());
+        for (name, norm) in &norms {
+            let root = push(&mut nodes, &mut leaf, norm, NodeId(0));
+            nodes[0].children.push(root);
+            candidates.push(Candidate {
+                name: name.clone(),
+                root,
+            });
+        }
+        let used = nodes[0]
+            .children
+            .iter()
+            .fold(0, |m, c| m | nodes[c.index()].mask);
+        nodes[0].mask = full_mask(n);
+        // Travel: position 0 is start, then each located test.
+        let (positions, moves_to, points) = match start {
+            None => (1, vec![None; n], vec![[0.0, 0.0]]),
+            Some(s) => {
+                let mut points = vec![s];
+                let moves_to = tests
+                    .iter()
+                    .map(|t| {
+                        t.at.map(|a| {
+                            points.push(a);
+                            (points.len() - 1) as u32
+                        })
+                    })
+                    .collect();
+                (points.len(), moves_to, points)
+            }
+        };
+        let mut dist = vec![0.0; positions * n];
+        if start.is_some() {
+            for (pos, from) in points.iter().enumerate() {
+                for (i, t) in tests.iter().enumerate() {
+                    if let Some(to) = t.at {
+                        dist[pos * n + i] = (from[0] - to[0]).hypot(from[1] - to[1]);
+                    }
+                }
+            }
+        }
+        Instance {
+            start,
+            tests,
+            candidates,
+            nodes,
+            leaf,
+            used,
+            positions,
+            moves_to,
+            dist,
+            points,
+        }
+    }
+
+    /// Back to wire form (flattened as validated; `to_wire` of
+    /// `from_wire(w)` is `w` when `w` was already flat).
+    pub fn to_wire(&self) -> InstanceJson {
+        InstanceJson {
+            start: self.start,
+            tests: TestsJson(
+                self.tests
+                    .iter()
+                    .map(|t| {
+                        let w = TestJson {
+                            p: t.p,
+                            cost: t.cost,
+                            at: t.at,
+                        };
+                        (t.name.clone(), w)
+                    })
+                    .collect(),
+            ),
+            candidates: self
+                .candidates
+                .iter()
+                .map(|c| CandidateJson {
+                    name: c.name.clone(),
+                    feature: self.feature_json(c.root),
+                })
+                .collect(),
+        }
+    }
+
+    /// The instance as JSON (the wire form of [`Instance::to_wire`]).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(&self.to_wire()).expect("an instance serialises")
+    }
+
+    fn feature_json(&self, id: NodeId) -> FeatureJson {
+        let node = self.node(id);
+        let kids = || {
+            node.children
+                .iter()
+                .map(|&c| self.feature_json(c))
+                .collect()
+        };
+        match node.kind {
+            NodeKind::Test(t) => FeatureJson::Test(self.tests[t.index()].name.clone()),
+            NodeKind::And => FeatureJson::And(kids()),
+            NodeKind::Or => FeatureJson::Or(kids()),
+        }
+    }
+
+    /// Where the robot starts (`None`: travel is not counted).
+    pub fn start(&self) -> Option<Point> {
+        self.start
+    }
+    /// The tests, in declaration order (index = [`TestId::index`]).
+    pub fn tests(&self) -> &[Test] {
+        &self.tests
+    }
+    /// One test.
+    pub fn test(&self, id: TestId) -> &Test {
+        &self.tests[id.index()]
+    }
+    /// The test of that name.
+    pub fn test_id(&self, name: &str) -> Option<TestId> {
+        self.tests
+            .iter()
+            .position(|t| t.name == name)
+            .map(|i| TestId(i as u32))
+    }
+    /// All test ids, in declaration order.
+    pub fn test_ids(&self) -> impl Iterator<Item = TestId> + '_ {
+        (0..self.tests.len() as u32).map(TestId)
+    }
+    /// The candidates, in declaration order.
+    pub fn candidates(&self) -> &[Candidate] {
+        &self.candidates
+    }
+    /// The formula arena, in pre-order (a parent before its children).
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+    /// One node.
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id.index()]
+    }
+    /// The root: the disjunction of the candidates.
+    pub fn root(&self) -> NodeId {
+        NodeId(0)
+    }
+    /// The leaf of a test (`None` when no candidate uses it: such a test
+    /// is never worth performing).
+    pub fn leaf(&self, test: TestId) -> Option<NodeId> {
+        self.leaf[test.index()]
+    }
+    /// Whether travel is counted (`start` is given).
+    pub fn has_travel(&self) -> bool {
+        self.start.is_some()
+    }
+    /// The number of distinct robot positions the solver tracks: 1 without
+    /// travel, else 1 (start) + the number of tests with `at`.
+    pub fn positions(&self) -> usize {
+        self.positions
+    }
+    /// The point of a position index (`[0, 0]` without travel).
+    pub(crate) fn point(&self, pos: usize) -> Point {
+        self.points[pos]
+    }
+    /// The mask of every test.
+    pub(crate) fn full(&self) -> u64 {
+        full_mask(self.tests.len())
+    }
+}
+
+pub(crate) fn full_mask(n: usize) -> u64 {
+    if n == 64 { u64::MAX } else { (1u64 << n) - 1 }
+}
+
+fn check_point(p: Point, what: &str) -> Result<(), InstanceError> {
+    if p.iter().all(|c| c.is_finite()) {
+        Ok(())
+    } else {
+        Err(InstanceError::new(
+            K::InvalidPosition,
+            format!("{what} = {p:?} is not a finite point"),
+        ))
+    }
+}
+
+fn normalise(
+    f: &FeatureJson,
+    candidate: &str,
+    index: &HashMap<String, usize>,
+    user: &mut [Option<String>],
+) -> Result<Norm, InstanceError> {
+    let (children, is_and) = match f {
+        FeatureJson::Test(name) => {
+            let &i = index.get(name).ok_or_else(|| {
+                InstanceError::new(
+                    K::UnknownTest,
+                    format!(
+                        "candidate `{candidate}` uses test `{name}`, which `tests` does not declare"
+                    ),
+                )
+            })?;
+            if let Some(first) = &user[i] {
+                let where_ = if first == candidate {
+                    "twice in its own feature".to_string()
+                } else {
+                    format!("and so does candidate `{first}`")
+                };
+                return Err(InstanceError::new(
+                    K::TestUsedTwice,
+                    format!(
+                        "candidate `{candidate}` uses test `{name}` {where_}; each test may appear once"
+                    ),
+                ));
+            }
+            user[i] = Some(candidate.to_string());
+            return Ok(Norm::Leaf(i));
+        }
+        FeatureJson::And(c) => (c, true),
+        FeatureJson::Or(c) => (c, false),
+    };
+    if children.is_empty() {
+        let which = if is_and { "and" } else { "or" };
+        return Err(InstanceError::new(
+            K::EmptyJunction,
+            format!("candidate `{candidate}` has an empty `{which}`"),
+        ));
+    }
+    let mut flat = Vec::with_capacity(children.len());
+    for c in children {
+        match normalise(c, candidate, index, user)? {
+            Norm::And(g) if is_and => flat.extend(g),
+            Norm::Or(g) if !is_and => flat.extend(g),
+            other => flat.push(other),
+        }
+    }
+    Ok(if flat.len() == 1 {
+        flat.pop().expect("one child")
+    } else if is_and {
+        Norm::And(flat)
+    } else {
+        Norm::Or(flat)
+    })
+}
+
+fn push(nodes: &mut Vec<Node>, leaf: &mut [Option<NodeId>], norm: &Norm, parent: NodeId) -> NodeId {
+    let id = NodeId(nodes.len() as u32);
+    let (kind, kids) = match norm {
+        Norm::Leaf(i) => (NodeKind::Test(TestId(*i as u32)), &[][..]),
+        Norm::And(k) => (NodeKind::And, &k[..]),
+        Norm::Or(k) => (NodeKind::Or, &k[..]),
+    };
+    nodes.push(Node {
+        kind,
+        parent: Some(parent),
+        children: vec![],
+        mask: 0,
+    });
+    let mut mask = 0;
+    if let Norm::Leaf(i) = norm {
+        leaf[*i] = Some(id);
+        mask = 1u64 << i;
+    }
+    for k in kids {
+        let c = push(nodes, leaf, k, id);
+        mask |= nodes[c.index()].mask;
+        nodes[id.index()].children.push(c);
+    }
+    nodes[id.index()].mask = mask;
+    id
+}

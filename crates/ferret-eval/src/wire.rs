@@ -1,0 +1,105 @@
+//! The JSON wire format of an instance, kept separate from the validated
+//! [`Instance`](crate::Instance): these types accept anything of the right
+//! shape; [`Instance::from_wire`](crate::Instance::from_wire) checks it.
+//!
+//! The `tests` object keeps the order in which its keys are written (it
+//! is read into a `Vec`, not a map), because declaration order breaks ties.
+
+use std::fmt;
+
+use serde::de::{MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// A point in the plane, `[x, y]`.
+pub type Point = [f64; 2];
+
+/// A whole instance as written in JSON.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InstanceJson {
+    /// Where the robot starts; without it, travel is not counted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<Point>,
+    /// The tests, in declaration order.
+    pub tests: TestsJson,
+    /// The candidates, in declaration order.
+    pub candidates: Vec<CandidateJson>,
+}
+
+/// The `tests` object: name → test, in the order written.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TestsJson(pub Vec<(String, TestJson)>);
+
+/// One test: the probability that it comes out true, its cost, and where
+/// the robot must be to perform it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TestJson {
+    /// Probability that the test's true value is 1.
+    pub p: f64,
+    /// The cost of performing it (travel excluded).
+    pub cost: f64,
+    /// Where it is performed; a test without `at` does not move the robot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<Point>,
+}
+
+/// One candidate: a name and its feature tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CandidateJson {
+    /// The candidate's name.
+    pub name: String,
+    /// Its feature tree; the candidate matches when it evaluates to 1.
+    pub feature: FeatureJson,
+}
+
+/// A feature node: `{"test": name}`, `{"and": [...]}` or `{"or": [...]}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum FeatureJson {
+    /// A simple feature: one test.
+    Test(String),
+    /// Holds when every child holds.
+    And(Vec<FeatureJson>),
+    /// Holds when some child holds.
+    Or(Vec<FeatureJson>),
+}
+
+impl FeatureJson {
+    /// `{"test": name}`.
+    pub fn test(name: impl Into<String>) -> FeatureJson {
+        FeatureJson::Test(name.into())
+    }
+}
+
+impl Serialize for TestsJson {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (name, test) in &self.0 {
+            map.serialize_entry(name, test)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for TestsJson {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<TestsJson, D::Error> {
+        struct OrderedTests;
+        impl<'de> Visitor<'de> for OrderedTests {
+            type Value = TestsJson;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("an object mapping test names to {\"p\", \"cost\", \"at\"?}")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<TestsJson, A::Error> {
+                let mut tests = Vec::with_capacity(map.size_hint().unwrap_or(0));
+                while let Some((name, test)) = map.next_entry::<String, TestJson>()? {
+                    tests.push((name, test));
+                }
+                Ok(TestsJson(tests))
+            }
+        }
+        deserializer.deserialize_map(OrderedTests)
+    }
+}
