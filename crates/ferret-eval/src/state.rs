@@ -279,3 +279,40 @@ pub(crate) fn resolve(inst: &Instance, mut resolved: u64, test: TestId, outcome:
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{Family, Shape};
+    use rand::rngs::ChaCha8Rng;
+    use rand::{RngExt, SeedableRng};
+
+    /// The incremental transition of the programme (`resolve`) gives the
+    /// same resolved mask as evaluating the raw σ from scratch.
+    #[test]
+    fn resolve_matches_the_raw_assignment() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for k in 0..300 {
+            let family = Family {
+                tests: rng.random_range(1..=8),
+                shape: [
+                    Shape::OrOfAnds,
+                    Shape::AndOfOrs,
+                    Shape::Depth3,
+                    Shape::Random(4),
+                ][k % 4],
+                travel: false,
+            };
+            let inst = family.draw(&mut rng);
+            let mut s = State::initial(&inst);
+            while !s.is_terminal() {
+                let rel: Vec<TestId> = s.relevant().collect();
+                let f = rel[rng.random_range(0..rel.len())];
+                let v = rng.random_bool(0.5);
+                let r = resolve(&inst, s.key().0, f, v);
+                s = s.after(f, v);
+                assert_eq!(r, s.key().0, "instance {k}: {}", inst.to_json());
+            }
+        }
+    }
+}
