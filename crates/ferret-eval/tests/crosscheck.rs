@@ -227,12 +227,14 @@ fn ratio_is_optimal_at_depth_two_with_fixed_costs() {
     }
 }
 
+type PolicyFn<'a> = dyn Fn(&State<'_>) -> TestId + 'a;
+
 #[test]
 fn memoised_evaluation_equals_the_decision_tree_walk() {
     for (k, w) in small_instances(5, 120, 6).into_iter().enumerate() {
         let inst = Instance::from_wire(w).unwrap();
         let plan = policy::StaticRatio::new(&inst);
-        let policies: [(&str, &dyn Fn(&State<'_>) -> TestId); 5] = [
+        let policies: [(&str, &PolicyFn); 5] = [
             ("paper", &policy::paper),
             ("paper-ordered", &policy::paper_ordered),
             ("nearest", &policy::nearest),
