@@ -1,0 +1,51 @@
+//! Every ```json block of docs/instances.md is a valid instance, and the
+//! figures the document quotes are what the solver computes.
+
+use ferret_eval::{Instance, solve};
+
+const DOC: &str = include_str!("../../../docs/instances.md");
+
+fn json_blocks() -> Vec<String> {
+    let mut blocks = vec![];
+    let mut current: Option<String> = None;
+    for line in DOC.lines() {
+        match (&mut current, line.trim_start()) {
+            (None, l) if l.starts_with("```json") => current = Some(String::new()),
+            (Some(b), l) if l.starts_with("```") => {
+                blocks.push(std::mem::take(b));
+                current = None;
+            }
+            (Some(b), _) => {
+                b.push_str(line);
+                b.push('\n');
+            }
+            _ => {}
+        }
+    }
+    assert!(current.is_none(), "an unclosed ```json block");
+    blocks
+}
+
+#[test]
+fn every_json_block_parses() {
+    let blocks = json_blocks();
+    assert_eq!(blocks.len(), 4);
+    for b in &blocks {
+        Instance::from_json(b).unwrap_or_else(|e| panic!("{e}\n{b}"));
+    }
+}
+
+#[test]
+fn quoted_figures_hold() {
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    let r: Vec<_> = json_blocks()
+        .iter()
+        .map(|b| solve(&Instance::from_json(b).unwrap()).unwrap())
+        .collect();
+    assert!(close(r[0].opt, 2.86), "{}", r[0].opt);
+    assert!(close(r[1].opt, 3.5) && close(r[1].strategy("paper").unwrap(), 4.15));
+    assert!(close(r[2].opt, 3.898) && close(r[2].strategy("paper").unwrap(), 7.358));
+    assert!(close(r[2].lower_bound, 3.046));
+    assert!(close(r[3].opt, 6.776) && close(r[3].strategy("static-ratio").unwrap(), 8.288));
+    assert!(close(r[3].lower_bound, 6.172));
+}
