@@ -175,7 +175,7 @@ impl Instance {
             return Err(InstanceError::new(
                 K::TooManyTests,
                 format!(
-                    "{} tests declared; the solver represents at most {} (and what fits in memory is less: about 22 with the default budget)",
+                    "{} tests declared; the solver represents at most {} (what fits the default 1 GiB memo budget is less: 27 tests without travel, 22 when every test has an `at`)",
                     wire_tests.len(),
                     Instance::MAX_TESTS
                 ),
