@@ -8,6 +8,7 @@ mod explain;
 mod figures;
 mod narrate;
 mod run;
+mod solve;
 
 use std::process::ExitCode;
 
@@ -38,6 +39,9 @@ enum Command {
     Explain(explain::Args),
     /// Run one simulated search, narrated; write its trace, chart and map.
     Run(run::Args),
+    /// Solve an abstract instance exactly: the optimal expected cost, the
+    /// clairvoyant lower bound, and every strategy's exact expected cost.
+    Solve(solve::Args),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +50,7 @@ fn main() -> ExitCode {
         Some(Command::Check(args)) => check::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Explain(args)) => explain::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Run(args)) => run::run(&args, &mut std::io::stdout().lock()),
+        Some(Command::Solve(args)) => solve::run(&args, &mut std::io::stdout().lock()),
         // The main job: the paper's first experiment, simulated.
         None => run::run(&run::Args::default(), &mut std::io::stdout().lock()),
     };
