@@ -36,6 +36,10 @@
 #![deny(missing_docs)]
 
 mod bound;
+pub mod bridge;
+pub mod harness;
+pub mod planner;
+pub mod rollout;
 mod dp;
 mod error;
 mod eval;

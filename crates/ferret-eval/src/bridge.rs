@@ -1,0 +1,1 @@
+//! The instance→engine bridge: engine strategies evaluated exactly on abstract instances. (in progress)

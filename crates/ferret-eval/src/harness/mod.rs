@@ -1,0 +1,1 @@
+//! The evaluation harness behind `ferret eval`. (in progress)

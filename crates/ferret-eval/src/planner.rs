@@ -1,0 +1,1 @@
+//! The `planner` strategy: the conditional-planning competitor. (in progress)

@@ -1,0 +1,1 @@
+//! The `rollout` strategy: an h-step exact lookahead. (in progress)
