@@ -1,1 +1,598 @@
-//! The instance→engine bridge: engine strategies evaluated exactly on abstract instances. (in progress)
+//! The instance↔engine bridge: engine strategies evaluated exactly on
+//! abstract instances, and engine states read back as instances.
+//!
+//! **Instance → engine** ([`Bridge`], [`engine_cost`]). An [`Instance`]
+//! becomes a generated domain and a set of percepts, so that any
+//! [`ferret_core::Strategy`] is evaluated *exactly* on it by the recursion
+//! of [`crate::evaluate`] (memoised on the canonical state, no sampling):
+//! at each canonical state σ a fresh engine is built (`TieBreak::First`,
+//! no trace), fed percepts that represent the instance and σ, asked
+//! `next_decision()`, and the chosen leaf is mapped back to its test.
+//!
+//! The encoding, for tests `t0, t1, ...` (declaration order) and
+//! candidates `c0, c1, ...`:
+//!
+//! - every used test `i` is a boolean simple feature `t{i}` with
+//!   `prior t{i} : p_i`, checked by a template `do-t{i}` whose single robot
+//!   action `act-t{i}` has `cost act-t{i} = cost_i`. So the engine's
+//!   `FeatureView::cost()` of that leaf is exactly the test's cost.
+//! - with travel (`start` given), a test with `at` takes a second
+//!   `object` parameter, bound in the query to a *site* object `s{i}` of
+//!   class `site` perceived at `at`; candidates are perceived without a
+//!   position, so the engine's `fact_site` (the first argument with a known
+//!   position) is the site: `FeatureView::site()` is the test's `at`. The
+//!   robot is perceived at σ's position (`Percept::Robot`). Without travel
+//!   there are no sites and no robot position: no strategy sees travel.
+//! - candidate `j` is a complex feature `k{j}(?x)` whose body is the
+//!   candidate's (flattened) tree over the `t{i}(?x[, s{i}])` atoms, and the
+//!   query is `find(cand(?x)):(or <k0(?x)>, <k1(?x)>, ...)` (just
+//!   `<k0(?x)>` with one candidate; a candidate that is a single test is
+//!   its atom, so that every leaf keeps its `t{i}` label). Site objects are of class `site`, so
+//!   only the `cand` objects `c{j}` become candidates.
+//! - object `c{j}` is told `t{i}(c{j}) = false` for every test `i` outside
+//!   candidate `j`'s tree. A read-once monotone tree whose leaves are all 0
+//!   is 0, so every `k{l}(c{j})`, `l ≠ j`, is decided 0 and closed: object
+//!   `c{j}`'s tree reduces to exactly candidate `j`'s feature (its open
+//!   leaves are exactly candidate `j`'s relevant tests), and its P(c) is
+//!   that of candidate `j` (`1 − (1 − P_j)·1·…·1`, equal to P_j up to one
+//!   rounding, which the engine's 1e-12 tie tolerance absorbs).
+//! - σ's known values are told as `Observation`s of the owner's facts (the
+//!   canonical σ, which fills decided subtrees with their forced values).
+//!
+//! Why this encoding: one engine query and one object per candidate is how
+//! the engine sees a real search (candidates are objects, tests are facts of
+//! them), and it needs nothing from the engine but its public percepts. The
+//! price is N × (number of candidates) facts per engine, which is small
+//! for the instances the exact recursion can handle anyway.
+//!
+//! **Engine → instance** ([`Residual`]). The reverse direction, for
+//! strategies that plan on an abstract instance (`planner`, `rollout`): the
+//! candidates' open sub-trees read from [`CandidateView`]s, with probability,
+//! cost and site of every open leaf, as an [`Instance`] whose `start` is the
+//! robot. [`Steered`] turns a chooser of one leaf (globally, across
+//! candidates) into a [`Strategy`] by steering the engine's three choices
+//! down to it.
+
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+use ferret_core::strategy::{CandidateView, Choice, FeatureView, Pick, Ties};
+use ferret_core::{
+    Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept, Strategy,
+    TieBreak, Vec2,
+};
+use ferret_lang::Domain;
+use ferret_lang::model::{Junction, Query};
+
+use crate::dp::SolveOptions;
+use crate::error::{SolveError, SolveErrorKind};
+use crate::eval::{Evaluation, evaluate_with};
+use crate::instance::{Instance, NodeId, NodeKind, TestId};
+use crate::state::{State, TestValue};
+use crate::wire::{CandidateJson, FeatureJson, InstanceJson, TestJson, TestsJson};
+
+/// A factory of fresh strategies: the bridge builds one engine, and so one
+/// strategy, per state.
+pub type StrategyFactory<'a> = &'a dyn Fn() -> Box<dyn Strategy>;
+
+/// An instance encoded for the engine: the generated domain (parsed once)
+/// and query, and how tests map to engine facts.
+pub struct Bridge<'a> {
+    inst: &'a Instance,
+    domain: Arc<Domain>,
+    query: Query,
+    text: String,
+    /// The candidate that uses each test (`None`: unused).
+    owner: Vec<Option<usize>>,
+    /// Whether test `i` has a site object (travel and `at`).
+    sited: Vec<bool>,
+}
+
+fn bridge_error(msg: impl Into<String>) -> SolveError {
+    SolveError::new(SolveErrorKind::InvalidChoice, msg)
+}
+
+/// A number in the domain language (decimal, no exponent, no sign).
+fn num(x: f64) -> String {
+    // Rust's `Display` for f64 never uses an exponent and round-trips.
+    format!("{x}")
+}
+
+impl<'a> Bridge<'a> {
+    /// Encodes `inst` (see the module docs).
+    pub fn new(inst: &'a Instance) -> Result<Bridge<'a>, SolveError> {
+        let n = inst.tests().len();
+        let mut owner = vec![None; n];
+        for (j, c) in inst.candidates().iter().enumerate() {
+            let mask = inst.node(c.root()).tests_mask();
+            for (i, o) in owner.iter_mut().enumerate() {
+                if mask & (1u64 << i) != 0 {
+                    *o = Some(j);
+                }
+            }
+        }
+        let sited: Vec<bool> = inst
+            .tests()
+            .iter()
+            .map(|t| inst.has_travel() && t.at().is_some())
+            .collect();
+        let mut text = String::from("domain bridge;\n");
+        for (i, t) in inst.tests().iter().enumerate() {
+            if owner[i].is_none() {
+                continue;
+            }
+            let (params, args, pvars) = if sited[i] {
+                ("?x : object, ?s : object", "?x, ?s", "?x, ?s")
+            } else {
+                ("?x : object", "?x", "?x")
+            };
+            let _ = writeln!(
+                text,
+                "do-t{i}({params}){{ robot-actions: (act-t{i}({args})) }}\n\
+                 cost act-t{i} = {};\n\
+                 feature t{i}({params}) by do-t{i}({args});\n\
+                 prior t{i}({pvars}) : {};",
+                num(t.cost()),
+                num(t.p())
+            );
+        }
+        let mut ks = Vec::with_capacity(inst.candidates().len());
+        for (j, c) in inst.candidates().iter().enumerate() {
+            let mut body = String::new();
+            write_expr(inst, c.root(), &sited, &mut body);
+            if matches!(inst.node(c.root()).kind(), NodeKind::Test(_)) {
+                // A single test: the atom itself (a complex feature would
+                // rename the leaf).
+                ks.push(body);
+            } else {
+                let _ = writeln!(text, "feature k{j}(?x : object) := {body};");
+                ks.push(format!("<k{j}(?x)>"));
+            }
+        }
+        let body = if ks.len() == 1 {
+            ks[0].clone()
+        } else {
+            format!("(or {})", ks.join(", "))
+        };
+        let _ = writeln!(text, "query q = find(cand(?x)):{body}.");
+        let domain = Domain::parse(&text).map_err(|d| {
+            bridge_error(format!(
+                "the generated domain does not check ({} diagnostics, first: {:?})\n{text}",
+                d.len(),
+                d.first()
+            ))
+        })?;
+        let query = domain
+            .query("q")
+            .ok_or_else(|| bridge_error("the generated domain lost its query"))?
+            .clone();
+        Ok(Bridge {
+            inst,
+            domain: Arc::new(domain),
+            query,
+            text,
+            owner,
+            sited,
+        })
+    }
+
+    /// The generated domain text.
+    pub fn domain_text(&self) -> &str {
+        &self.text
+    }
+
+    /// The generated domain.
+    pub fn domain(&self) -> &Arc<Domain> {
+        &self.domain
+    }
+
+    /// The instance.
+    pub fn instance(&self) -> &'a Instance {
+        self.inst
+    }
+
+    /// The percepts that represent the instance at `state`: the robot (with
+    /// travel), the sites, the candidates, and what σ and the encoding fix.
+    pub fn percepts(&self, state: &State<'_>) -> Vec<Percept> {
+        let inst = self.inst;
+        let mut out = Vec::new();
+        if let Some(p) = state.point() {
+            out.push(Percept::Robot { at: vec2(p) });
+        }
+        for (i, t) in inst.tests().iter().enumerate() {
+            if let (true, Some(at)) = (self.sited[i], t.at()) {
+                out.push(
+                    ObjectPercept::new(format!("s{i}"), "site")
+                        .at(vec2(at))
+                        .into(),
+                );
+            }
+        }
+        for j in 0..inst.candidates().len() {
+            out.push(ObjectPercept::new(format!("c{j}"), "cand").into());
+        }
+        for j in 0..inst.candidates().len() {
+            let object = format!("c{j}");
+            for (i, owner) in self.owner.iter().enumerate() {
+                let Some(owner) = *owner else { continue };
+                let value = if owner != j {
+                    Some(false)
+                } else {
+                    match state.value(TestId(i as u32)) {
+                        TestValue::Unknown => None,
+                        TestValue::True => Some(true),
+                        TestValue::False => Some(false),
+                    }
+                };
+                if let Some(v) = value {
+                    let site = format!("s{i}");
+                    let args: Vec<&str> = if self.sited[i] {
+                        vec![&object, &site]
+                    } else {
+                        vec![&object]
+                    };
+                    let feature = format!("t{i}");
+                    out.push(Observation::new(&feature, &args, Observed::bool(v)).into());
+                }
+            }
+        }
+        out
+    }
+
+    /// A fresh engine at `state` with `strategy` (`TieBreak::First`, no trace).
+    pub fn engine(
+        &self,
+        state: &State<'_>,
+        strategy: Box<dyn Strategy>,
+    ) -> Result<Engine, SolveError> {
+        let config = EngineConfig {
+            tie_break: TieBreak::First,
+            record_trace: false,
+            ..EngineConfig::default()
+        };
+        let mut engine = Engine::builder(Arc::clone(&self.domain), self.query.clone())
+            .config(config)
+            .boxed_strategy(strategy)
+            .try_build()
+            .map_err(|e| bridge_error(format!("the engine refused the bridge's query: {e}")))?;
+        engine
+            .perceive(self.percepts(state))
+            .map_err(|e| bridge_error(format!("the engine refused the bridge's percepts: {e}")))?;
+        Ok(engine)
+    }
+
+    /// The test the strategy checks at `state` (not terminal).
+    pub fn decide(
+        &self,
+        state: &State<'_>,
+        strategy: Box<dyn Strategy>,
+    ) -> Result<TestId, SolveError> {
+        let mut engine = self.engine(state, strategy)?;
+        match engine.next_decision() {
+            Decision::Check(check) => {
+                let i: usize = check
+                    .simple_feature
+                    .strip_prefix('t')
+                    .and_then(|s| s.parse().ok())
+                    .filter(|&i| i < self.owner.len())
+                    .ok_or_else(|| {
+                        bridge_error(format!("the engine checked `{}`", check.simple_feature))
+                    })?;
+                let want = self.owner[i].map(|j| format!("c{j}"));
+                if want.as_deref() != Some(check.candidate.as_str()) {
+                    return Err(bridge_error(format!(
+                        "the engine checked t{i} of {}, which is not its owner",
+                        check.candidate
+                    )));
+                }
+                Ok(TestId(i as u32))
+            }
+            other => Err(bridge_error(format!(
+                "the engine answered {other:?} in a state where the search is not over"
+            ))),
+        }
+    }
+}
+
+fn vec2(p: [f64; 2]) -> Vec2 {
+    Vec2::new(p[0] as f32, p[1] as f32)
+}
+
+fn write_expr(inst: &Instance, id: NodeId, sited: &[bool], out: &mut String) {
+    let node = inst.node(id);
+    match node.kind() {
+        NodeKind::Test(t) => {
+            let i = t.index();
+            if sited[i] {
+                let _ = write!(out, "<t{i}(?x, s{i})>");
+            } else {
+                let _ = write!(out, "<t{i}(?x)>");
+            }
+        }
+        NodeKind::And | NodeKind::Or => {
+            out.push_str(if node.kind() == NodeKind::And {
+                "(and "
+            } else {
+                "(or "
+            });
+            for (k, &c) in node.children().iter().enumerate() {
+                if k > 0 {
+                    out.push_str(", ");
+                }
+                write_expr(inst, c, sited, out);
+            }
+            out.push(')');
+        }
+    }
+}
+
+/// The exact expected cost of the engine driven by the strategies `make`
+/// builds, on `inst` (default limits).
+pub fn engine_cost(inst: &Instance, make: StrategyFactory<'_>) -> Result<f64, SolveError> {
+    engine_cost_with(inst, SolveOptions::default(), make).map(|e| e.cost)
+}
+
+/// [`engine_cost`] within limits, also counting the states (engines built).
+pub fn engine_cost_with(
+    inst: &Instance,
+    opts: SolveOptions,
+    make: StrategyFactory<'_>,
+) -> Result<Evaluation, SolveError> {
+    let bridge = Bridge::new(inst)?;
+    let mut failure: Option<SolveError> = None;
+    let result = evaluate_with(inst, opts, &mut |s| {
+        if failure.is_some() {
+            return s.relevant().next().expect("not terminal");
+        }
+        match bridge.decide(s, make()) {
+            Ok(t) => t,
+            Err(e) => {
+                failure = Some(e);
+                s.relevant().next().expect("not terminal")
+            }
+        }
+    });
+    match failure {
+        Some(e) => Err(e),
+        None => result,
+    }
+}
+
+/// The residual formula of an engine state, read from its candidate views,
+/// as an [`Instance`]: candidate `k` is view `k`'s open sub-tree; each open
+/// leaf a test with its probability, declared cost and site; `start` is the
+/// robot when it is known and some leaf has a site.
+#[derive(Clone, Debug)]
+pub struct Residual {
+    instance: Instance,
+    leaves: Vec<ResidualLeaf>,
+}
+
+/// Where a test of a [`Residual`] is in the engine's views.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResidualLeaf {
+    /// The candidate view's index.
+    pub candidate: usize,
+    /// The object's id.
+    pub object: String,
+    /// The leaf's label (unique within its candidate, suffixed `#k` on repeats).
+    pub label: String,
+    /// Child indices in `open_children()` from the candidate's root down to the leaf.
+    pub path: Vec<usize>,
+}
+
+impl Residual {
+    /// Reads the residual formula of `candidates`.
+    pub fn from_views(candidates: &[CandidateView<'_>]) -> Residual {
+        let mut tests: Vec<(String, TestJson)> = Vec::new();
+        let mut leaves: Vec<ResidualLeaf> = Vec::new();
+        let robot = candidates.first().and_then(|c| c.context().robot());
+        let mut features = Vec::with_capacity(candidates.len());
+        let mut any_site = false;
+        for (k, c) in candidates.iter().enumerate() {
+            let mut path = Vec::new();
+            let f = read(
+                &c.root(),
+                k,
+                c.object(),
+                &mut path,
+                &mut tests,
+                &mut leaves,
+                robot,
+                &mut any_site,
+            );
+            features.push(CandidateJson {
+                name: format!("{k}:{}", c.object()),
+                feature: f,
+            });
+        }
+        let start = robot.filter(|_| any_site).map(|r| [r.x as f64, r.y as f64]);
+        if start.is_none() {
+            for (_, t) in &mut tests {
+                t.at = None;
+            }
+        }
+        let wire = InstanceJson {
+            start,
+            tests: TestsJson(tests),
+            candidates: features,
+        };
+        let instance = Instance::from_wire(wire).expect("a residual formula is a valid instance");
+        Residual { instance, leaves }
+    }
+
+    /// The instance.
+    pub fn instance(&self) -> &Instance {
+        &self.instance
+    }
+
+    /// Where a test is in the engine's views.
+    pub fn leaf(&self, t: TestId) -> &ResidualLeaf {
+        &self.leaves[t.index()]
+    }
+
+    /// Every test's place, by test index.
+    pub fn leaves(&self) -> &[ResidualLeaf] {
+        &self.leaves
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn read(
+    f: &FeatureView<'_>,
+    candidate: usize,
+    object: &str,
+    path: &mut Vec<usize>,
+    tests: &mut Vec<(String, TestJson)>,
+    leaves: &mut Vec<ResidualLeaf>,
+    robot: Option<Vec2>,
+    any_site: &mut bool,
+) -> FeatureJson {
+    match f.junction() {
+        None => {
+            let mut label = f.label().to_owned();
+            let mut k = 1;
+            while leaves
+                .iter()
+                .any(|l| l.candidate == candidate && l.label == label)
+            {
+                k += 1;
+                label = format!("{}#{k}", f.label());
+            }
+            let name = format!("{candidate}:{object}:{label}");
+            let at = f.site().map(|s| [s.x as f64, s.y as f64]);
+            *any_site |= at.is_some() && robot.is_some();
+            tests.push((
+                name.clone(),
+                TestJson {
+                    p: f.probability().clamp(0.0, 1.0),
+                    cost: f.cost().max(0.0),
+                    at,
+                },
+            ));
+            leaves.push(ResidualLeaf {
+                candidate,
+                object: object.to_owned(),
+                label,
+                path: path.clone(),
+            });
+            FeatureJson::Test(name)
+        }
+        Some(j) => {
+            let kids = f
+                .open_children()
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    path.push(i);
+                    let r = read(c, candidate, object, path, tests, leaves, robot, any_site);
+                    path.pop();
+                    r
+                })
+                .collect();
+            match j {
+                Junction::And => FeatureJson::And(kids),
+                Junction::Or => FeatureJson::Or(kids),
+            }
+        }
+    }
+}
+
+/// Chooses one leaf globally, across candidates: what a [`Steered`]
+/// strategy asks at each decision.
+pub trait LeafChooser {
+    /// A short name for traces and reports.
+    fn name(&self) -> &str;
+
+    /// The leaf to check next among the open leaves of `candidates`
+    /// (never empty): the candidate's index and the path of child indices
+    /// in `open_children()` from its root.
+    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> (usize, Vec<usize>);
+}
+
+/// A [`Strategy`] that checks the leaf its [`LeafChooser`] picks, by
+/// steering the engine's three choices (candidate, feature, sub-features)
+/// down the chosen path.
+pub struct Steered<C> {
+    chooser: C,
+    path: Vec<usize>,
+    depth: usize,
+}
+
+impl<C: LeafChooser> Steered<C> {
+    /// Steers by `chooser`.
+    pub fn new(chooser: C) -> Steered<C> {
+        Steered {
+            chooser,
+            path: Vec::new(),
+            depth: 0,
+        }
+    }
+
+    /// The chooser.
+    pub fn chooser(&self) -> &C {
+        &self.chooser
+    }
+
+    fn next(&mut self, options: usize, ties: &mut Ties<'_>) -> Pick {
+        let step = self.path.get(self.depth).copied();
+        self.depth += 1;
+        match step {
+            Some(i) if i < options => Pick {
+                index: i,
+                score: 0.0,
+                tied: 1,
+            },
+            // Off the path (cannot happen with the engine's descent): first.
+            _ => ties.best(&vec![0.0; options.max(1)]),
+        }
+    }
+}
+
+impl<C: LeafChooser> Strategy for Steered<C> {
+    fn score(&mut self, _: &Choice<'_, '_>) -> f64 {
+        0.0
+    }
+
+    fn name(&self) -> &str {
+        self.chooser.name()
+    }
+
+    fn best_candidate(&mut self, candidates: &[CandidateView<'_>], _: &mut Ties<'_>) -> Pick {
+        let (index, path) = self.chooser.choose(candidates);
+        self.path = path;
+        self.depth = 0;
+        Pick {
+            index,
+            score: 0.0,
+            tied: 1,
+        }
+    }
+
+    fn best_feature(
+        &mut self,
+        _: &CandidateView<'_>,
+        features: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        self.depth = 0;
+        self.next(features.len(), ties)
+    }
+
+    fn best_sub_feature(
+        &mut self,
+        _: &CandidateView<'_>,
+        _: &FeatureView<'_>,
+        subs: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        self.next(subs.len(), ties)
+    }
+}
+
+/// The residual instance's initial state chooser helper: the leaf of a
+/// residual test, as a [`LeafChooser`] answer.
+pub fn steer_to(residual: &Residual, t: TestId) -> (usize, Vec<usize>) {
+    let l = residual.leaf(t);
+    (l.candidate, l.path.clone())
+}
