@@ -596,3 +596,36 @@ pub fn steer_to(residual: &Residual, t: TestId) -> (usize, Vec<usize>) {
     let l = residual.leaf(t);
     (l.candidate, l.path.clone())
 }
+
+/// A policy on abstract states applied, as an engine strategy, to the
+/// residual formula of the engine's candidates (costs from the robot's
+/// position): e.g. [`crate::policy::ratio`] as the engine strategy `ratio`.
+#[derive(Clone, Copy)]
+pub struct ResidualPolicy {
+    name: &'static str,
+    policy: fn(&State<'_>) -> TestId,
+}
+
+impl ResidualPolicy {
+    /// `policy` under `name`.
+    pub fn new(name: &'static str, policy: fn(&State<'_>) -> TestId) -> ResidualPolicy {
+        ResidualPolicy { name, policy }
+    }
+
+    /// As an engine strategy.
+    pub fn boxed(self) -> Box<dyn Strategy> {
+        Box::new(Steered::new(self))
+    }
+}
+
+impl LeafChooser for ResidualPolicy {
+    fn name(&self) -> &str {
+        self.name
+    }
+
+    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> (usize, Vec<usize>) {
+        let residual = Residual::from_views(candidates);
+        let t = (self.policy)(&State::initial(residual.instance()));
+        steer_to(&residual, t)
+    }
+}

@@ -1,22 +1,99 @@
-//! What `ferret solve` reports: the optimum, the lower bound and every
-//! reference strategy's exact expected cost.
+//! What `ferret solve` reports: the optimum, the lower bound, every engine
+//! strategy's exact expected cost (through [`crate::bridge`]) and, as a
+//! cross-check, every reference policy's.
 
+use ferret_core::{Probability, Strategy};
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::bound::lower_bound;
+use crate::bridge::{ResidualPolicy, engine_cost_with};
 use crate::dp::{Optimum, SolveOptions};
 use crate::error::SolveError;
 use crate::eval::evaluate_with;
 use crate::instance::Instance;
-use crate::policy::{StaticRatio, nearest, paper, paper_ordered, ratio};
+use crate::planner::{Planner, PlannerConfig};
+use crate::policy::{self, StaticRatio, nearest, paper, paper_ordered, ratio};
+use crate::rollout::Rollout;
 
-/// The reference strategies, in the order reports list them.
-pub const STRATEGIES: [&str; 5] = ["paper", "paper-ordered", "nearest", "ratio", "static-ratio"];
+/// The strategies a report lists, in order: the engine strategies
+/// (evaluated exactly through [`crate::bridge`]), then `static-ratio`, a
+/// plan computed once that the engine has no counterpart of (reference
+/// policy).
+pub const STRATEGIES: [&str; 7] = [
+    "paper",
+    "paper-ordered",
+    "nearest",
+    "ratio",
+    "rollout",
+    "planner",
+    "static-ratio",
+];
 
-/// The exact expected cost of the named reference strategy
-/// (one of [`STRATEGIES`]); `None` for an unknown name.
+/// The engine strategies of [`STRATEGIES`].
+pub const ENGINE_STRATEGIES: [&str; 6] = [
+    "paper",
+    "paper-ordered",
+    "nearest",
+    "ratio",
+    "rollout",
+    "planner",
+];
+
+/// The reference policies on abstract states ([`crate::policy`]), in the
+/// order reports list them (under `reference`, a cross-check).
+pub const REFERENCE_STRATEGIES: [&str; 5] =
+    ["paper", "paper-ordered", "nearest", "ratio", "static-ratio"];
+
+/// Above this many tests, [`solve`] does not run the engine strategies
+/// (an engine per state is too slow; `rollout` and `planner` plan at every
+/// state) and lists the reference policies under `strategies` instead
+/// ([`SolveReport::engine`] is false).
+pub const ENGINE_MAX_TESTS: usize = 12;
+
+/// A factory of fresh engine strategies called `name` (one of
+/// [`ENGINE_STRATEGIES`]), as the bridge builds one engine per state.
+///
+/// `paper` is the engine's [`Probability`]; `paper-ordered`, `nearest` and
+/// `ratio` are the reference rules applied by the engine to the residual
+/// formula of its candidate views ([`ResidualPolicy`]); `rollout` is
+/// [`Rollout`] (h = 2) and `planner` is [`Planner`] (default limits; its
+/// clones share the plan).
+pub fn engine_strategy(name: &str) -> Option<Box<dyn Fn() -> Box<dyn Strategy>>> {
+    Some(match name {
+        "paper" => Box::new(|| Box::new(Probability) as Box<dyn Strategy>),
+        "paper-ordered" => {
+            Box::new(|| ResidualPolicy::new("paper-ordered", policy::paper_ordered).boxed())
+        }
+        "nearest" => Box::new(|| ResidualPolicy::new("nearest", policy::nearest).boxed()),
+        "ratio" => Box::new(|| ResidualPolicy::new("ratio", policy::ratio).boxed()),
+        "rollout" => Box::new(|| Rollout::default().boxed()),
+        "planner" => {
+            let planner = Planner::new(PlannerConfig::default());
+            Box::new(move || planner.boxed())
+        }
+        _ => return None,
+    })
+}
+
+/// The exact expected cost of the named strategy (one of [`STRATEGIES`]):
+/// an engine strategy through the bridge, `static-ratio` by its reference
+/// policy; `None` for an unknown name.
 pub fn strategy_cost(
+    inst: &Instance,
+    name: &str,
+    opts: SolveOptions,
+) -> Option<Result<f64, SolveError>> {
+    match engine_strategy(name) {
+        Some(make) => Some(engine_cost_with(inst, opts, &*make).map(|e| e.cost)),
+        None if name == "static-ratio" => reference_cost(inst, name, opts),
+        None => None,
+    }
+}
+
+/// The exact expected cost of the named reference policy (one of
+/// [`REFERENCE_STRATEGIES`]); `None` for an unknown name.
+pub fn reference_cost(
     inst: &Instance,
     name: &str,
     opts: SolveOptions,
@@ -42,18 +119,35 @@ pub struct SolveReport {
     pub opt: f64,
     /// The clairvoyant lower bound.
     pub lower_bound: f64,
-    /// Each reference strategy's exact expected cost, in [`STRATEGIES`] order.
+    /// Each strategy's exact expected cost, in [`STRATEGIES`] order: the
+    /// engine strategies through the bridge (when [`SolveReport::engine`]),
+    /// else the reference policies of [`REFERENCE_STRATEGIES`].
     pub strategies: Vec<(String, f64)>,
+    /// Whether `strategies` are the engine's (the instance has at most
+    /// [`ENGINE_MAX_TESTS`] tests).
+    pub engine: bool,
+    /// Each reference policy's exact expected cost, in
+    /// [`REFERENCE_STRATEGIES`] order: the cross-check.
+    pub reference: Vec<(String, f64)>,
     /// The number of states the optimal programme explored.
     pub states: usize,
 }
 
 impl SolveReport {
     /// The report as JSON: `{"opt": ..., "lower_bound": ...,
-    /// "strategies": {"paper": ..., ...}, "states": ...}`, strategies in
-    /// [`STRATEGIES`] order.
+    /// "strategies": {"paper": ..., ...}, "states": ..., "engine": true,
+    /// "reference": {"paper": ..., ...}}`, strategies in [`STRATEGIES`]
+    /// order, reference policies in [`REFERENCE_STRATEGIES`] order.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a report serialises")
+    }
+
+    /// The expected cost of one reference policy.
+    pub fn reference(&self, name: &str) -> Option<f64> {
+        self.reference
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, c)| *c)
     }
 
     /// The expected cost of one strategy.
@@ -77,17 +171,20 @@ impl Serialize for SolveReport {
                 m.end()
             }
         }
-        let mut m = serializer.serialize_map(Some(4))?;
+        let mut m = serializer.serialize_map(Some(6))?;
         m.serialize_entry("opt", &self.opt)?;
         m.serialize_entry("lower_bound", &self.lower_bound)?;
         m.serialize_entry("strategies", &Ordered(&self.strategies))?;
         m.serialize_entry("states", &self.states)?;
+        m.serialize_entry("engine", &self.engine)?;
+        m.serialize_entry("reference", &Ordered(&self.reference))?;
         m.end()
     }
 }
 
-/// Solves an instance: the exact optimum, the lower bound, and every
-/// reference strategy by exact policy evaluation (default limits).
+/// Solves an instance: the exact optimum, the lower bound, every strategy
+/// of [`STRATEGIES`] (engine strategies through the bridge) and every
+/// reference policy, by exact policy evaluation (default limits).
 pub fn solve(inst: &Instance) -> Result<SolveReport, SolveError> {
     solve_with(inst, SolveOptions::default())
 }
@@ -95,17 +192,31 @@ pub fn solve(inst: &Instance) -> Result<SolveReport, SolveError> {
 /// [`solve`] within limits.
 pub fn solve_with(inst: &Instance, opts: SolveOptions) -> Result<SolveReport, SolveError> {
     let optimum = Optimum::solve_with(inst, opts)?;
-    let strategies = STRATEGIES
+    let reference: Vec<(String, f64)> = REFERENCE_STRATEGIES
         .iter()
         .map(|&name| {
-            let c = strategy_cost(inst, name, opts).expect("a known strategy")?;
+            let c = reference_cost(inst, name, opts).expect("a known policy")?;
             Ok((name.to_string(), c))
         })
         .collect::<Result<_, SolveError>>()?;
+    let engine = inst.tests().len() <= ENGINE_MAX_TESTS;
+    let strategies = if engine {
+        STRATEGIES
+            .iter()
+            .map(|&name| {
+                let c = strategy_cost(inst, name, opts).expect("a known strategy")?;
+                Ok((name.to_string(), c))
+            })
+            .collect::<Result<_, SolveError>>()?
+    } else {
+        reference.clone()
+    };
     Ok(SolveReport {
         opt: optimum.cost(),
         lower_bound: lower_bound(inst)?,
         strategies,
+        engine,
+        reference,
         states: optimum.states(),
     })
 }
