@@ -1,0 +1,58 @@
+//! The harness's errors.
+
+use std::fmt;
+
+/// What went wrong.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HarnessErrorKind {
+    /// A workload name nobody knows.
+    UnknownWorkload,
+    /// A strategy name nobody knows.
+    UnknownStrategy,
+    /// A `--shard` that is not `i/n` with `0 <= i < n`.
+    BadShard,
+    /// No workload or no strategy.
+    Empty,
+    /// The thread pool could not be built.
+    Threads,
+    /// An instance could not be solved or evaluated.
+    Solve,
+    /// A shard file could not be read or parsed, or shards overlap.
+    Shard,
+    /// An output could not be written or rendered.
+    Output,
+}
+
+/// An error of the harness, with a message meant for people.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct HarnessError {
+    kind: HarnessErrorKind,
+    message: String,
+}
+
+impl HarnessError {
+    pub(crate) fn new(kind: HarnessErrorKind, message: impl Into<String>) -> HarnessError {
+        HarnessError {
+            kind,
+            message: message.into(),
+        }
+    }
+
+    /// What went wrong.
+    pub fn kind(&self) -> HarnessErrorKind {
+        self.kind
+    }
+
+    /// The message.
+    pub fn message(&self) -> &str {
+        &self.message
+    }
+}
+
+impl fmt::Display for HarnessError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for HarnessError {}

@@ -1,0 +1,174 @@
+//! Writing a sweep's files, reading shard files back, and the comparison
+//! plots.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use ferret_plot::BarChart;
+
+use super::error::{HarnessError, HarnessErrorKind};
+use super::record::{EpisodeRecord, from_json_lines, sort_records, to_json_lines};
+use super::summary::Summary;
+
+/// The size of the PNG plots, pixels.
+pub const PNG_SIZE: (u32, u32) = (1000, 600);
+
+fn out_err(path: &Path, e: impl std::fmt::Display) -> HarnessError {
+    HarnessError::new(
+        HarnessErrorKind::Output,
+        format!("cannot write {}: {e}", path.display()),
+    )
+}
+
+fn write(path: &Path, bytes: impl AsRef<[u8]>) -> Result<PathBuf, HarnessError> {
+    std::fs::write(path, bytes).map_err(|e| out_err(path, e))?;
+    Ok(path.to_owned())
+}
+
+/// The shard file name of shard `index` of `count`.
+pub fn shard_file_name(index: u64, count: u64) -> String {
+    format!("shard-{index}-of-{count}.jsonl")
+}
+
+/// Writes `records` as JSON lines to `path`.
+pub fn write_records(path: &Path, records: &[EpisodeRecord]) -> Result<PathBuf, HarnessError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| out_err(dir, e))?;
+    }
+    write(path, to_json_lines(records))
+}
+
+/// Reads shard files and merges them: sorted by (workload, seed,
+/// strategy); a record present in two files is an error.
+pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError> {
+    let mut records = vec![];
+    for p in paths {
+        let text = std::fs::read_to_string(p).map_err(|e| {
+            HarnessError::new(
+                HarnessErrorKind::Shard,
+                format!("cannot read {}: {e}", p.display()),
+            )
+        })?;
+        let mut rs = from_json_lines(&text).map_err(|(line, e)| {
+            HarnessError::new(
+                HarnessErrorKind::Shard,
+                format!("{}:{line}: not an episode record: {e}", p.display()),
+            )
+        })?;
+        records.append(&mut rs);
+    }
+    sort_records(&mut records);
+    let mut seen = BTreeSet::new();
+    for r in &records {
+        if !seen.insert((&r.workload, r.seed, &r.strategy)) {
+            return Err(HarnessError::new(
+                HarnessErrorKind::Shard,
+                format!(
+                    "episode ({}, seed {}, {}) appears twice: overlapping shards",
+                    r.workload, r.seed, r.strategy
+                ),
+            ));
+        }
+    }
+    Ok(records)
+}
+
+/// The comparison plots of a summary: success rate per strategy per
+/// scenario workload, and mean cost / optimum per strategy per instance
+/// family. A chart with nothing to show is left out.
+pub fn charts(summary: &Summary) -> Vec<(&'static str, BarChart)> {
+    let mut out = vec![];
+    let scenario = |r: &&super::summary::Row| r.kind == "scenario";
+    let instance = |r: &&super::summary::Row| r.cost_ratio.is_some();
+    if let Some(c) = chart(
+        summary,
+        scenario,
+        |r| r.success_rate * 100.0,
+        "Success rate per strategy (simulator workloads)",
+        "success (%)",
+    ) {
+        out.push(("success", c));
+    }
+    if let Some(c) = chart(
+        summary,
+        instance,
+        |r| r.cost_ratio.unwrap_or(f64::NAN),
+        "Mean expected cost / optimum per strategy (instance families)",
+        "cost / optimum",
+    ) {
+        out.push(("cost-ratio", c));
+    }
+    out
+}
+
+fn chart(
+    summary: &Summary,
+    keep: impl Fn(&&super::summary::Row) -> bool,
+    value: impl Fn(&super::summary::Row) -> f64,
+    title: &str,
+    y_label: &str,
+) -> Option<BarChart> {
+    let rows: Vec<_> = summary.rows.iter().filter(keep).collect();
+    let mut groups: Vec<String> = vec![];
+    let mut strategies: Vec<String> = vec![];
+    for r in &rows {
+        if !groups.contains(&r.workload) {
+            groups.push(r.workload.clone());
+        }
+        if !strategies.contains(&r.strategy) {
+            strategies.push(r.strategy.clone());
+        }
+    }
+    if groups.is_empty() {
+        return None;
+    }
+    let series = strategies
+        .iter()
+        .map(|s| {
+            let values = groups
+                .iter()
+                .map(|g| {
+                    rows.iter()
+                        .find(|r| &r.workload == g && &r.strategy == s)
+                        .map_or(f64::NAN, |r| value(r))
+                })
+                .collect();
+            (s.clone(), values)
+        })
+        .collect();
+    Some(BarChart {
+        title: title.to_owned(),
+        y_label: y_label.to_owned(),
+        groups,
+        series,
+    })
+}
+
+/// Writes `summary.csv`, `summary.json`, `episodes.jsonl` and the plots
+/// (`success.svg/png`, `cost-ratio.svg/png`) into `dir`; returns the
+/// paths written.
+pub fn write_outputs(
+    dir: &Path,
+    records: &[EpisodeRecord],
+    summary: &Summary,
+) -> Result<Vec<PathBuf>, HarnessError> {
+    std::fs::create_dir_all(dir).map_err(|e| out_err(dir, e))?;
+    let mut written = vec![
+        write(&dir.join("summary.csv"), summary.to_csv())?,
+        write(&dir.join("summary.json"), summary.to_json() + "\n")?,
+        write(&dir.join("episodes.jsonl"), to_json_lines(records))?,
+    ];
+    for (name, c) in charts(summary) {
+        let svg = dir.join(format!("{name}.svg"));
+        let text = c
+            .svg_sized(PNG_SIZE.0, PNG_SIZE.1)
+            .map_err(|e| out_err(&svg, e))?;
+        written.push(write(&svg, text)?);
+        let png = dir.join(format!("{name}.png"));
+        let bytes = c
+            .png(PNG_SIZE.0, PNG_SIZE.1)
+            .map_err(|e| out_err(&png, e))?;
+        written.push(write(&png, bytes)?);
+    }
+    Ok(written)
+}

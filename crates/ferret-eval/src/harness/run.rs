@@ -1,0 +1,320 @@
+//! Running a sweep: every (workload, seed) unit, in parallel, every
+//! strategy on the same seed.
+
+use std::io::IsTerminal;
+use std::str::FromStr;
+use std::time::Instant;
+
+use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, World, drive, generate};
+use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rand::SeedableRng;
+use rand::rngs::ChaCha8Rng;
+use rayon::prelude::*;
+
+use super::error::{HarnessError, HarnessErrorKind};
+use super::record::{EpisodeRecord, sort_records};
+use super::registry::{self, METHOD_ENGINE, StrategyInfo};
+use super::workload::{self, Kind, Source, Workload};
+use crate::dp::{Optimum, SolveOptions};
+use crate::generate::Family;
+
+/// `--shard i/n`: run only the episodes whose index modulo `count` is `index`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, `0 ≤ index < count`.
+    pub index: u64,
+    /// The number of shards (≥ 1).
+    pub count: u64,
+}
+
+impl Shard {
+    /// Whether episode `i` belongs to this shard.
+    pub fn contains(&self, i: u64) -> bool {
+        i % self.count == self.index
+    }
+}
+
+impl FromStr for Shard {
+    type Err = HarnessError;
+
+    fn from_str(s: &str) -> Result<Shard, HarnessError> {
+        let bad = || {
+            HarnessError::new(
+                HarnessErrorKind::BadShard,
+                format!("bad shard `{s}`: expected i/n with 0 <= i < n, e.g. 0/4"),
+            )
+        };
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: u64 = i.trim().parse().map_err(|_| bad())?;
+        let count: u64 = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// The workloads, by name ([`workload::workload_names`]).
+    pub workloads: Vec<String>,
+    /// The strategies, by name ([`registry::strategy_names`]).
+    pub strategies: Vec<String>,
+    /// Episodes (seeds) per workload.
+    pub episodes: u64,
+    /// The first seed: episode `k` of a workload has seed `seed + k`.
+    pub seed: u64,
+    /// Run one shard only.
+    pub shard: Option<Shard>,
+    /// Draw a progress bar on stderr (only when stderr is a terminal).
+    pub progress: bool,
+    /// Tests per instance of the instance families.
+    pub family_tests: usize,
+    /// Worker threads; `None`: rayon's default (all cores).
+    pub threads: Option<usize>,
+}
+
+impl Default for Config {
+    /// All workloads, all strategies, 200 episodes from seed 0, no shard,
+    /// no progress bar.
+    fn default() -> Config {
+        Config {
+            workloads: workload::workload_names()
+                .into_iter()
+                .map(str::to_owned)
+                .collect(),
+            strategies: registry::strategy_names()
+                .into_iter()
+                .map(str::to_owned)
+                .collect(),
+            episodes: 200,
+            seed: 0,
+            shard: None,
+            progress: false,
+            family_tests: workload::FAMILY_TESTS,
+            threads: None,
+        }
+    }
+}
+
+/// The workloads of `names`, or an error listing the known ones.
+pub fn resolve_workloads(names: &[String], tests: usize) -> Result<Vec<Workload>, HarnessError> {
+    let mut out: Vec<Workload> = vec![];
+    for n in names {
+        let w = workload::workload_with(n, tests).ok_or_else(|| {
+            HarnessError::new(
+                HarnessErrorKind::UnknownWorkload,
+                format!(
+                    "unknown workload `{n}`; known: {}",
+                    workload::workload_names().join(", ")
+                ),
+            )
+        })?;
+        if !out.iter().any(|o| o.name == w.name) {
+            out.push(w);
+        }
+    }
+    Ok(out)
+}
+
+/// The strategies of `names`, or an error listing the known ones.
+pub fn resolve_strategies(names: &[String]) -> Result<Vec<StrategyInfo>, HarnessError> {
+    let mut out: Vec<StrategyInfo> = vec![];
+    for n in names {
+        let s = registry::by_name(n).ok_or_else(|| {
+            HarnessError::new(
+                HarnessErrorKind::UnknownStrategy,
+                format!(
+                    "unknown strategy `{n}`; known: {}",
+                    registry::strategy_names().join(", ")
+                ),
+            )
+        })?;
+        if !out.contains(&s) {
+            out.push(s);
+        }
+    }
+    Ok(out)
+}
+
+/// Runs the sweep: the episodes of `config` (its shard only, when set),
+/// each (workload, seed) with every strategy that can run on it. The
+/// records come back canonical ([`EpisodeRecord::canonical`]) and sorted
+/// by (workload, seed, strategy); apart from the timing fields they do
+/// not depend on the number of threads.
+pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
+    let workloads = resolve_workloads(&config.workloads, config.family_tests)?;
+    let strategies = resolve_strategies(&config.strategies)?;
+    if workloads.is_empty() || strategies.is_empty() {
+        return Err(HarnessError::new(
+            HarnessErrorKind::Empty,
+            "nothing to run: no workload or no strategy",
+        ));
+    }
+    // The units, numbered workload-major; a shard keeps index % n == i.
+    let units: Vec<(usize, u64)> = (0..workloads.len())
+        .flat_map(|w| (0..config.episodes).map(move |k| (w, k)))
+        .enumerate()
+        .filter(|(i, _)| config.shard.is_none_or(|s| s.contains(*i as u64)))
+        .map(|(_, u)| u)
+        .collect();
+    let bar = progress_bar(config.progress, units.len() as u64);
+    let work = || -> Result<Vec<Vec<EpisodeRecord>>, HarnessError> {
+        units
+            .par_iter()
+            .progress_with(bar.clone())
+            .map(|&(w, k)| run_unit(&workloads[w], config.seed.wrapping_add(k), &strategies))
+            .collect()
+    };
+    let per_unit = match config.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| HarnessError::new(HarnessErrorKind::Threads, e.to_string()))?
+            .install(work)?,
+        None => work()?,
+    };
+    bar.finish_and_clear();
+    let mut records: Vec<EpisodeRecord> = per_unit
+        .into_iter()
+        .flatten()
+        .map(|r| r.canonical())
+        .collect();
+    sort_records(&mut records);
+    Ok(records)
+}
+
+fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
+    if !enabled || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} episodes ({per_sec}, eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// One (workload, seed) with every strategy that can run on it.
+pub fn run_unit(
+    workload: &Workload,
+    seed: u64,
+    strategies: &[StrategyInfo],
+) -> Result<Vec<EpisodeRecord>, HarnessError> {
+    match &workload.source {
+        Source::Fixed(s) => Ok(scenario_unit(workload, s, seed, strategies)),
+        Source::Generated(cfg) => {
+            let s = generate(cfg, seed);
+            Ok(scenario_unit(workload, &s, seed, strategies))
+        }
+        Source::Family(f) => instance_unit(workload, f, seed, strategies),
+    }
+}
+
+fn scenario_unit(
+    workload: &Workload,
+    scenario: &Scenario,
+    seed: u64,
+    strategies: &[StrategyInfo],
+) -> Vec<EpisodeRecord> {
+    let options = EpisodeOptions::fast();
+    strategies
+        .iter()
+        .filter_map(|s| {
+            let strategy = registry::engine_strategy(s.name)?;
+            let t = Instant::now();
+            let mut engine = scenario
+                .engine_builder(seed, options.record)
+                .boxed_strategy(strategy)
+                .build();
+            let mut world = World::new(scenario, seed, options.record);
+            let report = drive(&mut engine, &mut world, seed, &options);
+            let wall_us = t.elapsed().as_secs_f64() * 1e6;
+            Some(scenario_record(workload, s.name, &report, wall_us))
+        })
+        .collect()
+}
+
+fn scenario_record(
+    workload: &Workload,
+    strategy: &str,
+    report: &EpisodeReport,
+    wall_us: f64,
+) -> EpisodeRecord {
+    let outcome = match &report.outcome {
+        Outcome::Found { correct: true, .. } => "found",
+        Outcome::Found { correct: false, .. } => "wrong",
+        Outcome::Failed(_) => "failed",
+        Outcome::DecisionLimit => "decision-limit",
+        Outcome::Refused(_) => "refused",
+    };
+    EpisodeRecord {
+        workload: workload.name.clone(),
+        kind: Kind::Scenario.as_str().to_owned(),
+        seed: report.seed,
+        strategy: strategy.to_owned(),
+        method: METHOD_ENGINE.to_owned(),
+        success: report.success(),
+        outcome: outcome.to_owned(),
+        decisions: Some(report.decisions),
+        observations: Some(report.observations),
+        path_length: Some(report.path_length),
+        total_cost: report.total_cost(),
+        optimum: None,
+        wall_us,
+        planner_replans: None,
+        planner_time_us: None,
+    }
+}
+
+/// The instance of `family` for `seed`.
+pub fn draw_instance(family: &Family, seed: u64) -> crate::Instance {
+    family.draw(&mut ChaCha8Rng::seed_from_u64(seed))
+}
+
+fn instance_unit(
+    workload: &Workload,
+    family: &Family,
+    seed: u64,
+    strategies: &[StrategyInfo],
+) -> Result<Vec<EpisodeRecord>, HarnessError> {
+    let inst = draw_instance(family, seed);
+    let solve_err = |e: crate::SolveError| {
+        HarnessError::new(
+            HarnessErrorKind::Solve,
+            format!("{} seed {seed}: {e}", workload.name),
+        )
+    };
+    let opt = Optimum::solve(&inst).map_err(solve_err)?.cost();
+    let mut out = vec![];
+    for s in strategies {
+        let Some(method) = s.instance else { continue };
+        let t = Instant::now();
+        let Some(cost) = crate::strategy_cost(&inst, s.name, SolveOptions::default()) else {
+            continue;
+        };
+        let cost = cost.map_err(solve_err)?;
+        let wall_us = t.elapsed().as_secs_f64() * 1e6;
+        out.push(EpisodeRecord {
+            workload: workload.name.clone(),
+            kind: Kind::Instance.as_str().to_owned(),
+            seed,
+            strategy: s.name.to_owned(),
+            method: method.to_owned(),
+            success: true,
+            outcome: "exact".to_owned(),
+            decisions: None,
+            observations: None,
+            path_length: None,
+            total_cost: cost,
+            optimum: Some(opt),
+            wall_us,
+            planner_replans: None,
+            planner_time_us: None,
+        });
+    }
+    Ok(out)
+}

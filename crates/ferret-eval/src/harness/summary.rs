@@ -1,0 +1,340 @@
+//! The summary per (workload, strategy): success with its Wilson interval,
+//! means, cost / optimum, timing.
+
+use serde::{Deserialize, Serialize};
+
+use super::record::{EpisodeRecord, sort_records};
+
+/// The normal quantile of a two-sided 95 % interval.
+pub const Z95: f64 = 1.959_963_984_540_054;
+
+/// The Wilson score interval of `successes` out of `n` at normal quantile
+/// `z`; `(0, 1)` when `n` is 0.
+pub fn wilson(successes: u64, n: u64, z: f64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let n = n as f64;
+    let p = successes as f64 / n;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / n;
+    let centre = p + z2 / (2.0 * n);
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    (
+        ((centre - half) / denom).max(0.0),
+        ((centre + half) / denom).min(1.0),
+    )
+}
+
+/// One (workload, strategy) row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// The workload.
+    pub workload: String,
+    /// `scenario` or `instance`.
+    pub kind: String,
+    /// The strategy.
+    pub strategy: String,
+    /// How its numbers were obtained (`engine`, `reference-policy`, ...).
+    pub method: String,
+    /// Episodes (scenario runs, or instances).
+    pub episodes: u64,
+    /// Successful episodes.
+    pub successes: u64,
+    /// `successes / episodes`.
+    pub success_rate: f64,
+    /// The 95 % Wilson interval's lower end.
+    pub success_low: f64,
+    /// The 95 % Wilson interval's upper end.
+    pub success_high: f64,
+    /// Mean checks per episode (scenarios).
+    pub mean_observations: Option<f64>,
+    /// Mean metres driven (scenarios).
+    pub mean_path_length: Option<f64>,
+    /// Mean total cost: travel time plus action costs (scenarios), exact
+    /// expected cost (instances).
+    pub mean_total_cost: f64,
+    /// Mean over instances of cost / optimum (instances; exact per instance).
+    pub cost_ratio: Option<f64>,
+    /// Worst cost / optimum over the instances.
+    pub max_cost_ratio: Option<f64>,
+    /// Instances on which the strategy was optimal (within 1e-9 relative).
+    pub optimal: Option<u64>,
+    /// Wall time per decision, µs (scenarios: episode wall time over the
+    /// engine's decisions, simulation included). Timing.
+    pub decision_us: Option<f64>,
+    /// Mean wall time per episode (or exact evaluation), µs. Timing.
+    pub episode_us: f64,
+    /// Mean replans per episode, when the strategy reports them.
+    pub planner_replans: Option<f64>,
+    /// Mean planning time per episode, ms, when reported. Timing.
+    pub planner_time_ms: Option<f64>,
+}
+
+/// The summary of a run: one [`Row`] per (workload, strategy), in report order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The rows.
+    pub rows: Vec<Row>,
+}
+
+/// The CSV columns, in order.
+pub const CSV_COLUMNS: &[&str] = &[
+    "workload",
+    "kind",
+    "strategy",
+    "method",
+    "episodes",
+    "successes",
+    "success_rate",
+    "success_low",
+    "success_high",
+    "mean_observations",
+    "mean_path_length",
+    "mean_total_cost",
+    "cost_ratio",
+    "max_cost_ratio",
+    "optimal",
+    "decision_us",
+    "episode_us",
+    "planner_replans",
+    "planner_time_ms",
+];
+
+#[derive(Default)]
+struct Acc {
+    n: u64,
+    successes: u64,
+    obs: (f64, u64),
+    path: (f64, u64),
+    cost: f64,
+    ratio: (f64, u64),
+    max_ratio: Option<f64>,
+    optimal: u64,
+    decisions: u64,
+    wall: f64,
+    replans: (f64, u64),
+    plan_time: (f64, u64),
+}
+
+fn mean((sum, n): (f64, u64)) -> Option<f64> {
+    (n > 0).then(|| sum / n as f64)
+}
+
+impl Summary {
+    /// Aggregates records (in any order: they are sorted by (workload,
+    /// seed, strategy) first, so the sums do not depend on the order
+    /// records were computed in).
+    pub fn from_records(records: &[EpisodeRecord]) -> Summary {
+        let mut sorted: Vec<EpisodeRecord> = records.to_vec();
+        sort_records(&mut sorted);
+        // Group per (workload, strategy), keeping report order.
+        let mut groups: Vec<((usize, String, usize, String), String, String, Acc)> = vec![];
+        for r in &sorted {
+            let key = (
+                super::workload::order(&r.workload),
+                r.workload.clone(),
+                super::registry::order(&r.strategy),
+                r.strategy.clone(),
+            );
+            let i = match groups.iter().position(|g| g.0 == key) {
+                Some(i) => i,
+                None => {
+                    groups.push((key, r.kind.clone(), r.method.clone(), Acc::default()));
+                    groups.len() - 1
+                }
+            };
+            let a = &mut groups[i].3;
+            a.n += 1;
+            a.successes += u64::from(r.success);
+            if let Some(o) = r.observations {
+                a.obs.0 += f64::from(o);
+                a.obs.1 += 1;
+            }
+            if let Some(p) = r.path_length {
+                a.path.0 += p;
+                a.path.1 += 1;
+            }
+            a.cost += r.total_cost;
+            if let Some(q) = r.cost_ratio() {
+                a.ratio.0 += q;
+                a.ratio.1 += 1;
+                a.max_ratio = Some(a.max_ratio.map_or(q, |m: f64| m.max(q)));
+                a.optimal += u64::from(q <= 1.0 + 1e-9);
+            }
+            a.decisions += u64::from(r.decisions.unwrap_or(0));
+            a.wall += r.wall_us;
+            if let Some(k) = r.planner_replans {
+                a.replans.0 += k as f64;
+                a.replans.1 += 1;
+            }
+            if let Some(t) = r.planner_time_us {
+                a.plan_time.0 += t / 1000.0;
+                a.plan_time.1 += 1;
+            }
+        }
+        groups.sort_by(|a, b| a.0.cmp(&b.0));
+        let rows = groups
+            .into_iter()
+            .map(|((_, workload, _, strategy), kind, method, a)| {
+                let (lo, hi) = wilson(a.successes, a.n, Z95);
+                let n = a.n as f64;
+                Row {
+                    workload,
+                    kind,
+                    strategy,
+                    method,
+                    episodes: a.n,
+                    successes: a.successes,
+                    success_rate: a.successes as f64 / n,
+                    success_low: lo,
+                    success_high: hi,
+                    mean_observations: mean(a.obs),
+                    mean_path_length: mean(a.path),
+                    mean_total_cost: a.cost / n,
+                    cost_ratio: mean(a.ratio),
+                    max_cost_ratio: a.max_ratio,
+                    optimal: (a.ratio.1 > 0).then_some(a.optimal),
+                    decision_us: (a.decisions > 0).then(|| a.wall / a.decisions as f64),
+                    episode_us: a.wall / n,
+                    planner_replans: mean(a.replans),
+                    planner_time_ms: mean(a.plan_time),
+                }
+            })
+            .collect();
+        Summary { rows }
+    }
+
+    /// The summary with every timing field cleared: what two runs of the
+    /// same sweep agree on exactly.
+    pub fn without_timing(&self) -> Summary {
+        let rows = self
+            .rows
+            .iter()
+            .map(|r| Row {
+                decision_us: None,
+                episode_us: 0.0,
+                planner_time_ms: None,
+                ..r.clone()
+            })
+            .collect();
+        Summary { rows }
+    }
+
+    /// The row of (workload, strategy).
+    pub fn row(&self, workload: &str, strategy: &str) -> Option<&Row> {
+        self.rows
+            .iter()
+            .find(|r| r.workload == workload && r.strategy == strategy)
+    }
+
+    /// The summary as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("summaries serialise")
+    }
+
+    /// The summary as CSV ([`CSV_COLUMNS`]; empty fields for absent values).
+    pub fn to_csv(&self) -> String {
+        let mut s = CSV_COLUMNS.join(",");
+        s.push('\n');
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+        for r in &self.rows {
+            let fields = [
+                csv_field(&r.workload),
+                csv_field(&r.kind),
+                csv_field(&r.strategy),
+                csv_field(&r.method),
+                r.episodes.to_string(),
+                r.successes.to_string(),
+                format!("{}", r.success_rate),
+                format!("{}", r.success_low),
+                format!("{}", r.success_high),
+                opt(r.mean_observations),
+                opt(r.mean_path_length),
+                format!("{}", r.mean_total_cost),
+                opt(r.cost_ratio),
+                opt(r.max_cost_ratio),
+                r.optimal.map_or(String::new(), |v| v.to_string()),
+                opt(r.decision_us),
+                format!("{}", r.episode_us),
+                opt(r.planner_replans),
+                opt(r.planner_time_ms),
+            ];
+            s.push_str(&fields.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The summary as an aligned text table.
+    pub fn to_table(&self) -> String {
+        let header = [
+            "workload", "strategy", "method", "n", "success", "95% CI", "obs", "path m", "cost",
+            "cost/opt", "max", "optimal", "µs/step", "µs/ep", "replans", "plan ms",
+        ];
+        let dash = || "–".to_string();
+        let opt = |v: Option<f64>, p: usize| v.map_or_else(dash, |v| format!("{v:.p$}"));
+        let mut lines: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
+        for r in &self.rows {
+            lines.push(vec![
+                r.workload.clone(),
+                r.strategy.clone(),
+                r.method.clone(),
+                r.episodes.to_string(),
+                format!("{:.1}%", 100.0 * r.success_rate),
+                format!(
+                    "[{:.1}, {:.1}]",
+                    100.0 * r.success_low,
+                    100.0 * r.success_high
+                ),
+                opt(r.mean_observations, 2),
+                opt(r.mean_path_length, 1),
+                format!("{:.2}", r.mean_total_cost),
+                opt(r.cost_ratio, 4),
+                opt(r.max_cost_ratio, 4),
+                r.optimal
+                    .map_or_else(dash, |k| format!("{k}/{}", r.episodes)),
+                opt(r.decision_us, 1),
+                format!("{:.1}", r.episode_us),
+                opt(r.planner_replans, 2),
+                opt(r.planner_time_ms, 3),
+            ]);
+        }
+        let cols = header.len();
+        let width: Vec<usize> = (0..cols)
+            .map(|c| {
+                lines
+                    .iter()
+                    .map(|l| l[c].chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let mut s = String::new();
+        for l in &lines {
+            let cells: Vec<String> = l
+                .iter()
+                .enumerate()
+                .map(|(c, v)| {
+                    let pad = width[c] - v.chars().count();
+                    if c < 3 {
+                        format!("{v}{}", " ".repeat(pad))
+                    } else {
+                        format!("{}{v}", " ".repeat(pad))
+                    }
+                })
+                .collect();
+            s.push_str(cells.join("  ").trim_end());
+            s.push('\n');
+        }
+        s
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_owned()
+    }
+}

@@ -1,0 +1,143 @@
+//! Workloads: simulator scenarios (the built-ins and generated families)
+//! and seeded families of abstract instances.
+
+use ferret_sim::{GeneratorConfig, Scenario};
+
+use crate::generate::{Family, Shape};
+
+/// The number of tests of the instance families.
+pub const FAMILY_TESTS: usize = 8;
+
+/// A kind of workload.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Kind {
+    /// A simulated world driven through `ferret_sim::drive`.
+    Scenario,
+    /// An abstract instance, evaluated exactly.
+    Instance,
+}
+
+impl Kind {
+    /// `scenario` or `instance`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::Scenario => "scenario",
+            Kind::Instance => "instance",
+        }
+    }
+
+    /// The kind called `s`.
+    pub fn parse(s: &str) -> Option<Kind> {
+        match s {
+            "scenario" => Some(Kind::Scenario),
+            "instance" => Some(Kind::Instance),
+            _ => None,
+        }
+    }
+}
+
+/// What one episode of a workload is made from.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// The same scenario for every seed (a built-in).
+    Fixed(Box<Scenario>),
+    /// A scenario generated from each seed.
+    Generated(Box<GeneratorConfig>),
+    /// An instance drawn from each seed.
+    Family(Family),
+}
+
+/// A named workload.
+#[derive(Clone, Debug)]
+pub struct Workload {
+    /// Its name, as on the command line.
+    pub name: String,
+    /// What its episodes are made from.
+    pub source: Source,
+}
+
+impl Workload {
+    /// Scenario or instance.
+    pub fn kind(&self) -> Kind {
+        match self.source {
+            Source::Fixed(_) | Source::Generated(_) => Kind::Scenario,
+            Source::Family(_) => Kind::Instance,
+        }
+    }
+
+    /// One line saying what the workload is.
+    pub fn describe(&self) -> String {
+        match &self.source {
+            Source::Fixed(s) => format!("built-in scenario `{}`", s.name()),
+            Source::Generated(_) if self.name == "gen" => {
+                "generated scenarios (paper protocol, perfect sensors)".into()
+            }
+            Source::Generated(_) => "generated scenarios (paper protocol, paper-noise)".into(),
+            Source::Family(f) => format!(
+                "instances: {} tests, {}{}",
+                f.tests,
+                match f.shape {
+                    Shape::OrOfAnds => "depth 2 (OR of ANDs)".to_string(),
+                    Shape::AndOfOrs => "depth 2 (AND of ORs)".to_string(),
+                    Shape::Depth3 => "depth 3".to_string(),
+                    Shape::Random(d) => format!("random trees of depth {d}"),
+                },
+                if f.travel {
+                    ", with travel"
+                } else {
+                    ", fixed costs"
+                }
+            ),
+        }
+    }
+}
+
+/// The generated and family workloads, after the built-ins.
+const OTHERS: &[&str] = &["gen", "gen-noise", "depth2", "depth3", "travel"];
+
+/// Every workload name, in report order: the built-in scenarios, `gen`
+/// (generated, perfect sensors), `gen-noise` (generated, paper-noise),
+/// `depth2` (OR of ANDs, fixed costs), `depth3` (fixed costs), `travel`
+/// (OR of ANDs with travel).
+pub fn workload_names() -> Vec<&'static str> {
+    let mut v = ferret_sim::builtin_names();
+    v.extend_from_slice(OTHERS);
+    v
+}
+
+/// The workload called `name` (instance families with [`FAMILY_TESTS`]
+/// tests), or `None`.
+pub fn workload(name: &str) -> Option<Workload> {
+    workload_with(name, FAMILY_TESTS)
+}
+
+/// The workload called `name`, its instance families with `tests` tests.
+pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
+    let family = |shape, travel| {
+        Source::Family(Family {
+            tests,
+            shape,
+            travel,
+        })
+    };
+    let source = match name {
+        "gen" => Source::Generated(Box::new(GeneratorConfig::default())),
+        "gen-noise" => Source::Generated(Box::new(GeneratorConfig::paper_noise())),
+        "depth2" => family(Shape::OrOfAnds, false),
+        "depth3" => family(Shape::Depth3, false),
+        "travel" => family(Shape::OrOfAnds, true),
+        other => Source::Fixed(Box::new(ferret_sim::builtin(other)?)),
+    };
+    Some(Workload {
+        name: name.to_owned(),
+        source,
+    })
+}
+
+/// The position of `name` in report order (unknown names last).
+pub(crate) fn order(name: &str) -> usize {
+    workload_names()
+        .iter()
+        .position(|&n| n == name)
+        .unwrap_or(usize::MAX)
+}

@@ -1,0 +1,274 @@
+//! The evaluation harness: determinism, sharding, the Wilson interval,
+//! success on perfect sensors, cost / optimum on instance families.
+
+use ferret_eval::harness::{
+    self, Config, EpisodeRecord, HarnessErrorKind, Shard, Summary, Z95, wilson,
+};
+
+fn config(workloads: &[&str], strategies: &[&str], episodes: u64) -> Config {
+    Config {
+        workloads: workloads.iter().map(|s| s.to_string()).collect(),
+        strategies: strategies.iter().map(|s| s.to_string()).collect(),
+        episodes,
+        seed: 1,
+        ..Config::default()
+    }
+}
+
+const ALL: &[&str] = &[
+    "gas-bottles",
+    "ethanol",
+    "gen",
+    "gen-noise",
+    "depth2",
+    "depth3",
+    "travel",
+];
+
+#[test]
+fn wilson_interval_table() {
+    // (successes, n, low, high), three decimals.
+    let table = [
+        (8, 10, 0.490, 0.943),
+        (0, 10, 0.000, 0.278),
+        (10, 10, 0.722, 1.000),
+        (5, 10, 0.237, 0.763),
+        (1, 1, 0.207, 1.000),
+        (50, 100, 0.404, 0.596),
+        (95, 100, 0.888, 0.978),
+    ];
+    for (k, n, lo, hi) in table {
+        let (l, h) = wilson(k, n, Z95);
+        assert!((l - lo).abs() < 5e-4, "{k}/{n}: low {l}, want {lo}");
+        assert!((h - hi).abs() < 5e-4, "{k}/{n}: high {h}, want {hi}");
+    }
+    assert_eq!(wilson(0, 0, Z95), (0.0, 1.0));
+}
+
+#[test]
+fn every_workload_and_strategy_is_known() {
+    assert_eq!(harness::workload_names(), ALL);
+    for w in ALL {
+        assert!(harness::workload(w).is_some(), "{w}");
+    }
+    let names = harness::strategy_names();
+    for s in ["paper", "nearest", "paper-ordered", "ratio", "static-ratio"] {
+        assert!(names.contains(&s), "{s} in {names:?}");
+    }
+    for s in &names {
+        let info = harness::by_name(s).unwrap();
+        assert!(info.engine || info.instance.is_some(), "{s} runs somewhere");
+        assert_eq!(info.engine, harness::engine_strategy(s).is_some(), "{s}");
+    }
+}
+
+#[test]
+fn unknown_names_list_the_known_ones() {
+    let e = harness::run(&config(&["gas-bottle"], &["paper"], 1)).unwrap_err();
+    assert_eq!(e.kind(), HarnessErrorKind::UnknownWorkload);
+    assert!(e.message().contains("`gas-bottle`"), "{e}");
+    assert!(
+        e.message().contains("gas-bottles, ethanol, gen, gen-noise"),
+        "{e}"
+    );
+    let e = harness::run(&config(&["gen"], &["papr"], 1)).unwrap_err();
+    assert_eq!(e.kind(), HarnessErrorKind::UnknownStrategy);
+    assert!(e.message().contains("paper, nearest"), "{e}");
+}
+
+#[test]
+fn shard_parsing() {
+    assert_eq!(
+        "1/4".parse::<Shard>().unwrap(),
+        Shard { index: 1, count: 4 }
+    );
+    for bad in ["4/4", "0/0", "1", "a/b", "-1/3", ""] {
+        let e = bad.parse::<Shard>().unwrap_err();
+        assert_eq!(e.kind(), HarnessErrorKind::BadShard, "{bad}");
+    }
+}
+
+#[test]
+fn merged_shards_give_the_unsharded_summary() {
+    let base = config(ALL, &["paper", "nearest", "ratio"], 6);
+    let whole = harness::run(&base).unwrap();
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("harness-shards");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut files = vec![];
+    let mut total = 0;
+    for i in 0..3 {
+        let c = Config {
+            shard: Some(Shard { index: i, count: 3 }),
+            ..base.clone()
+        };
+        let part = harness::run(&c).unwrap();
+        assert!(!part.is_empty());
+        total += part.len();
+        let path = dir.join(harness::shard_file_name(i, 3));
+        harness::write_records(&path, &part).unwrap();
+        files.push(path);
+    }
+    assert_eq!(total, whole.len());
+    let merged = harness::read_shards(&files).unwrap();
+    let strip = |rs: &[EpisodeRecord]| {
+        rs.iter()
+            .map(|r| EpisodeRecord {
+                wall_us: 0.0,
+                ..r.clone()
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(strip(&merged), strip(&whole));
+    assert_eq!(
+        Summary::from_records(&merged).without_timing(),
+        Summary::from_records(&whole).without_timing()
+    );
+    // The same file twice overlaps.
+    let e = harness::read_shards(&[files[0].clone(), files[0].clone()]).unwrap_err();
+    assert_eq!(e.kind(), HarnessErrorKind::Shard);
+    assert!(e.message().contains("appears twice"), "{e}");
+}
+
+#[test]
+fn same_seed_same_summary_whatever_the_threads() {
+    let one = Config {
+        threads: Some(1),
+        ..config(
+            &["gas-bottles", "gen-noise", "depth3"],
+            &["paper", "nearest"],
+            8,
+        )
+    };
+    let two = Config {
+        threads: Some(2),
+        ..one.clone()
+    };
+    let a = Summary::from_records(&harness::run(&one).unwrap());
+    let b = Summary::from_records(&harness::run(&two).unwrap());
+    let c = Summary::from_records(&harness::run(&two).unwrap());
+    assert_eq!(a.without_timing(), b.without_timing());
+    assert_eq!(b.without_timing(), c.without_timing());
+    assert_eq!(a.rows.len(), 6);
+    // A different seed gives a different sweep.
+    let d = Summary::from_records(&harness::run(&Config { seed: 99, ..two }).unwrap());
+    assert_ne!(a.without_timing(), d.without_timing());
+}
+
+#[test]
+fn common_random_numbers_every_strategy_sees_every_seed() {
+    let records = harness::run(&config(&["gen", "depth2"], &["paper", "nearest"], 5)).unwrap();
+    for w in ["gen", "depth2"] {
+        for s in ["paper", "nearest"] {
+            let seeds: Vec<u64> = records
+                .iter()
+                .filter(|r| r.workload == w && r.strategy == s)
+                .map(|r| r.seed)
+                .collect();
+            assert_eq!(seeds, vec![1, 2, 3, 4, 5], "{w} {s}");
+        }
+    }
+    // Instances of one seed share one optimum across strategies.
+    for seed in 1..=5 {
+        let opts: Vec<f64> = records
+            .iter()
+            .filter(|r| r.workload == "depth2" && r.seed == seed)
+            .map(|r| r.optimum.unwrap())
+            .collect();
+        assert_eq!(opts.len(), 2);
+        assert_eq!(opts[0], opts[1]);
+    }
+}
+
+#[test]
+fn perfect_sensors_paper_always_succeeds() {
+    let records = harness::run(&config(&["gen"], &["paper"], 40)).unwrap();
+    let s = Summary::from_records(&records);
+    let row = s.row("gen", "paper").unwrap();
+    assert_eq!(row.episodes, 40);
+    assert_eq!(row.successes, 40, "{}", s.to_table());
+    assert_eq!(row.success_rate, 1.0);
+    assert!(row.cost_ratio.is_none());
+    assert!(row.mean_observations.unwrap() > 0.0);
+}
+
+#[test]
+fn no_strategy_beats_the_optimum_and_ratio_is_optimal_at_depth_two() {
+    let names = harness::strategy_names();
+    let records = harness::run(&Config {
+        strategies: names.iter().map(|s| s.to_string()).collect(),
+        ..config(&["depth2", "depth3", "travel"], &[], 25)
+    })
+    .unwrap();
+    let summary = Summary::from_records(&records);
+    for r in &records {
+        let q = r.cost_ratio().unwrap();
+        assert!(
+            q >= 1.0 - 1e-9,
+            "{} {} seed {}: {q}",
+            r.workload,
+            r.strategy,
+            r.seed
+        );
+        assert_eq!(r.kind, "instance");
+        assert!(r.success);
+    }
+    for r in records
+        .iter()
+        .filter(|r| r.workload == "depth2" && r.strategy == "ratio")
+    {
+        let q = r.cost_ratio().unwrap();
+        assert!((q - 1.0).abs() < 1e-9, "ratio, depth2 seed {}: {q}", r.seed);
+    }
+    let row = summary.row("depth2", "ratio").unwrap();
+    assert_eq!(row.optimal, Some(25));
+    for w in ["depth2", "depth3", "travel"] {
+        assert!(summary.row(w, "paper").is_some(), "{w}");
+        assert!(summary.row(w, "ratio").is_some(), "{w}");
+    }
+}
+
+#[test]
+fn records_round_trip_as_json_lines() {
+    let records = harness::run(&config(&["ethanol", "travel"], &["paper"], 3)).unwrap();
+    let text = harness::to_json_lines(&records);
+    assert_eq!(text.lines().count(), records.len());
+    assert_eq!(harness::from_json_lines(&text).unwrap(), records);
+    let e = harness::from_json_lines("{\"workload\": 1}\n").unwrap_err();
+    assert_eq!(e.0, 1);
+}
+
+#[test]
+fn outputs_are_written() {
+    let records =
+        harness::run(&config(&["gas-bottles", "depth2"], &["paper", "ratio"], 3)).unwrap();
+    let summary = Summary::from_records(&records);
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("harness-out");
+    let _ = std::fs::remove_dir_all(&dir);
+    let written = harness::write_outputs(&dir, &records, &summary).unwrap();
+    let names: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "summary.csv",
+            "summary.json",
+            "episodes.jsonl",
+            "success.svg",
+            "success.png",
+            "cost-ratio.svg",
+            "cost-ratio.png"
+        ]
+    );
+    let csv = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    assert_eq!(csv.lines().next().unwrap(), harness::CSV_COLUMNS.join(","));
+    assert_eq!(csv.lines().count(), 1 + summary.rows.len());
+    let json: Summary =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(json.rows.len(), summary.rows.len());
+    let png = std::fs::read(dir.join("success.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(dir.join("cost-ratio.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("ratio"));
+}
