@@ -153,6 +153,11 @@ fn engine(out: &mut String, e: &TraceEvent) {
                 "\nDecision {step} (after {observation} observations): {object} is the answer. Candidates: {}.",
                 candidates(cs)
             ),
+            DecisionRecord::Accepted { object, p } => writeln!(
+                out,
+                "\nDecision {step} (after {observation} observations): {object} is accepted unverified (P = {p:.4}). Candidates: {}.\n  why: {reason}",
+                candidates(cs)
+            ),
             DecisionRecord::Failed { reason: r } => {
                 writeln!(
                     out,

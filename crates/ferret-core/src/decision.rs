@@ -26,8 +26,11 @@ pub enum Decision {
     Explore(Explore),
     /// A candidate is a complete match: the answer.
     Found(Found),
-    /// No candidate and no unvisited sector is left.
+    /// No candidate and no unvisited sector is left, or the strategy gave up.
     Failed(Failed),
+    /// The strategy answered a candidate without verifying it
+    /// ([`crate::strategy::Stop::Accept`]): further checking was not worth it.
+    Accepted(Accepted),
 }
 
 impl Decision {
@@ -36,13 +39,16 @@ impl Decision {
         match self {
             Decision::Check(c) => Some(c.action),
             Decision::Explore(e) => Some(e.action),
-            Decision::Found(_) | Decision::Failed(_) => None,
+            Decision::Found(_) | Decision::Failed(_) | Decision::Accepted(_) => None,
         }
     }
 
     /// Whether the search has ended.
     pub fn is_terminal(&self) -> bool {
-        matches!(self, Decision::Found(_) | Decision::Failed(_))
+        matches!(
+            self,
+            Decision::Found(_) | Decision::Failed(_) | Decision::Accepted(_)
+        )
     }
 }
 
@@ -156,6 +162,15 @@ pub struct Found {
     pub object: String,
 }
 
+/// An answer accepted unverified.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Accepted {
+    /// The id of the object answered.
+    pub object: String,
+    /// Its P(c) when it was accepted.
+    pub p: f64,
+}
+
 /// Why the search failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Failed {
@@ -164,4 +179,7 @@ pub enum Failed {
     /// Candidates remain, but each has only features that stayed undecided
     /// after the allowed number of tries, and every sector was visited.
     Undecidable,
+    /// The strategy ended the search without an answer
+    /// ([`crate::strategy::Stop::GiveUp`]): no check was worth its cost.
+    GaveUp,
 }

@@ -9,7 +9,7 @@ use glam::Vec2;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 
-use crate::decision::{ActionId, Decision, Failed, Found};
+use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
 use crate::percept::Percept;
 use crate::strategy::{Probability, Strategy, TieBreak};
@@ -18,6 +18,7 @@ use crate::tree::{NO_PARENT, Tree};
 use crate::truth::Truth;
 use crate::world::{World, location_name};
 
+mod index;
 mod monitor;
 mod select;
 mod validate;
@@ -132,7 +133,9 @@ impl EngineBuilder {
             next_action: 1,
             found: None,
             found_traced: false,
+            accepted: None,
             failed: None,
+            index: index::CandidateIndex::default(),
             decisions: 0,
             observations: 0,
             evaluations: 0,
@@ -224,8 +227,13 @@ pub struct Engine {
     found: Option<u32>,
     /// Whether the `Found` decision has been traced (it is traced once).
     found_traced: bool,
+    /// An answer the strategy accepted unverified (final, unless a
+    /// complete match arrives).
+    accepted: Option<Accepted>,
     /// A failure already decided and traced, until new percepts arrive.
     failed: Option<Failed>,
+    /// Candidates by the strategy's key.
+    index: index::CandidateIndex,
     decisions: u32,
     observations: u32,
     evaluations: u64,
@@ -427,6 +435,9 @@ impl Engine {
         if let Some(o) = self.found {
             return self.found_decision(o);
         }
+        if let Some(a) = &self.accepted {
+            return Decision::Accepted(a.clone());
+        }
         if let Some(p) = &self.pending {
             return p.decision.clone();
         }
@@ -435,7 +446,10 @@ impl Engine {
         }
         self.decisions += 1;
         let (decision, target, reason) = match self.choose_check() {
-            Some((check, target, reason)) => (Decision::Check(check), Some(target), reason),
+            Some(select::Chosen::Check(check, target, reason)) => {
+                (Decision::Check(check), Some(target), reason)
+            }
+            Some(select::Chosen::Stop(decision, reason)) => (decision, None, reason),
             None => self.explore_or_fail(),
         };
         self.trace_decision(&decision, reason);
@@ -447,6 +461,7 @@ impl Engine {
                 });
             }
             (None, Decision::Failed(f)) => self.failed = Some(*f),
+            (None, Decision::Accepted(a)) => self.accepted = Some(a.clone()),
             (None, _) => {}
         }
         decision
@@ -502,10 +517,15 @@ impl Engine {
             Decision::Found(f) => DecisionRecord::Found {
                 object: f.object.clone(),
             },
+            Decision::Accepted(a) => DecisionRecord::Accepted {
+                object: a.object.clone(),
+                p: a.p,
+            },
             Decision::Failed(f) => DecisionRecord::Failed {
                 reason: match f {
                     Failed::NoCandidate => "no-candidate",
                     Failed::Undecidable => "undecidable",
+                    Failed::GaveUp => "gave-up",
                 }
                 .to_owned(),
             },

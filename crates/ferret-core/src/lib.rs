@@ -9,7 +9,8 @@
 //! - [`ferret_lang::Domain`]: the checked domain (templates, features, priors,
 //!   costs) and the [`ferret_lang::model::Query`] to answer;
 //! - [`Strategy`]: the selection criterion ([`Probability`], the paper's, by
-//!   default; [`Nearest`]; or your own);
+//!   default; [`Nearest`]; `ratio`, `paper-ordered`, `utility`, `infogain`
+//!   from [`strategy::by_name`]; or your own);
 //! - [`TraceEvent`]: what happened and why, as JSON lines.
 //!
 //! The same three calls drive it from a simulator, a robot bridge, an
@@ -64,11 +65,13 @@ mod tree;
 mod truth;
 mod world;
 
-pub use decision::{ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction};
+pub use decision::{
+    Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction,
+};
 pub use engine::{CandidateSummary, Engine, EngineBuilder, EngineConfig};
 pub use error::{EngineError, EngineErrorKind};
 pub use glam::Vec2;
 pub use percept::{ObjectPercept, Observation, Observed, Percept};
-pub use strategy::{Nearest, Probability, Strategy, TieBreak};
+pub use strategy::{Nearest, Probability, Steer, Strategy, TieBreak};
 pub use trace::TraceEvent;
 pub use truth::{Junction, Truth, evaluate_truth, junction_truth};

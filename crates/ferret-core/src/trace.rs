@@ -136,6 +136,13 @@ pub enum DecisionRecord {
         /// The object.
         object: String,
     },
+    /// A candidate was answered unverified.
+    Accepted {
+        /// The object.
+        object: String,
+        /// Its P(c).
+        p: f64,
+    },
     /// The search failed.
     Failed {
         /// Why, in words.

@@ -205,6 +205,8 @@ pub fn drive(
                 (e.action, world.execute_explore(e))
             }
             Decision::Found(f) => break found(scenario, &f.object),
+            // An answer accepted unverified ends the episode like one found.
+            Decision::Accepted(a) => break found(scenario, &a.object),
             Decision::Failed(f) => break Outcome::Failed(*f),
         };
         decisions += 1;

@@ -183,7 +183,11 @@ impl Engine {
         let mut touched = Touched::new();
         for p in percepts {
             match p {
-                Percept::Robot { at } => self.world.robot = Some(*at),
+                Percept::Robot { at } => {
+                    // Keys may depend on whether the robot's position is known.
+                    self.index.rebuild |= self.world.robot.is_none();
+                    self.world.robot = Some(*at);
+                }
                 Percept::Sector { name, at } => self.perceive_sector(name, *at),
                 Percept::Object(o) => {
                     if !self.world.by_id.contains_key(&o.id) {
@@ -261,12 +265,18 @@ impl Engine {
         let idx = match self.world.by_id.get(&o.id) {
             Some(&idx) => {
                 let obj = &mut self.world.objects[idx as usize];
+                // Keys may depend on which leaves have a site.
+                self.index.rebuild |= obj.at.is_none() && o.at.is_some();
                 if o.at.is_some() {
                     obj.at = o.at;
                 }
                 idx
             }
-            None => self.new_object(o),
+            None => {
+                // A name already used by some fact may now give it a site.
+                self.index.rebuild |= self.world.name_index.contains_key(&o.id);
+                self.new_object(o)
+            }
         };
         for (feature, value) in &o.properties {
             if let Some(fact) = self.fact(feature, std::slice::from_ref(&o.id)) {
@@ -294,6 +304,7 @@ impl Engine {
                 evaluations,
             });
             touched.insert(c, Truth::Undecided);
+            self.index.touch(c);
         }
     }
 
@@ -360,6 +371,7 @@ impl Engine {
             };
             let c = &mut self.candidates[candidate as usize];
             touched.entry(candidate).or_insert(c.tree.root().truth);
+            self.index.touch(candidate);
             let n = c
                 .tree
                 .propagate(&self.domain, &self.config, &self.world, node);

@@ -3,39 +3,69 @@
 
 use ferret_lang::model::Term;
 
+use super::index::Slot;
 use super::{Engine, Target};
-use crate::decision::{ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction};
-use crate::strategy::{CandidateView, Context, FeatureView, Pick, TieBreak, Ties};
+use crate::decision::{
+    Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction,
+};
+use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, TieBreak, Ties};
 use crate::tree::NodeKind;
 use crate::truth::Truth;
 use crate::world::{ArgKey, simple};
 
+/// What the choice came to.
+pub(super) enum Chosen {
+    /// Check a leaf.
+    Check(Check, Target, String),
+    /// The strategy ended the search: `Accepted` or `Failed(GaveUp)`.
+    Stop(Decision, String),
+}
+
 impl Engine {
-    /// The paper's Active-Inference steps 2–4 and Check-Feature's descent:
-    /// best candidate, best feature, best sub-feature down to a simple one.
-    pub(super) fn choose_check(&mut self) -> Option<(Check, Target, String)> {
+    /// Recomputes the index keys of the candidates touched since the last
+    /// decision (all of them after a rebuild request).
+    fn refresh_index(&mut self) {
         let ctx = Context {
             domain: &self.domain,
             world: &self.world,
             leaf_costs: &self.leaf_costs,
+            decision: self.decisions,
         };
-        let (indices, views): (Vec<u32>, Vec<CandidateView<'_>>) = self
-            .candidates
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.tree.root().truth == Truth::Undecided && c.tree.root().open > 0)
-            .map(|(i, c)| {
+        for c in self.index.take_stale(self.candidates.len()) {
+            let cand = &self.candidates[c as usize];
+            let root = cand.tree.root();
+            let slot = if root.truth == Truth::Undecided && root.open > 0 {
                 let view = CandidateView {
                     ctx,
-                    tree: &c.tree,
-                    object: c.object,
+                    tree: &cand.tree,
+                    object: cand.object,
+                    index: c,
                 };
-                (i as u32, view)
-            })
-            .unzip();
-        if views.is_empty() {
-            return None;
+                match self.strategy.candidate_key(&view) {
+                    Some(k) => Slot::Key(k),
+                    None => Slot::Keyless,
+                }
+            } else {
+                Slot::Out
+            };
+            self.index.set(c, slot);
         }
+    }
+
+    /// The paper's Active-Inference steps 2–4 and Check-Feature's descent:
+    /// best candidate, best feature, best sub-feature down to a simple one;
+    /// or the strategy's decision to stop. `None`: nothing is checkable.
+    ///
+    /// The best candidate comes from the index when every checkable
+    /// candidate has a key; otherwise every candidate is scanned.
+    pub(super) fn choose_check(&mut self) -> Option<Chosen> {
+        self.refresh_index();
+        let ctx = Context {
+            domain: &self.domain,
+            world: &self.world,
+            leaf_costs: &self.leaf_costs,
+            decision: self.decisions,
+        };
         let mode = self.config.tie_break;
         let traced = self.config.record_trace;
         let mut ties = Ties {
@@ -54,9 +84,59 @@ impl Engine {
                 ));
             }
         };
-        let pick = clamp(strategy.best_candidate(&views, &mut ties), views.len());
-        let cand = views[pick.index];
-        note("candidate", cand.object(), &pick, views.len());
+        let view_of = |c: u32| {
+            let cand = &self.candidates[c as usize];
+            CandidateView {
+                ctx,
+                tree: &cand.tree,
+                object: cand.object,
+                index: c,
+            }
+        };
+        let (cand, pick, options) = if self.index.complete() {
+            let (c, score, tied) = self.index.best(&mut ties)?;
+            let pick = Pick {
+                index: 0,
+                score,
+                tied,
+            };
+            (view_of(c), pick, self.index.len())
+        } else {
+            let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)
+                .map(view_of)
+                .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
+                .collect();
+            if views.is_empty() {
+                return None;
+            }
+            if let Some(stop) = strategy.stop(&views, ctx) {
+                let name = strategy.name();
+                return Some(match stop {
+                    Stop::Accept(i) => {
+                        let v = views[i.min(views.len() - 1)];
+                        let reason = format!(
+                            "{name}: accept {} unverified (P = {:.4}): checking further is not worth it",
+                            v.object(),
+                            v.probability()
+                        );
+                        let accepted = Accepted {
+                            object: v.object().to_owned(),
+                            p: v.probability(),
+                        };
+                        Chosen::Stop(Decision::Accepted(accepted), reason)
+                    }
+                    Stop::GiveUp => {
+                        let reason = format!(
+                            "{name}: give up: no check is worth its cost and no candidate is probable enough to accept"
+                        );
+                        Chosen::Stop(Decision::Failed(Failed::GaveUp), reason)
+                    }
+                });
+            }
+            let pick = clamp(strategy.best_candidate(&views, &mut ties), views.len());
+            (views[pick.index], pick, views.len())
+        };
+        note("candidate", cand.object(), &pick, options);
         let features = cand.root().open_children();
         let fpick = clamp(
             strategy.best_feature(&cand, &features, &mut ties),
@@ -82,18 +162,15 @@ impl Engine {
         let NodeKind::Leaf { fact, .. } = cand.tree.nodes[node.node as usize].kind else {
             return None;
         };
-        let candidate = indices[pick.index];
+        let candidate = cand.index;
         let (object, feature, leaf) = (cand.object().to_owned(), top.label().to_owned(), node.node);
         let check = self.instantiate(fact, &object, &feature, path);
-        Some((
-            check,
-            Target::Leaf {
-                candidate,
-                node: leaf,
-                fact,
-            },
-            reason,
-        ))
+        let target = Target::Leaf {
+            candidate,
+            node: leaf,
+            fact,
+        };
+        Some(Chosen::Check(check, target, reason))
     }
 
     /// The paper's `instantiate-action`: binds the simple feature's template.

@@ -1,4 +1,5 @@
-//! Selection: which candidate, which feature, which sub-feature to check.
+//! Selection: which candidate, which feature, which sub-feature to check,
+//! and whether to stop.
 //!
 //! The paper makes three choices at every step (Figure 1): the best
 //! candidate, the best of its undecided features, and inside a complex
@@ -6,10 +7,24 @@
 //! one required method scores an option; the three choices default to the
 //! highest score, ties broken by [`Ties`] (at random from the engine's seed,
 //! or first-declared). A strategy may override any choice to look at all
-//! options together.
+//! options together, may end the search ([`Strategy::stop`]) and may give
+//! the engine a per-candidate key ([`Strategy::candidate_key`]) so that the
+//! best candidate comes from an incremental index instead of a scan.
 //!
-//! Two criteria ship here: [`Probability`], the paper's (Eq. 1 and 2), and
-//! [`Nearest`], the distance criterion it discusses.
+//! Strategies that reason about the whole remaining search pick one leaf of
+//! the residual [`Formula`] and let [`Steer`] drive the three choices to it
+//! (a [`LeafChoice`]).
+//!
+//! The criteria shipped here, by [`NAMES`] (see [`by_name`]):
+//!
+//! | name | type | rule |
+//! |---|---|---|
+//! | `paper` | [`Probability`] | the paper's: most probable candidate, feature, sub-feature |
+//! | `paper-ordered` | [`Steer`]`<`[`PaperOrdered`]`>` | the paper's candidate; inside it the depth-first order |
+//! | `nearest` | [`Nearest`] | the cheapest next check, travel included |
+//! | `ratio` | [`Steer`]`<`[`Ratio`]`>` | the depth-first algorithm on the residual formula |
+//! | `utility` | [`Steer`]`<`[`Utility`]`>` | reward minus cost, with accept and give-up |
+//! | `infogain` | [`Steer`]`<`[`InfoGain`]`>` | entropy reduction of the query's outcome per unit cost |
 
 use ferret_lang::Domain;
 use ferret_lang::model::Junction;
@@ -17,9 +32,52 @@ use glam::Vec2;
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
-use crate::tree::{NodeKind, Tree};
+use crate::tree::{NO_PARENT, NodeKind, Tree};
 use crate::truth::Truth;
 use crate::world::World;
+
+mod formula;
+mod infogain;
+mod nearest;
+mod paper;
+mod ratio;
+mod steer;
+mod utility;
+
+pub use formula::{
+    Formula, FormulaCandidate, FormulaKind, FormulaNode, Leaf, LeafHandle, MegaTest, NodeId,
+    ratio_key,
+};
+pub use infogain::InfoGain;
+pub use nearest::Nearest;
+pub use paper::{PaperOrdered, Probability};
+pub use ratio::Ratio;
+pub use steer::{LeafChoice, LeafPick, Steer};
+pub use utility::Utility;
+
+/// The names of the core strategies, as [`by_name`] knows them.
+pub const NAMES: &[&str] = &[
+    "paper",
+    "paper-ordered",
+    "nearest",
+    "ratio",
+    "utility",
+    "infogain",
+];
+
+/// The core strategy called `name` (one of [`NAMES`]), with default
+/// settings (`utility`: [`Utility::default`]); `None` for another name.
+pub fn by_name(name: &str) -> Option<Box<dyn Strategy>> {
+    Some(match name {
+        "paper" => Box::new(Probability),
+        "paper-ordered" => Box::new(Steer::new(PaperOrdered)),
+        "nearest" => Box::new(Nearest),
+        "ratio" => Box::new(Steer::new(Ratio)),
+        "utility" => Box::new(Steer::new(Utility::default())),
+        "infogain" => Box::new(Steer::new(InfoGain)),
+        _ => return None,
+    })
+}
 
 /// What a strategy sees of the engine's state: read-only.
 #[derive(Clone, Copy)]
@@ -27,6 +85,7 @@ pub struct Context<'a> {
     pub(crate) domain: &'a Domain,
     pub(crate) world: &'a World,
     pub(crate) leaf_costs: &'a [f64],
+    pub(crate) decision: u32,
 }
 
 impl<'a> Context<'a> {
@@ -39,6 +98,13 @@ impl<'a> Context<'a> {
     pub fn domain(&self) -> &'a Domain {
         self.domain
     }
+
+    /// The number of the decision being made (from 1): every call a
+    /// strategy receives while one decision is made sees the same number,
+    /// so a strategy may keep what it computed for that decision.
+    pub fn decision(&self) -> u32 {
+        self.decision
+    }
 }
 
 /// A candidate object, as a strategy sees it.
@@ -47,12 +113,20 @@ pub struct CandidateView<'a> {
     pub(crate) ctx: Context<'a>,
     pub(crate) tree: &'a Tree,
     pub(crate) object: u32,
+    pub(crate) index: u32,
 }
 
 impl<'a> CandidateView<'a> {
     /// The object's id.
     pub fn object(&self) -> &'a str {
         &self.ctx.world.objects[self.object as usize].id
+    }
+
+    /// The candidate's index in the engine: its rank in perception order
+    /// among all candidates ever made (stable for the engine's lifetime;
+    /// [`crate::Engine::candidates`] lists them in this order).
+    pub fn index(&self) -> u32 {
+        self.index
     }
 
     /// The object's class.
@@ -76,6 +150,7 @@ impl<'a> CandidateView<'a> {
             ctx: self.ctx,
             tree: self.tree,
             node: 0,
+            candidate: self.index,
         }
     }
 
@@ -97,6 +172,7 @@ pub struct FeatureView<'a> {
     pub(crate) ctx: Context<'a>,
     pub(crate) tree: &'a Tree,
     pub(crate) node: u32,
+    pub(crate) candidate: u32,
 }
 
 impl<'a> FeatureView<'a> {
@@ -115,12 +191,43 @@ impl<'a> FeatureView<'a> {
         self.tree.nodes[self.node as usize].truth
     }
 
+    /// Whether it is undecided and still has a leaf that may be checked.
+    pub fn is_open(&self) -> bool {
+        self.tree.nodes[self.node as usize].open > 0
+    }
+
     /// `Some(and/or)` for a complex feature, `None` for a simple one.
     pub fn junction(&self) -> Option<Junction> {
         match &self.tree.nodes[self.node as usize].kind {
             NodeKind::Leaf { .. } => None,
             NodeKind::Junction(j, _) => Some(*j),
         }
+    }
+
+    /// For a simple feature: the handle naming it (see [`LeafHandle`]).
+    pub fn handle(&self) -> Option<LeafHandle> {
+        match &self.tree.nodes[self.node as usize].kind {
+            NodeKind::Leaf { .. } => Some(LeafHandle {
+                candidate: self.candidate,
+                node: self.node,
+            }),
+            NodeKind::Junction(..) => None,
+        }
+    }
+
+    /// Whether the simple feature `leaf` is this feature or lies under it.
+    pub fn contains(&self, leaf: LeafHandle) -> bool {
+        if leaf.candidate != self.candidate || leaf.node as usize >= self.tree.nodes.len() {
+            return false;
+        }
+        let mut n = leaf.node;
+        while n != NO_PARENT {
+            if n == self.node {
+                return true;
+            }
+            n = self.tree.nodes[n as usize].parent;
+        }
+        false
     }
 
     /// The undecided sub-features that can still be checked.
@@ -150,6 +257,28 @@ impl<'a> FeatureView<'a> {
         })
     }
 
+    /// For a simple feature: its declared cost plus the Euclidean travel
+    /// from the robot to its site (no travel when either is unknown). For a
+    /// complex one: the smallest such cost among its open leaves.
+    pub fn step_cost(&self) -> f64 {
+        self.fold_open_leaves(f64::INFINITY, |acc, view, fact| {
+            let feature = self.ctx.world.facts[fact as usize].key.feature;
+            let travel = travel(self.ctx.robot(), view.site());
+            acc.min(travel + self.ctx.leaf_costs[feature.0 as usize])
+        })
+    }
+
+    /// The open simple features under it (itself if simple and open), in
+    /// declaration order.
+    pub fn open_leaves(&self) -> Vec<FeatureView<'a>> {
+        let mut out = Vec::new();
+        self.fold_open_leaves(0.0, |acc, view, _| {
+            out.push(view);
+            acc
+        });
+        out
+    }
+
     /// The distance from `from` to the nearest site among its open leaves.
     pub fn nearest(&self, from: Vec2) -> Option<f32> {
         let best = self.fold_open_leaves(f64::INFINITY, |acc, view, _| match view.site() {
@@ -159,6 +288,7 @@ impl<'a> FeatureView<'a> {
         best.is_finite().then_some(best as f32)
     }
 
+    /// Folds `f` over the open leaves in declaration order.
     fn fold_open_leaves(
         &self,
         init: f64,
@@ -182,6 +312,13 @@ impl<'a> FeatureView<'a> {
     }
 }
 
+/// Euclidean distance from `robot` to `site`, 0 when either is unknown.
+pub(crate) fn travel(robot: Option<Vec2>, site: Option<Vec2>) -> f64 {
+    match (robot, site) {
+        (Some(r), Some(s)) => f64::from(r.distance(s)),
+        _ => 0.0,
+    }
+}
 /// One option to score.
 #[derive(Clone, Copy)]
 pub enum Choice<'v, 'a> {
@@ -254,10 +391,9 @@ impl Ties<'_> {
                 s == max || (max - s) <= eps
             })
             .collect();
-        let index = match (self.mode, tied.len()) {
-            (_, 0) => 0,
-            (TieBreak::First, _) | (_, 1) => tied[0],
-            (TieBreak::Random, n) => tied[self.rng.random_range(0..n)],
+        let index = match tied.len() {
+            0 => 0,
+            n => tied[self.among(n)],
         };
         Pick {
             index,
@@ -265,6 +401,45 @@ impl Ties<'_> {
             tied: tied.len().max(1),
         }
     }
+
+    /// Which of `n` tied options (in declaration order) to take: the first
+    /// under [`TieBreak::First`] or when `n` is 1, else one drawn from the
+    /// engine's generator. The engine's index and [`Ties::best`] share it,
+    /// so the same ties draw the same numbers.
+    pub fn among(&mut self, n: usize) -> usize {
+        match (self.mode, n) {
+            (TieBreak::First, _) | (_, 0 | 1) => 0,
+            (TieBreak::Random, n) => self.rng.random_range(0..n),
+        }
+    }
+
+    /// How ties are broken.
+    pub fn mode(&self) -> TieBreak {
+        self.mode
+    }
+
+    /// Whether score `s` ties the best score `max` in the sense of
+    /// [`Ties::best`] (NaN counts as -∞; relative tolerance 1e-12).
+    pub fn is_tied(max: f64, s: f64) -> bool {
+        let clean = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
+        let (max, s) = (clean(max), clean(s));
+        let eps = if max.is_finite() {
+            1e-12 * max.abs().max(1.0)
+        } else {
+            0.0
+        };
+        s == max || (max - s) <= eps
+    }
+}
+
+/// How a strategy ends a search without a verified match.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// Answer the candidate at this index of the `candidates` slice given
+    /// to [`Strategy::stop`], unverified ([`crate::Decision::Accepted`]).
+    Accept(usize),
+    /// End the search without an answer ([`crate::Failed::GaveUp`]).
+    GiveUp,
 }
 
 /// A selection criterion. Only [`Strategy::score`] is required.
@@ -320,52 +495,71 @@ pub trait Strategy {
             .collect();
         ties.best(&scores)
     }
+
+    /// Whether to end the search now, before choosing a check: accept one
+    /// of the checkable `candidates` unverified, or give up. Default: never.
+    ///
+    /// Consulted at every decision on the scan path, i.e. when at least one
+    /// checkable candidate has no [`Strategy::candidate_key`]; a strategy
+    /// that stops should give no keys.
+    fn stop(&mut self, candidates: &[CandidateView<'_>], ctx: Context<'_>) -> Option<Stop> {
+        let _ = (candidates, ctx);
+        None
+    }
+
+    /// The candidate's key for the engine's incremental index, or `None`
+    /// (the default) to have every decision scan all candidates.
+    ///
+    /// **Contract.** The key must equal the score the strategy's
+    /// [`Strategy::best_candidate`] would compare for this candidate (the
+    /// higher the better, ties as in [`Ties::best`], among candidates in
+    /// perception order), and may depend only on the candidate's own tree
+    /// (truth values, probabilities, declared costs), on whether the robot's
+    /// position is known and on which of its leaves have a site, never on
+    /// the robot's position itself or on other candidates. The engine
+    /// recomputes a candidate's key when a percept or report changes its
+    /// tree, and every key when the robot's position first becomes known or
+    /// an object gets its first position. When every checkable candidate
+    /// has a key, the engine takes the best one from its index and calls
+    /// neither [`Strategy::best_candidate`] nor [`Strategy::stop`]; the
+    /// feature choices are made as usual.
+    fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
+        let _ = candidate;
+        None
+    }
 }
 
-/// The paper's criterion: the most probable candidate (Eq. 1), then its most
-/// probable undecided feature and sub-feature (Eq. 2).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Probability;
-
-impl Strategy for Probability {
+impl<S: Strategy + ?Sized> Strategy for Box<S> {
     fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
-        match choice {
-            Choice::Candidate(c) => c.probability(),
-            Choice::Feature { feature, .. } | Choice::SubFeature { feature, .. } => {
-                feature.probability()
-            }
-        }
+        (**self).score(choice)
     }
-
     fn name(&self) -> &str {
-        "paper"
+        (**self).name()
     }
-}
-
-/// The distance criterion: the candidate, feature and sub-feature whose
-/// nearest observation location is closest to the robot. Options whose
-/// location is unknown come last.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Nearest;
-
-impl Strategy for Nearest {
-    fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
-        let distance = match choice {
-            Choice::Candidate(c) => c.root().nearest_from_robot(),
-            Choice::Feature { feature, .. } | Choice::SubFeature { feature, .. } => {
-                feature.nearest_from_robot()
-            }
-        };
-        distance.map_or(f64::NEG_INFINITY, |d| -f64::from(d))
+    fn best_candidate(&mut self, candidates: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
+        (**self).best_candidate(candidates, ties)
     }
-
-    fn name(&self) -> &str {
-        "nearest"
+    fn best_feature(
+        &mut self,
+        candidate: &CandidateView<'_>,
+        features: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        (**self).best_feature(candidate, features, ties)
     }
-}
-
-impl FeatureView<'_> {
-    fn nearest_from_robot(&self) -> Option<f32> {
-        self.ctx.robot().and_then(|r| self.nearest(r))
+    fn best_sub_feature(
+        &mut self,
+        candidate: &CandidateView<'_>,
+        parent: &FeatureView<'_>,
+        subs: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        (**self).best_sub_feature(candidate, parent, subs, ties)
+    }
+    fn stop(&mut self, candidates: &[CandidateView<'_>], ctx: Context<'_>) -> Option<Stop> {
+        (**self).stop(candidates, ctx)
+    }
+    fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
+        (**self).candidate_key(candidate)
     }
 }

@@ -1,0 +1,404 @@
+//! The residual formula: what is left to check of every candidate, as one
+//! read-once AND/OR formula, for strategies that reason about the whole
+//! remaining search (`ratio`, `infogain`, `utility`, and in `ferret-eval`
+//! the exact `planner` and `rollout`).
+//!
+//! # Shape
+//!
+//! The search is the evaluation of Φ = φ_1 ∨ … ∨ φ_n, one φ_k per
+//! checkable candidate, stopping at the first verified candidate (the
+//! implicit top-level OR is [`Formula::candidates`]). Each φ_k is the
+//! *undecided, still checkable* part of the candidate's feature tree:
+//!
+//! - only nodes that are undecided and still have a checkable leaf are
+//!   kept (a leaf whose tries are used up, or an AND that contains one,
+//!   can no longer change the outcome of checking and is left out; so is
+//!   every decided node, whose value is already folded into its parent);
+//! - a junction left with one child is replaced by that child;
+//! - same-type junctions are flattened: AND(a, AND(b, c)) = AND(a, b, c),
+//!   so levels alternate between AND and OR.
+//!
+//! The candidate's root is therefore a [`FormulaKind::Leaf`], an AND or an
+//! OR. Children keep declaration order. Each [`Leaf`] carries its prior P
+//! (the probability the engine computes for it, conditional priors
+//! included, Eq. 2's leaves), its declared cost (the observation action's
+//! cost, [`super::FeatureView::cost`]), its site (where checking it takes
+//! the robot, [`super::FeatureView::site`]; may be `None`) and a
+//! [`LeafHandle`] naming the engine's leaf. Junction probabilities are
+//! recomputed from the kept children (AND: Π P_i; OR: 1 − Π (1 − P_i)).
+//!
+//! Nodes are stored in one arena in preorder, candidate after candidate;
+//! [`NodeId`]s index it and are valid for this snapshot only. A
+//! [`LeafHandle`] is stable: it names the same engine leaf at every
+//! decision of one engine (candidate index, node index).
+
+use ferret_lang::model::Junction;
+use glam::Vec2;
+
+use super::{CandidateView, travel};
+use crate::tree::NodeKind;
+
+/// Names one simple feature instance of one candidate in the engine: stable
+/// for the engine's lifetime (the candidate's index in perception order and
+/// the node's index in its tree). Returned by a [`super::LeafChoice`] to
+/// steer the engine to that leaf.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LeafHandle {
+    pub(crate) candidate: u32,
+    pub(crate) node: u32,
+}
+
+impl LeafHandle {
+    /// The candidate's index ([`super::CandidateView::index`]).
+    pub fn candidate(&self) -> u32 {
+        self.candidate
+    }
+
+    /// The node's index in the candidate's tree.
+    pub fn node(&self) -> u32 {
+        self.node
+    }
+
+    /// One integer naming the leaf: `candidate << 32 | node`.
+    pub fn id(&self) -> u64 {
+        (u64::from(self.candidate) << 32) | u64::from(self.node)
+    }
+}
+
+/// Index of a node in one [`Formula`]'s arena.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub u32);
+
+/// A simple feature instance still to check.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leaf<'a> {
+    /// The engine leaf it stands for.
+    pub handle: LeafHandle,
+    /// Its label, e.g. `observed-mark(gb-1, gb-1/l2)` or `shape(cup-1) = cup`.
+    pub label: &'a str,
+    /// P(leaf holds): the prior, conditioned as the engine conditions it.
+    pub p: f64,
+    /// The declared cost of its observation action (travel excluded).
+    pub cost: f64,
+    /// Where checking it takes the robot, if known.
+    pub site: Option<Vec2>,
+}
+
+/// What a node is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FormulaKind<'a> {
+    /// A simple feature instance.
+    Leaf(Leaf<'a>),
+    /// An AND / OR of two or more children, none of the same junction.
+    Junction(Junction, Vec<NodeId>),
+}
+
+/// One node of the residual formula.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FormulaNode<'a> {
+    /// Leaf or junction.
+    pub kind: FormulaKind<'a>,
+    /// P(node holds), from its leaves' priors.
+    pub p: f64,
+    /// The parent node; `None` at a candidate's root.
+    pub parent: Option<NodeId>,
+    /// The position of its candidate in [`Formula::candidates`].
+    pub candidate: usize,
+}
+
+/// One disjunct of Φ: a checkable candidate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FormulaCandidate<'a> {
+    /// Its position in the slice of views the formula was made from.
+    pub view: usize,
+    /// The engine's index of the candidate ([`super::CandidateView::index`]).
+    pub index: u32,
+    /// The object's id.
+    pub object: &'a str,
+    /// The engine's P(c), Eq. (1) (over all undecided features, checkable
+    /// or not; the root's [`FormulaNode::p`] counts the checkable ones).
+    pub p: f64,
+    /// Its residual formula's root.
+    pub root: NodeId,
+}
+
+/// A subtree reduced to one test (Greiner et al. 2006): `cost` is the
+/// expected cost of deciding it in depth-first order, `p` the probability
+/// that it holds, `first` the first leaf of that order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MegaTest {
+    /// E[C] of the depth-first order.
+    pub cost: f64,
+    /// P(subtree holds).
+    pub p: f64,
+    /// The first leaf to check in that order.
+    pub first: NodeId,
+}
+
+/// A snapshot of the residual formula of the search; see the module docs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formula<'a> {
+    robot: Option<Vec2>,
+    nodes: Vec<FormulaNode<'a>>,
+    candidates: Vec<FormulaCandidate<'a>>,
+}
+
+/// `cost / q` as the depth-first algorithm sorts by it: a free test first
+/// (0, even when `q` is 0), a test that cannot pay off last (∞ when
+/// `q <= 0`), never NaN. AND children use q = 1 − P, OR children q = P.
+pub fn ratio_key(cost: f64, q: f64) -> f64 {
+    if cost == 0.0 {
+        0.0
+    } else if q <= 0.0 {
+        f64::INFINITY
+    } else {
+        cost / q
+    }
+}
+
+/// A subtree of the engine's tree, collapsed and flattened.
+enum Shape {
+    Leaf(u32),
+    Junction(Junction, Vec<Shape>),
+}
+
+impl<'a> Formula<'a> {
+    /// The residual formula of `candidates` (in that order; each one
+    /// checkable, as the engine hands them to a strategy), with the robot's
+    /// position of their context.
+    pub fn from_candidates(candidates: &[CandidateView<'a>]) -> Formula<'a> {
+        let mut f = Formula {
+            robot: candidates.first().and_then(|c| c.ctx.robot()),
+            nodes: Vec::new(),
+            candidates: Vec::with_capacity(candidates.len()),
+        };
+        for (view, c) in candidates.iter().enumerate() {
+            if c.tree.root().open == 0 {
+                continue;
+            }
+            let shape = shape(c, 0);
+            let k = f.candidates.len();
+            let root = f.emit(c, &shape, None, k);
+            f.candidates.push(FormulaCandidate {
+                view,
+                index: c.index,
+                object: c.object(),
+                p: c.probability(),
+                root,
+            });
+        }
+        f
+    }
+
+    /// The robot's position, if known.
+    pub fn robot(&self) -> Option<Vec2> {
+        self.robot
+    }
+
+    /// The disjuncts of Φ, in the order of the views given.
+    pub fn candidates(&self) -> &[FormulaCandidate<'a>] {
+        &self.candidates
+    }
+
+    /// Every node, in preorder, candidate after candidate.
+    pub fn nodes(&self) -> &[FormulaNode<'a>] {
+        &self.nodes
+    }
+
+    /// Node `id`.
+    pub fn node(&self, id: NodeId) -> &FormulaNode<'a> {
+        &self.nodes[id.0 as usize]
+    }
+
+    /// The children of `id` (none for a leaf).
+    pub fn children(&self, id: NodeId) -> &[NodeId] {
+        match &self.node(id).kind {
+            FormulaKind::Leaf(_) => &[],
+            FormulaKind::Junction(_, c) => c,
+        }
+    }
+
+    /// The leaf at `id`, if it is one.
+    pub fn leaf(&self, id: NodeId) -> Option<&Leaf<'a>> {
+        match &self.node(id).kind {
+            FormulaKind::Leaf(l) => Some(l),
+            FormulaKind::Junction(..) => None,
+        }
+    }
+
+    /// Every leaf with its id, in declaration order (candidate after
+    /// candidate).
+    pub fn leaves(&self) -> impl Iterator<Item = (NodeId, &Leaf<'a>)> + '_ {
+        self.nodes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, n)| match &n.kind {
+                FormulaKind::Leaf(l) => Some((NodeId(i as u32), l)),
+                FormulaKind::Junction(..) => None,
+            })
+    }
+
+    /// The node of the leaf named `handle`, if it is in the formula.
+    pub fn find(&self, handle: LeafHandle) -> Option<NodeId> {
+        self.leaves()
+            .find(|(_, l)| l.handle == handle)
+            .map(|(id, _)| id)
+    }
+
+    /// The cost of checking `leaf` next: the Euclidean travel from the
+    /// robot to its site (0 when either is unknown) plus its declared cost.
+    pub fn step_cost(&self, leaf: &Leaf<'_>) -> f64 {
+        travel(self.robot, leaf.site) + leaf.cost
+    }
+
+    /// The mega-test of node `id` with leaf costs `cost` (e.g.
+    /// [`Formula::step_cost`]): AND children sorted by [`ratio_key`]`(C,
+    /// 1 − P)` give C = Σ C_i Π_{j<i} P_j, P = Π P_i; OR children sorted by
+    /// [`ratio_key`]`(C, P)` give C = Σ C_i Π_{j<i} (1 − P_j), P = 1 − Π (1 −
+    /// P_i). The sort is stable: among equal keys the first declared comes
+    /// first.
+    pub fn mega_test(&self, id: NodeId, cost: &dyn Fn(&Leaf<'_>) -> f64) -> MegaTest {
+        self.reduce(id, cost, None)
+    }
+
+    /// The whole depth-first order of node `id`'s leaves (the order the
+    /// mega-test of [`Formula::mega_test`] performs them in).
+    pub fn order(&self, id: NodeId, cost: &dyn Fn(&Leaf<'_>) -> f64) -> Vec<NodeId> {
+        let mut out = Vec::new();
+        self.reduce(id, cost, Some(&mut out));
+        out
+    }
+
+    fn reduce(
+        &self,
+        id: NodeId,
+        cost: &dyn Fn(&Leaf<'_>) -> f64,
+        order: Option<&mut Vec<NodeId>>,
+    ) -> MegaTest {
+        let (j, children) = match &self.node(id).kind {
+            FormulaKind::Leaf(l) => {
+                if let Some(o) = order {
+                    o.push(id);
+                }
+                return MegaTest {
+                    cost: cost(l),
+                    p: l.p,
+                    first: id,
+                };
+            }
+            FormulaKind::Junction(j, c) => (*j, c),
+        };
+        let is_and = j == Junction::And;
+        let key = |m: &MegaTest| ratio_key(m.cost, if is_and { 1.0 - m.p } else { m.p });
+        let mut megas: Vec<(MegaTest, NodeId)> = children
+            .iter()
+            .map(|&c| (self.reduce(c, cost, None), c))
+            .collect();
+        megas.sort_by(|a, b| key(&a.0).total_cmp(&key(&b.0)));
+        let (mut c, mut reach) = (0.0, 1.0);
+        for (m, _) in &megas {
+            c += reach * m.cost;
+            reach *= if is_and { m.p } else { 1.0 - m.p };
+        }
+        if let Some(o) = order {
+            for (_, child) in &megas {
+                self.reduce(*child, cost, Some(o));
+            }
+        }
+        MegaTest {
+            cost: c,
+            p: if is_and { reach } else { 1.0 - reach },
+            first: megas[0].0.first,
+        }
+    }
+
+    /// The top-level items of candidate `k` as the depth-first algorithm
+    /// sorts them among all candidates: its root, or the root's children
+    /// when the root is an OR (spliced into Φ's top-level OR).
+    pub fn top_items(&self, k: usize) -> &[NodeId] {
+        let root = &self.candidates[k].root;
+        match &self.node(*root).kind {
+            FormulaKind::Junction(Junction::Or, c) => c,
+            _ => std::slice::from_ref(root),
+        }
+    }
+
+    fn emit(
+        &mut self,
+        c: &CandidateView<'a>,
+        shape: &Shape,
+        parent: Option<NodeId>,
+        candidate: usize,
+    ) -> NodeId {
+        let id = NodeId(self.nodes.len() as u32);
+        match shape {
+            Shape::Leaf(n) => {
+                let node = &c.tree.nodes[*n as usize];
+                let NodeKind::Leaf { fact, .. } = node.kind else {
+                    unreachable!("shapes of leaves are made from leaves")
+                };
+                let feature = c.ctx.world.facts[fact as usize].key.feature;
+                self.nodes.push(FormulaNode {
+                    kind: FormulaKind::Leaf(Leaf {
+                        handle: LeafHandle {
+                            candidate: c.index,
+                            node: *n,
+                        },
+                        label: &node.label,
+                        p: node.p,
+                        cost: c.ctx.leaf_costs[feature.0 as usize],
+                        site: c.ctx.world.fact_site(fact),
+                    }),
+                    p: node.p,
+                    parent,
+                    candidate,
+                });
+            }
+            Shape::Junction(j, kids) => {
+                self.nodes.push(FormulaNode {
+                    kind: FormulaKind::Junction(*j, Vec::new()),
+                    p: 1.0,
+                    parent,
+                    candidate,
+                });
+                let ids: Vec<NodeId> = kids
+                    .iter()
+                    .map(|k| self.emit(c, k, Some(id), candidate))
+                    .collect();
+                let ps = ids.iter().map(|&i| self.nodes[i.0 as usize].p);
+                let p = match j {
+                    Junction::And => ps.product(),
+                    Junction::Or => 1.0 - ps.map(|p| 1.0 - p).product::<f64>(),
+                };
+                let node = &mut self.nodes[id.0 as usize];
+                node.p = p;
+                node.kind = FormulaKind::Junction(*j, ids);
+            }
+        }
+        id
+    }
+}
+
+/// The open part of node `n` (which must be open), collapsed and flattened.
+fn shape(c: &CandidateView<'_>, n: u32) -> Shape {
+    match &c.tree.nodes[n as usize].kind {
+        NodeKind::Leaf { .. } => Shape::Leaf(n),
+        NodeKind::Junction(j, children) => {
+            let mut kids = Vec::new();
+            for &k in children {
+                if c.tree.nodes[k as usize].open == 0 {
+                    continue;
+                }
+                match shape(c, k) {
+                    Shape::Junction(kj, inner) if kj == *j => kids.extend(inner),
+                    s => kids.push(s),
+                }
+            }
+            if kids.len() == 1 {
+                kids.pop().unwrap_or(Shape::Leaf(n))
+            } else {
+                Shape::Junction(*j, kids)
+            }
+        }
+    }
+}
