@@ -5,7 +5,7 @@
 //! first row of the ASCII art is the top of the map.
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use glam::Vec2;
 
@@ -243,8 +243,11 @@ impl Grid {
     }
 }
 
-/// Navigation data of a scenario: which cells the robot may enter, which
-/// it can reach from its start, and a shared cache of A* paths.
+/// Navigation data of a scenario: which cells the robot may enter and
+/// which it can reach from its start. It holds no cache: paths are cached
+/// per episode ([`PathCache`], owned by the `World`), so that nothing one
+/// episode, clone or thread computed can change another's answers, and
+/// threads never contend for a lock.
 #[derive(Clone, Debug)]
 pub(crate) struct Nav {
     pub width: usize,
@@ -253,17 +256,11 @@ pub(crate) struct Nav {
     pub blocked: Vec<bool>,
     /// Per cell: reachable from the start cell.
     pub reachable: Vec<bool>,
-    cache: Arc<Mutex<PathCache>>,
 }
 
-#[derive(Debug, Default)]
-struct PathCache {
-    paths: HashMap<(u32, u32), Arc<[u32]>>,
-    nearest: HashMap<u32, u32>,
-}
-
-/// The cache holds at most this many paths; it is cleared when full.
-const CACHE_LIMIT: usize = 200_000;
+/// One episode's A* paths by (from, to). A cached path is the one A* would
+/// compute again: the cache saves time, never changes a result.
+pub(crate) type PathCache = HashMap<(u32, u32), Arc<[u32]>>;
 
 impl Nav {
     /// Navigation over `grid` with `obstacles` (cells objects stand on) blocked,
@@ -280,7 +277,6 @@ impl Nav {
             cell: grid.cell,
             reachable: vec![false; blocked.len()],
             blocked,
-            cache: Arc::default(),
         };
         if let Some(s) = start {
             nav.flood(s);
@@ -345,20 +341,17 @@ impl Nav {
         (Vec2::new((i % w) as f32, (i / w) as f32) + 0.5) * self.cell
     }
 
-    /// The reachable cell nearest to `p` (`p`'s own cell when reachable).
+    /// The reachable cell nearest to `p` (`p`'s own cell when reachable);
+    /// ties go to the lower index. A pure function of `p`: nothing is
+    /// cached, since two points in one blocked cell may have different
+    /// nearest reachable cells.
     pub fn nearest_reachable(&self, p: Vec2, p_cell: Option<usize>) -> Option<u32> {
         if let Some(c) = p_cell
             && self.reachable[c]
         {
             return Some(c as u32);
         }
-        let key = p_cell.map(|c| c as u32);
-        if let Some(k) = key
-            && let Some(&n) = self.lock().nearest.get(&k)
-        {
-            return Some(n);
-        }
-        let best = (0..self.reachable.len() as u32)
+        (0..self.reachable.len() as u32)
             .filter(|&i| self.reachable[i as usize])
             .min_by(|&a, &b| {
                 let (da, db) = (
@@ -366,11 +359,7 @@ impl Nav {
                     self.centre(b).distance_squared(p),
                 );
                 da.total_cmp(&db).then(a.cmp(&b))
-            });
-        if let (Some(k), Some(n)) = (key, best) {
-            self.lock().nearest.insert(k, n);
-        }
-        best
+            })
     }
 
     /// The reachable cell nearest to `p` other than `p`'s own cell, for
@@ -387,14 +376,10 @@ impl Nav {
             })
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, PathCache> {
-        self.cache.lock().unwrap_or_else(|e| e.into_inner())
-    }
-
     /// The cells of a shortest path from `from` to `to` (both included), or
-    /// `None` when `to` cannot be reached. Cached per (from, to).
-    pub fn path(&self, from: u32, to: u32) -> Option<Arc<[u32]>> {
-        if let Some(p) = self.lock().paths.get(&(from, to)) {
+    /// `None` when `to` cannot be reached. Cached in `cache` per (from, to).
+    pub fn path(&self, from: u32, to: u32, cache: &mut PathCache) -> Option<Arc<[u32]>> {
+        if let Some(p) = cache.get(&(from, to)) {
             return Some(p.clone());
         }
         let (ortho, diag) = ((self.cell * 1000.0) as u32, (self.cell * 1414.2136) as u32);
@@ -412,11 +397,7 @@ impl Nav {
             |&c| c == to,
         )?;
         let cells: Arc<[u32]> = cells.into();
-        let mut cache = self.lock();
-        if cache.paths.len() >= CACHE_LIMIT {
-            cache.paths.clear();
-        }
-        cache.paths.insert((from, to), cells.clone());
+        cache.insert((from, to), cells.clone());
         Some(cells)
     }
 }

@@ -10,6 +10,7 @@ use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
 use crate::event::{SimEvent, xy};
+use crate::map::PathCache;
 use crate::scenario::{ObjectSpec, Scenario, Sensing};
 
 /// Mixed into the episode seed so that the world's noise and the engine's
@@ -74,6 +75,8 @@ pub struct World<'s> {
     undetectable: Vec<bool>,
     /// Line of sight through walls from cell centre to object: 0 unknown, 1 clear, 2 blocked.
     los: Vec<u8>,
+    /// This episode's A* paths.
+    paths: PathCache,
 }
 
 impl<'s> World<'s> {
@@ -104,6 +107,7 @@ impl<'s> World<'s> {
             record,
             events: Vec::new(),
             los: vec![0; scenario.map.len() * scenario.objects.len()],
+            paths: PathCache::default(),
         }
     }
 
@@ -273,7 +277,7 @@ impl<'s> World<'s> {
             nav.nearest_reachable(goal, goal_cell)
         };
         let Some(target) = target else { return };
-        let Some(path) = nav.path(self.cell, target) else {
+        let Some(path) = nav.path(self.cell, target, &mut self.paths) else {
             return;
         };
         let from = self.pos;
