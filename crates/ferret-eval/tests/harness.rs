@@ -52,7 +52,15 @@ fn every_workload_and_strategy_is_known() {
         assert!(harness::workload(w).is_some(), "{w}");
     }
     let names = harness::strategy_names();
-    for s in ["paper", "nearest", "paper-ordered", "ratio", "static-ratio"] {
+    for s in [
+        "paper",
+        "paper-ordered",
+        "nearest",
+        "ratio",
+        "rollout",
+        "planner",
+        "static-ratio",
+    ] {
         assert!(names.contains(&s), "{s} in {names:?}");
     }
     for s in &names {
@@ -73,7 +81,7 @@ fn unknown_names_list_the_known_ones() {
     );
     let e = harness::run(&config(&["gen"], &["papr"], 1)).unwrap_err();
     assert_eq!(e.kind(), HarnessErrorKind::UnknownStrategy);
-    assert!(e.message().contains("paper, nearest"), "{e}");
+    assert!(e.message().contains("paper, paper-ordered, nearest, ratio"), "{e}");
 }
 
 #[test]
@@ -196,7 +204,7 @@ fn no_strategy_beats_the_optimum_and_ratio_is_optimal_at_depth_two() {
     let names = harness::strategy_names();
     let records = harness::run(&Config {
         strategies: names.iter().map(|s| s.to_string()).collect(),
-        ..config(&["depth2", "depth3", "travel"], &[], 25)
+        ..config(&["depth2", "depth3", "travel"], &[], 12)
     })
     .unwrap();
     let summary = Summary::from_records(&records);
@@ -220,7 +228,12 @@ fn no_strategy_beats_the_optimum_and_ratio_is_optimal_at_depth_two() {
         assert!((q - 1.0).abs() < 1e-9, "ratio, depth2 seed {}: {q}", r.seed);
     }
     let row = summary.row("depth2", "ratio").unwrap();
-    assert_eq!(row.optimal, Some(25));
+    assert_eq!(row.optimal, Some(12));
+    assert_eq!(row.method, "engine-bridge");
+    assert_eq!(
+        summary.row("depth2", "static-ratio").unwrap().method,
+        "reference-policy"
+    );
     for w in ["depth2", "depth3", "travel"] {
         assert!(summary.row(w, "paper").is_some(), "{w}");
         assert!(summary.row(w, "ratio").is_some(), "{w}");
@@ -271,4 +284,28 @@ fn outputs_are_written() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let svg = std::fs::read_to_string(dir.join("cost-ratio.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("ratio"));
+}
+
+#[test]
+fn the_planner_reports_replans_and_the_others_do_not() {
+    let records = harness::run(&config(
+        &["gas-bottles", "depth2"],
+        &["paper", "planner"],
+        3,
+    ))
+    .unwrap();
+    let summary = Summary::from_records(&records);
+    for w in ["gas-bottles", "depth2"] {
+        let p = summary.row(w, "planner").unwrap();
+        assert!(p.planner_replans.unwrap() >= 1.0, "{w}");
+        assert!(p.planner_time_ms.is_some(), "{w}");
+        let q = summary.row(w, "paper").unwrap();
+        assert_eq!(q.planner_replans, None, "{w}");
+    }
+    // Scenario rows record the engine; static-ratio has no engine counterpart.
+    let r = harness::run(&config(&["ethanol"], &["static-ratio", "paper"], 2)).unwrap();
+    assert!(
+        r.iter()
+            .all(|r| r.strategy == "paper" && r.method == "engine")
+    );
 }

@@ -7,8 +7,9 @@
 //!   sensors and the paper-noise profile), and the instance families
 //!   `depth2`, `depth3`, `travel` ([`crate::generate`]).
 //! - Strategies ([`strategy_names`], [`by_name`]): the engine's on
-//!   scenarios; on instances, each strategy's exact expected cost
-//!   (today by the reference policies, `method = reference-policy`).
+//!   scenarios; on instances, the exact expected cost of the engine
+//!   driven by each (the bridge, `method = engine-bridge`), or of a
+//!   reference policy (`static-ratio`, `method = reference-policy`).
 //! - A scenario episode is one `ferret_sim::drive` of the (workload, seed)
 //!   world with `EpisodeOptions::fast()`; an instance episode is one
 //!   seeded instance: its exact optimum and each strategy's exact
@@ -29,8 +30,7 @@
 //! };
 //! let records = run(&config)?;
 //! let summary = Summary::from_records(&records);
-//! // `ratio` has no engine strategy yet: on gas-bottles only `paper` runs.
-//! assert!(summary.row("gas-bottles", "ratio").is_none());
+//! assert_eq!(summary.row("gas-bottles", "ratio").unwrap().episodes, 3);
 //! assert_eq!(summary.row("depth2", "ratio").unwrap().max_cost_ratio, Some(1.0));
 //! # Ok::<(), ferret_eval::harness::HarnessError>(())
 //! ```
@@ -47,8 +47,8 @@ pub use error::{HarnessError, HarnessErrorKind};
 pub use output::{PNG_SIZE, charts, read_shards, shard_file_name, write_outputs, write_records};
 pub use record::{EpisodeRecord, from_json_lines, sort_records, to_json_lines};
 pub use registry::{
-    METHOD_ENGINE, METHOD_REFERENCE, StrategyInfo, by_name, engine_strategy, strategies,
-    strategy_names,
+    EngineStrategy, METHOD_BRIDGE, METHOD_ENGINE, METHOD_REFERENCE, StrategyInfo, by_name,
+    engine_strategy, strategies, strategy_names,
 };
 pub use run::{Config, Shard, draw_instance, resolve_strategies, resolve_workloads, run, run_unit};
 pub use summary::{CSV_COLUMNS, Row, Summary, Z95, wilson};

@@ -13,8 +13,9 @@ use rayon::prelude::*;
 
 use super::error::{HarnessError, HarnessErrorKind};
 use super::record::{EpisodeRecord, sort_records};
-use super::registry::{self, METHOD_ENGINE, StrategyInfo};
+use super::registry::{self, METHOD_BRIDGE, METHOD_ENGINE, StrategyInfo};
 use super::workload::{self, Kind, Source, Workload};
+use crate::bridge::engine_cost_with;
 use crate::dp::{Optimum, SolveOptions};
 use crate::generate::Family;
 
@@ -228,14 +229,24 @@ fn scenario_unit(
             let t = Instant::now();
             let mut engine = scenario
                 .engine_builder(seed, options.record)
-                .boxed_strategy(strategy)
+                .boxed_strategy((strategy.make)())
                 .build();
             let mut world = World::new(scenario, seed, options.record);
             let report = drive(&mut engine, &mut world, seed, &options);
             let wall_us = t.elapsed().as_secs_f64() * 1e6;
-            Some(scenario_record(workload, s.name, &report, wall_us))
+            let mut r = scenario_record(workload, s.name, &report, wall_us);
+            planner_fields(&mut r, strategy.planner.as_ref());
+            Some(r)
         })
         .collect()
+}
+
+fn planner_fields(r: &mut EpisodeRecord, planner: Option<&crate::planner::PlannerHandle>) {
+    if let Some(h) = planner {
+        let stats = h.stats();
+        r.planner_replans = Some(stats.replans);
+        r.planner_time_us = Some(stats.planning_time.as_secs_f64() * 1e6);
+    }
 }
 
 fn scenario_record(
@@ -293,12 +304,21 @@ fn instance_unit(
     for s in strategies {
         let Some(method) = s.instance else { continue };
         let t = Instant::now();
-        let Some(cost) = crate::strategy_cost(&inst, s.name, SolveOptions::default()) else {
-            continue;
+        let (cost, planner) = if method == METHOD_BRIDGE {
+            let Some(strategy) = registry::engine_strategy(s.name) else {
+                continue;
+            };
+            let e = engine_cost_with(&inst, SolveOptions::default(), &*strategy.make);
+            (e.map(|e| e.cost), strategy.planner)
+        } else {
+            let Some(cost) = crate::reference_cost(&inst, s.name, SolveOptions::default()) else {
+                continue;
+            };
+            (cost, None)
         };
         let cost = cost.map_err(solve_err)?;
         let wall_us = t.elapsed().as_secs_f64() * 1e6;
-        out.push(EpisodeRecord {
+        let mut r = EpisodeRecord {
             workload: workload.name.clone(),
             kind: Kind::Instance.as_str().to_owned(),
             seed,
@@ -314,7 +334,9 @@ fn instance_unit(
             wall_us,
             planner_replans: None,
             planner_time_us: None,
-        });
+        };
+        planner_fields(&mut r, planner.as_ref());
+        out.push(r);
     }
     Ok(out)
 }
