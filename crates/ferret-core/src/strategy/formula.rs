@@ -402,3 +402,38 @@ fn shape(c: &CandidateView<'_>, n: u32) -> Shape {
         }
     }
 }
+
+impl Formula<'_> {
+    fn write_node(&self, f: &mut std::fmt::Formatter<'_>, id: NodeId) -> std::fmt::Result {
+        match &self.node(id).kind {
+            FormulaKind::Leaf(l) => f.write_str(l.label),
+            FormulaKind::Junction(j, children) => {
+                let op = match j {
+                    Junction::And => "and",
+                    Junction::Or => "or",
+                };
+                write!(f, "({op}")?;
+                for (i, &c) in children.iter().enumerate() {
+                    f.write_str(if i == 0 { " " } else { ", " })?;
+                    self.write_node(f, c)?;
+                }
+                f.write_str(")")
+            }
+        }
+    }
+}
+
+/// One line per candidate: `object: formula`, leaves by label, e.g.
+/// `cup-1: (and x0(cup-1), (or x2(cup-1), x3(cup-1)))`.
+impl std::fmt::Display for Formula<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (k, c) in self.candidates.iter().enumerate() {
+            if k > 0 {
+                f.write_str("\n")?;
+            }
+            write!(f, "{}: ", c.object)?;
+            self.write_node(f, c.root)?;
+        }
+        Ok(())
+    }
+}
