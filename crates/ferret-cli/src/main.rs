@@ -4,6 +4,7 @@
 //! and is the only place that turns outcomes into exit codes.
 
 mod check;
+mod eval;
 mod explain;
 mod figures;
 mod narrate;
@@ -42,6 +43,9 @@ enum Command {
     /// Solve an abstract instance exactly: the optimal expected cost, the
     /// clairvoyant lower bound, and every strategy's exact expected cost.
     Solve(solve::Args),
+    /// Evaluate strategies: every strategy on the same seeds over simulator
+    /// scenarios and abstract instance families; summary, CSV, JSON, plots.
+    Eval(eval::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +55,7 @@ fn main() -> ExitCode {
         Some(Command::Explain(args)) => explain::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Run(args)) => run::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Solve(args)) => solve::run(&args, &mut std::io::stdout().lock()),
+        Some(Command::Eval(args)) => eval::run(&args, &mut std::io::stdout().lock()),
         // The main job: the paper's first experiment, simulated.
         None => run::run(&run::Args::default(), &mut std::io::stdout().lock()),
     };

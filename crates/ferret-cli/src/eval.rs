@@ -1,0 +1,153 @@
+//! `ferret eval`: the evaluation harness. Every strategy on the same
+//! seeds, over simulator scenarios and abstract instance families; a
+//! summary table on stdout, CSV, JSON, per-episode JSON lines and
+//! comparison plots in `--out`. `ferret eval merge` merges shard files.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use ferret_eval::harness::{self, Config, Shard, Summary};
+
+use crate::Outcome;
+
+/// Arguments of `ferret eval`.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Option<Sub>,
+    /// Workloads, comma-separated [default: all: gas-bottles, ethanol, gen,
+    /// gen-noise, depth2, depth3, travel].
+    #[arg(long, value_delimiter = ',')]
+    workloads: Vec<String>,
+    /// Episodes (seeds) per workload.
+    #[arg(long, default_value_t = 200)]
+    episodes: u64,
+    /// The first seed: episode k has seed S + k.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Strategies, comma-separated [default: all known].
+    #[arg(long, value_delimiter = ',')]
+    strategies: Vec<String>,
+    /// Run only episodes whose index % n == i, and write them to
+    /// OUT/shard-i-of-n.jsonl (merge with `ferret eval merge`).
+    #[arg(long, value_name = "i/n")]
+    shard: Option<String>,
+    /// Output directory.
+    #[arg(long, default_value = "ferret-eval")]
+    out: PathBuf,
+    /// Tests per instance in the instance families.
+    #[arg(long, default_value_t = harness::FAMILY_TESTS)]
+    tests: usize,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(clap::Subcommand)]
+enum Sub {
+    /// Merge shard files into the summary of the whole sweep.
+    Merge(MergeArgs),
+}
+
+/// Arguments of `ferret eval merge`.
+#[derive(clap::Args)]
+struct MergeArgs {
+    /// Shard files (JSON lines of episode records).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "ferret-eval")]
+    out: PathBuf,
+}
+
+/// Runs the command, writing the summary to `out`.
+pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
+    if let Some(Sub::Merge(m)) = &args.command {
+        return merge(m, out);
+    }
+    let mut config = Config {
+        episodes: args.episodes,
+        seed: args.seed,
+        progress: !args.quiet,
+        family_tests: args.tests,
+        threads: args.threads,
+        ..Config::default()
+    };
+    if !args.workloads.is_empty() {
+        config.workloads = args.workloads.clone();
+    }
+    if !args.strategies.is_empty() {
+        config.strategies = args.strategies.clone();
+    }
+    config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    // Names first, so that a typo fails before any work.
+    harness::resolve_workloads(&config.workloads, config.family_tests)?;
+    harness::resolve_strategies(&config.strategies)?;
+
+    let t = Instant::now();
+    let records = harness::run(&config)?;
+    let wall = t.elapsed();
+    let summary = Summary::from_records(&records);
+    write!(out, "{}", summary.to_table())?;
+    let threads = config.threads.unwrap_or_else(rayon_threads);
+    writeln!(
+        out,
+        "{} episode records in {:.2} s on {threads} threads",
+        records.len(),
+        wall.as_secs_f64()
+    )?;
+    if let Some(s) = config.shard {
+        let path = args.out.join(harness::shard_file_name(s.index, s.count));
+        harness::write_records(&path, &records)?;
+        writeln!(
+            out,
+            "shard {}/{}: wrote {} (merge with `ferret eval merge`)",
+            s.index,
+            s.count,
+            path.display()
+        )?;
+    } else {
+        report_written(&args.out, &records, &summary, out)?;
+    }
+    Ok(Outcome::Clean)
+}
+
+fn merge(args: &MergeArgs, out: &mut impl Write) -> Result<Outcome> {
+    let records = harness::read_shards(&args.files)?;
+    let summary = Summary::from_records(&records);
+    write!(out, "{}", summary.to_table())?;
+    writeln!(
+        out,
+        "{} episode records from {} files",
+        records.len(),
+        args.files.len()
+    )?;
+    report_written(&args.out, &records, &summary, out)?;
+    Ok(Outcome::Clean)
+}
+
+fn report_written(
+    dir: &std::path::Path,
+    records: &[harness::EpisodeRecord],
+    summary: &Summary,
+    out: &mut impl Write,
+) -> Result<()> {
+    let written = harness::write_outputs(dir, records, summary)
+        .with_context(|| format!("cannot write the results to {}", dir.display()))?;
+    let names: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    writeln!(out, "wrote {}: {}", dir.display(), names.join(", "))?;
+    Ok(())
+}
+
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}

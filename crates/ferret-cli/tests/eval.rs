@@ -1,0 +1,161 @@
+//! `ferret eval` end to end: bad names, the files written, shards and merge.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn ferret(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ferret"))
+        .args(args)
+        .output()
+        .expect("ferret runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh scratch directory under the target directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn unknown_workload_lists_the_known_ones() {
+    let o = ferret(&["eval", "--workloads", "gas-bottles,kitchen", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("unknown workload `kitchen`"), "{e}");
+    assert!(
+        e.contains("gas-bottles, ethanol, gen, gen-noise, depth2, depth3, travel"),
+        "{e}"
+    );
+    assert!(stdout(&o).is_empty());
+}
+
+#[test]
+fn unknown_strategy_lists_the_known_ones() {
+    let o = ferret(&["eval", "--strategies", "paper,greedy", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("unknown strategy `greedy`"), "{e}");
+    assert!(e.contains("paper, paper-ordered, nearest, ratio"), "{e}");
+}
+
+#[test]
+fn bad_shard_is_refused() {
+    let o = ferret(&["eval", "--shard", "3/3", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("bad shard `3/3`"), "{}", stderr(&o));
+}
+
+#[test]
+fn eval_writes_its_files_and_prints_the_table() {
+    let dir = scratch("eval-files");
+    let out = dir.display().to_string();
+    let o = ferret(&[
+        "eval",
+        "--workloads",
+        "gas-bottles,depth2",
+        "--strategies",
+        "paper,ratio",
+        "--episodes",
+        "4",
+        "--out",
+        &out,
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.starts_with("workload"), "{s}");
+    for needle in [
+        "gas-bottles  paper",
+        "depth2       ratio",
+        "engine-bridge",
+        "16 episode records",
+    ] {
+        assert!(s.contains(needle), "{needle} in\n{s}");
+    }
+    for f in [
+        "summary.csv",
+        "summary.json",
+        "episodes.jsonl",
+        "success.svg",
+        "success.png",
+        "cost-ratio.svg",
+        "cost-ratio.png",
+    ] {
+        let p = dir.join(f);
+        assert!(
+            std::fs::metadata(&p).map(|m| m.len() > 0).unwrap_or(false),
+            "{f}"
+        );
+    }
+    let jsonl = std::fs::read_to_string(dir.join("episodes.jsonl")).unwrap();
+    assert_eq!(jsonl.lines().count(), 16);
+    let csv = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    // No progress bar when stderr is not a terminal.
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_summary() {
+    let dir = scratch("eval-shards");
+    let base = [
+        "eval",
+        "--workloads",
+        "ethanol,gen-noise,depth3",
+        "--strategies",
+        "paper,nearest",
+        "--episodes",
+        "5",
+        "--seed",
+        "3",
+        "--quiet",
+    ];
+    let whole = dir.join("whole").display().to_string();
+    let mut args = base.to_vec();
+    args.extend(["--out", &whole]);
+    assert_eq!(ferret(&args).status.code(), Some(0));
+    let shards = dir.join("shards").display().to_string();
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        let mut args = base.to_vec();
+        args.extend(["--shard", &shard, "--out", &shards]);
+        let o = ferret(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stdout(&o).contains(&format!("shard-{i}-of-2.jsonl")));
+    }
+    let merged = dir.join("merged").display().to_string();
+    let s0 = dir.join("shards/shard-0-of-2.jsonl").display().to_string();
+    let s1 = dir.join("shards/shard-1-of-2.jsonl").display().to_string();
+    let o = ferret(&["eval", "merge", &s0, &s1, "--out", &merged]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("30 episode records from 2 files"),
+        "{}",
+        stdout(&o)
+    );
+    // Equal apart from the timing columns.
+    let untimed = |dir: &str| {
+        let text = std::fs::read_to_string(PathBuf::from(dir).join("summary.json")).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        for row in v["rows"].as_array_mut().unwrap() {
+            for k in ["decision_us", "episode_us", "planner_time_ms"] {
+                row.as_object_mut().unwrap().remove(k);
+            }
+        }
+        v
+    };
+    assert_eq!(untimed(&merged), untimed(&whole));
+    // Overlapping shards are refused.
+    let o = ferret(&["eval", "merge", &s0, &s0, "--out", &merged]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("appears twice"), "{}", stderr(&o));
+}
