@@ -2,40 +2,45 @@
 //! strategy's exact expected cost (through [`crate::bridge`]) and, as a
 //! cross-check, every reference policy's.
 
-use ferret_core::{Probability, Strategy};
+use ferret_core::Strategy;
+use ferret_core::strategy::by_name;
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::bound::lower_bound;
-use crate::bridge::{ResidualPolicy, engine_cost_with};
+use crate::bridge::engine_cost_with;
 use crate::dp::{Optimum, SolveOptions};
 use crate::error::SolveError;
 use crate::eval::evaluate_with;
 use crate::instance::Instance;
 use crate::planner::{Planner, PlannerConfig};
-use crate::policy::{self, StaticRatio, nearest, paper, paper_ordered, ratio};
+use crate::policy::{StaticRatio, nearest, paper, paper_ordered, ratio};
 use crate::rollout::Rollout;
 
 /// The strategies a report lists, in order: the engine strategies
 /// (evaluated exactly through [`crate::bridge`]), then `static-ratio`, a
 /// plan computed once that the engine has no counterpart of (reference
 /// policy).
-pub const STRATEGIES: [&str; 7] = [
+pub const STRATEGIES: [&str; 8] = [
     "paper",
     "paper-ordered",
     "nearest",
     "ratio",
+    "infogain",
     "rollout",
     "planner",
     "static-ratio",
 ];
 
-/// The engine strategies of [`STRATEGIES`].
-pub const ENGINE_STRATEGIES: [&str; 6] = [
+/// The engine strategies of [`STRATEGIES`]. (`utility` is left out: it may
+/// stop or accept before the search is over, an outcome abstract instances
+/// do not price.)
+pub const ENGINE_STRATEGIES: [&str; 7] = [
     "paper",
     "paper-ordered",
     "nearest",
     "ratio",
+    "infogain",
     "rollout",
     "planner",
 ];
@@ -54,19 +59,16 @@ pub const ENGINE_MAX_TESTS: usize = 12;
 /// A factory of fresh engine strategies called `name` (one of
 /// [`ENGINE_STRATEGIES`]), as the bridge builds one engine per state.
 ///
-/// `paper` is the engine's [`Probability`]; `paper-ordered`, `nearest` and
-/// `ratio` are the reference rules applied by the engine to the residual
-/// formula of its candidate views ([`ResidualPolicy`]); `rollout` is
-/// [`Rollout`] (h = 2) and `planner` is [`Planner`] (default limits; its
-/// clones share the plan).
+/// `paper`, `paper-ordered`, `nearest`, `ratio` and `infogain` are the core
+/// strategies ([`ferret_core::strategy::by_name`]); `rollout` is [`Rollout`]
+/// (h = 2) and `planner` is [`Planner`] (default limits; its clones share
+/// the plan).
 pub fn engine_strategy(name: &str) -> Option<Box<dyn Fn() -> Box<dyn Strategy>>> {
     Some(match name {
-        "paper" => Box::new(|| Box::new(Probability) as Box<dyn Strategy>),
-        "paper-ordered" => {
-            Box::new(|| ResidualPolicy::new("paper-ordered", policy::paper_ordered).boxed())
+        "paper" | "paper-ordered" | "nearest" | "ratio" | "infogain" => {
+            let name = name.to_owned();
+            Box::new(move || by_name(&name).expect("a core strategy"))
         }
-        "nearest" => Box::new(|| ResidualPolicy::new("nearest", policy::nearest).boxed()),
-        "ratio" => Box::new(|| ResidualPolicy::new("ratio", policy::ratio).boxed()),
         "rollout" => Box::new(|| Rollout::default().boxed()),
         "planner" => {
             let planner = Planner::new(PlannerConfig::default());
