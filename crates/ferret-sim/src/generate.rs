@@ -21,7 +21,8 @@ use rand::{RngExt, SeedableRng};
 use crate::file::PAPER_DOMAIN;
 use crate::map::{Cell, Grid};
 use crate::scenario::{
-    EngineSettings, ObjectSpec, RobotSpec, Scenario, ScenarioParts, SectorSpec, SensorModel,
+    EngineSettings, Invalid, ObjectSpec, Part, RobotSpec, Scenario, ScenarioErrorKind,
+    ScenarioParts, SectorSpec, SensorModel,
 };
 
 /// Settings of the random generator.
@@ -86,16 +87,53 @@ const OBJECT_SPACING: f32 = 2.5;
 const ATTEMPTS: u32 = 200;
 
 /// A random scenario; the same config and seed give the same scenario.
+///
+/// # Panics
+///
+/// When `config` is invalid (a probability outside [0, 1], a non-positive
+/// viewpoint radius, ...) or no layout fits in the map; the message names
+/// the problem. [`try_generate`] returns these as errors instead.
 pub fn generate(config: &GeneratorConfig, seed: u64) -> Scenario {
+    match try_generate(config, seed) {
+        Ok(s) => s,
+        Err(e) => panic!(
+            "ferret_sim::generate: invalid generator config ({:?}, {:?}): {}",
+            e.part, e.kind, e.message
+        ),
+    }
+}
+
+/// A random scenario, or why `config` cannot make one: the sensors or the
+/// engine settings are invalid (what [`Scenario::new`] refuses), or no
+/// layout fits in the map. The same config and seed give the same result.
+pub fn try_generate(config: &GeneratorConfig, seed: u64) -> Result<Scenario, Invalid> {
+    crate::validate::check_sensors(&config.sensors)?;
+    crate::validate::check_engine(&config.engine)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut last = None;
     for attempt in 0..ATTEMPTS * 2 {
         let plain = attempt >= ATTEMPTS;
-        if let Some(s) = attempt_layout(config, seed, plain, &mut rng) {
-            return s;
+        match attempt_layout(config, seed, plain, &mut rng) {
+            Some(Ok(s)) => return Ok(s),
+            Some(Err(e)) => last = Some(e),
+            None => {}
         }
     }
-    // Unreachable in practice: an empty room always fits the objects.
-    crate::builtin("gas-bottles").expect("the embedded gas-bottles scenario loads (tested)")
+    Err(Invalid {
+        part: Part::Whole,
+        kind: ScenarioErrorKind::Invalid,
+        message: format!(
+            "no layout of {} candidates and up to {} distractors fits in {} × {} cells of {} m with clear zones of {} m (seed {seed}){}",
+            config.max_candidates,
+            config.max_distractors,
+            config.width,
+            config.height,
+            config.cell,
+            config.engine.viewpoint_radius + CLEAR_MARGIN,
+            last.map(|e: Invalid| format!("; last refusal: {}", e.message))
+                .unwrap_or_default()
+        ),
+    })
 }
 
 fn attempt_layout(
@@ -103,7 +141,7 @@ fn attempt_layout(
     seed: u64,
     plain: bool,
     rng: &mut ChaCha8Rng,
-) -> Option<Scenario> {
+) -> Option<Result<Scenario, Invalid>> {
     let domain = paper_domain()?;
     let query = domain.query("marked-gas-bottle")?.clone();
     let (w, h) = (config.width.clamp(16, 80), config.height.clamp(12, 80));
@@ -169,7 +207,7 @@ fn attempt_layout(
         sensing: BTreeMap::new(),
         engine: config.engine.clone(),
     };
-    Scenario::new(parts).ok()
+    Some(Scenario::new(parts))
 }
 
 fn border(map: &mut Grid) {

@@ -47,7 +47,7 @@ pub use episode::{
 };
 pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, PAPER_DOMAIN, load, load_file};
-pub use generate::{GeneratorConfig, generate};
+pub use generate::{GeneratorConfig, generate, try_generate};
 pub use scenario::{
     CameraModel, EngineSettings, Invalid, NoseModel, ObjectSpec, PRIMITIVES, PROFILES, Part,
     RobotSpec, Scenario, ScenarioError, ScenarioErrorKind, ScenarioParts, SectorSpec, Sensing,
