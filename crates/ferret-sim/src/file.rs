@@ -289,6 +289,7 @@ fn object(o: &ObjectFile) -> ObjectSpec {
 /// Maps a validation problem to the line of the field it is about.
 fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     let span = match &e.part {
+        Part::Whole if e.kind == Kind::Domain => Some(f.query.span()),
         Part::Whole => None,
         Part::Start => Some(f.robot.start.span()),
         Part::Object(i) => f.object.get(*i).map(|o| match e.kind {

@@ -105,7 +105,9 @@ pub const PRIMITIVES: &[&str] = &[
 
 impl Scenario {
     /// Validates `parts`: placements, reachability, sensing rules, sensor
-    /// probabilities and the primitives the domain's templates name.
+    /// probabilities, the primitives the domain's templates name, and that
+    /// the engine accepts the query in the domain
+    /// ([`ferret_core::EngineBuilder::try_build`]).
     pub fn new(parts: ScenarioParts) -> Result<Scenario, Invalid> {
         let mut parts = parts;
         crate::validate::fill_sensing(&parts.domain, &mut parts.sensing);
@@ -134,7 +136,7 @@ impl Scenario {
             sensing,
             engine,
         } = parts;
-        Ok(Scenario {
+        let scenario = Scenario {
             name,
             description,
             domain,
@@ -147,7 +149,20 @@ impl Scenario {
             sensing,
             engine,
             nav,
-        })
+        };
+        // The engine's own check: the query belongs to the domain and the
+        // engine settings are acceptable, so `run_episode` cannot panic.
+        if let Err(e) = scenario.engine_builder(0, false).try_build() {
+            return Err(Invalid {
+                part: Part::Whole,
+                kind: ScenarioErrorKind::Domain,
+                message: format!(
+                    "the engine refuses the query `{}`: {e}",
+                    scenario.query.name
+                ),
+            });
+        }
+        Ok(scenario)
     }
 
     /// Its name.
