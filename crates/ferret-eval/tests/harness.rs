@@ -57,6 +57,8 @@ fn every_workload_and_strategy_is_known() {
         "paper-ordered",
         "nearest",
         "ratio",
+        "utility",
+        "infogain",
         "rollout",
         "planner",
         "static-ratio",
@@ -66,6 +68,7 @@ fn every_workload_and_strategy_is_known() {
     for s in &names {
         let info = harness::by_name(s).unwrap();
         assert!(info.engine || info.instance.is_some(), "{s} runs somewhere");
+        assert_eq!(info.instance.is_none(), *s == "utility", "{s}");
         assert_eq!(info.engine, harness::engine_strategy(s).is_some(), "{s}");
     }
 }
@@ -81,7 +84,10 @@ fn unknown_names_list_the_known_ones() {
     );
     let e = harness::run(&config(&["gen"], &["papr"], 1)).unwrap_err();
     assert_eq!(e.kind(), HarnessErrorKind::UnknownStrategy);
-    assert!(e.message().contains("paper, paper-ordered, nearest, ratio"), "{e}");
+    assert!(
+        e.message().contains("paper, paper-ordered, nearest, ratio"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -1,18 +1,21 @@
 //! The harness's strategy registry: which strategies exist, and how each
 //! runs on each kind of workload.
 //!
-//! Every engine strategy runs on both kinds of workload: on simulator
-//! scenarios through `ferret_sim::drive`, on abstract instances through
-//! the engine-strategy bridge ([`crate::bridge`]: the exact expected cost
-//! of the engine driven by that strategy). The engine strategies are the
-//! engine's own `paper` ([`Probability`]) and `nearest` ([`Nearest`]),
-//! then ferret-eval's (`paper-ordered`, `ratio` as residual policies,
-//! `rollout`, `planner`: [`crate::engine_strategy`]). `static-ratio` has
-//! no engine counterpart: it runs on instances only, by its reference
-//! policy. A strategy that cannot run on a workload is left out of that
-//! workload's rows.
+//! The engine strategies are the core's ([`ferret_core::strategy::NAMES`],
+//! [`ferret_core::strategy::by_name`]: `paper`, `paper-ordered`,
+//! `nearest`, `ratio`, `utility`, `infogain`) and ferret-eval's `rollout`
+//! and `planner`. Each runs on simulator scenarios through
+//! `ferret_sim::drive`, and on abstract instances through the
+//! engine-strategy bridge ([`crate::bridge`]: the exact expected cost of
+//! the engine driven by that strategy), except `utility`, which may stop
+//! or accept before the search is over, an outcome instances do not price
+//! ([`crate::ENGINE_STRATEGIES`]). `static-ratio` has no engine
+//! counterpart: it runs on instances only, by its reference policy. A
+//! strategy that cannot run on a workload is left out of that workload's
+//! rows.
 
-use ferret_core::{Nearest, Probability, Strategy};
+use ferret_core::Strategy;
+use ferret_core::strategy::{NAMES as CORE, by_name as core_strategy};
 
 use crate::planner::{Planner, PlannerConfig, PlannerHandle};
 
@@ -23,17 +26,14 @@ pub const METHOD_BRIDGE: &str = "engine-bridge";
 /// `method` of a reference policy on an instance (exact).
 pub const METHOD_REFERENCE: &str = "reference-policy";
 
-/// The engine's own strategies, then ferret-eval's engine strategies.
-const ENGINE: &[&str] = &[
-    "paper",
-    "paper-ordered",
-    "nearest",
-    "ratio",
-    "rollout",
-    "planner",
-];
+/// ferret-eval's engine strategies, after the core's.
+const EVAL_ENGINE: &[&str] = &["rollout", "planner"];
 /// Instance-only strategies, by their reference policy.
 const REFERENCE_ONLY: &[&str] = &["static-ratio"];
+
+fn is_engine(name: &str) -> bool {
+    CORE.contains(&name) || EVAL_ENGINE.contains(&name)
+}
 
 /// A strategy known to the harness.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -54,23 +54,30 @@ pub fn strategies() -> Vec<StrategyInfo> {
 
 /// The names of [`strategies`], in report order.
 pub fn strategy_names() -> Vec<&'static str> {
-    ENGINE.iter().chain(REFERENCE_ONLY).copied().collect()
+    CORE.iter()
+        .chain(EVAL_ENGINE)
+        .chain(REFERENCE_ONLY)
+        .copied()
+        .collect()
 }
 
 /// The strategy called `name`, or `None`.
 pub fn by_name(name: &str) -> Option<StrategyInfo> {
-    if let Some(&name) = ENGINE.iter().find(|&&n| n == name) {
-        return Some(StrategyInfo {
-            name,
-            engine: true,
-            instance: Some(METHOD_BRIDGE),
-        });
-    }
-    let &name = REFERENCE_ONLY.iter().find(|&&n| n == name)?;
+    let &name = strategy_names().iter().find(|&&n| n == name)?;
+    let engine = is_engine(name);
+    let instance = if engine {
+        crate::ENGINE_STRATEGIES
+            .contains(&name)
+            .then_some(METHOD_BRIDGE)
+    } else {
+        crate::REFERENCE_STRATEGIES
+            .contains(&name)
+            .then_some(METHOD_REFERENCE)
+    };
     Some(StrategyInfo {
         name,
-        engine: false,
-        instance: Some(METHOD_REFERENCE),
+        engine,
+        instance,
     })
 }
 
@@ -88,8 +95,6 @@ pub struct EngineStrategy {
 /// when the engine has none.
 pub fn engine_strategy(name: &str) -> Option<EngineStrategy> {
     let make: Box<dyn Fn() -> Box<dyn Strategy>> = match name {
-        "paper" => Box::new(|| Box::new(Probability) as Box<dyn Strategy>),
-        "nearest" => Box::new(|| Box::new(Nearest) as Box<dyn Strategy>),
         "planner" => {
             let planner = Planner::new(PlannerConfig::default());
             let handle = planner.handle();
@@ -98,7 +103,11 @@ pub fn engine_strategy(name: &str) -> Option<EngineStrategy> {
                 planner: Some(handle),
             });
         }
-        other if ENGINE.contains(&other) => crate::engine_strategy(other)?,
+        core if CORE.contains(&core) => {
+            let name = core.to_owned();
+            Box::new(move || core_strategy(&name).expect("a core strategy"))
+        }
+        other if EVAL_ENGINE.contains(&other) => crate::engine_strategy(other)?,
         _ => return None,
     };
     Some(EngineStrategy {

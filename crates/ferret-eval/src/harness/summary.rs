@@ -101,6 +101,9 @@ pub const CSV_COLUMNS: &[&str] = &[
     "planner_time_ms",
 ];
 
+/// (report key, kind, method, sums) of one (workload, strategy).
+type Group = ((usize, String, usize, String), String, String, Acc);
+
 #[derive(Default)]
 struct Acc {
     n: u64,
@@ -129,7 +132,7 @@ impl Summary {
         let mut sorted: Vec<EpisodeRecord> = records.to_vec();
         sort_records(&mut sorted);
         // Group per (workload, strategy), keeping report order.
-        let mut groups: Vec<((usize, String, usize, String), String, String, Acc)> = vec![];
+        let mut groups: Vec<Group> = vec![];
         for r in &sorted {
             let key = (
                 super::workload::order(&r.workload),

@@ -121,7 +121,7 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
         })
     };
     let source = match name {
-        "gen" => Source::Generated(Box::new(GeneratorConfig::default())),
+        "gen" => Source::Generated(Box::default()),
         "gen-noise" => Source::Generated(Box::new(GeneratorConfig::paper_noise())),
         "depth2" => family(Shape::OrOfAnds, false),
         "depth3" => family(Shape::Depth3, false),
