@@ -13,7 +13,7 @@ use glam::Vec2;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::map::Grid;
+use crate::map::{Grid, MAX_CELL, MIN_CELL};
 use crate::scenario::{
     EngineSettings, Invalid, ObjectSpec, PRIMITIVES, Part, RobotSpec, Scenario, ScenarioError,
     ScenarioErrorKind as Kind, ScenarioParts, SectorSpec, Sensing, SensorModel,
@@ -204,11 +204,11 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         )
     })?;
     let cell = *f.cell.get_ref();
-    if !(cell.is_finite() && cell > 0.0) {
+    if !(MIN_CELL..=MAX_CELL).contains(&cell) {
         return Err(src.err(
             Some(f.cell.span()),
             Kind::OutOfRange,
-            format!("cell size {cell} must be a positive number of metres"),
+            format!("cell size {cell} m is outside {MIN_CELL}..={MAX_CELL} m"),
         ));
     }
     let map = Grid::parse(f.map.get_ref(), cell).map_err(|e| ScenarioError {

@@ -258,6 +258,18 @@ pub(crate) struct Nav {
     pub reachable: Vec<bool>,
 }
 
+/// The cost of a straight step, in thousandths of a cell; path lengths in
+/// metres are measured on the cells' centres.
+const STRAIGHT: u64 = 1000;
+/// The cost of a diagonal step: 1000 × √2, rounded down (an admissible
+/// heuristic with the same figures).
+const DIAGONAL: u64 = 1414;
+
+/// The smallest cell size a map may have, metres.
+pub const MIN_CELL: f32 = 0.01;
+/// The largest cell size a map may have, metres.
+pub const MAX_CELL: f32 = 100.0;
+
 /// One episode's A* paths by (from, to). A cached path is the one A* would
 /// compute again: the cache saves time, never changes a result.
 pub(crate) type PathCache = HashMap<(u32, u32), Arc<[u32]>>;
@@ -297,10 +309,12 @@ impl Nav {
         }
     }
 
-    /// 8-connected free neighbours of `c` with step costs in millimetres;
-    /// a diagonal step needs both orthogonal cells free (no corner cutting).
-    fn neighbours(&self, c: u32) -> std::iter::Take<std::array::IntoIter<(u32, u32), 8>> {
-        let mut out = [(0u32, 0u32); 8];
+    /// 8-connected free neighbours of `c` with step costs in thousandths
+    /// of a cell ([`STRAIGHT`], [`DIAGONAL`]: independent of the cell size,
+    /// so nothing overflows or rounds to 0); a diagonal step needs both
+    /// orthogonal cells free (no corner cutting).
+    fn neighbours(&self, c: u32) -> std::iter::Take<std::array::IntoIter<(u32, u64), 8>> {
+        let mut out = [(0u32, 0u64); 8];
         let mut n = 0;
         let w = self.width as i64;
         let h = (self.blocked.len() / self.width) as i64;
@@ -308,8 +322,7 @@ impl Nav {
         let free = |x: i64, y: i64| {
             x >= 0 && y >= 0 && x < w && y < h && !self.blocked[(y * w + x) as usize]
         };
-        let ortho = (self.cell * 1000.0) as u32;
-        let diag = (self.cell * 1414.2136) as u32;
+        let (ortho, diag) = (STRAIGHT, DIAGONAL);
         for (dx, dy) in [
             (1, 0),
             (-1, 0),
@@ -382,13 +395,12 @@ impl Nav {
         if let Some(p) = cache.get(&(from, to)) {
             return Some(p.clone());
         }
-        let (ortho, diag) = ((self.cell * 1000.0) as u32, (self.cell * 1414.2136) as u32);
         let w = self.width as u32;
         let (gx, gy) = (to % w, to / w);
         let heuristic = move |&c: &u32| {
             let (dx, dy) = ((c % w).abs_diff(gx), (c / w).abs_diff(gy));
-            let (lo, hi) = (dx.min(dy), dx.max(dy));
-            lo * diag + (hi - lo) * ortho
+            let (lo, hi) = (u64::from(dx.min(dy)), u64::from(dx.max(dy)));
+            lo * DIAGONAL + (hi - lo) * STRAIGHT
         };
         let (cells, _) = pathfinding::directed::astar::astar(
             &from,
@@ -399,5 +411,26 @@ impl Nav {
         let cells: Arc<[u32]> = cells.into();
         cache.insert((from, to), cells.clone());
         Some(cells)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Step costs do not depend on the cell size: a tiny cell neither
+    /// rounds them to 0 (any path would do) nor a huge one overflows them.
+    #[test]
+    fn shortest_paths_do_not_depend_on_the_cell_size() {
+        for cell in [0.0005, 0.01, 1.0, 1e6] {
+            let mut g = Grid::free(9, 4, cell);
+            for y in 0..3 {
+                g.set(4, y, Cell::Wall);
+            }
+            let nav = Nav::new(&g, &[], Some(0));
+            let path = nav.path(0, 8, &mut PathCache::default()).expect("a path");
+            // Up to row 3 around the wall and down again: 9 cells, not more.
+            assert_eq!(path.len(), 9, "cell {cell}: {path:?}");
+        }
     }
 }

@@ -5,7 +5,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use ferret_lang::Domain;
 use ferret_lang::model::FeatureKind;
 
-use crate::map::{Cell, Nav};
+use crate::map::{Cell, MAX_CELL, MIN_CELL, Nav};
 use crate::scenario::{
     EngineSettings, Invalid, PRIMITIVES, Part, ScenarioErrorKind, ScenarioParts, Sensing,
     SensorModel,
@@ -57,11 +57,11 @@ pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
         ));
     }
     let cell = p.map.cell_size();
-    if !(cell.is_finite() && cell > 0.0) {
+    if !(MIN_CELL..=MAX_CELL).contains(&cell) {
         return Err(invalid(
             Part::Whole,
             K::OutOfRange,
-            format!("cell size {cell} must be a positive number of metres"),
+            format!("cell size {cell} m is outside {MIN_CELL}..={MAX_CELL} m"),
         ));
     }
     if p.map.is_empty() {

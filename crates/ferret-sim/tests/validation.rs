@@ -59,3 +59,53 @@ fn a_query_from_another_domain_is_refused() {
         Outcome::Refused(_)
     ));
 }
+
+const ROOM: &str = r#"name = "t"
+query = "marked-gas-bottle"
+cell = 1.0
+map = """
+#######
+#.....#
+#.....#
+#######
+"""
+[robot]
+start = [1.5, 1.5]
+[[object]]
+id = "gb-1"
+class = "gas-bottle"
+at = [4.5, 2.5]
+shape = "gas-bottle"
+mark = 180
+"#;
+
+fn room(cell: &str) -> String {
+    let scale: f32 = cell.parse().unwrap();
+    ROOM.replace("cell = 1.0", &format!("cell = {cell}"))
+        .replace("[1.5, 1.5]", &format!("[{}, {}]", 1.5 * scale, 1.5 * scale))
+        .replace("[4.5, 2.5]", &format!("[{}, {}]", 4.5 * scale, 2.5 * scale))
+}
+
+/// A cell of 1e6 m overflowed the A* costs; one of 0.5 mm rounded them to 0.
+#[test]
+fn a_cell_size_outside_a_sane_range_is_refused_at_its_line() {
+    for cell in ["1e6", "0.0005", "100.5", "0.009"] {
+        let e = ferret_sim::load(&room(cell), "t.toml").expect_err(cell);
+        assert_eq!((e.line, e.kind), (3, K::OutOfRange), "{cell}: {e}");
+        assert!(
+            e.message.contains("0.01") && e.message.contains("100"),
+            "{e}"
+        );
+    }
+    for cell in ["0.01", "1.0", "100"] {
+        let s = ferret_sim::load(&room(cell), "t.toml").expect(cell);
+        let r = run_episode(&s, 1, &EpisodeOptions::fast());
+        // At 100 m a cell the bottle is beyond the camera's 8 m: not found.
+        assert!(
+            !matches!(r.outcome, Outcome::Refused(_)),
+            "cell {cell}: {:?}",
+            r.outcome
+        );
+        assert_eq!(r.success(), cell != "100", "cell {cell}: {:?}", r.outcome);
+    }
+}
