@@ -147,7 +147,7 @@ fn bad_scenarios_are_refused_with_kind_line_and_reason() {
             BASE.replace("cell = 1.0", "cell = 0.0"),
             K::OutOfRange,
             3,
-            "cell size 0 must be a positive number of metres",
+            "cell size 0 m is outside 0.01..=100 m",
         ),
         (
             "missing domain file",
