@@ -1,0 +1,135 @@
+//! Engine benchmarks (issue 4 §4): decision latency against the number of
+//! candidates, for `paper` and `ratio`, with fixed costs (no positions:
+//! the incremental index) and with travel (positions and a robot: `ratio`
+//! scans); percept ingestion throughput.
+//!
+//! A decision is timed as one `next_decision` + `report` cycle on a
+//! pre-built engine whose candidate set does not change: the report is an
+//! undecided outcome and `max_undecided` is unbounded, so every iteration
+//! makes the same choice from the same state (the reported candidate is
+//! touched and re-keyed, as after a real check).
+//!
+//! `CARGO_TARGET_DIR=target-c cargo bench -p ferret-core --bench engine -- --warm-up-time 1 --measurement-time 2`
+
+use std::hint::black_box;
+
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use ferret_core::{Decision, Engine, EngineConfig, ObjectPercept, Percept, Vec2, strategy};
+use ferret_lang::Domain;
+
+const DOMAIN: &str = r#"
+t0(?o : object){ robot-actions: (a0(?o)) }
+t1(?o : object){ robot-actions: (a1(?o)) }
+feature x0(?x : object) by t0(?x);
+feature x1(?x : object) by t1(?x);
+prior x0(?x) : 0.5;
+prior x1(?x) : 0.7;
+cost a0 = 1;
+cost a1 = 2;
+query q = find(object(?x)):(and <x0(?x)>, <x1(?x)>).
+"#;
+
+fn domain() -> Domain {
+    Domain::parse(DOMAIN).expect("the bench domain checks")
+}
+
+/// `n` objects, each a candidate with a distinct P(x0) (so that keys do not
+/// tie), at a position when `travel`.
+fn percepts(n: usize, travel: bool) -> Vec<Percept> {
+    let mut out = Vec::with_capacity(2 * n + 1);
+    if travel {
+        out.push(Percept::Robot { at: Vec2::ZERO });
+    }
+    for i in 0..n {
+        let id = format!("o{i}");
+        let mut o = ObjectPercept::new(id.clone(), "thing");
+        if travel {
+            let (x, y) = ((i % 317) as f32, (i / 317) as f32);
+            o = o.at(Vec2::new(x, y));
+        }
+        out.push(o.into());
+        out.push(Percept::Belief {
+            feature: "x0".into(),
+            args: vec![id],
+            value: "true".into(),
+            p: 0.05 + 0.9 * (i as f64 + 0.5) / n as f64,
+        });
+    }
+    out
+}
+
+fn engine(d: &Domain, strategy: &str, n: usize, travel: bool) -> Engine {
+    let config = EngineConfig {
+        max_undecided: u32::MAX,
+        record_trace: false,
+        ..EngineConfig::default()
+    };
+    let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
+        .config(config)
+        .boxed_strategy(strategy::by_name(strategy).unwrap())
+        .build();
+    e.perceive(percepts(n, travel)).unwrap();
+    e
+}
+
+/// One decision and its (undecided) report.
+fn cycle(e: &mut Engine) {
+    match e.next_decision() {
+        Decision::Check(c) => {
+            e.report(c.action, []).unwrap();
+            black_box(c);
+        }
+        other => panic!("expected a check, got {other:?}"),
+    }
+}
+
+fn decision_latency(c: &mut Criterion) {
+    let d = domain();
+    for (travel, label) in [(false, "fixed-costs"), (true, "travel")] {
+        let mut group = c.benchmark_group(format!("decision/{label}"));
+        group.sample_size(10);
+        for strategy in ["paper", "ratio"] {
+            for n in [10, 100, 1_000, 10_000, 100_000] {
+                let mut e = engine(&d, strategy, n, travel);
+                cycle(&mut e);
+                group.bench_with_input(BenchmarkId::new(strategy, n), &n, |b, _| {
+                    b.iter(|| cycle(&mut e))
+                });
+            }
+        }
+        group.finish();
+    }
+}
+
+fn ingestion(c: &mut Criterion) {
+    let d = domain();
+    let mut group = c.benchmark_group("perceive");
+    group.sample_size(10);
+    for n in [1_000, 10_000] {
+        let batch = percepts(n, true);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::new("objects", n), &n, |b, _| {
+            b.iter_batched(
+                || {
+                    let config = EngineConfig {
+                        record_trace: false,
+                        ..EngineConfig::default()
+                    };
+                    let e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
+                        .config(config)
+                        .build();
+                    (e, batch.clone())
+                },
+                |(mut e, batch)| {
+                    e.perceive(batch).unwrap();
+                    e
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, decision_latency, ingestion);
+criterion_main!(benches);
