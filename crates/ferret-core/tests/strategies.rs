@@ -119,6 +119,9 @@ fn ratio_orders_an_and_by_cost_over_one_minus_p_and_an_or_by_cost_over_p() {
     }
 }
 
+/// (tests, query, strategy, expected cost).
+type Vector<'a> = (&'a [(f64, f64)], &'a str, &'a str, f64);
+
 #[test]
 fn exact_expected_costs_match_the_issue_vectors() {
     let k = [(0.6, 1.0), (0.7, 2.0), (0.9, 4.0), (0.8, 3.0), (0.5, 1.0)];
@@ -126,7 +129,7 @@ fn exact_expected_costs_match_the_issue_vectors() {
     let w = [(0.9, 3.0), (0.9, 3.0), (0.8, 1.0)];
     let wq = "(or (and <x0(?x)>, <x1(?x)>), <x2(?x)>)";
     // (tests, query, strategy, expected cost)
-    let table: &[(&[(f64, f64)], &str, &str, f64)] = &[
+    let table: &[Vector<'_>] = &[
         (&V3, AND3, "ratio", 3.5),
         (&V3, AND3, "paper", 4.15),
         (&V3, OR3, "ratio", 1.35),

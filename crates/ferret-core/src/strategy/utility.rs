@@ -18,7 +18,7 @@ use super::{CandidateView, Context, Stop, Ties};
 /// - the value of **checking** is that of finishing the included candidates
 ///   one after another in `ratio`'s order (ascending C/P, first perceived
 ///   among equals), stopping at the first verified one:
-///   EU = Σ_i (R·P_i − C_i) Π_{j<i} (1 − P_i);
+///   EU = Σ_i (R·P_i − C_i) Π_{j<i} (1 − P_j);
 /// - the value of **accepting** the candidate with the highest P(c) now
 ///   (first perceived among equals) unverified is A = R·P − F·(1 − P);
 /// - the value of **giving up** is 0.
