@@ -127,7 +127,10 @@ fn engine_nearest_runs_exactly() {
 }
 
 /// Records every open leaf's (probability, cost, site) at the first decision.
-struct Recorder(std::rc::Rc<std::cell::RefCell<Vec<(String, f64, f64, Option<[f32; 2]>)>>>);
+/// What a recording strategy saw of one leaf: label, probability, cost, site.
+type Seen = (String, f64, f64, Option<[f32; 2]>);
+
+struct Recorder(std::rc::Rc<std::cell::RefCell<Vec<Seen>>>);
 
 impl Strategy for Recorder {
     fn score(&mut self, _: &ferret_core::strategy::Choice<'_, '_>) -> f64 {

@@ -67,10 +67,8 @@ fn infogain_runs_exactly() {
     for travel in [false, true] {
         for i in instances(32, travel) {
             let opt = ferret_eval::Optimum::solve(&i).unwrap().cost();
-            for name in ["infogain"] {
-                let c = engine_cost(&i, &|| by_name(name).unwrap()).unwrap();
-                assert!(c >= opt - 1e-9, "{name}: {c} < {opt}");
-            }
+            let c = engine_cost(&i, &|| by_name("infogain").unwrap()).unwrap();
+            assert!(c >= opt - 1e-9, "infogain: {c} < {opt}");
         }
     }
 }
