@@ -37,28 +37,30 @@
 
 mod bound;
 pub mod bridge;
-pub mod harness;
-pub mod planner;
-pub mod rollout;
 mod dp;
 mod error;
 mod eval;
 pub mod generate;
+pub mod harness;
 mod instance;
+pub mod planner;
 pub mod policy;
 mod report;
+pub mod rollout;
 mod state;
 pub mod wire;
 
 pub use bound::{EXACT_ROUTE_TESTS, MAX_BOUND_TESTS, certificate_cost, lower_bound};
+pub use bridge::{Bridge, engine_cost, engine_cost_with};
 pub use dp::{Optimum, SolveOptions};
 pub use error::{InstanceError, InstanceErrorKind, SolveError, SolveErrorKind};
 pub use eval::{Evaluation, evaluate, evaluate_tree, evaluate_with};
 pub use instance::{Candidate, Instance, Node, NodeId, NodeKind, Test, TestId};
-pub use report::{STRATEGIES, SolveReport, solve, solve_with, strategy_cost};
-pub use report::{ENGINE_MAX_TESTS, ENGINE_STRATEGIES, REFERENCE_STRATEGIES, engine_strategy, reference_cost};
-pub use bridge::{Bridge, engine_cost, engine_cost_with};
 pub use planner::{Planner, PlannerConfig, PlannerHandle, PlannerStats};
+pub use report::{
+    ENGINE_MAX_TESTS, ENGINE_STRATEGIES, REFERENCE_STRATEGIES, engine_strategy, reference_cost,
+};
+pub use report::{STRATEGIES, SolveReport, solve, solve_with, strategy_cost};
 pub use rollout::Rollout;
 pub use state::{Position, State, TestValue, Truth};
 pub use wire::Point;
