@@ -6,7 +6,7 @@
 //! Every generated scenario is valid and solvable with perfect sensors:
 //! all objects and sectors are reachable; every object stands in a clear
 //! zone (nothing within the viewpoint radius plus a margin, no other
-//! object within 2.5 m), so its observation locations are free and see it;
+//! object within 2 m), so its observation locations are free and see it;
 //! and every object is in sight (within range, no wall between) from the
 //! start or from a sector's exploration point.
 
@@ -80,11 +80,20 @@ fn paper_domain() -> Option<Arc<Domain>> {
 }
 
 /// Distance kept free around every object, beyond the viewpoint radius.
-const CLEAR_MARGIN: f32 = 0.75;
+const CLEAR_MARGIN: f32 = 0.25;
 /// Minimum distance between objects.
-const OBJECT_SPACING: f32 = 2.5;
+const OBJECT_SPACING: f32 = 2.0;
 /// Layout attempts before giving up partitions and furniture.
-const ATTEMPTS: u32 = 200;
+const ATTEMPTS: u32 = 100;
+/// Object placements tried on one map before drawing another.
+const PLACEMENTS: u32 = 10;
+
+/// What a generated scenario is drawn to hold, before any layout.
+struct Draw {
+    candidates: usize,
+    distractors: usize,
+    partition: bool,
+}
 
 /// A random scenario; the same config and seed give the same scenario.
 ///
@@ -110,10 +119,22 @@ pub fn try_generate(config: &GeneratorConfig, seed: u64) -> Result<Scenario, Inv
     crate::validate::check_sensors(&config.sensors)?;
     crate::validate::check_engine(&config.engine)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    // What the protocol draws is drawn once; only positions are retried,
+    // so that the realised counts and partition rate are the drawn ones.
+    let (lo, hi) = (
+        config.min_candidates.clamp(1, 8),
+        config.max_candidates.clamp(1, 8),
+    );
+    let draw = Draw {
+        candidates: rng.random_range(lo.min(hi)..=hi),
+        distractors: rng.random_range(0..=config.max_distractors.min(4)),
+        partition: rng.random_bool(0.8),
+    };
     let mut last = None;
     for attempt in 0..ATTEMPTS * 2 {
+        // After ATTEMPTS layouts, give up the occluders (not the counts).
         let plain = attempt >= ATTEMPTS;
-        match attempt_layout(config, seed, plain, &mut rng) {
+        match attempt_layout(config, seed, &draw, plain, &mut rng) {
             Some(Ok(s)) => return Ok(s),
             Some(Err(e)) => last = Some(e),
             None => {}
@@ -139,6 +160,7 @@ pub fn try_generate(config: &GeneratorConfig, seed: u64) -> Result<Scenario, Inv
 fn attempt_layout(
     config: &GeneratorConfig,
     seed: u64,
+    draw: &Draw,
     plain: bool,
     rng: &mut ChaCha8Rng,
 ) -> Option<Result<Scenario, Invalid>> {
@@ -152,7 +174,7 @@ fn attempt_layout(
     };
     let mut map = Grid::free(w, h, cell);
     border(&mut map);
-    let partition = !plain && rng.random_bool(0.8);
+    let partition = draw.partition && !plain;
     let sectors_at = if partition {
         partition_wall(&mut map, rng)
     } else {
@@ -163,31 +185,35 @@ fn attempt_layout(
         furniture(&mut map, rng);
     }
     let clear = config.engine.viewpoint_radius + CLEAR_MARGIN;
-    let start = random_free(&map, rng, &[], 1.0, 1.0)?;
-    let (lo, hi) = (
-        config.min_candidates.clamp(1, 8),
-        config.max_candidates.clamp(1, 8),
-    );
-    let candidates = rng.random_range(lo.min(hi)..=hi);
-    let distractors = rng.random_range(0..=config.max_distractors.min(4));
-    let mut taken = vec![start];
-    let mut objects = Vec::new();
-    for i in 0..candidates + distractors {
-        let at = random_free(&map, rng, &taken, clear, OBJECT_SPACING)?;
-        taken.push(at);
-        objects.push(object(i, candidates, at, rng));
-    }
+    // The cells that may hold the start and an object: precomputed once
+    // per map, then sampled (no rejection sampling over the whole map).
+    let start_cells = clear_cells(&map, 1.0);
+    let object_cells = clear_cells(&map, clear);
+    let sectors = sectors(&map, &sectors_at);
+    let (candidates, distractors) = (draw.candidates, draw.distractors);
+    let placed = (0..PLACEMENTS).find_map(|_| {
+        let start = *pick(&start_cells, rng, &[], 0.0)?;
+        let mut taken = vec![start];
+        for _ in 0..candidates + distractors {
+            let at = *pick(&object_cells, rng, &taken, OBJECT_SPACING)?;
+            taken.push(at);
+        }
+        let seen = |o: &Vec2| {
+            std::iter::once(start)
+                .chain(sectors.iter().map(|s| s.at))
+                .any(|p| p.distance(*o) <= config.sensors.camera.range && map.line_of_sight(p, *o))
+        };
+        taken[1..].iter().all(seen).then_some(taken)
+    })?;
+    let start = placed[0];
+    let objects: Vec<ObjectSpec> = placed[1..]
+        .iter()
+        .enumerate()
+        .map(|(i, &at)| object(i, candidates, at, rng))
+        .collect();
+    let mut objects = objects;
     let marked = rng.random_range(0..candidates);
     objects[marked].mark = Some(rng.random_range(0.0..std::f32::consts::TAU));
-    let sectors = sectors(&map, &sectors_at);
-    let seen = |o: &ObjectSpec| {
-        std::iter::once(start)
-            .chain(sectors.iter().map(|s| s.at))
-            .any(|p| p.distance(o.at) <= config.sensors.camera.range && map.line_of_sight(p, o.at))
-    };
-    if !objects.iter().all(seen) {
-        return None;
-    }
     let parts = ScenarioParts {
         name: format!("generated-{seed}"),
         description: format!(
@@ -284,23 +310,30 @@ fn furniture(map: &mut Grid, rng: &mut ChaCha8Rng) {
     }
 }
 
-/// A random free cell centre with only free cells within `clear` metres
-/// and at least `spacing` from every point in `taken`.
-fn random_free(
-    map: &Grid,
+/// The centres of the free cells with only free cells within `clear`
+/// metres, in index order.
+fn clear_cells(map: &Grid, clear: f32) -> Vec<Vec2> {
+    (0..map.len())
+        .filter(|&i| map.cell(i) == Cell::Free)
+        .map(|i| map.centre(i))
+        .filter(|&p| clear_around(map, p, clear))
+        .collect()
+}
+
+/// A uniformly drawn point of `cells` at least `spacing` from every point
+/// of `taken`, if there is one.
+fn pick<'a>(
+    cells: &'a [Vec2],
     rng: &mut ChaCha8Rng,
     taken: &[Vec2],
-    clear: f32,
     spacing: f32,
-) -> Option<Vec2> {
-    for _ in 0..200 {
-        let i = rng.random_range(0..map.len());
-        let p = map.centre(i);
-        if taken.iter().all(|t| t.distance(p) >= spacing) && clear_around(map, p, clear) {
-            return Some(p);
-        }
+) -> Option<&'a Vec2> {
+    let far = |p: &&Vec2| taken.iter().all(|t| t.distance(**p) >= spacing);
+    let n = cells.iter().filter(far).count();
+    if n == 0 {
+        return None;
     }
-    None
+    cells.iter().filter(far).nth(rng.random_range(0..n))
 }
 
 fn clear_around(map: &Grid, p: Vec2, r: f32) -> bool {

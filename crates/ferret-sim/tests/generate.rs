@@ -49,3 +49,57 @@ fn generate_returns_the_generated_scenario() {
         );
     }
 }
+
+/// The paper's protocol: "up to 5 candidates", uniformly 2..=5 by default,
+/// and a partition wall in 80% of layouts (two rooms, two sectors). Over
+/// 1000 seeds a share p has a standard error of at most 1.6 points: the
+/// ranges below are about ±3 standard errors.
+#[test]
+fn candidate_counts_are_uniform_and_partitions_are_80_percent() {
+    const SEEDS: u64 = 1000;
+    let config = GeneratorConfig::default();
+    let mut counts = [0u32; 9];
+    let mut partitions = 0;
+    for seed in 0..SEEDS {
+        let s = generate(&config, seed);
+        let bottles = s
+            .objects()
+            .iter()
+            .filter(|o| o.class == "gas-bottle")
+            .count();
+        counts[bottles] += 1;
+        partitions += u32::from(s.sectors().len() == 2);
+    }
+    let share = |n: u32| f64::from(n) / SEEDS as f64;
+    let expected = [
+        // (count, lowest share, highest share)
+        (2, 0.20, 0.30),
+        (3, 0.20, 0.30),
+        (4, 0.20, 0.30),
+        (5, 0.20, 0.30),
+    ];
+    for (k, lo, hi) in expected {
+        let p = share(counts[k]);
+        assert!(
+            (lo..=hi).contains(&p),
+            "{k} candidates in {p} of layouts: {counts:?}"
+        );
+    }
+    assert_eq!(counts[0] + counts[1] + counts[6] + counts[7] + counts[8], 0);
+    let p = share(partitions);
+    assert!((0.76..=0.84).contains(&p), "partitions in {p} of layouts");
+}
+
+/// Generation is well under the 1 ms an episode may cost in release
+/// builds (`cargo test --release`); unoptimised test builds get 20 ms.
+#[test]
+fn generation_is_fast() {
+    let config = GeneratorConfig::default();
+    let start = std::time::Instant::now();
+    for seed in 0..200 {
+        let _ = generate(&config, seed);
+    }
+    let each = start.elapsed() / 200;
+    let bound = std::time::Duration::from_millis(if cfg!(debug_assertions) { 20 } else { 1 });
+    assert!(each < bound, "{each:?} per scenario");
+}
