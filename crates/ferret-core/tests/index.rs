@@ -168,3 +168,63 @@ proptest! {
         }
     }
 }
+
+/// Counts the scans: `best_candidate` calls.
+struct Counting {
+    keys: bool,
+    scans: std::rc::Rc<std::cell::Cell<u32>>,
+}
+
+impl Strategy for Counting {
+    fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
+        ferret_core::Probability.score(choice)
+    }
+    fn best_candidate(&mut self, c: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
+        self.scans.set(self.scans.get() + 1);
+        ties.best(&c.iter().map(|c| c.probability()).collect::<Vec<_>>())
+    }
+    fn candidate_key(&mut self, c: &CandidateView<'_>) -> Option<f64> {
+        self.keys.then(|| c.probability())
+    }
+}
+
+#[test]
+fn with_keys_no_decision_scans() {
+    for (keys, scans_expected) in [(true, false), (false, true)] {
+        let scans = std::rc::Rc::new(std::cell::Cell::new(0));
+        let d = domain();
+        let q = d.query("marked").unwrap().clone();
+        let strategy = Counting {
+            keys,
+            scans: scans.clone(),
+        };
+        let mut e = Engine::builder(d, q).strategy(strategy).build();
+        let objects = (0..5).map(|i| ObjectPercept::new(format!("b{i}"), "box").into());
+        e.perceive(objects).unwrap();
+        for _ in 0..6 {
+            let Decision::Check(c) = e.next_decision() else {
+                panic!("a check")
+            };
+            e.report(c.action, [answer(&c, 1)]).unwrap();
+        }
+        assert_eq!(scans.get() > 0, scans_expected, "keys: {keys}");
+    }
+}
+
+#[test]
+fn every_strategy_is_seed_deterministic() {
+    let steps: Vec<Step> = (0..6)
+        .map(|i| Step::Object(i % 3, Some((i as i8, 1)), None))
+        .chain([Step::Robot(0, 0)])
+        .chain((0..20u8).map(|a| Step::Decide(a % 8)))
+        .collect();
+    for name in strategy::NAMES {
+        for query in ["marked", "ethanol-container"] {
+            let run = |seed| {
+                let s = strategy::by_name(name).unwrap();
+                decisions(query, s, TieBreak::Random, seed, &steps)
+            };
+            assert_eq!(run(7), run(7), "{name} on {query}");
+        }
+    }
+}

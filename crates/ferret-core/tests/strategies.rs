@@ -314,3 +314,29 @@ fn the_formula_is_the_flattened_undecided_checkable_part() {
         ]
     );
 }
+
+#[test]
+fn ratio_handles_degenerate_ratios_without_nan() {
+    use ferret_core::strategy::ratio_key;
+    // (cost, q, key): free first, impossible last, never NaN.
+    let table = [
+        (0.0, 0.0, 0.0),
+        (0.0, 0.5, 0.0),
+        (1.0, 0.0, f64::INFINITY),
+        (1.0, -0.0, f64::INFINITY),
+        (2.0, 0.5, 4.0),
+    ];
+    for (c, q, want) in table {
+        assert_eq!(ratio_key(c, q), want, "ratio_key({c}, {q})");
+    }
+    // In an AND a certain test (p = 1, q = 0) goes last, a free one first;
+    // in an OR an impossible one (p = 0) goes last.
+    let tests = [(1.0, 1.0), (0.5, 1.0), (0.5, 0.0), (0.0, 1.0)];
+    let d = domain(
+        &tests,
+        "query and = find(object(?x)):(and <x0(?x)>, <x1(?x)>, <x2(?x)>).\n\
+         query or = find(object(?x)):(or <x3(?x)>, <x1(?x)>).",
+    );
+    assert_eq!(run(&d, "and", "ratio", &[true; 4]).0, ["x2", "x1", "x0"]);
+    assert_eq!(run(&d, "or", "ratio", &[false; 4]).0, ["x1", "x3"]);
+}
