@@ -191,7 +191,35 @@ fn free_cell(p: &ScenarioParts, at: glam::Vec2, part: Part, what: &str) -> Resul
 }
 
 fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
-    for (feature, _) in p.sensing.iter() {
+    for (feature, rule) in p.sensing.iter() {
+        let simple = p.domain.feature_id(feature).and_then(|id| {
+            let f = p.domain.feature(id);
+            match &f.kind {
+                FeatureKind::Simple(s) => Some((f, s)),
+                FeatureKind::Complex(_) => None,
+            }
+        });
+        if let Some((f, s)) = simple {
+            let wrong = match rule {
+                Sensing::Mark if !s.boolean => {
+                    Some("`mark` answers true or false: it needs a boolean feature")
+                }
+                Sensing::Mark if !f.params.iter().any(|q| q.ty == "location") => Some(
+                    "`mark` reads from an observation location: the feature needs a location parameter",
+                ),
+                Sensing::CameraEquals { .. } if !s.boolean => {
+                    Some("`camera-equals` answers true or false: it needs a boolean feature")
+                }
+                _ => None,
+            };
+            if let Some(why) = wrong {
+                return Err(invalid(
+                    Part::Sensing(feature.clone()),
+                    ScenarioErrorKind::Invalid,
+                    format!("sensing rule for `{feature}`: {why}"),
+                ));
+            }
+        }
         let known = p
             .domain
             .feature_id(feature)

@@ -109,3 +109,18 @@ fn a_cell_size_outside_a_sane_range_is_refused_at_its_line() {
         assert_eq!(r.success(), cell != "100", "cell {cell}: {:?}", r.outcome);
     }
 }
+
+/// A sensing rule of the wrong type was accepted, and the episode ended
+/// Refused: the mark detector and camera-equals answer true or false.
+#[test]
+fn a_sensing_rule_of_the_wrong_type_is_refused() {
+    for rule in [
+        "shape = { sensor = \"mark\" }",
+        "shape = { sensor = \"camera-equals\", property = \"shape\", value = \"cup\" }",
+        "empty = { sensor = \"mark\" }",
+    ] {
+        let text = format!("{ROOM}[sensing]\n{rule}\n");
+        let e = ferret_sim::load(&text, "t.toml").expect_err(rule);
+        assert_eq!((e.line, e.kind), (19, K::Invalid), "{rule}: {e}");
+    }
+}
