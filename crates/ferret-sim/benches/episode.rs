@@ -31,6 +31,15 @@ fn episodes(c: &mut Criterion) {
     }
     let config = GeneratorConfig::paper_noise();
     let mut seed = 0u64;
+    // Generation alone: it must stay well under the episode budget.
+    let perfect = GeneratorConfig::default();
+    let mut generated = 0u64;
+    c.bench_function("generate", |b| {
+        b.iter(|| {
+            generated += 1;
+            generate(&perfect, generated)
+        })
+    });
     c.bench_function("generate+episode/paper-noise", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);

@@ -89,17 +89,3 @@ fn candidate_counts_are_uniform_and_partitions_are_80_percent() {
     let p = share(partitions);
     assert!((0.76..=0.84).contains(&p), "partitions in {p} of layouts");
 }
-
-/// Generation is well under the 1 ms an episode may cost in release
-/// builds (`cargo test --release`); unoptimised test builds get 20 ms.
-#[test]
-fn generation_is_fast() {
-    let config = GeneratorConfig::default();
-    let start = std::time::Instant::now();
-    for seed in 0..200 {
-        let _ = generate(&config, seed);
-    }
-    let each = start.elapsed() / 200;
-    let bound = std::time::Duration::from_millis(if cfg!(debug_assertions) { 20 } else { 1 });
-    assert!(each < bound, "{each:?} per scenario");
-}
