@@ -40,11 +40,15 @@ pub struct Utility {
 }
 
 impl Default for Utility {
-    /// R = 100, F = 100 (accept at P ≥ 1/2 when checking is not worth more).
+    /// R = 1000, F = 9000, in the domain's cost unit (seconds in the paper
+    /// domain): a verified answer is worth a quarter of an hour of robot
+    /// time, and an unverified one is accepted only at P ≥ 0.9, when checking
+    /// is not worth more. (With R and F of the order of one check's cost,
+    /// accepting the first likely candidate unverified always wins.)
     fn default() -> Utility {
         Utility {
-            reward: 100.0,
-            penalty: 100.0,
+            reward: 1000.0,
+            penalty: 9000.0,
         }
     }
 }
