@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use ferret_core::{Nearest, Probability, Strategy};
+use ferret_core::Strategy;
 use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, World};
 
 use crate::Outcome as Exit;
@@ -30,7 +30,9 @@ pub struct Args {
     /// Where to write trace.jsonl, chart.svg/png and map.svg/png.
     #[arg(long, default_value = "ferret-out")]
     out: PathBuf,
-    /// The selection criterion: `paper` (the paper's probability criterion) or `nearest`.
+    /// The selection criterion: `paper` (the paper's probability criterion),
+    /// `ratio` (recommended when costs are known), `paper-ordered`,
+    /// `nearest`, `utility`, `infogain`, `rollout` or `planner`.
     #[arg(long, default_value = "paper")]
     strategy: String,
     /// Print only the summary, not the narration.
@@ -50,13 +52,20 @@ impl Default for Args {
     }
 }
 
-/// The strategy called `name`.
+/// The strategy called `name`: any the evaluation harness knows that runs
+/// in the engine (paper, paper-ordered, nearest, ratio, utility, infogain,
+/// rollout, planner).
 pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
-    Ok(match name {
-        "paper" => Box::new(Probability),
-        "nearest" => Box::new(Nearest),
-        other => bail!("unknown strategy `{other}`; known: paper, nearest"),
-    })
+    match ferret_eval::harness::engine_strategy(name) {
+        Some(s) => Ok((s.make)()),
+        None => {
+            let known: Vec<&str> = ferret_eval::harness::strategy_names()
+                .into_iter()
+                .filter(|n| ferret_eval::harness::engine_strategy(n).is_some())
+                .collect();
+            bail!("unknown strategy `{name}`; known: {}", known.join(", "))
+        }
+    }
 }
 
 /// A built-in scenario by name, or a scenario file.
