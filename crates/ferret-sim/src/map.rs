@@ -243,6 +243,62 @@ impl Grid {
     }
 }
 
+/// Visits the cells that the segment from `a` to `b` (in cell units)
+/// crosses, in order, until `visit` returns false; returns whether it never
+/// did. Where the segment passes exactly through a cell corner, both cells
+/// beside the corner are visited (x side first), then the diagonal one.
+pub(crate) fn walk_cells(pa: Vec2, pb: Vec2, mut visit: impl FnMut(i64, i64) -> bool) -> bool {
+    let (mut x, mut y) = (pa.x.floor() as i64, pa.y.floor() as i64);
+    let (tx, ty) = (pb.x.floor() as i64, pb.y.floor() as i64);
+    let d = pb - pa;
+    let (sx, sy) = (d.x.signum() as i64, d.y.signum() as i64);
+    let next = |p: f32, s: i64, c: i64| {
+        if s > 0 {
+            (c + 1) as f32 - p
+        } else {
+            p - c as f32
+        }
+    };
+    let (dx, dy) = (d.x.abs().max(1e-9), d.y.abs().max(1e-9));
+    let mut t_max_x = if d.x == 0.0 {
+        f32::INFINITY
+    } else {
+        next(pa.x, sx, x) / dx
+    };
+    let mut t_max_y = if d.y == 0.0 {
+        f32::INFINITY
+    } else {
+        next(pa.y, sy, y) / dy
+    };
+    let (t_dx, t_dy) = (1.0 / dx, 1.0 / dy);
+    let steps = (tx - x).abs() + (ty - y).abs();
+    for _ in 0..=steps {
+        if !visit(x, y) {
+            return false;
+        }
+        if x == tx && y == ty {
+            return true;
+        }
+        if t_max_x == t_max_y {
+            // Exactly through a corner: both cells beside it.
+            if !visit(x + sx, y) || !visit(x, y + sy) {
+                return false;
+            }
+            t_max_x += t_dx;
+            t_max_y += t_dy;
+            x += sx;
+            y += sy;
+        } else if t_max_x < t_max_y {
+            t_max_x += t_dx;
+            x += sx;
+        } else {
+            t_max_y += t_dy;
+            y += sy;
+        }
+    }
+    true
+}
+
 /// Navigation data of a scenario: which cells the robot may enter and
 /// which it can reach from its start. It holds no cache: paths are cached
 /// per episode ([`PathCache`], owned by the `World`), so that nothing one
@@ -386,6 +442,73 @@ impl Nav {
                     self.centre(b).distance_squared(p),
                 );
                 da.total_cmp(&db).then(a.cmp(&b))
+            })
+    }
+
+    /// Where `approach` takes the robot to bring a sensor within `within`
+    /// metres of the point `at` (an object's centre, standing on its own
+    /// cell): the reachable cell beside it nearest to it
+    /// ([`Nav::nearest_beside`]) when its centre is close enough (`None`:
+    /// stay on the centre); otherwise the first reachable cell next to it
+    /// (nearest first) from whose centre the robot can drive straight
+    /// towards `at` to the point `stop` metres from it, crossing only free
+    /// cells or `at`'s own cell (and touching nothing else at a corner).
+    /// `None` when no cell will do.
+    pub fn approach(
+        &self,
+        at: Vec2,
+        at_cell: Option<usize>,
+        within: f32,
+        stop: f32,
+    ) -> Option<(u32, Option<Vec2>)> {
+        let nearest = self.nearest_beside(at, at_cell)?;
+        if self.centre(nearest).distance(at) <= within {
+            return Some((nearest, None));
+        }
+        let w = self.width as i64;
+        let h = (self.blocked.len() / self.width) as i64;
+        let own = at_cell.map(|c| c as i64);
+        let open = |x: i64, y: i64| {
+            x >= 0
+                && y >= 0
+                && x < w
+                && y < h
+                && (!self.blocked[(y * w + x) as usize] || Some(y * w + x) == own)
+        };
+        let mut next_to: Vec<u32> = Vec::new();
+        if let Some(c) = own {
+            let (x, y) = (c % w, c / w);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if (dx, dy) != (0, 0)
+                        && nx >= 0
+                        && ny >= 0
+                        && nx < w
+                        && ny < h
+                        && self.reachable[(ny * w + nx) as usize]
+                    {
+                        next_to.push((ny * w + nx) as u32);
+                    }
+                }
+            }
+        }
+        next_to.sort_by(|&a, &b| {
+            let (da, db) = (
+                self.centre(a).distance_squared(at),
+                self.centre(b).distance_squared(at),
+            );
+            da.total_cmp(&db).then(a.cmp(&b))
+        });
+        next_to.dedup();
+        std::iter::once(nearest)
+            .chain(next_to.into_iter().filter(|&c| c != nearest))
+            .find_map(|c| {
+                let from = self.centre(c);
+                let p = at + (from - at).normalize_or_zero() * stop;
+                let inside = p.distance(at) <= within;
+                let clear = walk_cells(from / self.cell, p / self.cell, &open);
+                (inside && clear).then_some((c, Some(p)))
             })
     }
 

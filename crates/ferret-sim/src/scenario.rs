@@ -225,9 +225,18 @@ impl Scenario {
         &self.engine
     }
 
-    /// The same scenario with other sensors (e.g. for a noise sweep).
+    /// The same scenario with other sensors (e.g. for a noise sweep);
+    /// refused like [`Scenario::new`] when the nose no longer reaches an
+    /// object.
     pub fn with_sensors(&self, sensors: SensorModel) -> Result<Scenario, Invalid> {
         crate::validate::check_sensors(&sensors)?;
+        crate::validate::check_nose_reach(
+            &self.sensing,
+            &sensors,
+            &self.objects,
+            &self.map,
+            &self.nav,
+        )?;
         let mut s = self.clone();
         s.sensors = sensors;
         Ok(s)

@@ -5,10 +5,10 @@ use std::collections::{BTreeMap, BTreeSet};
 use ferret_lang::Domain;
 use ferret_lang::model::FeatureKind;
 
-use crate::map::{Cell, MAX_CELL, MIN_CELL, Nav};
+use crate::map::{Cell, Grid, MAX_CELL, MIN_CELL, Nav};
 use crate::scenario::{
-    EngineSettings, Invalid, PRIMITIVES, Part, ScenarioErrorKind, ScenarioParts, Sensing,
-    SensorModel,
+    EngineSettings, Invalid, ObjectSpec, PRIMITIVES, Part, ScenarioErrorKind, ScenarioParts,
+    Sensing, SensorModel,
 };
 
 fn invalid(part: Part, kind: ScenarioErrorKind, message: impl Into<String>) -> Invalid {
@@ -322,6 +322,38 @@ pub(crate) fn check_reachable(p: &ScenarioParts, nav: &Nav) -> Result<(), Invali
                 format!(
                     "object `{}` cannot be approached: no cell next to it is reachable from the robot's start",
                     o.id
+                ),
+            ));
+        }
+    }
+    check_nose_reach(&p.sensing, &p.sensors, &p.objects, &p.map, nav)
+}
+
+/// When a feature is read by the nose, `approach` must bring it within
+/// reach of every object ([`Nav::approach`], what the world does).
+pub(crate) fn check_nose_reach(
+    sensing: &BTreeMap<String, Sensing>,
+    sensors: &SensorModel,
+    objects: &[ObjectSpec],
+    map: &Grid,
+    nav: &Nav,
+) -> Result<(), Invalid> {
+    if !sensing.values().any(|s| matches!(s, Sensing::Nose { .. })) {
+        return Ok(());
+    }
+    let reach = sensors.nose.reach;
+    for (i, o) in objects.iter().enumerate() {
+        let stop = o.radius + crate::world::APPROACH_FRACTION * reach;
+        if nav
+            .approach(o.at, map.index_of(o.at), reach + o.radius, stop)
+            .is_none()
+        {
+            return Err(invalid(
+                Part::Object(i),
+                ScenarioErrorKind::Unreachable,
+                format!(
+                    "object `{}` cannot be smelled: the nose reaches {} m beyond its {} m radius, and no free cell next to it comes that close, nor a straight way through free cells from one",
+                    o.id, reach, o.radius
                 ),
             ));
         }

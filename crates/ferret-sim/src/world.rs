@@ -17,6 +17,10 @@ use crate::scenario::{ObjectSpec, Scenario, Sensing};
 /// tie-breaks, both ChaCha8 streams, are not the same stream.
 const WORLD_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
 
+/// How close `approach` drives to an object when its cell's neighbours are
+/// out of the nose's reach: this fraction of the reach from its edge.
+pub(crate) const APPROACH_FRACTION: f32 = 0.9;
+
 /// What the camera does while perceiving.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum View {
@@ -233,7 +237,8 @@ impl<'s> World<'s> {
                 self.perceive(View::Around, out);
             }
             ("approach", Some(t)) => {
-                self.drive_to(t, true, out);
+                let radius = action.args.first().map_or(0.0, |a| self.radius_of(a));
+                self.approach(t, radius, out);
                 self.face(t);
             }
             ("look-at", Some(t)) => {
@@ -258,6 +263,57 @@ impl<'s> World<'s> {
         }
     }
 
+    /// The radius of the scenario object an argument names (0 otherwise).
+    fn radius_of(&self, arg: &ActionArg) -> f32 {
+        match arg {
+            ActionArg::Object { id, .. } => self.scenario.object(id).map_or(0.0, |o| o.radius),
+            _ => 0.0,
+        }
+    }
+
+    /// Drives beside the object at `t` (radius `radius`) so that the nose
+    /// reaches it ([`crate::map::Nav::approach`]): to the cell beside it
+    /// nearest to it, then, when its centre is out of the nose's reach (big
+    /// cells), straight on towards the object until within 90% of the
+    /// reach of its edge. Without such a way (refused when the scenario
+    /// loads), to the nearest cell beside it.
+    fn approach(&mut self, t: Vec2, radius: f32, out: &mut Vec<Percept>) {
+        let s = self.scenario;
+        let reach = s.sensors.nose.reach;
+        let plan = s.nav.approach(
+            t,
+            s.map.index_of(t),
+            reach + radius,
+            radius + APPROACH_FRACTION * reach,
+        );
+        let Some((cell, Some(p))) = plan else {
+            self.drive_to(t, true, out);
+            return;
+        };
+        self.drive_to_cell(t, cell, out);
+        if self.cell != cell {
+            return;
+        }
+        let (from, length) = (self.pos, self.pos.distance(p));
+        self.face(p);
+        self.pos = p;
+        if let Some(c) = s.map.index_of(p) {
+            self.cell = c as u32;
+        }
+        self.trajectory.push(p);
+        self.path_length += f64::from(length);
+        if self.record {
+            self.events.push(SimEvent::Moved {
+                from: xy(from),
+                to: xy(p),
+                goal: xy(t),
+                length,
+                time: length / s.robot.speed,
+            });
+        }
+        self.perceive(View::Driving, out);
+    }
+
     fn face(&mut self, t: Vec2) {
         let d = t - self.pos;
         if d.length_squared() > 1e-12 {
@@ -277,6 +333,12 @@ impl<'s> World<'s> {
             nav.nearest_reachable(goal, goal_cell)
         };
         let Some(target) = target else { return };
+        self.drive_to_cell(goal, target, out);
+    }
+
+    /// Drives by A* to the centre of cell `target`, on the way to `goal`.
+    fn drive_to_cell(&mut self, goal: Vec2, target: u32, out: &mut Vec<Percept>) {
+        let nav = &self.scenario.nav;
         let Some(path) = nav.path(self.cell, target, &mut self.paths) else {
             return;
         };

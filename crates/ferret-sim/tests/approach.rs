@@ -1,0 +1,82 @@
+//! `approach` brings the electronic nose within reach of the object, whatever
+//! the cell size; a scenario where it cannot is refused when it loads.
+
+use ferret_sim::{EpisodeOptions, Outcome, ScenarioErrorKind as K, SimEvent, load, run_episode};
+
+/// One cup with ethanol in a room of 1 m cells: the nearest free cell centre
+/// next to the cup is 1 m from it, beyond the nose's 0.8 m + 0.15 m.
+const BIG_CELLS: &str = r#"name = "big-cells"
+query = "ethanol-container"
+cell = 1.0
+map = """
+########
+#......#
+#......#
+#......#
+########
+"""
+[robot]
+start = [1.5, 1.5]
+[[object]]
+id = "cup-1"
+class = "cup"
+at = [4.5, 2.5]
+shape = "cup"
+smell = "ethanol"
+"#;
+
+#[test]
+fn with_one_metre_cells_the_cup_with_ethanol_is_found() {
+    let s = load(BIG_CELLS, "big-cells.toml").expect("loads");
+    for seed in 0..10 {
+        let r = run_episode(&s, seed, &EpisodeOptions::default());
+        assert_eq!(
+            r.outcome,
+            Outcome::Found {
+                object: "cup-1".into(),
+                correct: true
+            },
+            "seed {seed}"
+        );
+        let smelled = r.sim_events().any(|e| {
+            matches!(e, SimEvent::Reading { feature, why, .. } if feature == "smell" && why == "smelled")
+        });
+        assert!(smelled, "seed {seed}: the nose read the cup");
+    }
+}
+
+/// The cup stands among low furniture (it blocks motion, not sight): the
+/// only free cell next to it is a diagonal one, 1.41 m from it.
+#[test]
+fn a_cup_approached_diagonally_is_smelled() {
+    let text = BIG_CELLS.replace(
+        "########\n#......#\n#......#\n#......#\n########",
+        "########\n#..xxx.#\n#..x.x.#\n#...xx.#\n########",
+    );
+    let s = load(&text, "diagonal.toml").expect("loads");
+    for seed in 0..5 {
+        let r = run_episode(&s, seed, &EpisodeOptions::default());
+        assert!(r.success(), "seed {seed}: {:?}", r.outcome);
+    }
+}
+
+/// The cup is reachable only from a diagonal neighbour, and the straight way
+/// from there towards it crosses furniture: the nose can never reach it.
+#[test]
+fn an_object_the_nose_cannot_reach_is_refused_at_its_line() {
+    let text = BIG_CELLS
+        .replace(
+            "########\n#......#\n#......#\n#......#\n########",
+            "########\n#xxx...#\n#x.x...#\n#.xx...#\n########",
+        )
+        .replace("at = [4.5, 2.5]", "at = [2.2, 2.8]");
+    let e = load(&text, "far.toml").expect_err("the nose cannot reach cup-1");
+    assert_eq!((e.kind, e.line), (K::Unreachable, 16), "{e}");
+    assert!(
+        e.message.contains("`cup-1`") && e.message.contains("nose"),
+        "{e}"
+    );
+    // With a longer reach it loads.
+    let text = format!("{text}[sensors.nose]\nreach = 1.5\n");
+    load(&text, "far.toml").expect("a nose reaching 1.5 m + 0.15 m");
+}
