@@ -8,7 +8,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use ferret_lang::Domain;
-use ferret_lang::ast::Item;
+use ferret_lang::ast::{Item, Term};
 use glam::Vec2;
 use serde::Deserialize;
 use toml::Spanned;
@@ -18,6 +18,7 @@ use crate::scenario::{
     EngineSettings, Invalid, ObjectSpec, PRIMITIVES, Part, RobotSpec, Scenario, ScenarioError,
     ScenarioErrorKind as Kind, ScenarioParts, SectorSpec, Sensing, SensorModel,
 };
+use crate::validate::ArgView;
 
 /// The bundled paper domain, used when a scenario names none.
 pub const PAPER_DOMAIN: &str = include_str!("../../../domains/paper.fer");
@@ -360,7 +361,8 @@ fn load_domain(src: &Source<'_>, f: &ScenarioFile) -> Result<Domain, ScenarioErr
 }
 
 /// Checks domain text; `offset` lines are added (for text inlined in the
-/// scenario file). Refuses templates naming unknown primitives.
+/// scenario file). Refuses templates naming unknown primitives or calling
+/// one with arguments it does not accept.
 fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError> {
     let at = |start: usize, kind, message: String| ScenarioError {
         file: src.file.to_owned(),
@@ -381,13 +383,30 @@ fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError
     if let Ok(ast) = ferret_lang::parse(src.text) {
         for item in &ast.items {
             let Item::Template(t) = item else { continue };
-            if let Some(a) = t
-                .actions
+            let params: Vec<(&str, &str)> = t
+                .params
                 .iter()
-                .find(|a| !PRIMITIVES.contains(&a.name.text.as_str()))
-            {
-                let message = crate::validate::primitive_message(&t.name.text, &a.name.text);
-                return Err(at(a.span.start, Kind::UnknownPrimitive, message));
+                .map(|p| (p.var.name.as_str(), p.ty.text.as_str()))
+                .collect();
+            for a in &t.actions {
+                if !PRIMITIVES.contains(&a.name.text.as_str()) {
+                    let message = crate::validate::primitive_message(&t.name.text, &a.name.text);
+                    return Err(at(a.span.start, Kind::UnknownPrimitive, message));
+                }
+                let args: Vec<ArgView> = a
+                    .args
+                    .iter()
+                    .map(|t| match t {
+                        Term::Var(v) => ArgView::Var(v.name.clone()),
+                        Term::Symbol(s) => ArgView::Constant(s.text.clone()),
+                        Term::Number(x) => ArgView::Constant(x.value.to_string()),
+                    })
+                    .collect();
+                if let Some(message) =
+                    crate::validate::arguments_message(&t.name.text, &params, &a.name.text, &args)
+                {
+                    return Err(at(a.span.start, Kind::PrimitiveArguments, message));
+                }
             }
         }
     }

@@ -537,6 +537,9 @@ pub enum ScenarioErrorKind {
     Domain,
     /// A template names a robot primitive the simulator does not implement.
     UnknownPrimitive,
+    /// A template calls a robot primitive with arguments it does not accept:
+    /// the wrong number, a variable of the wrong type, a constant.
+    PrimitiveArguments,
     /// A probability outside [0, 1], a negative range, speed or size.
     OutOfRange,
     /// Anything else: a duplicate id, an unknown sensor or profile.
