@@ -192,54 +192,27 @@ impl Grid {
 
     /// Whether nothing but walls stands between `a` and `b` (the cells
     /// crossed by the segment are walked exactly; furniture does not block).
+    /// A segment passing exactly through a cell corner is blocked when
+    /// either cell beside the corner is a wall (it touches the wall), so
+    /// two walls meeting at a corner are closed. Symmetric:
+    /// `line_of_sight(a, b) == line_of_sight(b, a)` (the walk always goes
+    /// from the lesser point to the greater).
     pub fn line_of_sight(&self, a: Vec2, b: Vec2) -> bool {
         let (Some(_), Some(_)) = (self.index_of(a), self.index_of(b)) else {
             return false;
         };
-        let (pa, pb) = (a / self.cell, b / self.cell);
-        let (mut x, mut y) = (pa.x.floor() as i64, pa.y.floor() as i64);
-        let (tx, ty) = (pb.x.floor() as i64, pb.y.floor() as i64);
-        let d = pb - pa;
-        let (sx, sy) = (d.x.signum() as i64, d.y.signum() as i64);
-        let next = |p: f32, s: i64, c: i64| {
-            if s > 0 {
-                (c + 1) as f32 - p
-            } else {
-                p - c as f32
-            }
-        };
-        let (dx, dy) = (d.x.abs().max(1e-9), d.y.abs().max(1e-9));
-        let mut t_max_x = if d.x == 0.0 {
-            f32::INFINITY
+        let (a, b) = if (a.x, a.y) <= (b.x, b.y) {
+            (a, b)
         } else {
-            next(pa.x, sx, x) / dx
+            (b, a)
         };
-        let mut t_max_y = if d.y == 0.0 {
-            f32::INFINITY
-        } else {
-            next(pa.y, sy, y) / dy
-        };
-        let (t_dx, t_dy) = (1.0 / dx, 1.0 / dy);
-        let steps = (tx - x).abs() + (ty - y).abs();
-        for _ in 0..=steps {
-            if self.get(x as usize, y as usize) == Some(Cell::Wall) {
-                return false;
-            }
-            if x == tx && y == ty {
-                return true;
-            }
-            if t_max_x < t_max_y {
-                t_max_x += t_dx;
-                x += sx;
-            } else {
-                t_max_y += t_dy;
-                y += sy;
-            }
-            if x < 0 || y < 0 {
-                return false;
-            }
-        }
-        true
+        walk_cells(a / self.cell, b / self.cell, |x, y| {
+            x >= 0
+                && y >= 0
+                && self
+                    .get(x as usize, y as usize)
+                    .is_some_and(|c| c != Cell::Wall)
+        })
     }
 }
 
