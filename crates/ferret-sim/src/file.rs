@@ -51,8 +51,7 @@ struct ScenarioFile {
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct RobotFile {
     start: Spanned<[f32; 2]>,
-    #[serde(default)]
-    heading: f32,
+    heading: Option<Spanned<f32>>,
     speed: Option<Spanned<f32>>,
 }
 
@@ -238,7 +237,11 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         objects: f.object.iter().map(object).collect(),
         robot: RobotSpec {
             start: vec2(&f.robot.start),
-            heading: f.robot.heading.to_radians(),
+            heading: f
+                .robot
+                .heading
+                .as_ref()
+                .map_or(0.0, |h| h.get_ref().to_radians()),
             speed: f
                 .robot
                 .speed
@@ -292,14 +295,26 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     let span = match &e.part {
         Part::Whole if e.kind == Kind::Domain => Some(f.query.span()),
         Part::Whole => None,
+        // The field at fault: validation refuses a bad speed, then a bad
+        // heading, then a bad start; a bad radius, then a bad mark.
+        Part::Start if e.kind == Kind::OutOfRange => {
+            let bad = |v: &Option<Spanned<f32>>, ok: fn(f32) -> bool| {
+                v.as_ref().filter(|v| !ok(*v.get_ref())).map(|v| v.span())
+            };
+            bad(&f.robot.speed, |x| x.is_finite() && x > 0.0)
+                .or_else(|| bad(&f.robot.heading, f32::is_finite))
+                .or_else(|| Some(f.robot.start.span()))
+        }
         Part::Start => Some(f.robot.start.span()),
         Part::Object(i) => f.object.get(*i).map(|o| match e.kind {
-            Kind::OutOfRange => o
-                .radius
-                .as_ref()
-                .map(|r| r.span())
-                .or_else(|| o.mark.as_ref().map(|m| m.span()))
-                .unwrap_or_else(|| o.id.span()),
+            Kind::OutOfRange => {
+                let bad = |v: &Option<Spanned<f32>>, ok: fn(f32) -> bool| {
+                    v.as_ref().filter(|v| !ok(*v.get_ref())).map(|v| v.span())
+                };
+                bad(&o.radius, |r| r.is_finite() && r > 0.0)
+                    .or_else(|| bad(&o.mark, f32::is_finite))
+                    .unwrap_or_else(|| o.id.span())
+            }
             Kind::Placement | Kind::Unreachable => o.at.span(),
             _ => o.id.span(),
         }),
