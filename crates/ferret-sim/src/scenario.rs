@@ -381,8 +381,9 @@ pub struct CameraModel {
     /// Probability that the vision system never detects an object in an
     /// episode, wherever it is seen from (drawn once per object and episode).
     pub miss_object: f64,
-    /// Probability that a detected object's shape is reported as another
-    /// shape (uniformly among the others in the scenario).
+    /// Probability that a camera reading of a valued feature (e.g. the
+    /// shape) is another of the feature's declared values, uniformly among
+    /// them (and that a `camera-equals` reading is flipped).
     pub misclassify: f64,
     /// Half-width in radians of the angular window around the marked side's
     /// direction from which the mark can be seen.
@@ -398,8 +399,8 @@ pub struct CameraModel {
 pub struct NoseModel {
     /// The nose reads only within this distance of the object (metres).
     pub reach: f32,
-    /// Probability that a reading within reach gives the true smell
-    /// (otherwise another smell, uniformly).
+    /// Probability that a reading within reach gives the true value
+    /// (otherwise another of the feature's declared values, uniformly).
     pub accuracy: f64,
     /// Probability that a reading within reach is undetermined (u).
     pub undecided: f64,
