@@ -13,12 +13,15 @@ fn grid(walls: &[(usize, usize)]) -> Grid {
     g
 }
 
+/// Walls, two points, and whether each sees the other.
+type Case = (&'static [(usize, usize)], Vec2, Vec2, bool);
+
 #[test]
 fn sight_through_a_corner_is_the_same_both_ways() {
     let (a, b) = (Vec2::new(0.5, 0.5), Vec2::new(1.5, 1.5));
     let (c, d) = (Vec2::new(0.5, 1.5), Vec2::new(1.5, 0.5));
     // (walls, a, b, clear)
-    let cases: &[(&[(usize, usize)], Vec2, Vec2, bool)] = &[
+    let cases: &[Case] = &[
         (&[], a, b, true),
         (&[(0, 1)], a, b, false),
         (&[(1, 0)], a, b, false),
