@@ -383,7 +383,7 @@ pub struct ResidualLeaf {
 
 impl Residual {
     /// Reads the residual formula of `candidates`.
-    pub fn from_views(candidates: &[CandidateView<'_>]) -> Residual {
+    pub fn from_views(candidates: &[CandidateView<'_>]) -> Option<Residual> {
         let mut tests: Vec<(String, TestJson)> = Vec::new();
         let mut leaves: Vec<ResidualLeaf> = Vec::new();
         let robot = candidates.first().and_then(|c| c.context().robot());
@@ -417,8 +417,10 @@ impl Residual {
             tests: TestsJson(tests),
             candidates: features,
         };
-        let instance = Instance::from_wire(wire).expect("a residual formula is a valid instance");
-        Residual { instance, leaves }
+        // Why fallible: an instance holds at most `MAX_TESTS` tests; a
+        // larger residual is for the caller's fallback, not a panic.
+        let instance = Instance::from_wire(wire).ok()?;
+        Some(Residual { instance, leaves })
     }
 
     /// The instance.
@@ -506,8 +508,10 @@ pub trait LeafChooser {
 
     /// The leaf to check next among the open leaves of `candidates`
     /// (never empty): the candidate's index and the path of child indices
-    /// in `open_children()` from its root.
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> (usize, Vec<usize>);
+    /// in `open_children()` from its root; `None` when the chooser cannot
+    /// decide (the residual formula is too large for it): the [`Steered`]
+    /// strategy then decides this step by the engine's `ratio`.
+    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)>;
 }
 
 /// A [`Strategy`] that checks the leaf its [`LeafChooser`] picks, by
@@ -517,6 +521,8 @@ pub struct Steered<C> {
     chooser: C,
     path: Vec<usize>,
     depth: usize,
+    /// Deciding this step by `ratio`, because the chooser could not.
+    fallback: Option<Box<dyn Strategy>>,
 }
 
 impl<C: LeafChooser> Steered<C> {
@@ -526,6 +532,7 @@ impl<C: LeafChooser> Steered<C> {
             chooser,
             path: Vec::new(),
             depth: 0,
+            fallback: None,
         }
     }
 
@@ -558,34 +565,52 @@ impl<C: LeafChooser> Strategy for Steered<C> {
         self.chooser.name()
     }
 
-    fn best_candidate(&mut self, candidates: &[CandidateView<'_>], _: &mut Ties<'_>) -> Pick {
-        let (index, path) = self.chooser.choose(candidates);
-        self.path = path;
-        self.depth = 0;
-        Pick {
-            index,
-            score: 0.0,
-            tied: 1,
+    fn best_candidate(&mut self, candidates: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
+        match self.chooser.choose(candidates) {
+            Some((index, path)) => {
+                self.fallback = None;
+                self.path = path;
+                self.depth = 0;
+                Pick {
+                    index,
+                    score: 0.0,
+                    tied: 1,
+                }
+            }
+            None => {
+                let mut ratio: Box<dyn Strategy> = Box::new(ferret_core::strategy::Steer::new(
+                    ferret_core::strategy::Ratio,
+                ));
+                let pick = ratio.best_candidate(candidates, ties);
+                self.fallback = Some(ratio);
+                pick
+            }
         }
     }
 
     fn best_feature(
         &mut self,
-        _: &CandidateView<'_>,
+        candidate: &CandidateView<'_>,
         features: &[FeatureView<'_>],
         ties: &mut Ties<'_>,
     ) -> Pick {
+        if let Some(ratio) = &mut self.fallback {
+            return ratio.best_feature(candidate, features, ties);
+        }
         self.depth = 0;
         self.next(features.len(), ties)
     }
 
     fn best_sub_feature(
         &mut self,
-        _: &CandidateView<'_>,
-        _: &FeatureView<'_>,
+        candidate: &CandidateView<'_>,
+        parent: &FeatureView<'_>,
         subs: &[FeatureView<'_>],
         ties: &mut Ties<'_>,
     ) -> Pick {
+        if let Some(ratio) = &mut self.fallback {
+            return ratio.best_sub_feature(candidate, parent, subs, ties);
+        }
         self.next(subs.len(), ties)
     }
 }
@@ -623,9 +648,9 @@ impl LeafChooser for ResidualPolicy {
         self.name
     }
 
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> (usize, Vec<usize>) {
-        let residual = Residual::from_views(candidates);
+    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)> {
+        let residual = Residual::from_views(candidates)?;
         let t = (self.policy)(&State::initial(residual.instance()));
-        steer_to(&residual, t)
+        Some(steer_to(&residual, t))
     }
 }

@@ -301,9 +301,20 @@ fn follow(
     let pos = match (planned.start(), robot) {
         (None, _) => 0,
         (Some(start), Some(r)) if start == r => 0,
-        (Some(_), Some(r)) => {
-            let i = planned.tests().iter().position(|t| t.at() == Some(r))?;
-            planned.moves_to[i]?
+        (Some(start), Some(r)) => {
+            // A real robot stops near a site, not on it: take the planned
+            // position nearest to where it is (exact for abstract instances).
+            let d = |p: Point| (p[0] - r[0]).hypot(p[1] - r[1]);
+            let nearest = planned
+                .tests()
+                .iter()
+                .enumerate()
+                .filter_map(|(i, t)| Some((d(t.at()?), planned.moves_to[i]?)))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            match nearest {
+                Some((dist, p)) if dist < d(start) => p,
+                _ => 0,
+            }
         }
         (Some(_), None) => return None,
     };
@@ -316,13 +327,19 @@ impl LeafChooser for Planner {
         "planner"
     }
 
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> (usize, Vec<usize>) {
-        let residual = Residual::from_views(candidates);
+    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)> {
+        let Some(residual) = Residual::from_views(candidates) else {
+            // More open tests than an instance holds: far past any plan.
+            let mut shared = lock(&self.shared);
+            shared.stats.too_large += 1;
+            shared.stats.fallback_decisions += 1;
+            return None;
+        };
         let robot = candidates
             .first()
             .and_then(|c| c.context().robot())
             .map(|r| [r.x as f64, r.y as f64]);
         let t = self.decide(&residual, robot);
-        steer_to(&residual, t)
+        Some(steer_to(&residual, t))
     }
 }

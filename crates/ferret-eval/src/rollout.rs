@@ -55,15 +55,24 @@ impl Rollout {
     }
 }
 
+/// The largest residual formula (in open tests) `rollout` looks ahead on;
+/// a larger one is decided by `ratio`.
+pub const MAX_ROLLOUT_TESTS: usize = 16;
+
 impl LeafChooser for Rollout {
     fn name(&self) -> &str {
         "rollout"
     }
 
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> (usize, Vec<usize>) {
-        let residual = Residual::from_views(candidates);
+    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)> {
+        let residual = Residual::from_views(candidates)?;
+        // The exact value of `ratio` at the leaves is exponential in the
+        // residual's size: past the cap, decide by `ratio` itself.
+        if residual.instance().tests().len() > MAX_ROLLOUT_TESTS {
+            return None;
+        }
         let t = rollout_choice(&State::initial(residual.instance()), self.horizon);
-        steer_to(&residual, t)
+        Some(steer_to(&residual, t))
     }
 }
 
