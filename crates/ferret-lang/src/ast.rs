@@ -69,6 +69,9 @@ pub enum Item {
     Cost(CostDecl),
     /// `query NAME = find(...):(...);`: a named query.
     Query(QueryDecl),
+    /// `sensor TEMPLATE { tpr: ..., fpr: ..., undecided: ... };`: how
+    /// reliable the readings of an observation-action template are.
+    Sensor(SensorDecl),
 }
 
 /// An identifier such as `smell-of`, `garbage-can` or `object`.
@@ -316,5 +319,75 @@ pub struct Query {
     /// `(and ...)` or `(<marked(?x)>)`.
     pub body: Expr,
     /// The whole query.
+    pub span: Span,
+}
+
+/// `sensor TEMPLATE { tpr: P, fpr: P[, undecided: P] };` or
+/// `sensor TEMPLATE { when BAND { ... }, ..., otherwise { ... } };`
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorDecl {
+    /// The observation-action template whose readings are described.
+    pub template: Name,
+    /// The rates, fixed or by distance band.
+    pub body: SensorBody,
+    /// The whole item.
+    pub span: Span,
+}
+
+/// The right-hand side of a sensor declaration.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SensorBody {
+    /// `{ tpr: 0.9, fpr: 0.05, undecided: 0.1 }`: the same rates everywhere.
+    Fixed(RatesDecl),
+    /// `{ when distance <= 0.6 { ... }, otherwise { ... } }`: rates by
+    /// distance band; at least one case.
+    Bands(Vec<SensorCase>),
+}
+
+/// `when BAND { rates }` or `otherwise { rates }`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorCase {
+    /// The band; `None` for `otherwise`.
+    pub band: Option<BandDecl>,
+    /// The rates in that band.
+    pub rates: RatesDecl,
+    /// The whole case.
+    pub span: Span,
+}
+
+/// A distance band: `distance <= 0.6`, `distance > 2`, `0.6 < distance <= 2`.
+///
+/// At least one bound is present in a tree the parser produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BandDecl {
+    /// The lower bound, written `L < distance`, `L <= distance`,
+    /// `distance > L` or `distance >= L`.
+    pub lower: Option<BoundDecl>,
+    /// The upper bound, written `distance < U` or `distance <= U`.
+    pub upper: Option<BoundDecl>,
+    /// The whole condition, from its first to its last token.
+    pub span: Span,
+}
+
+/// One bound of a band, in metres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundDecl {
+    /// The distance in metres.
+    pub metres: Number,
+    /// Whether the bound itself is in the band (`<=`, `>=`) or not (`<`, `>`).
+    pub inclusive: bool,
+}
+
+/// `{ tpr: 0.9, fpr: 0.05, undecided: 0.1 }`; the fields may come in any
+/// order, and are printed in this one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RatesDecl {
+    /// `tpr: P`, required.
+    pub tpr: Number,
+    /// `fpr: P`, required.
+    pub fpr: Number,
+    /// `undecided: P`; 0 when left out.
+    pub undecided: Option<Number>,
+    /// From `{` to `}`.
     pub span: Span,
 }

@@ -9,6 +9,7 @@
 
 mod expr;
 mod priors;
+mod sensors;
 mod util;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -196,6 +197,7 @@ impl<'a> Checker<'a> {
         let mut priors: Vec<&ast::PriorDecl> = Vec::new();
         let mut costs: Vec<&ast::CostDecl> = Vec::new();
         let mut queries: Vec<&ast::QueryDecl> = Vec::new();
+        let mut sensors: Vec<&ast::SensorDecl> = Vec::new();
         let mut extra_templates: Vec<&ast::TemplateDecl> = Vec::new();
         let mut extra_features: Vec<&ast::FeatureDecl> = Vec::new();
 
@@ -251,6 +253,7 @@ impl<'a> Checker<'a> {
                 ast::Item::Prior(p) => priors.push(p),
                 ast::Item::Cost(c) => costs.push(c),
                 ast::Item::Query(q) => queries.push(q),
+                ast::Item::Sensor(s) => sensors.push(s),
             }
         }
 
@@ -344,6 +347,9 @@ impl<'a> Checker<'a> {
 
         let costs = self.costs(&costs, diags);
 
+        let mut sensor_models =
+            sensors::resolve(&sensors, &self.template_ids, &self.features, diags);
+
         for t in &self.templates {
             if !self.used_templates.contains(&t.name.text) {
                 diags.push(
@@ -361,7 +367,10 @@ impl<'a> Checker<'a> {
         }
 
         // Assemble; any error above left a `None` somewhere or a diagnostic.
-        let templates: Vec<model::Template> = templates.into_iter().collect::<Option<_>>()?;
+        let mut templates: Vec<model::Template> = templates.into_iter().collect::<Option<_>>()?;
+        for (i, t) in templates.iter_mut().enumerate() {
+            t.sensor = sensor_models.remove(&i);
+        }
         let mut features = Vec::with_capacity(self.features.len());
         for ((f, kind), priors) in self.features.iter().zip(kinds).zip(filled) {
             let kind = match (kind?, &f.body) {
@@ -440,6 +449,7 @@ impl<'a> Checker<'a> {
             name: t.name.text.clone(),
             params: model_params(&t.params),
             actions,
+            sensor: None,
         })
     }
 

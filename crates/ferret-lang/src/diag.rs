@@ -48,6 +48,14 @@ pub enum DiagnosticKind {
     Invalid,
     /// Something unused or suspicious; never an error.
     Unused,
+    /// Two distance bands of one sensor share some distances.
+    OverlappingBands,
+    /// A sensor's bands leave some distances without rates, and it has no
+    /// `otherwise` case.
+    UncoveredDistance,
+    /// A sensor no better than chance (`fpr >= tpr`) or always undecided;
+    /// never an error.
+    UninformativeSensor,
 }
 
 impl DiagnosticKind {
@@ -67,6 +75,9 @@ impl DiagnosticKind {
             DiagnosticKind::Duplicate => "duplicate",
             DiagnosticKind::Invalid => "invalid",
             DiagnosticKind::Unused => "unused",
+            DiagnosticKind::OverlappingBands => "overlapping-bands",
+            DiagnosticKind::UncoveredDistance => "uncovered-distance",
+            DiagnosticKind::UninformativeSensor => "uninformative-sensor",
         }
     }
 }

@@ -3,10 +3,15 @@
 //! A [`Domain`] is produced only by [`crate::check`] (or [`Domain::parse`]),
 //! so every reference in it is known to resolve: feature and template ids are
 //! valid indices, arities match, every variable is bound, every probability
-//! is in `[0, 1]`, every conditional prior covers every case, and no complex
-//! feature is defined in terms of itself.
+//! is in `[0, 1]`, every conditional prior covers every case, no complex
+//! feature is defined in terms of itself, and every sensor model's bands are
+//! disjoint and cover every distance.
 
 use std::collections::BTreeMap;
+
+mod sensor;
+
+pub use sensor::{Band, Bound, Rates, SensorModel};
 
 /// Index of a feature in [`Domain::features`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -66,6 +71,24 @@ impl Domain {
         &self.templates[id.0 as usize]
     }
 
+    /// The template called `name`.
+    pub fn template_id(&self, name: &str) -> Option<TemplateId> {
+        self.templates
+            .iter()
+            .position(|t| t.name == name)
+            .map(|i| TemplateId(i as u32))
+    }
+
+    /// The sensor model of template `id`: its declared one, else
+    /// [`SensorModel::PERFECT`] (the paper's behaviour).
+    ///
+    /// # Panics
+    /// If `id` does not come from this domain.
+    pub fn sensor(&self, id: TemplateId) -> &SensorModel {
+        static PERFECT: SensorModel = SensorModel::PERFECT;
+        self.template(id).sensor.as_ref().unwrap_or(&PERFECT)
+    }
+
     /// The query called `name`.
     pub fn query(&self, name: &str) -> Option<&Query> {
         self.queries.iter().find(|q| q.name == name)
@@ -87,6 +110,9 @@ pub struct Template {
     pub params: Vec<Param>,
     /// The robot actions, in execution order; every variable is a parameter.
     pub actions: Vec<ActionPattern>,
+    /// The declared sensor model (`sensor NAME { ... };`); `None` means
+    /// perfect: see [`Domain::sensor`].
+    pub sensor: Option<SensorModel>,
 }
 
 /// A typed parameter.

@@ -9,6 +9,7 @@
 mod expr;
 mod items;
 mod lexer;
+mod sensor;
 
 use crate::ast::{Expr, File, Name, Number, Query, Span, Var};
 use crate::diag::{Diagnostic, DiagnosticKind};
@@ -20,7 +21,7 @@ const MAX_DEPTH: usize = 64;
 
 /// The words that start an item; any other identifier at the start of an
 /// item starts a template.
-const ITEM_KEYWORDS: [&str; 5] = ["domain", "feature", "prior", "cost", "query"];
+const ITEM_KEYWORDS: [&str; 6] = ["domain", "feature", "prior", "cost", "query", "sensor"];
 
 /// Parses a whole domain file.
 ///
@@ -46,7 +47,8 @@ pub fn parse(src: &str) -> Result<File, Vec<Diagnostic>> {
     let mut items = Vec::new();
     while p.peek().tok != Tok::Eof {
         let start = p.pos;
-        let template = p.peek().tok == Tok::Ident && !ITEM_KEYWORDS.contains(&p.text(p.peek()));
+        let template = p.peek().tok == Tok::Ident && !ITEM_KEYWORDS.contains(&p.text(p.peek()))
+            || p.at_keyword("sensor") && !p.at_sensor();
         match p.item() {
             Ok(item) => items.push(item),
             Err(Failed) => p.recover(start, template),

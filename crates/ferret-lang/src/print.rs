@@ -13,7 +13,8 @@
 //! possible but cannot round-trip.
 
 use crate::ast::{
-    Atom, Call, Expr, FeatureBody, File, Item, Junction, Param, PriorBody, Query, Term, Var,
+    Atom, BandDecl, Call, Expr, FeatureBody, File, Item, Junction, Param, PriorBody, Query,
+    RatesDecl, SensorBody, SensorDecl, Term, Var,
 };
 use std::fmt::Write;
 
@@ -136,7 +137,67 @@ fn print_item(out: &mut String, item: &Item) {
             out.push_str(&print_query(&q.query));
             out.push(';');
         }
+        Item::Sensor(s) => write_sensor(out, s),
     }
+}
+
+fn write_sensor(out: &mut String, s: &SensorDecl) {
+    let _ = write!(out, "sensor {} ", s.template.text);
+    match &s.body {
+        SensorBody::Fixed(r) => write_rates(out, r),
+        SensorBody::Bands(cases) => {
+            out.push_str("{ ");
+            for (i, c) in cases.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                match &c.band {
+                    Some(b) => {
+                        out.push_str("when ");
+                        write_band(out, b);
+                        out.push(' ');
+                    }
+                    None => out.push_str("otherwise "),
+                }
+                write_rates(out, &c.rates);
+            }
+            out.push_str(" }");
+        }
+    }
+    out.push(';');
+}
+
+fn write_band(out: &mut String, b: &BandDecl) {
+    let le = |inclusive: bool| if inclusive { "<=" } else { "<" };
+    match (&b.lower, &b.upper) {
+        (Some(l), Some(u)) => {
+            let _ = write!(
+                out,
+                "{} {} distance {} {}",
+                l.metres.value,
+                le(l.inclusive),
+                le(u.inclusive),
+                u.metres.value
+            );
+        }
+        (None, Some(u)) => {
+            let _ = write!(out, "distance {} {}", le(u.inclusive), u.metres.value);
+        }
+        (Some(l), None) => {
+            let ge = if l.inclusive { ">=" } else { ">" };
+            let _ = write!(out, "distance {ge} {}", l.metres.value);
+        }
+        // Why: not a tree the parser produces; print something readable.
+        (None, None) => out.push_str("distance >= 0"),
+    }
+}
+
+fn write_rates(out: &mut String, r: &RatesDecl) {
+    let _ = write!(out, "{{ tpr: {}, fpr: {}", r.tpr.value, r.fpr.value);
+    if let Some(u) = &r.undecided {
+        let _ = write!(out, ", undecided: {}", u.value);
+    }
+    out.push_str(" }");
 }
 
 fn write_params(out: &mut String, params: &[Param]) {

@@ -47,6 +47,21 @@ const fn warn(snippet: &'static str, message: &'static str, span_text: &'static 
     }
 }
 
+const fn warn_k(
+    snippet: &'static str,
+    kind: K,
+    message: &'static str,
+    span_text: &'static str,
+) -> Case {
+    Case {
+        snippet,
+        kind,
+        severity: Severity::Warning,
+        message,
+        span_text,
+    }
+}
+
 const CASES: &[Case] = &[
     // Unknown names.
     err(
@@ -355,6 +370,79 @@ const CASES: &[Case] = &[
         "the prior of `smell` cannot be conditioned on `smell` itself",
         "smell",
     ),
+    // Sensors.
+    err(
+        "sensor lok { tpr: 0.9, fpr: 0.1 };",
+        K::UnknownTemplate,
+        "unknown template `lok`",
+        "lok",
+    ),
+    err(
+        "sensor look { tpr: 0.9, fpr: 1.1 };",
+        K::ProbabilityOutOfRange,
+        "probability 1.1 is outside [0, 1]",
+        "1.1",
+    ),
+    err(
+        "sensor look { tpr: 0.9, fpr: 0.1, undecided: 2 };",
+        K::ProbabilityOutOfRange,
+        "probability 2 is outside [0, 1]",
+        "2",
+    ),
+    err(
+        "sensor look { tpr: 0.9, fpr: 0.06 };",
+        K::ProbabilityOutOfRange,
+        "sensor `look` reads feature `shape` (3 values): tpr + 2·fpr = 1.02, more than 1",
+        "{ tpr: 0.9, fpr: 0.06 }",
+    ),
+    err(
+        "sensor sniff { tpr: 0.9, fpr: 0.1 };\nsensor sniff { tpr: 0.8, fpr: 0.1 };",
+        K::Duplicate,
+        "the sensor of template `sniff` is declared twice",
+        "sniff",
+    ),
+    err(
+        "sensor sniff { when distance <= 1 { tpr: 0.9, fpr: 0.1 }, when distance >= 1 { tpr: 0.8, fpr: 0.1 } };",
+        K::OverlappingBands,
+        "band `distance >= 1` overlaps band `distance <= 1` of sensor `sniff`",
+        "distance >= 1",
+    ),
+    err(
+        "sensor sniff { when distance <= 1 { tpr: 0.9, fpr: 0.1 }, when 2 <= distance { tpr: 0.8, fpr: 0.1 } };",
+        K::UncoveredDistance,
+        "sensor `sniff` gives no rates for distances `1 < distance < 2`",
+        "sniff",
+    ),
+    err(
+        "sensor sniff { when distance < 1 { tpr: 0.9, fpr: 0.1 } };",
+        K::UncoveredDistance,
+        "sensor `sniff` gives no rates for distances `distance >= 1`",
+        "sniff",
+    ),
+    err(
+        "sensor sniff { when 2 < distance < 1 { tpr: 0.9, fpr: 0.1 }, otherwise { tpr: 0.8, fpr: 0.1 } };",
+        K::Invalid,
+        "band `2 < distance < 1` holds no distance",
+        "2 < distance < 1",
+    ),
+    err(
+        "sensor sniff { otherwise { tpr: 0.9, fpr: 0.1 }, otherwise { tpr: 0.8, fpr: 0.1 } };",
+        K::Duplicate,
+        "sensor `sniff` has two `otherwise` cases",
+        "otherwise { tpr: 0.8, fpr: 0.1 }",
+    ),
+    warn_k(
+        "sensor sniff { tpr: 0.3, fpr: 0.3 };",
+        K::UninformativeSensor,
+        "sensor `sniff` is no better than chance: fpr 0.3 is not below tpr 0.3",
+        "{ tpr: 0.3, fpr: 0.3 }",
+    ),
+    warn_k(
+        "sensor sniff { tpr: 0.9, fpr: 0.1, undecided: 1 };",
+        K::UninformativeSensor,
+        "sensor `sniff` is always undecided",
+        "{ tpr: 0.9, fpr: 0.1, undecided: 1 }",
+    ),
     // Warnings.
     warn(
         "cost jump = 3;",
@@ -451,6 +539,9 @@ fn every_diagnostic_kind_of_the_checker_has_a_case() {
         K::Duplicate,
         K::Invalid,
         K::Unused,
+        K::OverlappingBands,
+        K::UncoveredDistance,
+        K::UninformativeSensor,
     ];
     for k in kinds {
         assert!(CASES.iter().any(|c| c.kind == k), "no case for {k:?}");

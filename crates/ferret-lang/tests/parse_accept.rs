@@ -184,6 +184,7 @@ fn the_sample_file_parses_with_every_item_kind() {
             Item::Prior(_) => "prior",
             Item::Cost(_) => "cost",
             Item::Query(_) => "query",
+            Item::Sensor(_) => "sensor",
         })
         .collect();
     assert_eq!(

@@ -25,6 +25,54 @@ const fn row(src: &'static str, start: usize, under: &'static str, message: &'st
 
 const REJECTED: &[Row] = &[
     row(
+        "sensor look { tpr: 0.9 };",
+        12,
+        "{ tpr: 0.9 }",
+        "the rates of sensor `look` do not give `fpr`",
+    ),
+    row(
+        "sensor look { tpr: 0.9, tpr: 0.8, fpr: 0 };",
+        24,
+        "tpr",
+        "`tpr` is given twice in the rates of sensor `look`",
+    ),
+    row(
+        "sensor look { tp: 0.9, fpr: 0 };",
+        14,
+        "tp",
+        "expected `tpr`, `fpr`, `undecided`, `when` or `otherwise` in sensor `look`, found `tp`",
+    ),
+    row(
+        "sensor look { when range < 2 { tpr: 0.9, fpr: 0 } };",
+        19,
+        "range",
+        "expected `distance` after `when`, found `range`",
+    ),
+    row(
+        "sensor look { when distance = 2 { tpr: 0.9, fpr: 0 } };",
+        28,
+        "=",
+        "expected `<`, `<=`, `>` or `>=` after `distance`, found `=`",
+    ),
+    row(
+        "sensor look { when 2 > distance { tpr: 0.9, fpr: 0 } };",
+        21,
+        ">",
+        "expected `<` or `<=` in a band with two bounds, found `>`",
+    ),
+    row(
+        "sensor look { when distance < 2 { tpr: 0.9, fpr: 0 } }",
+        54,
+        "",
+        "expected `;` at the end of sensor `look`, found end of input",
+    ),
+    row(
+        "sensor look { when distance < 2 { tpr: 0.9, fpr: 0 } otherwise { tpr: 1, fpr: 0 } };",
+        53,
+        "otherwise",
+        "expected `,` or `}` after a case of sensor `look`, found `otherwise`",
+    ),
+    row(
         "smell-of(?obj : object){ robot-actions: (approach(?obj);smell(?obj;) }",
         66,
         ";",

@@ -131,9 +131,13 @@ const NAMES: &[&str] = &[
     "otherwise",
     "a-",
     "Z9",
+    "sensor",
+    "when",
+    "distance",
+    "tpr",
 ];
 const VARS: &[&str] = &["x", "obj", "l", "v-1", "and"];
-const ITEM_KEYWORDS: &[&str] = &["domain", "feature", "prior", "cost", "query"];
+const ITEM_KEYWORDS: &[&str] = &["domain", "feature", "prior", "cost", "query", "sensor"];
 
 fn any_name() -> impl Strategy<Value = Name> {
     prop::sample::select(NAMES).prop_map(name)
@@ -237,6 +241,56 @@ fn any_expr() -> impl Strategy<Value = Expr> {
     })
 }
 
+fn any_rates() -> impl Strategy<Value = RatesDecl> {
+    (any_number(), any_number(), prop::option::of(any_number())).prop_map(
+        |(tpr, fpr, undecided)| RatesDecl {
+            tpr,
+            fpr,
+            undecided,
+            span: Span::default(),
+        },
+    )
+}
+
+fn any_bound() -> impl Strategy<Value = BoundDecl> {
+    (any_number(), any::<bool>()).prop_map(|(metres, inclusive)| BoundDecl { metres, inclusive })
+}
+
+fn any_band() -> impl Strategy<Value = BandDecl> {
+    prop_oneof![
+        (any_bound(), any_bound()).prop_map(|(l, u)| (Some(l), Some(u))),
+        any_bound().prop_map(|l| (Some(l), None)),
+        any_bound().prop_map(|u| (None, Some(u))),
+    ]
+    .prop_map(|(lower, upper)| BandDecl {
+        lower,
+        upper,
+        span: Span::default(),
+    })
+}
+
+fn any_sensor() -> impl Strategy<Value = Item> {
+    let body = prop_oneof![
+        any_rates().prop_map(SensorBody::Fixed),
+        prop::collection::vec(
+            (prop::option::of(any_band()), any_rates()).prop_map(|(band, rates)| SensorCase {
+                band,
+                rates,
+                span: Span::default(),
+            }),
+            1..4
+        )
+        .prop_map(SensorBody::Bands),
+    ];
+    (any_name(), body).prop_map(|(template, body)| {
+        Item::Sensor(SensorDecl {
+            template,
+            body,
+            span: Span::default(),
+        })
+    })
+}
+
 fn any_item() -> impl Strategy<Value = Item> {
     let d = Span::default();
     prop_oneof![
@@ -331,6 +385,7 @@ fn any_item() -> impl Strategy<Value = Item> {
                 span: d,
             })
         ),
+        any_sensor(),
     ]
 }
 
@@ -479,6 +534,37 @@ fn check_spans(src: &str, file: &File) {
                 assert!(at(q.query.span).starts_with("find("));
                 assert_eq!(q.query.span.end, body_end(&q.query.body));
                 assert!(at(q.span).starts_with("query ") && at(q.span).ends_with(';'));
+            }
+            Item::Sensor(s) => {
+                name(&s.template);
+                let rates = |r: &RatesDecl| {
+                    number(&r.tpr);
+                    number(&r.fpr);
+                    r.undecided.iter().for_each(number);
+                    let text = at(r.span);
+                    assert!(text.starts_with('{') && text.ends_with('}'), "{text}");
+                };
+                match &s.body {
+                    SensorBody::Fixed(r) => rates(r),
+                    SensorBody::Bands(cases) => {
+                        for c in cases {
+                            rates(&c.rates);
+                            assert_eq!(c.span.end, c.rates.span.end);
+                            match &c.band {
+                                None => assert!(at(c.span).starts_with("otherwise ")),
+                                Some(b) => {
+                                    assert!(at(c.span).starts_with("when "));
+                                    b.lower
+                                        .iter()
+                                        .chain(&b.upper)
+                                        .for_each(|x| number(&x.metres));
+                                    assert!(at(b.span).contains("distance"));
+                                }
+                            }
+                        }
+                    }
+                }
+                assert!(at(s.span).starts_with("sensor ") && at(s.span).ends_with(';'));
             }
         }
     }

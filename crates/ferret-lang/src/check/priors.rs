@@ -36,7 +36,7 @@ fn simple_values(sig: &Sig) -> Option<(&[String], bool)> {
     }
 }
 
-fn check_p(n: &ast::Number, diags: &mut Vec<Diagnostic>) -> bool {
+pub(super) fn check_p(n: &ast::Number, diags: &mut Vec<Diagnostic>) -> bool {
     if (0.0..=1.0).contains(&n.value) {
         true
     } else {

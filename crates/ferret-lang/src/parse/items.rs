@@ -71,7 +71,7 @@ impl Parser<'_> {
         if t.tok != Tok::Ident {
             let d = self
                 .expected("an item", "")
-                .with_help("an item is `domain`, `feature`, `prior`, `cost`, `query`, or a template `name(?x : type){ robot-actions: (...) }`");
+                .with_help("an item is `domain`, `feature`, `prior`, `cost`, `query`, `sensor`, or a template `name(?x : type){ robot-actions: (...) }`");
             self.diags.push(d);
             return Err(Failed);
         }
@@ -81,6 +81,7 @@ impl Parser<'_> {
             "prior" => self.prior().map(Item::Prior),
             "cost" => self.cost().map(Item::Cost),
             "query" => self.query_decl().map(Item::Query),
+            "sensor" if self.at_sensor() => self.sensor().map(Item::Sensor),
             _ => self.template().map(Item::Template),
         }
     }
@@ -101,7 +102,7 @@ impl Parser<'_> {
         if self.peek().tok != Tok::LParen {
             let d = self
                 .expected("`(`", &format!(" after the template name `{}`", name.text))
-                .with_help("an item is `domain`, `feature`, `prior`, `cost`, `query`, or a template `name(?x : type){ robot-actions: (...) }`");
+                .with_help("an item is `domain`, `feature`, `prior`, `cost`, `query`, `sensor`, or a template `name(?x : type){ robot-actions: (...) }`");
             self.diags.push(d);
             return Err(Failed);
         }
