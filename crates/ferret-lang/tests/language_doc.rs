@@ -133,6 +133,9 @@ fn the_check_table_names_every_code() {
         "duplicate",
         "invalid",
         "unused",
+        "overlapping-bands",
+        "uncovered-distance",
+        "uninformative-sensor",
     ] {
         assert!(
             DOC.contains(&format!("| `{code}`")),
