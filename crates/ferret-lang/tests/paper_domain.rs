@@ -215,3 +215,19 @@ fn queries_alone_resolve_against_the_domain() {
         "unknown value `beer` for feature `contains`"
     );
 }
+
+#[test]
+fn the_sensors_are_the_believed_paper_noise_model() {
+    let d = domain();
+    let rates = |t: &str| {
+        let id = d.template_id(t).unwrap();
+        assert!(d.template(id).sensor.is_some(), "{t} has no sensor");
+        let r = d.sensor(id).at(None);
+        (r.tpr, r.fpr, r.undecided)
+    };
+    assert_eq!(rates("shape-of"), (0.98, 0.005, 0.0));
+    assert_eq!(rates("look-for-mark"), (0.85, 0.01, 0.0));
+    assert_eq!(rates("look-into"), (0.98, 0.02, 0.0));
+    assert_eq!(rates("smell-of"), (0.9, 0.05, 0.1));
+    assert_eq!(rates("content-of"), (0.9, 0.033333, 0.1));
+}
