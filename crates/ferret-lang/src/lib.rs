@@ -11,8 +11,10 @@
 //!   (`parse(&print(&ast)) == Ok(ast)`);
 //! - [`check`] resolves names and runs the static checks (unknown feature or
 //!   template, wrong arity, unbound variable, probability outside [0, 1],
-//!   uncovered conditional prior, recursive complex feature, ...), giving a
-//!   [`Domain`] (see [`model`]).
+//!   uncovered conditional prior, recursive complex feature, overlapping or
+//!   uncovered sensor bands, ...), giving a
+//!   [`Domain`] (see [`model`]; [`Domain::sensor`] gives a template's sensor
+//!   model, perfect unless the file declares one).
 //!
 //! [`Diagnostic::render`] shows a diagnostic as `file:line:col` with the
 //! offending line; [`Diagnostic::to_json`] is the machine-readable form. The

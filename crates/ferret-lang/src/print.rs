@@ -9,7 +9,8 @@
 //! parses back to an equal tree (spans aside). Trees that break the
 //! invariants documented in [`crate::ast`] (an empty junction, plain
 //! parentheses around several items, a name that is not an identifier, a
-//! negative number, a case value spelled `otherwise`) are printed as well as
+//! negative number, a case value spelled `otherwise`, a distance band
+//! without bounds) are printed as well as
 //! possible but cannot round-trip.
 
 use crate::ast::{
