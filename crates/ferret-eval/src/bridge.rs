@@ -47,16 +47,18 @@
 //!
 //! **Engine → instance** ([`Residual`]). The reverse direction, for
 //! strategies that plan on an abstract instance (`planner`, `rollout`): the
-//! candidates' open sub-trees read from [`CandidateView`]s, with probability,
-//! cost and site of every open leaf, as an [`Instance`] whose `start` is the
-//! robot. [`Steered`] turns a chooser of one leaf (globally, across
-//! candidates) into a [`Strategy`] by steering the engine's three choices
-//! down to it.
+//! core's residual [`Formula`] of the candidates, with probability, cost and
+//! site of every leaf, as an [`Instance`] whose `start` is the robot. Such
+//! strategies are core [`LeafChoice`]s, used as engine strategies through
+//! core's [`Steer`].
 
 use std::fmt::Write as _;
 use std::sync::Arc;
 
-use ferret_core::strategy::{CandidateView, Choice, FeatureView, Pick, Ties};
+use ferret_core::strategy::{
+    Formula, FormulaKind, LeafChoice, LeafHandle, LeafPick, NodeId as FormulaNodeId, Ratio, Steer,
+    Ties,
+};
 use ferret_core::{
     Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept, Strategy,
     TieBreak, Vec2,
@@ -358,54 +360,75 @@ pub fn engine_cost_with(
     }
 }
 
-/// The residual formula of an engine state, read from its candidate views,
-/// as an [`Instance`]: candidate `k` is view `k`'s open sub-tree; each open
-/// leaf a test with its probability, declared cost and site; `start` is the
-/// robot when it is known and some leaf has a site.
+/// The residual formula of an engine state, read from a core [`Formula`],
+/// as an [`Instance`]: candidate `k` is the formula's candidate `k`; each
+/// leaf a test (in the formula's leaf order) with its probability, declared
+/// cost and site; `start` is the robot when it is known and some leaf has a
+/// site.
 #[derive(Clone, Debug)]
 pub struct Residual {
     instance: Instance,
     leaves: Vec<ResidualLeaf>,
 }
 
-/// Where a test of a [`Residual`] is in the engine's views.
+/// Where a test of a [`Residual`] is in the engine.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResidualLeaf {
-    /// The candidate view's index.
+    /// The candidate's position in [`Formula::candidates`].
     pub candidate: usize,
     /// The object's id.
     pub object: String,
     /// The leaf's label (unique within its candidate, suffixed `#k` on repeats).
     pub label: String,
-    /// Child indices in `open_children()` from the candidate's root down to the leaf.
-    pub path: Vec<usize>,
+    /// The engine leaf it stands for.
+    pub handle: LeafHandle,
 }
 
 impl Residual {
-    /// Reads the residual formula of `candidates`.
-    pub fn from_views(candidates: &[CandidateView<'_>]) -> Option<Residual> {
+    /// Reads the residual formula `formula`; `None` when it has more tests
+    /// than an [`Instance`] holds.
+    pub fn from_formula(formula: &Formula<'_>) -> Option<Residual> {
+        let robot = formula.robot();
         let mut tests: Vec<(String, TestJson)> = Vec::new();
         let mut leaves: Vec<ResidualLeaf> = Vec::new();
-        let robot = candidates.first().and_then(|c| c.context().robot());
-        let mut features = Vec::with_capacity(candidates.len());
+        let mut names: Vec<Option<usize>> = vec![None; formula.nodes().len()];
         let mut any_site = false;
-        for (k, c) in candidates.iter().enumerate() {
-            let mut path = Vec::new();
-            let f = read(
-                &c.root(),
-                k,
-                c.object(),
-                &mut path,
-                &mut tests,
-                &mut leaves,
-                robot,
-                &mut any_site,
-            );
-            features.push(CandidateJson {
-                name: format!("{k}:{}", c.object()),
-                feature: f,
+        for (id, l) in formula.leaves() {
+            let k = formula.node(id).candidate;
+            let object = formula.candidates()[k].object;
+            let mut label = l.label.to_owned();
+            let mut n = 1;
+            while leaves.iter().any(|r| r.candidate == k && r.label == label) {
+                n += 1;
+                label = format!("{}#{n}", l.label);
+            }
+            let at = l.site.map(|s| [s.x as f64, s.y as f64]);
+            any_site |= at.is_some() && robot.is_some();
+            names[id.0 as usize] = Some(tests.len());
+            tests.push((
+                format!("{k}:{object}:{label}"),
+                TestJson {
+                    p: l.p.clamp(0.0, 1.0),
+                    cost: l.cost.max(0.0),
+                    at,
+                },
+            ));
+            leaves.push(ResidualLeaf {
+                candidate: k,
+                object: object.to_owned(),
+                label,
+                handle: l.handle,
             });
         }
+        let features = formula
+            .candidates()
+            .iter()
+            .enumerate()
+            .map(|(k, c)| CandidateJson {
+                name: format!("{k}:{}", c.object),
+                feature: read(formula, c.root, &names, &tests),
+            })
+            .collect();
         let start = robot.filter(|_| any_site).map(|r| [r.x as f64, r.y as f64]);
         if start.is_none() {
             for (_, t) in &mut tests {
@@ -428,7 +451,7 @@ impl Residual {
         &self.instance
     }
 
-    /// Where a test is in the engine's views.
+    /// Where a test is in the engine.
     pub fn leaf(&self, t: TestId) -> &ResidualLeaf {
         &self.leaves[t.index()]
     }
@@ -439,58 +462,22 @@ impl Residual {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The wire form of formula node `id`; `names` maps leaf nodes to tests.
 fn read(
-    f: &FeatureView<'_>,
-    candidate: usize,
-    object: &str,
-    path: &mut Vec<usize>,
-    tests: &mut Vec<(String, TestJson)>,
-    leaves: &mut Vec<ResidualLeaf>,
-    robot: Option<Vec2>,
-    any_site: &mut bool,
+    formula: &Formula<'_>,
+    id: FormulaNodeId,
+    names: &[Option<usize>],
+    tests: &[(String, TestJson)],
 ) -> FeatureJson {
-    match f.junction() {
-        None => {
-            let mut label = f.label().to_owned();
-            let mut k = 1;
-            while leaves
-                .iter()
-                .any(|l| l.candidate == candidate && l.label == label)
-            {
-                k += 1;
-                label = format!("{}#{k}", f.label());
-            }
-            let name = format!("{candidate}:{object}:{label}");
-            let at = f.site().map(|s| [s.x as f64, s.y as f64]);
-            *any_site |= at.is_some() && robot.is_some();
-            tests.push((
-                name.clone(),
-                TestJson {
-                    p: f.probability().clamp(0.0, 1.0),
-                    cost: f.cost().max(0.0),
-                    at,
-                },
-            ));
-            leaves.push(ResidualLeaf {
-                candidate,
-                object: object.to_owned(),
-                label,
-                path: path.clone(),
-            });
-            FeatureJson::Test(name)
+    match &formula.node(id).kind {
+        FormulaKind::Leaf(_) => {
+            let i = names[id.0 as usize].expect("every leaf is a test");
+            FeatureJson::Test(tests[i].0.clone())
         }
-        Some(j) => {
-            let kids = f
-                .open_children()
+        FormulaKind::Junction(j, children) => {
+            let kids = children
                 .iter()
-                .enumerate()
-                .map(|(i, c)| {
-                    path.push(i);
-                    let r = read(c, candidate, object, path, tests, leaves, robot, any_site);
-                    path.pop();
-                    r
-                })
+                .map(|&c| read(formula, c, names, tests))
                 .collect();
             match j {
                 Junction::And => FeatureJson::And(kids),
@@ -500,131 +487,10 @@ fn read(
     }
 }
 
-/// Chooses one leaf globally, across candidates: what a [`Steered`]
-/// strategy asks at each decision.
-pub trait LeafChooser {
-    /// A short name for traces and reports.
-    fn name(&self) -> &str;
-
-    /// The leaf to check next among the open leaves of `candidates`
-    /// (never empty): the candidate's index and the path of child indices
-    /// in `open_children()` from its root; `None` when the chooser cannot
-    /// decide (the residual formula is too large for it): the [`Steered`]
-    /// strategy then decides this step by the engine's `ratio`.
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)>;
-}
-
-/// A [`Strategy`] that checks the leaf its [`LeafChooser`] picks, by
-/// steering the engine's three choices (candidate, feature, sub-features)
-/// down the chosen path.
-pub struct Steered<C> {
-    chooser: C,
-    path: Vec<usize>,
-    depth: usize,
-    /// Deciding this step by `ratio`, because the chooser could not.
-    fallback: Option<Box<dyn Strategy>>,
-}
-
-impl<C: LeafChooser> Steered<C> {
-    /// Steers by `chooser`.
-    pub fn new(chooser: C) -> Steered<C> {
-        Steered {
-            chooser,
-            path: Vec::new(),
-            depth: 0,
-            fallback: None,
-        }
-    }
-
-    /// The chooser.
-    pub fn chooser(&self) -> &C {
-        &self.chooser
-    }
-
-    fn next(&mut self, options: usize, ties: &mut Ties<'_>) -> Pick {
-        let step = self.path.get(self.depth).copied();
-        self.depth += 1;
-        match step {
-            Some(i) if i < options => Pick {
-                index: i,
-                score: 0.0,
-                tied: 1,
-            },
-            // Off the path (cannot happen with the engine's descent): first.
-            _ => ties.best(&vec![0.0; options.max(1)]),
-        }
-    }
-}
-
-impl<C: LeafChooser> Strategy for Steered<C> {
-    fn score(&mut self, _: &Choice<'_, '_>) -> f64 {
-        0.0
-    }
-
-    fn name(&self) -> &str {
-        self.chooser.name()
-    }
-
-    fn best_candidate(&mut self, candidates: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
-        match self.chooser.choose(candidates) {
-            Some((index, path)) => {
-                self.fallback = None;
-                self.path = path;
-                self.depth = 0;
-                Pick {
-                    index,
-                    score: 0.0,
-                    tied: 1,
-                }
-            }
-            None => {
-                let mut ratio: Box<dyn Strategy> = Box::new(ferret_core::strategy::Steer::new(
-                    ferret_core::strategy::Ratio,
-                ));
-                let pick = ratio.best_candidate(candidates, ties);
-                self.fallback = Some(ratio);
-                pick
-            }
-        }
-    }
-
-    fn best_feature(
-        &mut self,
-        candidate: &CandidateView<'_>,
-        features: &[FeatureView<'_>],
-        ties: &mut Ties<'_>,
-    ) -> Pick {
-        if let Some(ratio) = &mut self.fallback {
-            return ratio.best_feature(candidate, features, ties);
-        }
-        self.depth = 0;
-        self.next(features.len(), ties)
-    }
-
-    fn best_sub_feature(
-        &mut self,
-        candidate: &CandidateView<'_>,
-        parent: &FeatureView<'_>,
-        subs: &[FeatureView<'_>],
-        ties: &mut Ties<'_>,
-    ) -> Pick {
-        if let Some(ratio) = &mut self.fallback {
-            return ratio.best_sub_feature(candidate, parent, subs, ties);
-        }
-        self.next(subs.len(), ties)
-    }
-}
-
-/// The residual instance's initial state chooser helper: the leaf of a
-/// residual test, as a [`LeafChooser`] answer.
-pub fn steer_to(residual: &Residual, t: TestId) -> (usize, Vec<usize>) {
-    let l = residual.leaf(t);
-    (l.candidate, l.path.clone())
-}
-
-/// A policy on abstract states applied, as an engine strategy, to the
+/// A policy on abstract states applied, as a [`LeafChoice`], to the
 /// residual formula of the engine's candidates (costs from the robot's
 /// position): e.g. [`crate::policy::ratio`] as the engine strategy `ratio`.
+/// A residual too large for an [`Instance`] is decided by core's [`Ratio`].
 #[derive(Clone, Copy)]
 pub struct ResidualPolicy {
     name: &'static str,
@@ -637,20 +503,22 @@ impl ResidualPolicy {
         ResidualPolicy { name, policy }
     }
 
-    /// As an engine strategy.
+    /// As an engine strategy ([`Steer`]).
     pub fn boxed(self) -> Box<dyn Strategy> {
-        Box::new(Steered::new(self))
+        Box::new(Steer::new(self))
     }
 }
 
-impl LeafChooser for ResidualPolicy {
+impl LeafChoice for ResidualPolicy {
     fn name(&self) -> &str {
         self.name
     }
 
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)> {
-        let residual = Residual::from_views(candidates)?;
+    fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
+        let Some(residual) = Residual::from_formula(formula) else {
+            return Ratio.choose_leaf(formula, ties);
+        };
         let t = (self.policy)(&State::initial(residual.instance()));
-        Some(steer_to(&residual, t))
+        LeafPick::new(residual.leaf(t).handle)
     }
 }

@@ -1,14 +1,14 @@
 //! The `planner` strategy: the conditional-planning competitor of the paper.
 //!
 //! At a decision it reads the residual formula of the candidates known at
-//! that moment ([`Residual`]: open leaves with probability, declared cost
-//! and site, the robot as `start`), solves it exactly with [`Optimum`] and
-//! keeps the optimal conditional plan (the optimal test at every state the
-//! plan can reach). Later decisions follow the plan as long as the state is
-//! one of the plan's: same leaves (probability, cost, site unchanged), no
-//! new candidate, the robot at a place the plan knows. Otherwise it
-//! replans from scratch, as a conditional planner must when a new object is
-//! perceived.
+//! that moment (core's [`Formula`] read as a [`Residual`]: leaves with
+//! probability, declared cost and site, the robot as `start`), solves it
+//! exactly with [`Optimum`] and keeps the optimal conditional plan (the
+//! optimal test at every state the plan can reach). Later decisions follow
+//! the plan as long as the state is one of the plan's: same leaves
+//! (probability, cost, site unchanged), no new candidate, the robot at a
+//! place the plan knows. Otherwise it replans from scratch, as a
+//! conditional planner must when a new object is perceived.
 //!
 //! **Budget.** Planning is refused when the residual formula has more than
 //! [`PlannerConfig::max_tests`] tests or does not fit
@@ -45,9 +45,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use ferret_core::Strategy;
-use ferret_core::strategy::CandidateView;
+use ferret_core::strategy::{Formula, LeafChoice, LeafPick, Ratio, Steer, Ties};
 
-use crate::bridge::{LeafChooser, Residual, Steered, steer_to};
+use crate::bridge::Residual;
 use crate::dp::{Optimum, SolveOptions};
 use crate::error::SolveError;
 use crate::instance::{Instance, TestId};
@@ -143,8 +143,9 @@ fn lock(m: &Mutex<Shared>) -> MutexGuard<'_, Shared> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// The conditional planner, as a [`LeafChooser`]; [`Planner::boxed`] is
-/// the engine strategy. Clones share the plan and the statistics.
+/// The conditional planner, as a core [`LeafChoice`]; [`Planner::boxed`]
+/// is the engine strategy (`Steer::new(planner)`). Clones share the plan
+/// and the statistics.
 #[derive(Clone)]
 pub struct Planner {
     config: PlannerConfig,
@@ -172,7 +173,7 @@ impl Planner {
 
     /// A clone as an engine strategy (named `planner`).
     pub fn boxed(&self) -> Box<dyn Strategy> {
-        Box::new(Steered::new(self.clone()))
+        Box::new(Steer::new(self.clone()))
     }
 
     fn decide(&self, residual: &Residual, robot: Option<Point>) -> TestId {
@@ -322,24 +323,23 @@ fn follow(
     back.get(&t.index()).map(|&i| TestId(i as u32))
 }
 
-impl LeafChooser for Planner {
+impl LeafChoice for Planner {
     fn name(&self) -> &str {
         "planner"
     }
 
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)> {
-        let Some(residual) = Residual::from_views(candidates) else {
+    fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
+        let Some(residual) = Residual::from_formula(formula) else {
             // More open tests than an instance holds: far past any plan.
-            let mut shared = lock(&self.shared);
-            shared.stats.too_large += 1;
-            shared.stats.fallback_decisions += 1;
-            return None;
+            {
+                let mut shared = lock(&self.shared);
+                shared.stats.too_large += 1;
+                shared.stats.fallback_decisions += 1;
+            }
+            return Ratio.choose_leaf(formula, ties);
         };
-        let robot = candidates
-            .first()
-            .and_then(|c| c.context().robot())
-            .map(|r| [r.x as f64, r.y as f64]);
+        let robot = formula.robot().map(|r| [r.x as f64, r.y as f64]);
         let t = self.decide(&residual, robot);
-        Some(steer_to(&residual, t))
+        LeafPick::new(residual.leaf(t).handle)
     }
 }

@@ -10,16 +10,17 @@
 //! improvement step over `ratio`: its expected cost is at most ratio's.
 //!
 //! As an engine strategy ([`Rollout`]) it works on the residual formula
-//! of the candidates known at the decision ([`crate::bridge::Residual`],
+//! of the candidates known at the decision (core's
+//! [`ferret_core::strategy::Formula`] read as a [`crate::bridge::Residual`],
 //! costs from the robot's position); on abstract states,
 //! [`rollout_choice`] is the same rule.
 
 use std::collections::HashMap;
 
 use ferret_core::Strategy;
-use ferret_core::strategy::CandidateView;
+use ferret_core::strategy::{Formula, LeafChoice, LeafPick, Ratio, Steer, Ties};
 
-use crate::bridge::{LeafChooser, Residual, Steered, steer_to};
+use crate::bridge::Residual;
 use crate::instance::TestId;
 use crate::policy;
 use crate::state::State;
@@ -27,8 +28,8 @@ use crate::state::State;
 /// The default horizon.
 pub const DEFAULT_HORIZON: usize = 2;
 
-/// The rollout criterion, as a [`LeafChooser`]; [`Rollout::boxed`] is the
-/// engine strategy.
+/// The rollout criterion, as a core [`LeafChoice`]; [`Rollout::boxed`] is
+/// the engine strategy (`Steer::new(rollout)`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Rollout {
     /// How many tests ahead to look (0: `ratio` itself).
@@ -51,28 +52,29 @@ impl Rollout {
 
     /// As an engine strategy (named `rollout`).
     pub fn boxed(self) -> Box<dyn Strategy> {
-        Box::new(Steered::new(self))
+        Box::new(Steer::new(self))
     }
 }
 
 /// The largest residual formula (in open tests) `rollout` looks ahead on;
-/// a larger one is decided by `ratio`.
+/// a larger one is decided by core's [`Ratio`].
 pub const MAX_ROLLOUT_TESTS: usize = 16;
 
-impl LeafChooser for Rollout {
+impl LeafChoice for Rollout {
     fn name(&self) -> &str {
         "rollout"
     }
 
-    fn choose(&mut self, candidates: &[CandidateView<'_>]) -> Option<(usize, Vec<usize>)> {
-        let residual = Residual::from_views(candidates)?;
+    fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
         // The exact value of `ratio` at the leaves is exponential in the
         // residual's size: past the cap, decide by `ratio` itself.
-        if residual.instance().tests().len() > MAX_ROLLOUT_TESTS {
-            return None;
-        }
+        let Some(residual) = Residual::from_formula(formula)
+            .filter(|r| r.instance().tests().len() <= MAX_ROLLOUT_TESTS)
+        else {
+            return Ratio.choose_leaf(formula, ties);
+        };
         let t = rollout_choice(&State::initial(residual.instance()), self.horizon);
-        Some(steer_to(&residual, t))
+        LeafPick::new(residual.leaf(t).handle)
     }
 }
 
