@@ -65,7 +65,7 @@ pub fn ratio(state: &State<'_>) -> TestId {
 
 /// The whole depth-first order of the residual formula at `state`: the
 /// candidates (the root's children, candidates that are disjunctions
-/// spliced in) in descending P/E[C], each finished in its own order.
+/// spliced in) in descending P/E\[C\], each finished in its own order.
 pub fn depth_first_order(state: &State<'_>) -> Vec<TestId> {
     mega_test(state, state.instance().root()).order
 }

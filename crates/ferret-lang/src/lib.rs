@@ -7,7 +7,7 @@
 //! stopping at the first:
 //!
 //! - [`parse`] turns a domain file into the syntax tree of [`ast`], with byte
-//!   spans on every node; [`print`] writes a tree back
+//!   spans on every node; [`print()`] writes a tree back
 //!   (`parse(&print(&ast)) == Ok(ast)`);
 //! - [`check`] resolves names and runs the static checks (unknown feature or
 //!   template, wrong arity, unbound variable, probability outside [0, 1],

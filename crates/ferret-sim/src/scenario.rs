@@ -251,7 +251,7 @@ impl Scenario {
     }
 
     /// The ground truth: whether object `id` answers the query. See
-    /// [`crate::truth`] for the exact definition.
+    /// `truth.rs` in this crate for the exact definition.
     pub fn matches(&self, id: &str) -> bool {
         self.object(id)
             .is_some_and(|o| crate::truth::matches(self, o))

@@ -127,7 +127,7 @@ pub struct FormulaCandidate<'a> {
 /// that it holds, `first` the first leaf of that order.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MegaTest {
-    /// E[C] of the depth-first order.
+    /// E\[C\] of the depth-first order.
     pub cost: f64,
     /// P(subtree holds).
     pub p: f64,

@@ -15,7 +15,7 @@ use super::{CandidateView, Ties};
 ///   P = Π P_i; OR children by C_i/P_i, C = Σ C_i Π_{j<i} (1 − P_j),
 ///   P = 1 − Π (1 − P_i). Nested same-type junctions are flattened first.
 /// - The candidates are Φ's top-level OR: sorted by ascending C/P, i.e.
-///   descending P/E[C]; a candidate whose residual formula is an OR has
+///   descending P/E\[C\]; a candidate whose residual formula is an OR has
 ///   its children spliced into that OR. A candidate's score is therefore
 ///   −min over its top-level items of [`ratio_key`]`(C, P)`.
 /// - Degenerate ratios never give NaN ([`ratio_key`]): C = 0 gives 0 (first,
