@@ -68,7 +68,7 @@ use ferret_lang::model::{Junction, Query};
 
 use crate::dp::SolveOptions;
 use crate::error::{SolveError, SolveErrorKind};
-use crate::eval::{Evaluation, evaluate_with};
+use crate::eval::{Evaluation, Stopping, evaluate_stopping, evaluate_with};
 use crate::instance::{Instance, NodeId, NodeKind, TestId};
 use crate::state::{State, TestValue};
 use crate::wire::{CandidateJson, FeatureJson, InstanceJson, TestJson, TestsJson};
@@ -269,6 +269,18 @@ impl<'a> Bridge<'a> {
         state: &State<'_>,
         strategy: Box<dyn Strategy>,
     ) -> Result<TestId, SolveError> {
+        self.decide_or_stop(state, strategy)?.ok_or_else(|| {
+            bridge_error("the engine ended the search in a state where it is not over")
+        })
+    }
+
+    /// Like [`Bridge::decide`], but a strategy that accepts an unverified
+    /// candidate or gives up (`utility`) answers `None`.
+    pub fn decide_or_stop(
+        &self,
+        state: &State<'_>,
+        strategy: Box<dyn Strategy>,
+    ) -> Result<Option<TestId>, SolveError> {
         let mut engine = self.engine(state, strategy)?;
         match engine.next_decision() {
             Decision::Check(check) => {
@@ -287,8 +299,9 @@ impl<'a> Bridge<'a> {
                         check.candidate
                     )));
                 }
-                Ok(TestId(i as u32))
+                Ok(Some(TestId(i as u32)))
             }
+            Decision::Accepted(_) | Decision::Failed(ferret_core::Failed::GaveUp) => Ok(None),
             other => Err(bridge_error(format!(
                 "the engine answered {other:?} in a state where the search is not over"
             ))),
@@ -351,6 +364,30 @@ pub fn engine_cost_with(
             Err(e) => {
                 failure = Some(e);
                 s.relevant().next().expect("not terminal")
+            }
+        }
+    });
+    match failure {
+        Some(e) => Err(e),
+        None => result,
+    }
+}
+
+/// The exact outcome of an engine strategy that may end the search itself
+/// (`utility`: accept or give up): the expected cost of its tests and the
+/// probability that it stops before the formula is decided.
+pub fn engine_stopping(inst: &Instance, make: StrategyFactory<'_>) -> Result<Stopping, SolveError> {
+    let bridge = Bridge::new(inst)?;
+    let mut failure: Option<SolveError> = None;
+    let result = evaluate_stopping(inst, &mut |s| {
+        if failure.is_some() {
+            return None;
+        }
+        match bridge.decide_or_stop(s, make()) {
+            Ok(t) => t,
+            Err(e) => {
+                failure = Some(e);
+                None
             }
         }
     });

@@ -140,3 +140,64 @@ pub fn evaluate_tree(
         states: calls,
     })
 }
+
+/// The exact outcome of a policy that may end the search before the
+/// formula is decided (accept an unverified candidate, give up): the
+/// `utility` criterion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stopping {
+    /// The expected cost of the tests it performs (travel included).
+    pub cost: f64,
+    /// The probability that it ends the search itself, before the formula
+    /// is decided.
+    pub p_stopped: f64,
+    /// The number of distinct states it was asked about.
+    pub states: usize,
+}
+
+/// The exact [`Stopping`] outcome of `policy`, which answers `None` to end
+/// the search: the same recursion as [`evaluate`], with a stop worth 0
+/// further cost. Memoised on the state's key, so the policy must depend
+/// only on what the state shows.
+pub fn evaluate_stopping(
+    inst: &Instance,
+    policy: &mut dyn FnMut(&State<'_>) -> Option<TestId>,
+) -> Result<Stopping, SolveError> {
+    fn go(
+        state: &State<'_>,
+        policy: &mut dyn FnMut(&State<'_>) -> Option<TestId>,
+        memo: &mut std::collections::HashMap<(u64, u32), (f64, f64)>,
+    ) -> Result<(f64, f64), SolveError> {
+        if state.is_terminal() {
+            return Ok((0.0, 0.0));
+        }
+        if let Some(&v) = memo.get(&state.key()) {
+            return Ok(v);
+        }
+        let v = match policy(state) {
+            None => (0.0, 1.0),
+            Some(f) => {
+                check_choice(state, f)?;
+                let p = state.instance().test(f).p();
+                let (mut cost, mut stopped) = (state.step_cost(f), 0.0);
+                for (outcome, w) in [(true, p), (false, 1.0 - p)] {
+                    if w > 0.0 {
+                        let (c, s) = go(&state.after(f, outcome), policy, memo)?;
+                        cost += w * c;
+                        stopped += w * s;
+                    }
+                }
+                (cost, stopped)
+            }
+        };
+        memo.insert(state.key(), v);
+        Ok(v)
+    }
+    let mut memo = std::collections::HashMap::new();
+    let (cost, p_stopped) = go(&State::initial(inst), policy, &mut memo)?;
+    Ok(Stopping {
+        cost,
+        p_stopped,
+        states: memo.len(),
+    })
+}

@@ -51,10 +51,10 @@ mod state;
 pub mod wire;
 
 pub use bound::{EXACT_ROUTE_TESTS, MAX_BOUND_TESTS, certificate_cost, lower_bound};
-pub use bridge::{Bridge, engine_cost, engine_cost_with};
+pub use bridge::{Bridge, engine_cost, engine_cost_with, engine_stopping};
 pub use dp::{Optimum, SolveOptions};
 pub use error::{InstanceError, InstanceErrorKind, SolveError, SolveErrorKind};
-pub use eval::{Evaluation, evaluate, evaluate_tree, evaluate_with};
+pub use eval::{Evaluation, Stopping, evaluate, evaluate_stopping, evaluate_tree, evaluate_with};
 pub use instance::{Candidate, Instance, Node, NodeId, NodeKind, Test, TestId};
 pub use planner::{Planner, PlannerConfig, PlannerHandle, PlannerStats};
 pub use report::{

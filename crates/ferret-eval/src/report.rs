@@ -32,9 +32,9 @@ pub const STRATEGIES: [&str; 8] = [
     "static-ratio",
 ];
 
-/// The engine strategies of [`STRATEGIES`]. (`utility` is left out: it may
-/// stop or accept before the search is over, an outcome abstract instances
-/// do not price.)
+/// The engine strategies of [`STRATEGIES`]. (`utility` is reported apart,
+/// in [`SolveReport::stopping`]: it may accept or give up before the search
+/// is over, so its cost is not comparable with the optimum's.)
 pub const ENGINE_STRATEGIES: [&str; 7] = [
     "paper",
     "paper-ordered",
@@ -133,6 +133,11 @@ pub struct SolveReport {
     pub reference: Vec<(String, f64)>,
     /// The number of states the optimal programme explored.
     pub states: usize,
+    /// Strategies that may end the search themselves (`utility`), when
+    /// [`SolveReport::engine`]: name, the expected cost of the tests they
+    /// perform, and the probability that they stop (accept or give up)
+    /// before the formula is decided.
+    pub stopping: Vec<(String, f64, f64)>,
 }
 
 impl SolveReport {
@@ -173,10 +178,20 @@ impl Serialize for SolveReport {
                 m.end()
             }
         }
-        let mut m = serializer.serialize_map(Some(6))?;
+        // `strategies` also lists the stopping ones by their expected cost;
+        // `stopped` gives how likely each ends the search itself.
+        let mut all = self.strategies.clone();
+        all.extend(self.stopping.iter().map(|(n, c, _)| (n.clone(), *c)));
+        let stopped: Vec<(String, f64)> = self
+            .stopping
+            .iter()
+            .map(|(n, _, p)| (n.clone(), *p))
+            .collect();
+        let mut m = serializer.serialize_map(Some(7))?;
         m.serialize_entry("opt", &self.opt)?;
         m.serialize_entry("lower_bound", &self.lower_bound)?;
-        m.serialize_entry("strategies", &Ordered(&self.strategies))?;
+        m.serialize_entry("strategies", &Ordered(&all))?;
+        m.serialize_entry("stopped", &Ordered(&stopped))?;
         m.serialize_entry("states", &self.states)?;
         m.serialize_entry("engine", &self.engine)?;
         m.serialize_entry("reference", &Ordered(&self.reference))?;
@@ -213,6 +228,13 @@ pub fn solve_with(inst: &Instance, opts: SolveOptions) -> Result<SolveReport, So
     } else {
         reference.clone()
     };
+    let stopping = if engine {
+        let make = || by_name("utility").expect("a core strategy");
+        let s = crate::bridge::engine_stopping(inst, &make)?;
+        vec![("utility".to_owned(), s.cost, s.p_stopped)]
+    } else {
+        Vec::new()
+    };
     Ok(SolveReport {
         opt: optimum.cost(),
         lower_bound: lower_bound(inst)?,
@@ -220,5 +242,6 @@ pub fn solve_with(inst: &Instance, opts: SolveOptions) -> Result<SolveReport, So
         engine,
         reference,
         states: optimum.states(),
+        stopping,
     })
 }
