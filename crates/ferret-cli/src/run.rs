@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use ferret_core::Strategy;
-use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, World};
+use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario};
 
 use crate::Outcome as Exit;
 use crate::figures::{map_view, probability_chart};
@@ -87,14 +87,8 @@ pub fn scenario(name: &str) -> Result<Scenario> {
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     let scenario = scenario(&args.scenario)?;
     let strategy = strategy(&args.strategy)?;
-    let options = EpisodeOptions::default();
-    let mut engine = scenario
-        .engine_builder(args.seed, true)
-        .boxed_strategy(strategy)
-        .try_build()
-        .context("the scenario's query does not fit its domain")?;
-    let mut world = World::new(&scenario, args.seed, true);
-    let report = ferret_sim::drive(&mut engine, &mut world, args.seed, &options);
+    let report =
+        ferret_sim::run_episode_with(&scenario, args.seed, &EpisodeOptions::default(), strategy);
 
     writeln!(out, "{}: {}", scenario.name(), scenario.description())?;
     writeln!(out, "query: {}", query_text(&scenario))?;

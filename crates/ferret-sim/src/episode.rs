@@ -166,7 +166,23 @@ impl Scenario {
 /// the world's noise with a stream derived from it. The same scenario,
 /// seed and options give the same report, event for event.
 pub fn run_episode(scenario: &Scenario, seed: u64, options: &EpisodeOptions) -> EpisodeReport {
-    let mut engine = scenario.engine_builder(seed, options.record).build();
+    run_episode_with(scenario, seed, options, Box::new(ferret_core::Probability))
+}
+
+/// [`run_episode`] with another selection criterion: the one path by which
+/// `ferret run` and the evaluation harness run an episode.
+pub fn run_episode_with(
+    scenario: &Scenario,
+    seed: u64,
+    options: &EpisodeOptions,
+    strategy: Box<dyn ferret_core::Strategy>,
+) -> EpisodeReport {
+    // A `Scenario` only exists once its query passed the engine's
+    // `try_build` (Scenario::new), so building cannot fail here.
+    let mut engine = scenario
+        .engine_builder(seed, options.record)
+        .boxed_strategy(strategy)
+        .build();
     let mut world = World::new(scenario, seed, options.record);
     drive(&mut engine, &mut world, seed, options)
 }

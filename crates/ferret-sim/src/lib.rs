@@ -44,6 +44,7 @@ mod world;
 pub use builtin::{builtin, builtin_names, builtin_source};
 pub use episode::{
     EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, Viewpoints, drive, run_episode,
+    run_episode_with,
 };
 pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, PAPER_DOMAIN, load, load_file};

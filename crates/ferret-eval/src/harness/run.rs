@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::str::FromStr;
 use std::time::Instant;
 
-use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, World, drive, generate};
+use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, generate, run_episode_with};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -227,12 +227,7 @@ fn scenario_unit(
         .filter_map(|s| {
             let strategy = registry::engine_strategy(s.name)?;
             let t = Instant::now();
-            let mut engine = scenario
-                .engine_builder(seed, options.record)
-                .boxed_strategy((strategy.make)())
-                .build();
-            let mut world = World::new(scenario, seed, options.record);
-            let report = drive(&mut engine, &mut world, seed, &options);
+            let report = run_episode_with(scenario, seed, &options, (strategy.make)());
             let wall_us = t.elapsed().as_secs_f64() * 1e6;
             let mut r = scenario_record(workload, s.name, &report, wall_us);
             planner_fields(&mut r, strategy.planner.as_ref());
