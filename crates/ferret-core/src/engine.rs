@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use ferret_lang::Domain;
-use ferret_lang::model::{FeatureKind, Query};
+use ferret_lang::model::{FeatureKind, Query, TargetModel};
 use glam::Vec2;
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -23,6 +23,15 @@ mod monitor;
 mod select;
 mod validate;
 
+/// The share `odds / sum` of a unique target's probability, in [0, 1].
+pub(crate) fn unique_share(odds: f64, sum: f64) -> f64 {
+    if sum > 0.0 {
+        (odds / sum).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
 /// Settings of an [`Engine`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineConfig {
@@ -36,6 +45,55 @@ pub struct EngineConfig {
     pub tie_break: TieBreak,
     /// Whether to record the [`TraceEvent`]s (turn off for mass simulation).
     pub record_trace: bool,
+    /// How a reading is weighed: taken as the truth (the paper) or as
+    /// evidence under the template's declared sensor model.
+    pub checks: Checks,
+    /// A simple feature instance with at least one reading is decided true
+    /// (1) once P(it holds | readings) reaches this threshold.
+    pub accept: f64,
+    /// ... and decided false (0) once that posterior falls to this threshold.
+    pub reject: f64,
+    /// How many decided readings one simple feature instance may take while
+    /// it stays undecided; with [`EngineConfig::max_undecided`] this bounds
+    /// the search under noisy checks.
+    pub max_readings: u32,
+    /// ρ of the repeated-look model: a reading taken within
+    /// [`EngineConfig::same_place`] of an earlier reading of the same fact
+    /// repeats that reading with probability ρ and is a fresh, independent
+    /// reading otherwise (see [`Checks::Bayes`]).
+    pub repeat_correlation: f64,
+    /// Readings of one fact taken within this many metres of each other
+    /// count as taken from the same place.
+    pub same_place: f32,
+    /// Independent candidates or a unique target; `None` takes the domain's
+    /// (`target unique;`), whose default is the paper's independent candidates.
+    pub target: Option<TargetModel>,
+}
+
+/// How the engine weighs a reading of a simple feature.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Checks {
+    /// The paper's: every check is perfect (TPR 1, FPR 0). The first reading
+    /// of a fact decides it and later readings are ignored; declared sensor
+    /// models are not used. This is the paper-faithful engine.
+    Perfect,
+    /// Bayes' rule with the template's declared sensor model at the reading's
+    /// distance (a template without one is perfect, so a domain without
+    /// `sensor` items behaves as [`Checks::Perfect`]). Each fact keeps the
+    /// likelihood of its readings under each value; a leaf's probability is
+    /// the posterior P(value | readings) from its (conditional) prior; it is
+    /// decided at [`EngineConfig::accept`] / [`EngineConfig::reject`] and
+    /// otherwise stays undecided and may be checked again.
+    ///
+    /// Repeated looks from the same place are not independent: a reading
+    /// taken within [`EngineConfig::same_place`] of an earlier reading of the
+    /// same fact copies the latest such reading with probability ρ
+    /// ([`EngineConfig::repeat_correlation`]) and is fresh otherwise, so its
+    /// likelihood is `ρ·[same value as before] + (1-ρ)·P(value | truth)`.
+    /// Confirming the same value from the same place thus counts for less
+    /// than an independent look; a different value counts in full.
+    #[default]
+    Bayes,
 }
 
 impl Default for EngineConfig {
@@ -45,6 +103,24 @@ impl Default for EngineConfig {
             viewpoint_radius: 1.0,
             tie_break: TieBreak::Random,
             record_trace: true,
+            checks: Checks::Bayes,
+            accept: 0.95,
+            reject: 0.05,
+            max_readings: 4,
+            repeat_correlation: 0.5,
+            same_place: 0.5,
+            target: None,
+        }
+    }
+}
+
+impl EngineConfig {
+    /// The paper-faithful settings: [`Checks::Perfect`], everything else
+    /// default.
+    pub fn paper() -> EngineConfig {
+        EngineConfig {
+            checks: Checks::Perfect,
+            ..EngineConfig::default()
         }
     }
 }
@@ -120,6 +196,7 @@ impl EngineBuilder {
             viewpoint_radius: self.config.viewpoint_radius,
             ..World::default()
         };
+        let target = self.config.target.unwrap_or(self.domain.target);
         Ok(Engine {
             domain: self.domain,
             query: self.query,
@@ -136,6 +213,8 @@ impl EngineBuilder {
             accepted: None,
             failed: None,
             index: index::CandidateIndex::default(),
+            target,
+            odds_sum: 0.0,
             decisions: 0,
             observations: 0,
             evaluations: 0,
@@ -149,6 +228,18 @@ struct Candidate {
     object: u32,
     tree: Tree,
     evaluations: u64,
+    /// Its match odds P/(1-P), as last added into [`Engine::odds_sum`].
+    odds: f64,
+}
+
+/// The match odds P/(1-P) of a candidate's root: 0 eliminated, very large
+/// (not infinite, so that sums stay finite) when certain.
+pub(crate) fn match_odds(p: f64, truth: Truth) -> f64 {
+    match truth {
+        Truth::False => 0.0,
+        Truth::True => 1e12,
+        Truth::Undecided => p.clamp(0.0, 1.0) / (1.0 - p).max(1e-12),
+    }
 }
 
 enum Target {
@@ -234,6 +325,10 @@ pub struct Engine {
     failed: Option<Failed>,
     /// Candidates by the strategy's key.
     index: index::CandidateIndex,
+    /// Independent candidates or a unique target.
+    target: TargetModel,
+    /// The sum of the candidates' match odds, kept up to date (unique target).
+    odds_sum: f64,
     decisions: u32,
     observations: u32,
     evaluations: u64,
@@ -245,8 +340,12 @@ pub struct Engine {
 pub struct CandidateSummary {
     /// The object's id.
     pub object: String,
-    /// P(c).
+    /// P(c): Eq. (1) for independent candidates; for a unique target the
+    /// probability that this candidate is the one, its match odds
+    /// normalised over all candidates (Blackwell's renormalisation).
     pub p: f64,
+    /// Eq. (1) alone, P(c matches), whatever the target model.
+    pub p_match: f64,
     /// u while a candidate; 1 matched; 0 eliminated.
     pub truth: Truth,
     /// Whether any undecided feature can still be checked.
@@ -325,7 +424,8 @@ impl Engine {
             .iter()
             .map(|c| CandidateSummary {
                 object: self.world.objects[c.object as usize].id.clone(),
-                p: c.tree.root().p,
+                p: self.target_probability(c),
+                p_match: c.tree.root().p,
                 truth: c.tree.root().truth,
                 checkable: c.tree.root().open > 0,
                 evaluations: c.evaluations,
@@ -370,6 +470,13 @@ impl Engine {
         }
         let percepts: Vec<Percept> = percepts.into_iter().collect();
         self.validate(&percepts)?;
+        let readings_before = match &self.pending {
+            Some(Pending {
+                target: Target::Leaf { fact, .. },
+                ..
+            }) => self.world.readings(*fact),
+            _ => 0,
+        };
         self.apply(&percepts);
         let Some(pending) = self.pending.take() else {
             return Err(EngineError::unknown_action(action, None));
@@ -392,8 +499,8 @@ impl Engine {
                 fact,
             } => {
                 self.observations += 1;
-                if self.world.facts[fact as usize].value.is_none() {
-                    // Undecided: count the try; the leaf may now be given up.
+                if self.world.readings(fact) == readings_before {
+                    // No decided reading: count the try; the leaf may now be given up.
                     self.world.facts[fact as usize].tries += 1;
                     self.refresh_fact(fact, &mut Default::default());
                 }
@@ -539,10 +646,33 @@ impl Engine {
             .collect()
     }
 
+    /// P(c) in the search's target model (see [`CandidateSummary::p`]).
+    fn target_probability(&self, c: &Candidate) -> f64 {
+        match self.target {
+            TargetModel::Independent => c.tree.root().p,
+            TargetModel::Unique => unique_share(c.odds, self.odds_sum),
+        }
+    }
+
+    /// Re-adds candidate `c`'s match odds into the unique-target sum after
+    /// its tree changed.
+    fn retally(&mut self, c: u32) {
+        let cand = &mut self.candidates[c as usize];
+        let root = cand.tree.root();
+        let odds = match_odds(root.p, root.truth);
+        self.odds_sum += odds - cand.odds;
+        cand.odds = odds;
+    }
+
+    /// The unique-target sum, or `None` for independent candidates.
+    pub(crate) fn unique_odds(&self) -> Option<f64> {
+        (self.target == TargetModel::Unique).then_some(self.odds_sum)
+    }
+
     fn candidate_record(&self, c: &Candidate) -> CandidateRecord {
         CandidateRecord {
             object: self.world.objects[c.object as usize].id.clone(),
-            p: c.tree.root().p,
+            p: self.target_probability(c),
             truth: c.tree.root().truth,
             checkable: c.tree.root().open > 0,
         }

@@ -24,8 +24,9 @@ pub(crate) struct Node {
     /// Human-readable name, e.g. `marked(gb-1)` or `shape(cup-1) = cup`.
     pub label: String,
     pub truth: Truth,
-    /// P(node holds): Eq. (1) at the root, Eq. (2) at junctions, the prior at
-    /// undecided leaves, 1 or 0 at decided ones.
+    /// P(node holds): Eq. (1) at the root, Eq. (2) at junctions, the
+    /// posterior (the prior before any reading) at undecided leaves, 1 or 0
+    /// at decided ones.
     pub p: f64,
     /// Undecided leaves under undecided nodes that may still be checked.
     pub open: u32,
@@ -137,14 +138,23 @@ impl Tree {
                 wanted,
                 given,
             } => {
-                let f = &world.facts[*fact as usize];
-                match f.value {
-                    Some(v) if v == *wanted => (Truth::True, 1.0, 0),
-                    Some(_) => (Truth::False, 0.0, 0),
-                    None => {
-                        let open = u32::from(f.tries < config.max_undecided);
-                        let p = world.prior(domain, *fact, *wanted, *given);
-                        (Truth::Undecided, p, open)
+                let readings = world.readings(*fact);
+                let open = u32::from(
+                    world.facts[*fact as usize].tries < config.max_undecided
+                        && readings < config.max_readings as usize,
+                );
+                if readings == 0 {
+                    let p = world.prior(domain, *fact, *wanted, *given);
+                    (Truth::Undecided, p, open)
+                } else {
+                    // Decided at a threshold; perfect readings give exactly 1 or 0.
+                    let q = world.posterior(domain, *fact, *wanted, *given);
+                    if q >= config.accept {
+                        (Truth::True, 1.0, 0)
+                    } else if q <= config.reject {
+                        (Truth::False, 0.0, 0)
+                    } else {
+                        (Truth::Undecided, q, open)
                     }
                 }
             }

@@ -12,6 +12,8 @@ use ferret_lang::Domain;
 use ferret_lang::model::{FeatureId, FeatureKind, SimpleFeature, ValuePrior};
 use glam::Vec2;
 
+use crate::evidence::{self, Evidence};
+
 /// An argument of a fact, resolved to the world model.
 ///
 /// Arguments are resolved by the type of the parameter they fill: a
@@ -48,8 +50,8 @@ pub(crate) struct LeafRef {
 #[derive(Clone, Debug)]
 pub(crate) struct Fact {
     pub key: FactKey,
-    /// The observed value, as an index into the feature's values.
-    pub value: Option<u32>,
+    /// The decided readings and their likelihood; `None` before the first.
+    pub evidence: Option<Box<Evidence>>,
     /// How many checks of this fact ended undecided.
     pub tries: u32,
     /// A graded belief replacing the prior: P(value index = .0) = .1.
@@ -121,7 +123,7 @@ impl World {
         let i = self.facts.len() as u32;
         self.facts.push(Fact {
             key: key.clone(),
-            value: None,
+            evidence: None,
             tries: 0,
             belief: None,
             leaves: Vec::new(),
@@ -248,41 +250,63 @@ impl World {
 
     /// The prior probability that fact `fact` takes value `wanted`,
     /// conditioned on what is known of the object: `given` is the fact a
-    /// conditional prior of that value depends on (see [`World::given_fact`]).
+    /// conditional prior of that value depends on (see [`World::given_fact`]),
+    /// weighed by its current posterior.
     pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
         let f = &self.facts[fact as usize];
         let feature = simple(domain, f.key.feature);
         if let Some((v, p)) = f.belief {
             return spread(p, v == wanted, feature.values.len());
         }
-        match (&feature.priors[wanted as usize], given) {
-            (ValuePrior::Fixed(p), _) => *p,
-            (ValuePrior::Given(g), Some(on)) => {
-                let on = &self.facts[on as usize];
-                let n = g.cases.len();
-                match (on.value, on.belief) {
-                    (Some(v), _) => g.cases[v as usize],
-                    (None, Some((bv, bp))) => (0..n)
-                        .map(|k| spread(bp, k as u32 == bv, n) * g.cases[k])
-                        .sum(),
+        match &feature.priors[wanted as usize] {
+            ValuePrior::Fixed(p) => *p,
+            ValuePrior::Given(g) => {
+                let on = given.filter(|&on| self.facts[on as usize].key.feature == g.on);
+                let weights = match on {
+                    Some(on) => self.distribution(domain, on),
                     // Marginalise over the conditioning feature's own
                     // (unconditional, checked by ferret-lang) priors.
-                    (None, None) => simple(domain, g.on)
-                        .priors
-                        .iter()
-                        .zip(&g.cases)
-                        .map(|(p, c)| match p {
-                            ValuePrior::Fixed(p) => p * c,
-                            ValuePrior::Given(_) => c / n as f64,
-                        })
-                        .sum(),
-                }
+                    None => unconditional(domain, g.on),
+                };
+                weights.iter().zip(&g.cases).map(|(w, c)| w * c).sum()
             }
-            // Unreachable for leaves built by the tree: a conditional prior
-            // always gets its conditioning fact. Stay neutral rather than panic.
-            (ValuePrior::Given(g), None) => {
-                g.cases.iter().sum::<f64>() / g.cases.len().max(1) as f64
-            }
+        }
+    }
+
+    /// How many decided readings fact `fact` has taken.
+    pub fn readings(&self, fact: u32) -> usize {
+        self.facts[fact as usize]
+            .evidence
+            .as_ref()
+            .map_or(0, |e| e.readings.len())
+    }
+
+    /// P(fact `fact` takes value `wanted` | its readings): the prior of
+    /// [`World::prior`] updated by Bayes' rule; the prior itself before any
+    /// reading.
+    pub fn posterior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
+        let Some(e) = &self.facts[fact as usize].evidence else {
+            return self.prior(domain, fact, wanted, given);
+        };
+        let priors: Vec<f64> = (0..e.lik.len() as u32)
+            .map(|v| self.prior(domain, fact, v, given))
+            .collect();
+        evidence::posterior(&priors, &e.lik, wanted)
+    }
+
+    /// The posterior distribution over the values of a fact whose feature
+    /// has unconditional priors (a conditioning feature, as ferret-lang
+    /// checks).
+    fn distribution(&self, domain: &Domain, fact: u32) -> Vec<f64> {
+        let f = &self.facts[fact as usize];
+        let n = simple(domain, f.key.feature).values.len();
+        let priors = match f.belief {
+            Some((v, p)) => (0..n).map(|k| spread(p, k as u32 == v, n)).collect(),
+            None => unconditional(domain, f.key.feature),
+        };
+        match &f.evidence {
+            Some(e) => evidence::distribution(&priors, &e.lik),
+            None => priors,
         }
     }
 
@@ -303,6 +327,19 @@ impl World {
             args,
         }))
     }
+}
+
+/// The priors of `feature`'s values, a conditional one counted as uniform.
+fn unconditional(domain: &Domain, feature: FeatureId) -> Vec<f64> {
+    let priors = &simple(domain, feature).priors;
+    let n = priors.len();
+    priors
+        .iter()
+        .map(|p| match p {
+            ValuePrior::Fixed(p) => *p,
+            ValuePrior::Given(_) => 1.0 / n as f64,
+        })
+        .collect()
 }
 
 /// P(value) from a belief `p` about one value among `n`: `p` for that value,

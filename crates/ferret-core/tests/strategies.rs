@@ -192,6 +192,7 @@ fn each_strategy_weighs_travel_as_documented() {
         ("ratio", "b"),
         ("infogain", "b"),
         ("utility", "b"),
+        ("blackwell", "b"),
     ];
     for (name, want) in table {
         assert_eq!(two_objects(name), want, "{name}");

@@ -72,6 +72,9 @@ pub enum Item {
     /// `sensor TEMPLATE { tpr: ..., fpr: ..., undecided: ... };`: how
     /// reliable the readings of an observation-action template are.
     Sensor(SensorDecl),
+    /// `target unique;` or `target independent;`: whether the candidates
+    /// are independent or exactly one object in the world matches.
+    Target(TargetDecl),
 }
 
 /// An identifier such as `smell-of`, `garbage-can` or `object`.
@@ -320,6 +323,36 @@ pub struct Query {
     pub body: Expr,
     /// The whole query.
     pub span: Span,
+}
+
+/// `target unique;` or `target independent;`
+#[derive(Clone, Debug, PartialEq)]
+pub struct TargetDecl {
+    /// The word after `target`.
+    pub kind: TargetKind,
+    /// Where the word was written.
+    pub kind_span: Span,
+    /// The whole item.
+    pub span: Span,
+}
+
+/// The word of a `target` item.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TargetKind {
+    /// `independent`: any object that matches will do (the paper's search).
+    Independent,
+    /// `unique`: exactly one object in the world matches.
+    Unique,
+}
+
+impl TargetKind {
+    /// The word as written in a domain file: `independent` or `unique`.
+    pub fn word(self) -> &'static str {
+        match self {
+            TargetKind::Independent => "independent",
+            TargetKind::Unique => "unique",
+        }
+    }
 }
 
 /// `sensor TEMPLATE { tpr: P, fpr: P[, undecided: P] };` or

@@ -194,6 +194,7 @@ fn call_args(
 impl<'a> Checker<'a> {
     fn run(mut self, file: &'a ast::File, diags: &mut Vec<Diagnostic>) -> Option<Domain> {
         let mut domain_decl: Option<&ast::DomainDecl> = None;
+        let mut target: Option<&ast::TargetDecl> = None;
         let mut priors: Vec<&ast::PriorDecl> = Vec::new();
         let mut costs: Vec<&ast::CostDecl> = Vec::new();
         let mut queries: Vec<&ast::QueryDecl> = Vec::new();
@@ -254,6 +255,20 @@ impl<'a> Checker<'a> {
                 ast::Item::Cost(c) => costs.push(c),
                 ast::Item::Query(q) => queries.push(q),
                 ast::Item::Sensor(s) => sensors.push(s),
+                ast::Item::Target(t) => match target {
+                    Some(first) => diags.push(first_declared(
+                        Diagnostic::error(
+                            K::Duplicate,
+                            t.span,
+                            "the target model is declared twice",
+                        )
+                        .with_help(
+                            "keep one `target` item: `target unique;` or `target independent;`",
+                        ),
+                        first.span,
+                    )),
+                    None => target = Some(t),
+                },
             }
         }
 
@@ -411,6 +426,10 @@ impl<'a> Checker<'a> {
             features,
             queries,
             costs,
+            target: match target.map(|t| t.kind) {
+                None | Some(ast::TargetKind::Independent) => model::TargetModel::Independent,
+                Some(ast::TargetKind::Unique) => model::TargetModel::Unique,
+            },
         })
     }
 

@@ -14,7 +14,9 @@
 //!   uncovered conditional prior, recursive complex feature, overlapping or
 //!   uncovered sensor bands, ...), giving a
 //!   [`Domain`] (see [`model`]; [`Domain::sensor`] gives a template's sensor
-//!   model, perfect unless the file declares one).
+//!   model, perfect unless the file declares one, and [`Domain::target`]
+//!   whether the candidates are independent or exactly one object matches,
+//!   `target unique;`).
 //!
 //! [`Diagnostic::render`] shows a diagnostic as `file:line:col` with the
 //! offending line; [`Diagnostic::to_json`] is the machine-readable form. The

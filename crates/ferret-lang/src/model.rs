@@ -44,6 +44,10 @@ pub struct Domain {
     pub queries: Vec<Query>,
     /// Cost of each robot action that has one, by action name.
     pub costs: BTreeMap<String, f64>,
+    /// Whether the candidates are independent or exactly one object matches
+    /// (`target independent;` / `target unique;`); [`TargetModel::Independent`],
+    /// the paper's search, when the file has no `target` item.
+    pub target: TargetModel,
 }
 
 impl Domain {
@@ -98,6 +102,27 @@ impl Domain {
     pub fn cost(&self, action: &str) -> f64 {
         self.costs.get(action).copied().unwrap_or(0.0)
     }
+}
+
+/// What the search assumes about how many objects match the query
+/// (`target independent;` or `target unique;`).
+///
+/// Let P_i be the probability, under the priors and what has been observed,
+/// that candidate i matches the query, each candidate on its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TargetModel {
+    /// The candidates are independent: each matches with its own P_i, and
+    /// any number of them may match; the search is for any one that does.
+    /// This is the paper's model, and the default.
+    #[default]
+    Independent,
+    /// Exactly one object in the world matches: the probability that
+    /// candidate i is the target is its match odds o_i = P_i / (1 − P_i)
+    /// normalised over the live candidates, o_i / Σ_j o_j. That is the
+    /// independent model conditioned on exactly one match (Blackwell's
+    /// unique-target search); a candidate perceived later joins the sum,
+    /// and one known to match (P_i = 1) is the target.
+    Unique,
 }
 
 /// An observation-action template:

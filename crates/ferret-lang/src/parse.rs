@@ -21,7 +21,9 @@ const MAX_DEPTH: usize = 64;
 
 /// The words that start an item; any other identifier at the start of an
 /// item starts a template.
-const ITEM_KEYWORDS: [&str; 6] = ["domain", "feature", "prior", "cost", "query", "sensor"];
+const ITEM_KEYWORDS: [&str; 7] = [
+    "domain", "feature", "prior", "cost", "query", "sensor", "target",
+];
 
 /// Parses a whole domain file.
 ///
@@ -48,7 +50,8 @@ pub fn parse(src: &str) -> Result<File, Vec<Diagnostic>> {
     while p.peek().tok != Tok::Eof {
         let start = p.pos;
         let template = p.peek().tok == Tok::Ident && !ITEM_KEYWORDS.contains(&p.text(p.peek()))
-            || p.at_keyword("sensor") && !p.at_sensor();
+            || p.at_keyword("sensor") && !p.at_sensor()
+            || p.at_keyword("target") && !p.at_target();
         match p.item() {
             Ok(item) => items.push(item),
             Err(Failed) => p.recover(start, template),

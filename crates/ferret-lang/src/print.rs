@@ -139,6 +139,9 @@ fn print_item(out: &mut String, item: &Item) {
             out.push(';');
         }
         Item::Sensor(s) => write_sensor(out, s),
+        Item::Target(t) => {
+            let _ = write!(out, "target {};", t.kind.word());
+        }
     }
 }
 

@@ -72,6 +72,8 @@ const VOCAB: &[&str] = &[
     "for",
     "in",
     ":",
+    "target",
+    "unique",
 ];
 
 #[derive(Clone, Debug)]

@@ -443,6 +443,13 @@ const CASES: &[Case] = &[
         "sensor `sniff` is always undecided",
         "{ tpr: 0.9, fpr: 0.1, undecided: 1 }",
     ),
+    // Target.
+    err(
+        "target unique;\ntarget independent;",
+        K::Duplicate,
+        "the target model is declared twice",
+        "target independent;",
+    ),
     // Warnings.
     warn(
         "cost jump = 3;",

@@ -185,6 +185,7 @@ fn the_sample_file_parses_with_every_item_kind() {
             Item::Cost(_) => "cost",
             Item::Query(_) => "query",
             Item::Sensor(_) => "sensor",
+            Item::Target(_) => "target",
         })
         .collect();
     assert_eq!(

@@ -25,6 +25,12 @@ const fn row(src: &'static str, start: usize, under: &'static str, message: &'st
 
 const REJECTED: &[Row] = &[
     row(
+        "target several;",
+        7,
+        "several",
+        "expected `unique` or `independent` after `target`, found `several`",
+    ),
+    row(
         "sensor look { tpr: 0.9 };",
         12,
         "{ tpr: 0.9 }",

@@ -19,6 +19,7 @@ feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(
 prior observed-mark(?x, ?l) : 0.50;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05, };
 cost approach = 4;
+target   unique ;
 query tea-cup = find(object(?x)):(and <shape(?x) = cup>,<contains(?x) = tea>).
 "#;
 
@@ -32,6 +33,7 @@ feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(
 prior observed-mark(?x, ?l) : 0.5;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05 };
 cost approach = 4;
+target unique;
 query tea-cup = find(object(?x)):(and <shape(?x) = cup>, <contains(?x) = tea>);
 ";
 
@@ -135,6 +137,9 @@ const NAMES: &[&str] = &[
     "when",
     "distance",
     "tpr",
+    "target",
+    "unique",
+    "independent",
 ];
 const VARS: &[&str] = &["x", "obj", "l", "v-1", "and"];
 const ITEM_KEYWORDS: &[&str] = &["domain", "feature", "prior", "cost", "query", "sensor"];
@@ -386,6 +391,13 @@ fn any_item() -> impl Strategy<Value = Item> {
             })
         ),
         any_sensor(),
+        prop_oneof![Just(TargetKind::Unique), Just(TargetKind::Independent)].prop_map(
+            move |kind| Item::Target(TargetDecl {
+                kind,
+                kind_span: d,
+                span: d,
+            })
+        ),
     ]
 }
 
@@ -565,6 +577,10 @@ fn check_spans(src: &str, file: &File) {
                     }
                 }
                 assert!(at(s.span).starts_with("sensor ") && at(s.span).ends_with(';'));
+            }
+            Item::Target(t) => {
+                assert_eq!(at(t.kind_span), t.kind.word());
+                assert_eq!(at(t.span), format!("target {};", t.kind.word()));
             }
         }
     }

@@ -7,8 +7,11 @@ use std::collections::{BTreeMap, BTreeSet};
 use ferret_lang::model::{FeatureId, FeatureKind};
 use glam::Vec2;
 
-use super::{Candidate, Engine};
+use ferret_lang::model::{Rates, TRUE};
+
+use super::{Candidate, Checks, Engine};
 use crate::error::{EngineError, EngineErrorKind};
+use crate::evidence::{Evidence, ReadingModel};
 use crate::percept::{ObjectPercept, Observed, Percept};
 use crate::trace::TraceEvent;
 use crate::tree::Tree;
@@ -302,7 +305,9 @@ impl Engine {
                 object: idx,
                 tree,
                 evaluations,
+                odds: 0.0,
             });
+            self.retally(c);
             touched.insert(c, Truth::Undecided);
             self.index.touch(c);
         }
@@ -343,18 +348,44 @@ impl Engine {
         Some(self.world.intern(FactKey { feature, args }))
     }
 
-    /// Records an observed value. The first observed value of a fact stands:
-    /// with the paper's perfect checks, facts do not change.
+    /// Records a reading of `value`: under [`Checks::Perfect`] the first one
+    /// decides the fact and later ones are ignored; under [`Checks::Bayes`]
+    /// it is evidence weighed by the template's sensor model at the
+    /// distance from the robot to the object.
     fn observe(&mut self, fact: u32, value: &str, touched: &mut Touched) {
-        let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
+        let key = &self.world.facts[fact as usize].key;
+        let s = simple(&self.domain, key.feature);
         let Some(v) = s.value_index(value) else {
             return;
         };
-        if self.world.facts[fact as usize].value.is_some() {
-            return;
+        let at = self.world.robot;
+        let object = key.args.first().and_then(|a| self.world.arg_position(a));
+        let model = match self.config.checks {
+            Checks::Perfect => ReadingModel {
+                rates: Rates::PERFECT,
+                true_index: None,
+                correlation: 0.0,
+                same_place: 0.0,
+            },
+            Checks::Bayes => {
+                let distance = at.zip(object).map(|(r, o)| f64::from(r.distance(o)));
+                ReadingModel {
+                    rates: self.domain.sensor(s.template).at(distance),
+                    true_index: s
+                        .boolean
+                        .then(|| s.value_index(TRUE).map(|t| t as u32))
+                        .flatten(),
+                    correlation: self.config.repeat_correlation,
+                    same_place: self.config.same_place,
+                }
+            }
+        };
+        let n = s.values.len();
+        let f = &mut self.world.facts[fact as usize];
+        let evidence = f.evidence.get_or_insert_with(|| Box::new(Evidence::new(n)));
+        if evidence.add(&model, v as u32, at) {
+            self.refresh_fact(fact, touched);
         }
-        self.world.facts[fact as usize].value = Some(v as u32);
-        self.refresh_fact(fact, touched);
     }
 
     /// Re-evaluates every leaf reading `fact` or conditioned on it, noting
@@ -377,6 +408,7 @@ impl Engine {
                 .propagate(&self.domain, &self.config, &self.world, node);
             c.evaluations += n;
             self.evaluations += n;
+            self.retally(candidate);
         }
     }
 }

@@ -30,6 +30,8 @@ impl Engine {
             world: &self.world,
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
+            checks: self.config.checks,
+            unique_odds: self.unique_odds(),
         };
         for c in self.index.take_stale(self.candidates.len()) {
             let cand = &self.candidates[c as usize];
@@ -65,6 +67,8 @@ impl Engine {
             world: &self.world,
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
+            checks: self.config.checks,
+            unique_odds: self.unique_odds(),
         };
         let mode = self.config.tie_break;
         let traced = self.config.record_trace;

@@ -129,5 +129,32 @@ pub(super) fn config(config: &EngineConfig) -> Result<(), EngineError> {
             ),
         ));
     }
+    let invalid = |what: String| Err(EngineError::build(EngineErrorKind::InvalidConfig, what));
+    let (accept, reject) = (config.accept, config.reject);
+    if !(accept > 0.5 && accept <= 1.0) {
+        return invalid(format!(
+            "accept threshold {accept} is not in (0.5, 1]: a leaf must be more likely than not to be accepted"
+        ));
+    }
+    if !(0.0..0.5).contains(&reject) {
+        return invalid(format!(
+            "reject threshold {reject} is not in [0, 0.5): a leaf must be less likely than not to be rejected"
+        ));
+    }
+    if config.max_readings == 0 {
+        return invalid("max_readings is 0: no feature could ever be read; use at least 1".into());
+    }
+    if !(0.0..=1.0).contains(&config.repeat_correlation) {
+        return invalid(format!(
+            "repeat_correlation {} is not a probability in [0, 1]",
+            config.repeat_correlation
+        ));
+    }
+    if !(config.same_place.is_finite() && config.same_place >= 0.0) {
+        return invalid(format!(
+            "same_place {} is not a non-negative number of metres",
+            config.same_place
+        ));
+    }
     Ok(())
 }

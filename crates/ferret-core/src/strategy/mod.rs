@@ -25,6 +25,7 @@
 //! | `ratio` | [`Steer`]`<`[`Ratio`]`>` | the depth-first algorithm on the residual formula |
 //! | `utility` | [`Steer`]`<`[`Utility`]`>` | reward minus cost, with accept and give-up |
 //! | `infogain` | [`Steer`]`<`[`InfoGain`]`>` | entropy reduction of the query's outcome per unit cost |
+//! | `blackwell` | [`Blackwell`] | target probability × detection probability / cost (unique target) |
 
 use ferret_lang::Domain;
 use ferret_lang::model::Junction;
@@ -32,10 +33,14 @@ use glam::Vec2;
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
+use ferret_lang::model::Rates;
+
+use crate::engine::Checks;
 use crate::tree::{NO_PARENT, NodeKind, Tree};
 use crate::truth::Truth;
 use crate::world::World;
 
+mod blackwell;
 mod formula;
 mod infogain;
 mod nearest;
@@ -44,6 +49,7 @@ mod ratio;
 mod steer;
 mod utility;
 
+pub use blackwell::Blackwell;
 pub use formula::{
     Formula, FormulaCandidate, FormulaKind, FormulaNode, Leaf, LeafHandle, MegaTest, NodeId,
     ratio_key,
@@ -63,6 +69,7 @@ pub const NAMES: &[&str] = &[
     "ratio",
     "utility",
     "infogain",
+    "blackwell",
 ];
 
 /// The core strategy called `name` (one of [`NAMES`]), with default
@@ -75,6 +82,7 @@ pub fn by_name(name: &str) -> Option<Box<dyn Strategy>> {
         "ratio" => Box::new(Steer::new(Ratio)),
         "utility" => Box::new(Steer::new(Utility::default())),
         "infogain" => Box::new(Steer::new(InfoGain)),
+        "blackwell" => Box::new(Blackwell),
         _ => return None,
     })
 }
@@ -86,6 +94,9 @@ pub struct Context<'a> {
     pub(crate) world: &'a World,
     pub(crate) leaf_costs: &'a [f64],
     pub(crate) decision: u32,
+    pub(crate) checks: Checks,
+    /// The sum of all candidates' match odds when the target is unique.
+    pub(crate) unique_odds: Option<f64>,
 }
 
 impl<'a> Context<'a> {
@@ -97,6 +108,17 @@ impl<'a> Context<'a> {
     /// The domain.
     pub fn domain(&self) -> &'a Domain {
         self.domain
+    }
+
+    /// How readings are weighed.
+    pub fn checks(&self) -> Checks {
+        self.checks
+    }
+
+    /// Whether exactly one object is the target (the candidates'
+    /// probabilities are renormalised: [`CandidateView::target_probability`]).
+    pub fn unique_target(&self) -> bool {
+        self.unique_odds.is_some()
     }
 
     /// The number of the decision being made (from 1): every call a
@@ -139,9 +161,26 @@ impl<'a> CandidateView<'a> {
         self.ctx.world.objects[self.object as usize].at
     }
 
-    /// P(c), Eq. (1): the product of the probabilities of its undecided features.
+    /// P(c), Eq. (1): the product of the probabilities of its undecided
+    /// features (posteriors under noisy checks). Independent of the other
+    /// candidates, whatever the target model.
     pub fn probability(&self) -> f64 {
         self.tree.root().p
+    }
+
+    /// The probability that this candidate is the object sought: P(c) for
+    /// independent candidates; for a unique target its match odds
+    /// P(c)/(1-P(c)) over the sum of all candidates' odds (the independent
+    /// model conditioned on exactly one match, renormalised after every
+    /// observation as in Blackwell's search).
+    pub fn target_probability(&self) -> f64 {
+        match self.ctx.unique_odds {
+            None => self.probability(),
+            Some(sum) => {
+                let root = self.tree.root();
+                crate::engine::unique_share(crate::engine::match_odds(root.p, root.truth), sum)
+            }
+        }
     }
 
     /// The whole query for this candidate, as an `and` of its features.
@@ -246,6 +285,40 @@ impl<'a> FeatureView<'a> {
             NodeKind::Leaf { fact, .. } => self.ctx.world.fact_site(*fact),
             NodeKind::Junction(..) => None,
         }
+    }
+
+    /// For a simple feature: the rates its check is believed to have, from
+    /// the template's sensor model at the distance from the check's site to
+    /// the object ([`Rates::PERFECT`] under [`Checks::Perfect`]). For a
+    /// complex one: `None`.
+    pub fn rates(&self) -> Option<Rates> {
+        let NodeKind::Leaf { fact, .. } = &self.tree.nodes[self.node as usize].kind else {
+            return None;
+        };
+        if self.ctx.checks == Checks::Perfect {
+            return Some(Rates::PERFECT);
+        }
+        let world = self.ctx.world;
+        let key = &world.facts[*fact as usize].key;
+        let template = crate::world::simple(self.ctx.domain, key.feature).template;
+        let object = key.args.first().and_then(|a| world.arg_position(a));
+        let distance = world
+            .fact_site(*fact)
+            .zip(object)
+            .map(|(s, o)| f64::from(s.distance(o)));
+        Some(self.ctx.domain.sensor(template).at(distance))
+    }
+
+    /// For a simple feature: how often it was checked (decided readings and
+    /// undecided tries); for a complex one, the sum over its open leaves.
+    pub fn checks(&self) -> u32 {
+        let mut total = 0;
+        self.fold_open_leaves(0.0, |acc, _, fact| {
+            let f = &self.ctx.world.facts[fact as usize];
+            total += f.tries + self.ctx.world.readings(fact) as u32;
+            acc
+        });
+        total
     }
 
     /// For a simple feature: the declared cost of its observation action.
@@ -432,6 +505,38 @@ impl Ties<'_> {
     }
 }
 
+/// The best of `scores`, preferring among equal best scores the features
+/// checked least often: after an undecided check, another observation
+/// location (a sibling leaf) before the same one again.
+pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<'_>) -> Pick {
+    let max = scores.iter().copied().fold(
+        f64::NEG_INFINITY,
+        |m, s| {
+            if s.is_nan() { m } else { m.max(s) }
+        },
+    );
+    let tied: Vec<usize> = (0..scores.len())
+        .filter(|&i| Ties::is_tied(max, scores[i]))
+        .collect();
+    let checks = |i: usize| features.get(i).map_or(0, FeatureView::checks);
+    let fewest = tied.iter().map(|&i| checks(i)).min().unwrap_or(0);
+    if tied.iter().all(|&i| checks(i) == fewest) {
+        return ties.best(scores);
+    }
+    let fresh: Vec<f64> = (0..scores.len())
+        .map(|i| {
+            if tied.contains(&i) && checks(i) > fewest {
+                f64::NEG_INFINITY
+            } else {
+                scores[i]
+            }
+        })
+        .collect();
+    let mut pick = ties.best(&fresh);
+    pick.score = scores.get(pick.index).copied().unwrap_or(pick.score);
+    pick
+}
+
 /// How a strategy ends a search without a verified match.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stop {
@@ -472,7 +577,7 @@ pub trait Strategy {
             .iter()
             .map(|feature| self.score(&Choice::Feature { candidate, feature }))
             .collect();
-        ties.best(&scores)
+        best_fresh(&scores, features, ties)
     }
 
     /// Chooses among the undecided, checkable sub-features of a complex feature (never empty).
@@ -493,7 +598,7 @@ pub trait Strategy {
                 })
             })
             .collect();
-        ties.best(&scores)
+        best_fresh(&scores, subs, ties)
     }
 
     /// Whether to end the search now, before choosing a check: accept one

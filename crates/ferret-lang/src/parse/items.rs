@@ -1,12 +1,16 @@
-//! Items: domain, template, feature, prior, cost and query declarations.
+//! Items: domain, template, feature, prior, cost, target and query declarations.
 
 use super::lexer::{Tok, Token};
 use super::{Failed, PResult, Parser, expr_span};
 use crate::ast::{
     CostDecl, DomainDecl, FeatureBody, FeatureDecl, Item, Name, Param, PriorBody, PriorCase,
-    PriorDecl, Query, QueryDecl, Span, TemplateDecl, Var,
+    PriorDecl, Query, QueryDecl, Span, TargetDecl, TargetKind, TemplateDecl, Var,
 };
 use crate::diag::{Diagnostic, DiagnosticKind};
+
+/// The help of an error where an item was expected.
+const ITEM_HELP: &str = "an item is `domain`, `feature`, `prior`, `cost`, `query`, `sensor`, \
+    `target`, or a template `name(?x : type){ robot-actions: (...) }`";
 
 impl Parser<'_> {
     /// `'(' VAR ':' IDENT (',' VAR ':' IDENT)* ')'`
@@ -69,9 +73,7 @@ impl Parser<'_> {
     pub(super) fn item(&mut self) -> PResult<Item> {
         let t = self.peek();
         if t.tok != Tok::Ident {
-            let d = self
-                .expected("an item", "")
-                .with_help("an item is `domain`, `feature`, `prior`, `cost`, `query`, `sensor`, or a template `name(?x : type){ robot-actions: (...) }`");
+            let d = self.expected("an item", "").with_help(ITEM_HELP);
             self.diags.push(d);
             return Err(Failed);
         }
@@ -82,6 +84,7 @@ impl Parser<'_> {
             "cost" => self.cost().map(Item::Cost),
             "query" => self.query_decl().map(Item::Query),
             "sensor" if self.at_sensor() => self.sensor().map(Item::Sensor),
+            "target" if self.at_target() => self.target().map(Item::Target),
             _ => self.template().map(Item::Template),
         }
     }
@@ -102,7 +105,7 @@ impl Parser<'_> {
         if self.peek().tok != Tok::LParen {
             let d = self
                 .expected("`(`", &format!(" after the template name `{}`", name.text))
-                .with_help("an item is `domain`, `feature`, `prior`, `cost`, `query`, `sensor`, or a template `name(?x : type){ robot-actions: (...) }`");
+                .with_help(ITEM_HELP);
             self.diags.push(d);
             return Err(Failed);
         }
@@ -356,6 +359,44 @@ impl Parser<'_> {
         Ok(CostDecl {
             action,
             cost,
+            span: Span::new(kw.span.start, semi.span.end),
+        })
+    }
+
+    /// Whether the next tokens start a target item: `target` not followed
+    /// by `(` (a template may still be called `target`:
+    /// `target(?x : object){...}`).
+    pub(super) fn at_target(&self) -> bool {
+        self.at_keyword("target") && self.peek_at(1).tok != Tok::LParen
+    }
+
+    /// `'target' ('unique' | 'independent') ';'`
+    fn target(&mut self) -> PResult<TargetDecl> {
+        let kw = self.bump();
+        let t = self.peek();
+        let kind = match (t.tok, self.text(t)) {
+            (Tok::Ident, "unique") => TargetKind::Unique,
+            (Tok::Ident, "independent") => TargetKind::Independent,
+            _ => {
+                let d = self
+                    .expected("`unique` or `independent`", " after `target`")
+                    .with_help(
+                        "`target unique;` says exactly one object in the world matches; \
+                         `target independent;` (the default) looks for any object that matches",
+                    );
+                self.diags.push(d);
+                return Err(Failed);
+            }
+        };
+        let word = self.bump();
+        let semi = self.expect(
+            Tok::Semi,
+            "`;`",
+            &format!(" after `target {}`", kind.word()),
+        )?;
+        Ok(TargetDecl {
+            kind,
+            kind_span: word.span,
             span: Span::new(kw.span.start, semi.span.end),
         })
     }

@@ -1,0 +1,429 @@
+//! Noise-aware checking: posteriors per leaf, accept / reject thresholds,
+//! retries from another location, the repeated-look model, and the unique
+//! target with Blackwell's renormalisation.
+
+mod common;
+
+use common::{close, p_of};
+use ferret_core::{
+    Checks, Decision, Engine, EngineConfig, Failed, ObjectPercept, Observation, Observed, Percept,
+    Truth, Vec2,
+};
+use ferret_lang::Domain;
+use ferret_lang::model::TargetModel;
+
+/// A boolean feature with prior .3 read by a .9 / .1 sensor, and the
+/// paper's marked gas bottle read by the `paper-noise` mark detector.
+const NOISY: &str = r#"
+look(?o : object){ robot-actions: (look-at(?o)) }
+shape-of(?o : object){ robot-actions: (look-at(?o)) }
+look-for-mark(?o : object, ?l : location){ robot-actions: (move-to(?l);look-at(?o)) }
+feature red(?x : object) by look(?x);
+prior red(?x) : 0.3;
+feature shape(?x : object) : {gas-bottle, box, cup, garbage-can, bottle} by shape-of(?x);
+feature observed-mark(?x : object, ?l : location) by look-for-mark(?x, ?l);
+prior observed-mark(?x, ?l) : 0.5;
+feature marked(?x : object) := (or for ?l in locations(?x) : <observed-mark(?x, ?l)>);
+sensor look { tpr: 0.9, fpr: 0.1 };
+sensor shape-of { tpr: 0.98, fpr: 0.005 };
+sensor look-for-mark { tpr: 0.85, fpr: 0.01 };
+cost move-to = 2;
+cost look-at = 1;
+query red = find(object(?x)):(<red(?x)>).
+query marked = find(object(?x)):(<marked(?x)>).
+query marked-gas-bottle = find(object(?x)):(and <shape(?x) = gas-bottle>, <marked(?x)>).
+"#;
+
+fn engine(src: &str, query: &str, config: EngineConfig) -> Engine {
+    engine_by(src, query, config, "paper")
+}
+
+fn engine_by(src: &str, query: &str, config: EngineConfig, strategy: &str) -> Engine {
+    let d = Domain::parse(src).expect("domain checks");
+    let q = d.query(query).expect("query").clone();
+    let strategy = ferret_core::strategy::by_name(strategy).expect("a strategy");
+    Engine::builder(d, q)
+        .seed(3)
+        .config(config)
+        .boxed_strategy(strategy)
+        .build()
+}
+
+fn check(e: &mut Engine) -> ferret_core::Check {
+    match e.next_decision() {
+        Decision::Check(c) => c,
+        other => panic!("expected a check, got {other:?}"),
+    }
+}
+
+fn read(c: &ferret_core::Check, value: Observed) -> Percept {
+    let args: Vec<&str> = c.args.iter().map(String::as_str).collect();
+    Observation::new(&c.simple_feature, &args, value).into()
+}
+
+#[test]
+fn a_leaf_takes_the_bayes_posterior_of_its_reading() {
+    // p = .3, TPR = .9, FPR = .1: P(f | +) = .794118 stays undecided at the
+    // default thresholds; P(f | -) = .045455 falls below .05: rejected.
+    let cases = [
+        (true, 0.794118, Truth::Undecided),
+        (false, 0.0, Truth::False),
+    ];
+    for (positive, p, truth) in cases {
+        let mut e = engine(NOISY, "red", EngineConfig::default());
+        e.perceive([ObjectPercept::new("a", "thing").into()])
+            .unwrap();
+        let c = check(&mut e);
+        let got = e.report(c.action, [read(&c, Observed::bool(positive))]);
+        assert_eq!(got.unwrap(), Some(truth), "positive {positive}");
+        assert!((p_of(&e, "a") - p).abs() < 1e-6, "{}", p_of(&e, "a"));
+    }
+    // With a lower reject threshold the negative leaves P = .045455.
+    let config = EngineConfig {
+        reject: 0.01,
+        ..EngineConfig::default()
+    };
+    let mut e = engine(NOISY, "red", config);
+    e.perceive([ObjectPercept::new("a", "thing").into()])
+        .unwrap();
+    let c = check(&mut e);
+    e.report(c.action, [read(&c, Observed::bool(false))])
+        .unwrap();
+    assert!((p_of(&e, "a") - 0.045455).abs() < 1e-6);
+}
+
+#[test]
+fn thresholds_decide_leaves() {
+    // (readings of `red`, accept, reject) -> the candidate's truth.
+    // Two positives: odds .3/.7 · 81 = 34.7, P = .9720.
+    let cases: [(&[bool], f64, f64, Truth); 6] = [
+        (&[true], 0.95, 0.05, Truth::Undecided),
+        (&[true], 0.75, 0.05, Truth::True),
+        (&[true, true], 0.95, 0.05, Truth::True),
+        (&[true, true], 0.98, 0.05, Truth::Undecided),
+        (&[false], 0.95, 0.01, Truth::Undecided),
+        (&[true, false], 0.95, 0.25, Truth::Undecided),
+    ];
+    for (readings, accept, reject, want) in cases {
+        let config = EngineConfig {
+            accept,
+            reject,
+            // Each reading from its own place: independent evidence.
+            same_place: 0.0,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(NOISY, "red", config);
+        e.perceive([ObjectPercept::new("a", "thing").into()])
+            .unwrap();
+        for (k, &r) in readings.iter().enumerate() {
+            let at = Vec2::new(k as f32 * 10.0, 0.0);
+            let c = check(&mut e);
+            e.report(
+                c.action,
+                [Percept::Robot { at }, read(&c, Observed::bool(r))],
+            )
+            .unwrap();
+        }
+        let truth = e.candidates()[0].truth;
+        assert_eq!(truth, want, "{readings:?} accept {accept} reject {reject}");
+    }
+}
+
+#[test]
+fn thresholds_are_checked_when_the_engine_is_built() {
+    let bad = [
+        EngineConfig {
+            accept: 0.5,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            reject: 0.5,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            max_readings: 0,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            repeat_correlation: 1.5,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            same_place: f32::NAN,
+            ..EngineConfig::default()
+        },
+    ];
+    for config in bad {
+        let d = Domain::parse(NOISY).unwrap();
+        let q = d.query("red").unwrap().clone();
+        let err = Engine::builder(d, q).config(config.clone()).try_build();
+        assert!(err.is_err(), "{config:?} accepted");
+    }
+}
+
+/// The paper's rule drops a candidate whose mark was not seen from any of
+/// its 3 locations; with the mark detector's 15 % misses a single negative
+/// leaves the location at P = .1316 and the candidate in play.
+#[test]
+fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
+    // (checks, candidate's truth after 3 negatives, one per location).
+    let cases = [
+        (Checks::Perfect, Truth::False),
+        (Checks::Bayes, Truth::Undecided),
+    ];
+    for (checks, want) in cases {
+        let config = EngineConfig {
+            checks,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(NOISY, "marked", config);
+        e.perceive([ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into()])
+            .unwrap();
+        let mut seen = Vec::new();
+        for _ in 0..3 {
+            let c = check(&mut e);
+            assert!(!seen.contains(&c.args[1]), "{checks:?}: a location twice");
+            seen.push(c.args[1].clone());
+            e.report(c.action, [read(&c, Observed::bool(false))])
+                .unwrap();
+            // A single negative never eliminates under the noisy model.
+            if checks == Checks::Bayes {
+                assert_eq!(e.candidates()[0].truth, Truth::Undecided);
+            }
+        }
+        assert_eq!(e.candidates()[0].truth, want, "{checks:?}");
+        if checks == Checks::Bayes {
+            // 1 - (1 - .1316)^3 = .3452: still the best (only) candidate.
+            let leaf = 0.15 * 0.5 / (0.15 * 0.5 + 0.99 * 0.5);
+            let p = 1.0 - (1.0 - leaf) * (1.0 - leaf) * (1.0 - leaf);
+            assert!((p_of(&e, "gb") - p).abs() < 1e-9, "{}", p_of(&e, "gb"));
+            assert!(matches!(e.next_decision(), Decision::Check(_)));
+        } else {
+            assert_eq!(e.next_decision(), Decision::Failed(Failed::NoCandidate));
+        }
+    }
+}
+
+/// Every declared sensor of the bundled paper domain leaves a candidate in
+/// play after one negative reading at its declared prior.
+#[test]
+fn paper_domain_sensors_never_eliminate_on_one_negative() {
+    let d = Domain::parse(include_str!("../../../domains/paper.fer")).unwrap();
+    let config = EngineConfig::default();
+    for t in &d.templates {
+        let Some(sensor) = &t.sensor else { continue };
+        let rates = sensor.at(None);
+        // The least favourable prior the paper domain declares is .2 (smell
+        // = ethanol of a garbage can); a negative must stay above reject.
+        let p = rates.posterior_negative(0.2);
+        assert!(p > config.reject, "{}: P(f | -) = {p}", t.name);
+    }
+}
+
+#[test]
+fn an_undecided_check_is_retried_from_another_location() {
+    let mut e = engine(NOISY, "marked", EngineConfig::default());
+    e.perceive([ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into()])
+        .unwrap();
+    let mut tried = Vec::new();
+    for _ in 0..3 {
+        let c = check(&mut e);
+        tried.push(c.args[1].clone());
+        e.report(c.action, [read(&c, Observed::Undecided)]).unwrap();
+    }
+    tried.sort();
+    assert_eq!(
+        tried,
+        ["gb/l1", "gb/l2", "gb/l3"],
+        "every location before any twice"
+    );
+}
+
+/// Two negatives of the mark detector: from two places they are
+/// independent; from the same place the second repeats the first with
+/// probability ρ = .5 and tells less.
+#[test]
+fn repeated_looks_from_the_same_place_are_not_independent() {
+    let leaf_after = |second: Vec2| {
+        let config = EngineConfig {
+            reject: 0.001,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(NOISY, "red", config);
+        e.perceive([ObjectPercept::new("a", "thing").at(Vec2::ZERO).into()])
+            .unwrap();
+        for at in [Vec2::new(1.0, 0.0), second] {
+            let c = check(&mut e);
+            e.report(
+                c.action,
+                [Percept::Robot { at }, read(&c, Observed::bool(false))],
+            )
+            .unwrap();
+        }
+        p_of(&e, "a")
+    };
+    let odds = |p: f64| p / (1.0 - p);
+    let prior = odds(0.3);
+    let lr = 0.1 / 0.9;
+    let apart = leaf_after(Vec2::new(-1.0, 0.0));
+    assert!((odds(apart) - prior * lr * lr).abs() < 1e-9);
+    let same = leaf_after(Vec2::new(1.1, 0.0));
+    let repeat = (0.5 + 0.5 * 0.1) / (0.5 + 0.5 * 0.9);
+    assert!((odds(same) - prior * lr * repeat).abs() < 1e-9);
+    assert!(same > apart);
+}
+
+/// Without declared sensors, Bayes' rule is the paper's rule: the same
+/// decisions, step by step, as the paper-faithful engine.
+#[test]
+fn without_sensor_models_bayes_is_the_paper() {
+    for seed in 0..40u64 {
+        let run = |checks: Checks| {
+            let config = EngineConfig {
+                checks,
+                ..EngineConfig::default()
+            };
+            let mut e = common::engine_with("marked-gas-bottle", seed, config);
+            let objects = ["a", "b", "c"].map(|id| ObjectPercept::new(id, "x").into());
+            e.perceive(objects).unwrap();
+            // The world: `b` is the marked gas bottle, seen from l2 only.
+            let (end, checks) = common::drive(
+                &mut e,
+                |c| {
+                    let holds = match c.simple_feature.as_str() {
+                        "shape" => Observed::Value(
+                            if c.candidate == "c" {
+                                "box"
+                            } else {
+                                "gas-bottle"
+                            }
+                            .into(),
+                        ),
+                        _ => Observed::bool(c.candidate == "b" && c.args[1] == "b/l2"),
+                    };
+                    vec![read(c, holds)]
+                },
+                |_| Vec::new(),
+                100,
+            );
+            let labels: Vec<String> = checks.iter().map(|c| c.leaf.clone()).collect();
+            (end, labels, e.candidates())
+        };
+        assert_eq!(run(Checks::Perfect), run(Checks::Bayes), "seed {seed}");
+    }
+}
+
+/// Blackwell's search: the target is in one of three boxes with
+/// probabilities (.5, .3, .2); a look in box i finds it with probability
+/// (.6, .9, .8) if it is there and costs (2, 1, 1). The detection-per-cost
+/// rule looks in box 2, then 3, then 1; after the first unsuccessful look
+/// the posterior is (.684932, .041096, .273973).
+#[test]
+fn a_unique_target_renormalises_as_in_blackwell() {
+    // Each box has one viewpoint; the robot stays at the origin. Costs are
+    // the travel to the viewpoint (actions are free), detection the
+    // sensor's band at the viewpoint's distance from the box.
+    let src = r#"
+        target unique;
+        look(?b : object, ?l : location){ robot-actions: (move-to(?l);look-at(?b)) }
+        feature seen(?b : object, ?l : location) by look(?b, ?l);
+        feature here(?b : object) := (or for ?l in locations(?b, 1) : <seen(?b, ?l)>);
+        sensor look { when distance <= 0.5 { tpr: 0.9, fpr: 0 },
+                      when distance <= 1 { tpr: 0.8, fpr: 0 },
+                      otherwise { tpr: 0.6, fpr: 0 } };
+        query box = find(object(?x)):(<here(?x)>).
+    "#;
+    let config = EngineConfig {
+        // Keep every box in play however unlikely.
+        reject: 1e-6,
+        ..EngineConfig::default()
+    };
+    let mut e = engine_by(src, "box", config, "blackwell");
+    // (box, viewpoint, box position): cost 2, 1, 1; distance 2, .5, 1.
+    let boxes = [
+        ("box-1", Vec2::new(2.0, 0.0), Vec2::new(4.0, 0.0)),
+        ("box-2", Vec2::new(0.0, 1.0), Vec2::new(0.0, 1.5)),
+        ("box-3", Vec2::new(0.0, -1.0), Vec2::new(0.0, -2.0)),
+    ];
+    let mut percepts = vec![Percept::Robot { at: Vec2::ZERO }];
+    for (id, view, at) in boxes {
+        percepts.push(
+            ObjectPercept::new(id, "box")
+                .at(at)
+                .viewpoints(vec![view])
+                .into(),
+        );
+    }
+    // Unique-target priors (.5, .3, .2) are odds: P(seen) = π / (1 + π).
+    for ((id, ..), prior) in boxes.iter().zip([0.5, 0.3, 0.2]) {
+        percepts.push(Percept::Belief {
+            feature: "seen".into(),
+            args: vec![(*id).into(), format!("{id}/l1")],
+            value: "true".into(),
+            p: prior / (1.0 + prior),
+        });
+    }
+    e.perceive(percepts).unwrap();
+    let shares = |e: &Engine| e.candidates().iter().map(|c| c.p).collect::<Vec<_>>();
+    let start = shares(&e);
+    for (got, want) in start.iter().zip([0.5, 0.3, 0.2]) {
+        assert!((got - want).abs() < 1e-12, "{start:?}");
+    }
+    let mut order = Vec::new();
+    let posteriors = [
+        [0.684932, 0.041096, 0.273973],
+        [0.877193, 0.052632, 0.070175],
+    ];
+    for k in 0..3 {
+        let c = check(&mut e);
+        order.push(c.candidate.clone());
+        let view = boxes.iter().find(|b| b.0 == c.candidate).unwrap().1;
+        e.report(
+            c.action,
+            [
+                Percept::Robot { at: view },
+                read(&c, Observed::bool(false)),
+                Percept::Robot { at: Vec2::ZERO },
+            ],
+        )
+        .unwrap();
+        if let Some(want) = posteriors.get(k) {
+            let got = shares(&e);
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() < 1e-6, "after look {}: {got:?}", k + 1);
+            }
+            assert!(close(got.iter().sum::<f64>(), 1.0));
+        }
+    }
+    assert_eq!(order, ["box-2", "box-3", "box-1"]);
+}
+
+#[test]
+fn the_target_model_comes_from_the_domain_or_the_settings() {
+    let src = "target unique;\n".to_owned() + NOISY;
+    let cases = [
+        (NOISY, None, 0.3, 0.3),
+        (src.as_str(), None, 0.5, 0.5),
+        (NOISY, Some(TargetModel::Unique), 0.5, 0.5),
+        (src.as_str(), Some(TargetModel::Independent), 0.3, 0.3),
+    ];
+    for (domain, target, want_a, want_b) in cases {
+        let config = EngineConfig {
+            target,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(domain, "red", config);
+        e.perceive([
+            ObjectPercept::new("a", "thing").into(),
+            ObjectPercept::new("b", "thing").into(),
+        ])
+        .unwrap();
+        assert!(
+            close(p_of(&e, "a"), want_a),
+            "{target:?}: {}",
+            p_of(&e, "a")
+        );
+        assert!(close(p_of(&e, "b"), want_b));
+        assert!(e.candidates().iter().all(|c| close(c.p_match, 0.3)));
+    }
+}
