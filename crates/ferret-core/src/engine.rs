@@ -68,6 +68,10 @@ pub struct EngineConfig {
     /// Independent candidates or a unique target; `None` takes the domain's
     /// (`target unique;`), whose default is the paper's independent candidates.
     pub target: Option<TargetModel>,
+    /// Soft elimination under [`Checks::Bayes`]: while an unvisited sector
+    /// remains, a candidate whose readings left P(c) below this waits, and
+    /// the robot explores first.
+    pub explore_below: f64,
 }
 
 /// How the engine weighs a reading of a simple feature.
@@ -104,12 +108,13 @@ impl Default for EngineConfig {
             tie_break: TieBreak::Random,
             record_trace: true,
             checks: Checks::Bayes,
-            accept: 0.95,
-            reject: 0.05,
-            max_readings: 4,
-            repeat_correlation: 0.5,
+            accept: 0.99,
+            reject: 0.03,
+            max_readings: 6,
+            repeat_correlation: 0.2,
             same_place: 0.5,
             target: None,
+            explore_below: 0.1,
         }
     }
 }
@@ -230,6 +235,8 @@ struct Candidate {
     evaluations: u64,
     /// Its match odds P/(1-P), as last added into [`Engine::odds_sum`].
     odds: f64,
+    /// P(c) when it became a candidate.
+    p_initial: f64,
 }
 
 /// The match odds P/(1-P) of a candidate's root: 0 eliminated, very large
@@ -484,6 +491,8 @@ impl Engine {
         match pending.target {
             Target::Sector(s) => {
                 self.world.sectors[s as usize].visited = true;
+                // Candidates set aside may come back (soft elimination).
+                self.index.rebuild = true;
                 if self.config.record_trace {
                     self.trace.push(TraceEvent::Explored {
                         step: self.decisions,
@@ -662,6 +671,22 @@ impl Engine {
         let odds = match_odds(root.p, root.truth);
         self.odds_sum += odds - cand.odds;
         cand.odds = odds;
+    }
+
+    /// Soft elimination (under [`Checks::Bayes`]; the paper explores only
+    /// when no candidate is left): while an unvisited sector remains, a
+    /// candidate waits when its readings made it unlikely (P(c) below
+    /// [`EngineConfig::explore_below`]), or when every open check has been
+    /// read at least once and it became less likely than when it was
+    /// perceived, so that the robot explores before looking again at what
+    /// it has already seen.
+    fn set_aside(world: &World, config: &EngineConfig, c: &Candidate) -> bool {
+        if config.checks == Checks::Perfect || !world.sectors.iter().any(|s| !s.visited) {
+            return false;
+        }
+        let root = c.tree.root();
+        let unlikely = root.p < config.explore_below && c.tree.has_reading(world);
+        unlikely || (root.p < c.p_initial && c.tree.all_open_leaves_read(world))
     }
 
     /// The unique-target sum, or `None` for independent candidates.

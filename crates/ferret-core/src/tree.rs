@@ -185,6 +185,37 @@ impl Tree {
         node.open = open;
     }
 
+    /// Whether the candidate has an open leaf and every open leaf has at
+    /// least one decided reading.
+    pub fn all_open_leaves_read(&self, world: &World) -> bool {
+        let mut stack = vec![0u32];
+        let mut any = false;
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n as usize];
+            if node.open == 0 {
+                continue;
+            }
+            match &node.kind {
+                NodeKind::Leaf { fact, .. } => {
+                    if world.readings(*fact) == 0 {
+                        return false;
+                    }
+                    any = true;
+                }
+                NodeKind::Junction(_, children) => stack.extend(children),
+            }
+        }
+        any
+    }
+
+    /// Whether any leaf's fact has a decided reading.
+    pub fn has_reading(&self, world: &World) -> bool {
+        self.nodes.iter().any(|n| match &n.kind {
+            NodeKind::Leaf { fact, .. } => world.readings(*fact) > 0,
+            NodeKind::Junction(..) => false,
+        })
+    }
+
     /// The root: the candidate as a whole.
     pub fn root(&self) -> &Node {
         &self.nodes[0]

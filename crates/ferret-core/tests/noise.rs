@@ -63,14 +63,20 @@ fn read(c: &ferret_core::Check, value: Observed) -> Percept {
 
 #[test]
 fn a_leaf_takes_the_bayes_posterior_of_its_reading() {
-    // p = .3, TPR = .9, FPR = .1: P(f | +) = .794118 stays undecided at the
-    // default thresholds; P(f | -) = .045455 falls below .05: rejected.
+    // p = .3, TPR = .9, FPR = .1: P(f | +) = .794118 and P(f | -) = .045455
+    // stay undecided at the default thresholds (.99, .03); at reject .05 the
+    // negative eliminates.
     let cases = [
-        (true, 0.794118, Truth::Undecided),
-        (false, 0.0, Truth::False),
+        (true, 0.03, 0.794118, Truth::Undecided),
+        (false, 0.03, 0.045455, Truth::Undecided),
+        (false, 0.05, 0.0, Truth::False),
     ];
-    for (positive, p, truth) in cases {
-        let mut e = engine(NOISY, "red", EngineConfig::default());
+    for (positive, reject, p, truth) in cases {
+        let config = EngineConfig {
+            reject,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(NOISY, "red", config);
         e.perceive([ObjectPercept::new("a", "thing").into()])
             .unwrap();
         let c = check(&mut e);
@@ -78,18 +84,6 @@ fn a_leaf_takes_the_bayes_posterior_of_its_reading() {
         assert_eq!(got.unwrap(), Some(truth), "positive {positive}");
         assert!((p_of(&e, "a") - p).abs() < 1e-6, "{}", p_of(&e, "a"));
     }
-    // With a lower reject threshold the negative leaves P = .045455.
-    let config = EngineConfig {
-        reject: 0.01,
-        ..EngineConfig::default()
-    };
-    let mut e = engine(NOISY, "red", config);
-    e.perceive([ObjectPercept::new("a", "thing").into()])
-        .unwrap();
-    let c = check(&mut e);
-    e.report(c.action, [read(&c, Observed::bool(false))])
-        .unwrap();
-    assert!((p_of(&e, "a") - 0.045455).abs() < 1e-6);
 }
 
 #[test]
@@ -206,19 +200,20 @@ fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
 
 /// What one negative reading does under the bundled paper domain's
 /// declared sensors at the default thresholds: the unreliable mark detector
-/// and nose keep a likely candidate in play; a reliable shape reading, or a
-/// nose reading of an unlikely smell, decides.
+/// and nose keep a likely candidate in play, and so does a misread shape of
+/// the likely gas bottle; a reliable reading of an unlikely value decides.
 #[test]
 fn paper_domain_sensors_on_one_negative() {
     let d = Domain::parse(include_str!("../../../domains/paper.fer")).unwrap();
     let reject = EngineConfig::default().reject;
     // (template, prior of the wanted value, P(f | -), eliminated?)
     let cases = [
-        ("look-for-mark", 0.5, 0.131579, false),
+        ("look-for-mark", 0.5, 0.130662, false),
         ("smell-of", 0.6, 0.136364, false), // a cup smelling of ethanol
         ("smell-of", 0.2, 0.025641, true),  // a garbage can smelling of ethanol
         ("content-of", 0.4, 0.064516, false),
-        ("shape-of", 0.2, 0.005000, true),
+        ("shape-of", 0.7, 0.044800, false), // a gas bottle misread
+        ("shape-of", 0.075, 0.001627, true), // a cup read as something else
     ];
     for (template, prior, want, eliminated) in cases {
         let id = d.template_id(template).unwrap();
@@ -249,7 +244,7 @@ fn an_undecided_check_is_retried_from_another_location() {
 
 /// Two negatives of the mark detector: from two places they are
 /// independent; from the same place the second repeats the first with
-/// probability ρ = .5 and tells less.
+/// probability ρ and tells less.
 #[test]
 fn repeated_looks_from_the_same_place_are_not_independent() {
     let leaf_after = |second: Vec2| {
@@ -276,7 +271,8 @@ fn repeated_looks_from_the_same_place_are_not_independent() {
     let apart = leaf_after(Vec2::new(-1.0, 0.0));
     assert!((odds(apart) - prior * lr * lr).abs() < 1e-9);
     let same = leaf_after(Vec2::new(1.1, 0.0));
-    let repeat = (0.5 + 0.5 * 0.1) / (0.5 + 0.5 * 0.9);
+    let rho = EngineConfig::default().repeat_correlation;
+    let repeat = (rho + (1.0 - rho) * 0.1) / (rho + (1.0 - rho) * 0.9);
     assert!((odds(same) - prior * lr * repeat).abs() < 1e-9);
     assert!(same > apart);
 }

@@ -35,12 +35,13 @@ pub const STRATEGIES: [&str; 8] = [
 /// The engine strategies of [`STRATEGIES`]. (`utility` is reported apart,
 /// in [`SolveReport::stopping`]: it may accept or give up before the search
 /// is over, so its cost is not comparable with the optimum's.)
-pub const ENGINE_STRATEGIES: [&str; 7] = [
+pub const ENGINE_STRATEGIES: [&str; 8] = [
     "paper",
     "paper-ordered",
     "nearest",
     "ratio",
     "infogain",
+    "blackwell",
     "rollout",
     "planner",
 ];

@@ -133,13 +133,15 @@ fn smell_of_ethanol_is_conditioned_on_shape_cups_first() {
     assert!(cup > can, "cup {cup} should exceed garbage-can {can}");
     // `otherwise` filled in for the other shapes.
     assert_eq!(g.cases[shape.value_index("box").unwrap()], 0.05);
-    // The conditioning feature's priors are unconditional: 1/5 each.
-    assert!(
-        shape
-            .priors
-            .iter()
-            .all(|p| *p == ValuePrior::Fixed(1.0 / 5.0))
-    );
+    // The conditioning feature's priors are unconditional: gas-bottle 0.7,
+    // the other four shapes sharing the remaining 0.3.
+    for (v, p) in shape.values.iter().zip(&shape.priors) {
+        let want = if v == "gas-bottle" { 0.7 } else { 0.3 / 4.0 };
+        let ValuePrior::Fixed(p) = p else {
+            panic!("{v}: {p:?}")
+        };
+        assert!((p - want).abs() < 1e-12, "{v}: {p}");
+    }
     let t = d.template(smell.template);
     assert_eq!(t.name, "smell-of");
     let actions: Vec<&str> = t.actions.iter().map(|a| a.name.as_str()).collect();
@@ -226,7 +228,7 @@ fn the_sensors_are_the_believed_paper_noise_model() {
         (r.tpr, r.fpr, r.undecided)
     };
     assert_eq!(rates("shape-of"), (0.98, 0.005, 0.0));
-    assert_eq!(rates("look-for-mark"), (0.85, 0.01, 0.0));
+    assert_eq!(rates("look-for-mark"), (0.85, 0.002, 0.0));
     assert_eq!(rates("look-into"), (0.98, 0.02, 0.0));
     assert_eq!(rates("smell-of"), (0.9, 0.05, 0.1));
     assert_eq!(rates("content-of"), (0.9, 0.033333, 0.1));

@@ -1,6 +1,6 @@
 //! One search from start to end: the engine and the world, stepped together.
 
-use ferret_core::{Decision, Engine, EngineBuilder, EngineConfig, Failed, Percept, TraceEvent};
+use ferret_core::{Decision, Engine, EngineBuilder, Failed, Percept, TraceEvent};
 use glam::Vec2;
 
 use crate::event::{LogEvent, SimEvent};
@@ -149,12 +149,7 @@ impl Scenario {
     /// An engine builder for this scenario: its domain, query and engine
     /// settings, seeded with `seed`; set a strategy on it, then build.
     pub fn engine_builder(&self, seed: u64, record: bool) -> EngineBuilder {
-        let config = EngineConfig {
-            max_undecided: self.engine.max_undecided,
-            viewpoint_radius: self.engine.viewpoint_radius,
-            record_trace: record,
-            ..EngineConfig::default()
-        };
+        let config = self.engine.engine_config(record);
         Engine::builder(self.domain.clone(), self.query.clone())
             .seed(seed)
             .config(config)

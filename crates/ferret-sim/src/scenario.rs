@@ -9,8 +9,9 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+use ferret_core::{Checks, EngineConfig};
 use ferret_lang::Domain;
-use ferret_lang::model::Query;
+use ferret_lang::model::{Query, TargetModel};
 use glam::Vec2;
 
 use crate::map::{Grid, Nav};
@@ -315,14 +316,60 @@ pub struct EngineSettings {
     pub max_undecided: u32,
     /// A bound on decisions per episode (a safety net, never reached normally).
     pub max_decisions: u32,
+    /// How the engine weighs readings ([`ferret_core::Checks`]): the paper's
+    /// perfect checks or Bayes' rule with the domain's sensor models.
+    pub checks: Checks,
+    /// [`ferret_core::EngineConfig::accept`].
+    pub accept: f64,
+    /// [`ferret_core::EngineConfig::reject`].
+    pub reject: f64,
+    /// [`ferret_core::EngineConfig::max_readings`].
+    pub max_readings: u32,
+    /// [`ferret_core::EngineConfig::repeat_correlation`].
+    pub repeat_correlation: f64,
+    /// [`ferret_core::EngineConfig::same_place`].
+    pub same_place: f32,
+    /// [`ferret_core::EngineConfig::target`]: `None` takes the domain's.
+    pub target: Option<TargetModel>,
+    /// [`ferret_core::EngineConfig::explore_below`].
+    pub explore_below: f64,
 }
 
 impl Default for EngineSettings {
     fn default() -> EngineSettings {
+        let core = EngineConfig::default();
         EngineSettings {
             viewpoint_radius: 1.0,
             max_undecided: 3,
             max_decisions: 500,
+            checks: core.checks,
+            accept: core.accept,
+            reject: core.reject,
+            max_readings: core.max_readings,
+            repeat_correlation: core.repeat_correlation,
+            same_place: core.same_place,
+            target: core.target,
+            explore_below: core.explore_below,
+        }
+    }
+}
+
+impl EngineSettings {
+    /// The engine's settings for an episode (tracing as `record` says).
+    pub fn engine_config(&self, record: bool) -> EngineConfig {
+        EngineConfig {
+            max_undecided: self.max_undecided,
+            viewpoint_radius: self.viewpoint_radius,
+            record_trace: record,
+            checks: self.checks,
+            accept: self.accept,
+            reject: self.reject,
+            max_readings: self.max_readings,
+            repeat_correlation: self.repeat_correlation,
+            same_place: self.same_place,
+            target: self.target,
+            explore_below: self.explore_below,
+            ..EngineConfig::default()
         }
     }
 }
@@ -437,31 +484,50 @@ impl SensorModel {
     /// that is sometimes wrong or undetermined. Calibrated so that the
     /// paper-faithful engine succeeds on 60%–90% of generated gas-bottle
     /// scenarios (docs/scenarios.md tells how).
+    ///
+    /// As the paper reports, its failures come from marks the vision system
+    /// does not see (15 % of looks at a mark in view), objects it does not
+    /// detect (detection falls from 90 % near to 30 % at range, on each
+    /// look) and misread shapes (2 %); a mark is imagined on 0.2 % of looks.
     pub fn paper_noise() -> SensorModel {
+        SensorModel::from_figures(&PAPER_NOISE)
+    }
+
+    /// `paper-noise-harsh`, the first calibration of `paper-noise`: as
+    /// [`SensorModel::paper_noise`], but 5 % of objects are never detected
+    /// in an episode, wherever they are seen from (so no engine can find
+    /// more than about 95 % of the targets), and 1 % of looks see a mark
+    /// that is not there.
+    pub fn paper_noise_harsh() -> SensorModel {
+        SensorModel::from_figures(&PAPER_NOISE_HARSH)
+    }
+
+    fn from_figures(f: &NoiseFigures) -> SensorModel {
         let mut m = SensorModel::perfect();
-        m.camera.detect_near = PAPER_NOISE.detect_near;
-        m.camera.detect_far = PAPER_NOISE.detect_far;
-        m.camera.misclassify = PAPER_NOISE.misclassify;
-        m.camera.miss_object = PAPER_NOISE.miss_object;
-        m.camera.mark_miss = PAPER_NOISE.mark_miss;
-        m.camera.mark_false_positive = PAPER_NOISE.mark_false_positive;
-        m.nose.accuracy = PAPER_NOISE.nose_accuracy;
-        m.nose.undecided = PAPER_NOISE.nose_undecided;
+        m.camera.detect_near = f.detect_near;
+        m.camera.detect_far = f.detect_far;
+        m.camera.misclassify = f.misclassify;
+        m.camera.miss_object = f.miss_object;
+        m.camera.mark_miss = f.mark_miss;
+        m.camera.mark_false_positive = f.mark_false_positive;
+        m.nose.accuracy = f.nose_accuracy;
+        m.nose.undecided = f.nose_undecided;
         m
     }
 
-    /// The profile called `name` (`perfect` or `paper-noise`).
+    /// The profile called `name` (one of [`PROFILES`]).
     pub fn profile(name: &str) -> Option<SensorModel> {
         match name {
             "perfect" => Some(SensorModel::perfect()),
             "paper-noise" => Some(SensorModel::paper_noise()),
+            "paper-noise-harsh" => Some(SensorModel::paper_noise_harsh()),
             _ => None,
         }
     }
 }
 
 /// The names of the sensor profiles.
-pub const PROFILES: &[&str] = &["perfect", "paper-noise"];
+pub const PROFILES: &[&str] = &["perfect", "paper-noise", "paper-noise-harsh"];
 
 struct NoiseFigures {
     detect_near: f64,
@@ -478,11 +544,20 @@ const PAPER_NOISE: NoiseFigures = NoiseFigures {
     detect_near: 0.9,
     detect_far: 0.3,
     misclassify: 0.02,
-    miss_object: 0.05,
+    miss_object: 0.0,
     mark_miss: 0.15,
-    mark_false_positive: 0.01,
+    mark_false_positive: 0.002,
     nose_accuracy: 0.9,
     nose_undecided: 0.1,
+};
+
+/// The first calibration of `paper-noise`, kept as `paper-noise-harsh`:
+/// 5 % of objects are never detected in an episode and 1 % of looks see a
+/// mark that is not there.
+const PAPER_NOISE_HARSH: NoiseFigures = NoiseFigures {
+    miss_object: 0.05,
+    mark_false_positive: 0.01,
+    ..PAPER_NOISE
 };
 
 impl Sensing {

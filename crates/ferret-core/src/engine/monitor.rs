@@ -256,11 +256,15 @@ impl Engine {
     fn perceive_sector(&mut self, name: &str, at: Vec2) {
         match self.world.sectors.iter_mut().find(|s| s.name == name) {
             Some(s) => s.at = at,
-            None => self.world.sectors.push(Sector {
-                name: name.to_owned(),
-                at,
-                visited: false,
-            }),
+            None => {
+                self.world.sectors.push(Sector {
+                    name: name.to_owned(),
+                    at,
+                    visited: false,
+                });
+                // Candidates may now be set aside (soft elimination).
+                self.index.rebuild = true;
+            }
         }
     }
 
@@ -306,7 +310,10 @@ impl Engine {
                 tree,
                 evaluations,
                 odds: 0.0,
+                p_initial: 0.0,
             });
+            let cand = &mut self.candidates[c as usize];
+            cand.p_initial = cand.tree.root().p;
             self.retally(c);
             touched.insert(c, Truth::Undecided);
             self.index.touch(c);

@@ -36,7 +36,10 @@ impl Engine {
         for c in self.index.take_stale(self.candidates.len()) {
             let cand = &self.candidates[c as usize];
             let root = cand.tree.root();
-            let slot = if root.truth == Truth::Undecided && root.open > 0 {
+            let slot = if root.truth == Truth::Undecided
+                && root.open > 0
+                && !Engine::set_aside(&self.world, &self.config, cand)
+            {
                 let view = CandidateView {
                     ctx,
                     tree: &cand.tree,
@@ -109,6 +112,13 @@ impl Engine {
             let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)
                 .map(view_of)
                 .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
+                .filter(|v| {
+                    !Engine::set_aside(
+                        &self.world,
+                        &self.config,
+                        &self.candidates[v.index as usize],
+                    )
+                })
                 .collect();
             if views.is_empty() {
                 return None;
@@ -271,15 +281,21 @@ impl Engine {
         if let Some((i, sector)) = best {
             let action = ActionId(self.next_action);
             self.next_action += 1;
+            let aside = self
+                .candidates
+                .iter()
+                .any(|c| c.tree.root().truth == Truth::Undecided && c.tree.root().open > 0);
+            let why = if aside {
+                "every candidate left was read at every open check and became less likely (set aside until the sectors are explored)"
+            } else {
+                "no checkable candidate"
+            };
             let reason = match robot {
                 Some(_) => format!(
-                    "no checkable candidate: explore the nearest unvisited sector {}",
+                    "{why}: explore the nearest unvisited sector {}",
                     sector.name
                 ),
-                None => format!(
-                    "no checkable candidate: explore unvisited sector {}",
-                    sector.name
-                ),
+                None => format!("{why}: explore unvisited sector {}", sector.name),
             };
             let decision = Decision::Explore(Explore {
                 action,

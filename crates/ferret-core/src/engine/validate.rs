@@ -150,6 +150,12 @@ pub(super) fn config(config: &EngineConfig) -> Result<(), EngineError> {
             config.repeat_correlation
         ));
     }
+    if !(0.0..=1.0).contains(&config.explore_below) {
+        return invalid(format!(
+            "explore_below {} is not a probability in [0, 1]",
+            config.explore_below
+        ));
+    }
     if !(config.same_place.is_finite() && config.same_place >= 0.0) {
         return invalid(format!(
             "same_place {} is not a non-negative number of metres",
