@@ -431,3 +431,80 @@ fn the_target_model_comes_from_the_domain_or_the_settings() {
         assert!(e.candidates().iter().all(|c| close(c.p_match, 0.3)));
     }
 }
+
+/// Soft elimination: a candidate read negative from every location waits
+/// while a sector is unvisited (the robot explores), and comes back once
+/// every sector is visited.
+#[test]
+fn a_candidate_read_everywhere_waits_for_the_unvisited_sectors() {
+    let mut e = engine(NOISY, "marked", EngineConfig::default());
+    e.perceive([
+        Percept::Sector {
+            name: "hall".into(),
+            at: Vec2::new(5.0, 0.0),
+        },
+        ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into(),
+    ])
+    .unwrap();
+    for _ in 0..3 {
+        let c = check(&mut e);
+        e.report(c.action, [read(&c, Observed::bool(false))])
+            .unwrap();
+    }
+    assert_eq!(e.candidates()[0].truth, Truth::Undecided);
+    let Decision::Explore(x) = e.next_decision() else {
+        panic!("expected exploration, got {:?}", e.next_decision())
+    };
+    assert_eq!(x.sector, "hall");
+    e.report(x.action, []).unwrap();
+    // Nothing new in the hall: back to the candidate, a second look.
+    let c = check(&mut e);
+    assert_eq!(c.candidate, "gb");
+}
+
+/// A candidate whose readings made it unlikely (P(c) < explore_below)
+/// waits too; one never read does not, whatever its prior.
+#[test]
+fn an_unlikely_candidate_waits_but_an_unread_one_does_not() {
+    // A low reject threshold keeps the box in play: P(c) = .005 · .875.
+    let config = EngineConfig {
+        reject: 0.001,
+        ..EngineConfig::default()
+    };
+    // (shape read, explore first?)
+    let cases = [("box", true), ("gas-bottle", false)];
+    for (shape, explores) in cases {
+        let mut e = engine(NOISY, "marked-gas-bottle", config.clone());
+        e.perceive([
+            Percept::Sector {
+                name: "hall".into(),
+                at: Vec2::new(5.0, 0.0),
+            },
+            ObjectPercept::new("o", "thing").with("shape", shape).into(),
+        ])
+        .unwrap();
+        assert_eq!(e.candidates()[0].truth, Truth::Undecided, "{shape}");
+        let d = e.next_decision();
+        assert_eq!(
+            matches!(d, Decision::Explore(_)),
+            explores,
+            "{shape}: {d:?}"
+        );
+    }
+    // Never read: P(c) = .2 · .875 is below explore_below = .5, but only
+    // readings set a candidate aside.
+    let config = EngineConfig {
+        explore_below: 0.5,
+        ..EngineConfig::default()
+    };
+    let mut e = engine(NOISY, "marked-gas-bottle", config);
+    e.perceive([
+        Percept::Sector {
+            name: "hall".into(),
+            at: Vec2::new(5.0, 0.0),
+        },
+        ObjectPercept::new("o", "thing").into(),
+    ])
+    .unwrap();
+    assert!(matches!(e.next_decision(), Decision::Check(_)));
+}
