@@ -26,7 +26,7 @@ prior observed-mark(?x, ?l) : 0.5;
 feature marked(?x : object) := (or for ?l in locations(?x) : <observed-mark(?x, ?l)>);
 sensor look { tpr: 0.9, fpr: 0.1 };
 sensor shape-of { tpr: 0.98, fpr: 0.005 };
-sensor look-for-mark { tpr: 0.85, fpr: 0.01 };
+sensor look-for-mark { tpr: 0.85, fpr: 0.002 };
 cost move-to = 2;
 cost look-at = 1;
 query red = find(object(?x)):(<red(?x)>).
@@ -157,7 +157,7 @@ fn thresholds_are_checked_when_the_engine_is_built() {
 
 /// The paper's rule drops a candidate whose mark was not seen from any of
 /// its 3 locations; with the mark detector's 15 % misses a single negative
-/// leaves the location at P = .1316 and the candidate in play.
+/// leaves the location at P = .1307 and the candidate in play.
 #[test]
 fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
     // (checks, candidate's truth after 3 negatives, one per location).
@@ -187,8 +187,8 @@ fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
         }
         assert_eq!(e.candidates()[0].truth, want, "{checks:?}");
         if checks == Checks::Bayes {
-            // 1 - (1 - .1316)^3 = .3452: still the best (only) candidate.
-            let leaf = 0.15 * 0.5 / (0.15 * 0.5 + 0.99 * 0.5);
+            // 1 - (1 - .1307)^3 = .3430: still the best (only) candidate.
+            let leaf = 0.15 * 0.5 / (0.15 * 0.5 + 0.998 * 0.5);
             let p = 1.0 - (1.0 - leaf) * (1.0 - leaf) * (1.0 - leaf);
             assert!((p_of(&e, "gb") - p).abs() < 1e-9, "{}", p_of(&e, "gb"));
             assert!(matches!(e.next_decision(), Decision::Check(_)));
@@ -507,4 +507,28 @@ fn an_unlikely_candidate_waits_but_an_unread_one_does_not() {
     ])
     .unwrap();
     assert!(matches!(e.next_decision(), Decision::Check(_)));
+}
+
+/// Every strategy reads the posteriors: after a negative from one location
+/// of the unreliable mark detector, each looks from another location next,
+/// and sees the location's probability drop to P(f | -).
+#[test]
+fn every_strategy_uses_the_posteriors() {
+    for &name in ferret_core::strategy::NAMES {
+        let mut e = engine_by(NOISY, "marked", EngineConfig::default(), name);
+        e.perceive([ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into()])
+            .unwrap();
+        let first = check(&mut e);
+        e.report(first.action, [read(&first, Observed::bool(false))])
+            .unwrap();
+        let leaf = 0.15 * 0.5 / (0.15 * 0.5 + 0.998 * 0.5);
+        let p = 1.0 - (1.0 - leaf) * 0.25;
+        assert!(
+            (p_of(&e, "gb") - p).abs() < 1e-9,
+            "{name}: {}",
+            p_of(&e, "gb")
+        );
+        let next = check(&mut e);
+        assert_ne!(next.args[1], first.args[1], "{name}");
+    }
 }
