@@ -14,7 +14,7 @@ use crate::error::EngineError;
 use crate::percept::Percept;
 use crate::strategy::{Probability, Strategy, TieBreak};
 use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
-use crate::tree::{NO_PARENT, Tree};
+use crate::tree::{NO_PARENT, NodeKind, Tree};
 use crate::truth::Truth;
 use crate::world::{World, location_name};
 
@@ -527,6 +527,12 @@ impl Engine {
                         });
                         n = nd.parent;
                     }
+                    let posterior = match c.tree.nodes[node as usize].kind {
+                        NodeKind::Leaf { wanted, given, .. } => {
+                            self.world.posterior(&self.domain, fact, wanted, given)
+                        }
+                        NodeKind::Junction(..) => c.tree.nodes[node as usize].p,
+                    };
                     let event = TraceEvent::Checked {
                         step: self.decisions,
                         action: action.0,
@@ -534,8 +540,10 @@ impl Engine {
                         candidate: self.world.objects[c.object as usize].id.clone(),
                         leaf: c.tree.nodes[node as usize].label.clone(),
                         result,
+                        posterior,
+                        readings: self.world.readings(fact) as u32,
                         folded,
-                        p: c.tree.root().p,
+                        p: self.target_probability(c),
                         truth: c.tree.root().truth,
                     };
                     self.trace.push(event);

@@ -52,9 +52,15 @@ pub enum TraceEvent {
         leaf: String,
         /// Its result.
         result: Truth,
+        /// P(the simple feature holds | its readings) afterwards: with
+        /// perfect checks 1 or 0 once read; under noisy checks the
+        /// posterior that the thresholds decide on.
+        posterior: f64,
+        /// Decided readings of it so far.
+        readings: u32,
         /// Table 1 upwards: each enclosing feature and its truth after folding.
         folded: Vec<FeatureRecord>,
-        /// The candidate's P(c) afterwards.
+        /// The candidate's P(c) afterwards (for a unique target, its share).
         p: f64,
         /// The candidate's truth afterwards.
         truth: Truth,
