@@ -1,7 +1,8 @@
-//! `ferret eval`: the evaluation harness. Every strategy on the same
-//! seeds, over simulator scenarios and abstract instance families; a
-//! summary table on stdout, CSV, JSON, per-episode JSON lines and
-//! comparison plots in `--out`. `ferret eval merge` merges shard files.
+//! `ferret eval`: the evaluation harness. Every strategy, with each kind of
+//! checks, on the same seeds, over simulator scenarios and abstract
+//! instance families; a summary table on stdout, CSV, JSON, per-episode
+//! JSON lines and comparison plots in `--out`. `ferret eval merge` merges
+//! shard files.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -19,7 +20,7 @@ pub struct Args {
     #[command(subcommand)]
     command: Option<Sub>,
     /// Workloads, comma-separated [default: all: gas-bottles, ethanol, gen,
-    /// gen-noise, depth2, depth3, travel].
+    /// gen-noise, gen-noise-harsh, depth2, depth3, travel].
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
     /// Episodes (seeds) per workload.
@@ -31,6 +32,18 @@ pub struct Args {
     /// Strategies, comma-separated [default: all known].
     #[arg(long, value_delimiter = ',')]
     strategies: Vec<String>,
+    /// How the engine weighs a reading on simulator workloads,
+    /// comma-separated: `perfect` (the paper-faithful engine) and/or
+    /// `bayes` (the noise-aware engine); each runs every strategy on the
+    /// same seeds. Instance workloads are exact and run once, as `perfect`
+    /// [default: perfect,bayes].
+    #[arg(long, value_delimiter = ',', value_parser = ["perfect", "bayes"])]
+    checks: Vec<String>,
+    /// The target model on simulator workloads: `independent`, `unique`
+    /// (exactly one object matches), or `domain` (each scenario's, by
+    /// default its domain's).
+    #[arg(long, default_value = "domain", value_parser = ["independent", "unique", "domain"])]
+    target: String,
     /// Run only episodes whose index % n == i, and write them to
     /// OUT/shard-i-of-n.jsonl (merge with `ferret eval merge`).
     #[arg(long, value_name = "i/n")]
@@ -85,6 +98,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     if !args.strategies.is_empty() {
         config.strategies = args.strategies.clone();
     }
+    if !args.checks.is_empty() {
+        config.checks = args
+            .checks
+            .iter()
+            .map(|c| harness::parse_checks(c))
+            .collect::<Result<_, _>>()?;
+    }
+    config.target = harness::parse_target(&args.target)?;
     config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     // Names first, so that a typo fails before any work.
     harness::resolve_workloads(&config.workloads, config.family_tests)?;

@@ -43,8 +43,9 @@ enum Command {
     /// Solve an abstract instance exactly: the optimal expected cost, the
     /// clairvoyant lower bound, and every strategy's exact expected cost.
     Solve(solve::Args),
-    /// Evaluate strategies: every strategy on the same seeds over simulator
-    /// scenarios and abstract instance families; summary, CSV, JSON, plots.
+    /// Evaluate strategies: every strategy, with perfect and Bayes checks,
+    /// on the same seeds over simulator scenarios and abstract instance
+    /// families; summary, CSV, JSON, plots.
     Eval(eval::Args),
 }
 

@@ -1,5 +1,6 @@
-//! `ferret run [SCENARIO] [--seed N] [--out DIR]`: one simulated search,
-//! narrated, with its trace, chart and map written to a directory.
+//! `ferret run [SCENARIO] [--seed N] [--out DIR] [--strategy NAME]
+//! [--checks perfect|bayes] [--target independent|unique]`: one simulated
+//! search, narrated, with its trace, chart and map written to a directory.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -31,10 +32,22 @@ pub struct Args {
     #[arg(long, default_value = "ferret-out")]
     out: PathBuf,
     /// The selection criterion: `paper` (the paper's probability criterion),
-    /// `ratio` (recommended when costs are known), `paper-ordered`,
+    /// `ratio` (recommended when costs are known), `blackwell` (for the
+    /// noise-aware engine with a unique target), `paper-ordered`,
     /// `nearest`, `utility`, `infogain`, `rollout` or `planner`.
     #[arg(long, default_value = "paper")]
     strategy: String,
+    /// How the engine weighs a reading: `perfect` (the paper-faithful
+    /// engine: every reading is the truth) or `bayes` (the noise-aware
+    /// engine: a posterior per feature from the domain's sensor models)
+    /// [default: the scenario's `checks`].
+    #[arg(long, value_parser = ["perfect", "bayes"])]
+    checks: Option<String>,
+    /// The target model: `independent` (any number of candidates may
+    /// match, the paper's) or `unique` (exactly one object matches)
+    /// [default: the scenario's `target`, else the domain's].
+    #[arg(long, value_parser = ["independent", "unique"])]
+    target: Option<String>,
     /// Print only the summary, not the narration.
     #[arg(long)]
     quiet: bool,
@@ -47,6 +60,8 @@ impl Default for Args {
             seed: DEFAULT_SEED,
             out: PathBuf::from("ferret-out"),
             strategy: "paper".to_owned(),
+            checks: None,
+            target: None,
             quiet: false,
         }
     }
@@ -54,7 +69,7 @@ impl Default for Args {
 
 /// The strategy called `name`: any the evaluation harness knows that runs
 /// in the engine (paper, paper-ordered, nearest, ratio, utility, infogain,
-/// rollout, planner).
+/// blackwell, rollout, planner).
 pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
     match ferret_eval::harness::engine_strategy(name) {
         Some(s) => Ok((s.make)()),
@@ -83,9 +98,26 @@ pub fn scenario(name: &str) -> Result<Scenario> {
     Ok(ferret_sim::load_file(path)?)
 }
 
+/// `scenario` with the engine settings `--checks` and `--target` override.
+fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
+    if args.checks.is_none() && args.target.is_none() {
+        return Ok(scenario);
+    }
+    let mut settings = scenario.engine_settings().clone();
+    if let Some(c) = &args.checks {
+        settings.checks = ferret_eval::harness::parse_checks(c)?;
+    }
+    if let Some(t) = &args.target {
+        settings.target = ferret_eval::harness::parse_target(t)?;
+    }
+    scenario
+        .with_engine(settings)
+        .map_err(|e| anyhow::anyhow!("the engine settings are refused: {}", e.message))
+}
+
 /// Runs the command, narrating to `out`.
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
-    let scenario = scenario(&args.scenario)?;
+    let scenario = configured(scenario(&args.scenario)?, args)?;
     let strategy = strategy(&args.strategy)?;
     let report =
         ferret_sim::run_episode_with(&scenario, args.seed, &EpisodeOptions::default(), strategy);

@@ -32,7 +32,7 @@ fn unknown_workload_lists_the_known_ones() {
     let e = stderr(&o);
     assert!(e.contains("unknown workload `kitchen`"), "{e}");
     assert!(
-        e.contains("gas-bottles, ethanol, gen, gen-noise, depth2, depth3, travel"),
+        e.contains("gas-bottles, ethanol, gen, gen-noise, gen-noise-harsh, depth2, depth3, travel"),
         "{e}"
     );
     assert!(stdout(&o).is_empty());
@@ -73,11 +73,14 @@ fn eval_writes_its_files_and_prints_the_table() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let s = stdout(&o);
     assert!(s.starts_with("workload"), "{s}");
+    // gas-bottles: 2 strategies × 2 checks × 4 seeds; depth2: 2 × 4, once.
     for needle in [
-        "gas-bottles  paper",
-        "depth2       ratio",
+        "gas-bottles  paper     perfect",
+        "gas-bottles  paper     bayes",
+        "depth2       ratio     perfect",
         "engine-bridge",
-        "16 episode records",
+        "obs/paper",
+        "24 episode records",
     ] {
         assert!(s.contains(needle), "{needle} in\n{s}");
     }
@@ -97,9 +100,15 @@ fn eval_writes_its_files_and_prints_the_table() {
         );
     }
     let jsonl = std::fs::read_to_string(dir.join("episodes.jsonl")).unwrap();
-    assert_eq!(jsonl.lines().count(), 16);
+    assert_eq!(jsonl.lines().count(), 24);
+    assert!(jsonl.lines().all(|l| l.contains(r#""checks":"#)), "{jsonl}");
     let csv = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 5, "{csv}");
+    assert_eq!(csv.lines().count(), 7, "{csv}");
+    assert!(
+        csv.starts_with("workload,kind,strategy,checks,method,"),
+        "{csv}"
+    );
+    assert!(csv.contains(",obs_vs_paper,"), "{csv}");
     // No progress bar when stderr is not a terminal.
     assert!(stderr(&o).is_empty(), "{}", stderr(&o));
 }
@@ -138,7 +147,7 @@ fn shards_merge_into_the_unsharded_summary() {
     let o = ferret(&["eval", "merge", &s0, &s1, "--out", &merged]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
-        stdout(&o).contains("30 episode records from 2 files"),
+        stdout(&o).contains("50 episode records from 2 files"),
         "{}",
         stdout(&o)
     );
@@ -158,4 +167,69 @@ fn shards_merge_into_the_unsharded_summary() {
     let o = ferret(&["eval", "merge", &s0, &s0, "--out", &merged]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("appears twice"), "{}", stderr(&o));
+}
+
+#[test]
+fn checks_and_target_choose_the_engine() {
+    let dir = scratch("eval-checks");
+    let out = dir.display().to_string();
+    let o = ferret(&[
+        "eval",
+        "--workloads",
+        "gen-noise,depth2",
+        "--strategies",
+        "paper",
+        "--checks",
+        "bayes",
+        "--target",
+        "unique",
+        "--episodes",
+        "3",
+        "--out",
+        &out,
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("gen-noise  paper     bayes"), "{s}");
+    assert!(s.contains("depth2     paper     perfect"), "{s}");
+    assert!(!s.contains("gen-noise  paper     perfect"), "{s}");
+    assert!(s.contains("6 episode records"), "{s}");
+    // Merging keeps the field.
+    let merged = dir.join("merged").display().to_string();
+    let episodes = dir.join("episodes.jsonl").display().to_string();
+    let o = ferret(&["eval", "merge", &episodes, "--out", &merged]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("gen-noise  paper     bayes"),
+        "{}",
+        stdout(&o)
+    );
+    let jsonl = std::fs::read_to_string(dir.join("merged/episodes.jsonl")).unwrap();
+    assert_eq!(
+        jsonl
+            .lines()
+            .filter(|l| l.contains(r#""checks":"bayes""#))
+            .count(),
+        3
+    );
+}
+
+#[test]
+fn bad_checks_and_target_are_refused() {
+    for args in [
+        &["eval", "--checks", "perfect,fuzzy", "--quiet"][..],
+        &["eval", "--target", "several", "--quiet"][..],
+    ] {
+        let o = ferret(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert!(e.contains("invalid value"), "{e}");
+        assert!(
+            e.contains("[possible values: perfect, bayes]")
+                || e.contains("[possible values: independent, unique, domain]"),
+            "{e}"
+        );
+        assert!(stdout(&o).is_empty());
+    }
 }

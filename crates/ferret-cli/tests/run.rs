@@ -132,3 +132,59 @@ fn unknown_scenario_and_strategy_are_errors() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown strategy `magic`"));
 }
+
+/// `--checks` and `--target` override the scenario's engine settings: the
+/// built-in scenarios reproduce the paper with perfect checks; with the
+/// noise-aware engine the search still ends with the right bottle.
+#[test]
+fn checks_and_target_override_the_scenario() {
+    let run = |extra: &[&str], dir: &str| {
+        let dir = out_dir(dir);
+        let mut args = vec!["run", "--quiet", "--out", dir.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = ferret(&args);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        (stdout(&o), std::fs::read(dir.join("trace.jsonl")).unwrap())
+    };
+    let (paper, paper_trace) = run(&[], "checks-default");
+    let (perfect, perfect_trace) = run(&["--checks", "perfect"], "checks-perfect");
+    assert_eq!(paper, perfect.replace("checks-perfect", "checks-default"));
+    assert_eq!(
+        paper_trace, perfect_trace,
+        "the built-in is perfect already"
+    );
+    let (bayes, bayes_trace) = run(
+        &[
+            "--checks",
+            "bayes",
+            "--target",
+            "unique",
+            "--strategy",
+            "blackwell",
+        ],
+        "checks-bayes",
+    );
+    assert!(
+        bayes.contains("Result: found gb-3, which is right."),
+        "{bayes}"
+    );
+    assert_ne!(paper_trace, bayes_trace);
+    for (flag, value, allowed) in [
+        ("--checks", "fuzzy", "[possible values: perfect, bayes]"),
+        (
+            "--target",
+            "domain",
+            "[possible values: independent, unique]",
+        ),
+    ] {
+        let o = ferret(&["run", flag, value, "--out", out_dir("z").to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(allowed), "{err}");
+    }
+}

@@ -60,8 +60,8 @@ use ferret_core::strategy::{
     Ties,
 };
 use ferret_core::{
-    Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept, Strategy,
-    TieBreak, Vec2,
+    Checks, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept,
+    Strategy, TieBreak, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::{Junction, Query};
@@ -241,7 +241,8 @@ impl<'a> Bridge<'a> {
         out
     }
 
-    /// A fresh engine at `state` with `strategy` (`TieBreak::First`, no trace).
+    /// A fresh engine at `state` with `strategy` (`TieBreak::First`, perfect
+    /// checks, no trace).
     pub fn engine(
         &self,
         state: &State<'_>,
@@ -250,6 +251,8 @@ impl<'a> Bridge<'a> {
         let config = EngineConfig {
             tie_break: TieBreak::First,
             record_trace: false,
+            // The instance's tests are perfect: the paper-faithful engine.
+            checks: Checks::Perfect,
             ..EngineConfig::default()
         };
         let mut engine = Engine::builder(Arc::clone(&self.domain), self.query.clone())

@@ -1,9 +1,12 @@
 //! The evaluation harness: determinism, sharding, the Wilson interval,
-//! success on perfect sensors, cost / optimum on instance families.
+//! success on perfect sensors, cost / optimum on instance families, the
+//! checks axis.
 
+use ferret_core::Checks;
 use ferret_eval::harness::{
     self, Config, EpisodeRecord, HarnessErrorKind, Shard, Summary, Z95, wilson,
 };
+use ferret_lang::model::TargetModel;
 
 fn config(workloads: &[&str], strategies: &[&str], episodes: u64) -> Config {
     Config {
@@ -20,6 +23,7 @@ const ALL: &[&str] = &[
     "ethanol",
     "gen",
     "gen-noise",
+    "gen-noise-harsh",
     "depth2",
     "depth3",
     "travel",
@@ -79,7 +83,8 @@ fn unknown_names_list_the_known_ones() {
     assert_eq!(e.kind(), HarnessErrorKind::UnknownWorkload);
     assert!(e.message().contains("`gas-bottle`"), "{e}");
     assert!(
-        e.message().contains("gas-bottles, ethanol, gen, gen-noise"),
+        e.message()
+            .contains("gas-bottles, ethanol, gen, gen-noise, gen-noise-harsh"),
         "{e}"
     );
     let e = harness::run(&config(&["gen"], &["papr"], 1)).unwrap_err();
@@ -162,7 +167,8 @@ fn same_seed_same_summary_whatever_the_threads() {
     let c = Summary::from_records(&harness::run(&two).unwrap());
     assert_eq!(a.without_timing(), b.without_timing());
     assert_eq!(b.without_timing(), c.without_timing());
-    assert_eq!(a.rows.len(), 6);
+    // 2 strategies × 2 checks on each scenario workload, 2 on the instances.
+    assert_eq!(a.rows.len(), 10);
     // A different seed gives a different sweep.
     let d = Summary::from_records(&harness::run(&Config { seed: 99, ..two }).unwrap());
     assert_ne!(a.without_timing(), d.without_timing());
@@ -171,16 +177,28 @@ fn same_seed_same_summary_whatever_the_threads() {
 #[test]
 fn common_random_numbers_every_strategy_sees_every_seed() {
     let records = harness::run(&config(&["gen", "depth2"], &["paper", "nearest"], 5)).unwrap();
-    for w in ["gen", "depth2"] {
+    for (w, checks) in [
+        ("gen", &["perfect", "bayes"][..]),
+        ("depth2", &["perfect"][..]),
+    ] {
         for s in ["paper", "nearest"] {
-            let seeds: Vec<u64> = records
-                .iter()
-                .filter(|r| r.workload == w && r.strategy == s)
-                .map(|r| r.seed)
-                .collect();
-            assert_eq!(seeds, vec![1, 2, 3, 4, 5], "{w} {s}");
+            for c in checks {
+                let seeds: Vec<u64> = records
+                    .iter()
+                    .filter(|r| r.workload == w && r.strategy == s && r.checks == *c)
+                    .map(|r| r.seed)
+                    .collect();
+                assert_eq!(seeds, vec![1, 2, 3, 4, 5], "{w} {s} {c}");
+            }
         }
     }
+    // Instances are exact and checks-independent: run once, as perfect.
+    assert!(
+        records
+            .iter()
+            .filter(|r| r.workload == "depth2")
+            .all(|r| r.checks == "perfect")
+    );
     // Instances of one seed share one optimum across strategies.
     for seed in 1..=5 {
         let opts: Vec<f64> = records
@@ -197,12 +215,15 @@ fn common_random_numbers_every_strategy_sees_every_seed() {
 fn perfect_sensors_paper_always_succeeds() {
     let records = harness::run(&config(&["gen"], &["paper"], 40)).unwrap();
     let s = Summary::from_records(&records);
-    let row = s.row("gen", "paper").unwrap();
-    assert_eq!(row.episodes, 40);
-    assert_eq!(row.successes, 40, "{}", s.to_table());
-    assert_eq!(row.success_rate, 1.0);
-    assert!(row.cost_ratio.is_none());
-    assert!(row.mean_observations.unwrap() > 0.0);
+    for checks in ["perfect", "bayes"] {
+        let row = s.row_with("gen", "paper", checks).unwrap();
+        assert_eq!(row.episodes, 40);
+        assert_eq!(row.successes, 40, "{checks}\n{}", s.to_table());
+        assert_eq!(row.success_rate, 1.0);
+        assert!(row.cost_ratio.is_none());
+        assert!(row.mean_observations.unwrap() > 0.0);
+    }
+    assert_eq!(s.row("gen", "paper").unwrap().checks, "perfect");
 }
 
 #[test]
@@ -314,4 +335,147 @@ fn the_planner_reports_replans_and_the_others_do_not() {
         r.iter()
             .all(|r| r.strategy == "paper" && r.method == "engine")
     );
+}
+
+/// Under paper-noise the (strategy, checks) pairs run on the same 20 seeds:
+/// a bayes row and a perfect row, each row's observations against the
+/// paper-faithful row's.
+#[test]
+fn gen_noise_has_a_bayes_row_and_a_perfect_row() {
+    let records = harness::run(&config(&["gen-noise"], &["paper", "blackwell"], 20)).unwrap();
+    assert_eq!(records.len(), 80);
+    let summary = Summary::from_records(&records);
+    let rows: Vec<(&str, &str)> = summary
+        .rows
+        .iter()
+        .map(|r| (r.strategy.as_str(), r.checks.as_str()))
+        .collect();
+    assert_eq!(
+        rows,
+        [
+            ("paper", "perfect"),
+            ("paper", "bayes"),
+            ("blackwell", "perfect"),
+            ("blackwell", "bayes")
+        ],
+        "{}",
+        summary.to_table()
+    );
+    let paper = summary.row_with("gen-noise", "paper", "perfect").unwrap();
+    let bayes = summary.row_with("gen-noise", "paper", "bayes").unwrap();
+    assert_eq!((paper.episodes, bayes.episodes), (20, 20));
+    assert_eq!(paper.obs_vs_paper, Some(1.0));
+    let ratio = bayes.mean_observations.unwrap() / paper.mean_observations.unwrap();
+    assert_eq!(bayes.obs_vs_paper, Some(ratio));
+    for (i, r) in records.iter().enumerate() {
+        assert_eq!(r.seed, 1 + i as u64 / 4, "common random numbers");
+    }
+    let table = summary.to_table();
+    assert!(
+        table.contains("checks") && table.contains("obs/paper"),
+        "{table}"
+    );
+    assert!(table.contains("paper      bayes"), "{table}");
+    let csv = summary.to_csv();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let line: Vec<&str> = csv.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(line[col("checks")], "bayes");
+    assert_eq!(line[col("obs_vs_paper")], format!("{ratio}"));
+    let json: Summary = serde_json::from_str(&summary.to_json()).unwrap();
+    assert_eq!(json.rows[1].checks, "bayes");
+    assert_eq!(json.rows[1].obs_vs_paper, Some(ratio));
+}
+
+/// Without the paper-faithful row there is nothing to compare with.
+#[test]
+fn obs_vs_paper_is_empty_without_the_paper_faithful_row() {
+    let records = harness::run(&Config {
+        checks: vec![Checks::Bayes],
+        ..config(&["gas-bottles", "depth2"], &["paper", "nearest"], 3)
+    })
+    .unwrap();
+    let summary = Summary::from_records(&records);
+    assert!(
+        summary
+            .row_with("gas-bottles", "paper", "perfect")
+            .is_none()
+    );
+    for r in &summary.rows {
+        assert_eq!(
+            r.obs_vs_paper, None,
+            "{} {} {}",
+            r.workload, r.strategy, r.checks
+        );
+    }
+    // The instance workloads still run, as perfect.
+    assert!(summary.row_with("depth2", "paper", "perfect").is_some());
+    let csv = summary.to_csv();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "obs_vs_paper").unwrap();
+    for line in csv.lines().skip(1) {
+        assert_eq!(line.split(',').nth(col), Some(""), "{line}");
+    }
+    assert!(summary.to_json().contains("\"obs_vs_paper\": null"));
+}
+
+#[test]
+fn checks_and_target_names_parse() {
+    assert_eq!(harness::parse_checks("perfect").unwrap(), Checks::Perfect);
+    assert_eq!(harness::parse_checks("bayes").unwrap(), Checks::Bayes);
+    let e = harness::parse_checks("fuzzy").unwrap_err();
+    assert_eq!(e.kind(), HarnessErrorKind::BadSetting);
+    assert!(
+        e.message().contains("`fuzzy`; known: perfect, bayes"),
+        "{e}"
+    );
+    assert_eq!(
+        harness::parse_target("unique").unwrap(),
+        Some(TargetModel::Unique)
+    );
+    assert_eq!(
+        harness::parse_target("independent").unwrap(),
+        Some(TargetModel::Independent)
+    );
+    assert_eq!(harness::parse_target("domain").unwrap(), None);
+    let e = harness::parse_target("single").unwrap_err();
+    assert!(
+        e.message().contains("known: independent, unique, domain"),
+        "{e}"
+    );
+    for c in [Checks::Perfect, Checks::Bayes] {
+        assert_eq!(harness::parse_checks(harness::checks_name(c)).unwrap(), c);
+    }
+    let e = harness::run(&Config {
+        checks: vec![],
+        ..config(&["gen"], &["paper"], 1)
+    })
+    .unwrap_err();
+    assert_eq!(e.kind(), HarnessErrorKind::Empty);
+}
+
+/// `target` reaches the engine: a unique target changes what the
+/// noise-aware engine does on some seed, and the records stay comparable.
+#[test]
+fn the_target_model_reaches_the_scenario_episodes() {
+    let run = |target| {
+        harness::run(&Config {
+            checks: vec![Checks::Bayes],
+            target,
+            ..config(&["gen-noise"], &["blackwell"], 10)
+        })
+        .unwrap()
+    };
+    let strip = |rs: Vec<EpisodeRecord>| {
+        rs.into_iter()
+            .map(|r| (r.seed, r.outcome, r.observations, r.decisions))
+            .collect::<Vec<_>>()
+    };
+    let independent = strip(run(Some(TargetModel::Independent)));
+    let unique = strip(run(Some(TargetModel::Unique)));
+    assert_eq!(independent.len(), 10);
+    assert_ne!(independent, unique);
+    // `None` keeps the scenario's: the paper domain declares no target, so
+    // its candidates are independent.
+    assert_eq!(strip(run(None)), independent);
 }

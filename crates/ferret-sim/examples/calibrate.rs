@@ -1,13 +1,21 @@
 //! The sweep that chose the `paper-noise` profile: success rate (found and
-//! correct) of the paper's engine over seeded generated gas-bottle scenarios.
+//! correct) of the paper-faithful engine (`Checks::Perfect`: every reading
+//! taken as the truth) over seeded generated gas-bottle scenarios.
 //!
 //! `cargo run --release -p ferret-sim --example calibrate [EPISODES]`
 
-use ferret_sim::{EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate, run_episode};
+use ferret_core::Checks;
+use ferret_sim::{
+    EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate, run_episode,
+};
 
 fn rate(sensors: &SensorModel, episodes: u64) -> (f64, [u64; 4]) {
     let config = GeneratorConfig {
         sensors: sensors.clone(),
+        engine: EngineSettings {
+            checks: Checks::Perfect,
+            ..EngineSettings::default()
+        },
         ..GeneratorConfig::default()
     };
     let mut counts = [0u64; 4]; // success, wrong object, failed, limit/refused
@@ -34,6 +42,8 @@ fn main() {
     println!("perfect: success {:.1}% {c:?}", 100.0 * p);
     let (p, c) = rate(&SensorModel::paper_noise(), episodes);
     println!("paper-noise: success {:.1}% {c:?}", 100.0 * p);
+    let (p, c) = rate(&SensorModel::paper_noise_harsh(), episodes);
+    println!("paper-noise-harsh: success {:.1}% {c:?}", 100.0 * p);
     println!("sweep of the mark miss rate (other paper-noise figures fixed):");
     for miss in [0.0, 0.1, 0.15, 0.2, 0.3, 0.4] {
         let mut m = SensorModel::paper_noise();

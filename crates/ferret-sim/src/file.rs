@@ -7,8 +7,10 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Arc;
 
+use ferret_core::Checks;
 use ferret_lang::Domain;
 use ferret_lang::ast::{Item, Term};
+use ferret_lang::model::TargetModel;
 use glam::Vec2;
 use serde::Deserialize;
 use toml::Spanned;
@@ -116,6 +118,37 @@ struct EngineFile {
     viewpoint_radius: Option<Spanned<f32>>,
     max_undecided: Option<Spanned<i64>>,
     max_decisions: Option<Spanned<i64>>,
+    checks: Option<Spanned<String>>,
+    accept: Option<Spanned<f64>>,
+    reject: Option<Spanned<f64>>,
+    max_readings: Option<Spanned<i64>>,
+    repeat_correlation: Option<Spanned<f64>>,
+    same_place: Option<Spanned<f32>>,
+    target: Option<Spanned<String>>,
+    explore_below: Option<Spanned<f64>>,
+}
+
+impl EngineFile {
+    /// The span of the value of `key` (as in the file), when given.
+    fn span(&self, key: &str) -> Option<Range<usize>> {
+        fn s<T>(v: &Option<Spanned<T>>) -> Option<Range<usize>> {
+            v.as_ref().map(Spanned::span)
+        }
+        match key {
+            "viewpoint-radius" => s(&self.viewpoint_radius),
+            "max-undecided" => s(&self.max_undecided),
+            "max-decisions" => s(&self.max_decisions),
+            "checks" => s(&self.checks),
+            "accept" => s(&self.accept),
+            "reject" => s(&self.reject),
+            "max-readings" => s(&self.max_readings),
+            "repeat-correlation" => s(&self.repeat_correlation),
+            "same-place" => s(&self.same_place),
+            "target" => s(&self.target),
+            "explore-below" => s(&self.explore_below),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -516,17 +549,6 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioErr
 
 fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioError> {
     let mut s = EngineSettings::default();
-    if let Some(r) = &e.viewpoint_radius {
-        let x = *r.get_ref();
-        if !(x.is_finite() && x > 0.0) {
-            return Err(src.err(
-                Some(r.span()),
-                Kind::OutOfRange,
-                format!("viewpoint-radius = {x} must be positive"),
-            ));
-        }
-        s.viewpoint_radius = x;
-    }
     let count =
         |name: &str, v: &Option<Spanned<i64>>, into: &mut u32| -> Result<(), ScenarioError> {
             if let Some(v) = v {
@@ -546,6 +568,47 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
         };
     count("max-undecided", &e.max_undecided, &mut s.max_undecided)?;
     count("max-decisions", &e.max_decisions, &mut s.max_decisions)?;
+    count("max-readings", &e.max_readings, &mut s.max_readings)?;
+    fn set<T: Copy>(v: &Option<Spanned<T>>, into: &mut T) {
+        if let Some(v) = v {
+            *into = *v.get_ref();
+        }
+    }
+    set(&e.viewpoint_radius, &mut s.viewpoint_radius);
+    set(&e.accept, &mut s.accept);
+    set(&e.reject, &mut s.reject);
+    set(&e.repeat_correlation, &mut s.repeat_correlation);
+    set(&e.same_place, &mut s.same_place);
+    set(&e.explore_below, &mut s.explore_below);
+    if let Some(c) = &e.checks {
+        s.checks = match c.get_ref().as_str() {
+            "perfect" => Checks::Perfect,
+            "bayes" => Checks::Bayes,
+            other => {
+                return Err(src.err(
+                    Some(c.span()),
+                    Kind::Invalid,
+                    format!("unknown checks = `{other}` (checks: perfect, bayes)"),
+                ));
+            }
+        };
+    }
+    if let Some(t) = &e.target {
+        s.target = match t.get_ref().as_str() {
+            "independent" => Some(TargetModel::Independent),
+            "unique" => Some(TargetModel::Unique),
+            other => {
+                return Err(src.err(
+                    Some(t.span()),
+                    Kind::Invalid,
+                    format!("unknown target = `{other}` (targets: independent, unique)"),
+                ));
+            }
+        };
+    }
+    if let Some((key, message)) = crate::validate::engine_problem(&s) {
+        return Err(src.err(e.span(key), Kind::OutOfRange, message));
+    }
     Ok(s)
 }
 

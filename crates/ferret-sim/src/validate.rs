@@ -404,22 +404,89 @@ pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
     Ok(())
 }
 
-/// Viewpoint radius positive, tries and decisions at least 1.
+/// The settings make sense, with the ranges of ferret-core's own check of
+/// an `EngineConfig` (so that a scenario never builds an engine that
+/// refuses its settings): viewpoint radius positive; tries, decisions and
+/// readings at least 1; `accept` in (0.5, 1], `reject` in [0, 0.5);
+/// `repeat-correlation` and `explore-below` in [0, 1]; `same-place` a
+/// non-negative number of metres.
 pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
-    let bad = |m: String| Err(invalid(Part::Engine, ScenarioErrorKind::OutOfRange, m));
-    if !(e.viewpoint_radius.is_finite() && e.viewpoint_radius > 0.0) {
-        return bad(format!(
-            "viewpoint-radius = {} must be positive",
-            e.viewpoint_radius
-        ));
+    match engine_problem(e) {
+        Some((_, m)) => Err(invalid(Part::Engine, ScenarioErrorKind::OutOfRange, m)),
+        None => Ok(()),
     }
-    if e.max_undecided == 0 {
-        return bad("max-undecided must be at least 1".into());
-    }
-    if e.max_decisions == 0 {
-        return bad("max-decisions must be at least 1".into());
-    }
-    Ok(())
+}
+
+/// The first engine setting outside its range: its key in the scenario
+/// file's `[engine]` table and the reason, naming the range.
+pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(&'static str, String)> {
+    let probability = |x: f64| (0.0..=1.0).contains(&x);
+    let problems: [(&'static str, bool, String); 9] = [
+        (
+            "viewpoint-radius",
+            e.viewpoint_radius.is_finite() && e.viewpoint_radius > 0.0,
+            format!("viewpoint-radius = {} must be positive", e.viewpoint_radius),
+        ),
+        (
+            "max-undecided",
+            e.max_undecided > 0,
+            "max-undecided must be at least 1".into(),
+        ),
+        (
+            "max-decisions",
+            e.max_decisions > 0,
+            "max-decisions must be at least 1".into(),
+        ),
+        (
+            "accept",
+            e.accept > 0.5 && e.accept <= 1.0,
+            format!(
+                "accept = {} is outside (0.5, 1]: a feature must be more likely than not to be accepted",
+                e.accept
+            ),
+        ),
+        (
+            "reject",
+            (0.0..0.5).contains(&e.reject),
+            format!(
+                "reject = {} is outside [0, 0.5): a feature must be less likely than not to be rejected",
+                e.reject
+            ),
+        ),
+        (
+            "max-readings",
+            e.max_readings > 0,
+            "max-readings must be at least 1".into(),
+        ),
+        (
+            "repeat-correlation",
+            probability(e.repeat_correlation),
+            format!(
+                "repeat-correlation = {} is outside [0, 1]: it is a probability",
+                e.repeat_correlation
+            ),
+        ),
+        (
+            "same-place",
+            e.same_place.is_finite() && e.same_place >= 0.0,
+            format!(
+                "same-place = {} must be a non-negative number of metres",
+                e.same_place
+            ),
+        ),
+        (
+            "explore-below",
+            probability(e.explore_below),
+            format!(
+                "explore-below = {} is outside [0, 1]: it is a probability",
+                e.explore_below
+            ),
+        ),
+    ];
+    problems
+        .into_iter()
+        .find(|(_, ok, _)| !ok)
+        .map(|(key, _, m)| (key, m))
 }
 
 /// Every sector reachable from the start, and every object approachable.

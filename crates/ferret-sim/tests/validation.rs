@@ -2,10 +2,12 @@
 
 use std::sync::Arc;
 
+use ferret_core::{Checks, Engine, EngineConfig};
 use ferret_lang::Domain;
+use ferret_lang::model::TargetModel;
 use ferret_sim::{
-    EpisodeOptions, Outcome, Part, Scenario, ScenarioErrorKind as K, ScenarioParts, builtin,
-    run_episode,
+    EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, Part, Scenario,
+    ScenarioErrorKind as K, ScenarioParts, builtin, run_episode,
 };
 
 fn parts_of(s: &Scenario) -> ScenarioParts {
@@ -122,5 +124,224 @@ fn a_sensing_rule_of_the_wrong_type_is_refused() {
         let text = format!("{ROOM}[sensing]\n{rule}\n");
         let e = ferret_sim::load(&text, "t.toml").expect_err(rule);
         assert_eq!((e.line, e.kind), (19, K::Invalid), "{rule}: {e}");
+    }
+}
+
+/// The `[engine]` keys of the noise-aware engine reach the settings.
+#[test]
+fn the_engine_keys_of_noise_aware_checks_load() {
+    let text = format!(
+        "{ROOM}[engine]\nchecks = \"perfect\"\naccept = 0.95\nreject = 0.05\nmax-readings = 4\nrepeat-correlation = 0.0\nsame-place = 1\ntarget = \"unique\"\nexplore-below = 0.2\n"
+    );
+    let s = ferret_sim::load(&text, "t.toml").expect("loads");
+    let e = s.engine_settings();
+    assert_eq!(e.checks, Checks::Perfect);
+    assert_eq!((e.accept, e.reject), (0.95, 0.05));
+    assert_eq!(e.max_readings, 4);
+    assert_eq!((e.repeat_correlation, e.same_place), (0.0, 1.0));
+    assert_eq!(e.target, Some(TargetModel::Unique));
+    assert_eq!(e.explore_below, 0.2);
+    let c = e.engine_config(false);
+    assert_eq!(
+        (c.checks, c.target),
+        (Checks::Perfect, Some(TargetModel::Unique))
+    );
+    // Absent keys: the engine's defaults, the domain's target model.
+    let d = ferret_sim::load(ROOM, "t.toml").unwrap();
+    assert_eq!(d.engine_settings(), &EngineSettings::default());
+    assert_eq!(d.engine_settings().checks, EngineConfig::default().checks);
+    assert_eq!(d.engine_settings().target, None);
+}
+
+/// Settings at and just beyond the edge of every range of the engine.
+fn edge_settings() -> Vec<(&'static str, EngineSettings)> {
+    let d = EngineSettings::default;
+    vec![
+        ("default", d()),
+        (
+            "perfect",
+            EngineSettings {
+                checks: Checks::Perfect,
+                ..d()
+            },
+        ),
+        ("accept 1", EngineSettings { accept: 1.0, ..d() }),
+        ("accept 0.5", EngineSettings { accept: 0.5, ..d() }),
+        (
+            "accept 0.5001",
+            EngineSettings {
+                accept: 0.5001,
+                ..d()
+            },
+        ),
+        ("accept 1.1", EngineSettings { accept: 1.1, ..d() }),
+        (
+            "accept NaN",
+            EngineSettings {
+                accept: f64::NAN,
+                ..d()
+            },
+        ),
+        ("reject 0", EngineSettings { reject: 0.0, ..d() }),
+        (
+            "reject 0.4999",
+            EngineSettings {
+                reject: 0.4999,
+                ..d()
+            },
+        ),
+        ("reject 0.5", EngineSettings { reject: 0.5, ..d() }),
+        (
+            "reject -0.1",
+            EngineSettings {
+                reject: -0.1,
+                ..d()
+            },
+        ),
+        (
+            "max-readings 0",
+            EngineSettings {
+                max_readings: 0,
+                ..d()
+            },
+        ),
+        (
+            "max-readings 1",
+            EngineSettings {
+                max_readings: 1,
+                ..d()
+            },
+        ),
+        (
+            "rho 0",
+            EngineSettings {
+                repeat_correlation: 0.0,
+                ..d()
+            },
+        ),
+        (
+            "rho 1",
+            EngineSettings {
+                repeat_correlation: 1.0,
+                ..d()
+            },
+        ),
+        (
+            "rho 1.5",
+            EngineSettings {
+                repeat_correlation: 1.5,
+                ..d()
+            },
+        ),
+        (
+            "rho -0.1",
+            EngineSettings {
+                repeat_correlation: -0.1,
+                ..d()
+            },
+        ),
+        (
+            "same-place 0",
+            EngineSettings {
+                same_place: 0.0,
+                ..d()
+            },
+        ),
+        (
+            "same-place -1",
+            EngineSettings {
+                same_place: -1.0,
+                ..d()
+            },
+        ),
+        (
+            "same-place inf",
+            EngineSettings {
+                same_place: f32::INFINITY,
+                ..d()
+            },
+        ),
+        (
+            "explore-below 0",
+            EngineSettings {
+                explore_below: 0.0,
+                ..d()
+            },
+        ),
+        (
+            "explore-below 1",
+            EngineSettings {
+                explore_below: 1.0,
+                ..d()
+            },
+        ),
+        (
+            "explore-below 2",
+            EngineSettings {
+                explore_below: 2.0,
+                ..d()
+            },
+        ),
+        (
+            "unique",
+            EngineSettings {
+                target: Some(TargetModel::Unique),
+                ..d()
+            },
+        ),
+        (
+            "viewpoint 0",
+            EngineSettings {
+                viewpoint_radius: 0.0,
+                ..d()
+            },
+        ),
+        (
+            "max-undecided 0",
+            EngineSettings {
+                max_undecided: 0,
+                ..d()
+            },
+        ),
+    ]
+}
+
+/// `with_engine` and the generator refuse what the engine would refuse,
+/// with a message naming the setting and its range, instead of a panic
+/// when the episode builds the engine; they accept what it accepts.
+#[test]
+fn bad_engine_settings_are_refused_as_the_engine_refuses_them() {
+    let s = builtin("gas-bottles").unwrap();
+    for (what, settings) in edge_settings() {
+        let core = Engine::builder(s.domain().clone(), s.query().clone())
+            .config(settings.engine_config(false))
+            .try_build();
+        let ours = s.with_engine(settings.clone());
+        assert_eq!(ours.is_ok(), core.is_ok(), "{what}: {:?}", ours.err());
+        let generated = ferret_sim::try_generate(
+            &GeneratorConfig {
+                engine: settings,
+                ..GeneratorConfig::default()
+            },
+            1,
+        );
+        assert_eq!(generated.is_ok(), core.is_ok(), "{what}");
+        match ours {
+            Ok(t) => {
+                let r = run_episode(&t, 1, &EpisodeOptions::fast());
+                assert!(!matches!(r.outcome, Outcome::Refused(_)), "{what}");
+            }
+            Err(e) => {
+                assert_eq!((e.part, e.kind), (Part::Engine, K::OutOfRange), "{what}");
+                let key = what.split(' ').next().unwrap();
+                let key = if key == "rho" {
+                    "repeat-correlation"
+                } else {
+                    key
+                };
+                assert!(e.message.contains(key), "{what}: {}", e.message);
+                assert_eq!(generated.unwrap_err().message, e.message, "{what}");
+            }
+        }
     }
 }

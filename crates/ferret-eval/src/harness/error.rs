@@ -11,7 +11,10 @@ pub enum HarnessErrorKind {
     UnknownStrategy,
     /// A `--shard` that is not `i/n` with `0 <= i < n`.
     BadShard,
-    /// No workload or no strategy.
+    /// A `--checks` or `--target` value nobody knows, or engine settings a
+    /// scenario refuses.
+    BadSetting,
+    /// No workload, no strategy or no checks.
     Empty,
     /// The thread pool could not be built.
     Threads,

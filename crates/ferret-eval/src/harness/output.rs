@@ -39,7 +39,7 @@ pub fn write_records(path: &Path, records: &[EpisodeRecord]) -> Result<PathBuf, 
 }
 
 /// Reads shard files and merges them: sorted by (workload, seed,
-/// strategy); a record present in two files is an error.
+/// strategy, checks); a record present in two files is an error.
 pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let mut records = vec![];
     for p in paths {
@@ -60,12 +60,12 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
     sort_records(&mut records);
     let mut seen = BTreeSet::new();
     for r in &records {
-        if !seen.insert((&r.workload, r.seed, &r.strategy)) {
+        if !seen.insert((&r.workload, r.seed, &r.strategy, &r.checks)) {
             return Err(HarnessError::new(
                 HarnessErrorKind::Shard,
                 format!(
-                    "episode ({}, seed {}, {}) appears twice: overlapping shards",
-                    r.workload, r.seed, r.strategy
+                    "episode ({}, seed {}, {}, {} checks) appears twice: overlapping shards",
+                    r.workload, r.seed, r.strategy, r.checks
                 ),
             ));
         }
@@ -73,9 +73,9 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
     Ok(records)
 }
 
-/// The comparison plots of a summary: success rate per strategy per
-/// scenario workload, and mean cost / optimum per strategy per instance
-/// family. A chart with nothing to show is left out.
+/// The comparison plots of a summary: success rate per (strategy, checks)
+/// per scenario workload, and mean cost / optimum per strategy per
+/// instance family. A chart with nothing to show is left out.
 pub fn charts(summary: &Summary) -> Vec<(&'static str, BarChart)> {
     let mut out = vec![];
     let scenario = |r: &&super::summary::Row| r.kind == "scenario";
@@ -110,30 +110,40 @@ fn chart(
 ) -> Option<BarChart> {
     let rows: Vec<_> = summary.rows.iter().filter(keep).collect();
     let mut groups: Vec<String> = vec![];
-    let mut strategies: Vec<String> = vec![];
+    // One series per (strategy, checks), in report order.
+    let mut series_keys: Vec<(&str, &str)> = vec![];
     for r in &rows {
         if !groups.contains(&r.workload) {
             groups.push(r.workload.clone());
         }
-        if !strategies.contains(&r.strategy) {
-            strategies.push(r.strategy.clone());
+        let key = (r.strategy.as_str(), r.checks.as_str());
+        if !series_keys.contains(&key) {
+            series_keys.push(key);
         }
     }
     if groups.is_empty() {
         return None;
     }
-    let series = strategies
+    series_keys.sort_by_key(|&(s, c)| (super::registry::order(s), s, super::checks::order(c)));
+    // Name the checks only when the chart shows more than one kind.
+    let several = series_keys.iter().any(|k| k.1 != series_keys[0].1);
+    let series = series_keys
         .iter()
-        .map(|s| {
+        .map(|&(s, c)| {
             let values = groups
                 .iter()
                 .map(|g| {
                     rows.iter()
-                        .find(|r| &r.workload == g && &r.strategy == s)
+                        .find(|r| &r.workload == g && r.strategy == s && r.checks == c)
                         .map_or(f64::NAN, |r| value(r))
                 })
                 .collect();
-            (s.clone(), values)
+            let name = if several {
+                format!("{s} ({c})")
+            } else {
+                s.to_owned()
+            };
+            (name, values)
         })
         .collect();
     Some(BarChart {

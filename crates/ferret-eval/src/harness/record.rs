@@ -1,9 +1,9 @@
-//! Per-episode records: what one strategy did on one (workload, seed), as
-//! one JSON line of a shard file or `episodes.jsonl`.
+//! Per-episode records: what one strategy did on one (workload, seed) with
+//! one kind of checks, as one JSON line of a shard file or `episodes.jsonl`.
 
 use serde::{Deserialize, Serialize};
 
-/// One strategy on one episode.
+/// One strategy, with one kind of checks, on one episode.
 ///
 /// Scenario episodes fill every field from `ferret_sim::EpisodeReport`;
 /// instance episodes are exact expectations: `total_cost` is the
@@ -20,6 +20,10 @@ pub struct EpisodeRecord {
     pub seed: u64,
     /// The strategy's name.
     pub strategy: String,
+    /// How the engine weighed readings: `perfect` (the paper-faithful
+    /// engine) or `bayes` (the noise-aware engine); instances, exact with
+    /// perfect tests, are always `perfect`.
+    pub checks: String,
     /// How the numbers were obtained (`engine`, `reference-policy`, ...).
     pub method: String,
     /// Found, and the right object.
@@ -78,19 +82,22 @@ impl EpisodeRecord {
         EpisodeRecord::from_json_line(&self.to_json_line()).expect("records read back")
     }
 
-    /// The sort key: (workload, seed, strategy) in report order.
-    pub fn key(&self) -> (usize, &str, u64, usize, &str) {
+    /// The sort key: (workload, seed, strategy, checks) in report order.
+    #[allow(clippy::type_complexity)]
+    pub fn key(&self) -> (usize, &str, u64, usize, &str, usize, &str) {
         (
             super::workload::order(&self.workload),
             &self.workload,
             self.seed,
             super::registry::order(&self.strategy),
             &self.strategy,
+            super::checks::order(&self.checks),
+            &self.checks,
         )
     }
 }
 
-/// Sorts records by (workload, seed, strategy), report order.
+/// Sorts records by (workload, seed, strategy, checks), report order.
 pub fn sort_records(records: &mut [EpisodeRecord]) {
     records.sort_by(|a, b| a.key().cmp(&b.key()));
 }

@@ -1,16 +1,19 @@
 //! Running a sweep: every (workload, seed) unit, in parallel, every
-//! strategy on the same seed.
+//! (strategy, checks) pair on the same seed.
 
 use std::io::IsTerminal;
 use std::str::FromStr;
 use std::time::Instant;
 
+use ferret_core::Checks;
+use ferret_lang::model::TargetModel;
 use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, generate, run_episode_with};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
+use super::checks::checks_name;
 use super::error::{HarnessError, HarnessErrorKind};
 use super::record::{EpisodeRecord, sort_records};
 use super::registry::{self, METHOD_BRIDGE, METHOD_ENGINE, StrategyInfo};
@@ -62,6 +65,13 @@ pub struct Config {
     pub workloads: Vec<String>,
     /// The strategies, by name ([`registry::strategy_names`]).
     pub strategies: Vec<String>,
+    /// How the engine weighs readings on simulator workloads: each value
+    /// runs every strategy on the same seeds. Instance workloads are exact
+    /// with perfect tests and run once, recorded as `perfect`.
+    pub checks: Vec<Checks>,
+    /// The target model of the engine on simulator workloads; `None` keeps
+    /// each scenario's setting (by default the domain's `target`).
+    pub target: Option<TargetModel>,
     /// Episodes (seeds) per workload.
     pub episodes: u64,
     /// The first seed: episode `k` of a workload has seed `seed + k`.
@@ -77,8 +87,9 @@ pub struct Config {
 }
 
 impl Default for Config {
-    /// All workloads, all strategies, 200 episodes from seed 0, no shard,
-    /// no progress bar.
+    /// All workloads, all strategies, both checks (`perfect`, `bayes`),
+    /// the scenarios' target model, 200 episodes from seed 0, no shard, no
+    /// progress bar.
     fn default() -> Config {
         Config {
             workloads: workload::workload_names()
@@ -89,6 +100,8 @@ impl Default for Config {
                 .into_iter()
                 .map(str::to_owned)
                 .collect(),
+            checks: vec![Checks::Perfect, Checks::Bayes],
+            target: None,
             episodes: 200,
             seed: 0,
             shard: None,
@@ -140,19 +153,29 @@ pub fn resolve_strategies(names: &[String]) -> Result<Vec<StrategyInfo>, Harness
 }
 
 /// Runs the sweep: the episodes of `config` (its shard only, when set),
-/// each (workload, seed) with every strategy that can run on it. The
-/// records come back canonical ([`EpisodeRecord::canonical`]) and sorted
-/// by (workload, seed, strategy); apart from the timing fields they do
-/// not depend on the number of threads.
+/// each (workload, seed) with every (strategy, checks) pair that can run
+/// on it. The records come back canonical ([`EpisodeRecord::canonical`])
+/// and sorted by (workload, seed, strategy, checks); apart from the timing
+/// fields they do not depend on the number of threads.
 pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let workloads = resolve_workloads(&config.workloads, config.family_tests)?;
     let strategies = resolve_strategies(&config.strategies)?;
-    if workloads.is_empty() || strategies.is_empty() {
+    let mut checks: Vec<Checks> = vec![];
+    for &c in &config.checks {
+        if !checks.contains(&c) {
+            checks.push(c);
+        }
+    }
+    if workloads.is_empty() || strategies.is_empty() || checks.is_empty() {
         return Err(HarnessError::new(
             HarnessErrorKind::Empty,
-            "nothing to run: no workload or no strategy",
+            "nothing to run: no workload, no strategy or no checks",
         ));
     }
+    let engine = EngineAxis {
+        checks,
+        target: config.target,
+    };
     // The units, numbered workload-major; a shard keeps index % n == i.
     let units: Vec<(usize, u64)> = (0..workloads.len())
         .flat_map(|w| (0..config.episodes).map(move |k| (w, k)))
@@ -165,7 +188,14 @@ pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
         units
             .par_iter()
             .progress_with(bar.clone())
-            .map(|&(w, k)| run_unit(&workloads[w], config.seed.wrapping_add(k), &strategies))
+            .map(|&(w, k)| {
+                run_unit(
+                    &workloads[w],
+                    config.seed.wrapping_add(k),
+                    &strategies,
+                    &engine,
+                )
+            })
             .collect()
     };
     let per_unit = match config.threads {
@@ -199,20 +229,55 @@ fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
     bar
 }
 
-/// One (workload, seed) with every strategy that can run on it.
+/// The engine settings a sweep varies on simulator workloads.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineAxis {
+    /// Each value runs every strategy on the same seed ([`Config::checks`]).
+    pub checks: Vec<Checks>,
+    /// The target model; `None` keeps the scenario's ([`Config::target`]).
+    pub target: Option<TargetModel>,
+}
+
+/// One (workload, seed) with every (strategy, checks) pair that can run on
+/// it (instances: every strategy, once, as `perfect`).
 pub fn run_unit(
     workload: &Workload,
     seed: u64,
     strategies: &[StrategyInfo],
+    engine: &EngineAxis,
 ) -> Result<Vec<EpisodeRecord>, HarnessError> {
     match &workload.source {
-        Source::Fixed(s) => Ok(scenario_unit(workload, s, seed, strategies)),
+        Source::Fixed(s) => scenario_unit(workload, s, seed, strategies, engine),
         Source::Generated(cfg) => {
             let s = generate(cfg, seed);
-            Ok(scenario_unit(workload, &s, seed, strategies))
+            scenario_unit(workload, &s, seed, strategies, engine)
         }
         Source::Family(f) => instance_unit(workload, f, seed, strategies),
     }
+}
+
+/// `scenario` with the engine weighing readings by `checks`, and with
+/// `target` when given.
+fn configured(
+    workload: &Workload,
+    scenario: &Scenario,
+    checks: Checks,
+    target: Option<TargetModel>,
+) -> Result<Scenario, HarnessError> {
+    let mut settings = scenario.engine_settings().clone();
+    settings.checks = checks;
+    if target.is_some() {
+        settings.target = target;
+    }
+    scenario.with_engine(settings).map_err(|e| {
+        HarnessError::new(
+            HarnessErrorKind::BadSetting,
+            format!(
+                "{}: the engine settings are refused: {}",
+                workload.name, e.message
+            ),
+        )
+    })
 }
 
 fn scenario_unit(
@@ -220,20 +285,25 @@ fn scenario_unit(
     scenario: &Scenario,
     seed: u64,
     strategies: &[StrategyInfo],
-) -> Vec<EpisodeRecord> {
+    engine: &EngineAxis,
+) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let options = EpisodeOptions::fast();
-    strategies
-        .iter()
-        .filter_map(|s| {
-            let strategy = registry::engine_strategy(s.name)?;
+    let mut out = vec![];
+    for &checks in &engine.checks {
+        let scenario = configured(workload, scenario, checks, engine.target)?;
+        for s in strategies {
+            let Some(strategy) = registry::engine_strategy(s.name) else {
+                continue;
+            };
             let t = Instant::now();
-            let report = run_episode_with(scenario, seed, &options, (strategy.make)());
+            let report = run_episode_with(&scenario, seed, &options, (strategy.make)());
             let wall_us = t.elapsed().as_secs_f64() * 1e6;
-            let mut r = scenario_record(workload, s.name, &report, wall_us);
+            let mut r = scenario_record(workload, s.name, checks, &report, wall_us);
             planner_fields(&mut r, strategy.planner.as_ref());
-            Some(r)
-        })
-        .collect()
+            out.push(r);
+        }
+    }
+    Ok(out)
 }
 
 fn planner_fields(r: &mut EpisodeRecord, planner: Option<&crate::planner::PlannerHandle>) {
@@ -247,6 +317,7 @@ fn planner_fields(r: &mut EpisodeRecord, planner: Option<&crate::planner::Planne
 fn scenario_record(
     workload: &Workload,
     strategy: &str,
+    checks: Checks,
     report: &EpisodeReport,
     wall_us: f64,
 ) -> EpisodeRecord {
@@ -262,6 +333,7 @@ fn scenario_record(
         kind: Kind::Scenario.as_str().to_owned(),
         seed: report.seed,
         strategy: strategy.to_owned(),
+        checks: checks_name(checks).to_owned(),
         method: METHOD_ENGINE.to_owned(),
         success: report.success(),
         outcome: outcome.to_owned(),
@@ -318,6 +390,7 @@ fn instance_unit(
             kind: Kind::Instance.as_str().to_owned(),
             seed,
             strategy: s.name.to_owned(),
+            checks: checks_name(Checks::Perfect).to_owned(),
             method: method.to_owned(),
             success: true,
             outcome: "exact".to_owned(),

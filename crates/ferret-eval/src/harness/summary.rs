@@ -1,9 +1,15 @@
-//! The summary per (workload, strategy): success with its Wilson interval,
-//! means, cost / optimum, timing.
+//! The summary per (workload, strategy, checks): success with its Wilson
+//! interval, means, observations against the paper-faithful engine,
+//! cost / optimum, timing.
 
 use serde::{Deserialize, Serialize};
 
 use super::record::{EpisodeRecord, sort_records};
+
+/// The strategy of the paper-faithful row, the base of [`Row::obs_vs_paper`].
+const PAPER_STRATEGY: &str = "paper";
+/// The checks of the paper-faithful row.
+const PAPER_CHECKS: &str = "perfect";
 
 /// The normal quantile of a two-sided 95 % interval.
 pub const Z95: f64 = 1.959_963_984_540_054;
@@ -26,7 +32,7 @@ pub fn wilson(successes: u64, n: u64, z: f64) -> (f64, f64) {
     )
 }
 
-/// One (workload, strategy) row.
+/// One (workload, strategy, checks) row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// The workload.
@@ -35,6 +41,8 @@ pub struct Row {
     pub kind: String,
     /// The strategy.
     pub strategy: String,
+    /// How the engine weighed readings: `perfect` or `bayes`.
+    pub checks: String,
     /// How its numbers were obtained (`engine`, `reference-policy`, ...).
     pub method: String,
     /// Episodes (scenario runs, or instances).
@@ -49,6 +57,11 @@ pub struct Row {
     pub success_high: f64,
     /// Mean checks per episode (scenarios).
     pub mean_observations: Option<f64>,
+    /// `mean_observations` over that of the paper-faithful row of the same
+    /// workload (strategy `paper`, checks `perfect`; 1 for that row);
+    /// `None` (empty in CSV, null in JSON) when that row is absent or
+    /// either has no observations.
+    pub obs_vs_paper: Option<f64>,
     /// Mean metres driven (scenarios).
     pub mean_path_length: Option<f64>,
     /// Mean total cost: travel time plus action costs (scenarios), exact
@@ -71,7 +84,8 @@ pub struct Row {
     pub planner_time_ms: Option<f64>,
 }
 
-/// The summary of a run: one [`Row`] per (workload, strategy), in report order.
+/// The summary of a run: one [`Row`] per (workload, strategy, checks), in
+/// report order.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// The rows.
@@ -83,6 +97,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "workload",
     "kind",
     "strategy",
+    "checks",
     "method",
     "episodes",
     "successes",
@@ -90,6 +105,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "success_low",
     "success_high",
     "mean_observations",
+    "obs_vs_paper",
     "mean_path_length",
     "mean_total_cost",
     "cost_ratio",
@@ -101,8 +117,12 @@ pub const CSV_COLUMNS: &[&str] = &[
     "planner_time_ms",
 ];
 
-/// (report key, kind, method, sums) of one (workload, strategy).
-type Group = ((usize, String, usize, String), String, String, Acc);
+/// The report key of a row: (workload, strategy, checks), each with its
+/// position in report order.
+type GroupKey = (usize, String, usize, String, usize, String);
+
+/// (report key, kind, method, sums) of one (workload, strategy, checks).
+type Group = (GroupKey, String, String, Acc);
 
 #[derive(Default)]
 struct Acc {
@@ -126,12 +146,12 @@ fn mean((sum, n): (f64, u64)) -> Option<f64> {
 
 impl Summary {
     /// Aggregates records (in any order: they are sorted by (workload,
-    /// seed, strategy) first, so the sums do not depend on the order
-    /// records were computed in).
+    /// seed, strategy, checks) first, so the sums do not depend on the
+    /// order records were computed in).
     pub fn from_records(records: &[EpisodeRecord]) -> Summary {
         let mut sorted: Vec<EpisodeRecord> = records.to_vec();
         sort_records(&mut sorted);
-        // Group per (workload, strategy), keeping report order.
+        // Group per (workload, strategy, checks), keeping report order.
         let mut groups: Vec<Group> = vec![];
         for r in &sorted {
             let key = (
@@ -139,6 +159,8 @@ impl Summary {
                 r.workload.clone(),
                 super::registry::order(&r.strategy),
                 r.strategy.clone(),
+                super::checks::order(&r.checks),
+                r.checks.clone(),
             );
             let i = match groups.iter().position(|g| g.0 == key) {
                 Some(i) => i,
@@ -177,15 +199,16 @@ impl Summary {
             }
         }
         groups.sort_by(|a, b| a.0.cmp(&b.0));
-        let rows = groups
+        let mut rows: Vec<Row> = groups
             .into_iter()
-            .map(|((_, workload, _, strategy), kind, method, a)| {
+            .map(|((_, workload, _, strategy, _, checks), kind, method, a)| {
                 let (lo, hi) = wilson(a.successes, a.n, Z95);
                 let n = a.n as f64;
                 Row {
                     workload,
                     kind,
                     strategy,
+                    checks,
                     method,
                     episodes: a.n,
                     successes: a.successes,
@@ -193,6 +216,7 @@ impl Summary {
                     success_low: lo,
                     success_high: hi,
                     mean_observations: mean(a.obs),
+                    obs_vs_paper: None,
                     mean_path_length: mean(a.path),
                     mean_total_cost: a.cost / n,
                     cost_ratio: mean(a.ratio),
@@ -205,6 +229,21 @@ impl Summary {
                 }
             })
             .collect();
+        let paper: Vec<(String, Option<f64>)> = rows
+            .iter()
+            .filter(|r| r.strategy == PAPER_STRATEGY && r.checks == PAPER_CHECKS)
+            .map(|r| (r.workload.clone(), r.mean_observations))
+            .collect();
+        for r in &mut rows {
+            let base = paper
+                .iter()
+                .find(|(w, _)| *w == r.workload)
+                .and_then(|(_, obs)| *obs);
+            r.obs_vs_paper = match (r.mean_observations, base) {
+                (Some(obs), Some(base)) if base > 0.0 => Some(obs / base),
+                _ => None,
+            };
+        }
         Summary { rows }
     }
 
@@ -224,11 +263,20 @@ impl Summary {
         Summary { rows }
     }
 
-    /// The row of (workload, strategy).
+    /// The first row of (workload, strategy) in report order: the
+    /// `perfect` one when both checks ran ([`Summary::row_with`] names
+    /// the checks).
     pub fn row(&self, workload: &str, strategy: &str) -> Option<&Row> {
         self.rows
             .iter()
             .find(|r| r.workload == workload && r.strategy == strategy)
+    }
+
+    /// The row of (workload, strategy, checks).
+    pub fn row_with(&self, workload: &str, strategy: &str, checks: &str) -> Option<&Row> {
+        self.rows
+            .iter()
+            .find(|r| r.workload == workload && r.strategy == strategy && r.checks == checks)
     }
 
     /// The summary as pretty JSON.
@@ -246,6 +294,7 @@ impl Summary {
                 csv_field(&r.workload),
                 csv_field(&r.kind),
                 csv_field(&r.strategy),
+                csv_field(&r.checks),
                 csv_field(&r.method),
                 r.episodes.to_string(),
                 r.successes.to_string(),
@@ -253,6 +302,7 @@ impl Summary {
                 format!("{}", r.success_low),
                 format!("{}", r.success_high),
                 opt(r.mean_observations),
+                opt(r.obs_vs_paper),
                 opt(r.mean_path_length),
                 format!("{}", r.mean_total_cost),
                 opt(r.cost_ratio),
@@ -272,8 +322,24 @@ impl Summary {
     /// The summary as an aligned text table.
     pub fn to_table(&self) -> String {
         let header = [
-            "workload", "strategy", "method", "n", "success", "95% CI", "obs", "path m", "cost",
-            "cost/opt", "max", "optimal", "µs/step", "µs/ep", "replans", "plan ms",
+            "workload",
+            "strategy",
+            "checks",
+            "method",
+            "n",
+            "success",
+            "95% CI",
+            "obs",
+            "obs/paper",
+            "path m",
+            "cost",
+            "cost/opt",
+            "max",
+            "optimal",
+            "µs/step",
+            "µs/ep",
+            "replans",
+            "plan ms",
         ];
         let dash = || "–".to_string();
         let opt = |v: Option<f64>, p: usize| v.map_or_else(dash, |v| format!("{v:.p$}"));
@@ -282,6 +348,7 @@ impl Summary {
             lines.push(vec![
                 r.workload.clone(),
                 r.strategy.clone(),
+                r.checks.clone(),
                 r.method.clone(),
                 r.episodes.to_string(),
                 format!("{:.1}%", 100.0 * r.success_rate),
@@ -291,6 +358,7 @@ impl Summary {
                     100.0 * r.success_high
                 ),
                 opt(r.mean_observations, 2),
+                opt(r.obs_vs_paper, 3),
                 opt(r.mean_path_length, 1),
                 format!("{:.2}", r.mean_total_cost),
                 opt(r.cost_ratio, 4),
@@ -320,7 +388,7 @@ impl Summary {
                 .enumerate()
                 .map(|(c, v)| {
                     let pad = width[c] - v.chars().count();
-                    if c < 3 {
+                    if c < 4 {
                         format!("{v}{}", " ".repeat(pad))
                     } else {
                         format!("{}{v}", " ".repeat(pad))

@@ -1,7 +1,7 @@
 //! Workloads: simulator scenarios (the built-ins and generated families)
 //! and seeded families of abstract instances.
 
-use ferret_sim::{GeneratorConfig, Scenario};
+use ferret_sim::{GeneratorConfig, Scenario, SensorModel};
 
 use crate::generate::{Family, Shape};
 
@@ -69,10 +69,14 @@ impl Workload {
     pub fn describe(&self) -> String {
         match &self.source {
             Source::Fixed(s) => format!("built-in scenario `{}`", s.name()),
-            Source::Generated(_) if self.name == "gen" => {
-                "generated scenarios (paper protocol, perfect sensors)".into()
-            }
-            Source::Generated(_) => "generated scenarios (paper protocol, paper-noise)".into(),
+            Source::Generated(_) => format!(
+                "generated scenarios (paper protocol, {})",
+                match self.name.as_str() {
+                    "gen" => "perfect sensors",
+                    "gen-noise-harsh" => "paper-noise-harsh",
+                    _ => "paper-noise",
+                }
+            ),
             Source::Family(f) => format!(
                 "instances: {} tests, {}{}",
                 f.tests,
@@ -93,11 +97,18 @@ impl Workload {
 }
 
 /// The generated and family workloads, after the built-ins.
-const OTHERS: &[&str] = &["gen", "gen-noise", "depth2", "depth3", "travel"];
+const OTHERS: &[&str] = &[
+    "gen",
+    "gen-noise",
+    "gen-noise-harsh",
+    "depth2",
+    "depth3",
+    "travel",
+];
 
 /// Every workload name, in report order: the built-in scenarios, `gen`
 /// (generated, perfect sensors), `gen-noise` (generated, paper-noise),
-/// `depth2` (OR of ANDs, fixed costs), `depth3` (fixed costs), `travel`
+/// `gen-noise-harsh` (generated, paper-noise-harsh), `depth2` (OR of ANDs, fixed costs), `depth3` (fixed costs), `travel`
 /// (OR of ANDs with travel).
 pub fn workload_names() -> Vec<&'static str> {
     let mut v = ferret_sim::builtin_names();
@@ -123,6 +134,10 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
     let source = match name {
         "gen" => Source::Generated(Box::default()),
         "gen-noise" => Source::Generated(Box::new(GeneratorConfig::paper_noise())),
+        "gen-noise-harsh" => Source::Generated(Box::new(GeneratorConfig {
+            sensors: SensorModel::paper_noise_harsh(),
+            ..GeneratorConfig::default()
+        })),
         "depth2" => family(Shape::OrOfAnds, false),
         "depth3" => family(Shape::Depth3, false),
         "travel" => family(Shape::OrOfAnds, true),
