@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
-use ferret_core::TraceEvent;
 use ferret_core::trace::{CandidateRecord, DecisionRecord};
+use ferret_core::{TraceEvent, Truth};
 use ferret_sim::{LogEvent, SimEvent};
 
 /// The whole narration, one line per event worth telling.
@@ -169,11 +169,20 @@ fn engine(out: &mut String, e: &TraceEvent) {
             observation,
             leaf,
             result,
+            posterior,
+            readings,
             folded,
             candidate,
             p,
             ..
         } => {
+            // Under noisy checks a read leaf may stay undecided: say how likely.
+            let belief = if *result == Truth::Undecided && *readings > 0 {
+                let s = if *readings == 1 { "" } else { "s" };
+                format!(" (P = {posterior:.3} after {readings} reading{s})")
+            } else {
+                String::new()
+            };
             let folds: Vec<String> = folded
                 .iter()
                 .map(|f| format!("{} is {}", f.feature, f.truth))
@@ -185,7 +194,7 @@ fn engine(out: &mut String, e: &TraceEvent) {
             };
             writeln!(
                 out,
-                "  observation {observation}: {leaf} is {result}{folds}; P({candidate}) = {p:.3}"
+                "  observation {observation}: {leaf} is {result}{belief}{folds}; P({candidate}) = {p:.3}"
             )
         }
         TraceEvent::Explored { sector, .. } => writeln!(out, "  sector {sector} explored"),

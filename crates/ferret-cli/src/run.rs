@@ -124,6 +124,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
 
     writeln!(out, "{}: {}", scenario.name(), scenario.description())?;
     writeln!(out, "query: {}", query_text(&scenario))?;
+    writeln!(out, "engine: {}", engine_text(&scenario, &args.strategy))?;
     if !args.quiet {
         write!(out, "\n{}", narrate(&report.events))?;
     }
@@ -135,6 +136,23 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
         args.out.display()
     )?;
     Ok(Exit::Clean)
+}
+
+/// The engine's settings in a line: strategy, checks, target model.
+fn engine_text(scenario: &Scenario, strategy: &str) -> String {
+    let e = scenario.engine_settings();
+    let checks = match e.checks {
+        ferret_core::Checks::Perfect => "perfect checks (the paper's)".to_owned(),
+        ferret_core::Checks::Bayes => format!(
+            "Bayes checks (accept at P >= {}, reject at P <= {})",
+            e.accept, e.reject
+        ),
+    };
+    let target = match e.target.unwrap_or(scenario.domain().target) {
+        ferret_lang::model::TargetModel::Independent => "independent candidates",
+        ferret_lang::model::TargetModel::Unique => "a unique target",
+    };
+    format!("{strategy} strategy, {checks}, {target}")
 }
 
 fn query_text(scenario: &Scenario) -> String {
