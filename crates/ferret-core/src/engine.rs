@@ -23,12 +23,45 @@ mod monitor;
 mod select;
 mod validate;
 
-/// The share `odds / sum` of a unique target's probability, in [0, 1].
-pub(crate) fn unique_share(odds: f64, sum: f64) -> f64 {
-    if sum > 0.0 {
-        (odds / sum).clamp(0.0, 1.0)
-    } else {
-        0.0
+/// The candidates' match odds summed, for a unique target: certain
+/// candidates (infinite odds) are counted apart so that they never swamp the
+/// finite odds of the others.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct OddsTally {
+    /// The sum of the finite odds.
+    pub sum: f64,
+    /// How many candidates are certain.
+    pub certain: u32,
+}
+
+impl OddsTally {
+    /// The probability that the candidate with match odds `odds` is the
+    /// target: `odds / sum`, or an equal share among the certain ones.
+    pub fn share(&self, odds: f64) -> f64 {
+        if self.certain > 0 {
+            if odds.is_infinite() {
+                1.0 / f64::from(self.certain)
+            } else {
+                0.0
+            }
+        } else if self.sum > 0.0 {
+            (odds / self.sum).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Takes `odds` into the tally (`sign` +1) or out of it (-1).
+    fn add(&mut self, odds: f64, sign: f64) {
+        if odds.is_infinite() {
+            self.certain = if sign > 0.0 {
+                self.certain + 1
+            } else {
+                self.certain.saturating_sub(1)
+            };
+        } else {
+            self.sum += sign * odds;
+        }
     }
 }
 
@@ -57,7 +90,7 @@ pub struct EngineConfig {
     /// it stays undecided; with [`EngineConfig::max_undecided`] this bounds
     /// the search under noisy checks.
     pub max_readings: u32,
-    /// ρ of the repeated-look model: a reading taken within
+    /// ρ in [0, 1) of the repeated-look model: a reading taken within
     /// [`EngineConfig::same_place`] of an earlier reading of the same fact
     /// repeats that reading with probability ρ and is a fresh, independent
     /// reading otherwise (see [`Checks::Bayes`]).
@@ -219,7 +252,7 @@ impl EngineBuilder {
             failed: None,
             index: index::CandidateIndex::default(),
             target,
-            odds_sum: 0.0,
+            odds: OddsTally::default(),
             decisions: 0,
             observations: 0,
             evaluations: 0,
@@ -233,19 +266,20 @@ struct Candidate {
     object: u32,
     tree: Tree,
     evaluations: u64,
-    /// Its match odds P/(1-P), as last added into [`Engine::odds_sum`].
+    /// Its match odds P/(1-P), as last added into [`Engine::odds`].
     odds: f64,
     /// P(c) when it became a candidate.
     p_initial: f64,
 }
 
-/// The match odds P/(1-P) of a candidate's root: 0 eliminated, very large
-/// (not infinite, so that sums stay finite) when certain.
+/// The match odds P/(1-P) of a candidate's root: 0 eliminated, infinite
+/// when certain (matched, or P = 1).
 pub(crate) fn match_odds(p: f64, truth: Truth) -> f64 {
     match truth {
         Truth::False => 0.0,
-        Truth::True => 1e12,
-        Truth::Undecided => p.clamp(0.0, 1.0) / (1.0 - p).max(1e-12),
+        Truth::True => f64::INFINITY,
+        Truth::Undecided if p >= 1.0 => f64::INFINITY,
+        Truth::Undecided => p.max(0.0) / (1.0 - p),
     }
 }
 
@@ -334,8 +368,8 @@ pub struct Engine {
     index: index::CandidateIndex,
     /// Independent candidates or a unique target.
     target: TargetModel,
-    /// The sum of the candidates' match odds, kept up to date (unique target).
-    odds_sum: f64,
+    /// The candidates' match odds, kept up to date (unique target).
+    odds: OddsTally,
     decisions: u32,
     observations: u32,
     evaluations: u64,
@@ -667,7 +701,7 @@ impl Engine {
     fn target_probability(&self, c: &Candidate) -> f64 {
         match self.target {
             TargetModel::Independent => c.tree.root().p,
-            TargetModel::Unique => unique_share(c.odds, self.odds_sum),
+            TargetModel::Unique => self.odds.share(c.odds),
         }
     }
 
@@ -676,14 +710,26 @@ impl Engine {
     fn retally(&mut self, c: u32) {
         let cand = &mut self.candidates[c as usize];
         let root = cand.tree.root();
-        let odds = match_odds(root.p, root.truth);
-        self.odds_sum += odds - cand.odds;
+        let (old, odds) = (cand.odds, match_odds(root.p, root.truth));
         cand.odds = odds;
+        self.odds.add(old, -1.0);
+        self.odds.add(odds, 1.0);
+        // Taking a term much larger than what remains out of a running sum
+        // loses the remainder's precision: add the remainder up again.
+        if old.is_finite() && old > 1e4 * self.odds.sum.abs() {
+            self.odds.sum = self
+                .candidates
+                .iter()
+                .map(|c| c.odds)
+                .filter(|o| o.is_finite())
+                .sum();
+        }
     }
 
-    /// Soft elimination (under [`Checks::Bayes`]; the paper explores only
-    /// when no candidate is left): while an unvisited sector remains, a
-    /// candidate waits when its readings made it unlikely (P(c) below
+    /// Soft elimination (under [`Checks::Bayes`], for candidates read by an
+    /// imperfect sensor; the paper explores only when no candidate is
+    /// left): while an unvisited sector remains, a candidate waits when its
+    /// readings made it unlikely (P(c) below
     /// [`EngineConfig::explore_below`]), or when every open check has been
     /// read at least once and it became less likely than when it was
     /// perceived, so that the robot explores before looking again at what
@@ -692,14 +738,17 @@ impl Engine {
         if config.checks == Checks::Perfect || !world.sectors.iter().any(|s| !s.visited) {
             return false;
         }
+        // Only imperfect readings set a candidate aside: a perfect one
+        // decides its leaf, and the paper goes on with the candidate.
         let root = c.tree.root();
-        let unlikely = root.p < config.explore_below && c.tree.has_reading(world);
-        unlikely || (root.p < c.p_initial && c.tree.all_open_leaves_read(world))
+        c.tree.has_soft_reading(world)
+            && (root.p < config.explore_below
+                || (root.p < c.p_initial && c.tree.all_open_leaves_read(world)))
     }
 
     /// The unique-target sum, or `None` for independent candidates.
-    pub(crate) fn unique_odds(&self) -> Option<f64> {
-        (self.target == TargetModel::Unique).then_some(self.odds_sum)
+    pub(crate) fn unique_odds(&self) -> Option<OddsTally> {
+        (self.target == TargetModel::Unique).then_some(self.odds)
     }
 
     fn candidate_record(&self, c: &Candidate) -> CandidateRecord {

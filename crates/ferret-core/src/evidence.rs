@@ -16,6 +16,9 @@ pub(crate) struct Evidence {
     pub lik: Vec<f64>,
     /// The readings taken into account, in order.
     pub readings: Vec<Reading>,
+    /// Whether any of them came from an imperfect sensor (so that the fact
+    /// may stay undecided after being read).
+    pub soft: bool,
 }
 
 /// One decided reading.
@@ -75,6 +78,7 @@ impl Evidence {
         Evidence {
             lik: vec![1.0; n],
             readings: Vec::new(),
+            soft: false,
         }
     }
 
@@ -82,7 +86,7 @@ impl Evidence {
     /// nothing, when the model deems the reading impossible given the
     /// earlier ones (a perfect sensor contradicting itself: the earlier
     /// readings stand) or when it changes nothing (a perfect sensor
-    /// confirming itself).
+    /// confirming itself, a sensor no better than chance).
     pub fn add(&mut self, model: &ReadingModel, read: u32, at: Option<Vec2>) -> bool {
         let n = self.lik.len();
         if read as usize >= n {
@@ -104,12 +108,14 @@ impl Evidence {
             return false;
         }
         let next: Vec<f64> = next.into_iter().map(|l| l / max).collect();
-        if next == self.lik && !self.readings.is_empty() {
-            // Nothing learnt (a perfect sensor confirming itself): not a reading.
+        if next == self.lik {
+            // Nothing learnt (a perfect sensor confirming itself, or an
+            // uninformative one): not a reading.
             return false;
         }
         self.lik = next;
         self.readings.push(Reading { at, value: read });
+        self.soft |= !model.rates.is_perfect();
         true
     }
 

@@ -208,10 +208,13 @@ impl Tree {
         any
     }
 
-    /// Whether any leaf's fact has a decided reading.
-    pub fn has_reading(&self, world: &World) -> bool {
+    /// Whether any leaf's fact was read by an imperfect sensor.
+    pub fn has_soft_reading(&self, world: &World) -> bool {
         self.nodes.iter().any(|n| match &n.kind {
-            NodeKind::Leaf { fact, .. } => world.readings(*fact) > 0,
+            NodeKind::Leaf { fact, .. } => world.facts[*fact as usize]
+                .evidence
+                .as_ref()
+                .is_some_and(|e| e.soft),
             NodeKind::Junction(..) => false,
         })
     }

@@ -90,13 +90,15 @@ fn a_leaf_takes_the_bayes_posterior_of_its_reading() {
 fn thresholds_decide_leaves() {
     // (readings of `red`, accept, reject) -> the candidate's truth.
     // Two positives: odds .3/.7 · 81 = 34.7, P = .9720.
-    let cases: [(&[bool], f64, f64, Truth); 6] = [
+    let cases: [(&[bool], f64, f64, Truth); 8] = [
         (&[true], 0.95, 0.05, Truth::Undecided),
         (&[true], 0.75, 0.05, Truth::True),
         (&[true, true], 0.95, 0.05, Truth::True),
         (&[true, true], 0.98, 0.05, Truth::Undecided),
         (&[false], 0.95, 0.01, Truth::Undecided),
         (&[true, false], 0.95, 0.25, Truth::Undecided),
+        (&[false], 0.95, 0.05, Truth::False),
+        (&[false, false], 0.95, 0.01, Truth::False),
     ];
     for (readings, accept, reject, want) in cases {
         let config = EngineConfig {
@@ -144,6 +146,18 @@ fn thresholds_are_checked_when_the_engine_is_built() {
         },
         EngineConfig {
             same_place: f32::NAN,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            accept: f64::NAN,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            repeat_correlation: 1.0,
+            ..EngineConfig::default()
+        },
+        EngineConfig {
+            explore_below: 1.5,
             ..EngineConfig::default()
         },
     ];
@@ -225,21 +239,104 @@ fn paper_domain_sensors_on_one_negative() {
 
 #[test]
 fn an_undecided_check_is_retried_from_another_location() {
-    let mut e = engine(NOISY, "marked", EngineConfig::default());
-    e.perceive([ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into()])
+    for &name in ferret_core::strategy::NAMES {
+        let mut e = engine_by(NOISY, "marked", EngineConfig::default(), name);
+        e.perceive([
+            Percept::Robot { at: Vec2::ZERO },
+            ObjectPercept::new("gb", "gas-bottle")
+                .at(Vec2::new(3.0, 0.0))
+                .into(),
+        ])
         .unwrap();
-    let mut tried = Vec::new();
-    for _ in 0..3 {
-        let c = check(&mut e);
-        tried.push(c.args[1].clone());
-        e.report(c.action, [read(&c, Observed::Undecided)]).unwrap();
+        let mut tried = Vec::new();
+        for _ in 0..3 {
+            let c = check(&mut e);
+            tried.push(c.args[1].clone());
+            // The robot stays where the undecided look left it.
+            let at = e.viewpoints("gb").into_iter().find(|v| v.0 == c.args[1]);
+            let at = at.and_then(|v| v.1).unwrap();
+            e.report(
+                c.action,
+                [Percept::Robot { at }, read(&c, Observed::Undecided)],
+            )
+            .unwrap();
+        }
+        tried.sort();
+        assert_eq!(
+            tried,
+            ["gb/l1", "gb/l2", "gb/l3"],
+            "{name}: every location before any twice"
+        );
     }
-    tried.sort();
-    assert_eq!(
-        tried,
-        ["gb/l1", "gb/l2", "gb/l3"],
-        "every location before any twice"
-    );
+}
+
+/// Without sensor models no reading is soft, so no candidate is set
+/// aside: a likely feature read true leaves an unlikely one to check, and
+/// the paper checks it rather than explore.
+#[test]
+fn a_perfect_reading_never_sets_a_candidate_aside() {
+    let src = r#"
+        look(?o : object){ robot-actions: (look-at(?o)) }
+        feature a(?x : object) by look(?x);
+        feature b(?x : object) by look(?x);
+        prior a(?x) : 0.5;
+        prior b(?x) : 0.05;
+        query ab = find(object(?x)):(and <a(?x)>, <b(?x)>).
+    "#;
+    for checks in [Checks::Perfect, Checks::Bayes] {
+        let config = EngineConfig {
+            checks,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(src, "ab", config);
+        e.perceive([
+            Percept::Sector {
+                name: "hall".into(),
+                at: Vec2::new(5.0, 0.0),
+            },
+            ObjectPercept::new("o", "thing").into(),
+        ])
+        .unwrap();
+        let c = check(&mut e);
+        assert_eq!(c.simple_feature, "a", "{checks:?}");
+        e.report(c.action, [read(&c, Observed::bool(true))])
+            .unwrap();
+        assert!(p_of(&e, "o") < 0.1);
+        let c = check(&mut e);
+        assert_eq!(c.simple_feature, "b", "{checks:?}: checks b, not explore");
+    }
+}
+
+/// Certain and eliminated candidates do not swamp the others' share of a
+/// unique target.
+#[test]
+fn a_unique_target_keeps_small_probabilities_exact() {
+    let src = "target unique;\n".to_owned() + NOISY;
+    for tiny in [1e-3, 1e-6, 1e-9] {
+        let config = EngineConfig {
+            reject: 0.0,
+            ..EngineConfig::default()
+        };
+        let mut e = engine(&src, "red", config);
+        let belief = |id: &str, p: f64| Percept::Belief {
+            feature: "red".into(),
+            args: vec![id.into()],
+            value: "true".into(),
+            p,
+        };
+        e.perceive([
+            ObjectPercept::new("a", "thing").into(),
+            ObjectPercept::new("b", "thing").into(),
+            belief("a", 1.0),
+            belief("b", tiny),
+        ])
+        .unwrap();
+        assert!(close(p_of(&e, "a"), 1.0) && p_of(&e, "b") == 0.0, "{tiny}");
+        // a turns out not to be red after all (a belief, not a reading).
+        e.perceive([belief("a", 0.0)]).unwrap();
+        assert!(close(p_of(&e, "b"), 1.0), "{tiny}: {}", p_of(&e, "b"));
+        assert!(close(p_of(&e, "a"), 0.0));
+    }
 }
 
 /// Two negatives of the mark detector: from two places they are

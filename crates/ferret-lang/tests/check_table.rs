@@ -187,6 +187,12 @@ const CASES: &[Case] = &[
         "variable `?y` is not bound here; bound: ?x",
         "?y",
     ),
+    err(
+        "prior smell(?x) = ethanol given shape(?x) { otherwise: 0.1 };\nprior smell(?x) = none given marked(?x) { true: 0.5, false: 0.4 };",
+        K::Invalid,
+        "priors of `smell` are conditioned on different features, `shape` and `marked`",
+        "smell",
+    ),
     // Probabilities.
     err(
         "prior marked(?x) : 1.2;",

@@ -408,7 +408,7 @@ pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
 /// an `EngineConfig` (so that a scenario never builds an engine that
 /// refuses its settings): viewpoint radius positive; tries, decisions and
 /// readings at least 1; `accept` in (0.5, 1], `reject` in [0, 0.5);
-/// `repeat-correlation` and `explore-below` in [0, 1]; `same-place` a
+/// `repeat-correlation` in [0, 1), `explore-below` in [0, 1]; `same-place` a
 /// non-negative number of metres.
 pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
     match engine_problem(e) {
@@ -460,9 +460,9 @@ pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(&'static str, String
         ),
         (
             "repeat-correlation",
-            probability(e.repeat_correlation),
+            (0.0..1.0).contains(&e.repeat_correlation),
             format!(
-                "repeat-correlation = {} is outside [0, 1]: it is a probability",
+                "repeat-correlation = {} is outside [0, 1): a probability below 1 (at 1 a look from the same place could never tell anything new)",
                 e.repeat_correlation
             ),
         ),

@@ -259,7 +259,7 @@ fn bad_scenarios_are_refused_with_kind_line_and_reason() {
             format!("{BASE}[engine]\nrepeat-correlation = 1.5\n"),
             K::OutOfRange,
             22,
-            "repeat-correlation = 1.5 is outside [0, 1]",
+            "repeat-correlation = 1.5 is outside [0, 1)",
         ),
         (
             "negative same-place distance",

@@ -131,11 +131,11 @@ impl Engine {
                         let reason = format!(
                             "{name}: accept {} unverified (P = {:.4}): checking further is not worth it",
                             v.object(),
-                            v.probability()
+                            v.target_probability()
                         );
                         let accepted = Accepted {
                             object: v.object().to_owned(),
-                            p: v.probability(),
+                            p: v.target_probability(),
                         };
                         Chosen::Stop(Decision::Accepted(accepted), reason)
                     }

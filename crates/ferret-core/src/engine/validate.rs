@@ -144,9 +144,9 @@ pub(super) fn config(config: &EngineConfig) -> Result<(), EngineError> {
     if config.max_readings == 0 {
         return invalid("max_readings is 0: no feature could ever be read; use at least 1".into());
     }
-    if !(0.0..=1.0).contains(&config.repeat_correlation) {
+    if !(0.0..1.0).contains(&config.repeat_correlation) {
         return invalid(format!(
-            "repeat_correlation {} is not a probability in [0, 1]",
+            "repeat_correlation {} is not in [0, 1): at 1 a look from the same place could never tell anything new",
             config.repeat_correlation
         ));
     }

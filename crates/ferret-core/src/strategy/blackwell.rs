@@ -10,8 +10,9 @@ use super::{Choice, FeatureView, Strategy};
 ///
 /// Here a candidate scores its target probability
 /// ([`super::CandidateView::target_probability`]) times the best
-/// TPR / step cost among its open checks (TPR from the template's sensor
-/// model, [`FeatureView::rates`]; step cost: declared cost plus travel);
+/// detection probability / step cost among its open checks (detection:
+/// TPR × (1 - P(undecided)) from the template's sensor model,
+/// [`FeatureView::rates`]; step cost: declared cost plus travel);
 /// a feature scores its probability times the same ratio over its open
 /// checks. With one check per candidate this is Blackwell's rule exactly;
 /// with independent candidates the target probability is P(c).
@@ -33,14 +34,15 @@ impl Strategy for Blackwell {
     }
 }
 
-/// The best TPR / step cost among the open checks under `f` (a free check
-/// counts as costing 1e-9).
+/// The best detection probability / step cost among the open checks under
+/// `f` (a free check counts as costing 1e-9).
 fn detection_per_cost(f: &FeatureView<'_>) -> f64 {
     f.open_leaves()
         .iter()
         .map(|leaf| {
-            let tpr = leaf.rates().map_or(1.0, |r| r.tpr);
-            tpr / leaf.step_cost().max(1e-9)
+            // A look finds what is there when it is decided and positive.
+            let detect = leaf.rates().map_or(1.0, |r| r.tpr * (1.0 - r.undecided));
+            detect / leaf.step_cost().max(1e-9)
         })
         .fold(0.0, f64::max)
 }

@@ -96,7 +96,7 @@ pub struct Context<'a> {
     pub(crate) decision: u32,
     pub(crate) checks: Checks,
     /// The sum of all candidates' match odds when the target is unique.
-    pub(crate) unique_odds: Option<f64>,
+    pub(crate) unique_odds: Option<crate::engine::OddsTally>,
 }
 
 impl<'a> Context<'a> {
@@ -176,9 +176,9 @@ impl<'a> CandidateView<'a> {
     pub fn target_probability(&self) -> f64 {
         match self.ctx.unique_odds {
             None => self.probability(),
-            Some(sum) => {
+            Some(tally) => {
                 let root = self.tree.root();
-                crate::engine::unique_share(crate::engine::match_odds(root.p, root.truth), sum)
+                tally.share(crate::engine::match_odds(root.p, root.truth))
             }
         }
     }
@@ -307,6 +307,17 @@ impl<'a> FeatureView<'a> {
             .zip(object)
             .map(|(s, o)| f64::from(s.distance(o)));
         Some(self.ctx.domain.sensor(template).at(distance))
+    }
+
+    /// For a simple feature: how many of its checks ended undecided (u);
+    /// for a complex one, the sum over its open leaves.
+    pub fn undecided_tries(&self) -> u32 {
+        let mut total = 0;
+        self.fold_open_leaves(0.0, |acc, _, fact| {
+            total += self.ctx.world.facts[fact as usize].tries;
+            acc
+        });
+        total
     }
 
     /// For a simple feature: how often it was checked (decided readings and
@@ -505,10 +516,17 @@ impl Ties<'_> {
     }
 }
 
-/// The best of `scores`, preferring among equal best scores the features
-/// checked least often: after an undecided check, another observation
-/// location (a sibling leaf) before the same one again.
+/// The best of `scores`; under [`Checks::Bayes`], among equal best scores,
+/// the features checked least often: after an undecided check, another
+/// observation location (a sibling leaf) before the same one again. (Under
+/// [`Checks::Perfect`] ties are broken as the paper's engine breaks them.)
 pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<'_>) -> Pick {
+    if features
+        .first()
+        .is_none_or(|f| f.ctx.checks == Checks::Perfect)
+    {
+        return ties.best(scores);
+    }
     let max = scores.iter().copied().fold(
         f64::NEG_INFINITY,
         |m, s| {
@@ -535,6 +553,34 @@ pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<
     let mut pick = ties.best(&fresh);
     pick.score = scores.get(pick.index).copied().unwrap_or(pick.score);
     pick
+}
+
+/// Under [`Checks::Bayes`], inside an `or` (such as the observation
+/// locations of `marked`): when the rule's pick was tried and came back
+/// undecided every time, a sibling never checked goes first, the first
+/// declared.
+pub(crate) fn another_location(
+    parent: &FeatureView<'_>,
+    subs: &[FeatureView<'_>],
+    pick: Pick,
+) -> Pick {
+    let bayes = parent.ctx.checks == Checks::Bayes;
+    let chosen = subs.get(pick.index);
+    if !bayes
+        || parent.junction() != Some(Junction::Or)
+        // Only a pick never read but tried: undecided every time.
+        || chosen.is_none_or(|c| c.undecided_tries() == 0 || c.checks() > c.undecided_tries())
+    {
+        return pick;
+    }
+    match subs.iter().position(|s| s.checks() == 0) {
+        Some(index) => Pick {
+            index,
+            tied: 1,
+            ..pick
+        },
+        None => pick,
+    }
 }
 
 /// How a strategy ends a search without a verified match.
@@ -598,7 +644,7 @@ pub trait Strategy {
                 })
             })
             .collect();
-        best_fresh(&scores, subs, ties)
+        another_location(parent, subs, best_fresh(&scores, subs, ties))
     }
 
     /// Whether to end the search now, before choosing a check: accept one

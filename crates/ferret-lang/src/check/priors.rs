@@ -535,6 +535,43 @@ fn fill(
             }
         }
     }
+    // One feature's values must be conditioned on one and the same fact:
+    // otherwise no case table makes them a distribution (and the engine
+    // weighs one conditioning fact per feature).
+    if let [(first, first_es), (_, es), ..] = groups.as_slice() {
+        let name = |id: FeatureId| sigs.get(id.0 as usize).map_or("?", |s| s.name.as_str());
+        let g = match &es[0].body {
+            Some(Body::Given(g)) => g,
+            _ => first,
+        };
+        let same_feature = g.on == first.on;
+        diags.push(
+            Diagnostic::error(
+                K::Invalid,
+                es[0].decl.feature.span,
+                if same_feature {
+                    format!(
+                        "priors of `{}` are conditioned on `{}` of different arguments",
+                        sig.name,
+                        name(g.on)
+                    )
+                } else {
+                    format!(
+                        "priors of `{}` are conditioned on different features, `{}` and `{}`",
+                        sig.name,
+                        name(first.on),
+                        name(g.on)
+                    )
+                },
+            )
+            .with_label(
+                first_es[0].decl.feature.span,
+                "first conditional prior here",
+            )
+            .with_help("condition every value of one feature on the same feature and arguments"),
+        );
+        return None;
+    }
     for (g, es) in &groups {
         if es.len() < 2 && fixed.is_empty() {
             continue;
