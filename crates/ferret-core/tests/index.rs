@@ -90,19 +90,34 @@ fn answer(check: &ferret_core::Check, a: u8) -> Percept {
     Observation::new(&check.simple_feature, &args, value).into()
 }
 
-/// The decisions of an engine with `strategy` on `steps`.
+/// Noisy sensors for the common domain's templates: readings stay soft,
+/// candidates get set aside, the index must follow.
+const SENSORS: &str = "
+sensor look-for-mark { tpr: 0.85, fpr: 0.01 };
+sensor shape-of { tpr: 0.9, fpr: 0.02 };
+sensor smell-of { tpr: 0.9, fpr: 0.05, undecided: 0.1 };
+";
+
+/// The decisions of an engine with `strategy` on `steps`; `noisy` adds
+/// the sensor models, two unvisited sectors and a unique target.
 fn decisions(
     query: &str,
     strategy: Box<dyn Strategy>,
     mode: TieBreak,
     seed: u64,
     steps: &[Step],
+    noisy: bool,
 ) -> Vec<String> {
-    let d = domain();
+    let d = if noisy {
+        ferret_lang::Domain::parse(&format!("{}{SENSORS}", common::DOMAIN)).unwrap()
+    } else {
+        domain()
+    };
     let q = d.query(query).unwrap().clone();
     let config = EngineConfig {
         tie_break: mode,
         record_trace: false,
+        target: noisy.then_some(ferret_lang::model::TargetModel::Unique),
         ..EngineConfig::default()
     };
     let mut e: Engine = Engine::builder(d, q)
@@ -112,6 +127,14 @@ fn decisions(
         .build();
     let mut out = Vec::new();
     let mut objects = 0;
+    if noisy {
+        let sector = |name: &str, x: f32| Percept::Sector {
+            name: name.into(),
+            at: Vec2::new(x, 0.0),
+        };
+        e.perceive([sector("hall", 5.0), sector("lab", -5.0)])
+            .unwrap();
+    }
     for s in steps {
         match s {
             Step::Object(c, at, shape) => {
@@ -160,11 +183,13 @@ proptest! {
     ) {
         let query = ["marked", "marked-gas-bottle", "ethanol-container"][q];
         let mode = if first { TieBreak::First } else { TieBreak::Random };
-        for name in ["paper", "paper-ordered", "ratio", "nearest"] {
-            let s = || strategy::by_name(name).unwrap();
-            let indexed = decisions(query, s(), mode, seed, &steps);
-            let scanned = decisions(query, Box::new(Scan(s())), mode, seed, &steps);
-            prop_assert_eq!(indexed, scanned, "{} on {}", name, query);
+        for noisy in [false, true] {
+            for name in ["paper", "paper-ordered", "ratio", "nearest", "blackwell"] {
+                let s = || strategy::by_name(name).unwrap();
+                let indexed = decisions(query, s(), mode, seed, &steps, noisy);
+                let scanned = decisions(query, Box::new(Scan(s())), mode, seed, &steps, noisy);
+                prop_assert_eq!(indexed, scanned, "{} on {} (noisy {})", name, query, noisy);
+            }
         }
     }
 }
@@ -222,7 +247,7 @@ fn every_strategy_is_seed_deterministic() {
         for query in ["marked", "ethanol-container"] {
             let run = |seed| {
                 let s = strategy::by_name(name).unwrap();
-                decisions(query, s, TieBreak::Random, seed, &steps)
+                decisions(query, s, TieBreak::Random, seed, &steps, false)
             };
             assert_eq!(run(7), run(7), "{name} on {query}");
         }
