@@ -56,6 +56,14 @@ fn check(e: &mut Engine) -> ferret_core::Check {
     }
 }
 
+/// An unvisited sector to explore.
+fn hall() -> Percept {
+    Percept::Sector {
+        name: "hall".into(),
+        at: Vec2::new(5.0, 0.0),
+    }
+}
+
 fn read(c: &ferret_core::Check, value: Observed) -> Percept {
     let args: Vec<&str> = c.args.iter().map(String::as_str).collect();
     Observation::new(&c.simple_feature, &args, value).into()
@@ -289,14 +297,8 @@ fn a_perfect_reading_never_sets_a_candidate_aside() {
             ..EngineConfig::default()
         };
         let mut e = engine(src, "ab", config);
-        e.perceive([
-            Percept::Sector {
-                name: "hall".into(),
-                at: Vec2::new(5.0, 0.0),
-            },
-            ObjectPercept::new("o", "thing").into(),
-        ])
-        .unwrap();
+        e.perceive([hall(), ObjectPercept::new("o", "thing").into()])
+            .unwrap();
         let c = check(&mut e);
         assert_eq!(c.simple_feature, "a", "{checks:?}");
         e.report(c.action, [read(&c, Observed::bool(true))])
@@ -536,10 +538,7 @@ fn the_target_model_comes_from_the_domain_or_the_settings() {
 fn a_candidate_read_everywhere_waits_for_the_unvisited_sectors() {
     let mut e = engine(NOISY, "marked", EngineConfig::default());
     e.perceive([
-        Percept::Sector {
-            name: "hall".into(),
-            at: Vec2::new(5.0, 0.0),
-        },
+        hall(),
         ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into(),
     ])
     .unwrap();
@@ -573,10 +572,7 @@ fn an_unlikely_candidate_waits_but_an_unread_one_does_not() {
     for (shape, explores) in cases {
         let mut e = engine(NOISY, "marked-gas-bottle", config.clone());
         e.perceive([
-            Percept::Sector {
-                name: "hall".into(),
-                at: Vec2::new(5.0, 0.0),
-            },
+            hall(),
             ObjectPercept::new("o", "thing").with("shape", shape).into(),
         ])
         .unwrap();
@@ -595,14 +591,8 @@ fn an_unlikely_candidate_waits_but_an_unread_one_does_not() {
         ..EngineConfig::default()
     };
     let mut e = engine(NOISY, "marked-gas-bottle", config);
-    e.perceive([
-        Percept::Sector {
-            name: "hall".into(),
-            at: Vec2::new(5.0, 0.0),
-        },
-        ObjectPercept::new("o", "thing").into(),
-    ])
-    .unwrap();
+    e.perceive([hall(), ObjectPercept::new("o", "thing").into()])
+        .unwrap();
     assert!(matches!(e.next_decision(), Decision::Check(_)));
 }
 
