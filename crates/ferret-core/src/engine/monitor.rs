@@ -4,10 +4,8 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use ferret_lang::model::{FeatureId, FeatureKind};
+use ferret_lang::model::{FeatureId, FeatureKind, Rates, TRUE};
 use glam::Vec2;
-
-use ferret_lang::model::{Rates, TRUE};
 
 use super::{Candidate, Checks, Engine};
 use crate::error::{EngineError, EngineErrorKind};

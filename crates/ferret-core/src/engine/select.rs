@@ -286,7 +286,7 @@ impl Engine {
                 .iter()
                 .any(|c| c.tree.root().truth == Truth::Undecided && c.tree.root().open > 0);
             let why = if aside {
-                "every candidate left was read at every open check and became less likely (set aside until the sectors are explored)"
+                "every candidate left was made less likely by its readings and waits until the sectors are explored (soft elimination)"
             } else {
                 "no checkable candidate"
             };
