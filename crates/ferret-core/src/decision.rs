@@ -76,6 +76,14 @@ pub struct Check {
     pub robot_actions: Vec<RobotAction>,
     /// The sum of the declared costs of the robot actions (travel excluded).
     pub cost: f64,
+    /// Where the robot stood when this simple feature instance was read
+    /// before (decided readings first, then undecided tries; empty on a
+    /// first check). A check may be
+    /// asked again after a reading that left it undecided; a robot bridge
+    /// that can choose its pose (where to `approach` from, say) should
+    /// prefer another one: a look from the same place tells less
+    /// ([`crate::EngineConfig::repeat_correlation`]).
+    pub tried_from: Vec<Vec2>,
 }
 
 /// A primitive robot action with bound arguments, e.g. `approach(cup-1)`.

@@ -544,7 +544,10 @@ impl Engine {
                 self.observations += 1;
                 if self.world.readings(fact) == readings_before {
                     // No decided reading: count the try; the leaf may now be given up.
-                    self.world.facts[fact as usize].tries += 1;
+                    let robot = self.world.robot;
+                    let f = &mut self.world.facts[fact as usize];
+                    f.tries += 1;
+                    f.tried_at.extend(robot);
                     self.refresh_fact(fact, &mut Default::default());
                 }
                 let c = &self.candidates[candidate as usize];

@@ -54,6 +54,8 @@ pub(crate) struct Fact {
     pub evidence: Option<Box<Evidence>>,
     /// How many checks of this fact ended undecided.
     pub tries: u32,
+    /// Where the robot stood at those undecided checks, when known.
+    pub tried_at: Vec<Vec2>,
     /// A graded belief replacing the prior: P(value index = .0) = .1.
     pub belief: Option<(u32, f64)>,
     /// Leaves whose truth this fact decides.
@@ -125,6 +127,7 @@ impl World {
             key: key.clone(),
             evidence: None,
             tries: 0,
+            tried_at: Vec::new(),
             belief: None,
             leaves: Vec::new(),
             dependents: Vec::new(),

@@ -619,3 +619,25 @@ fn every_strategy_uses_the_posteriors() {
         assert_ne!(next.args[1], first.args[1], "{name}");
     }
 }
+
+/// A check asked again says where the fact was read or tried before, so
+/// that a robot able to choose its pose can take another one.
+#[test]
+fn a_repeated_check_says_where_it_was_tried() {
+    let mut e = engine(NOISY, "red", EngineConfig::default());
+    e.perceive([ObjectPercept::new("a", "thing").at(Vec2::ZERO).into()])
+        .unwrap();
+    let places = [Vec2::new(1.0, 0.0), Vec2::new(0.0, 2.0)];
+    let answers = [Observed::Undecided, Observed::bool(true)];
+    let mut seen = Vec::new();
+    for (at, value) in places.into_iter().zip(answers) {
+        let c = check(&mut e);
+        seen.push(c.tried_from.clone());
+        e.report(c.action, [Percept::Robot { at }, read(&c, value)])
+            .unwrap();
+    }
+    let c = check(&mut e);
+    assert_eq!(seen, [vec![], vec![places[0]]]);
+    // Decided readings first, then undecided tries.
+    assert_eq!(c.tried_from, [places[1], places[0]]);
+}

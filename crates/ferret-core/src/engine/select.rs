@@ -231,6 +231,12 @@ impl Engine {
             })
             .collect();
         let args: Vec<String> = key.args.iter().map(|a| self.world.arg_name(a)).collect();
+        let known = &self.world.facts[fact as usize];
+        let readings = known.evidence.iter().flat_map(|e| &e.readings);
+        let tried_from = readings
+            .filter_map(|r| r.at)
+            .chain(known.tried_at.iter().copied())
+            .collect();
         let leaf = path.last().cloned().unwrap_or_default();
         let action = ActionId(self.next_action);
         self.next_action += 1;
@@ -248,6 +254,7 @@ impl Engine {
                 .map(|a| self.domain.cost(&a.name))
                 .sum(),
             robot_actions,
+            tried_from,
         }
     }
 
