@@ -116,7 +116,9 @@ pub enum Checks {
     Perfect,
     /// Bayes' rule with the template's declared sensor model at the reading's
     /// distance (a template without one is perfect, so a domain without
-    /// `sensor` items behaves as [`Checks::Perfect`]). Each fact keeps the
+    /// `sensor` items makes the decisions of [`Checks::Perfect`], except
+    /// that a check that came back undecided is retried from another
+    /// observation location first). Each fact keeps the
     /// likelihood of its readings under each value; a leaf's probability is
     /// the posterior P(value | readings) from its (conditional) prior; it is
     /// decided at [`EngineConfig::accept`] / [`EngineConfig::reject`] and

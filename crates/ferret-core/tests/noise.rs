@@ -377,7 +377,8 @@ fn repeated_looks_from_the_same_place_are_not_independent() {
 }
 
 /// Without declared sensors, Bayes' rule is the paper's rule: the same
-/// decisions, step by step, as the paper-faithful engine.
+/// decisions, step by step, as the paper-faithful engine (the worlds here
+/// never answer u, after which Bayes would try another location first).
 #[test]
 fn without_sensor_models_bayes_is_the_paper() {
     for seed in 0..40u64 {
