@@ -479,3 +479,47 @@ fn the_target_model_reaches_the_scenario_episodes() {
     // its candidates are independent.
     assert_eq!(strip(run(None)), independent);
 }
+
+/// Shards of different sweeps never merge: another target model, or other
+/// checks on some seeds, are refused with the reason.
+#[test]
+fn shards_of_different_sweeps_are_refused() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("harness-sweeps");
+    let _ = std::fs::remove_dir_all(&dir);
+    let base = Config {
+        workloads: vec!["gen-noise".into()],
+        ..config(ALL, &["paper"], 4)
+    };
+    let shard = |name: &str, i: u64, c: Config| {
+        let c = Config {
+            shard: Some(Shard { index: i, count: 2 }),
+            ..c
+        };
+        let path = dir.join(name);
+        harness::write_records(&path, &harness::run(&c).unwrap()).unwrap();
+        path
+    };
+    let unique = Config {
+        target: Some(TargetModel::Unique),
+        ..base.clone()
+    };
+    let bayes_only = Config {
+        checks: vec![Checks::Bayes],
+        ..base.clone()
+    };
+    // (second shard's sweep, what the refusal says)
+    let cases = [
+        (unique, "target model"),
+        (bayes_only, "strategies or checks differ"),
+    ];
+    let first = shard("a.jsonl", 0, base.clone());
+    for (k, (other, why)) in cases.into_iter().enumerate() {
+        let second = shard(&format!("b{k}.jsonl"), 1, other);
+        let e = harness::read_shards(&[first.clone(), second]).unwrap_err();
+        assert_eq!(e.kind(), HarnessErrorKind::Shard);
+        assert!(e.message().contains(why), "{e}");
+    }
+    // The matching second shard merges.
+    let second = shard("c.jsonl", 1, base);
+    assert_eq!(harness::read_shards(&[first, second]).unwrap().len(), 4 * 2);
+}

@@ -1,7 +1,7 @@
 //! Writing a sweep's files, reading shard files back, and the comparison
 //! plots.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use ferret_plot::BarChart;
@@ -70,7 +70,53 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
             ));
         }
     }
+    one_sweep(&records)?;
     Ok(records)
+}
+
+/// The shards come from one sweep: one target model per workload, and the
+/// same (strategy, checks) rows on every seed of a workload, so that every
+/// row of the summary compares the same episodes.
+fn one_sweep(records: &[EpisodeRecord]) -> Result<(), HarnessError> {
+    type Rows<'a> = BTreeSet<(&'a str, &'a str)>;
+    let mut target: BTreeMap<&str, &str> = BTreeMap::new();
+    let mut rows: BTreeMap<(&str, u64), Rows<'_>> = BTreeMap::new();
+    for r in records {
+        let t = target.entry(&r.workload).or_insert(&r.target);
+        if *t != r.target {
+            return Err(HarnessError::new(
+                HarnessErrorKind::Shard,
+                format!(
+                    "workload {} was run with the {} and the {} target model: shards of different sweeps",
+                    r.workload, t, r.target
+                ),
+            ));
+        }
+        rows.entry((&r.workload, r.seed))
+            .or_default()
+            .insert((&r.strategy, &r.checks));
+    }
+    let mut first: BTreeMap<&str, (u64, &Rows<'_>)> = BTreeMap::new();
+    for ((workload, seed), set) in &rows {
+        let (seed0, set0) = *first.entry(workload).or_insert((*seed, set));
+        if set0 != set {
+            let show = |s: &Rows<'_>| {
+                s.iter()
+                    .map(|(st, c)| format!("{st}/{c}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            return Err(HarnessError::new(
+                HarnessErrorKind::Shard,
+                format!(
+                    "workload {workload}: seed {seed0} has [{}] but seed {seed} has [{}]: shards of different sweeps (strategies or checks differ)",
+                    show(set0),
+                    show(set)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The comparison plots of a summary: success rate per (strategy, checks)

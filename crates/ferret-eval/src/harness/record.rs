@@ -24,6 +24,10 @@ pub struct EpisodeRecord {
     /// engine) or `bayes` (the noise-aware engine); instances, exact with
     /// perfect tests, are always `perfect`.
     pub checks: String,
+    /// The target model the engine searched with: `independent` or
+    /// `unique` (the scenario's, or `--target`'s); instances are
+    /// `independent`.
+    pub target: String,
     /// How the numbers were obtained (`engine`, `reference-policy`, ...).
     pub method: String,
     /// Found, and the right object.

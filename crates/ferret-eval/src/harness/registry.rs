@@ -96,7 +96,14 @@ pub struct EngineStrategy {
 pub fn engine_strategy(name: &str) -> Option<EngineStrategy> {
     let make: Box<dyn Fn() -> Box<dyn Strategy>> = match name {
         "planner" => {
-            let planner = Planner::new(PlannerConfig::default());
+            // Records must not depend on the machine's speed: no time
+            // budget, only the size limit decides when the planner falls
+            // back to `ratio` (16 tests plan in well under a second).
+            let planner = Planner::new(PlannerConfig {
+                budget: std::time::Duration::MAX,
+                max_tests: 16,
+                ..PlannerConfig::default()
+            });
             let handle = planner.handle();
             return Some(EngineStrategy {
                 make: Box::new(move || planner.boxed()),

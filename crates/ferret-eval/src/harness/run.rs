@@ -299,11 +299,26 @@ fn scenario_unit(
             let report = run_episode_with(&scenario, seed, &options, (strategy.make)());
             let wall_us = t.elapsed().as_secs_f64() * 1e6;
             let mut r = scenario_record(workload, s.name, checks, &report, wall_us);
+            r.target = target_name(
+                scenario
+                    .engine_settings()
+                    .target
+                    .unwrap_or(scenario.domain().target),
+            )
+            .to_owned();
             planner_fields(&mut r, strategy.planner.as_ref());
             out.push(r);
         }
     }
     Ok(out)
+}
+
+/// A target model's name in records.
+fn target_name(t: TargetModel) -> &'static str {
+    match t {
+        TargetModel::Independent => "independent",
+        TargetModel::Unique => "unique",
+    }
 }
 
 fn planner_fields(r: &mut EpisodeRecord, planner: Option<&crate::planner::PlannerHandle>) {
@@ -334,6 +349,7 @@ fn scenario_record(
         seed: report.seed,
         strategy: strategy.to_owned(),
         checks: checks_name(checks).to_owned(),
+        target: target_name(TargetModel::Independent).to_owned(),
         method: METHOD_ENGINE.to_owned(),
         success: report.success(),
         outcome: outcome.to_owned(),
@@ -391,6 +407,7 @@ fn instance_unit(
             seed,
             strategy: s.name.to_owned(),
             checks: checks_name(Checks::Perfect).to_owned(),
+            target: target_name(TargetModel::Independent).to_owned(),
             method: method.to_owned(),
             success: true,
             outcome: "exact".to_owned(),
