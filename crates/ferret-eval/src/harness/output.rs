@@ -52,10 +52,19 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
         let mut rs = from_json_lines(&text).map_err(|(line, e)| {
             HarnessError::new(
                 HarnessErrorKind::Shard,
-                format!("{}:{line}: not an episode record: {e}", p.display()),
+                format!(
+                    "{}:{line}: not an episode record: {e} (a shard written by an older ferret must be run again)",
+                    p.display()
+                ),
             )
         })?;
         records.append(&mut rs);
+    }
+    if records.is_empty() {
+        return Err(HarnessError::new(
+            HarnessErrorKind::Shard,
+            "the shard files hold no episode record".to_owned(),
+        ));
     }
     sort_records(&mut records);
     let mut seen = BTreeSet::new();
