@@ -22,7 +22,9 @@ pub const DEFAULT_SEED: u64 = 2;
 /// Arguments of `ferret run`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// A built-in scenario (`gas-bottles`, `ethanol`) or a scenario TOML file.
+    /// A built-in scenario (`gas-bottles`, `ethanol`), a generated one
+    /// (`gen:SEED`, `gen-noise:SEED`, `gen-noise-harsh:SEED`: the
+    /// evaluation's scenario of that seed), or a scenario TOML file.
     #[arg(default_value = DEFAULT_SCENARIO)]
     scenario: String,
     /// The seed of the engine's tie-breaks and of the simulated sensors' noise.
@@ -83,20 +85,35 @@ pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
     }
 }
 
-/// A built-in scenario by name, or a scenario file.
+/// A built-in scenario by name, a generated one (`gen-noise:7`: the
+/// evaluation workload `gen-noise`'s scenario of seed 7), or a scenario file.
 pub fn scenario(name: &str) -> Result<Scenario> {
     if let Some(s) = ferret_sim::builtin(name) {
         return Ok(s);
     }
+    if let Some((workload, seed)) = name.split_once(':') {
+        let source = ferret_eval::harness::workload(workload).map(|w| w.source);
+        if let Some(ferret_eval::harness::Source::Generated(config)) = source {
+            let seed: u64 = seed.parse().map_err(|_| {
+                anyhow::anyhow!("`{name}`: the generator seed `{seed}` is not a whole number")
+            })?;
+            return ferret_sim::try_generate(&config, seed)
+                .map_err(|e| anyhow::anyhow!("`{name}`: no scenario generated: {}", e.message));
+        }
+    }
     let path = Path::new(name);
     if !path.exists() {
         bail!(
-            "no built-in scenario `{name}` (built-in: {}) and no such file",
-            ferret_sim::builtin_names().join(", ")
+            "no built-in scenario `{name}` (built-in: {}; generated: {}), and no such file",
+            ferret_sim::builtin_names().join(", "),
+            GENERATED.join(", ")
         );
     }
     Ok(ferret_sim::load_file(path)?)
 }
+
+/// The generated scenarios `ferret run` knows, as `WORKLOAD:SEED`.
+const GENERATED: &[&str] = &["gen:SEED", "gen-noise:SEED", "gen-noise-harsh:SEED"];
 
 /// `scenario` with the engine settings `--checks` and `--target` override.
 fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {

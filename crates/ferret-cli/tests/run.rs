@@ -188,3 +188,50 @@ fn checks_and_target_override_the_scenario() {
         assert!(err.contains(allowed), "{err}");
     }
 }
+
+/// `ferret run` runs the evaluation's generated scenarios by seed, and
+/// says which engine runs; a bad seed or workload is refused.
+#[test]
+fn generated_scenarios_run_by_seed() {
+    let dir = out_dir("generated");
+    let o = ferret(&[
+        "run",
+        "gen-noise:15",
+        "--checks",
+        "bayes",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = stdout(&o);
+    assert!(out.starts_with("generated-15"), "{out}");
+    assert!(
+        out.contains("engine: paper strategy, Bayes checks (accept at P >= 0.99, reject at P <= 0.03), independent candidates"),
+        "{out}"
+    );
+    assert!(out.contains("Result: found"), "{out}");
+    // (argument, what the refusal says)
+    let cases = [
+        (
+            "gen-noise:x",
+            "the generator seed `x` is not a whole number",
+        ),
+        ("depth2:3", "no built-in scenario `depth2:3`"),
+        (
+            "no-such",
+            "generated: gen:SEED, gen-noise:SEED, gen-noise-harsh:SEED",
+        ),
+    ];
+    for (arg, why) in cases {
+        let o = ferret(&["run", arg, "--quiet", "--out", dir.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{arg}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(why), "{arg}: {err}");
+    }
+}
