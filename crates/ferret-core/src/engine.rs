@@ -739,8 +739,8 @@ impl Engine {
     /// read at least once and it became less likely than when it was
     /// perceived, so that the robot explores before looking again at what
     /// it has already seen.
-    fn set_aside(world: &World, config: &EngineConfig, c: &Candidate) -> bool {
-        if config.checks == Checks::Perfect || !world.sectors.iter().any(|s| !s.visited) {
+    fn set_aside(world: &World, config: &EngineConfig, unvisited: bool, c: &Candidate) -> bool {
+        if config.checks == Checks::Perfect || !unvisited {
             return false;
         }
         // Only imperfect readings set a candidate aside: a perfect one

@@ -597,12 +597,18 @@ fn an_unlikely_candidate_waits_but_an_unread_one_does_not() {
     assert!(matches!(e.next_decision(), Decision::Check(_)));
 }
 
-/// Every strategy reads the posteriors: after a negative from one location
-/// of the unreliable mark detector, each looks from another location next,
-/// and sees the location's probability drop to P(f | -).
+/// Every strategy that weighs probabilities reads the posteriors: after a
+/// negative from one location of the unreliable mark detector, whose
+/// probability drops to P(f | -), each looks from another location next.
+/// (`nearest` weighs only costs; with no robot position every location
+/// costs the same to it, so it is left out rather than let a tie-break
+/// pass for it.)
 #[test]
 fn every_strategy_uses_the_posteriors() {
     for &name in ferret_core::strategy::NAMES {
+        if name == "nearest" {
+            continue;
+        }
         let mut e = engine_by(NOISY, "marked", EngineConfig::default(), name);
         e.perceive([ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into()])
             .unwrap();

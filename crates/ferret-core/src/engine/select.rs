@@ -8,7 +8,9 @@ use super::{Engine, Target};
 use crate::decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction,
 };
-use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, TieBreak, Ties};
+use crate::strategy::{
+    CandidateView, Context, FeatureView, Pick, Stop, TieBreak, Ties, another_location,
+};
 use crate::tree::NodeKind;
 use crate::truth::Truth;
 use crate::world::{ArgKey, simple};
@@ -33,12 +35,13 @@ impl Engine {
             checks: self.config.checks,
             unique_odds: self.unique_odds(),
         };
+        let unvisited = self.world.sectors.iter().any(|s| !s.visited);
         for c in self.index.take_stale(self.candidates.len()) {
             let cand = &self.candidates[c as usize];
             let root = cand.tree.root();
             let slot = if root.truth == Truth::Undecided
                 && root.open > 0
-                && !Engine::set_aside(&self.world, &self.config, cand)
+                && !Engine::set_aside(&self.world, &self.config, unvisited, cand)
             {
                 let view = CandidateView {
                     ctx,
@@ -109,6 +112,7 @@ impl Engine {
             };
             (view_of(c), pick, self.index.len())
         } else {
+            let unvisited = self.world.sectors.iter().any(|s| !s.visited);
             let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)
                 .map(view_of)
                 .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
@@ -116,6 +120,7 @@ impl Engine {
                     !Engine::set_aside(
                         &self.world,
                         &self.config,
+                        unvisited,
                         &self.candidates[v.index as usize],
                     )
                 })
@@ -162,13 +167,21 @@ impl Engine {
         let mut path = vec![node.label().to_owned()];
         while node.junction().is_some() {
             let subs = node.open_children();
-            let spick = clamp(
+            let pick = clamp(
                 strategy.best_sub_feature(&cand, &node, &subs, &mut ties),
                 subs.len(),
             );
+            // Whatever the strategy, an undecided look sends the robot to
+            // another location first (under Bayes checks).
+            let spick = another_location(&node, &subs, pick);
             node = *subs.get(spick.index)?;
             path.push(node.label().to_owned());
-            note("sub-feature", node.label(), &spick, subs.len());
+            let what = if spick.index == pick.index {
+                "sub-feature"
+            } else {
+                "after an undecided look, another location:"
+            };
+            note(what, node.label(), &spick, subs.len());
         }
         if traced {
             reason = format!("{}: {reason}", strategy.name());

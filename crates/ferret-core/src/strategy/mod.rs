@@ -556,9 +556,9 @@ pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<
 }
 
 /// Under [`Checks::Bayes`], inside an `or` (such as the observation
-/// locations of `marked`): when the rule's pick was tried and came back
+/// locations of `marked`): when the strategy's pick was tried and came back
 /// undecided every time, a sibling never checked goes first, the first
-/// declared.
+/// declared. The engine applies it to every strategy's sub-feature choice.
 pub(crate) fn another_location(
     parent: &FeatureView<'_>,
     subs: &[FeatureView<'_>],
@@ -644,7 +644,7 @@ pub trait Strategy {
                 })
             })
             .collect();
-        another_location(parent, subs, best_fresh(&scores, subs, ties))
+        best_fresh(&scores, subs, ties)
     }
 
     /// Whether to end the search now, before choosing a check: accept one

@@ -41,9 +41,7 @@
 //! ```
 
 use super::formula::{Formula, LeafHandle};
-use super::{
-    CandidateView, Choice, Context, FeatureView, Pick, Stop, Strategy, Ties, another_location,
-};
+use super::{CandidateView, Choice, Context, FeatureView, Pick, Stop, Strategy, Ties};
 
 /// The leaf a [`LeafChoice`] chose, with its score and how many leaves tied
 /// (both only for the trace's explanation).
@@ -185,12 +183,12 @@ impl<L: LeafChoice> Strategy for Steer<L> {
     fn best_sub_feature(
         &mut self,
         candidate: &CandidateView<'_>,
-        parent: &FeatureView<'_>,
+        _parent: &FeatureView<'_>,
         subs: &[FeatureView<'_>],
         ties: &mut Ties<'_>,
     ) -> Pick {
         let pick = self.leaf_in(candidate, ties);
-        another_location(parent, subs, containing(subs, pick))
+        containing(subs, pick)
     }
 
     fn stop(&mut self, candidates: &[CandidateView<'_>], ctx: Context<'_>) -> Option<Stop> {
