@@ -23,6 +23,8 @@ mod monitor;
 mod select;
 mod validate;
 
+pub use validate::ConfigProblem;
+
 /// The candidates' match odds summed, for a unique target: certain
 /// candidates (infinite odds) are counted apart so that they never swamp the
 /// finite odds of the others.

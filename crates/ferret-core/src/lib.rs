@@ -69,7 +69,7 @@ mod world;
 pub use decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction,
 };
-pub use engine::{CandidateSummary, Checks, Engine, EngineBuilder, EngineConfig};
+pub use engine::{CandidateSummary, Checks, ConfigProblem, Engine, EngineBuilder, EngineConfig};
 pub use error::{EngineError, EngineErrorKind};
 pub use glam::Vec2;
 pub use percept::{ObjectPercept, Observation, Observed, Percept};

@@ -51,21 +51,21 @@ fn settings_that_make_no_sense_are_refused() {
                 max_undecided: 0,
                 ..EngineConfig::default()
             },
-            "max_undecided is 0",
+            "max_undecided = 0 must be at least 1",
         ),
         (
             EngineConfig {
                 viewpoint_radius: f32::NAN,
                 ..EngineConfig::default()
             },
-            "viewpoint_radius NaN",
+            "viewpoint_radius = NaN must be a positive number of metres",
         ),
         (
             EngineConfig {
                 viewpoint_radius: -1.0,
                 ..EngineConfig::default()
             },
-            "viewpoint_radius -1",
+            "viewpoint_radius = -1 must be",
         ),
     ] {
         let err = Engine::builder(common::domain(), q.clone())

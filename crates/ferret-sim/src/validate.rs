@@ -404,12 +404,9 @@ pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
     Ok(())
 }
 
-/// The settings make sense, with the ranges of ferret-core's own check of
-/// an `EngineConfig` (so that a scenario never builds an engine that
-/// refuses its settings): viewpoint radius positive; tries, decisions and
-/// readings at least 1; `accept` in (0.5, 1], `reject` in [0, 0.5);
-/// `repeat-correlation` in [0, 1), `explore-below` in [0, 1]; `same-place` a
-/// non-negative number of metres.
+/// The settings make sense: ferret-core's own check of an `EngineConfig`
+/// (so that a scenario never builds an engine that refuses its settings),
+/// and at least one decision per episode.
 pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
     match engine_problem(e) {
         Some((_, m)) => Err(invalid(Part::Engine, ScenarioErrorKind::OutOfRange, m)),
@@ -418,76 +415,35 @@ pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
 }
 
 /// The first engine setting outside its range: its key in the scenario
-/// file's `[engine]` table and the reason, naming the range.
+/// file's `[engine]` table and the reason, naming the range. The ranges are
+/// ferret-core's own ([`ferret_core::EngineConfig::problem`]); only
+/// `max-decisions` is the simulator's.
 pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(&'static str, String)> {
-    let probability = |x: f64| (0.0..=1.0).contains(&x);
-    let problems: [(&'static str, bool, String); 9] = [
-        (
-            "viewpoint-radius",
-            e.viewpoint_radius.is_finite() && e.viewpoint_radius > 0.0,
-            format!("viewpoint-radius = {} must be positive", e.viewpoint_radius),
-        ),
-        (
-            "max-undecided",
-            e.max_undecided > 0,
-            "max-undecided must be at least 1".into(),
-        ),
-        (
+    if e.max_decisions == 0 {
+        return Some((
             "max-decisions",
-            e.max_decisions > 0,
-            "max-decisions must be at least 1".into(),
-        ),
-        (
-            "accept",
-            e.accept > 0.5 && e.accept <= 1.0,
-            format!(
-                "accept = {} is outside (0.5, 1]: a feature must be more likely than not to be accepted",
-                e.accept
-            ),
-        ),
-        (
-            "reject",
-            (0.0..0.5).contains(&e.reject),
-            format!(
-                "reject = {} is outside [0, 0.5): a feature must be less likely than not to be rejected",
-                e.reject
-            ),
-        ),
-        (
-            "max-readings",
-            e.max_readings > 0,
-            "max-readings must be at least 1".into(),
-        ),
-        (
-            "repeat-correlation",
-            (0.0..1.0).contains(&e.repeat_correlation),
-            format!(
-                "repeat-correlation = {} is outside [0, 1): a probability below 1 (at 1 a look from the same place could never tell anything new)",
-                e.repeat_correlation
-            ),
-        ),
-        (
-            "same-place",
-            e.same_place.is_finite() && e.same_place >= 0.0,
-            format!(
-                "same-place = {} must be a non-negative number of metres",
-                e.same_place
-            ),
-        ),
-        (
-            "explore-below",
-            probability(e.explore_below),
-            format!(
-                "explore-below = {} is outside [0, 1]: it is a probability",
-                e.explore_below
-            ),
-        ),
-    ];
-    problems
-        .into_iter()
-        .find(|(_, ok, _)| !ok)
-        .map(|(key, _, m)| (key, m))
+            "max-decisions = 0 must be at least 1".into(),
+        ));
+    }
+    let p = e.engine_config(false).problem()?;
+    let key = KEYS
+        .iter()
+        .find(|(field, _)| *field == p.field)
+        .map_or(p.field, |(_, key)| *key);
+    Some((key, format!("{key} = {}", p.what)))
 }
+
+/// The `[engine]` key of each engine setting.
+const KEYS: &[(&str, &str)] = &[
+    ("viewpoint_radius", "viewpoint-radius"),
+    ("max_undecided", "max-undecided"),
+    ("accept", "accept"),
+    ("reject", "reject"),
+    ("max_readings", "max-readings"),
+    ("repeat_correlation", "repeat-correlation"),
+    ("same_place", "same-place"),
+    ("explore_below", "explore-below"),
+];
 
 /// Every sector reachable from the start, and every object approachable.
 pub(crate) fn check_reachable(p: &ScenarioParts, nav: &Nav) -> Result<(), Invalid> {

@@ -114,53 +114,84 @@ fn term_kind(env: &[(&str, Kind)], t: &Term) -> Result<Kind, String> {
 
 /// The settings make sense.
 pub(super) fn config(config: &EngineConfig) -> Result<(), EngineError> {
-    if config.max_undecided == 0 {
-        return Err(EngineError::build(
+    match config.problem() {
+        Some(p) => Err(EngineError::build(
             EngineErrorKind::InvalidConfig,
-            "max_undecided is 0: no feature could ever be checked; use at least 1".into(),
-        ));
+            format!("{} = {}", p.field, p.what),
+        )),
+        None => Ok(()),
     }
-    if !(config.viewpoint_radius.is_finite() && config.viewpoint_radius > 0.0) {
-        return Err(EngineError::build(
-            EngineErrorKind::InvalidConfig,
-            format!(
-                "viewpoint_radius {} is not a positive number of metres",
-                config.viewpoint_radius
+}
+
+/// A setting of an [`EngineConfig`] outside its range.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ConfigProblem {
+    /// The field, e.g. `reject` or `max_readings`.
+    pub field: &'static str,
+    /// Its value and why it is refused, e.g. `0.5 is outside [0, 0.5): ...`.
+    pub what: String,
+}
+
+impl EngineConfig {
+    /// The first setting outside its range, or `None` when every one makes
+    /// sense. [`crate::EngineBuilder::try_build`] refuses such settings;
+    /// a driver that reads them from a file can name the field itself.
+    pub fn problem(&self) -> Option<ConfigProblem> {
+        let c = self;
+        let problems: [(&'static str, bool, String); 8] = [
+            (
+                "viewpoint_radius",
+                c.viewpoint_radius.is_finite() && c.viewpoint_radius > 0.0,
+                format!("{} must be a positive number of metres", c.viewpoint_radius),
             ),
-        ));
+            (
+                "max_undecided",
+                c.max_undecided > 0,
+                "0 must be at least 1: no feature could ever be checked".into(),
+            ),
+            (
+                "accept",
+                c.accept > 0.5 && c.accept <= 1.0,
+                format!(
+                    "{} is outside (0.5, 1]: a feature must be more likely than not to be accepted",
+                    c.accept
+                ),
+            ),
+            (
+                "reject",
+                (0.0..0.5).contains(&c.reject),
+                format!(
+                    "{} is outside [0, 0.5): a feature must be less likely than not to be rejected",
+                    c.reject
+                ),
+            ),
+            (
+                "max_readings",
+                c.max_readings > 0,
+                "0 must be at least 1: no feature could ever be read".into(),
+            ),
+            (
+                "repeat_correlation",
+                (0.0..1.0).contains(&c.repeat_correlation),
+                format!(
+                    "{} is outside [0, 1): a probability below 1 (at 1 a look from the same place could never tell anything new)",
+                    c.repeat_correlation
+                ),
+            ),
+            (
+                "same_place",
+                c.same_place.is_finite() && c.same_place >= 0.0,
+                format!("{} must be a non-negative number of metres", c.same_place),
+            ),
+            (
+                "explore_below",
+                (0.0..=1.0).contains(&c.explore_below),
+                format!("{} is outside [0, 1]: it is a probability", c.explore_below),
+            ),
+        ];
+        problems
+            .into_iter()
+            .find(|(_, ok, _)| !ok)
+            .map(|(field, _, what)| ConfigProblem { field, what })
     }
-    let invalid = |what: String| Err(EngineError::build(EngineErrorKind::InvalidConfig, what));
-    let (accept, reject) = (config.accept, config.reject);
-    if !(accept > 0.5 && accept <= 1.0) {
-        return invalid(format!(
-            "accept threshold {accept} is not in (0.5, 1]: a leaf must be more likely than not to be accepted"
-        ));
-    }
-    if !(0.0..0.5).contains(&reject) {
-        return invalid(format!(
-            "reject threshold {reject} is not in [0, 0.5): a leaf must be less likely than not to be rejected"
-        ));
-    }
-    if config.max_readings == 0 {
-        return invalid("max_readings is 0: no feature could ever be read; use at least 1".into());
-    }
-    if !(0.0..1.0).contains(&config.repeat_correlation) {
-        return invalid(format!(
-            "repeat_correlation {} is not in [0, 1): at 1 a look from the same place could never tell anything new",
-            config.repeat_correlation
-        ));
-    }
-    if !(0.0..=1.0).contains(&config.explore_below) {
-        return invalid(format!(
-            "explore_below {} is not a probability in [0, 1]",
-            config.explore_below
-        ));
-    }
-    if !(config.same_place.is_finite() && config.same_place >= 0.0) {
-        return invalid(format!(
-            "same_place {} is not a non-negative number of metres",
-            config.same_place
-        ));
-    }
-    Ok(())
 }
