@@ -4,10 +4,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use ferret_core::{Decision, Engine, EngineConfig, ObjectPercept, Percept, TieBreak, Vec2};
-use ferret_lang::ast::{File, Item};
-use ferret_lang::model::FeatureKind;
-use ferret_lang::{Domain, Severity};
+use ferret_core::{
+    Decision, Engine, EngineConfig, EngineError, ObjectPercept, Percept, TieBreak, Vec2,
+};
+use ferret_lang::ast::{File, Item, Span};
+use ferret_lang::model::{FeatureKind, Query};
+use ferret_lang::{Diagnostic, DiagnosticKind, Domain, Severity};
 
 use crate::{Outcome, PAPER_DOMAIN, PAPER_DOMAIN_NAME};
 
@@ -50,19 +52,67 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
             known.join(", ")
         );
     }
+    // The engine may refuse what the checker accepts: say so as a
+    // diagnostic at the query, before explaining anything.
+    let mut engines = Vec::new();
+    let mut refused = 0;
+    for query in &domain.queries {
+        if args.query.as_ref().is_some_and(|q| q != &query.name) {
+            continue;
+        }
+        match engine(&domain, query) {
+            Ok(engine) => engines.push((query.name.as_str(), engine)),
+            Err(e) => {
+                refused += 1;
+                let d = refusal(&file, &query.name, &e);
+                write!(out, "{}", d.render(&name, &src))?;
+            }
+        }
+    }
+    if refused > 0 {
+        writeln!(
+            out,
+            "{name}: checked, but the engine refuses {refused} quer{}",
+            if refused == 1 { "y" } else { "ies" }
+        )?;
+        return Ok(Outcome::Rejected);
+    }
     writeln!(
         out,
         "{name}: checked, no errors ({} warning(s))",
         diagnostics.len()
     )?;
     describe(&file, &domain, out)?;
-    for query in &domain.queries {
-        if args.query.as_ref().is_some_and(|q| q != &query.name) {
-            continue;
-        }
-        first_step(&file, &domain, &query.name, out)?;
+    for (query, engine) in engines {
+        first_step(&file, query, engine, out)?;
     }
     Ok(Outcome::Clean)
+}
+
+/// The engine `explain` runs for `query`: first-listed tie-breaks, so the
+/// explanation does not depend on a seed.
+fn engine(domain: &Domain, query: &Query) -> Result<Engine, EngineError> {
+    let config = EngineConfig {
+        tie_break: TieBreak::First,
+        ..EngineConfig::default()
+    };
+    Engine::builder(domain.clone(), query.clone())
+        .config(config)
+        .try_build()
+}
+
+/// The engine's refusal of `query`, as an error at the query's name.
+fn refusal(file: &File, query: &str, e: &EngineError) -> Diagnostic {
+    let span = file
+        .items
+        .iter()
+        .find_map(|i| match i {
+            Item::Query(q) if q.name.text == query => Some(q.name.span),
+            _ => None,
+        })
+        .unwrap_or(Span::new(0, 0));
+    Diagnostic::error(DiagnosticKind::Invalid, span, e.to_string())
+        .with_help("the checker accepts this query, but the engine cannot run it as written")
 }
 
 fn item_text(item: &Item) -> String {
@@ -118,9 +168,9 @@ fn describe(file: &File, domain: &Domain, out: &mut impl Write) -> Result<()> {
     Ok(())
 }
 
-/// Shows how the engine instantiates `query` for one perceived object, and
+/// Shows how `engine` instantiates `query` for one perceived object, and
 /// the first check it would make.
-fn first_step(file: &File, domain: &Domain, query: &str, out: &mut impl Write) -> Result<()> {
+fn first_step(file: &File, query: &str, mut engine: Engine, out: &mut impl Write) -> Result<()> {
     let text = file
         .items
         .iter()
@@ -128,25 +178,14 @@ fn first_step(file: &File, domain: &Domain, query: &str, out: &mut impl Write) -
         .map(item_text)
         .unwrap_or_default();
     writeln!(out, "\n{text}")?;
-    let Some(q) = domain.query(query) else {
-        return Ok(());
-    };
-    let config = EngineConfig {
-        tie_break: TieBreak::First,
-        ..EngineConfig::default()
-    };
-    let mut engine = Engine::builder(domain.clone(), q.clone())
-        .config(config)
-        .build();
-    let class = if q.class == "object" {
-        "thing"
-    } else {
-        q.class.as_str()
+    let class = match engine.query().class.as_str() {
+        "object" => "thing".to_owned(),
+        class => class.to_owned(),
     };
     engine
         .perceive([
             Percept::Robot { at: Vec2::ZERO },
-            ObjectPercept::new("obj-1", class)
+            ObjectPercept::new("obj-1", class.as_str())
                 .at(Vec2::new(3.0, 0.0))
                 .into(),
         ])

@@ -1,25 +1,10 @@
 //! `ferret run`: the narrated demo and the files it writes.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn ferret(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferret"))
-        .args(args)
-        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .expect("ferret runs")
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use common::{ferret, out_dir, stdout};
 
 /// The default run is the paper's first experiment: gb-1 alone at first,
 /// gb-2 and gb-3 perceived on the way, gb-2 picked at random, gb-3 found at
