@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::{Result, bail};
 use ferret_lang::{Diagnostic, Severity};
 use serde_json::json;
 
@@ -28,14 +28,21 @@ pub fn diagnose(src: &str) -> Vec<Diagnostic> {
     }
 }
 
-/// Runs the command, writing the report to `out`.
+/// Runs the command, writing the report to `out`. Every readable file is
+/// reported before the files that could not be read fail the command.
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     let mut reports = Vec::new();
+    let mut unreadable = Vec::new();
     let (mut errors, mut warnings) = (0, 0);
     for path in &args.files {
-        let src = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
         let name = path.display().to_string();
+        let src = match crate::source::read(path) {
+            Ok(src) => src,
+            Err(e) => {
+                unreadable.push((name, format!("{e:#}")));
+                continue;
+            }
+        };
         let diagnostics = diagnose(&src);
         errors += diagnostics
             .iter()
@@ -54,7 +61,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
                 json!({"file": name, "diagnostics": ds.iter().map(|d| d.to_json(name, src)).collect::<Vec<_>>()})
             })
             .collect();
-        let doc = json!({"files": files, "errors": errors, "warnings": warnings});
+        let unreadable: Vec<_> = unreadable
+            .iter()
+            .map(|(name, why)| json!({"file": name, "error": why}))
+            .collect();
+        let doc = json!({"files": files, "errors": errors, "warnings": warnings, "unreadable": unreadable});
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
     } else {
         for (name, src, ds) in &reports {
@@ -71,6 +82,18 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
                 "{errors} error(s), {warnings} warning(s) in {} file(s)",
                 reports.len()
             )?;
+        }
+    }
+    match unreadable.as_slice() {
+        [] => {}
+        [(_, why)] => bail!("{why}"),
+        all => {
+            let whys: Vec<&str> = all.iter().map(|(_, why)| why.as_str()).collect();
+            bail!(
+                "{} files cannot be read:\n  {}",
+                all.len(),
+                whys.join("\n  ")
+            )
         }
     }
     Ok(if errors > 0 {

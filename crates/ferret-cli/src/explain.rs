@@ -27,8 +27,7 @@ pub struct Args {
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     let (name, src) = match &args.file {
         Some(path) => {
-            let src = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
+            let src = crate::source::read(path)?;
             (path.display().to_string(), src)
         }
         None => (PAPER_DOMAIN_NAME.to_owned(), PAPER_DOMAIN.to_owned()),

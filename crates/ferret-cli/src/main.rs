@@ -10,6 +10,7 @@ mod figures;
 mod narrate;
 mod run;
 mod solve;
+mod source;
 
 use std::process::ExitCode;
 

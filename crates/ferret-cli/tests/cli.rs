@@ -5,7 +5,7 @@ mod common;
 use std::path::PathBuf;
 use std::process::Command;
 
-use common::{ferret, scratch, stdout};
+use common::{ferret, scratch, stderr, stdout};
 
 #[test]
 fn check_accepts_the_paper_domain() {
@@ -117,4 +117,64 @@ fn explain_rejects_an_unknown_query() {
     let o = ferret(&["explain", "--query", "nope"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("has no query `nope`"));
+}
+
+/// A file that cannot be read does not hide the others' diagnostics: every
+/// readable file is reported, then the command fails (exit 2) naming each
+/// unreadable one.
+#[test]
+fn check_reports_every_readable_file_before_an_unreadable_one() {
+    let bad = scratch("bad-among-missing.fer", BAD);
+    let o = ferret(&[
+        "check",
+        "domains/paper.fer",
+        "no/such/first.fer",
+        &bad,
+        "no/such/second.fer",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("domains/paper.fer: ok"), "{out}");
+    assert!(
+        out.contains(&format!("{bad}:3:29: error[probability-out-of-range]")),
+        "{out}"
+    );
+    assert!(
+        out.contains("2 error(s), 0 warning(s) in 2 file(s)"),
+        "{out}"
+    );
+    let err = stderr(&o);
+    for missing in ["no/such/first.fer", "no/such/second.fer"] {
+        assert!(err.contains(&format!("cannot read {missing}")), "{err}");
+    }
+
+    let o = ferret(&["check", "--json", "domains/paper.fer", "no/such/file.fer"]);
+    assert_eq!(o.status.code(), Some(2));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(doc["files"][0]["file"], "domains/paper.fer");
+    assert_eq!(doc["unreadable"][0]["file"], "no/such/file.fer");
+}
+
+/// An endless or oversized file is refused at the limit, naming it, by
+/// every command that reads a domain.
+#[cfg(unix)]
+#[test]
+fn a_domain_file_past_the_size_limit_is_refused() {
+    let big = scratch("big.fer", &"// padding\n".repeat(100_000));
+    for args in [
+        ["check", "/dev/zero"],
+        ["explain", "/dev/zero"],
+        ["check", big.as_str()],
+    ] {
+        let o = ferret(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!(
+                "cannot read {}: it is larger than the limit of 1048576 bytes",
+                args[1]
+            )),
+            "{args:?}: {err}"
+        );
+    }
 }
