@@ -11,6 +11,7 @@ mod narrate;
 mod run;
 mod solve;
 mod source;
+mod values;
 
 use std::process::ExitCode;
 

@@ -28,7 +28,8 @@ pub struct Args {
     #[arg(default_value = DEFAULT_SCENARIO)]
     scenario: String,
     /// The seed of the engine's tie-breaks and of the simulated sensors' noise.
-    #[arg(long, default_value_t = DEFAULT_SEED)]
+    #[arg(long, default_value_t = DEFAULT_SEED, allow_negative_numbers = true,
+          value_parser = crate::values::seed)]
     seed: u64,
     /// Where to write trace.jsonl, chart.svg/png and map.svg/png.
     #[arg(long, default_value = "ferret-out")]

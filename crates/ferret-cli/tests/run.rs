@@ -2,9 +2,22 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 use common::{ferret, out_dir, stdout};
+
+/// `ferret run --quiet --seed SEED --out DIR` on the default scenario.
+fn run_quiet(seed: &str, dir: &Path) -> Output {
+    ferret(&[
+        "run",
+        "--quiet",
+        "--seed",
+        seed,
+        "--out",
+        dir.to_str().unwrap(),
+    ])
+}
 
 /// The default run is the paper's first experiment: gb-1 alone at first,
 /// gb-2 and gb-3 perceived on the way, gb-2 picked at random, gb-3 found at
@@ -78,14 +91,7 @@ fn run_writes_trace_chart_and_map() {
 fn the_same_seed_gives_a_byte_identical_trace() {
     let (a, b, c) = (out_dir("same-a"), out_dir("same-b"), out_dir("other"));
     for (dir, seed) in [(&a, "5"), (&b, "5"), (&c, "6")] {
-        let o = ferret(&[
-            "run",
-            "--quiet",
-            "--seed",
-            seed,
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
+        let o = run_quiet(seed, dir);
         assert_eq!(o.status.code(), Some(0));
     }
     let read = |d: &PathBuf| std::fs::read(d.join("trace.jsonl")).unwrap();
@@ -219,4 +225,24 @@ fn generated_scenarios_run_by_seed() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(why), "{arg}: {err}");
     }
+}
+
+/// A seed that is not a whole number from 0 is refused saying what a seed
+/// is; `-1` is not taken for an unknown flag.
+#[test]
+fn a_bad_seed_is_refused_saying_what_a_seed_is() {
+    let dir = &out_dir("bad-seed");
+    for seed in ["-1", "-7", "1.5", "many", "18446744073709551616"] {
+        let o = run_quiet(seed, dir);
+        assert_eq!(o.status.code(), Some(2), "{seed}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(&format!(
+                "the seed must be a non-negative integer (0 to 18446744073709551615), not `{seed}`"
+            )),
+            "{seed}: {err}"
+        );
+        assert!(!err.contains("unexpected argument"), "{seed}: {err}");
+    }
+    assert!(!dir.exists(), "nothing was run");
 }
