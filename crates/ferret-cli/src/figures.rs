@@ -38,13 +38,22 @@ pub fn probability_chart(scenario: &Scenario, report: &EpisodeReport) -> Probabi
             }
         }
     }
-    ProbabilityChart::new(
+    let empty = series.is_empty();
+    let chart = ProbabilityChart::new(
         format!("{}: P(c) of each candidate", scenario.name()),
         "observation".to_owned(),
         "P(c)".to_owned(),
         series,
-    )
+    );
+    if empty {
+        chart.with_note(NO_CANDIDATE)
+    } else {
+        chart
+    }
 }
+
+/// What the chart of a run in which no candidate was perceived says.
+pub const NO_CANDIDATE: &str = "no candidate was perceived";
 
 /// The map: obstacles, sectors, objects by their fate, observation
 /// locations (filled when checked), the robot's path.

@@ -140,7 +140,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     let report =
         ferret_sim::run_episode_with(&scenario, args.seed, &EpisodeOptions::default(), strategy);
 
-    writeln!(out, "{}: {}", scenario.name(), scenario.description())?;
+    match scenario.description() {
+        "" => writeln!(out, "{}", scenario.name())?,
+        d => writeln!(out, "{}: {d}", scenario.name())?,
+    }
     writeln!(out, "query: {}", query_text(&scenario))?;
     writeln!(out, "engine: {}", engine_text(&scenario, &args.strategy))?;
     if !args.quiet {

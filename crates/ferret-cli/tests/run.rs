@@ -246,3 +246,57 @@ fn a_bad_seed_is_refused_saying_what_a_seed_is() {
     }
     assert!(!dir.exists(), "nothing was run");
 }
+
+/// A room for the scenarios below, with `objects` (TOML `[[object]]`s).
+fn room(name: &str, objects: &str) -> String {
+    format!(
+        "name = \"{name}\"\nquery = \"marked-gas-bottle\"\ncell = 0.5\n\
+         map = \"\"\"\n##########\n#........#\n#........#\n#........#\n##########\n\"\"\"\n\
+         [robot]\nstart = [1.25, 1.25]\n[engine]\nchecks = \"perfect\"\n{objects}"
+    )
+}
+
+/// A run in which no object is ever seen still writes its map, and a chart
+/// that says no candidate was perceived; it ends as any failed search does.
+#[test]
+fn a_run_that_sees_no_object_writes_its_figures() {
+    let unmarked = "[[object]]\nid = \"gb-1\"\nclass = \"gas-bottle\"\nat = [3.75, 1.75]\n\
+                    shape = \"gas-bottle\"\n";
+    let failed = common::scratch("unmarked.toml", &room("unmarked", unmarked));
+    let dir = out_dir("unmarked");
+    let o_failed = ferret(&["run", &failed, "--out", dir.to_str().unwrap()]);
+    assert!(
+        stdout(&o_failed).contains("Result: failed (NoCandidate)"),
+        "{}",
+        stdout(&o_failed)
+    );
+
+    let empty = common::scratch("empty-room.toml", &room("empty-room", ""));
+    let dir = out_dir("empty-room");
+    let o = ferret(&["run", &empty, "--out", dir.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        o_failed.status.code(),
+        "{}",
+        common::stderr(&o)
+    );
+    let out = stdout(&o);
+    assert!(out.starts_with("empty-room\n"), "{out}");
+    assert!(
+        out.contains("Result: failed (NoCandidate). 0 observations"),
+        "{out}"
+    );
+    for name in [
+        "trace.jsonl",
+        "chart.svg",
+        "chart.png",
+        "map.svg",
+        "map.png",
+    ] {
+        assert!(dir.join(name).is_file(), "{name} written");
+    }
+    let chart = std::fs::read_to_string(dir.join("chart.svg")).unwrap();
+    assert!(chart.contains("no candidate was perceived"), "{chart}");
+    let map = std::fs::read_to_string(dir.join("map.svg")).unwrap();
+    assert!(map.contains("empty-room (seed 2)"), "{map}");
+}

@@ -2,6 +2,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{PlotError, PlotErrorKind};
 use crate::render::{self, Figure, Marker, Symbol, backend, palette, text};
@@ -67,6 +68,12 @@ pub struct ProbabilityChart {
     pub series: Vec<Series>,
     /// The y range; [`YRange::Probability`] by default.
     pub y_range: YRange,
+    /// A note written across the middle of the plot, e.g. why it holds no
+    /// line. With a note, a chart without any finite point still draws (its
+    /// axes over `[0, 1]` and the note), so that a run with nothing to plot
+    /// still gets a figure that says so; without one, such a chart is an
+    /// [`PlotErrorKind::Empty`] error.
+    pub note: String,
 }
 
 /// Default size of [`ProbabilityChart::svg`], in pixels.
@@ -86,7 +93,14 @@ impl ProbabilityChart {
             y_label: y_label.into(),
             series,
             y_range: YRange::Probability,
+            note: String::new(),
         }
+    }
+
+    /// The same chart with `note` written across the plot.
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        self.note = note.into();
+        self
     }
 
     /// The same chart with y range `y_range`.
@@ -119,13 +133,23 @@ impl ProbabilityChart {
         }))
     }
 
+    fn has_note(&self) -> bool {
+        !self.note.trim().is_empty()
+    }
+
     fn ranges(&self) -> Result<Frame, PlotError> {
-        let Some((x0, x1, y0, y1)) = self.bounds() else {
-            return Err(PlotError::new(
-                PlotErrorKind::Empty,
-                "the chart has no finite point",
-            ));
+        let bounds = match self.bounds() {
+            Some(b) => b,
+            // The unit square: the axes of a probability chart.
+            None if self.has_note() => (0.0, 1.0, 0.0, 1.0),
+            None => {
+                return Err(PlotError::new(
+                    PlotErrorKind::Empty,
+                    "the chart has no finite point",
+                ));
+            }
         };
+        let (x0, x1, y0, y1) = bounds;
         let (x0, x1) = if x1 - x0 < 1.0 {
             (x0.floor() - 0.5, x0.floor() + 1.5)
         } else {
@@ -162,7 +186,7 @@ impl ProbabilityChart {
 
 impl Figure for ProbabilityChart {
     fn validate(&self) -> Result<(), PlotError> {
-        if self.series.is_empty() {
+        if self.series.is_empty() && !self.has_note() {
             return Err(PlotError::new(
                 PlotErrorKind::Empty,
                 "the chart has no series",
@@ -189,7 +213,11 @@ impl Figure for ProbabilityChart {
             })
             .collect();
         let labels: Vec<&str> = entries.iter().map(|(l, _)| l.as_str()).collect();
-        let legend_w = render::legend_width(&labels)?.min(w * 2 / 5);
+        let legend_w = if entries.is_empty() {
+            0
+        } else {
+            render::legend_width(&labels)?.min(w * 2 / 5)
+        };
         let plot_w = w.saturating_sub(legend_w);
         let plot = root
             .clone()
@@ -242,6 +270,13 @@ impl Figure for ProbabilityChart {
                 let c = chart.backend_coord(p);
                 render::draw_marker(root, Marker::nth(i), (c.0 - rx, c.1 - ry), 5, color, true)?;
             }
+        }
+
+        if self.has_note() {
+            let c = chart.backend_coord(&((x0 + x1) / 2.0, (y0 + y1) / 2.0));
+            let style = text(17.0).pos(Pos::new(HPos::Center, VPos::Center));
+            root.draw(&Text::new(self.note.clone(), (c.0 - rx, c.1 - ry), style))
+                .map_err(backend)?;
         }
 
         let (px, _) = plot.get_base_pixel();

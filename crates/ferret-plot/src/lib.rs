@@ -14,7 +14,8 @@
 //! `png(width, height)` (the bytes of a PNG file). Failures are typed
 //! ([`PlotError`], with a [`PlotErrorKind`]); nothing panics on bad input.
 //! Non-finite points are skipped; a figure with nothing left to draw is an
-//! [`PlotErrorKind::Empty`] error. Output is deterministic: the same input
+//! [`PlotErrorKind::Empty`] error, except a [`ProbabilityChart`] with a
+//! note, which draws its axes and the note. Output is deterministic: the same input
 //! gives the same bytes.
 //!
 //! ```

@@ -389,3 +389,26 @@ fn long_title_is_shortened_not_clipped() {
     let svg = c.svg_sized(300, 200).unwrap();
     assert!(texts(&svg).iter().any(|t| t.ends_with('…')));
 }
+
+/// A chart with a note draws without any point: axes over [0, 1], the
+/// note, and a legend only for the series there are; a blank note does not
+/// count.
+#[test]
+fn a_note_draws_a_chart_with_nothing_to_plot() {
+    for (series, legend) in [
+        (vec![], false),
+        (vec![Series::new("a", vec![(f64::NAN, 0.5)])], true),
+    ] {
+        let c = ProbabilityChart::new("run", "observation", "P(c)", series)
+            .with_note("no candidate was perceived");
+        let svg = c.svg().unwrap();
+        let t = texts(&svg);
+        for s in ["no candidate was perceived", "0.00", "1.00", "0", "1"] {
+            assert!(t.contains(&s), "{s} in {t:?}");
+        }
+        assert_eq!(t.contains(&"a"), legend, "{t:?}");
+        assert!(c.png(300, 200).is_ok());
+        let blank = c.with_note(" ");
+        assert_eq!(blank.svg().unwrap_err().kind(), PlotErrorKind::Empty);
+    }
+}
