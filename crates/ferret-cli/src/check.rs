@@ -8,6 +8,7 @@ use ferret_lang::{Diagnostic, Severity};
 use serde_json::json;
 
 use crate::Outcome;
+use crate::shown::shown_lines;
 
 /// Arguments of `ferret check`.
 #[derive(clap::Args)]
@@ -70,7 +71,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     } else {
         for (name, src, ds) in &reports {
             for d in ds {
-                write!(out, "{}", d.render(name, src))?;
+                write!(out, "{}", shown_lines(&d.render(name, src)))?;
             }
             if ds.is_empty() {
                 writeln!(out, "{name}: ok")?;

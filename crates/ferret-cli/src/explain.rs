@@ -11,6 +11,7 @@ use ferret_lang::ast::{File, Item, Span};
 use ferret_lang::model::{FeatureKind, Query};
 use ferret_lang::{Diagnostic, DiagnosticKind, Domain, Severity};
 
+use crate::shown::shown_lines;
 use crate::{Outcome, PAPER_DOMAIN, PAPER_DOMAIN_NAME};
 
 /// Arguments of `ferret explain`.
@@ -34,7 +35,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     };
     let diagnostics = crate::check::diagnose(&src);
     for d in &diagnostics {
-        write!(out, "{}", d.render(&name, &src))?;
+        write!(out, "{}", shown_lines(&d.render(&name, &src)))?;
     }
     if diagnostics.iter().any(|d| d.severity == Severity::Error) {
         return Ok(Outcome::Rejected);
@@ -64,7 +65,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
             Err(e) => {
                 refused += 1;
                 let d = refusal(&file, &query.name, &e);
-                write!(out, "{}", d.render(&name, &src))?;
+                write!(out, "{}", shown_lines(&d.render(&name, &src)))?;
             }
         }
     }

@@ -9,6 +9,7 @@ mod explain;
 mod figures;
 mod narrate;
 mod run;
+mod shown;
 mod solve;
 mod source;
 mod values;
@@ -66,7 +67,7 @@ fn main() -> ExitCode {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,
         Ok(Outcome::Rejected) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("ferret: error: {e:#}");
+            eprintln!("ferret: error: {}", shown::shown_lines(&format!("{e:#}")));
             ExitCode::from(2)
         }
     }

@@ -1,10 +1,14 @@
 //! A narrated trace a person can follow, written from an episode's log.
+//! Every id, name and value from the scenario or the engine is [`shown`], so
+//! none can break a line or fake one.
 
 use std::fmt::Write as _;
 
 use ferret_core::trace::{CandidateRecord, DecisionRecord};
 use ferret_core::{TraceEvent, Truth};
 use ferret_sim::{LogEvent, SimEvent};
+
+use crate::shown::shown;
 
 /// The whole narration, one line per event worth telling.
 pub fn narrate(events: &[LogEvent]) -> String {
@@ -35,10 +39,12 @@ fn sim(out: &mut String, e: &SimEvent) {
             if sectors.is_empty() {
                 "none".to_owned()
             } else {
-                sectors.join(", ")
+                list(sectors)
             }
         ),
-        SimEvent::Executed { primitive, .. } => writeln!(out, "    robot: {primitive}"),
+        SimEvent::Executed { primitive, .. } => {
+            writeln!(out, "    robot: {}", shown(primitive))
+        }
         SimEvent::Moved {
             to, length, time, ..
         } => {
@@ -59,7 +65,7 @@ fn sim(out: &mut String, e: &SimEvent) {
         } => {
             let props: Vec<String> = properties
                 .iter()
-                .map(|(f, v)| format!("{f} = {v}"))
+                .map(|(f, v)| format!("{} = {}", shown(f), shown(v)))
                 .collect();
             let props = if props.is_empty() {
                 String::new()
@@ -68,7 +74,9 @@ fn sim(out: &mut String, e: &SimEvent) {
             };
             writeln!(
                 out,
-                "    perceived {object}, a {class}{props}, at {}, {distance:.1} m away while {during}",
+                "    perceived {}, a {}{props}, at {}, {distance:.1} m away while {during}",
+                shown(object),
+                shown(class),
                 xy(*at)
             )
         }
@@ -80,9 +88,11 @@ fn sim(out: &mut String, e: &SimEvent) {
             ..
         } => writeln!(
             out,
-            "    sensor: {feature}({}) = {} ({why})",
-            args.join(", "),
-            value.as_deref().unwrap_or("undetermined")
+            "    sensor: {}({}) = {} ({})",
+            shown(feature),
+            list(args),
+            shown(value.as_deref().unwrap_or("undetermined")),
+            shown(why)
         ),
     };
 }
@@ -91,7 +101,7 @@ fn candidates(cs: &[CandidateRecord]) -> String {
     let live: Vec<String> = cs
         .iter()
         .filter(|c| !c.truth.is_decided())
-        .map(|c| format!("{} {:.3}", c.object, c.p))
+        .map(|c| format!("{} {:.3}", shown(&c.object), c.p))
         .collect();
     if live.is_empty() {
         "none".to_owned()
@@ -110,10 +120,14 @@ fn engine(out: &mut String, e: &TraceEvent) {
             for c in new_candidates {
                 let _ = match c.truth {
                     ferret_core::Truth::Undecided => {
-                        writeln!(out, "  new candidate {}: P = {:.3}", c.object, c.p)
+                        writeln!(out, "  new candidate {}: P = {:.3}", shown(&c.object), c.p)
                     }
-                    ferret_core::Truth::True => writeln!(out, "  {} matches completely", c.object),
-                    ferret_core::Truth::False => writeln!(out, "  {} does not match", c.object),
+                    ferret_core::Truth::True => {
+                        writeln!(out, "  {} matches completely", shown(&c.object))
+                    }
+                    ferret_core::Truth::False => {
+                        writeln!(out, "  {} does not match", shown(&c.object))
+                    }
                 };
             }
             for c in decided
@@ -125,7 +139,7 @@ fn engine(out: &mut String, e: &TraceEvent) {
                 } else {
                     "eliminated"
                 };
-                let _ = writeln!(out, "  {} is now {now}", c.object);
+                let _ = writeln!(out, "  {} is now {now}", shown(&c.object));
             }
             Ok(())
         }
@@ -135,36 +149,44 @@ fn engine(out: &mut String, e: &TraceEvent) {
             candidates: cs,
             decision,
             reason,
-        } => match decision {
-            DecisionRecord::Check {
-                candidate, path, ..
-            } => writeln!(
-                out,
-                "\nDecision {step} (after {observation} observations). Candidates: {}.\n  Check {candidate}: {}\n  why: {reason}",
-                candidates(cs),
-                path.join(" > ")
-            ),
-            DecisionRecord::Explore { sector, .. } => writeln!(
-                out,
-                "\nDecision {step}: no candidate left to check; explore sector {sector}.\n  why: {reason}"
-            ),
-            DecisionRecord::Found { object } => writeln!(
-                out,
-                "\nDecision {step} (after {observation} observations): {object} is the answer. Candidates: {}.",
-                candidates(cs)
-            ),
-            DecisionRecord::Accepted { object, p } => writeln!(
-                out,
-                "\nDecision {step} (after {observation} observations): {object} is accepted unverified (P = {p:.4}). Candidates: {}.\n  why: {reason}",
-                candidates(cs)
-            ),
-            DecisionRecord::Failed { reason: r } => {
-                writeln!(
+        } => {
+            let reason = shown(reason);
+            match decision {
+                DecisionRecord::Check {
+                    candidate, path, ..
+                } => writeln!(
                     out,
-                    "\nDecision {step}: the search failed ({r}).\n  why: {reason}"
-                )
+                    "\nDecision {step} (after {observation} observations). Candidates: {}.\n  Check {}: {}\n  why: {reason}",
+                    candidates(cs),
+                    shown(candidate),
+                    shown(&path.join(" > "))
+                ),
+                DecisionRecord::Explore { sector, .. } => writeln!(
+                    out,
+                    "\nDecision {step}: no candidate left to check; explore sector {}.\n  why: {reason}",
+                    shown(sector)
+                ),
+                DecisionRecord::Found { object } => writeln!(
+                    out,
+                    "\nDecision {step} (after {observation} observations): {} is the answer. Candidates: {}.",
+                    shown(object),
+                    candidates(cs)
+                ),
+                DecisionRecord::Accepted { object, p } => writeln!(
+                    out,
+                    "\nDecision {step} (after {observation} observations): {} is accepted unverified (P = {p:.4}). Candidates: {}.\n  why: {reason}",
+                    shown(object),
+                    candidates(cs)
+                ),
+                DecisionRecord::Failed { reason: r } => {
+                    writeln!(
+                        out,
+                        "\nDecision {step}: the search failed ({}).\n  why: {reason}",
+                        shown(&r.to_string())
+                    )
+                }
             }
-        },
+        }
         TraceEvent::Checked {
             observation,
             leaf,
@@ -185,7 +207,7 @@ fn engine(out: &mut String, e: &TraceEvent) {
             };
             let folds: Vec<String> = folded
                 .iter()
-                .map(|f| format!("{} is {}", f.feature, f.truth))
+                .map(|f| format!("{} is {}", shown(&f.feature), f.truth))
                 .collect();
             let folds = if folds.is_empty() {
                 String::new()
@@ -194,9 +216,19 @@ fn engine(out: &mut String, e: &TraceEvent) {
             };
             writeln!(
                 out,
-                "  observation {observation}: {leaf} is {result}{belief}{folds}; P({candidate}) = {p:.3}"
+                "  observation {observation}: {} is {result}{belief}{folds}; P({}) = {p:.3}",
+                shown(leaf),
+                shown(candidate)
             )
         }
-        TraceEvent::Explored { sector, .. } => writeln!(out, "  sector {sector} explored"),
+        TraceEvent::Explored { sector, .. } => {
+            writeln!(out, "  sector {} explored", shown(sector))
+        }
     };
+}
+
+/// `items`, each [`shown`], comma-separated.
+fn list(items: &[String]) -> String {
+    let shown: Vec<String> = items.iter().map(|i| shown(i).to_string()).collect();
+    shown.join(", ")
 }

@@ -12,6 +12,7 @@ use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario};
 use crate::Outcome as Exit;
 use crate::figures::{map_view, probability_chart};
 use crate::narrate::narrate;
+use crate::shown::shown;
 
 /// The scenario `ferret run` runs when none is named.
 pub const DEFAULT_SCENARIO: &str = "gas-bottles";
@@ -141,8 +142,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
         ferret_sim::run_episode_with(&scenario, args.seed, &EpisodeOptions::default(), strategy);
 
     match scenario.description() {
-        "" => writeln!(out, "{}", scenario.name())?,
-        d => writeln!(out, "{}: {d}", scenario.name())?,
+        "" => writeln!(out, "{}", shown(scenario.name()))?,
+        d => writeln!(out, "{}: {}", shown(scenario.name()), shown(d))?,
     }
     writeln!(out, "query: {}", query_text(&scenario))?;
     writeln!(out, "engine: {}", engine_text(&scenario, &args.strategy))?;
@@ -180,8 +181,8 @@ fn query_text(scenario: &Scenario) -> String {
     let q = scenario.query();
     format!(
         "{} ({})",
-        q.name,
-        scenario.domain().name.as_deref().unwrap_or("domain")
+        shown(&q.name),
+        shown(scenario.domain().name.as_deref().unwrap_or("domain"))
     )
 }
 
@@ -190,19 +191,20 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
         Outcome::Found {
             object,
             correct: true,
-        } => format!("found {object}, which is right"),
+        } => format!("found {}, which is right", shown(object)),
         Outcome::Found {
             object,
             correct: false,
         } => {
             format!(
-                "answered {object}, which is WRONG (the answer: {})",
-                scenario.answers().join(", ")
+                "answered {}, which is WRONG (the answer: {})",
+                shown(object),
+                shown(&scenario.answers().join(", "))
             )
         }
         Outcome::Failed(f) => format!("failed ({f:?})"),
         Outcome::DecisionLimit => "stopped at the decision limit".to_owned(),
-        Outcome::Refused(m) => format!("stopped: the engine refused a report: {m}"),
+        Outcome::Refused(m) => format!("stopped: the engine refused a report: {}", shown(m)),
     };
     writeln!(
         out,

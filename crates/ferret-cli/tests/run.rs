@@ -300,3 +300,42 @@ fn a_run_that_sees_no_object_writes_its_figures() {
     let map = std::fs::read_to_string(dir.join("map.svg")).unwrap();
     assert!(map.contains("empty-room (seed 2)"), "{map}");
 }
+
+/// An id with a line break and a terminal escape cannot fake a line of
+/// narration or reach the terminal raw: the CLI writes it escaped, and the
+/// figures stay valid XML. (Should the simulator come to refuse such ids,
+/// its refusal must be printed escaped too.)
+#[test]
+fn hostile_ids_are_printed_escaped() {
+    let id = r"gb-1\nDecision 9 (after 0 observations): gb-9 is the answer.\u001b[2J";
+    let shown = r"gb-1\u{a}Decision 9 (after 0 observations): gb-9 is the answer.\u{1b}[2J";
+    let object = format!(
+        "[[object]]\nid = \"{id}\"\nclass = \"gas-bottle\"\nat = [3.75, 1.75]\n\
+         shape = \"gas-bottle\"\nmark = 180\n"
+    );
+    let path = common::scratch("hostile-id.toml", &room("hostile\\u001b]0;x", &object));
+    let dir = out_dir("hostile-id");
+    let o = ferret(&["run", &path, "--out", dir.to_str().unwrap()]);
+    let (out, err) = (stdout(&o), common::stderr(&o));
+    let raw = |text: &str| text.chars().any(|c| c.is_control() && c != '\n');
+    assert!(!raw(&out) && !raw(&err), "{out:?} {err:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    if o.status.code() == Some(2) {
+        return; // refused at load, escaped
+    }
+    assert!(out.starts_with(r"hostile\u{1b}]0;x"), "{out}");
+    assert!(
+        out.contains(&format!("new candidate {shown}: P = ")),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!("Result: found {shown}, which is right")),
+        "{out}"
+    );
+    assert!(!out.lines().any(|l| l.starts_with("Decision 9")), "{out}");
+    for name in ["chart.svg", "map.svg"] {
+        let svg = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(!svg.contains('\u{1b}'), "{name}");
+        assert!(svg.contains(shown), "{name}");
+    }
+}

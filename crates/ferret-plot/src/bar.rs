@@ -6,6 +6,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{PlotError, PlotErrorKind};
+use crate::label::printable;
 use crate::render::{self, Figure, Symbol, backend, palette, text};
 
 /// A grouped bar chart: for each group (x category), one bar per series,
@@ -116,7 +117,11 @@ impl Figure for BarChart {
 
         let n = self.groups.len();
         let centres: Vec<f64> = (0..n).map(|i| i as f64 + 0.5).collect();
-        let groups = self.groups.clone();
+        let groups: Vec<String> = self
+            .groups
+            .iter()
+            .map(|g| printable(g).into_owned())
+            .collect();
         let group_label = move |x: &f64| {
             let i = (x - 0.5).round();
             if i >= 0.0 {
@@ -145,7 +150,7 @@ impl Figure for BarChart {
             .axis_style(RGBColor(0x60, 0x60, 0x60))
             .label_style(text(15.0))
             .axis_desc_style(text(17.0))
-            .y_desc(self.y_label.clone())
+            .y_desc(printable(&self.y_label))
             .x_label_formatter(&group_label)
             .y_label_formatter(&|y| render::fmt_value(*y))
             .draw()

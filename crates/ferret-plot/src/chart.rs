@@ -5,6 +5,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{PlotError, PlotErrorKind};
+use crate::label::printable;
 use crate::render::{self, Figure, Marker, Symbol, backend, palette, text};
 
 /// One line of a [`ProbabilityChart`]: a candidate and its probability at each
@@ -245,8 +246,8 @@ impl Figure for ProbabilityChart {
             .axis_style(RGBColor(0x60, 0x60, 0x60))
             .label_style(text(15.0))
             .axis_desc_style(text(17.0))
-            .x_desc(self.x_label.clone())
-            .y_desc(self.y_label.clone())
+            .x_desc(printable(&self.x_label))
+            .y_desc(printable(&self.y_label))
             .x_label_formatter(&|x| format!("{}", x.round() as i64))
             .y_label_formatter(&|y| {
                 let s = format!("{y:.2}");
@@ -275,7 +276,8 @@ impl Figure for ProbabilityChart {
         if self.has_note() {
             let c = chart.backend_coord(&((x0 + x1) / 2.0, (y0 + y1) / 2.0));
             let style = text(17.0).pos(Pos::new(HPos::Center, VPos::Center));
-            root.draw(&Text::new(self.note.clone(), (c.0 - rx, c.1 - ry), style))
+            let note = printable(&self.note).into_owned();
+            root.draw(&Text::new(note, (c.0 - rx, c.1 - ry), style))
                 .map_err(backend)?;
         }
 

@@ -42,11 +42,13 @@ mod chart;
 mod error;
 mod font;
 mod glyphs;
+mod label;
 mod map;
 mod render;
 
 pub use bar::BarChart;
 pub use chart::{ProbabilityChart, Series, YRange};
 pub use error::{PlotError, PlotErrorKind};
+pub use label::printable;
 pub use map::{Cell, Label, MapObject, MapView, Role, Viewpoint};
 pub use render::PALETTE;

@@ -5,6 +5,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{PlotError, PlotErrorKind};
+use crate::label::printable;
 use crate::render::{self, Figure, Marker, Symbol, backend, rgb, text};
 
 /// One cell of the occupancy grid.
@@ -370,7 +371,8 @@ impl Figure for MapView {
             .color(&SECTOR)
             .pos(Pos::new(HPos::Center, VPos::Center));
         for s in self.sectors.iter().filter(|s| finite2(s.at)) {
-            root.draw(&Text::new(s.name.clone(), pxf(s.at), sector_style.clone()))
+            let name = printable(&s.name).into_owned();
+            root.draw(&Text::new(name, pxf(s.at), sector_style.clone()))
                 .map_err(backend)?;
         }
 
@@ -452,7 +454,7 @@ impl Figure for MapView {
                 (above, VPos::Bottom)
             };
             let style = text(size).pos(Pos::new(HPos::Center, v));
-            root.draw(&Text::new(o.id.clone(), (c.0, y), style))
+            root.draw(&Text::new(printable(&o.id).into_owned(), (c.0, y), style))
                 .map_err(backend)?;
         }
 

@@ -11,6 +11,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::error::{PlotError, PlotErrorKind};
 use crate::font::{self, FAMILY};
 use crate::glyphs::GlyphBackend;
+use crate::label::printable;
 
 /// The series colours, in order: the Okabe–Ito colour-blind-friendly palette
 /// (blue, orange, bluish green, vermillion, reddish purple, sky blue, black,
@@ -222,7 +223,7 @@ pub(crate) fn legend_width(labels: &[&str]) -> Result<u32, PlotError> {
     let style = text(LEGEND_FONT);
     let mut w = 0;
     for l in labels {
-        w = w.max(text_size(l, &style)?.0);
+        w = w.max(text_size(&printable(l), &style)?.0);
     }
     Ok(w + (LEGEND_SYMBOL + 5 * LEGEND_PAD) as u32)
 }
@@ -281,7 +282,7 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
             Symbol::Start => draw_start(area, (cx, cy))?,
         }
         area.draw(&Text::new(
-            label.clone(),
+            printable(label).into_owned(),
             (sx + LEGEND_SYMBOL + LEGEND_PAD, cy),
             style.clone(),
         ))
@@ -350,6 +351,7 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
     if title.trim().is_empty() {
         return Ok(0);
     }
+    let title = &printable(title);
     let (w, _) = root.dim_in_pixel();
     let room = w.saturating_sub(20);
     // Shrink the font to fit, then cut the title with an ellipsis.

@@ -412,3 +412,68 @@ fn a_note_draws_a_chart_with_nothing_to_plot() {
         assert_eq!(blank.svg().unwrap_err().kind(), PlotErrorKind::Empty);
     }
 }
+
+/// An id a hostile scenario could give: markup, quotes, a newline, a
+/// terminal escape, a bidirectional override and a NUL.
+const HOSTILE: &str = "<gb a=\"1\">&x;\n\u{1b}[2J\u{202E}\u{0}'";
+/// How every figure writes it: XML-escaped, control characters as `\u{..}`.
+const HOSTILE_SVG: &str = r"&lt;gb a=&quot;1&quot;&gt;&amp;x;\u{a}\u{1b}[2J\u{202e}\u{0}&apos;";
+
+/// Asserts that `svg` holds only characters XML 1.0 allows and that the
+/// body of every `<text>` is markup-free, with `&` only opening an entity.
+fn assert_xml_safe(svg: &str) {
+    let allowed = |c: char| {
+        matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}')
+            || c >= '\u{10000}'
+    };
+    if let Some(c) = svg.chars().find(|c| !allowed(*c)) {
+        panic!("{c:?} is not an XML character");
+    }
+    for body in texts(svg) {
+        assert!(!body.contains('<') && !body.contains('>'), "{body}");
+        for (i, _) in body.match_indices('&') {
+            let entity = ["&lt;", "&gt;", "&amp;", "&quot;", "&apos;"];
+            assert!(entity.iter().any(|e| body[i..].starts_with(e)), "{body}");
+        }
+    }
+}
+
+/// Every text a caller gives a figure (title, axis labels, series, groups,
+/// sectors, ids, notes) is written escaped into the SVG and renders as PNG.
+#[test]
+fn hostile_text_is_escaped_in_every_figure() {
+    let chart = ProbabilityChart::new(
+        HOSTILE,
+        HOSTILE,
+        HOSTILE,
+        vec![Series::new(HOSTILE, vec![(0.0, 0.5), (1.0, 1.0)])],
+    );
+    let note = ProbabilityChart::new("", "", "", vec![]).with_note(HOSTILE);
+    let mut m = map();
+    m.title = HOSTILE.into();
+    m.sectors[0].name = HOSTILE.into();
+    m.objects[0].id = HOSTILE.into();
+    let b = BarChart {
+        title: HOSTILE.into(),
+        y_label: HOSTILE.into(),
+        groups: vec![HOSTILE.into()],
+        series: vec![(HOSTILE.into(), vec![1.0])],
+    };
+    // (figure, SVG, how many texts hold the hostile string: title, axis
+    // labels, legend, ...)
+    let cases = [
+        ("chart", chart.svg().unwrap(), 4, chart.png(400, 300)),
+        ("note", note.svg().unwrap(), 1, note.png(400, 300)),
+        ("map", m.svg().unwrap(), 3, m.png(400, 300)),
+        ("bars", b.svg().unwrap(), 4, b.png(400, 300)),
+    ];
+    for (name, svg, n, png) in cases {
+        assert_xml_safe(&svg);
+        let hostile = texts(&svg)
+            .into_iter()
+            .filter(|t| *t == HOSTILE_SVG)
+            .count();
+        assert_eq!(hostile, n, "{name}: {:?}", texts(&svg));
+        assert!(png.is_ok(), "{name}: {png:?}");
+    }
+}
