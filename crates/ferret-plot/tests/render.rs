@@ -1,4 +1,4 @@
-//! Rendering tests: SVG content, PNG validity, bad input, determinism.
+//! Rendering tests: SVG content, bad input, determinism (PNG pixels: pixels.rs).
 
 use ferret_plot::{
     BarChart, Cell, Label, MapObject, MapView, PlotErrorKind, ProbabilityChart, Role, Series,
@@ -101,20 +101,6 @@ fn count(svg: &str, tag: &str) -> usize {
     svg.matches(&format!("<{tag} ")).count()
 }
 
-/// Checks the PNG signature and IHDR size, decodes it and returns the number
-/// of pixels that are not white.
-fn check_png(png: &[u8], width: u32, height: u32) -> usize {
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    assert_eq!(&png[12..16], b"IHDR");
-    assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), width);
-    assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), height);
-    let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
-        .expect("decodes")
-        .to_rgb8();
-    assert_eq!(img.dimensions(), (width, height));
-    img.pixels().filter(|p| p.0 != [255, 255, 255]).count()
-}
-
 #[test]
 fn chart_svg_has_series_legend_and_axes() {
     let svg = chart().svg().unwrap();
@@ -143,13 +129,6 @@ fn chart_svg_has_series_legend_and_axes() {
     for c in ["#0072B2", "#E69F00", "#009E73"] {
         assert!(svg.contains(c), "colour {c}");
     }
-}
-
-#[test]
-fn chart_png_decodes_and_is_not_blank() {
-    let png = chart().png(640, 400).unwrap();
-    let ink = check_png(&png, 640, 400);
-    assert!(ink > 5_000, "only {ink} non-white pixels");
 }
 
 #[test]
@@ -267,13 +246,6 @@ fn map_svg_has_objects_sectors_and_legend() {
 }
 
 #[test]
-fn map_png_decodes_and_is_not_blank() {
-    let png = map().png(700, 500).unwrap();
-    let ink = check_png(&png, 700, 500);
-    assert!(ink > 10_000, "only {ink} non-white pixels");
-}
-
-#[test]
 fn map_bad_input_is_an_error_or_skipped() {
     assert_eq!(
         MapView::default().svg().unwrap_err().kind(),
@@ -338,8 +310,6 @@ fn bar_chart_renders_and_validates() {
     }
     // Values above the bars; the NaN bar is left out.
     assert!(t.contains(&"10.50") || t.contains(&"10.5"));
-    let ink = check_png(&bars().png(500, 300).unwrap(), 500, 300);
-    assert!(ink > 5_000);
 
     let mut b = bars();
     b.series[1].1.pop();
