@@ -7,6 +7,7 @@ mod check;
 mod eval;
 mod explain;
 mod figures;
+mod help;
 mod narrate;
 mod run;
 mod shown;
@@ -16,7 +17,7 @@ mod values;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// The paper's domain, bundled so that `ferret` works from any directory.
 pub const PAPER_DOMAIN: &str = include_str!("../../../domains/paper.fer");
@@ -36,7 +37,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Check domain files: print diagnostics; exit 0 when clean, 1 on errors.
+    /// Check domain files: print diagnostics; exit 0 when clean, 1 on errors,
+    /// 2 when a file cannot be read.
     Check(check::Args),
     /// Explain a domain: its templates, features, priors and queries, and how
     /// the engine instantiates each query for an example object.
@@ -53,7 +55,8 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = help::with_examples(Cli::command()).get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     let result = match cli.command {
         Some(Command::Check(args)) => check::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Explain(args)) => explain::run(&args, &mut std::io::stdout().lock()),

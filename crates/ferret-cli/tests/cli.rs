@@ -178,3 +178,24 @@ fn a_domain_file_past_the_size_limit_is_refused() {
         );
     }
 }
+
+/// The binary shows the examples (crates/ferret-cli/src/help.rs, whose
+/// tests parse each one) under every form of help.
+#[test]
+fn help_shows_examples() {
+    for args in [
+        &["--help"][..],
+        &["-h"],
+        &["run", "--help"],
+        &["help", "check"],
+        &["eval", "merge", "--help"],
+    ] {
+        let o = ferret(args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+        assert!(
+            stdout(&o).contains("\nExamples:\n  ferret"),
+            "{args:?}: {}",
+            stdout(&o)
+        );
+    }
+}
