@@ -8,7 +8,7 @@ use ferret_lang::{Diagnostic, Severity};
 use serde_json::json;
 
 use crate::Outcome;
-use crate::shown::shown_lines;
+use crate::shown::{shown, shown_lines};
 
 /// Arguments of `ferret check`.
 #[derive(clap::Args)]
@@ -70,6 +70,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         writeln!(out, "{}", serde_json::to_string_pretty(&doc)?)?;
     } else {
         for (name, src, ds) in &reports {
+            // The JSON above names the file as given; the text, printable.
+            let name = &shown(name).into_owned();
             for d in ds {
                 write!(out, "{}", shown_lines(&d.render(name, src)))?;
             }

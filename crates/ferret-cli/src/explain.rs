@@ -29,7 +29,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     let (name, src) = match &args.file {
         Some(path) => {
             let src = crate::source::read(path)?;
-            (path.display().to_string(), src)
+            (crate::shown::shown_path(path), src)
         }
         None => (PAPER_DOMAIN_NAME.to_owned(), PAPER_DOMAIN.to_owned()),
     };

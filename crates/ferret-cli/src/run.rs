@@ -155,7 +155,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     writeln!(
         out,
         "wrote {}/{{trace.jsonl, chart.svg, chart.png, map.svg, map.png}}",
-        args.out.display()
+        crate::shown::shown_path(&args.out)
     )?;
     Ok(Exit::Clean)
 }
@@ -218,10 +218,11 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
 }
 
 fn write_outputs(scenario: &Scenario, report: &EpisodeReport, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let printable = crate::shown::shown_path;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", printable(dir)))?;
     let write = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
-        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
+        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", printable(&path)))
     };
     write("trace.jsonl", report.to_json_lines().as_bytes())?;
     let chart = probability_chart(scenario, report);

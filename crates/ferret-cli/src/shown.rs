@@ -5,11 +5,17 @@
 //! same way the figures do ([`ferret_plot::printable`]).
 
 use std::borrow::Cow;
+use std::path::Path;
 
 /// `text`, printable: control characters (newline, escape, …), bidirectional
 /// overrides and zero-width characters are written as `\u{1b}`-style escapes.
 pub fn shown(text: &str) -> Cow<'_, str> {
     ferret_plot::printable(text)
+}
+
+/// `path`, printable as [`shown`]: a file name may hold any character.
+pub fn shown_path(path: &Path) -> String {
+    shown(&path.display().to_string()).into_owned()
 }
 
 /// A multi-line text (a rendered diagnostic, an error), printable: as

@@ -19,7 +19,7 @@ pub fn read(path: &Path) -> Result<String> {
 
 /// [`read`] with the limit `max` bytes.
 fn read_limited(path: &Path, max: u64) -> Result<String> {
-    let name = path.display();
+    let name = crate::shown::shown_path(path);
     let file = std::fs::File::open(path).with_context(|| format!("cannot read {name}"))?;
     let mut bytes = Vec::new();
     file.take(max + 1)

@@ -199,3 +199,22 @@ fn help_shows_examples() {
         );
     }
 }
+
+/// An error quoting what the user gave (here a file name with a terminal
+/// escape and a line break) is printed escaped, its own lines kept.
+#[test]
+fn errors_are_printed_escaped() {
+    let o = ferret(&["check", "no\u{1b}[2J\nfile.fer", "no/such/file.fer"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains(r"cannot read no\u{1b}[2J\u{a}file.fer: "),
+        "{err}"
+    );
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+    assert_eq!(
+        err.lines().count(),
+        3,
+        "a heading and one line a file: {err}"
+    );
+}
