@@ -12,6 +12,7 @@ use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario};
 use crate::Outcome as Exit;
 use crate::figures::{map_view, probability_chart};
 use crate::narrate::narrate;
+use crate::shown::shown;
 
 /// The scenario `ferret run` runs when none is named.
 pub const DEFAULT_SCENARIO: &str = "gas-bottles";
@@ -28,7 +29,8 @@ pub struct Args {
     #[arg(default_value = DEFAULT_SCENARIO)]
     scenario: String,
     /// The seed of the engine's tie-breaks and of the simulated sensors' noise.
-    #[arg(long, default_value_t = DEFAULT_SEED)]
+    #[arg(long, default_value_t = DEFAULT_SEED, allow_negative_numbers = true,
+          value_parser = crate::values::seed)]
     seed: u64,
     /// Where to write trace.jsonl, chart.svg/png and map.svg/png.
     #[arg(long, default_value = "ferret-out")]
@@ -139,7 +141,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     let report =
         ferret_sim::run_episode_with(&scenario, args.seed, &EpisodeOptions::default(), strategy);
 
-    writeln!(out, "{}: {}", scenario.name(), scenario.description())?;
+    match scenario.description() {
+        "" => writeln!(out, "{}", shown(scenario.name()))?,
+        d => writeln!(out, "{}: {}", shown(scenario.name()), shown(d))?,
+    }
     writeln!(out, "query: {}", query_text(&scenario))?;
     writeln!(out, "engine: {}", engine_text(&scenario, &args.strategy))?;
     if !args.quiet {
@@ -150,7 +155,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     writeln!(
         out,
         "wrote {}/{{trace.jsonl, chart.svg, chart.png, map.svg, map.png}}",
-        args.out.display()
+        crate::shown::shown_path(&args.out)
     )?;
     Ok(Exit::Clean)
 }
@@ -176,8 +181,8 @@ fn query_text(scenario: &Scenario) -> String {
     let q = scenario.query();
     format!(
         "{} ({})",
-        q.name,
-        scenario.domain().name.as_deref().unwrap_or("domain")
+        shown(&q.name),
+        shown(scenario.domain().name.as_deref().unwrap_or("domain"))
     )
 }
 
@@ -186,19 +191,20 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
         Outcome::Found {
             object,
             correct: true,
-        } => format!("found {object}, which is right"),
+        } => format!("found {}, which is right", shown(object)),
         Outcome::Found {
             object,
             correct: false,
         } => {
             format!(
-                "answered {object}, which is WRONG (the answer: {})",
-                scenario.answers().join(", ")
+                "answered {}, which is WRONG (the answer: {})",
+                shown(object),
+                shown(&scenario.answers().join(", "))
             )
         }
         Outcome::Failed(f) => format!("failed ({f:?})"),
         Outcome::DecisionLimit => "stopped at the decision limit".to_owned(),
-        Outcome::Refused(m) => format!("stopped: the engine refused a report: {m}"),
+        Outcome::Refused(m) => format!("stopped: the engine refused a report: {}", shown(m)),
     };
     writeln!(
         out,
@@ -212,10 +218,11 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
 }
 
 fn write_outputs(scenario: &Scenario, report: &EpisodeReport, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let printable = crate::shown::shown_path;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", printable(dir)))?;
     let write = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
-        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
+        std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", printable(&path)))
     };
     write("trace.jsonl", report.to_json_lines().as_bytes())?;
     let chart = probability_chart(scenario, report);

@@ -1,31 +1,11 @@
 //! The `ferret` binary, end to end: exit codes and output.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn ferret(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferret"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("ferret runs")
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-/// A scratch file under the target directory, unique per test.
-fn scratch(name: &str, text: &str) -> String {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.display().to_string()
-}
+use common::{ferret, scratch, stderr, stdout};
 
 #[test]
 fn check_accepts_the_paper_domain() {
@@ -137,4 +117,104 @@ fn explain_rejects_an_unknown_query() {
     let o = ferret(&["explain", "--query", "nope"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("has no query `nope`"));
+}
+
+/// A file that cannot be read does not hide the others' diagnostics: every
+/// readable file is reported, then the command fails (exit 2) naming each
+/// unreadable one.
+#[test]
+fn check_reports_every_readable_file_before_an_unreadable_one() {
+    let bad = scratch("bad-among-missing.fer", BAD);
+    let o = ferret(&[
+        "check",
+        "domains/paper.fer",
+        "no/such/first.fer",
+        &bad,
+        "no/such/second.fer",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("domains/paper.fer: ok"), "{out}");
+    assert!(
+        out.contains(&format!("{bad}:3:29: error[probability-out-of-range]")),
+        "{out}"
+    );
+    assert!(
+        out.contains("2 error(s), 0 warning(s) in 2 file(s)"),
+        "{out}"
+    );
+    let err = stderr(&o);
+    for missing in ["no/such/first.fer", "no/such/second.fer"] {
+        assert!(err.contains(&format!("cannot read {missing}")), "{err}");
+    }
+
+    let o = ferret(&["check", "--json", "domains/paper.fer", "no/such/file.fer"]);
+    assert_eq!(o.status.code(), Some(2));
+    let doc: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
+    assert_eq!(doc["files"][0]["file"], "domains/paper.fer");
+    assert_eq!(doc["unreadable"][0]["file"], "no/such/file.fer");
+}
+
+/// An endless or oversized file is refused at the limit, naming it, by
+/// every command that reads a domain.
+#[cfg(unix)]
+#[test]
+fn a_domain_file_past_the_size_limit_is_refused() {
+    let big = scratch("big.fer", &"// padding\n".repeat(100_000));
+    for args in [
+        ["check", "/dev/zero"],
+        ["explain", "/dev/zero"],
+        ["check", big.as_str()],
+    ] {
+        let o = ferret(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!(
+                "cannot read {}: it is larger than the limit of 1048576 bytes",
+                args[1]
+            )),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+/// The binary shows the examples (crates/ferret-cli/src/help.rs, whose
+/// tests parse each one) under every form of help.
+#[test]
+fn help_shows_examples() {
+    for args in [
+        &["--help"][..],
+        &["-h"],
+        &["run", "--help"],
+        &["help", "check"],
+        &["eval", "merge", "--help"],
+    ] {
+        let o = ferret(args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+        assert!(
+            stdout(&o).contains("\nExamples:\n  ferret"),
+            "{args:?}: {}",
+            stdout(&o)
+        );
+    }
+}
+
+/// An error quoting what the user gave (here a file name with a terminal
+/// escape and a line break) is printed escaped, its own lines kept.
+#[test]
+fn errors_are_printed_escaped() {
+    let o = ferret(&["check", "no\u{1b}[2J\nfile.fer", "no/such/file.fer"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains(r"cannot read no\u{1b}[2J\u{a}file.fer: "),
+        "{err}"
+    );
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+    assert_eq!(
+        err.lines().count(),
+        3,
+        "a heading and one line a file: {err}"
+    );
 }

@@ -1,24 +1,22 @@
 //! `ferret run`: the narrated demo and the files it writes.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn ferret(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferret"))
-        .args(args)
-        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .expect("ferret runs")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
-fn out_dir(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use common::{ferret, out_dir, stdout};
 
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
+/// `ferret run --quiet --seed SEED --out DIR` on the default scenario.
+fn run_quiet(seed: &str, dir: &Path) -> Output {
+    ferret(&[
+        "run",
+        "--quiet",
+        "--seed",
+        seed,
+        "--out",
+        dir.to_str().unwrap(),
+    ])
 }
 
 /// The default run is the paper's first experiment: gb-1 alone at first,
@@ -93,14 +91,7 @@ fn run_writes_trace_chart_and_map() {
 fn the_same_seed_gives_a_byte_identical_trace() {
     let (a, b, c) = (out_dir("same-a"), out_dir("same-b"), out_dir("other"));
     for (dir, seed) in [(&a, "5"), (&b, "5"), (&c, "6")] {
-        let o = ferret(&[
-            "run",
-            "--quiet",
-            "--seed",
-            seed,
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
+        let o = run_quiet(seed, dir);
         assert_eq!(o.status.code(), Some(0));
     }
     let read = |d: &PathBuf| std::fs::read(d.join("trace.jsonl")).unwrap();
@@ -233,5 +224,118 @@ fn generated_scenarios_run_by_seed() {
         assert_eq!(o.status.code(), Some(2), "{arg}");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(why), "{arg}: {err}");
+    }
+}
+
+/// A seed that is not a whole number from 0 is refused saying what a seed
+/// is; `-1` is not taken for an unknown flag.
+#[test]
+fn a_bad_seed_is_refused_saying_what_a_seed_is() {
+    let dir = &out_dir("bad-seed");
+    for seed in ["-1", "-7", "1.5", "many", "18446744073709551616"] {
+        let o = run_quiet(seed, dir);
+        assert_eq!(o.status.code(), Some(2), "{seed}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(&format!(
+                "the seed must be a non-negative integer (0 to 18446744073709551615), not `{seed}`"
+            )),
+            "{seed}: {err}"
+        );
+        assert!(!err.contains("unexpected argument"), "{seed}: {err}");
+    }
+    assert!(!dir.exists(), "nothing was run");
+}
+
+/// A room for the scenarios below, with `objects` (TOML `[[object]]`s).
+fn room(name: &str, objects: &str) -> String {
+    format!(
+        "name = \"{name}\"\nquery = \"marked-gas-bottle\"\ncell = 0.5\n\
+         map = \"\"\"\n##########\n#........#\n#........#\n#........#\n##########\n\"\"\"\n\
+         [robot]\nstart = [1.25, 1.25]\n[engine]\nchecks = \"perfect\"\n{objects}"
+    )
+}
+
+/// A run in which no object is ever seen still writes its map, and a chart
+/// that says no candidate was perceived; it ends as any failed search does.
+#[test]
+fn a_run_that_sees_no_object_writes_its_figures() {
+    let unmarked = "[[object]]\nid = \"gb-1\"\nclass = \"gas-bottle\"\nat = [3.75, 1.75]\n\
+                    shape = \"gas-bottle\"\n";
+    let failed = common::scratch("unmarked.toml", &room("unmarked", unmarked));
+    let dir = out_dir("unmarked");
+    let o_failed = ferret(&["run", &failed, "--out", dir.to_str().unwrap()]);
+    assert!(
+        stdout(&o_failed).contains("Result: failed (NoCandidate)"),
+        "{}",
+        stdout(&o_failed)
+    );
+
+    let empty = common::scratch("empty-room.toml", &room("empty-room", ""));
+    let dir = out_dir("empty-room");
+    let o = ferret(&["run", &empty, "--out", dir.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        o_failed.status.code(),
+        "{}",
+        common::stderr(&o)
+    );
+    let out = stdout(&o);
+    assert!(out.starts_with("empty-room\n"), "{out}");
+    assert!(
+        out.contains("Result: failed (NoCandidate). 0 observations"),
+        "{out}"
+    );
+    for name in [
+        "trace.jsonl",
+        "chart.svg",
+        "chart.png",
+        "map.svg",
+        "map.png",
+    ] {
+        assert!(dir.join(name).is_file(), "{name} written");
+    }
+    let chart = std::fs::read_to_string(dir.join("chart.svg")).unwrap();
+    assert!(chart.contains("no candidate was perceived"), "{chart}");
+    let map = std::fs::read_to_string(dir.join("map.svg")).unwrap();
+    assert!(map.contains("empty-room (seed 2)"), "{map}");
+}
+
+/// An id with a line break and a terminal escape cannot fake a line of
+/// narration or reach the terminal raw: the CLI writes it escaped, and the
+/// figures stay valid XML. (Should the simulator come to refuse such ids,
+/// its refusal must be printed escaped too.)
+#[test]
+fn hostile_ids_are_printed_escaped() {
+    let id = r"gb-1\nDecision 9 (after 0 observations): gb-9 is the answer.\u001b[2J";
+    let shown = r"gb-1\u{a}Decision 9 (after 0 observations): gb-9 is the answer.\u{1b}[2J";
+    let object = format!(
+        "[[object]]\nid = \"{id}\"\nclass = \"gas-bottle\"\nat = [3.75, 1.75]\n\
+         shape = \"gas-bottle\"\nmark = 180\n"
+    );
+    let path = common::scratch("hostile-id.toml", &room("hostile\\u001b]0;x", &object));
+    let dir = out_dir("hostile-id");
+    let o = ferret(&["run", &path, "--out", dir.to_str().unwrap()]);
+    let (out, err) = (stdout(&o), common::stderr(&o));
+    let raw = |text: &str| text.chars().any(|c| c.is_control() && c != '\n');
+    assert!(!raw(&out) && !raw(&err), "{out:?} {err:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    if o.status.code() == Some(2) {
+        return; // refused at load, escaped
+    }
+    assert!(out.starts_with(r"hostile\u{1b}]0;x"), "{out}");
+    assert!(
+        out.contains(&format!("new candidate {shown}: P = ")),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!("Result: found {shown}, which is right")),
+        "{out}"
+    );
+    assert!(!out.lines().any(|l| l.starts_with("Decision 9")), "{out}");
+    for name in ["chart.svg", "map.svg"] {
+        let svg = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(!svg.contains('\u{1b}'), "{name}");
+        assert!(svg.contains(shown), "{name}");
     }
 }

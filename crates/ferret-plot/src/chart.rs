@@ -2,8 +2,10 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{PlotError, PlotErrorKind};
+use crate::label::printable;
 use crate::render::{self, Figure, Marker, Symbol, backend, palette, text};
 
 /// One line of a [`ProbabilityChart`]: a candidate and its probability at each
@@ -67,6 +69,12 @@ pub struct ProbabilityChart {
     pub series: Vec<Series>,
     /// The y range; [`YRange::Probability`] by default.
     pub y_range: YRange,
+    /// A note written across the middle of the plot, e.g. why it holds no
+    /// line. With a note, a chart without any finite point still draws (its
+    /// axes over `[0, 1]` and the note), so that a run with nothing to plot
+    /// still gets a figure that says so; without one, such a chart is an
+    /// [`PlotErrorKind::Empty`] error.
+    pub note: String,
 }
 
 /// Default size of [`ProbabilityChart::svg`], in pixels.
@@ -86,7 +94,14 @@ impl ProbabilityChart {
             y_label: y_label.into(),
             series,
             y_range: YRange::Probability,
+            note: String::new(),
         }
+    }
+
+    /// The same chart with `note` written across the plot.
+    pub fn with_note(mut self, note: impl Into<String>) -> Self {
+        self.note = note.into();
+        self
     }
 
     /// The same chart with y range `y_range`.
@@ -119,13 +134,23 @@ impl ProbabilityChart {
         }))
     }
 
+    fn has_note(&self) -> bool {
+        !self.note.trim().is_empty()
+    }
+
     fn ranges(&self) -> Result<Frame, PlotError> {
-        let Some((x0, x1, y0, y1)) = self.bounds() else {
-            return Err(PlotError::new(
-                PlotErrorKind::Empty,
-                "the chart has no finite point",
-            ));
+        let bounds = match self.bounds() {
+            Some(b) => b,
+            // The unit square: the axes of a probability chart.
+            None if self.has_note() => (0.0, 1.0, 0.0, 1.0),
+            None => {
+                return Err(PlotError::new(
+                    PlotErrorKind::Empty,
+                    "the chart has no finite point",
+                ));
+            }
         };
+        let (x0, x1, y0, y1) = bounds;
         let (x0, x1) = if x1 - x0 < 1.0 {
             (x0.floor() - 0.5, x0.floor() + 1.5)
         } else {
@@ -162,7 +187,7 @@ impl ProbabilityChart {
 
 impl Figure for ProbabilityChart {
     fn validate(&self) -> Result<(), PlotError> {
-        if self.series.is_empty() {
+        if self.series.is_empty() && !self.has_note() {
             return Err(PlotError::new(
                 PlotErrorKind::Empty,
                 "the chart has no series",
@@ -189,7 +214,11 @@ impl Figure for ProbabilityChart {
             })
             .collect();
         let labels: Vec<&str> = entries.iter().map(|(l, _)| l.as_str()).collect();
-        let legend_w = render::legend_width(&labels)?.min(w * 2 / 5);
+        let legend_w = if entries.is_empty() {
+            0
+        } else {
+            render::legend_width(&labels)?.min(w * 2 / 5)
+        };
         let plot_w = w.saturating_sub(legend_w);
         let plot = root
             .clone()
@@ -217,8 +246,8 @@ impl Figure for ProbabilityChart {
             .axis_style(RGBColor(0x60, 0x60, 0x60))
             .label_style(text(15.0))
             .axis_desc_style(text(17.0))
-            .x_desc(self.x_label.clone())
-            .y_desc(self.y_label.clone())
+            .x_desc(printable(&self.x_label))
+            .y_desc(printable(&self.y_label))
             .x_label_formatter(&|x| format!("{}", x.round() as i64))
             .y_label_formatter(&|y| {
                 let s = format!("{y:.2}");
@@ -242,6 +271,14 @@ impl Figure for ProbabilityChart {
                 let c = chart.backend_coord(p);
                 render::draw_marker(root, Marker::nth(i), (c.0 - rx, c.1 - ry), 5, color, true)?;
             }
+        }
+
+        if self.has_note() {
+            let c = chart.backend_coord(&((x0 + x1) / 2.0, (y0 + y1) / 2.0));
+            let style = text(17.0).pos(Pos::new(HPos::Center, VPos::Center));
+            let note = printable(&self.note).into_owned();
+            root.draw(&Text::new(note, (c.0 - rx, c.1 - ry), style))
+                .map_err(backend)?;
         }
 
         let (px, _) = plot.get_base_pixel();

@@ -14,7 +14,8 @@
 //! `png(width, height)` (the bytes of a PNG file). Failures are typed
 //! ([`PlotError`], with a [`PlotErrorKind`]); nothing panics on bad input.
 //! Non-finite points are skipped; a figure with nothing left to draw is an
-//! [`PlotErrorKind::Empty`] error. Output is deterministic: the same input
+//! [`PlotErrorKind::Empty`] error, except a [`ProbabilityChart`] with a
+//! note, which draws its axes and the note. Output is deterministic: the same input
 //! gives the same bytes.
 //!
 //! ```
@@ -41,11 +42,13 @@ mod chart;
 mod error;
 mod font;
 mod glyphs;
+mod label;
 mod map;
 mod render;
 
 pub use bar::BarChart;
 pub use chart::{ProbabilityChart, Series, YRange};
 pub use error::{PlotError, PlotErrorKind};
+pub use label::printable;
 pub use map::{Cell, Label, MapObject, MapView, Role, Viewpoint};
 pub use render::PALETTE;

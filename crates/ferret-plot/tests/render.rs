@@ -1,4 +1,4 @@
-//! Rendering tests: SVG content, PNG validity, bad input, determinism.
+//! Rendering tests: SVG content, bad input, determinism (PNG pixels: pixels.rs).
 
 use ferret_plot::{
     BarChart, Cell, Label, MapObject, MapView, PlotErrorKind, ProbabilityChart, Role, Series,
@@ -101,20 +101,6 @@ fn count(svg: &str, tag: &str) -> usize {
     svg.matches(&format!("<{tag} ")).count()
 }
 
-/// Checks the PNG signature and IHDR size, decodes it and returns the number
-/// of pixels that are not white.
-fn check_png(png: &[u8], width: u32, height: u32) -> usize {
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    assert_eq!(&png[12..16], b"IHDR");
-    assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), width);
-    assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), height);
-    let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
-        .expect("decodes")
-        .to_rgb8();
-    assert_eq!(img.dimensions(), (width, height));
-    img.pixels().filter(|p| p.0 != [255, 255, 255]).count()
-}
-
 #[test]
 fn chart_svg_has_series_legend_and_axes() {
     let svg = chart().svg().unwrap();
@@ -143,13 +129,6 @@ fn chart_svg_has_series_legend_and_axes() {
     for c in ["#0072B2", "#E69F00", "#009E73"] {
         assert!(svg.contains(c), "colour {c}");
     }
-}
-
-#[test]
-fn chart_png_decodes_and_is_not_blank() {
-    let png = chart().png(640, 400).unwrap();
-    let ink = check_png(&png, 640, 400);
-    assert!(ink > 5_000, "only {ink} non-white pixels");
 }
 
 #[test]
@@ -267,13 +246,6 @@ fn map_svg_has_objects_sectors_and_legend() {
 }
 
 #[test]
-fn map_png_decodes_and_is_not_blank() {
-    let png = map().png(700, 500).unwrap();
-    let ink = check_png(&png, 700, 500);
-    assert!(ink > 10_000, "only {ink} non-white pixels");
-}
-
-#[test]
 fn map_bad_input_is_an_error_or_skipped() {
     assert_eq!(
         MapView::default().svg().unwrap_err().kind(),
@@ -338,8 +310,6 @@ fn bar_chart_renders_and_validates() {
     }
     // Values above the bars; the NaN bar is left out.
     assert!(t.contains(&"10.50") || t.contains(&"10.5"));
-    let ink = check_png(&bars().png(500, 300).unwrap(), 500, 300);
-    assert!(ink > 5_000);
 
     let mut b = bars();
     b.series[1].1.pop();
@@ -388,4 +358,92 @@ fn long_title_is_shortened_not_clipped() {
     c.title = "a very long title ".repeat(40);
     let svg = c.svg_sized(300, 200).unwrap();
     assert!(texts(&svg).iter().any(|t| t.ends_with('…')));
+}
+
+/// A chart with a note draws without any point: axes over [0, 1], the
+/// note, and a legend only for the series there are; a blank note does not
+/// count.
+#[test]
+fn a_note_draws_a_chart_with_nothing_to_plot() {
+    for (series, legend) in [
+        (vec![], false),
+        (vec![Series::new("a", vec![(f64::NAN, 0.5)])], true),
+    ] {
+        let c = ProbabilityChart::new("run", "observation", "P(c)", series)
+            .with_note("no candidate was perceived");
+        let svg = c.svg().unwrap();
+        let t = texts(&svg);
+        for s in ["no candidate was perceived", "0.00", "1.00", "0", "1"] {
+            assert!(t.contains(&s), "{s} in {t:?}");
+        }
+        assert_eq!(t.contains(&"a"), legend, "{t:?}");
+        assert!(c.png(300, 200).is_ok());
+        let blank = c.with_note(" ");
+        assert_eq!(blank.svg().unwrap_err().kind(), PlotErrorKind::Empty);
+    }
+}
+
+/// An id a hostile scenario could give: markup, quotes, a newline, a
+/// terminal escape, a bidirectional override and a NUL.
+const HOSTILE: &str = "<gb a=\"1\">&x;\n\u{1b}[2J\u{202E}\u{0}'";
+/// How every figure writes it: XML-escaped, control characters as `\u{..}`.
+const HOSTILE_SVG: &str = r"&lt;gb a=&quot;1&quot;&gt;&amp;x;\u{a}\u{1b}[2J\u{202e}\u{0}&apos;";
+
+/// Asserts that `svg` holds only characters XML 1.0 allows and that the
+/// body of every `<text>` is markup-free, with `&` only opening an entity.
+fn assert_xml_safe(svg: &str) {
+    let allowed = |c: char| {
+        matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}')
+            || c >= '\u{10000}'
+    };
+    if let Some(c) = svg.chars().find(|c| !allowed(*c)) {
+        panic!("{c:?} is not an XML character");
+    }
+    for body in texts(svg) {
+        assert!(!body.contains('<') && !body.contains('>'), "{body}");
+        for (i, _) in body.match_indices('&') {
+            let entity = ["&lt;", "&gt;", "&amp;", "&quot;", "&apos;"];
+            assert!(entity.iter().any(|e| body[i..].starts_with(e)), "{body}");
+        }
+    }
+}
+
+/// Every text a caller gives a figure (title, axis labels, series, groups,
+/// sectors, ids, notes) is written escaped into the SVG and renders as PNG.
+#[test]
+fn hostile_text_is_escaped_in_every_figure() {
+    let chart = ProbabilityChart::new(
+        HOSTILE,
+        HOSTILE,
+        HOSTILE,
+        vec![Series::new(HOSTILE, vec![(0.0, 0.5), (1.0, 1.0)])],
+    );
+    let note = ProbabilityChart::new("", "", "", vec![]).with_note(HOSTILE);
+    let mut m = map();
+    m.title = HOSTILE.into();
+    m.sectors[0].name = HOSTILE.into();
+    m.objects[0].id = HOSTILE.into();
+    let b = BarChart {
+        title: HOSTILE.into(),
+        y_label: HOSTILE.into(),
+        groups: vec![HOSTILE.into()],
+        series: vec![(HOSTILE.into(), vec![1.0])],
+    };
+    // (figure, SVG, how many texts hold the hostile string: title, axis
+    // labels, legend, ...)
+    let cases = [
+        ("chart", chart.svg().unwrap(), 4, chart.png(400, 300)),
+        ("note", note.svg().unwrap(), 1, note.png(400, 300)),
+        ("map", m.svg().unwrap(), 3, m.png(400, 300)),
+        ("bars", b.svg().unwrap(), 4, b.png(400, 300)),
+    ];
+    for (name, svg, n, png) in cases {
+        assert_xml_safe(&svg);
+        let hostile = texts(&svg)
+            .into_iter()
+            .filter(|t| *t == HOSTILE_SVG)
+            .count();
+        assert_eq!(hostile, n, "{name}: {:?}", texts(&svg));
+        assert!(png.is_ok(), "{name}: {png:?}");
+    }
 }
