@@ -107,9 +107,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     }
     config.target = harness::parse_target(&args.target)?;
     config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    // Names first, so that a typo fails before any work.
-    harness::resolve_workloads(&config.workloads, config.family_tests)?;
-    harness::resolve_strategies(&config.strategies)?;
+    // Ranges and names first, so that a bad option fails before any work.
+    config.check()?;
 
     let t = Instant::now();
     let records = harness::run(&config)?;

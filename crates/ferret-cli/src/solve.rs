@@ -21,10 +21,8 @@ pub struct Args {
 /// Runs the command, writing the report to `out`.
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     let name = args.instance.display().to_string();
-    let text =
-        std::fs::read_to_string(&args.instance).with_context(|| format!("cannot read {name}"))?;
-    let instance =
-        Instance::from_json(&text).with_context(|| format!("{name} is not a valid instance"))?;
+    let instance = Instance::from_file(&args.instance)
+        .with_context(|| format!("{name} is not a valid instance"))?;
     let report = ferret_eval::solve(&instance).with_context(|| format!("cannot solve {name}"))?;
     if args.json {
         writeln!(out, "{}", report.to_json())?;

@@ -28,6 +28,7 @@ fn instance(n: usize, travel: bool) -> Instance {
         travel,
     }
     .draw(&mut rng)
+    .unwrap()
 }
 
 fn engine(inst: &Instance, strategy: Box<dyn Strategy>) -> Engine {

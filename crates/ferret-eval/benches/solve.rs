@@ -30,7 +30,8 @@ fn bench(c: &mut Criterion) {
                 shape,
                 travel,
             }
-            .draw(&mut rng);
+            .draw(&mut rng)
+            .unwrap();
             let states = Optimum::solve(&inst).expect("fits").states();
             eprintln!("{label} N={n}: {states} states explored");
             group.bench_with_input(BenchmarkId::from_parameter(n), &inst, |b, inst| {

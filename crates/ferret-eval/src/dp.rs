@@ -11,6 +11,64 @@ use crate::error::{SolveError, SolveErrorKind};
 use crate::instance::{Instance, TestId};
 use crate::state::{State, resolve};
 
+/// The most states the exact programme may have to visit, 2^22: an
+/// instance whose bound 2^N × positions (N used tests; positions: the
+/// start and each used test's `at`, with travel) is larger is refused
+/// before any work, since each state weighs up to N tests. At the limit
+/// the programme takes seconds; past it, minutes. It fits 22 tests
+/// without travel, 17 when every test has an `at`.
+pub const MAX_SOLVE_STATES: u64 = 1 << 22;
+
+/// The used tests N and the positions the programme tracks for them
+/// (1 without travel, else 1 + the used tests with an `at`).
+fn size(inst: &Instance) -> (u32, u64) {
+    let used = inst.used.count_ones();
+    let located = (0..inst.tests().len())
+        .filter(|&i| inst.used >> i & 1 == 1 && inst.has_travel() && inst.tests()[i].at().is_some())
+        .count() as u64;
+    (used, 1 + located)
+}
+
+/// The bound 2^N × positions on the states the programme visits
+/// ([`MAX_SOLVE_STATES`]), saturating.
+pub fn state_bound(inst: &Instance) -> u64 {
+    let (used, positions) = size(inst);
+    1u64.checked_shl(used)
+        .and_then(|s| s.checked_mul(positions))
+        .unwrap_or(u64::MAX)
+}
+
+/// What [`MAX_SOLVE_STATES`] fits, in words.
+pub(crate) fn what_fits() -> String {
+    let fits = |positions: fn(u32) -> u64| {
+        (0..64u32)
+            .take_while(|&n| (1u64 << n).saturating_mul(positions(n)) <= MAX_SOLVE_STATES)
+            .last()
+            .unwrap_or(0)
+    };
+    format!(
+        "at most {MAX_SOLVE_STATES} states (MAX_SOLVE_STATES): {} used tests without travel, {} when every test has an `at`",
+        fits(|_| 1),
+        fits(|n| 1 + u64::from(n))
+    )
+}
+
+/// Refuses, before any work, an instance past [`MAX_SOLVE_STATES`].
+pub(crate) fn check_size(inst: &Instance) -> Result<(), SolveError> {
+    let bound = state_bound(inst);
+    if bound <= MAX_SOLVE_STATES {
+        return Ok(());
+    }
+    let (used, positions) = size(inst);
+    Err(SolveError::new(
+        SolveErrorKind::TooLarge,
+        format!(
+            "{used} used tests and {positions} robot position(s): up to 2^{used} x {positions} states, more than the exact optimum solves in seconds; it solves {}",
+            what_fits()
+        ),
+    ))
+}
+
 /// Limits of the solver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SolveOptions {
@@ -146,8 +204,10 @@ impl<'a> Optimum<'a> {
         Optimum::solve_with(inst, SolveOptions::default())
     }
 
-    /// Solves `inst` exactly within `opts`.
+    /// Solves `inst` exactly within `opts`; an instance past
+    /// [`MAX_SOLVE_STATES`] is refused before any work.
     pub fn solve_with(inst: &'a Instance, opts: SolveOptions) -> Result<Optimum<'a>, SolveError> {
+        check_size(inst)?;
         let mut opt = Optimum {
             inst,
             memo: Memo::new(inst, true, opts),

@@ -30,8 +30,15 @@ pub enum InstanceErrorKind {
     EmptyJunction,
     /// `candidates` is empty.
     NoCandidates,
-    /// More tests than the solver represents ([`crate::Instance::MAX_TESTS`]).
+    /// More tests than the solver represents ([`crate::Instance::MAX_TESTS`]),
+    /// or none where some are needed (a generated family of 0 tests).
     TooManyTests,
+    /// A feature nested deeper than [`crate::MAX_FEATURE_DEPTH`].
+    TooDeep,
+    /// A text or file longer than [`crate::MAX_JSON_BYTES`].
+    TooLarge,
+    /// The file could not be read (missing, unreadable, not UTF-8).
+    Read,
 }
 
 impl fmt::Display for InstanceErrorKind {
@@ -49,6 +56,9 @@ impl fmt::Display for InstanceErrorKind {
             InstanceErrorKind::EmptyJunction => "empty and/or",
             InstanceErrorKind::NoCandidates => "no candidates",
             InstanceErrorKind::TooManyTests => "too many tests",
+            InstanceErrorKind::TooDeep => "nested too deep",
+            InstanceErrorKind::TooLarge => "instance too large",
+            InstanceErrorKind::Read => "cannot read",
         };
         f.write_str(s)
     }
@@ -56,9 +66,10 @@ impl fmt::Display for InstanceErrorKind {
 
 /// An instance that could not be read or does not validate.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{kind}: {message}")]
+#[error("{kind}: {}{message}", field.as_ref().map_or(String::new(), |f| format!("{f}: ")))]
 pub struct InstanceError {
     kind: InstanceErrorKind,
+    field: Option<String>,
     message: String,
 }
 
@@ -66,8 +77,28 @@ impl InstanceError {
     pub(crate) fn new(kind: InstanceErrorKind, message: impl Into<String>) -> InstanceError {
         InstanceError {
             kind,
+            field: None,
             message: message.into(),
         }
+    }
+
+    /// An error about one field of the JSON (`tests.x0.p`, `start`).
+    pub(crate) fn at(
+        kind: InstanceErrorKind,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> InstanceError {
+        InstanceError {
+            kind,
+            field: Some(field.into()),
+            message: message.into(),
+        }
+    }
+
+    /// The JSON field at fault, as a path (`tests.x0.p`, `start`,
+    /// `tests."a b".at`), when the error is about one field.
+    pub fn field(&self) -> Option<&str> {
+        self.field.as_deref()
     }
 
     /// What kind of problem this is.

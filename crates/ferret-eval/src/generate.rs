@@ -3,6 +3,7 @@
 
 use rand::{Rng, RngExt};
 
+use crate::error::{InstanceError, InstanceErrorKind};
 use crate::instance::Instance;
 use crate::wire::{CandidateJson, FeatureJson, InstanceJson, TestJson, TestsJson};
 
@@ -22,7 +23,8 @@ pub enum Shape {
 /// A family of random instances.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Family {
-    /// The number of tests (≥ 1).
+    /// The number of tests, 1 to [`Instance::MAX_TESTS`] ([`Family::draw`]
+    /// refuses others).
     pub tests: usize,
     /// The formula's shape.
     pub shape: Shape,
@@ -36,7 +38,7 @@ impl Family {
     /// uniform in [1, 10]); tests are named `x0`, `x1`, ... and
     /// candidates `K1`, `K2`, ...
     pub fn wire<R: Rng + ?Sized>(&self, rng: &mut R) -> InstanceJson {
-        let n = self.tests.max(1);
+        let n = self.tests;
         let tests = (0..n)
             .map(|i| {
                 let at = (self.travel && rng.random_bool(0.8))
@@ -93,9 +95,20 @@ impl Family {
         }
     }
 
-    /// Draws one validated instance.
-    pub fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> Instance {
-        Instance::from_wire(self.wire(rng)).expect("generated instances are valid")
+    /// Draws one validated instance; a family of no tests, or of more than
+    /// an instance holds ([`Instance::MAX_TESTS`]), is an error.
+    pub fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> Result<Instance, InstanceError> {
+        if !(1..=Instance::MAX_TESTS).contains(&self.tests) {
+            return Err(InstanceError::new(
+                InstanceErrorKind::TooManyTests,
+                format!(
+                    "a family of {} tests: instances have 1 to {} tests (Instance::MAX_TESTS)",
+                    self.tests,
+                    Instance::MAX_TESTS
+                ),
+            ));
+        }
+        Instance::from_wire(self.wire(rng))
     }
 }
 

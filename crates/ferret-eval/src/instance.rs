@@ -2,8 +2,13 @@
 //! flattened into an arena, plus the travel geometry the solver needs.
 
 use std::collections::HashMap;
+use std::path::Path;
 
 use crate::error::{InstanceError, InstanceErrorKind as K};
+use crate::file::{ReadFailure, read_capped};
+use crate::limits::{
+    MAX_JSON_BYTES, check_cost, check_depth, check_point, check_probability, check_text, test_field,
+};
 use crate::wire::{CandidateJson, FeatureJson, InstanceJson, Point, TestJson, TestsJson};
 
 /// A test, by its index in declaration order.
@@ -150,12 +155,33 @@ enum Norm {
 
 impl Instance {
     /// The most tests an instance may have: the solver represents
-    /// assignments as 64-bit masks. (What fits in memory is less: see
-    /// [`crate::SolveOptions`].)
-    pub const MAX_TESTS: usize = 64;
+    /// assignments as 64-bit masks. What the exact optimum solves is less:
+    /// [`crate::MAX_SOLVE_STATES`].
+    pub const MAX_TESTS: usize = crate::limits::MAX_TESTS;
 
-    /// Parses and validates an instance from JSON.
+    /// Reads, parses and validates an instance file, reading at most
+    /// [`crate::MAX_JSON_BYTES`] bytes of it.
+    pub fn from_file(path: &Path) -> Result<Instance, InstanceError> {
+        let text = read_capped(path, MAX_JSON_BYTES).map_err(|e| match e {
+            ReadFailure::TooLarge => InstanceError::new(
+                K::TooLarge,
+                format!(
+                    "{} holds more than {} bytes, the most an instance may take (MAX_JSON_BYTES)",
+                    path.display(),
+                    MAX_JSON_BYTES
+                ),
+            ),
+            other => InstanceError::new(K::Read, format!("{}: {other}", path.display())),
+        })?;
+        Instance::from_json(&text)
+    }
+
+    /// Parses and validates an instance from JSON (at most
+    /// [`crate::MAX_JSON_BYTES`] bytes, features nested at most
+    /// [`crate::MAX_FEATURE_DEPTH`] levels; numbers within
+    /// [`crate::MAX_COST`] and [`crate::MAX_COORDINATE`]).
     pub fn from_json(json: &str) -> Result<Instance, InstanceError> {
+        check_text(json)?;
         let wire: InstanceJson =
             serde_json::from_str(json).map_err(|e| InstanceError::new(K::Json, e.to_string()))?;
         Instance::from_wire(wire)
@@ -172,12 +198,13 @@ impl Instance {
             check_point(s, "start")?;
         }
         if wire_tests.len() > Instance::MAX_TESTS {
-            return Err(InstanceError::new(
+            return Err(InstanceError::at(
                 K::TooManyTests,
+                "tests",
                 format!(
-                    "{} tests declared; the solver represents at most {} (what fits the default 1 GiB memo budget is less: 27 tests without travel, 22 when every test has an `at`)",
+                    "{} tests declared; an instance holds at most {} (Instance::MAX_TESTS; the exact optimum solves fewer: MAX_SOLVE_STATES)",
                     wire_tests.len(),
-                    Instance::MAX_TESTS
+                    Instance::MAX_TESTS,
                 ),
             ));
         }
@@ -193,20 +220,10 @@ impl Instance {
                     format!("test `{name}` is declared twice"),
                 ));
             }
-            if !(0.0..=1.0).contains(&p) {
-                return Err(InstanceError::new(
-                    K::ProbabilityOutOfRange,
-                    format!("test `{name}`: p = {p} is outside [0, 1]"),
-                ));
-            }
-            if !cost.is_finite() || cost < 0.0 {
-                return Err(InstanceError::new(
-                    K::InvalidCost,
-                    format!("test `{name}`: cost = {cost} is not a finite, non-negative number"),
-                ));
-            }
+            check_probability(p, &test_field(&name, "p"))?;
+            check_cost(cost, &test_field(&name, "cost"))?;
             if let Some(a) = at {
-                check_point(a, &format!("test `{name}`: at"))?;
+                check_point(a, &test_field(&name, "at"))?;
             }
             tests.push(Test { name, p, cost, at });
         }
@@ -229,7 +246,7 @@ impl Instance {
                     format!("candidate `{name}` is declared twice"),
                 ));
             }
-            let norm = normalise(&feature, &name, &index, &mut user)?;
+            let norm = normalise(&feature, &name, &index, &mut user, 0)?;
             norms.push((name, norm));
         }
         Ok(Instance::build(start, tests, norms))
@@ -415,22 +432,12 @@ pub(crate) fn full_mask(n: usize) -> u64 {
     if n == 64 { u64::MAX } else { (1u64 << n) - 1 }
 }
 
-fn check_point(p: Point, what: &str) -> Result<(), InstanceError> {
-    if p.iter().all(|c| c.is_finite()) {
-        Ok(())
-    } else {
-        Err(InstanceError::new(
-            K::InvalidPosition,
-            format!("{what} = {p:?} is not a finite point"),
-        ))
-    }
-}
-
 fn normalise(
     f: &FeatureJson,
     candidate: &str,
     index: &HashMap<String, usize>,
     user: &mut [Option<String>],
+    depth: usize,
 ) -> Result<Norm, InstanceError> {
     let (children, is_and) = match f {
         FeatureJson::Test(name) => {
@@ -461,6 +468,7 @@ fn normalise(
         FeatureJson::And(c) => (c, true),
         FeatureJson::Or(c) => (c, false),
     };
+    check_depth(depth + 1, candidate)?;
     if children.is_empty() {
         let which = if is_and { "and" } else { "or" };
         return Err(InstanceError::new(
@@ -470,7 +478,7 @@ fn normalise(
     }
     let mut flat = Vec::with_capacity(children.len());
     for c in children {
-        match normalise(c, candidate, index, user)? {
+        match normalise(c, candidate, index, user, depth + 1)? {
             Norm::And(g) if is_and => flat.extend(g),
             Norm::Or(g) if !is_and => flat.extend(g),
             other => flat.push(other),

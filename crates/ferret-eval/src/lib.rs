@@ -40,9 +40,11 @@ pub mod bridge;
 mod dp;
 mod error;
 mod eval;
+mod file;
 pub mod generate;
 pub mod harness;
 mod instance;
+mod limits;
 pub mod planner;
 pub mod policy;
 mod report;
@@ -52,10 +54,11 @@ pub mod wire;
 
 pub use bound::{EXACT_ROUTE_TESTS, MAX_BOUND_TESTS, certificate_cost, lower_bound};
 pub use bridge::{Bridge, engine_cost, engine_cost_with, engine_stopping};
-pub use dp::{Optimum, SolveOptions};
+pub use dp::{MAX_SOLVE_STATES, Optimum, SolveOptions, state_bound};
 pub use error::{InstanceError, InstanceErrorKind, SolveError, SolveErrorKind};
 pub use eval::{Evaluation, Stopping, evaluate, evaluate_stopping, evaluate_tree, evaluate_with};
 pub use instance::{Candidate, Instance, Node, NodeId, NodeKind, Test, TestId};
+pub use limits::{MAX_COORDINATE, MAX_COST, MAX_FEATURE_DEPTH, MAX_JSON_BYTES};
 pub use planner::{Planner, PlannerConfig, PlannerHandle, PlannerStats};
 pub use report::{
     ENGINE_MAX_TESTS, ENGINE_STRATEGIES, REFERENCE_STRATEGIES, engine_strategy, reference_cost,

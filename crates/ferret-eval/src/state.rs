@@ -303,7 +303,7 @@ mod tests {
                 ][k % 4],
                 travel: false,
             };
-            let inst = family.draw(&mut rng);
+            let inst = family.draw(&mut rng).unwrap();
             let mut s = State::initial(&inst);
             while !s.is_terminal() {
                 let rel: Vec<TestId> = s.relevant().collect();

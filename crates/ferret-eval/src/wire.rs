@@ -55,9 +55,11 @@ pub struct CandidateJson {
     pub feature: FeatureJson,
 }
 
-/// A feature node: `{"test": name}`, `{"and": [...]}` or `{"or": [...]}`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase", deny_unknown_fields)]
+/// A feature node: `{"test": name}`, `{"and": [...]}` or `{"or": [...]}`:
+/// exactly one key (read by hand, so that `{"and": ..., "or": ...}` or
+/// `{}` is refused saying so, not as "expected value").
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum FeatureJson {
     /// A simple feature: one test.
     Test(String),
@@ -71,6 +73,44 @@ impl FeatureJson {
     /// `{"test": name}`.
     pub fn test(name: impl Into<String>) -> FeatureJson {
         FeatureJson::Test(name.into())
+    }
+}
+
+/// The keys a feature node may have, one of them.
+const FEATURE_KEYS: &[&str] = &["test", "and", "or"];
+
+impl<'de> Deserialize<'de> for FeatureJson {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<FeatureJson, D::Error> {
+        struct Node;
+        impl<'de> Visitor<'de> for Node {
+            type Value = FeatureJson;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(
+                    "a feature node: {\"test\": NAME}, {\"and\": [node, ...]} or {\"or\": [node, ...]}",
+                )
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<FeatureJson, A::Error> {
+                use serde::de::Error;
+                let Some(key) = map.next_key::<String>()? else {
+                    return Err(A::Error::custom(
+                        "an empty feature node: it needs one key, `test`, `and` or `or`",
+                    ));
+                };
+                let node = match key.as_str() {
+                    "test" => FeatureJson::Test(map.next_value()?),
+                    "and" => FeatureJson::And(map.next_value()?),
+                    "or" => FeatureJson::Or(map.next_value()?),
+                    other => return Err(A::Error::unknown_field(other, FEATURE_KEYS)),
+                };
+                if let Some(second) = map.next_key::<String>()? {
+                    return Err(A::Error::custom(format!(
+                        "a feature node has both `{key}` and `{second}`: a node is one of {{\"test\": NAME}}, {{\"and\": [...]}}, {{\"or\": [...]}}; nest them to combine"
+                    )));
+                }
+                Ok(node)
+            }
+        }
+        deserializer.deserialize_map(Node)
     }
 }
 

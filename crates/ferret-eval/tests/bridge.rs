@@ -77,7 +77,7 @@ fn engine_paper_equals_reference_paper() {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for (k, fam) in families().into_iter().enumerate() {
         for r in 0..3 {
-            let i = fam.draw(&mut rng);
+            let i = fam.draw(&mut rng).unwrap();
             let reference = evaluate(&i, &mut |s| policy::paper(s)).unwrap();
             let engine = engine_cost(&i, &paper).unwrap();
             assert!(
@@ -95,7 +95,7 @@ fn engine_paper_equals_reference_paper() {
 fn engine_view_matches_the_instance() {
     let mut rng = ChaCha8Rng::seed_from_u64(9);
     for fam in families() {
-        let i = fam.draw(&mut rng);
+        let i = fam.draw(&mut rng).unwrap();
         let b = Bridge::new(&i).unwrap();
         let s = State::initial(&i);
         let e = b.engine(&s, paper()).unwrap();
@@ -119,7 +119,7 @@ fn engine_nearest_runs_exactly() {
         travel: true,
     };
     for _ in 0..5 {
-        let i: Instance = fam.draw(&mut rng);
+        let i: Instance = fam.draw(&mut rng).unwrap();
         let opt = ferret_eval::Optimum::solve(&i).unwrap().cost();
         let c = engine_cost(&i, &|| Box::new(Nearest)).unwrap();
         assert!(c >= opt - 1e-9);
@@ -168,7 +168,7 @@ impl Strategy for Recorder {
 fn engine_leaves_have_the_tests_cost_probability_and_site() {
     let mut rng = ChaCha8Rng::seed_from_u64(10);
     for fam in families() {
-        let i = fam.draw(&mut rng);
+        let i = fam.draw(&mut rng).unwrap();
         let b = Bridge::new(&i).unwrap();
         let s = State::initial(&i);
         let seen = std::rc::Rc::new(std::cell::RefCell::new(vec![]));

@@ -22,7 +22,8 @@ fn instances(seed: u64, travel: bool) -> Vec<Instance> {
                         shape,
                         travel,
                     }
-                    .draw(&mut rng),
+                    .draw(&mut rng)
+                    .unwrap(),
                 );
             }
         }

@@ -86,16 +86,16 @@ fn invalid_instances_are_refused_with_their_kind() {
         ("not json".into(), K::Json, "expected"),
         (r#"{"tests": {}}"#.into(), K::Json, "candidates"),
         (cand(r#"{"test": "a", "extra": 1}"#), K::Json, "column"),
-        (cand(r#"{"xor": []}"#), K::Json, "unknown variant"),
+        (cand(r#"{"xor": []}"#), K::Json, "unknown field `xor`"),
         (
             r#"{"tests": {"a": {"p": 1.5, "cost": 1}}, "candidates": [{"name": "K", "feature": {"test": "a"}}]}"#.into(),
             K::ProbabilityOutOfRange,
-            "`a`",
+            "tests.a.p: p = 1.5",
         ),
         (
             r#"{"tests": {"a": {"p": 0.5, "cost": -1}}, "candidates": [{"name": "K", "feature": {"test": "a"}}]}"#.into(),
             K::InvalidCost,
-            "`a`",
+            "tests.a.cost: cost = -1 is negative",
         ),
         (
             r#"{"start": [0, 1e999], "tests": {"a": {"p": 0.5, "cost": 1}}, "candidates": [{"name": "K", "feature": {"test": "a"}}]}"#.into(),

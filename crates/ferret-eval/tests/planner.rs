@@ -28,7 +28,7 @@ fn small(rng: &mut ChaCha8Rng, travel: bool, per: usize) -> Vec<Instance> {
                 travel,
             };
             for _ in 0..per {
-                out.push(fam.draw(rng));
+                out.push(fam.draw(rng).unwrap());
             }
         }
     }
@@ -180,7 +180,7 @@ fn rollout_improves_on_ratio() {
         };
         let (mut sum_ratio, mut sum_roll, mut n) = (0.0, 0.0, 0.0);
         for k in 0..25 {
-            let i = fam.draw(&mut rng);
+            let i = fam.draw(&mut rng).unwrap();
             let opt = Optimum::solve(&i).unwrap().cost();
             let r = evaluate(&i, &mut |s| policy::ratio(s)).unwrap();
             let r0 = engine_cost(&i, &|| Rollout::new(0).boxed()).unwrap();

@@ -24,6 +24,31 @@ pub enum HarnessErrorKind {
     Shard,
     /// An output could not be written or rendered.
     Output,
+    /// A numeric setting of [`super::Config`] outside its range (the
+    /// message gives the range and the limit's name).
+    OutOfRange(Setting),
+}
+
+/// A numeric setting of a sweep, as [`HarnessErrorKind::OutOfRange`] names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Setting {
+    /// [`super::Config::episodes`] (`--episodes`).
+    Episodes,
+    /// [`super::Config::family_tests`] (`--tests`).
+    FamilyTests,
+    /// [`super::Config::threads`] (`--threads`).
+    Threads,
+}
+
+impl Setting {
+    /// The `ferret eval` option that sets it (`--episodes`, `--tests`, `--threads`).
+    pub fn option(self) -> &'static str {
+        match self {
+            Setting::Episodes => "--episodes",
+            Setting::FamilyTests => "--tests",
+            Setting::Threads => "--threads",
+        }
+    }
 }
 
 /// An error of the harness, with a message meant for people.

@@ -57,15 +57,20 @@ mod summary;
 mod workload;
 
 pub use checks::{CHECKS_NAMES, TARGET_NAMES, checks_name, parse_checks, parse_target};
-pub use error::{HarnessError, HarnessErrorKind};
-pub use output::{PNG_SIZE, charts, read_shards, shard_file_name, write_outputs, write_records};
+pub use error::{HarnessError, HarnessErrorKind, Setting};
+pub use output::{
+    MAX_SHARD_BYTES, PNG_SIZE, charts, read_shards, shard_file_name, write_outputs, write_records,
+};
 pub use record::{EpisodeRecord, from_json_lines, sort_records, to_json_lines};
 pub use registry::{
     EngineStrategy, METHOD_BRIDGE, METHOD_ENGINE, METHOD_REFERENCE, StrategyInfo, by_name,
     engine_strategy, strategies, strategy_names,
 };
 pub use run::{
-    Config, EngineAxis, Shard, draw_instance, resolve_strategies, resolve_workloads, run, run_unit,
+    Config, EngineAxis, MAX_EPISODES, MAX_THREADS, Shard, draw_instance, resolve_strategies,
+    resolve_workloads, run, run_unit,
 };
 pub use summary::{CSV_COLUMNS, Row, Summary, Z95, wilson};
-pub use workload::{FAMILY_TESTS, Kind, Source, Workload, workload, workload_names, workload_with};
+pub use workload::{
+    FAMILY_MAX_TESTS, FAMILY_TESTS, Kind, Source, Workload, workload, workload_names, workload_with,
+};

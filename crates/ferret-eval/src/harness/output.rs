@@ -10,6 +10,11 @@ use super::error::{HarnessError, HarnessErrorKind};
 use super::record::{EpisodeRecord, from_json_lines, sort_records, to_json_lines};
 use super::summary::Summary;
 
+/// The largest shard file [`read_shards`] reads, in bytes (256 MiB): the
+/// default sweep writes about 20 kB of records per episode, so a shard
+/// holds over 10 000 episodes, while `/dev/zero` is refused after 256 MiB.
+pub const MAX_SHARD_BYTES: usize = 256 << 20;
+
 /// The size of the PNG plots, pixels.
 pub const PNG_SIZE: (u32, u32) = (1000, 600);
 
@@ -43,10 +48,16 @@ pub fn write_records(path: &Path, records: &[EpisodeRecord]) -> Result<PathBuf, 
 pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let mut records = vec![];
     for p in paths {
-        let text = std::fs::read_to_string(p).map_err(|e| {
+        let text = crate::file::read_capped(p, MAX_SHARD_BYTES).map_err(|e| {
+            let why = match e {
+                crate::file::ReadFailure::TooLarge => format!(
+                    "it holds more than {MAX_SHARD_BYTES} bytes (MAX_SHARD_BYTES); split the sweep into more shards"
+                ),
+                other => other.to_string(),
+            };
             HarnessError::new(
                 HarnessErrorKind::Shard,
-                format!("cannot read {}: {e}", p.display()),
+                format!("cannot read {}: {why}", p.display()),
             )
         })?;
         let mut rs = from_json_lines(&text).map_err(|(line, e)| {

@@ -98,10 +98,11 @@ pub fn engine_strategy(name: &str) -> Option<EngineStrategy> {
         "planner" => {
             // Records must not depend on the machine's speed: no time
             // budget, only the size limit decides when the planner falls
-            // back to `ratio` (16 tests plan in well under a second).
+            // back to `ratio` (16 tests plan in well under a second), the
+            // same size as the largest family.
             let planner = Planner::new(PlannerConfig {
                 budget: std::time::Duration::MAX,
-                max_tests: 16,
+                max_tests: super::workload::FAMILY_MAX_TESTS,
                 ..PlannerConfig::default()
             });
             let handle = planner.handle();

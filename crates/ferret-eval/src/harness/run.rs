@@ -14,7 +14,7 @@ use rand::rngs::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::checks::checks_name;
-use super::error::{HarnessError, HarnessErrorKind};
+use super::error::{HarnessError, HarnessErrorKind, Setting};
 use super::record::{EpisodeRecord, sort_records};
 use super::registry::{self, METHOD_BRIDGE, METHOD_ENGINE, StrategyInfo};
 use super::workload::{self, Kind, Source, Workload};
@@ -57,6 +57,15 @@ impl FromStr for Shard {
         Ok(Shard { index, count })
     }
 }
+
+/// The most episodes per workload ([`Config::episodes`]): a sweep holds
+/// every record in memory (up to one per strategy and checks per
+/// episode), so past this a sweep is split with `--seed`.
+pub const MAX_EPISODES: u64 = 100_000;
+
+/// The most worker threads ([`Config::threads`]): far more than cores, and
+/// few enough that the pool can always be built.
+pub const MAX_THREADS: usize = 1024;
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -112,6 +121,74 @@ impl Default for Config {
     }
 }
 
+/// A sweep's workloads, strategies and checks, resolved from their names.
+type Resolved = (Vec<Workload>, Vec<StrategyInfo>, Vec<Checks>);
+
+impl Config {
+    /// Refuses, before any work, a setting out of range (0 episodes, 0
+    /// threads, a family of 0 tests or more than [`super::FAMILY_MAX_TESTS`]),
+    /// an unknown workload or strategy, and an empty sweep.
+    pub fn check(&self) -> Result<(), HarnessError> {
+        self.check_ranges()?;
+        self.resolved().map(|_| ())
+    }
+
+    fn check_ranges(&self) -> Result<(), HarnessError> {
+        let range = |setting: Setting, value: u64, max: u64, limit: &str| {
+            if (1..=max).contains(&value) {
+                return Ok(());
+            }
+            Err(HarnessError::new(
+                HarnessErrorKind::OutOfRange(setting),
+                format!(
+                    "{} {value} is out of range: it takes 1 to {max} ({limit})",
+                    setting.option()
+                ),
+            ))
+        };
+        range(
+            Setting::Episodes,
+            self.episodes,
+            MAX_EPISODES,
+            "MAX_EPISODES; split a larger sweep with --seed",
+        )?;
+        range(
+            Setting::FamilyTests,
+            self.family_tests as u64,
+            super::FAMILY_MAX_TESTS as u64,
+            "FAMILY_MAX_TESTS: rollout and planner plan at most that many tests",
+        )?;
+        if let Some(t) = self.threads {
+            range(
+                Setting::Threads,
+                t as u64,
+                MAX_THREADS as u64,
+                "MAX_THREADS",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The workloads, strategies and checks of the sweep, without repeats.
+    fn resolved(&self) -> Result<Resolved, HarnessError> {
+        let workloads = resolve_workloads(&self.workloads, self.family_tests)?;
+        let strategies = resolve_strategies(&self.strategies)?;
+        let mut checks: Vec<Checks> = vec![];
+        for &c in &self.checks {
+            if !checks.contains(&c) {
+                checks.push(c);
+            }
+        }
+        if workloads.is_empty() || strategies.is_empty() || checks.is_empty() {
+            return Err(HarnessError::new(
+                HarnessErrorKind::Empty,
+                "nothing to run: no workload, no strategy or no checks",
+            ));
+        }
+        Ok((workloads, strategies, checks))
+    }
+}
+
 /// The workloads of `names`, or an error listing the known ones.
 pub fn resolve_workloads(names: &[String], tests: usize) -> Result<Vec<Workload>, HarnessError> {
     let mut out: Vec<Workload> = vec![];
@@ -158,20 +235,8 @@ pub fn resolve_strategies(names: &[String]) -> Result<Vec<StrategyInfo>, Harness
 /// and sorted by (workload, seed, strategy, checks); apart from the timing
 /// fields they do not depend on the number of threads.
 pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
-    let workloads = resolve_workloads(&config.workloads, config.family_tests)?;
-    let strategies = resolve_strategies(&config.strategies)?;
-    let mut checks: Vec<Checks> = vec![];
-    for &c in &config.checks {
-        if !checks.contains(&c) {
-            checks.push(c);
-        }
-    }
-    if workloads.is_empty() || strategies.is_empty() || checks.is_empty() {
-        return Err(HarnessError::new(
-            HarnessErrorKind::Empty,
-            "nothing to run: no workload, no strategy or no checks",
-        ));
-    }
+    config.check_ranges()?;
+    let (workloads, strategies, checks) = config.resolved()?;
     let engine = EngineAxis {
         checks,
         target: config.target,
@@ -364,9 +429,17 @@ fn scenario_record(
     }
 }
 
-/// The instance of `family` for `seed`.
-pub fn draw_instance(family: &Family, seed: u64) -> crate::Instance {
-    family.draw(&mut ChaCha8Rng::seed_from_u64(seed))
+/// The instance of `family` for `seed` (an error for a family of no tests
+/// or too many: [`Family::draw`]).
+pub fn draw_instance(family: &Family, seed: u64) -> Result<crate::Instance, HarnessError> {
+    family
+        .draw(&mut ChaCha8Rng::seed_from_u64(seed))
+        .map_err(|e| {
+            HarnessError::new(
+                HarnessErrorKind::OutOfRange(Setting::FamilyTests),
+                e.to_string(),
+            )
+        })
 }
 
 fn instance_unit(
@@ -375,7 +448,7 @@ fn instance_unit(
     seed: u64,
     strategies: &[StrategyInfo],
 ) -> Result<Vec<EpisodeRecord>, HarnessError> {
-    let inst = draw_instance(family, seed);
+    let inst = draw_instance(family, seed)?;
     let solve_err = |e: crate::SolveError| {
         HarnessError::new(
             HarnessErrorKind::Solve,

@@ -8,6 +8,13 @@ use crate::generate::{Family, Shape};
 /// The number of tests of the instance families.
 pub const FAMILY_TESTS: usize = 8;
 
+/// The most tests an instance family may have ([`super::Config::family_tests`]):
+/// `rollout` and the harness's `planner` plan at most this many open tests
+/// and decide by `ratio` past it, so larger families would report `ratio`
+/// under their names; the exact optimum of 16 tests takes tens of
+/// milliseconds per instance.
+pub const FAMILY_MAX_TESTS: usize = crate::rollout::MAX_ROLLOUT_TESTS;
+
 /// A kind of workload.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Kind {
