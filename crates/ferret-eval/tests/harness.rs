@@ -221,7 +221,19 @@ fn perfect_sensors_paper_always_succeeds() {
         assert_eq!(row.successes, 40, "{checks}\n{}", s.to_table());
         assert_eq!(row.success_rate, 1.0);
         assert!(row.cost_ratio.is_none());
-        assert!(row.mean_observations.unwrap() > 0.0);
+        // The mean over the records, recomputed; each successful episode
+        // read at least one fact, and each reading came from a decision.
+        let recs: Vec<&EpisodeRecord> = records
+            .iter()
+            .filter(|r| r.strategy == "paper" && r.checks == checks)
+            .collect();
+        let obs: Vec<u32> = recs.iter().map(|r| r.observations.unwrap()).collect();
+        let mean = f64::from(obs.iter().sum::<u32>()) / 40.0;
+        assert!((row.mean_observations.unwrap() - mean).abs() < 1e-12);
+        for r in &recs {
+            let o = r.observations.unwrap();
+            assert!(o >= 1 && o <= r.decisions.unwrap(), "{r:?}");
+        }
     }
     assert_eq!(s.row("gen", "paper").unwrap().checks, "perfect");
 }
@@ -322,9 +334,22 @@ fn the_planner_reports_replans_and_the_others_do_not() {
     ))
     .unwrap();
     let summary = Summary::from_records(&records);
+    // On an instance the candidates never change and the bridge's engines
+    // share one plan: exactly one replan per episode.
+    assert_eq!(
+        summary.row("depth2", "planner").unwrap().planner_replans,
+        Some(1.0)
+    );
+    // In a scenario it replans at some decisions, at least the first.
+    for r in records
+        .iter()
+        .filter(|r| r.workload == "gas-bottles" && r.strategy == "planner")
+    {
+        let k = r.planner_replans.unwrap();
+        assert!(k >= 1 && k <= u64::from(r.decisions.unwrap()), "{r:?}");
+    }
     for w in ["gas-bottles", "depth2"] {
         let p = summary.row(w, "planner").unwrap();
-        assert!(p.planner_replans.unwrap() >= 1.0, "{w}");
         assert!(p.planner_time_ms.is_some(), "{w}");
         let q = summary.row(w, "paper").unwrap();
         assert_eq!(q.planner_replans, None, "{w}");
@@ -522,4 +547,108 @@ fn shards_of_different_sweeps_are_refused() {
     // The matching second shard merges.
     let second = shard("c.jsonl", 1, base);
     assert_eq!(harness::read_shards(&[first, second]).unwrap().len(), 4 * 2);
+}
+
+#[test]
+fn settings_out_of_range_are_refused_naming_the_option_and_the_limit() {
+    use harness::{FAMILY_MAX_TESTS, MAX_EPISODES, MAX_THREADS, Setting};
+    let base = || config(&["depth2"], &["ratio"], 1);
+    let cases: Vec<(Config, Setting, &str)> = vec![
+        (
+            Config {
+                episodes: 0,
+                ..base()
+            },
+            Setting::Episodes,
+            "--episodes 0",
+        ),
+        (
+            Config {
+                episodes: MAX_EPISODES + 1,
+                ..base()
+            },
+            Setting::Episodes,
+            "MAX_EPISODES",
+        ),
+        (
+            Config {
+                threads: Some(0),
+                ..base()
+            },
+            Setting::Threads,
+            "--threads 0",
+        ),
+        (
+            Config {
+                threads: Some(MAX_THREADS + 1),
+                ..base()
+            },
+            Setting::Threads,
+            "MAX_THREADS",
+        ),
+        (
+            Config {
+                family_tests: 0,
+                ..base()
+            },
+            Setting::FamilyTests,
+            "--tests 0",
+        ),
+        // 65 used to panic in the generator.
+        (
+            Config {
+                family_tests: 65,
+                ..base()
+            },
+            Setting::FamilyTests,
+            "--tests 65",
+        ),
+        (
+            Config {
+                family_tests: FAMILY_MAX_TESTS + 1,
+                ..base()
+            },
+            Setting::FamilyTests,
+            "FAMILY_MAX_TESTS",
+        ),
+    ];
+    for (c, setting, needle) in cases {
+        for e in [c.check().unwrap_err(), harness::run(&c).unwrap_err()] {
+            assert_eq!(e.kind(), HarnessErrorKind::OutOfRange(setting), "{e}");
+            assert!(e.message().contains(needle), "{needle}: {e}");
+        }
+    }
+    // At the limit the family runs, and its instances have that many tests.
+    let c = Config {
+        family_tests: FAMILY_MAX_TESTS,
+        ..config(&["depth2"], &["static-ratio"], 1)
+    };
+    c.check().unwrap();
+    let family = match harness::workload_with("depth2", FAMILY_MAX_TESTS)
+        .unwrap()
+        .source
+    {
+        harness::Source::Family(f) => f,
+        _ => unreachable!("depth2 is a family"),
+    };
+    assert_eq!(
+        harness::draw_instance(&family, 1).unwrap().tests().len(),
+        FAMILY_MAX_TESTS
+    );
+    // A bad name is refused by the same check.
+    let c = config(&["depth9"], &["ratio"], 1);
+    assert_eq!(
+        c.check().unwrap_err().kind(),
+        HarnessErrorKind::UnknownWorkload
+    );
+}
+
+#[test]
+fn a_shard_file_past_the_byte_limit_is_refused() {
+    if !std::path::Path::new("/dev/zero").exists() {
+        return;
+    }
+    let e = harness::read_shards(&["/dev/zero".into()]).unwrap_err();
+    assert_eq!(e.kind(), HarnessErrorKind::Shard);
+    assert!(e.message().contains("MAX_SHARD_BYTES"), "{e}");
 }
