@@ -177,7 +177,10 @@ fn a_state_space_beyond_the_budget_is_a_clear_error() {
     let e = Optimum::solve_with(&i, opts).err().expect("too large");
     assert_eq!(e.kind(), SolveErrorKind::TooLarge);
     assert!(e.message().contains("12 tests"), "{e}");
-    assert!(Optimum::solve(&i).is_ok());
+    // Within the default budget it solves: an AND of 12 fair tests of cost
+    // 1 costs 1 + .5 + ... + .5^11 = 2 (1 − .5^12) in any order.
+    let o = Optimum::solve(&i).unwrap().cost();
+    assert!(close(o, 2.0 * (1.0 - 0.5f64.powi(12))), "{o}");
 }
 
 #[test]

@@ -5,31 +5,19 @@ mod common;
 
 use common::{and, close, inst, t};
 use ferret_core::{Decision, Percept};
-use ferret_eval::bridge::{Bridge, engine_cost};
+use ferret_eval::bridge::{Bridge, engine_cost, engine_cost_with};
 use ferret_eval::generate::{Family, Shape};
 use ferret_eval::planner::{Planner, PlannerConfig};
 use ferret_eval::rollout::{Rollout, rollout_choice};
-use ferret_eval::{Instance, Optimum, State, evaluate, policy};
+use ferret_eval::{Instance, Optimum, SolveOptions, State, evaluate, policy};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 
 fn small(rng: &mut ChaCha8Rng, travel: bool, per: usize) -> Vec<Instance> {
     let mut out = vec![];
-    for shape in [
-        Shape::OrOfAnds,
-        Shape::AndOfOrs,
-        Shape::Depth3,
-        Shape::Random(3),
-    ] {
-        for tests in 1..=6 {
-            let fam = Family {
-                tests,
-                shape,
-                travel,
-            };
-            for _ in 0..per {
-                out.push(fam.draw(rng).unwrap());
-            }
+    for fam in common::small_families(travel) {
+        for _ in 0..per {
+            out.push(fam.draw(rng).unwrap());
         }
     }
     out
@@ -47,7 +35,8 @@ fn planner_is_optimal_and_plans_once() {
         for (k, i) in small(&mut rng, travel, 2).into_iter().enumerate() {
             let opt = Optimum::solve(&i).unwrap().cost();
             let planner = Planner::new(PlannerConfig::default());
-            let c = engine_cost(&i, &|| planner.boxed()).unwrap();
+            let e = engine_cost_with(&i, SolveOptions::default(), &|| planner.boxed()).unwrap();
+            let c = e.cost;
             assert!(
                 (c - opt).abs() <= tol * (1.0 + opt),
                 "travel {travel}, instance {k}: planner {c} vs optimum {opt}\n{}",
@@ -56,7 +45,10 @@ fn planner_is_optimal_and_plans_once() {
             let s = planner.handle().stats();
             assert_eq!(s.replans, 1, "instance {k}: {s:?}");
             assert_eq!(s.budget_hits + s.too_large + s.fallback_decisions, 0);
-            assert!(s.decisions >= 1 && s.plan_states >= 1, "{s:?}");
+            // The bridge asks once per canonical state it reaches; the
+            // plan holds every state the programme solved, those among them.
+            assert_eq!(s.decisions, e.states as u64, "{s:?}");
+            assert!(s.plan_states >= s.decisions, "{s:?}");
             assert!(s.max_planning_time <= s.planning_time);
         }
     }
