@@ -84,14 +84,7 @@ impl Family {
         InstanceJson {
             start: self.travel.then_some([0.0, 0.0]),
             tests: TestsJson(tests),
-            candidates: features
-                .into_iter()
-                .enumerate()
-                .map(|(k, feature)| CandidateJson {
-                    name: format!("K{}", k + 1),
-                    feature,
-                })
-                .collect(),
+            candidates: CandidateJson::numbered(features),
         }
     }
 

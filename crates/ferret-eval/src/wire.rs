@@ -55,6 +55,21 @@ pub struct CandidateJson {
     pub feature: FeatureJson,
 }
 
+impl CandidateJson {
+    /// Candidates `K1`, `K2`, ... with these features, in order: how
+    /// generated instances name their candidates.
+    pub fn numbered(features: Vec<FeatureJson>) -> Vec<CandidateJson> {
+        features
+            .into_iter()
+            .enumerate()
+            .map(|(k, feature)| CandidateJson {
+                name: format!("K{}", k + 1),
+                feature,
+            })
+            .collect()
+    }
+}
+
 /// A feature node: `{"test": name}`, `{"and": [...]}` or `{"or": [...]}`:
 /// exactly one key (read by hand, so that `{"and": ..., "or": ...}` or
 /// `{}` is refused saying so, not as "expected value").

@@ -16,24 +16,10 @@ fn paper() -> Box<dyn Strategy> {
 }
 
 fn families() -> Vec<Family> {
-    let mut out = vec![];
-    for travel in [false, true] {
-        for shape in [
-            Shape::OrOfAnds,
-            Shape::AndOfOrs,
-            Shape::Depth3,
-            Shape::Random(3),
-        ] {
-            for tests in 1..=6 {
-                out.push(Family {
-                    tests,
-                    shape,
-                    travel,
-                });
-            }
-        }
-    }
-    out
+    [false, true]
+        .into_iter()
+        .flat_map(common::small_families)
+        .collect()
 }
 
 #[test]

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use ferret_eval::Instance;
+use ferret_eval::generate::{Family, Shape};
 use ferret_eval::wire::{CandidateJson, FeatureJson, InstanceJson, TestJson, TestsJson};
 
 pub const TOL: f64 = 1e-9;
@@ -28,15 +29,28 @@ pub fn wire(p: &[f64], cost: &[f64], features: Vec<FeatureJson>) -> InstanceJson
                 .map(|(i, (&p, &cost))| (format!("x{i}"), TestJson { p, cost, at: None }))
                 .collect(),
         ),
-        candidates: features
-            .into_iter()
-            .enumerate()
-            .map(|(k, feature)| CandidateJson {
-                name: format!("K{}", k + 1),
-                feature,
-            })
-            .collect(),
+        candidates: CandidateJson::numbered(features),
     }
+}
+
+/// Small families, shape-major: every shape, 1 to 6 tests.
+pub fn small_families(travel: bool) -> Vec<Family> {
+    let shapes = [
+        Shape::OrOfAnds,
+        Shape::AndOfOrs,
+        Shape::Depth3,
+        Shape::Random(3),
+    ];
+    shapes
+        .into_iter()
+        .flat_map(|shape| {
+            (1..=6).map(move |tests| Family {
+                tests,
+                shape,
+                travel,
+            })
+        })
+        .collect()
 }
 
 pub fn inst(p: &[f64], cost: &[f64], features: Vec<FeatureJson>) -> Instance {
