@@ -107,8 +107,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     }
     config.target = harness::parse_target(&args.target)?;
     config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    // Ranges and names first, so that a bad option fails before any work.
-    config.check()?;
+    // Ranges and names first, so that a bad option fails before any work;
+    // a number out of range is bad input, reported as such.
+    if let Err(e) = config.check() {
+        if matches!(e.kind(), harness::HarnessErrorKind::OutOfRange(_)) {
+            eprintln!("ferret: error: {e}");
+            return Ok(Outcome::Rejected);
+        }
+        return Err(e.into());
+    }
 
     let t = Instant::now();
     let records = harness::run(&config)?;
