@@ -121,7 +121,10 @@ fn merged_shards_give_the_unsharded_summary() {
             ..base.clone()
         };
         let part = harness::run(&c).unwrap();
-        assert!(!part.is_empty());
+        // 8 workloads × 6 episodes, numbered workload-major: each shard
+        // holds 2 episodes of every workload; a scenario episode gives 3
+        // strategies × 2 checks records, an instance episode 3.
+        assert_eq!(part.len(), 5 * 2 * 6 + 3 * 2 * 3, "shard {i}");
         total += part.len();
         let path = dir.join(harness::shard_file_name(i, 3));
         harness::write_records(&path, &part).unwrap();
@@ -274,8 +277,9 @@ fn no_strategy_beats_the_optimum_and_ratio_is_optimal_at_depth_two() {
         "reference-policy"
     );
     for w in ["depth2", "depth3", "travel"] {
-        assert!(summary.row(w, "paper").is_some(), "{w}");
-        assert!(summary.row(w, "ratio").is_some(), "{w}");
+        for s in ["paper", "ratio"] {
+            assert_eq!(summary.row(w, s).unwrap().episodes, 12, "{w} {s}");
+        }
     }
 }
 
