@@ -23,7 +23,7 @@ pub struct Args {
     /// gen-noise, gen-noise-harsh, depth2, depth3, travel].
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
-    /// Episodes (seeds) per workload.
+    /// Episodes (seeds) per workload, 1 to 100000.
     #[arg(long, default_value_t = 200)]
     episodes: u64,
     /// The first seed: episode k has seed S + k.
@@ -51,10 +51,11 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "ferret-eval")]
     out: PathBuf,
-    /// Tests per instance in the instance families.
+    /// Tests per instance in the instance families, 1 to 16 (what
+    /// `rollout` and `planner` plan).
     #[arg(long, default_value_t = harness::FAMILY_TESTS)]
     tests: usize,
-    /// Worker threads [default: all cores].
+    /// Worker threads, 1 to 1024 [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar.

@@ -70,3 +70,13 @@ fn solve_refuses_what_the_optimum_cannot_do_and_runaway_files() {
         assert!(e.contains("MAX_JSON_BYTES"), "{e}");
     }
 }
+
+#[test]
+fn eval_help_states_the_ranges_the_harness_holds() {
+    use ferret_eval::harness::{FAMILY_MAX_TESTS, MAX_EPISODES, MAX_THREADS};
+    let o = ferret(&["eval", "--help"]);
+    let help = String::from_utf8_lossy(&o.stdout);
+    for max in [MAX_EPISODES as usize, FAMILY_MAX_TESTS, MAX_THREADS] {
+        assert!(help.contains(&format!("1 to {max}")), "{max}:\n{help}");
+    }
+}
