@@ -15,8 +15,10 @@ use crate::state::{State, resolve};
 /// instance whose bound 2^N × positions (N used tests; positions: the
 /// start and each used test's `at`, with travel) is larger is refused
 /// before any work, since each state weighs up to N tests. At the limit
-/// the programme takes seconds; past it, minutes. It fits 22 tests
-/// without travel, 17 when every test has an `at`.
+/// the programme takes seconds (an OR of 22 tests, every state reached:
+/// 7 s on 2 busy cores, `cargo bench -p ferret-eval --bench solve --
+/// solve-limit`); each test past it doubles that, to minutes by 26. It
+/// fits 22 tests without travel, 17 when every test has an `at`.
 pub const MAX_SOLVE_STATES: u64 = 1 << 22;
 
 /// The used tests N and the positions the programme tracks for them
