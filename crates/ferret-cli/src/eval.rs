@@ -23,7 +23,7 @@ pub struct Args {
     /// gen-noise, gen-noise-harsh, depth2, depth3, travel].
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
-    /// Episodes (seeds) per workload.
+    /// Episodes (seeds) per workload, 1 to 100000.
     #[arg(long, default_value_t = 200)]
     episodes: u64,
     /// The first seed: episode k has seed S + k.
@@ -51,10 +51,11 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "ferret-eval")]
     out: PathBuf,
-    /// Tests per instance in the instance families.
+    /// Tests per instance in the instance families, 1 to 16 (what
+    /// `rollout` and `planner` plan).
     #[arg(long, default_value_t = harness::FAMILY_TESTS)]
     tests: usize,
-    /// Worker threads [default: all cores].
+    /// Worker threads, 1 to 1024 [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar.
@@ -107,9 +108,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     }
     config.target = harness::parse_target(&args.target)?;
     config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    // Names first, so that a typo fails before any work.
-    harness::resolve_workloads(&config.workloads, config.family_tests)?;
-    harness::resolve_strategies(&config.strategies)?;
+    // Ranges and names first, so that a bad option fails before any work;
+    // a number out of range is bad input, reported as such.
+    if let Err(e) = config.check() {
+        if matches!(e.kind(), harness::HarnessErrorKind::OutOfRange(_)) {
+            eprintln!("ferret: error: {e}");
+            return Ok(Outcome::Rejected);
+        }
+        return Err(e.into());
+    }
 
     let t = Instant::now();
     let records = harness::run(&config)?;

@@ -86,16 +86,16 @@ fn invalid_instances_are_refused_with_their_kind() {
         ("not json".into(), K::Json, "expected"),
         (r#"{"tests": {}}"#.into(), K::Json, "candidates"),
         (cand(r#"{"test": "a", "extra": 1}"#), K::Json, "column"),
-        (cand(r#"{"xor": []}"#), K::Json, "unknown variant"),
+        (cand(r#"{"xor": []}"#), K::Json, "unknown field `xor`"),
         (
             r#"{"tests": {"a": {"p": 1.5, "cost": 1}}, "candidates": [{"name": "K", "feature": {"test": "a"}}]}"#.into(),
             K::ProbabilityOutOfRange,
-            "`a`",
+            "tests.a.p: p = 1.5",
         ),
         (
             r#"{"tests": {"a": {"p": 0.5, "cost": -1}}, "candidates": [{"name": "K", "feature": {"test": "a"}}]}"#.into(),
             K::InvalidCost,
-            "`a`",
+            "tests.a.cost: cost = -1 is negative",
         ),
         (
             r#"{"start": [0, 1e999], "tests": {"a": {"p": 0.5, "cost": 1}}, "candidates": [{"name": "K", "feature": {"test": "a"}}]}"#.into(),
@@ -177,7 +177,10 @@ fn a_state_space_beyond_the_budget_is_a_clear_error() {
     let e = Optimum::solve_with(&i, opts).err().expect("too large");
     assert_eq!(e.kind(), SolveErrorKind::TooLarge);
     assert!(e.message().contains("12 tests"), "{e}");
-    assert!(Optimum::solve(&i).is_ok());
+    // Within the default budget it solves: an AND of 12 fair tests of cost
+    // 1 costs 1 + .5 + ... + .5^11 = 2 (1 − .5^12) in any order.
+    let o = Optimum::solve(&i).unwrap().cost();
+    assert!(close(o, 2.0 * (1.0 - 0.5f64.powi(12))), "{o}");
 }
 
 #[test]
