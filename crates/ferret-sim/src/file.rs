@@ -8,22 +8,19 @@ use std::path::Path;
 use std::sync::Arc;
 
 use ferret_core::Checks;
-use ferret_lang::Domain;
-use ferret_lang::ast::{Item, Term};
 use ferret_lang::model::TargetModel;
 use glam::Vec2;
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::domain_file::load_domain;
+use crate::error::{Invalid, Part, ScenarioError, ScenarioErrorKind as Kind};
 use crate::map::{Grid, MAX_CELL, MIN_CELL};
-use crate::scenario::{
-    EngineSettings, Invalid, ObjectSpec, PRIMITIVES, Part, RobotSpec, Scenario, ScenarioError,
-    ScenarioErrorKind as Kind, ScenarioParts, SectorSpec, Sensing, SensorModel,
-};
-use crate::validate::ArgView;
-
-/// The bundled paper domain, used when a scenario names none.
-pub const PAPER_DOMAIN: &str = include_str!("../../../domains/paper.fer");
+use crate::scenario::Scenario;
+use crate::sensor::SensorModel;
+use crate::settings::EngineSettings;
+use crate::source::Source;
+use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
@@ -159,46 +156,6 @@ struct SensingFile {
     value: Option<String>,
 }
 
-/// Converts file offsets to lines and builds errors for one file.
-struct Source<'a> {
-    file: &'a str,
-    text: &'a str,
-}
-
-impl Source<'_> {
-    fn line(&self, offset: usize) -> usize {
-        let end = offset.min(self.text.len());
-        self.text.as_bytes()[..end]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
-    }
-
-    fn err(
-        &self,
-        span: Option<Range<usize>>,
-        kind: Kind,
-        message: impl Into<String>,
-    ) -> ScenarioError {
-        ScenarioError {
-            file: self.file.to_owned(),
-            line: span.map_or(0, |s| self.line(s.start)),
-            kind,
-            message: message.into(),
-        }
-    }
-
-    /// The line on which the content of a string literal starts (a
-    /// multi-line literal's content starts after its opening newline).
-    fn content_line(&self, span: &Range<usize>) -> usize {
-        let lit = self.text.get(span.start..).unwrap_or_default();
-        let opens_block = (lit.starts_with("\"\"\"") || lit.starts_with("'''"))
-            && matches!(lit.as_bytes().get(3), Some(b'\n') | Some(b'\r'));
-        self.line(span.start) + usize::from(opens_block)
-    }
-}
-
 /// Loads a scenario from TOML `text`. `file` names it in errors, and a
 /// `domain` path in it is read relative to `file`'s directory.
 pub fn load(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
@@ -223,7 +180,7 @@ pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {
 }
 
 fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
-    let domain = load_domain(src, &f)?;
+    let domain = load_domain(src, &f.domain, &f.domain_source)?;
     let query = domain.query(f.query.get_ref()).cloned().ok_or_else(|| {
         let names: Vec<&str> = domain.queries.iter().map(|q| q.name.as_str()).collect();
         src.err(
@@ -362,105 +319,6 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     src.err(span, e.kind, e.message)
 }
 
-fn load_domain(src: &Source<'_>, f: &ScenarioFile) -> Result<Domain, ScenarioError> {
-    match (&f.domain, &f.domain_source) {
-        (Some(_), Some(s)) => Err(src.err(
-            Some(s.span()),
-            Kind::Toml,
-            "give either `domain` (a path) or `domain-source` (the text), not both",
-        )),
-        (Some(path), None) => {
-            let base = Path::new(src.file).parent().unwrap_or(Path::new(""));
-            let full = base.join(path.get_ref());
-            let text = std::fs::read_to_string(&full).map_err(|e| {
-                src.err(
-                    Some(path.span()),
-                    Kind::Domain,
-                    format!("cannot read domain `{}`: {e}", full.display()),
-                )
-            })?;
-            let name = full.display().to_string();
-            check_domain(
-                &Source {
-                    file: &name,
-                    text: &text,
-                },
-                0,
-            )
-        }
-        (None, Some(s)) => {
-            let offset = src.content_line(&s.span()) - 1;
-            check_domain(
-                &Source {
-                    file: src.file,
-                    text: s.get_ref(),
-                },
-                offset,
-            )
-        }
-        (None, None) => check_domain(
-            &Source {
-                file: "domains/paper.fer",
-                text: PAPER_DOMAIN,
-            },
-            0,
-        ),
-    }
-}
-
-/// Checks domain text; `offset` lines are added (for text inlined in the
-/// scenario file). Refuses templates naming unknown primitives or calling
-/// one with arguments it does not accept.
-fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError> {
-    let at = |start: usize, kind, message: String| ScenarioError {
-        file: src.file.to_owned(),
-        line: src.line(start) + offset,
-        kind,
-        message,
-    };
-    let domain = Domain::parse(src.text).map_err(|diags| {
-        match diags.iter().find(|d| d.is_error()).or(diags.first()) {
-            Some(d) => at(
-                d.span.start,
-                Kind::Domain,
-                format!("the domain does not check: {}", d.message),
-            ),
-            None => at(0, Kind::Domain, "the domain does not check".into()),
-        }
-    })?;
-    if let Ok(ast) = ferret_lang::parse(src.text) {
-        for item in &ast.items {
-            let Item::Template(t) = item else { continue };
-            let params: Vec<(&str, &str)> = t
-                .params
-                .iter()
-                .map(|p| (p.var.name.as_str(), p.ty.text.as_str()))
-                .collect();
-            for a in &t.actions {
-                if !PRIMITIVES.contains(&a.name.text.as_str()) {
-                    let message = crate::validate::primitive_message(&t.name.text, &a.name.text);
-                    return Err(at(a.span.start, Kind::UnknownPrimitive, message));
-                }
-                let args: Vec<ArgView> = a
-                    .args
-                    .iter()
-                    .map(|t| match t {
-                        Term::Var(v) => ArgView::Var(v.name.clone()),
-                        Term::Symbol(s) => ArgView::Constant(s.text.clone()),
-                        Term::Number(x) => ArgView::Constant(x.value.to_string()),
-                    })
-                    .collect();
-                if let Some(message) =
-                    crate::validate::arguments_message(&t.name.text, &params, &a.name.text, &args)
-                {
-                    return Err(at(a.span.start, Kind::PrimitiveArguments, message));
-                }
-            }
-        }
-    }
-    Ok(domain)
-}
-
 fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioError> {
     let mut m = match &s.profile {
         None => SensorModel::perfect(),
@@ -471,7 +329,7 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioErr
                 format!(
                     "unknown sensor profile `{}` (profiles: {})",
                     p.get_ref(),
-                    crate::scenario::PROFILES.join(", ")
+                    crate::sensor::PROFILES.join(", ")
                 ),
             )
         })?,

@@ -18,12 +18,13 @@ use glam::Vec2;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-use crate::file::PAPER_DOMAIN;
+use crate::domain_file::PAPER_DOMAIN;
+use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Cell, Grid};
-use crate::scenario::{
-    EngineSettings, Invalid, ObjectSpec, Part, RobotSpec, Scenario, ScenarioErrorKind,
-    ScenarioParts, SectorSpec, SensorModel,
-};
+use crate::scenario::Scenario;
+use crate::sensor::SensorModel;
+use crate::settings::EngineSettings;
+use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec};
 
 /// Settings of the random generator.
 #[derive(Clone, Debug, PartialEq)]

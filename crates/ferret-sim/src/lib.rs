@@ -31,27 +31,39 @@
 #![deny(missing_docs)]
 
 mod builtin;
+mod domain_file;
 mod episode;
+mod error;
 mod event;
 mod file;
 pub mod generate;
 pub mod map;
+mod perceive;
 mod scenario;
+mod sensor;
+mod settings;
+mod sight;
+mod source;
+mod spec;
 mod truth;
 mod validate;
 mod world;
 
 pub use builtin::{builtin, builtin_names, builtin_source};
+pub use domain_file::PAPER_DOMAIN;
 pub use episode::{
     EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, Viewpoints, drive, run_episode,
     run_episode_with,
 };
+pub use error::{Invalid, Part, ScenarioError, ScenarioErrorKind};
 pub use event::{LogEvent, SimEvent};
-pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, PAPER_DOMAIN, load, load_file};
+pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
 pub use generate::{GeneratorConfig, generate, try_generate};
-pub use scenario::{
-    CameraModel, EngineSettings, Invalid, NoseModel, ObjectSpec, PRIMITIVES, PROFILES, Part,
-    RobotSpec, Scenario, ScenarioError, ScenarioErrorKind, ScenarioParts, SectorSpec, Sensing,
-    SensorModel,
-};
-pub use world::{Sighting, World, angle_between, mark_faces, segment_hits_disc};
+pub use perceive::Sighting;
+pub use scenario::Scenario;
+pub use sensor::{CameraModel, NoseModel, PROFILES, SensorModel};
+pub use settings::EngineSettings;
+pub use sight::{angle_between, mark_faces, segment_hits_disc};
+pub use spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+pub use validate::PRIMITIVES;
+pub use world::World;

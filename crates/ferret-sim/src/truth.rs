@@ -22,11 +22,25 @@ use std::collections::BTreeMap;
 
 use ferret_lang::model::{Expr, FeatureKind, Junction, Term};
 
-use crate::scenario::{ObjectSpec, Scenario, Sensing};
+use ferret_lang::Domain;
+use ferret_lang::model::Query;
 
-/// Whether `object` answers the scenario's query, by ground truth.
-pub(crate) fn matches(scenario: &Scenario, object: &ObjectSpec) -> bool {
-    let q = &scenario.query;
+use crate::spec::{ObjectSpec, Sensing};
+
+/// What the ground truth is read against: the domain, the query, and the
+/// sensing rule of each simple feature.
+pub(crate) struct Truth<'a> {
+    /// The domain.
+    pub domain: &'a Domain,
+    /// The query.
+    pub query: &'a Query,
+    /// The sensing rules.
+    pub sensing: &'a BTreeMap<String, Sensing>,
+}
+
+/// Whether `object` answers the query, by ground truth.
+pub(crate) fn matches(scenario: &Truth<'_>, object: &ObjectSpec) -> bool {
+    let q = scenario.query;
     if q.class != "object" && q.class != object.class {
         return false;
     }
@@ -48,7 +62,7 @@ fn resolve(t: &Term, env: &BTreeMap<String, String>) -> String {
 const MAX_DEPTH: u32 = 64;
 
 fn eval(
-    s: &Scenario,
+    s: &Truth<'_>,
     o: &ObjectSpec,
     e: &Expr,
     env: &BTreeMap<String, String>,
@@ -89,7 +103,7 @@ fn eval(
 }
 
 /// The ground truth of `<feature(o, ...) = value>`.
-fn simple(s: &Scenario, o: &ObjectSpec, feature: &str, value: &str) -> bool {
+fn simple(s: &Truth<'_>, o: &ObjectSpec, feature: &str, value: &str) -> bool {
     let default;
     let rule = match s.sensing.get(feature) {
         Some(r) => r,

@@ -5,11 +5,21 @@ use std::collections::{BTreeMap, BTreeSet};
 use ferret_lang::Domain;
 use ferret_lang::model::{FeatureKind, Term};
 
+use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Cell, Grid, MAX_CELL, MIN_CELL, Nav};
-use crate::scenario::{
-    EngineSettings, Invalid, ObjectSpec, PRIMITIVES, Part, ScenarioErrorKind, ScenarioParts,
-    Sensing, SensorModel,
-};
+use crate::sensor::{APPROACH_FRACTION, SensorModel};
+use crate::settings::EngineSettings;
+use crate::spec::{ObjectSpec, ScenarioParts, Sensing};
+
+/// The robot primitives the simulator executes.
+pub const PRIMITIVES: &[&str] = &[
+    "move-to",
+    "look-at",
+    "approach",
+    "smell",
+    "look-around",
+    "look-from",
+];
 
 fn invalid(part: Part, kind: ScenarioErrorKind, message: impl Into<String>) -> Invalid {
     Invalid {
@@ -493,7 +503,7 @@ pub(crate) fn check_nose_reach(
     }
     let reach = sensors.nose.reach;
     for (i, o) in objects.iter().enumerate() {
-        let stop = o.radius + crate::world::APPROACH_FRACTION * reach;
+        let stop = o.radius + APPROACH_FRACTION * reach;
         if nav
             .approach(o.at, map.index_of(o.at), reach + o.radius, stop)
             .is_none()

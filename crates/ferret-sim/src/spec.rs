@@ -1,0 +1,133 @@
+//! The plain data of a scenario: the sectors, the objects with their ground
+//! truth, the robot, the sensing rules, and the parts a scenario is built
+//! from. Everything else in the crate stands on these.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use ferret_lang::Domain;
+use ferret_lang::model::Query;
+use glam::Vec2;
+
+use crate::map::Grid;
+use crate::sensor::SensorModel;
+use crate::settings::EngineSettings;
+
+/// The parts of a scenario before validation ([`Scenario::new`]).
+#[derive(Clone, Debug)]
+pub struct ScenarioParts {
+    /// Its name, e.g. `gas-bottles`.
+    pub name: String,
+    /// One or two sentences for people.
+    pub description: String,
+    /// The checked domain the engine uses.
+    pub domain: Arc<Domain>,
+    /// The query to answer (resolved in `domain`).
+    pub query: Query,
+    /// The occupancy grid.
+    pub map: Grid,
+    /// Named map sectors (rooms, corridor) for exploration.
+    pub sectors: Vec<SectorSpec>,
+    /// The objects, with ground truth.
+    pub objects: Vec<ObjectSpec>,
+    /// The robot.
+    pub robot: RobotSpec,
+    /// The simulator's true sensor models (the engine knows nothing of them).
+    pub sensors: SensorModel,
+    /// How the simulator answers simple features; missing ones get the
+    /// defaults of [`Sensing::default_for`].
+    pub sensing: BTreeMap<String, Sensing>,
+    /// Engine settings.
+    pub engine: EngineSettings,
+}
+
+/// A named map sector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectorSpec {
+    /// Its name.
+    pub name: String,
+    /// Where the robot goes to explore it (a free, reachable cell centre).
+    pub at: Vec2,
+}
+
+/// An object and its ground truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectSpec {
+    /// Its id, e.g. `gb-1`.
+    pub id: String,
+    /// Its class as the vision system reports it, e.g. `gas-bottle`.
+    pub class: String,
+    /// Its position in metres (on a free cell).
+    pub at: Vec2,
+    /// Its radius in metres: it occludes the view of what lies behind it.
+    pub radius: f32,
+    /// Ground-truth properties by name: `shape`, `colour`, `content`,
+    /// `smell`, or any other the scenario declares.
+    pub properties: BTreeMap<String, String>,
+    /// The direction the marked side faces, in radians from +x
+    /// (counter-clockwise); `None` when the object carries no mark.
+    pub mark: Option<f32>,
+}
+
+/// The robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotSpec {
+    /// Start position in metres (a free cell).
+    pub start: Vec2,
+    /// Initial heading in radians.
+    pub heading: f32,
+    /// Speed in metres per second (time = path length / speed).
+    pub speed: f32,
+}
+
+/// How the simulator answers a simple feature of the domain.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sensing {
+    /// A property read by the camera (e.g. `shape`, `colour`): the value of
+    /// the object's property with this name.
+    Camera {
+        /// The property.
+        property: String,
+    },
+    /// The mark detector: the feature's second argument is an observation
+    /// location; the answer is whether the mark is seen from where the robot
+    /// stands. Ground truth: the object carries a mark.
+    Mark,
+    /// A property read by the electronic nose (e.g. `smell`, `content`).
+    Nose {
+        /// The property.
+        property: String,
+    },
+    /// A boolean property that holds when the object's property `property`
+    /// equals `value` (e.g. `empty` when `content = none`), read by the camera
+    /// from close by.
+    CameraEquals {
+        /// The property.
+        property: String,
+        /// The value that makes the feature hold.
+        value: String,
+    },
+}
+
+impl Sensing {
+    /// The default rule for a simple feature of the paper domain:
+    /// `shape` → camera, `observed-mark` → the mark detector, `smell` and
+    /// `content` → the nose, `empty` → the camera telling whether `content`
+    /// is `none`; any other feature → the camera reading the property of
+    /// the same name.
+    pub fn default_for(feature: &str) -> Sensing {
+        match feature {
+            "observed-mark" => Sensing::Mark,
+            "smell" | "content" => Sensing::Nose {
+                property: feature.to_owned(),
+            },
+            "empty" => Sensing::CameraEquals {
+                property: "content".into(),
+                value: "none".into(),
+            },
+            _ => Sensing::Camera {
+                property: feature.to_owned(),
+            },
+        }
+    }
+}
