@@ -122,10 +122,10 @@ fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
     }
     let mut settings = scenario.engine_settings().clone();
     if let Some(c) = &args.checks {
-        settings.checks = ferret_eval::harness::parse_checks(c)?;
+        settings.config.checks = ferret_eval::harness::parse_checks(c)?;
     }
     if let Some(t) = &args.target {
-        settings.target = ferret_eval::harness::parse_target(t)?;
+        settings.config.target = ferret_eval::harness::parse_target(t)?;
     }
     scenario
         .with_engine(settings)
@@ -157,7 +157,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
 
 /// The engine's settings in a line: strategy, checks, target model.
 fn engine_text(scenario: &Scenario, strategy: &str) -> String {
-    let e = scenario.engine_settings();
+    let e = &scenario.engine_settings().config;
     let checks = match e.checks {
         ferret_core::Checks::Perfect => "perfect checks (the paper's)".to_owned(),
         ferret_core::Checks::Bayes => format!(

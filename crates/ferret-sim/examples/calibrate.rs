@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p ferret-sim --example calibrate [EPISODES]`
 
-use ferret_core::Checks;
+use ferret_core::EngineConfig;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate, run_episode,
 };
@@ -13,7 +13,7 @@ fn rate(sensors: &SensorModel, episodes: u64) -> (f64, [u64; 4]) {
     let config = GeneratorConfig {
         sensors: sensors.clone(),
         engine: EngineSettings {
-            checks: Checks::Perfect,
+            config: EngineConfig::paper(),
             ..EngineSettings::default()
         },
         ..GeneratorConfig::default()

@@ -23,25 +23,25 @@ fn main() {
         let (k, v) = kv.split_once('=').expect("key=value");
         match k {
             "checks" => {
-                engine.checks = match v {
+                engine.config.checks = match v {
                     "perfect" => Checks::Perfect,
                     _ => Checks::Bayes,
                 }
             }
             "strategy" => strategy = v.to_owned(),
-            "accept" => engine.accept = v.parse().unwrap(),
-            "reject" => engine.reject = v.parse().unwrap(),
-            "rho" => engine.repeat_correlation = v.parse().unwrap(),
-            "readings" => engine.max_readings = v.parse().unwrap(),
-            "undecided" => engine.max_undecided = v.parse().unwrap(),
+            "accept" => engine.config.accept = v.parse().unwrap(),
+            "reject" => engine.config.reject = v.parse().unwrap(),
+            "rho" => engine.config.repeat_correlation = v.parse().unwrap(),
+            "readings" => engine.config.max_readings = v.parse().unwrap(),
+            "undecided" => engine.config.max_undecided = v.parse().unwrap(),
             "target" => {
-                engine.target = Some(match v {
+                engine.config.target = Some(match v {
                     "unique" => TargetModel::Unique,
                     _ => TargetModel::Independent,
                 })
             }
             "miss-object" => sensors.camera.miss_object = v.parse().unwrap(),
-            "explore-below" => engine.explore_below = v.parse().unwrap(),
+            "explore-below" => engine.config.explore_below = v.parse().unwrap(),
             "fp" => sensors.camera.mark_false_positive = v.parse().unwrap(),
             "misclassify" => sensors.camera.misclassify = v.parse().unwrap(),
             other => panic!("unknown key {other}"),
@@ -63,7 +63,7 @@ fn main() {
         observations += u64::from(r.observations);
         if std::env::var_os("COMPARE").is_some() {
             let mut paper = config.clone();
-            paper.engine.checks = Checks::Perfect;
+            paper.engine.config.checks = Checks::Perfect;
             let ps = generate(&paper, seed);
             let pr = ferret_sim::run_episode(&ps, seed, &EpisodeOptions::fast());
             let ok = |o: &Outcome| matches!(o, Outcome::Found { correct: true, .. });

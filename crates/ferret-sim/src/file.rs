@@ -87,6 +87,34 @@ struct SensorsFile {
     nose: NoseFile,
 }
 
+impl SensorsFile {
+    /// The span of the value of sensor field `name` (e.g. `camera.fov`),
+    /// when given.
+    fn span(&self, name: &str) -> Option<Range<usize>> {
+        let (c, n) = (&self.camera, &self.nose);
+        match name {
+            "camera.range" => span(&c.range),
+            "camera.fov" => span(&c.fov),
+            "camera.detect-near" => span(&c.detect_near),
+            "camera.detect-far" => span(&c.detect_far),
+            "camera.misclassify" => span(&c.misclassify),
+            "camera.miss-object" => span(&c.miss_object),
+            "camera.mark-window" => span(&c.mark_window),
+            "camera.mark-miss" => span(&c.mark_miss),
+            "camera.mark-false-positive" => span(&c.mark_false_positive),
+            "nose.reach" => span(&n.reach),
+            "nose.accuracy" => span(&n.accuracy),
+            "nose.undecided" => span(&n.undecided),
+            _ => None,
+        }
+    }
+}
+
+/// The span of an optional field's value.
+fn span<T>(v: &Option<Spanned<T>>) -> Option<Range<usize>> {
+    v.as_ref().map(Spanned::span)
+}
+
 #[derive(Deserialize, Default)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct CameraFile {
@@ -128,21 +156,18 @@ struct EngineFile {
 impl EngineFile {
     /// The span of the value of `key` (as in the file), when given.
     fn span(&self, key: &str) -> Option<Range<usize>> {
-        fn s<T>(v: &Option<Spanned<T>>) -> Option<Range<usize>> {
-            v.as_ref().map(Spanned::span)
-        }
         match key {
-            "viewpoint-radius" => s(&self.viewpoint_radius),
-            "max-undecided" => s(&self.max_undecided),
-            "max-decisions" => s(&self.max_decisions),
-            "checks" => s(&self.checks),
-            "accept" => s(&self.accept),
-            "reject" => s(&self.reject),
-            "max-readings" => s(&self.max_readings),
-            "repeat-correlation" => s(&self.repeat_correlation),
-            "same-place" => s(&self.same_place),
-            "target" => s(&self.target),
-            "explore-below" => s(&self.explore_below),
+            "viewpoint-radius" => span(&self.viewpoint_radius),
+            "max-undecided" => span(&self.max_undecided),
+            "max-decisions" => span(&self.max_decisions),
+            "checks" => span(&self.checks),
+            "accept" => span(&self.accept),
+            "reject" => span(&self.reject),
+            "max-readings" => span(&self.max_readings),
+            "repeat-correlation" => span(&self.repeat_correlation),
+            "same-place" => span(&self.same_place),
+            "target" => span(&self.target),
+            "explore-below" => span(&self.explore_below),
             _ => None,
         }
     }
@@ -312,7 +337,10 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
             Kind::Placement | Kind::Unreachable => s.at.span(),
             _ => s.name.span(),
         }),
-        Part::Sensor(_) => f.sensors.profile.as_ref().map(|p| p.span()),
+        Part::Sensor(name) => f
+            .sensors
+            .span(name)
+            .or_else(|| f.sensors.profile.as_ref().map(|p| p.span())),
         Part::Engine => None,
         Part::Sensing(feature) => f.sensing.get(feature).map(|s| s.span()),
     };
@@ -334,117 +362,83 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioErr
             )
         })?,
     };
-    let (c, n) = (&s.camera, &s.nose);
-    let prob =
-        |name: &str, v: &Option<Spanned<f64>>, into: &mut f64| -> Result<(), ScenarioError> {
-            if let Some(v) = v {
-                let p = *v.get_ref();
-                if !(0.0..=1.0).contains(&p) {
-                    return Err(src.err(
-                        Some(v.span()),
-                        Kind::OutOfRange,
-                        format!("probability {name} = {p} is outside [0, 1]"),
-                    ));
-                }
-                *into = p;
-            }
-            Ok(())
-        };
-    prob(
-        "camera.detect-near",
-        &c.detect_near,
-        &mut m.camera.detect_near,
-    )?;
-    prob("camera.detect-far", &c.detect_far, &mut m.camera.detect_far)?;
-    prob(
-        "camera.misclassify",
-        &c.misclassify,
-        &mut m.camera.misclassify,
-    )?;
-    prob(
-        "camera.miss-object",
-        &c.miss_object,
-        &mut m.camera.miss_object,
-    )?;
-    prob("camera.mark-miss", &c.mark_miss, &mut m.camera.mark_miss)?;
-    prob(
-        "camera.mark-false-positive",
-        &c.mark_false_positive,
-        &mut m.camera.mark_false_positive,
-    )?;
-    prob("nose.accuracy", &n.accuracy, &mut m.nose.accuracy)?;
-    prob("nose.undecided", &n.undecided, &mut m.nose.undecided)?;
-    let positive = |name: &str,
-                    v: &Option<Spanned<f32>>,
-                    scale: f32,
-                    into: &mut f32|
-     -> Result<(), ScenarioError> {
-        if let Some(v) = v {
-            let x = *v.get_ref();
-            if !(x.is_finite() && x > 0.0) {
-                return Err(src.err(
-                    Some(v.span()),
-                    Kind::OutOfRange,
-                    format!("{name} = {x} must be positive"),
-                ));
-            }
-            *into = x * scale;
-        }
-        Ok(())
-    };
-    let deg = 1f32.to_radians();
-    positive("camera.range", &c.range, 1.0, &mut m.camera.range)?;
-    positive("camera.fov", &c.fov, deg, &mut m.camera.fov)?;
-    positive(
-        "camera.mark-window",
-        &c.mark_window,
-        deg,
-        &mut m.camera.mark_window,
-    )?;
-    positive("nose.reach", &n.reach, 1.0, &mut m.nose.reach)?;
-    Ok(m)
-}
-
-fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioError> {
-    let mut s = EngineSettings::default();
-    let count =
-        |name: &str, v: &Option<Spanned<i64>>, into: &mut u32| -> Result<(), ScenarioError> {
-            if let Some(v) = v {
-                let n = *v.get_ref();
-                *into = u32::try_from(n)
-                    .ok()
-                    .filter(|&n| (1..=100_000).contains(&n))
-                    .ok_or_else(|| {
-                        src.err(
-                            Some(v.span()),
-                            Kind::OutOfRange,
-                            format!("{name} = {n} must be between 1 and 100000"),
-                        )
-                    })?;
-            }
-            Ok(())
-        };
-    count("max-undecided", &e.max_undecided, &mut s.max_undecided)?;
-    count("max-decisions", &e.max_decisions, &mut s.max_decisions)?;
-    count("max-readings", &e.max_readings, &mut s.max_readings)?;
+    // Ranges are checked once, with the whole scenario
+    // (`validate::check_sensors`); `locate` names the line of the field.
     fn set<T: Copy>(v: &Option<Spanned<T>>, into: &mut T) {
         if let Some(v) = v {
             *into = *v.get_ref();
         }
     }
-    set(&e.viewpoint_radius, &mut s.viewpoint_radius);
-    set(&e.accept, &mut s.accept);
-    set(&e.reject, &mut s.reject);
-    set(&e.repeat_correlation, &mut s.repeat_correlation);
-    set(&e.same_place, &mut s.same_place);
-    set(&e.explore_below, &mut s.explore_below);
-    if let Some(c) = &e.checks {
-        s.checks = match c.get_ref().as_str() {
+    fn degrees(v: &Option<Spanned<f32>>, into: &mut f32) {
+        if let Some(v) = v {
+            *into = v.get_ref().to_radians();
+        }
+    }
+    let (c, n, mc) = (&s.camera, &s.nose, &mut m.camera);
+    set(&c.range, &mut mc.range);
+    degrees(&c.fov, &mut mc.fov);
+    set(&c.detect_near, &mut mc.detect_near);
+    set(&c.detect_far, &mut mc.detect_far);
+    set(&c.misclassify, &mut mc.misclassify);
+    set(&c.miss_object, &mut mc.miss_object);
+    degrees(&c.mark_window, &mut mc.mark_window);
+    set(&c.mark_miss, &mut mc.mark_miss);
+    set(&c.mark_false_positive, &mut mc.mark_false_positive);
+    set(&n.reach, &mut m.nose.reach);
+    set(&n.accuracy, &mut m.nose.accuracy);
+    set(&n.undecided, &mut m.nose.undecided);
+    Ok(m)
+}
+
+/// The largest count an `[engine]` key (`max-undecided`, `max-decisions`,
+/// `max-readings`) may give: each bounds the work of one episode.
+pub const MAX_ENGINE_COUNT: u32 = 100_000;
+
+fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioError> {
+    let mut s = EngineSettings::default();
+    let c = &mut s.config;
+    // Ranges are checked once, on the whole settings, by
+    // `validate::engine_problem`; here only what cannot be represented.
+    let count = |name: &str, v: &Option<Spanned<i64>>, into: &mut u32| {
+        if let Some(v) = v {
+            let n = *v.get_ref();
+            *into = u32::try_from(n)
+                .ok()
+                .filter(|&n| n <= MAX_ENGINE_COUNT)
+                .ok_or_else(|| {
+                    src.err(
+                        Some(v.span()),
+                        Kind::OutOfRange,
+                        format!(
+                            "{name} = {n} is outside 0..={MAX_ENGINE_COUNT} (limit MAX_ENGINE_COUNT)"
+                        ),
+                    )
+                })?;
+        }
+        Ok::<(), ScenarioError>(())
+    };
+    count("max-undecided", &e.max_undecided, &mut c.max_undecided)?;
+    count("max-readings", &e.max_readings, &mut c.max_readings)?;
+    count("max-decisions", &e.max_decisions, &mut s.max_decisions)?;
+    fn set<T: Copy>(v: &Option<Spanned<T>>, into: &mut T) {
+        if let Some(v) = v {
+            *into = *v.get_ref();
+        }
+    }
+    let c = &mut s.config;
+    set(&e.viewpoint_radius, &mut c.viewpoint_radius);
+    set(&e.accept, &mut c.accept);
+    set(&e.reject, &mut c.reject);
+    set(&e.repeat_correlation, &mut c.repeat_correlation);
+    set(&e.same_place, &mut c.same_place);
+    set(&e.explore_below, &mut c.explore_below);
+    if let Some(v) = &e.checks {
+        c.checks = match v.get_ref().as_str() {
             "perfect" => Checks::Perfect,
             "bayes" => Checks::Bayes,
             other => {
                 return Err(src.err(
-                    Some(c.span()),
+                    Some(v.span()),
                     Kind::Invalid,
                     format!("unknown checks = `{other}` (checks: perfect, bayes)"),
                 ));
@@ -452,7 +446,7 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
         };
     }
     if let Some(t) = &e.target {
-        s.target = match t.get_ref().as_str() {
+        c.target = match t.get_ref().as_str() {
             "independent" => Some(TargetModel::Independent),
             "unique" => Some(TargetModel::Unique),
             other => {
@@ -465,7 +459,7 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
         };
     }
     if let Some((key, message)) = crate::validate::engine_problem(&s) {
-        return Err(src.err(e.span(key), Kind::OutOfRange, message));
+        return Err(src.err(e.span(&key), Kind::OutOfRange, message));
     }
     Ok(s)
 }

@@ -151,7 +151,7 @@ pub fn try_generate(config: &GeneratorConfig, seed: u64) -> Result<Scenario, Inv
             config.width,
             config.height,
             config.cell,
-            config.engine.viewpoint_radius + CLEAR_MARGIN,
+            config.engine.config.viewpoint_radius + CLEAR_MARGIN,
             last.map(|e: Invalid| format!("; last refusal: {}", e.message))
                 .unwrap_or_default()
         ),
@@ -185,7 +185,7 @@ fn attempt_layout(
         stub_wall(&mut map, rng);
         furniture(&mut map, rng);
     }
-    let clear = config.engine.viewpoint_radius + CLEAR_MARGIN;
+    let clear = config.engine.config.viewpoint_radius + CLEAR_MARGIN;
     // The cells that may hold the start and an object: precomputed once
     // per map, then sampled (no rejection sampling over the whole map).
     let start_cells = clear_cells(&map, 1.0);

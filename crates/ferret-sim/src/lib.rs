@@ -57,7 +57,7 @@ pub use episode::{
 };
 pub use error::{Invalid, Part, ScenarioError, ScenarioErrorKind};
 pub use event::{LogEvent, SimEvent};
-pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
+pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, MAX_ENGINE_COUNT, load, load_file};
 pub use generate::{GeneratorConfig, generate, try_generate};
 pub use perceive::Sighting;
 pub use scenario::Scenario;
@@ -65,5 +65,5 @@ pub use sensor::{CameraModel, NoseModel, PROFILES, SensorModel};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
-pub use validate::PRIMITIVES;
+pub use validate::{MAX_SENSOR_RANGE, PRIMITIVES};
 pub use world::World;

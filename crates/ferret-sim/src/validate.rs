@@ -396,23 +396,49 @@ pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
             ));
         }
     }
-    let lengths: [(&'static str, f32); 4] = [
-        ("camera.range", c.range),
-        ("camera.fov", c.fov),
-        ("camera.mark-window", c.mark_window),
-        ("nose.reach", s.nose.reach),
-    ];
+    let lengths = [("camera.range", c.range), ("nose.reach", s.nose.reach)];
     for (name, v) in lengths {
-        if !(v.is_finite() && v > 0.0) {
+        if !(v.is_finite() && v > 0.0 && v <= MAX_SENSOR_RANGE) {
             return Err(invalid(
                 Part::Sensor(name),
                 ScenarioErrorKind::OutOfRange,
-                format!("{name} = {v} must be positive"),
+                format!(
+                    "{name} = {v} m is outside (0, {MAX_SENSOR_RANGE}] m (limit MAX_SENSOR_RANGE)"
+                ),
+            ));
+        }
+    }
+    let angles = [
+        (
+            "camera.fov",
+            c.fov,
+            360.0,
+            "a field of view is at most all around",
+        ),
+        (
+            "camera.mark-window",
+            c.mark_window,
+            180.0,
+            "a half-width of 180° already sees the mark from every side",
+        ),
+    ];
+    for (name, v, max, why) in angles {
+        let deg = v.to_degrees();
+        // The tolerance absorbs the round trip through radians.
+        if !(deg.is_finite() && deg > 0.0 && deg <= max + 1e-3) {
+            return Err(invalid(
+                Part::Sensor(name),
+                ScenarioErrorKind::OutOfRange,
+                format!("{name} = {deg}° is outside (0, {max}]°: {why}"),
             ));
         }
     }
     Ok(())
 }
+
+/// The longest camera range or nose reach, metres: a building-scale bound,
+/// past which a value is a typo.
+pub const MAX_SENSOR_RANGE: f32 = 1000.0;
 
 /// The settings make sense: ferret-core's own check of an `EngineConfig`
 /// (so that a scenario never builds an engine that refuses its settings),
@@ -425,35 +451,22 @@ pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
 }
 
 /// The first engine setting outside its range: its key in the scenario
-/// file's `[engine]` table and the reason, naming the range. The ranges are
-/// ferret-core's own ([`ferret_core::EngineConfig::problem`]); only
-/// `max-decisions` is the simulator's.
-pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(&'static str, String)> {
+/// file's `[engine]` table (the field's name in kebab case) and the reason,
+/// naming the range. The ranges are ferret-core's own
+/// ([`ferret_core::EngineConfig::problem`]); only `max-decisions` is the
+/// simulator's.
+pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(String, String)> {
     if e.max_decisions == 0 {
         return Some((
-            "max-decisions",
+            "max-decisions".into(),
             "max-decisions = 0 must be at least 1".into(),
         ));
     }
-    let p = e.engine_config(false).problem()?;
-    let key = KEYS
-        .iter()
-        .find(|(field, _)| *field == p.field)
-        .map_or(p.field, |(_, key)| *key);
-    Some((key, format!("{key} = {}", p.what)))
+    let p = e.config.problem()?;
+    let key = p.field.replace('_', "-");
+    let message = format!("{key} = {}", p.what);
+    Some((key, message))
 }
-
-/// The `[engine]` key of each engine setting.
-const KEYS: &[(&str, &str)] = &[
-    ("viewpoint_radius", "viewpoint-radius"),
-    ("max_undecided", "max-undecided"),
-    ("accept", "accept"),
-    ("reject", "reject"),
-    ("max_readings", "max-readings"),
-    ("repeat_correlation", "repeat-correlation"),
-    ("same_place", "same-place"),
-    ("explore_below", "explore-below"),
-];
 
 /// Every sector reachable from the start, and every object approachable.
 pub(crate) fn check_reachable(p: &ScenarioParts, nav: &Nav) -> Result<(), Invalid> {

@@ -3,27 +3,8 @@
 
 use ferret_sim::{EpisodeOptions, Outcome, ScenarioErrorKind as K, SimEvent, load, run_episode};
 
-/// One cup with ethanol in a room of 1 m cells: the nearest free cell centre
-/// next to the cup is 1 m from it, beyond the nose's 0.8 m + 0.15 m.
-const BIG_CELLS: &str = r#"name = "big-cells"
-query = "ethanol-container"
-cell = 1.0
-map = """
-########
-#......#
-#......#
-#......#
-########
-"""
-[robot]
-start = [1.5, 1.5]
-[[object]]
-id = "cup-1"
-class = "cup"
-at = [4.5, 2.5]
-shape = "cup"
-smell = "ethanol"
-"#;
+mod common;
+use common::BIG_CELLS;
 
 #[test]
 fn with_one_metre_cells_the_cup_with_ethanol_is_found() {

@@ -3,57 +3,8 @@
 
 use ferret_sim::{EpisodeOptions, Scenario, load, run_episode};
 
-/// Gas bottles 1 m above, below and 2 m beside the centre of a 5 × 3 block of furniture: observation
-/// locations on the 1 m circle fall inside the block, so the robot drives
-/// to the reachable cell nearest each of them.
-const BLOCKED_VIEWPOINTS: &str = r#"name = "blocked-viewpoints"
-query = "marked-gas-bottle"
-cell = 0.5
-map = """
-####################
-#..................#
-#..................#
-#..................#
-#..................#
-#..................#
-#..................#
-#......xxxxx.......#
-#......xxxxx.......#
-#......xxxxx.......#
-#..................#
-####################
-"""
-[robot]
-start = [1.25, 4.75]
-heading = 0
-[[sector]]
-name = "room"
-at = [8.75, 2.75]
-[[object]]
-id = "gb-1"
-class = "gas-bottle"
-at = [4.75, 2.75]
-shape = "gas-bottle"
-[[object]]
-id = "gb-2"
-class = "gas-bottle"
-at = [4.75, 0.75]
-shape = "gas-bottle"
-mark = 300
-[[object]]
-id = "gb-3"
-class = "gas-bottle"
-at = [2.75, 1.75]
-shape = "gas-bottle"
-[[object]]
-id = "gb-4"
-class = "gas-bottle"
-at = [6.75, 1.75]
-shape = "gas-bottle"
-mark = 90
-[sensors]
-profile = "paper-noise"
-"#;
+mod common;
+use common::BLOCKED_VIEWPOINTS;
 
 fn scenario() -> Scenario {
     load(BLOCKED_VIEWPOINTS, "blocked-viewpoints.toml").expect("loads")

@@ -3,27 +3,8 @@
 use ferret_sim::{ScenarioErrorKind as K, builtin_source, load};
 use proptest::prelude::*;
 
-const BASE: &str = r#"name = "t"
-query = "marked-gas-bottle"
-cell = 1.0
-map = """
-#######
-#.....#
-#.....#
-#######
-"""
-[robot]
-start = [1.5, 1.5]
-[[sector]]
-name = "room"
-at = [3.5, 1.5]
-[[object]]
-id = "gb-1"
-class = "gas-bottle"
-at = [4.5, 2.5]
-shape = "gas-bottle"
-mark = 0
-"#;
+mod common;
+use common::ROOM as BASE;
 
 #[test]
 fn the_base_scenario_loads() {
@@ -196,7 +177,7 @@ fn bad_scenarios_are_refused_with_kind_line_and_reason() {
             format!("{BASE}[engine]\nmax-undecided = 0\n"),
             K::OutOfRange,
             22,
-            "max-undecided = 0 must be between 1 and 100000",
+            "max-undecided = 0 must be at least 1",
         ),
         (
             "unknown checks",
@@ -252,7 +233,28 @@ fn bad_scenarios_are_refused_with_kind_line_and_reason() {
             format!("{BASE}[engine]\nmax-readings = 0\n"),
             K::OutOfRange,
             22,
-            "max-readings = 0 must be between 1 and 100000",
+            "max-readings = 0 must be at least 1",
+        ),
+        (
+            "readings past the limit",
+            format!("{BASE}[engine]\nmax-readings = 100001\n"),
+            K::OutOfRange,
+            22,
+            "max-readings = 100001 is outside 0..=100000 (limit MAX_ENGINE_COUNT)",
+        ),
+        (
+            "negative decisions",
+            format!("{BASE}[engine]\nmax-decisions = -1\n"),
+            K::OutOfRange,
+            22,
+            "max-decisions = -1 is outside 0..=100000 (limit MAX_ENGINE_COUNT)",
+        ),
+        (
+            "zero decisions",
+            format!("{BASE}[engine]\nmax-decisions = 0\n"),
+            K::OutOfRange,
+            22,
+            "max-decisions = 0 must be at least 1",
         ),
         (
             "repeat correlation above 1",

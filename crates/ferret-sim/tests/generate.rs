@@ -11,7 +11,7 @@ fn an_invalid_config_is_refused_not_replaced_by_another_world() {
     assert_eq!(e.kind, ScenarioErrorKind::OutOfRange);
 
     let mut config = GeneratorConfig::default();
-    config.engine.viewpoint_radius = -1.0;
+    config.engine.config.viewpoint_radius = -1.0;
     let e = try_generate(&config, 1).expect_err("a negative radius is refused");
     assert_eq!(e.part, Part::Engine);
 }

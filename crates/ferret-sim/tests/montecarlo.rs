@@ -1,7 +1,7 @@
 //! Seeded Monte-Carlo over the paper-protocol generator.
 
-use ferret_core::Checks;
 use ferret_core::strategy::by_name;
+use ferret_core::{Checks, EngineConfig};
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, generate, run_episode, run_episode_with,
@@ -25,7 +25,7 @@ fn success_rate_with(config: &GeneratorConfig, seeds: std::ops::Range<u64>, stra
 fn paper_faithful_noise() -> GeneratorConfig {
     GeneratorConfig {
         engine: EngineSettings {
-            checks: Checks::Perfect,
+            config: EngineConfig::paper(),
             ..EngineSettings::default()
         },
         ..GeneratorConfig::paper_noise()
@@ -59,12 +59,15 @@ fn paper_noise_success_is_inside_the_papers_band() {
 fn noise_aware_engine_succeeds_on_95_percent_under_paper_noise() {
     let config = GeneratorConfig {
         engine: EngineSettings {
-            target: Some(TargetModel::Unique),
+            config: EngineConfig {
+                target: Some(TargetModel::Unique),
+                ..EngineConfig::default()
+            },
             ..EngineSettings::default()
         },
         ..GeneratorConfig::paper_noise()
     };
-    assert_eq!(config.engine.checks, Checks::Bayes);
+    assert_eq!(config.engine.config.checks, Checks::Bayes);
     let rate = success_rate_with(&config, 2000..2400, "blackwell");
     assert!(rate >= 0.95, "success rate {rate}");
 }
@@ -84,7 +87,7 @@ fn generated_scenarios_follow_the_protocol_and_are_deterministic() {
             "seed {seed}: {bottles} candidates"
         );
         assert_eq!(s.answers().len(), 1, "exactly one marked gas-bottle");
-        assert_eq!(s.engine_settings().max_undecided, 3);
+        assert_eq!(s.engine_settings().config.max_undecided, 3);
         let t = generate(&config, seed);
         assert_eq!(s.objects(), t.objects());
         assert_eq!(s.map(), t.map());

@@ -6,6 +6,9 @@ use ferret_sim::{
     EpisodeOptions, EpisodeReport, Outcome, SimEvent, builtin, builtin_names, load, run_episode,
 };
 
+mod common;
+use common::TWO_ROOMS;
+
 fn found(object: &str) -> Outcome {
     Outcome::Found {
         object: object.into(),
@@ -150,37 +153,6 @@ fn fast_runs_record_nothing_and_agree_with_recorded_runs() {
         );
     }
 }
-
-const TWO_ROOMS: &str = r#"
-name = "two-rooms"
-query = "marked-gas-bottle"
-cell = 0.5
-map = """
-#################
-#.......#.......#
-#.......#.......#
-#.......#.......#
-#...............#
-#...............#
-#.......#.......#
-#.......#.......#
-#################
-"""
-[robot]
-start = [1.25, 3.75]
-[[sector]]
-name = "west"
-at = [2.25, 2.25]
-[[sector]]
-name = "east"
-at = [6.25, 1.25]
-[[object]]
-id = "gb-1"
-class = "gas-bottle"
-at = [6.75, 3.75]
-shape = "gas-bottle"
-mark = 0
-"#;
 
 /// No candidate is in sight from the start: the engine explores, and
 /// reaching the other room's sector perceives the hidden object.

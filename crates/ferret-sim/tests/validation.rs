@@ -10,6 +10,9 @@ use ferret_sim::{
     ScenarioErrorKind as K, ScenarioParts, builtin, run_episode,
 };
 
+mod common;
+use common::ROOM;
+
 fn parts_of(s: &Scenario) -> ScenarioParts {
     ScenarioParts {
         name: s.name().to_owned(),
@@ -62,30 +65,12 @@ fn a_query_from_another_domain_is_refused() {
     ));
 }
 
-const ROOM: &str = r#"name = "t"
-query = "marked-gas-bottle"
-cell = 1.0
-map = """
-#######
-#.....#
-#.....#
-#######
-"""
-[robot]
-start = [1.5, 1.5]
-[[object]]
-id = "gb-1"
-class = "gas-bottle"
-at = [4.5, 2.5]
-shape = "gas-bottle"
-mark = 180
-"#;
-
 fn room(cell: &str) -> String {
     let scale: f32 = cell.parse().unwrap();
     ROOM.replace("cell = 1.0", &format!("cell = {cell}"))
         .replace("[1.5, 1.5]", &format!("[{}, {}]", 1.5 * scale, 1.5 * scale))
         .replace("[4.5, 2.5]", &format!("[{}, {}]", 4.5 * scale, 2.5 * scale))
+        .replace("[3.5, 1.5]", &format!("[{}, {}]", 3.5 * scale, 1.5 * scale))
 }
 
 /// A cell of 1e6 m overflowed the A* costs; one of 0.5 mm rounded them to 0.
@@ -123,7 +108,7 @@ fn a_sensing_rule_of_the_wrong_type_is_refused() {
     ] {
         let text = format!("{ROOM}[sensing]\n{rule}\n");
         let e = ferret_sim::load(&text, "t.toml").expect_err(rule);
-        assert_eq!((e.line, e.kind), (19, K::Invalid), "{rule}: {e}");
+        assert_eq!((e.line, e.kind), (22, K::Invalid), "{rule}: {e}");
     }
 }
 
@@ -134,14 +119,14 @@ fn the_engine_keys_of_noise_aware_checks_load() {
         "{ROOM}[engine]\nchecks = \"perfect\"\naccept = 0.95\nreject = 0.05\nmax-readings = 4\nrepeat-correlation = 0.0\nsame-place = 1\ntarget = \"unique\"\nexplore-below = 0.2\n"
     );
     let s = ferret_sim::load(&text, "t.toml").expect("loads");
-    let e = s.engine_settings();
+    let e = &s.engine_settings().config;
     assert_eq!(e.checks, Checks::Perfect);
     assert_eq!((e.accept, e.reject), (0.95, 0.05));
     assert_eq!(e.max_readings, 4);
     assert_eq!((e.repeat_correlation, e.same_place), (0.0, 1.0));
     assert_eq!(e.target, Some(TargetModel::Unique));
     assert_eq!(e.explore_below, 0.2);
-    let c = e.engine_config(false);
+    let c = s.engine_settings().engine_config(false);
     assert_eq!(
         (c.checks, c.target),
         (Checks::Perfect, Some(TargetModel::Unique))
@@ -149,160 +134,44 @@ fn the_engine_keys_of_noise_aware_checks_load() {
     // Absent keys: the engine's defaults, the domain's target model.
     let d = ferret_sim::load(ROOM, "t.toml").unwrap();
     assert_eq!(d.engine_settings(), &EngineSettings::default());
-    assert_eq!(d.engine_settings().checks, EngineConfig::default().checks);
-    assert_eq!(d.engine_settings().target, None);
+    assert_eq!(d.engine_settings().config, EngineConfig::default());
+    assert_eq!(d.engine_settings().config.target, None);
 }
 
 /// Settings at and just beyond the edge of every range of the engine.
 fn edge_settings() -> Vec<(&'static str, EngineSettings)> {
-    let d = EngineSettings::default;
+    let with = |f: fn(&mut EngineConfig)| {
+        let mut s = EngineSettings::default();
+        f(&mut s.config);
+        s
+    };
     vec![
-        ("default", d()),
-        (
-            "perfect",
-            EngineSettings {
-                checks: Checks::Perfect,
-                ..d()
-            },
-        ),
-        ("accept 1", EngineSettings { accept: 1.0, ..d() }),
-        ("accept 0.5", EngineSettings { accept: 0.5, ..d() }),
-        (
-            "accept 0.5001",
-            EngineSettings {
-                accept: 0.5001,
-                ..d()
-            },
-        ),
-        ("accept 1.1", EngineSettings { accept: 1.1, ..d() }),
-        (
-            "accept NaN",
-            EngineSettings {
-                accept: f64::NAN,
-                ..d()
-            },
-        ),
-        ("reject 0", EngineSettings { reject: 0.0, ..d() }),
-        (
-            "reject 0.4999",
-            EngineSettings {
-                reject: 0.4999,
-                ..d()
-            },
-        ),
-        ("reject 0.5", EngineSettings { reject: 0.5, ..d() }),
-        (
-            "reject -0.1",
-            EngineSettings {
-                reject: -0.1,
-                ..d()
-            },
-        ),
-        (
-            "max-readings 0",
-            EngineSettings {
-                max_readings: 0,
-                ..d()
-            },
-        ),
-        (
-            "max-readings 1",
-            EngineSettings {
-                max_readings: 1,
-                ..d()
-            },
-        ),
-        (
-            "rho 0",
-            EngineSettings {
-                repeat_correlation: 0.0,
-                ..d()
-            },
-        ),
-        (
-            "rho 1",
-            EngineSettings {
-                repeat_correlation: 1.0,
-                ..d()
-            },
-        ),
-        (
-            "rho 1.5",
-            EngineSettings {
-                repeat_correlation: 1.5,
-                ..d()
-            },
-        ),
-        (
-            "rho -0.1",
-            EngineSettings {
-                repeat_correlation: -0.1,
-                ..d()
-            },
-        ),
-        (
-            "same-place 0",
-            EngineSettings {
-                same_place: 0.0,
-                ..d()
-            },
-        ),
-        (
-            "same-place -1",
-            EngineSettings {
-                same_place: -1.0,
-                ..d()
-            },
-        ),
-        (
-            "same-place inf",
-            EngineSettings {
-                same_place: f32::INFINITY,
-                ..d()
-            },
-        ),
-        (
-            "explore-below 0",
-            EngineSettings {
-                explore_below: 0.0,
-                ..d()
-            },
-        ),
-        (
-            "explore-below 1",
-            EngineSettings {
-                explore_below: 1.0,
-                ..d()
-            },
-        ),
-        (
-            "explore-below 2",
-            EngineSettings {
-                explore_below: 2.0,
-                ..d()
-            },
-        ),
-        (
-            "unique",
-            EngineSettings {
-                target: Some(TargetModel::Unique),
-                ..d()
-            },
-        ),
-        (
-            "viewpoint 0",
-            EngineSettings {
-                viewpoint_radius: 0.0,
-                ..d()
-            },
-        ),
-        (
-            "max-undecided 0",
-            EngineSettings {
-                max_undecided: 0,
-                ..d()
-            },
-        ),
+        ("default", EngineSettings::default()),
+        ("perfect", with(|c| c.checks = Checks::Perfect)),
+        ("accept 1", with(|c| c.accept = 1.0)),
+        ("accept 0.5", with(|c| c.accept = 0.5)),
+        ("accept 0.5001", with(|c| c.accept = 0.5001)),
+        ("accept 1.1", with(|c| c.accept = 1.1)),
+        ("accept NaN", with(|c| c.accept = f64::NAN)),
+        ("reject 0", with(|c| c.reject = 0.0)),
+        ("reject 0.4999", with(|c| c.reject = 0.4999)),
+        ("reject 0.5", with(|c| c.reject = 0.5)),
+        ("reject -0.1", with(|c| c.reject = -0.1)),
+        ("max-readings 0", with(|c| c.max_readings = 0)),
+        ("max-readings 1", with(|c| c.max_readings = 1)),
+        ("rho 0", with(|c| c.repeat_correlation = 0.0)),
+        ("rho 1", with(|c| c.repeat_correlation = 1.0)),
+        ("rho 1.5", with(|c| c.repeat_correlation = 1.5)),
+        ("rho -0.1", with(|c| c.repeat_correlation = -0.1)),
+        ("same-place 0", with(|c| c.same_place = 0.0)),
+        ("same-place -1", with(|c| c.same_place = -1.0)),
+        ("same-place inf", with(|c| c.same_place = f32::INFINITY)),
+        ("explore-below 0", with(|c| c.explore_below = 0.0)),
+        ("explore-below 1", with(|c| c.explore_below = 1.0)),
+        ("explore-below 2", with(|c| c.explore_below = 2.0)),
+        ("unique", with(|c| c.target = Some(TargetModel::Unique))),
+        ("viewpoint-radius 0", with(|c| c.viewpoint_radius = 0.0)),
+        ("max-undecided 0", with(|c| c.max_undecided = 0)),
     ]
 }
 

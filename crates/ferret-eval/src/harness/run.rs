@@ -265,9 +265,9 @@ fn configured(
     target: Option<TargetModel>,
 ) -> Result<Scenario, HarnessError> {
     let mut settings = scenario.engine_settings().clone();
-    settings.checks = checks;
+    settings.config.checks = checks;
     if target.is_some() {
-        settings.target = target;
+        settings.config.target = target;
     }
     scenario.with_engine(settings).map_err(|e| {
         HarnessError::new(
@@ -302,6 +302,7 @@ fn scenario_unit(
             r.target = target_name(
                 scenario
                     .engine_settings()
+                    .config
                     .target
                     .unwrap_or(scenario.domain().target),
             )
