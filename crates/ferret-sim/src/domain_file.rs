@@ -9,8 +9,8 @@ use ferret_lang::ast::{Item, Term};
 use toml::Spanned;
 
 use crate::error::{ScenarioError, ScenarioErrorKind as Kind};
-use crate::source::Source;
-use crate::validate::{ArgView, PRIMITIVES};
+use crate::primitives::{ArgView, PRIMITIVES};
+use crate::source::{Source, read_text};
 
 /// The bundled paper domain, used when a scenario names none.
 pub const PAPER_DOMAIN: &str = include_str!("../../../domains/paper.fer");
@@ -32,14 +32,11 @@ pub(crate) fn load_domain(
         (Some(path), None) => {
             let base = Path::new(src.file).parent().unwrap_or(Path::new(""));
             let full = base.join(path.get_ref());
-            let text = std::fs::read_to_string(&full).map_err(|e| {
-                src.err(
-                    Some(path.span()),
-                    Kind::Domain,
-                    format!("cannot read domain `{}`: {e}", full.display()),
-                )
-            })?;
             let name = full.display().to_string();
+            let text = read_text(&full, &name, "domain").map_err(|e| match e.kind {
+                Kind::Io => src.err(Some(path.span()), Kind::Domain, e.message),
+                _ => e,
+            })?;
             check_domain(
                 &Source {
                     file: &name,
@@ -98,7 +95,7 @@ fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError
                 .collect();
             for a in &t.actions {
                 if !PRIMITIVES.contains(&a.name.text.as_str()) {
-                    let message = crate::validate::primitive_message(&t.name.text, &a.name.text);
+                    let message = crate::primitives::primitive_message(&t.name.text, &a.name.text);
                     return Err(at(a.span.start, Kind::UnknownPrimitive, message));
                 }
                 let args: Vec<ArgView> = a
@@ -111,7 +108,7 @@ fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError
                     })
                     .collect();
                 if let Some(message) =
-                    crate::validate::arguments_message(&t.name.text, &params, &a.name.text, &args)
+                    crate::primitives::arguments_message(&t.name.text, &params, &a.name.text, &args)
                 {
                     return Err(at(a.span.start, Kind::PrimitiveArguments, message));
                 }

@@ -7,10 +7,14 @@
 pub enum Part {
     /// The scenario as a whole.
     Whole,
+    /// The scenario's name.
+    Name,
     /// The robot's start.
     Start,
     /// Object number `i` (0-based, in declaration order).
     Object(usize),
+    /// Object number `i`'s property with this name (e.g. `shape`).
+    Property(usize, String),
     /// Sector number `i`.
     Sector(usize),
     /// The sensor model field with this name (e.g. `camera.mark-miss`).
@@ -71,4 +75,18 @@ pub enum ScenarioErrorKind {
     Invalid,
     /// A file could not be read.
     Io,
+    /// A file is not UTF-8 text.
+    Encoding,
+    /// A declared limit is passed (file size, map cells, objects): the
+    /// message names the limit's constant.
+    Limit,
+}
+
+/// A validation problem about `part`.
+pub(crate) fn invalid(part: Part, kind: ScenarioErrorKind, message: impl Into<String>) -> Invalid {
+    Invalid {
+        part,
+        kind,
+        message: message.into(),
+    }
 }

@@ -16,10 +16,11 @@ use toml::Spanned;
 use crate::domain_file::load_domain;
 use crate::error::{Invalid, Part, ScenarioError, ScenarioErrorKind as Kind};
 use crate::map::{Grid, MAX_CELL, MIN_CELL};
+use crate::placement::MAX_OBJECTS;
 use crate::scenario::Scenario;
 use crate::sensor::SensorModel;
 use crate::settings::EngineSettings;
-use crate::source::Source;
+use crate::source::{MAX_FILE_BYTES, Source, read_text};
 use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 
 #[derive(Deserialize)]
@@ -49,7 +50,7 @@ struct ScenarioFile {
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct RobotFile {
-    start: Spanned<[f32; 2]>,
+    start: Spanned<Vec<f32>>,
     heading: Option<Spanned<f32>>,
     speed: Option<Spanned<f32>>,
 }
@@ -58,7 +59,7 @@ struct RobotFile {
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct SectorFile {
     name: Spanned<String>,
-    at: Spanned<[f32; 2]>,
+    at: Spanned<Vec<f32>>,
 }
 
 #[derive(Deserialize)]
@@ -66,15 +67,39 @@ struct SectorFile {
 struct ObjectFile {
     id: Spanned<String>,
     class: String,
-    at: Spanned<[f32; 2]>,
+    at: Spanned<Vec<f32>>,
     radius: Option<Spanned<f32>>,
-    shape: Option<String>,
-    colour: Option<String>,
+    shape: Option<Spanned<String>>,
+    colour: Option<Spanned<String>>,
     mark: Option<Spanned<f32>>,
-    content: Option<String>,
-    smell: Option<String>,
+    content: Option<Spanned<String>>,
+    smell: Option<Spanned<String>>,
     #[serde(default)]
-    properties: BTreeMap<String, String>,
+    properties: BTreeMap<String, Spanned<String>>,
+}
+
+impl ObjectFile {
+    /// Its properties by name, with the span of each value: the named
+    /// fields (`shape`, `colour`, `content`, `smell`) over `properties`.
+    fn properties(&self) -> BTreeMap<&str, &Spanned<String>> {
+        let mut out: BTreeMap<&str, &Spanned<String>> = self
+            .properties
+            .iter()
+            .map(|(k, v)| (k.as_str(), v))
+            .collect();
+        let named = [
+            ("shape", &self.shape),
+            ("colour", &self.colour),
+            ("content", &self.content),
+            ("smell", &self.smell),
+        ];
+        for (k, v) in named {
+            if let Some(v) = v {
+                out.insert(k, v);
+            }
+        }
+        out
+    }
 }
 
 #[derive(Deserialize, Default)]
@@ -182,9 +207,19 @@ struct SensingFile {
 }
 
 /// Loads a scenario from TOML `text`. `file` names it in errors, and a
-/// `domain` path in it is read relative to `file`'s directory.
+/// `domain` path in it is read relative to `file`'s directory. A text past
+/// [`MAX_FILE_BYTES`] is refused, as [`load_file`] refuses such a file.
 pub fn load(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     let src = Source { file, text };
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(src.err(
+            None,
+            Kind::Limit,
+            format!(
+                "the scenario is larger than the limit MAX_FILE_BYTES = {MAX_FILE_BYTES} bytes"
+            ),
+        ));
+    }
     let f: ScenarioFile = toml::from_str(text).map_err(|e| {
         let message = e.message().trim().to_owned();
         src.err(e.span(), Kind::Toml, message)
@@ -192,15 +227,11 @@ pub fn load(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     convert(&src, f)
 }
 
-/// Reads and loads the scenario file at `path`.
+/// Reads and loads the scenario file at `path` (at most [`MAX_FILE_BYTES`]
+/// of UTF-8 text).
 pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-        file: file.clone(),
-        line: 0,
-        kind: Kind::Io,
-        message: format!("cannot read the scenario: {e}"),
-    })?;
+    let text = read_text(path, &file, "scenario")?;
     load(&text, &file)
 }
 
@@ -244,14 +275,20 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         sectors: f
             .sector
             .iter()
-            .map(|s| SectorSpec {
-                name: s.name.get_ref().clone(),
-                at: vec2(&s.at),
+            .map(|s| {
+                Ok(SectorSpec {
+                    name: s.name.get_ref().clone(),
+                    at: vec2(src, "at", &s.at)?,
+                })
             })
-            .collect(),
-        objects: f.object.iter().map(object).collect(),
+            .collect::<Result<_, ScenarioError>>()?,
+        objects: f
+            .object
+            .iter()
+            .map(|o| object(src, o))
+            .collect::<Result<_, _>>()?,
         robot: RobotSpec {
-            start: vec2(&f.robot.start),
+            start: vec2(src, "start", &f.robot.start)?,
             heading: f
                 .robot
                 .heading
@@ -277,38 +314,48 @@ pub const DEFAULT_SPEED: f32 = 0.4;
 /// The default object radius, metres.
 pub const DEFAULT_RADIUS: f32 = 0.15;
 
-fn vec2(s: &Spanned<[f32; 2]>) -> Vec2 {
-    let [x, y] = *s.get_ref();
-    Vec2::new(x, y)
+/// A position `[x, y]`; refused with any other number of coordinates (a
+/// third one would otherwise be dropped without a word).
+fn vec2(src: &Source<'_>, key: &str, s: &Spanned<Vec<f32>>) -> Result<Vec2, ScenarioError> {
+    match s.get_ref()[..] {
+        [x, y] => Ok(Vec2::new(x, y)),
+        ref other => Err(src.err(
+            Some(s.span()),
+            Kind::Toml,
+            format!(
+                "`{key}` takes two coordinates [x, y] in metres, given {}",
+                other.len()
+            ),
+        )),
+    }
 }
 
-fn object(o: &ObjectFile) -> ObjectSpec {
-    let mut properties = o.properties.clone();
-    let named = [
-        ("shape", &o.shape),
-        ("colour", &o.colour),
-        ("content", &o.content),
-        ("smell", &o.smell),
-    ];
-    for (k, v) in named {
-        if let Some(v) = v {
-            properties.insert(k.to_owned(), v.clone());
-        }
-    }
-    ObjectSpec {
+fn object(src: &Source<'_>, o: &ObjectFile) -> Result<ObjectSpec, ScenarioError> {
+    Ok(ObjectSpec {
         id: o.id.get_ref().clone(),
         class: o.class.clone(),
-        at: vec2(&o.at),
+        at: vec2(src, "at", &o.at)?,
         radius: o.radius.as_ref().map_or(DEFAULT_RADIUS, |r| *r.get_ref()),
-        properties,
+        properties: o
+            .properties()
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v.get_ref().clone()))
+            .collect(),
         mark: o.mark.as_ref().map(|m| m.get_ref().to_radians()),
-    }
+    })
 }
 
 /// Maps a validation problem to the line of the field it is about.
 fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     let span = match &e.part {
         Part::Whole if e.kind == Kind::Domain => Some(f.query.span()),
+        Part::Whole if e.kind == Kind::Limit => f.object.get(MAX_OBJECTS).map(|o| o.id.span()),
+        Part::Name => Some(f.name.span()),
+        Part::Property(i, name) => f.object.get(*i).map(|o| {
+            o.properties()
+                .get(name.as_str())
+                .map_or_else(|| o.id.span(), |v| v.span())
+        }),
         Part::Whole => None,
         // The field at fault: validation refuses a bad speed, then a bad
         // heading, then a bad start; a bad radius, then a bad mark.
@@ -326,8 +373,10 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
                 let bad = |v: &Option<Spanned<f32>>, ok: fn(f32) -> bool| {
                     v.as_ref().filter(|v| !ok(*v.get_ref())).map(|v| v.span())
                 };
+                // A radius that does not fit the map is refused last.
                 bad(&o.radius, |r| r.is_finite() && r > 0.0)
                     .or_else(|| bad(&o.mark, f32::is_finite))
+                    .or_else(|| o.radius.as_ref().map(|r| r.span()))
                     .unwrap_or_else(|| o.id.span())
             }
             Kind::Placement | Kind::Unreachable => o.at.span(),

@@ -75,6 +75,15 @@ impl Grid {
         };
         let rows = &rows[first..=last];
         let width = rows[0].trim_end().chars().count();
+        if width.saturating_mul(rows.len()) > MAX_MAP_CELLS {
+            return Err(MapError {
+                row: first,
+                message: format!(
+                    "the map has {width} × {} cells, more than the limit MAX_MAP_CELLS = {MAX_MAP_CELLS}",
+                    rows.len()
+                ),
+            });
+        }
         let mut top_down = Vec::with_capacity(width * rows.len());
         for (r, row) in rows.iter().enumerate() {
             let row = row.trim_end();
@@ -296,6 +305,10 @@ const DIAGONAL: u64 = 1414;
 
 /// The smallest cell size a map may have, metres.
 pub const MIN_CELL: f32 = 0.01;
+/// The most cells a map may have: the simulator keeps per-cell tables (a
+/// line-of-sight cache per cell and object, navigation per cell), so a map
+/// bounds an episode's memory.
+pub const MAX_MAP_CELLS: usize = 250_000;
 /// The largest cell size a map may have, metres.
 pub const MAX_CELL: f32 = 100.0;
 

@@ -1,7 +1,9 @@
 //! A text being loaded: maps byte offsets to lines and builds the errors
 //! that name them.
 
+use std::io::Read;
 use std::ops::Range;
+use std::path::Path;
 
 use crate::error::{ScenarioError, ScenarioErrorKind as Kind};
 
@@ -47,4 +49,50 @@ impl Source<'_> {
             && matches!(lit.as_bytes().get(3), Some(b'\n') | Some(b'\r'));
         self.line(span.start) + usize::from(opens_block)
     }
+}
+
+/// The largest scenario or domain file the simulator reads, bytes: only
+/// this much is read, so an endless file (`/dev/zero`) stops at it.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads the UTF-8 text file at `path` (`file` names it in errors): at most
+/// [`MAX_FILE_BYTES`] bytes, refused past them or when not UTF-8 (at the
+/// line of the first bad byte). `what` names the file in the messages.
+pub(crate) fn read_text(path: &Path, file: &str, what: &str) -> Result<String, ScenarioError> {
+    let error = |line, kind, message| ScenarioError {
+        file: file.to_owned(),
+        line,
+        kind,
+        message,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| error(0, Kind::Io, format!("cannot read {what} `{file}`: {e}")))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(error(
+            0,
+            Kind::Limit,
+            format!("the {what} is larger than the limit MAX_FILE_BYTES = {MAX_FILE_BYTES} bytes"),
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = at
+            - bytes[..at]
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |p| p + 1)
+            + 1;
+        error(
+            line,
+            Kind::Encoding,
+            format!(
+                "the {what} is not UTF-8 text: byte 0x{:02X} at column {column} (save it as UTF-8)",
+                bytes[at]
+            ),
+        )
+    })
 }

@@ -3,31 +3,16 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use ferret_lang::Domain;
-use ferret_lang::model::{FeatureKind, Term};
+use ferret_lang::model::FeatureKind;
 
-use crate::error::{Invalid, Part, ScenarioErrorKind};
-use crate::map::{Cell, Grid, MAX_CELL, MIN_CELL, Nav};
+use crate::error::{Invalid, Part, ScenarioErrorKind, invalid};
+use crate::map::{Grid, MAX_CELL, MAX_MAP_CELLS, MIN_CELL, Nav};
+use crate::names::name_problem;
+use crate::placement::{check_objects, check_robot, free_cell};
+use crate::primitives::{bad_arguments, primitive_message, unknown_primitive};
 use crate::sensor::{APPROACH_FRACTION, SensorModel};
 use crate::settings::EngineSettings;
 use crate::spec::{ObjectSpec, ScenarioParts, Sensing};
-
-/// The robot primitives the simulator executes.
-pub const PRIMITIVES: &[&str] = &[
-    "move-to",
-    "look-at",
-    "approach",
-    "smell",
-    "look-around",
-    "look-from",
-];
-
-fn invalid(part: Part, kind: ScenarioErrorKind, message: impl Into<String>) -> Invalid {
-    Invalid {
-        part,
-        kind,
-        message: message.into(),
-    }
-}
 
 /// Adds the default sensing rule of every simple feature without one.
 pub(crate) fn fill_sensing(domain: &Domain, sensing: &mut BTreeMap<String, Sensing>) {
@@ -36,148 +21,6 @@ pub(crate) fn fill_sensing(domain: &Domain, sensing: &mut BTreeMap<String, Sensi
             sensing.insert(f.name.clone(), Sensing::default_for(&f.name));
         }
     }
-}
-
-/// The first template action naming a primitive the simulator lacks.
-pub(crate) fn unknown_primitive(domain: &Domain) -> Option<(String, String)> {
-    domain.templates.iter().find_map(|t| {
-        t.actions
-            .iter()
-            .find(|a| !PRIMITIVES.contains(&a.name.as_str()))
-            .map(|a| (t.name.clone(), a.name.clone()))
-    })
-}
-
-/// The message for a template naming an unknown primitive.
-pub(crate) fn primitive_message(template: &str, primitive: &str) -> String {
-    format!(
-        "template `{template}` names robot primitive `{primitive}`, which the simulator does not implement (known: {})",
-        PRIMITIVES.join(", ")
-    )
-}
-
-/// What an argument of a robot primitive may be.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Accepts {
-    /// An object (a template variable of type `object`).
-    Object,
-    /// Where to drive: a location or an object (a variable of type
-    /// `location` or `object`).
-    Place,
-}
-
-impl Accepts {
-    fn fits(self, ty: &str) -> bool {
-        match self {
-            Accepts::Object => ty == "object",
-            Accepts::Place => ty == "object" || ty == "location",
-        }
-    }
-
-    fn describe(self) -> &'static str {
-        match self {
-            Accepts::Object => "an object",
-            Accepts::Place => "a location or an object",
-        }
-    }
-}
-
-/// The arguments each primitive of [`PRIMITIVES`] accepts, as `World`
-/// executes them: the required ones, then up to `optional` more. No
-/// primitive accepts a constant: a symbol or number names nothing the robot
-/// can drive to, look at or smell.
-const SIGNATURES: &[(&str, &[Accepts], usize, &str)] = &[
-    (
-        "move-to",
-        &[Accepts::Place],
-        0,
-        "move-to(location or object)",
-    ),
-    ("look-at", &[Accepts::Object], 0, "look-at(object)"),
-    ("approach", &[Accepts::Object], 0, "approach(object)"),
-    ("smell", &[Accepts::Object], 0, "smell(object)"),
-    ("look-around", &[], 0, "look-around()"),
-    (
-        "look-from",
-        &[Accepts::Place, Accepts::Object],
-        1,
-        "look-from(location or object[, object])",
-    ),
-];
-
-/// An argument of a template's robot action, for [`arguments_message`].
-pub(crate) enum ArgView {
-    /// A variable, by name without `?`.
-    Var(String),
-    /// A symbol or number, as written.
-    Constant(String),
-}
-
-/// Why template `template` (its parameters: name, type) may not call
-/// `primitive` with `args`; `None` when it may (or the primitive is not
-/// one of the simulator's: [`primitive_message`] tells that).
-pub(crate) fn arguments_message(
-    template: &str,
-    params: &[(&str, &str)],
-    primitive: &str,
-    args: &[ArgView],
-) -> Option<String> {
-    let &(_, accepts, optional, usage) = SIGNATURES.iter().find(|s| s.0 == primitive)?;
-    let (min, max) = (accepts.len() - optional, accepts.len());
-    let why = if !(min..=max).contains(&args.len()) {
-        let takes = match (min, max) {
-            (0, 0) => "no argument".to_owned(),
-            (1, 1) => "1 argument".to_owned(),
-            (a, b) if a == b => format!("{a} arguments"),
-            (a, b) => format!("{a} or {b} arguments"),
-        };
-        Some(format!("`{primitive}` takes {takes}, given {}", args.len()))
-    } else {
-        args.iter()
-            .zip(accepts)
-            .enumerate()
-            .find_map(|(i, (arg, want))| {
-                let not = match arg {
-                    ArgView::Constant(c) => format!("the constant `{c}`"),
-                    ArgView::Var(v) => match params.iter().find(|(n, _)| n == v) {
-                        Some((_, ty)) if want.fits(ty) => return None,
-                        Some((_, ty)) => format!("`?{v}` of type {ty}"),
-                        None => format!("`?{v}`, which is not a parameter"),
-                    },
-                };
-                Some(format!(
-                    "argument {} of `{primitive}` must be {}, not {not}",
-                    i + 1,
-                    want.describe()
-                ))
-            })
-    }?;
-    Some(format!(
-        "template `{template}` calls a robot primitive wrongly: {why} (the simulator's primitive is {usage})"
-    ))
-}
-
-/// The first template action whose arguments its primitive does not accept.
-fn bad_arguments(domain: &Domain) -> Option<String> {
-    domain.templates.iter().find_map(|t| {
-        let params: Vec<(&str, &str)> = t
-            .params
-            .iter()
-            .map(|p| (p.name.as_str(), p.ty.as_str()))
-            .collect();
-        t.actions.iter().find_map(|a| {
-            let args: Vec<ArgView> = a
-                .args
-                .iter()
-                .map(|t| match t {
-                    Term::Var(v) => ArgView::Var(v.clone()),
-                    Term::Symbol(s) => ArgView::Constant(s.clone()),
-                    Term::Number(x) => ArgView::Constant(x.to_string()),
-                })
-                .collect();
-            arguments_message(&t.name, &params, &a.name, &args)
-        })
-    })
 }
 
 /// Everything but reachability.
@@ -204,9 +47,35 @@ pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
     if p.map.is_empty() {
         return Err(invalid(Part::Whole, K::Map, "the map is empty"));
     }
+    if p.map.len() > MAX_MAP_CELLS {
+        return Err(invalid(
+            Part::Whole,
+            K::Limit,
+            format!(
+                "the map has {} × {} cells, more than the limit MAX_MAP_CELLS = {MAX_MAP_CELLS}",
+                p.map.width(),
+                p.map.height()
+            ),
+        ));
+    }
+    if let Some(why) = name_problem(&p.name) {
+        return Err(invalid(
+            Part::Name,
+            K::Invalid,
+            format!("the scenario's name {why}"),
+        ));
+    }
     check_robot(p)?;
     check_objects(p)?;
+    check_values(p)?;
     for (i, s) in p.sectors.iter().enumerate() {
+        if let Some(why) = name_problem(&s.name) {
+            return Err(invalid(
+                Part::Sector(i),
+                K::Invalid,
+                format!("sector name {:?} {why}", s.name),
+            ));
+        }
         free_cell(p, s.at, Part::Sector(i), &format!("sector `{}`", s.name))?;
     }
     let mut names = BTreeSet::new();
@@ -224,107 +93,62 @@ pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
     check_engine(&p.engine)
 }
 
-fn check_robot(p: &ScenarioParts) -> Result<(), Invalid> {
-    use ScenarioErrorKind as K;
-    let r = &p.robot;
-    if !(r.speed.is_finite() && r.speed > 0.0) {
-        return Err(invalid(
-            Part::Start,
-            K::OutOfRange,
-            format!(
-                "robot speed {} must be a positive number of metres per second",
-                r.speed
-            ),
-        ));
-    }
-    if !r.heading.is_finite() {
-        return Err(invalid(
-            Part::Start,
-            K::OutOfRange,
-            "the robot's heading must be a finite angle",
-        ));
-    }
-    free_cell(p, r.start, Part::Start, "the robot's start")?;
-    if let Some(o) = p
-        .objects
-        .iter()
-        .find(|o| p.map.index_of(o.at) == p.map.index_of(r.start))
-    {
-        return Err(invalid(
-            Part::Start,
-            K::Placement,
-            format!("the robot's start is on the cell of object `{}`", o.id),
-        ));
-    }
-    Ok(())
-}
-
-fn check_objects(p: &ScenarioParts) -> Result<(), Invalid> {
-    use ScenarioErrorKind as K;
-    let mut ids = BTreeSet::new();
+/// Every property an object gives a camera or nose feature is one of the
+/// feature's values in the domain: any other could never be read, so a
+/// misspelt value would make the object silently undecidable.
+fn check_values(p: &ScenarioParts) -> Result<(), Invalid> {
     for (i, o) in p.objects.iter().enumerate() {
-        if o.id.is_empty() || o.class.is_empty() {
+        for (feature, rule) in &p.sensing {
+            let (Sensing::Camera { property } | Sensing::Nose { property }) = rule else {
+                continue;
+            };
+            let Some(value) = o.properties.get(property) else {
+                continue;
+            };
+            let values =
+                p.domain
+                    .feature_id(feature)
+                    .and_then(|id| match &p.domain.feature(id).kind {
+                        FeatureKind::Simple(s) => Some(&s.values),
+                        FeatureKind::Complex(_) => None,
+                    });
+            let Some(values) = values.filter(|v| !v.contains(value)) else {
+                continue;
+            };
+            if let Some(why) = name_problem(value) {
+                return Err(invalid(
+                    Part::Property(i, property.clone()),
+                    ScenarioErrorKind::Invalid,
+                    format!("object `{}`: {property} {value:?} {why}", o.id),
+                ));
+            }
+            let nearest = nearest(value, values)
+                .map(|n| format!("did you mean `{n}`? "))
+                .unwrap_or_default();
             return Err(invalid(
-                Part::Object(i),
-                K::Invalid,
-                "an object needs a non-empty id and class",
-            ));
-        }
-        if !ids.insert(o.id.as_str()) {
-            return Err(invalid(
-                Part::Object(i),
-                K::Invalid,
-                format!("object `{}` is declared twice", o.id),
-            ));
-        }
-        if !(o.radius.is_finite() && o.radius > 0.0) {
-            return Err(invalid(
-                Part::Object(i),
-                K::OutOfRange,
+                Part::Property(i, property.clone()),
+                ScenarioErrorKind::Invalid,
                 format!(
-                    "object `{}` has radius {}: it must be positive",
-                    o.id, o.radius
+                    "object `{}` has {property} = `{value}`, which is not a value of feature `{feature}` ({nearest}values: {})",
+                    o.id,
+                    values.join(", ")
                 ),
             ));
         }
-        if o.mark.is_some_and(|m| !m.is_finite()) {
-            return Err(invalid(
-                Part::Object(i),
-                K::OutOfRange,
-                format!("object `{}` has a mark direction that is not finite", o.id),
-            ));
-        }
-        free_cell(p, o.at, Part::Object(i), &format!("object `{}`", o.id))?;
     }
     Ok(())
 }
 
-fn free_cell(p: &ScenarioParts, at: glam::Vec2, part: Part, what: &str) -> Result<(), Invalid> {
-    use ScenarioErrorKind as K;
-    let Some(i) = p.map.index_of(at) else {
-        let size = p.map.size();
-        return Err(invalid(
-            part,
-            K::Placement,
-            format!(
-                "{what} at ({}, {}) is off the map (0..{} × 0..{} m)",
-                at.x, at.y, size.x, size.y
-            ),
-        ));
-    };
-    match p.map.cell(i) {
-        Cell::Free => Ok(()),
-        Cell::Wall => Err(invalid(
-            part,
-            K::Placement,
-            format!("{what} at ({}, {}) is inside a wall", at.x, at.y),
-        )),
-        Cell::Furniture => Err(invalid(
-            part,
-            K::Placement,
-            format!("{what} at ({}, {}) is inside furniture", at.x, at.y),
-        )),
-    }
+/// The value closest to `unknown` by edit distance, when it is plausibly a
+/// misspelling of it (at most one edit in three characters).
+fn nearest<'a>(unknown: &str, values: &'a [String]) -> Option<&'a str> {
+    let limit = (unknown.chars().count() / 3).max(1);
+    values
+        .iter()
+        .map(|v| (strsim::levenshtein(unknown, v), v.as_str()))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map(|(_, v)| v)
 }
 
 fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
@@ -423,9 +247,10 @@ pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
         ),
     ];
     for (name, v, max, why) in angles {
-        let deg = v.to_degrees();
-        // The tolerance absorbs the round trip through radians.
-        if !(deg.is_finite() && deg > 0.0 && deg <= max + 1e-3) {
+        // Rounded to undo the round trip through radians (999° is shown
+        // as 999°, not 999.00006°).
+        let deg = (v.to_degrees() * 1000.0).round() / 1000.0;
+        if !(deg.is_finite() && deg > 0.0 && deg <= max) {
             return Err(invalid(
                 Part::Sensor(name),
                 ScenarioErrorKind::OutOfRange,

@@ -7,27 +7,11 @@ use ferret_lang::Domain;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, Part, Scenario,
-    ScenarioErrorKind as K, ScenarioParts, builtin, run_episode,
+    ScenarioErrorKind as K, builtin, run_episode,
 };
 
 mod common;
-use common::ROOM;
-
-fn parts_of(s: &Scenario) -> ScenarioParts {
-    ScenarioParts {
-        name: s.name().to_owned(),
-        description: s.description().to_owned(),
-        domain: s.domain().clone(),
-        query: s.query().clone(),
-        map: s.map().clone(),
-        sectors: s.sectors().to_vec(),
-        objects: s.objects().to_vec(),
-        robot: s.robot().clone(),
-        sensors: s.sensors().clone(),
-        sensing: s.sensing().clone(),
-        engine: s.engine_settings().clone(),
-    }
-}
+use common::{ROOM, parts_of};
 
 #[test]
 fn the_parts_of_a_scenario_make_it_again() {
@@ -71,6 +55,9 @@ fn room(cell: &str) -> String {
         .replace("[1.5, 1.5]", &format!("[{}, {}]", 1.5 * scale, 1.5 * scale))
         .replace("[4.5, 2.5]", &format!("[{}, {}]", 4.5 * scale, 2.5 * scale))
         .replace("[3.5, 1.5]", &format!("[{}, {}]", 3.5 * scale, 1.5 * scale))
+        // The bottle's disc scales too: at 1 cm cells a 15 cm bottle would
+        // not fit the 7 cm map.
+        .replace("mark = 0", &format!("mark = 0\nradius = {}", 0.15 * scale))
 }
 
 /// A cell of 1e6 m overflowed the A* costs; one of 0.5 mm rounded them to 0.

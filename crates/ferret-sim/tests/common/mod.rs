@@ -2,6 +2,25 @@
 //! takes what it needs).
 #![allow(dead_code)]
 
+use ferret_sim::{Scenario, ScenarioParts};
+
+/// The parts `s` was made of (so a test can change one and validate again).
+pub fn parts_of(s: &Scenario) -> ScenarioParts {
+    ScenarioParts {
+        name: s.name().to_owned(),
+        description: s.description().to_owned(),
+        domain: s.domain().clone(),
+        query: s.query().clone(),
+        map: s.map().clone(),
+        sectors: s.sectors().to_vec(),
+        objects: s.objects().to_vec(),
+        robot: s.robot().clone(),
+        sensors: s.sensors().clone(),
+        sensing: s.sensing().clone(),
+        engine: s.engine_settings().clone(),
+    }
+}
+
 /// A 5 m × 2 m room of 1 m cells: the robot at (1.5, 1.5), one sector, and
 /// one marked gas bottle (`gb-1`, its mark facing +x) at (4.5, 2.5). The
 /// paper query `marked-gas-bottle` has the single answer `gb-1`. Tests edit
