@@ -7,7 +7,7 @@ use ferret_core::trace::DecisionRecord;
 use ferret_core::{TraceEvent, Truth};
 use ferret_plot::{Cell, Label, MapObject, MapView, ProbabilityChart, Role, Series, Viewpoint};
 use ferret_sim::map::Cell as SimCell;
-use ferret_sim::{EpisodeReport, Outcome, Scenario};
+use ferret_sim::{EpisodeReport, Scenario};
 
 /// P(c) of every candidate at every decision, by observation number.
 pub fn probability_chart(scenario: &Scenario, report: &EpisodeReport) -> ProbabilityChart {
@@ -63,10 +63,7 @@ pub fn map_view(scenario: &Scenario, report: &EpisodeReport) -> MapView {
         })
         .collect();
     let fate = fates(report);
-    let found = match &report.outcome {
-        Outcome::Found { object, .. } => Some(object.as_str()),
-        _ => None,
-    };
+    let found = report.outcome.answer();
     let objects = scenario
         .objects()
         .iter()

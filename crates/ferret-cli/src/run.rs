@@ -196,6 +196,17 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
                 scenario.answers().join(", ")
             )
         }
+        Outcome::Accepted {
+            object,
+            correct: true,
+        } => format!("accepted {object} unverified, which is right"),
+        Outcome::Accepted {
+            object,
+            correct: false,
+        } => format!(
+            "accepted {object} unverified, which is WRONG (the answer: {})",
+            scenario.answers().join(", ")
+        ),
         Outcome::Failed(f) => format!("failed ({f:?})"),
         Outcome::DecisionLimit => "stopped at the decision limit".to_owned(),
         Outcome::Refused(m) => format!("stopped: the engine refused a report: {m}"),

@@ -46,6 +46,16 @@ pub enum Outcome {
         /// Whether it is right.
         correct: bool,
     },
+    /// The engine's strategy answered `object` without verifying it
+    /// ([`ferret_core::Decision::Accepted`]: further checks were not worth
+    /// their cost); `correct` as for `Found`. Kept apart from `Found`, whose
+    /// answer every check confirmed.
+    Accepted {
+        /// The answer.
+        object: String,
+        /// Whether it is right.
+        correct: bool,
+    },
     /// The engine gave up.
     Failed(Failed),
     /// The decision bound was reached (a safety net).
@@ -53,6 +63,31 @@ pub enum Outcome {
     /// The engine refused a report (an invariant breach on either side;
     /// never expected): the message.
     Refused(String),
+}
+
+impl Outcome {
+    /// The object answered (found or accepted), if any.
+    pub fn answer(&self) -> Option<&str> {
+        match self {
+            Outcome::Found { object, .. } | Outcome::Accepted { object, .. } => Some(object),
+            Outcome::Failed(_) | Outcome::DecisionLimit | Outcome::Refused(_) => None,
+        }
+    }
+
+    /// Its name in records and summaries: `found`, `wrong` (a wrong object
+    /// found), `accepted`, `accepted-wrong`, `failed`, `decision-limit` or
+    /// `refused`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::Found { correct: true, .. } => "found",
+            Outcome::Found { correct: false, .. } => "wrong",
+            Outcome::Accepted { correct: true, .. } => "accepted",
+            Outcome::Accepted { correct: false, .. } => "accepted-wrong",
+            Outcome::Failed(_) => "failed",
+            Outcome::DecisionLimit => "decision-limit",
+            Outcome::Refused(_) => "refused",
+        }
+    }
 }
 
 /// An object's observation locations as the engine names and places them
@@ -108,9 +143,13 @@ pub struct EpisodeReport {
 }
 
 impl EpisodeReport {
-    /// Found, and the right object.
+    /// The right object answered: found, or accepted unverified
+    /// ([`Outcome::Accepted`]); [`Outcome::answer`] tells which.
     pub fn success(&self) -> bool {
-        matches!(self.outcome, Outcome::Found { correct: true, .. })
+        matches!(
+            self.outcome,
+            Outcome::Found { correct: true, .. } | Outcome::Accepted { correct: true, .. }
+        )
     }
 
     /// Travel time plus action costs, seconds.
@@ -215,9 +254,18 @@ pub fn drive(
                 explorations += 1;
                 (e.action, world.execute_explore(e))
             }
-            Decision::Found(f) => break found(scenario, &f.object),
-            // An answer accepted unverified ends the episode like one found.
-            Decision::Accepted(a) => break found(scenario, &a.object),
+            Decision::Found(f) => {
+                break Outcome::Found {
+                    object: f.object.clone(),
+                    correct: scenario.matches(&f.object),
+                };
+            }
+            Decision::Accepted(a) => {
+                break Outcome::Accepted {
+                    object: a.object.clone(),
+                    correct: scenario.matches(&a.object),
+                };
+            }
             Decision::Failed(f) => break Outcome::Failed(*f),
         };
         decisions += 1;
@@ -245,13 +293,6 @@ fn perceive(engine: &mut Engine, percepts: Vec<Percept>) {
     // Start percepts are positions, sectors and detections of scenario
     // objects: always valid.
     let _ = engine.perceive(percepts);
-}
-
-fn found(scenario: &Scenario, object: &str) -> Outcome {
-    Outcome::Found {
-        object: object.to_owned(),
-        correct: scenario.matches(object),
-    }
 }
 
 /// The interleaved event log.

@@ -30,10 +30,11 @@ pub struct EpisodeRecord {
     pub target: String,
     /// How the numbers were obtained (`engine`, `reference-policy`, ...).
     pub method: String,
-    /// Found, and the right object.
+    /// The right object answered (found, or accepted unverified).
     pub success: bool,
-    /// How it ended: `found`, `wrong`, `failed`, `decision-limit`,
-    /// `refused`, or `exact` for instances.
+    /// How it ended ([`ferret_sim::Outcome::name`]): `found`, `wrong`,
+    /// `accepted` (the right object answered unverified), `accepted-wrong`,
+    /// `failed`, `decision-limit`, `refused`; or `exact` for instances.
     pub outcome: String,
     /// Decisions the engine made (scenarios).
     pub decisions: Option<u32>,

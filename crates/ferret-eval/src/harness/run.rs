@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use ferret_core::Checks;
 use ferret_lang::model::TargetModel;
-use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, generate, run_episode_with};
+use ferret_sim::{EpisodeOptions, EpisodeReport, Scenario, generate, run_episode_with};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -337,13 +337,7 @@ fn scenario_record(
     report: &EpisodeReport,
     wall_us: f64,
 ) -> EpisodeRecord {
-    let outcome = match &report.outcome {
-        Outcome::Found { correct: true, .. } => "found",
-        Outcome::Found { correct: false, .. } => "wrong",
-        Outcome::Failed(_) => "failed",
-        Outcome::DecisionLimit => "decision-limit",
-        Outcome::Refused(_) => "refused",
-    };
+    let outcome = report.outcome.name();
     EpisodeRecord {
         workload: workload.name.clone(),
         kind: Kind::Scenario.as_str().to_owned(),

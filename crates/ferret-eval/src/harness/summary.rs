@@ -47,8 +47,13 @@ pub struct Row {
     pub method: String,
     /// Episodes (scenario runs, or instances).
     pub episodes: u64,
-    /// Successful episodes.
+    /// Successful episodes (the right object answered, found or accepted).
     pub successes: u64,
+    /// Episodes ended by an answer accepted unverified (outcome `accepted`
+    /// or `accepted-wrong`), right or wrong: counted apart from those whose
+    /// answer every check confirmed.
+    #[serde(default)]
+    pub accepted: u64,
     /// `successes / episodes`.
     pub success_rate: f64,
     /// The 95 % Wilson interval's lower end.
@@ -101,6 +106,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "method",
     "episodes",
     "successes",
+    "accepted",
     "success_rate",
     "success_low",
     "success_high",
@@ -128,6 +134,7 @@ type Group = (GroupKey, String, String, Acc);
 struct Acc {
     n: u64,
     successes: u64,
+    accepted: u64,
     obs: (f64, u64),
     path: (f64, u64),
     cost: f64,
@@ -172,6 +179,7 @@ impl Summary {
             let a = &mut groups[i].3;
             a.n += 1;
             a.successes += u64::from(r.success);
+            a.accepted += u64::from(r.outcome.starts_with("accepted"));
             if let Some(o) = r.observations {
                 a.obs.0 += f64::from(o);
                 a.obs.1 += 1;
@@ -212,6 +220,7 @@ impl Summary {
                     method,
                     episodes: a.n,
                     successes: a.successes,
+                    accepted: a.accepted,
                     success_rate: a.successes as f64 / n,
                     success_low: lo,
                     success_high: hi,
@@ -298,6 +307,7 @@ impl Summary {
                 csv_field(&r.method),
                 r.episodes.to_string(),
                 r.successes.to_string(),
+                r.accepted.to_string(),
                 format!("{}", r.success_rate),
                 format!("{}", r.success_low),
                 format!("{}", r.success_high),
@@ -329,6 +339,7 @@ impl Summary {
             "n",
             "success",
             "95% CI",
+            "accepted",
             "obs",
             "obs/paper",
             "path m",
@@ -357,6 +368,7 @@ impl Summary {
                     100.0 * r.success_low,
                     100.0 * r.success_high
                 ),
+                r.accepted.to_string(),
                 opt(r.mean_observations, 2),
                 opt(r.obs_vs_paper, 3),
                 opt(r.mean_path_length, 1),
