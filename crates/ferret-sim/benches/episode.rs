@@ -1,7 +1,7 @@
 //! The cost of one episode, tracing off, as the evaluation harness runs them.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ferret_sim::{EpisodeOptions, GeneratorConfig, SensorModel, builtin, generate, run_episode};
+use ferret_sim::{EpisodeOptions, GeneratorConfig, TrueSensor, builtin, generate, run_episode};
 
 fn episodes(c: &mut Criterion) {
     let options = EpisodeOptions::fast();
@@ -12,7 +12,7 @@ fn episodes(c: &mut Criterion) {
         }
     }
     if let Some(s) =
-        builtin("gas-bottles").and_then(|s| s.with_sensors(SensorModel::paper_noise()).ok())
+        builtin("gas-bottles").and_then(|s| s.with_sensors(TrueSensor::paper_noise()).ok())
     {
         scenarios.push(("gas-bottles-paper-noise".to_owned(), s));
     }

@@ -6,10 +6,10 @@
 
 use ferret_core::EngineConfig;
 use ferret_sim::{
-    EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate, run_episode,
+    EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, TrueSensor, generate, run_episode,
 };
 
-fn rate(sensors: &SensorModel, episodes: u64) -> (f64, [u64; 4]) {
+fn rate(sensors: &TrueSensor, episodes: u64) -> (f64, [u64; 4]) {
     let config = GeneratorConfig {
         sensors: sensors.clone(),
         engine: EngineSettings {
@@ -38,29 +38,29 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(2000);
-    let (p, c) = rate(&SensorModel::perfect(), episodes);
+    let (p, c) = rate(&TrueSensor::perfect(), episodes);
     println!("perfect: success {:.1}% {c:?}", 100.0 * p);
-    let (p, c) = rate(&SensorModel::paper_noise(), episodes);
+    let (p, c) = rate(&TrueSensor::paper_noise(), episodes);
     println!("paper-noise: success {:.1}% {c:?}", 100.0 * p);
-    let (p, c) = rate(&SensorModel::paper_noise_harsh(), episodes);
+    let (p, c) = rate(&TrueSensor::paper_noise_harsh(), episodes);
     println!("paper-noise-harsh: success {:.1}% {c:?}", 100.0 * p);
     println!("sweep of the mark miss rate (other paper-noise figures fixed):");
     for miss in [0.0, 0.1, 0.15, 0.2, 0.3, 0.4] {
-        let mut m = SensorModel::paper_noise();
+        let mut m = TrueSensor::paper_noise();
         m.camera.mark_miss = miss;
         let (p, c) = rate(&m, episodes);
         println!("  mark-miss {miss:.2}: success {:.1}% {c:?}", 100.0 * p);
     }
     println!("sweep of undetected objects (miss-object), other figures as in paper-noise:");
     for miss in [0.0, 0.05, 0.1, 0.2] {
-        let mut m = SensorModel::paper_noise();
+        let mut m = TrueSensor::paper_noise();
         m.camera.miss_object = miss;
         let (p, c) = rate(&m, episodes);
         println!("  miss-object {miss:.2}: success {:.1}% {c:?}", 100.0 * p);
     }
     println!("sweep of false positives (mark-false-positive):");
     for fp in [0.0, 0.01, 0.03, 0.05] {
-        let mut m = SensorModel::paper_noise();
+        let mut m = TrueSensor::paper_noise();
         m.camera.mark_false_positive = fp;
         let (p, c) = rate(&m, episodes);
         println!(

@@ -8,7 +8,7 @@
 use ferret_core::Checks;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
-    EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate,
+    EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, TrueSensor, generate,
     run_episode_with,
 };
 
@@ -17,7 +17,7 @@ fn main() {
     let episodes: u64 = args.first().and_then(|a| a.parse().ok()).unwrap_or(2000);
     let first: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(0);
     let mut engine = EngineSettings::default();
-    let mut sensors = SensorModel::paper_noise();
+    let mut sensors = TrueSensor::paper_noise();
     let mut strategy = "paper".to_owned();
     for kv in args.iter().skip(2) {
         let (k, v) = kv.split_once('=').expect("key=value");

@@ -18,7 +18,7 @@ use crate::error::{Invalid, Part, ScenarioError, ScenarioErrorKind as Kind};
 use crate::map::{Grid, MAX_CELL, MIN_CELL};
 use crate::placement::MAX_OBJECTS;
 use crate::scenario::Scenario;
-use crate::sensor::SensorModel;
+use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 use crate::source::{MAX_FILE_BYTES, Source, read_text};
 use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
@@ -396,10 +396,10 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     src.err(span, e.kind, e.message)
 }
 
-fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioError> {
+fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<TrueSensor, ScenarioError> {
     let mut m = match &s.profile {
-        None => SensorModel::perfect(),
-        Some(p) => SensorModel::profile(p.get_ref()).ok_or_else(|| {
+        None => TrueSensor::perfect(),
+        Some(p) => TrueSensor::profile(p.get_ref()).ok_or_else(|| {
             src.err(
                 Some(p.span()),
                 Kind::Invalid,

@@ -22,7 +22,7 @@ use crate::domain_file::PAPER_DOMAIN;
 use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Cell, Grid};
 use crate::scenario::Scenario;
-use crate::sensor::SensorModel;
+use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec};
 
@@ -42,7 +42,7 @@ pub struct GeneratorConfig {
     /// Cell size in metres.
     pub cell: f32,
     /// The true sensor model of the generated scenarios.
-    pub sensors: SensorModel,
+    pub sensors: TrueSensor,
     /// Engine settings (viewpoint radius, tries).
     pub engine: EngineSettings,
 }
@@ -56,7 +56,7 @@ impl Default for GeneratorConfig {
             width: 26,
             height: 18,
             cell: 0.5,
-            sensors: SensorModel::perfect(),
+            sensors: TrueSensor::perfect(),
             engine: EngineSettings::default(),
         }
     }
@@ -66,7 +66,7 @@ impl GeneratorConfig {
     /// The default layout with the `paper-noise` sensors.
     pub fn paper_noise() -> GeneratorConfig {
         GeneratorConfig {
-            sensors: SensorModel::paper_noise(),
+            sensors: TrueSensor::paper_noise(),
             ..GeneratorConfig::default()
         }
     }

@@ -66,7 +66,7 @@ pub use perceive::Sighting;
 pub use placement::MAX_OBJECTS;
 pub use primitives::PRIMITIVES;
 pub use scenario::Scenario;
-pub use sensor::{CameraModel, NoseModel, PROFILES, SensorModel};
+pub use sensor::{CameraModel, NoseModel, PROFILES, TrueSensor};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use source::MAX_FILE_BYTES;

@@ -14,7 +14,7 @@ use ferret_lang::model::Query;
 
 use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Grid, Nav};
-use crate::sensor::SensorModel;
+use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 use crate::truth::Truth;
@@ -33,7 +33,7 @@ pub struct Scenario {
     pub(crate) sectors: Vec<SectorSpec>,
     pub(crate) objects: Vec<ObjectSpec>,
     pub(crate) robot: RobotSpec,
-    pub(crate) sensors: SensorModel,
+    pub(crate) sensors: TrueSensor,
     pub(crate) sensing: BTreeMap<String, Sensing>,
     pub(crate) engine: EngineSettings,
     pub(crate) nav: Nav,
@@ -147,7 +147,7 @@ impl Scenario {
     }
 
     /// The true sensor model.
-    pub fn sensors(&self) -> &SensorModel {
+    pub fn sensors(&self) -> &TrueSensor {
         &self.sensors
     }
 
@@ -164,7 +164,7 @@ impl Scenario {
     /// The same scenario with other sensors (e.g. for a noise sweep);
     /// refused like [`Scenario::new`] when the nose no longer reaches an
     /// object.
-    pub fn with_sensors(&self, sensors: SensorModel) -> Result<Scenario, Invalid> {
+    pub fn with_sensors(&self, sensors: TrueSensor) -> Result<Scenario, Invalid> {
         crate::validate::check_sensors(&sensors)?;
         crate::validate::check_nose_reach(
             &self.sensing,

@@ -1,9 +1,13 @@
 //! The simulator's true sensor models and their named profiles (the engine
 //! knows nothing of them: it has its own, believed, models).
 
-/// The simulator's true sensor models. All probabilities are in [0, 1].
+/// The simulator's true sensor models: how its camera and nose really
+/// behave. All probabilities are in [0, 1]. Named apart from
+/// `ferret_lang::model::SensorModel`, the model the engine *believes*
+/// (declared in the domain): the two may differ, which is the point of a
+/// noise sweep.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SensorModel {
+pub struct TrueSensor {
     /// The pan-tilt camera.
     pub camera: CameraModel,
     /// The electronic nose.
@@ -51,11 +55,11 @@ pub struct NoseModel {
     pub undecided: f64,
 }
 
-impl SensorModel {
+impl TrueSensor {
     /// Perfect sensors: everything in range and in sight is detected and
     /// read correctly.
-    pub fn perfect() -> SensorModel {
-        SensorModel {
+    pub fn perfect() -> TrueSensor {
+        TrueSensor {
             camera: CameraModel {
                 range: 8.0,
                 fov: 120f32.to_radians(),
@@ -76,7 +80,7 @@ impl SensorModel {
     }
 }
 
-impl SensorModel {
+impl TrueSensor {
     /// The `paper-noise` profile: a camera that sometimes misses objects
     /// (more often far away), misses marks and misreads shapes, and a nose
     /// that is sometimes wrong or undetermined. Calibrated so that the
@@ -87,21 +91,21 @@ impl SensorModel {
     /// does not see (15 % of looks at a mark in view), objects it does not
     /// detect (detection falls from 90 % near to 30 % at range, on each
     /// look) and misread shapes (2 %); a mark is imagined on 0.2 % of looks.
-    pub fn paper_noise() -> SensorModel {
-        SensorModel::from_figures(&PAPER_NOISE)
+    pub fn paper_noise() -> TrueSensor {
+        TrueSensor::from_figures(&PAPER_NOISE)
     }
 
     /// `paper-noise-harsh`, the first calibration of `paper-noise`: as
-    /// [`SensorModel::paper_noise`], but 5 % of objects are never detected
+    /// [`TrueSensor::paper_noise`], but 5 % of objects are never detected
     /// in an episode, wherever they are seen from (so no engine can find
     /// more than about 95 % of the targets), and 1 % of looks see a mark
     /// that is not there.
-    pub fn paper_noise_harsh() -> SensorModel {
-        SensorModel::from_figures(&PAPER_NOISE_HARSH)
+    pub fn paper_noise_harsh() -> TrueSensor {
+        TrueSensor::from_figures(&PAPER_NOISE_HARSH)
     }
 
-    fn from_figures(f: &NoiseFigures) -> SensorModel {
-        let mut m = SensorModel::perfect();
+    fn from_figures(f: &NoiseFigures) -> TrueSensor {
+        let mut m = TrueSensor::perfect();
         m.camera.detect_near = f.detect_near;
         m.camera.detect_far = f.detect_far;
         m.camera.misclassify = f.misclassify;
@@ -114,11 +118,11 @@ impl SensorModel {
     }
 
     /// The profile called `name` (one of [`PROFILES`]).
-    pub fn profile(name: &str) -> Option<SensorModel> {
+    pub fn profile(name: &str) -> Option<TrueSensor> {
         match name {
-            "perfect" => Some(SensorModel::perfect()),
-            "paper-noise" => Some(SensorModel::paper_noise()),
-            "paper-noise-harsh" => Some(SensorModel::paper_noise_harsh()),
+            "perfect" => Some(TrueSensor::perfect()),
+            "paper-noise" => Some(TrueSensor::paper_noise()),
+            "paper-noise-harsh" => Some(TrueSensor::paper_noise_harsh()),
             _ => None,
         }
     }

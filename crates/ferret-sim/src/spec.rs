@@ -10,7 +10,7 @@ use ferret_lang::model::Query;
 use glam::Vec2;
 
 use crate::map::Grid;
-use crate::sensor::SensorModel;
+use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 
 /// The parts of a scenario before validation ([`Scenario::new`]).
@@ -33,7 +33,7 @@ pub struct ScenarioParts {
     /// The robot.
     pub robot: RobotSpec,
     /// The simulator's true sensor models (the engine knows nothing of them).
-    pub sensors: SensorModel,
+    pub sensors: TrueSensor,
     /// How the simulator answers simple features; missing ones get the
     /// defaults of [`Sensing::default_for`].
     pub sensing: BTreeMap<String, Sensing>,

@@ -10,7 +10,7 @@ use crate::map::{Grid, MAX_CELL, MAX_MAP_CELLS, MIN_CELL, Nav};
 use crate::names::name_problem;
 use crate::placement::{check_objects, check_robot, free_cell};
 use crate::primitives::{bad_arguments, primitive_message, unknown_primitive};
-use crate::sensor::{APPROACH_FRACTION, SensorModel};
+use crate::sensor::{APPROACH_FRACTION, TrueSensor};
 use crate::settings::EngineSettings;
 use crate::spec::{ObjectSpec, ScenarioParts, Sensing};
 
@@ -199,7 +199,7 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
 }
 
 /// Every probability in [0, 1], range, reach and angles sensible.
-pub(crate) fn check_sensors(s: &SensorModel) -> Result<(), Invalid> {
+pub(crate) fn check_sensors(s: &TrueSensor) -> Result<(), Invalid> {
     let c = &s.camera;
     let probabilities: [(&'static str, f64); 8] = [
         ("camera.miss-object", c.miss_object),
@@ -331,7 +331,7 @@ pub(crate) fn check_reachable(p: &ScenarioParts, nav: &Nav) -> Result<(), Invali
 /// reach of every object ([`Nav::approach`], what the world does).
 pub(crate) fn check_nose_reach(
     sensing: &BTreeMap<String, Sensing>,
-    sensors: &SensorModel,
+    sensors: &TrueSensor,
     objects: &[ObjectSpec],
     map: &Grid,
     nav: &Nav,

@@ -131,7 +131,7 @@ fn same_seed_gives_identical_json_lines() {
     }
     let noisy = builtin("gas-bottles")
         .unwrap()
-        .with_sensors(ferret_sim::SensorModel::paper_noise())
+        .with_sensors(ferret_sim::TrueSensor::paper_noise())
         .unwrap();
     for seed in 0..10 {
         let a = run_episode(&noisy, seed, &EpisodeOptions::default());

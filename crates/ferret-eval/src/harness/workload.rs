@@ -1,7 +1,7 @@
 //! Workloads: simulator scenarios (the built-ins and generated families)
 //! and seeded families of abstract instances.
 
-use ferret_sim::{GeneratorConfig, Scenario, SensorModel};
+use ferret_sim::{GeneratorConfig, Scenario, TrueSensor};
 
 use crate::generate::{Family, Shape};
 
@@ -135,7 +135,7 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
         "gen" => Source::Generated(Box::default()),
         "gen-noise" => Source::Generated(Box::new(GeneratorConfig::paper_noise())),
         "gen-noise-harsh" => Source::Generated(Box::new(GeneratorConfig {
-            sensors: SensorModel::paper_noise_harsh(),
+            sensors: TrueSensor::paper_noise_harsh(),
             ..GeneratorConfig::default()
         })),
         "depth2" => family(Shape::OrOfAnds, false),
