@@ -111,11 +111,35 @@ fn builtins_find_the_right_object_with_perfect_sensors() {
         for seed in 0..20 {
             let r = run(name, seed);
             assert!(r.success(), "{name} seed {seed}: {:?}", r.outcome);
-            assert!(r.path_length > 0.0 && r.travel_time > 0.0 && r.action_cost > 0.0);
-            assert_eq!(
-                r.trajectory.first(),
-                Some(&builtin(name).unwrap().robot().start)
+            let s = builtin(name).unwrap();
+            assert_eq!(r.trajectory.first(), Some(&s.robot().start));
+            // The path is the trajectory's polyline, measured again here;
+            // the time is that length at the robot's speed.
+            let polyline: f64 = r
+                .trajectory
+                .windows(2)
+                .map(|w| f64::from(w[0].distance(w[1])))
+                .sum();
+            assert!(polyline > 0.0, "{name} seed {seed}: the robot moved");
+            assert!(
+                (r.path_length - polyline).abs() <= 1e-9 * polyline,
+                "{name} seed {seed}: {} vs {polyline}",
+                r.path_length
             );
+            assert_eq!(r.travel_time, r.path_length / f64::from(s.robot().speed));
+            // The action cost is the domain's cost of every primitive the
+            // event log says was executed.
+            let executed: f64 = r
+                .sim_events()
+                .filter_map(|e| match e {
+                    SimEvent::Executed { primitive, .. } => {
+                        let name = primitive.split('(').next().unwrap_or_default();
+                        Some(s.domain().cost(name))
+                    }
+                    _ => None,
+                })
+                .sum();
+            assert_eq!(r.action_cost, executed, "{name} seed {seed}");
         }
     }
 }
@@ -196,4 +220,59 @@ fn perception_while_moving_adds_candidates() {
         .collect();
     ids.sort();
     assert_eq!(ids, ["gb-2", "gb-3"]);
+}
+
+/// On a hand-made map of 1 m cells the path length is known by hand: from
+/// the start (1.5, 1.5) to (3.5, 1.5), two straight steps, 2 m; to
+/// (3.5, 2.5), one straight step and one diagonal, 1 + √2 m (A* on 8
+/// neighbours). Time = length / speed (0.4 m/s).
+#[test]
+fn a_drive_on_a_hand_made_map_has_the_length_and_time_of_its_cells() {
+    let s = load(common::ROOM, "room.toml").expect("loads");
+    assert_eq!(s.robot().speed, 0.4);
+    let cases = [
+        (
+            glam::Vec2::new(3.5, 1.5),
+            2.0,
+            vec![(1.5, 1.5), (2.5, 1.5), (3.5, 1.5)],
+        ),
+        (
+            glam::Vec2::new(3.5, 2.5),
+            1.0 + std::f64::consts::SQRT_2,
+            vec![],
+        ),
+    ];
+    for (at, length, cells) in cases {
+        let mut world = ferret_sim::World::new(&s, 1, true);
+        world.start();
+        world.take_events();
+        let explore = ferret_core::Explore {
+            action: ferret_core::ActionId(1),
+            sector: "room".into(),
+            at,
+        };
+        world.execute_explore(&explore);
+        assert!(
+            (world.path_length() - length).abs() < 1e-6,
+            "to {at}: {} m, expected {length} m",
+            world.path_length()
+        );
+        assert_eq!(world.position(), at);
+        if !cells.is_empty() {
+            let visited: Vec<(f32, f32)> = world.trajectory().iter().map(|p| (p.x, p.y)).collect();
+            assert_eq!(visited, cells);
+        }
+        let moved: Vec<(f32, f32)> = world
+            .take_events()
+            .iter()
+            .filter_map(|e| match e {
+                SimEvent::Moved { length, time, .. } => Some((*length, *time)),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(moved.len(), 1, "one drive");
+        let (l, t) = moved[0];
+        assert!((f64::from(l) - length).abs() < 1e-6);
+        assert!((f64::from(t) - length / 0.4).abs() < 1e-5, "time {t}");
+    }
 }
