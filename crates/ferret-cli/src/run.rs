@@ -243,3 +243,45 @@ fn write_outputs(scenario: &Scenario, report: &EpisodeReport, dir: &Path) -> Res
     write("map.png", &map.png(900, 700).context("drawing the map")?)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ferret run` tells an answer accepted unverified apart from one found.
+    #[test]
+    fn the_result_line_says_accepted_apart_from_found() {
+        let s = ferret_sim::builtin(DEFAULT_SCENARIO).expect("embedded");
+        let mut report = ferret_sim::run_episode(&s, DEFAULT_SEED, &EpisodeOptions::fast());
+        let cases = [
+            (
+                Outcome::Found {
+                    object: "gb-3".into(),
+                    correct: true,
+                },
+                "Result: found gb-3, which is right.",
+            ),
+            (
+                Outcome::Accepted {
+                    object: "gb-3".into(),
+                    correct: true,
+                },
+                "Result: accepted gb-3 unverified, which is right.",
+            ),
+            (
+                Outcome::Accepted {
+                    object: "gb-1".into(),
+                    correct: false,
+                },
+                "Result: accepted gb-1 unverified, which is WRONG (the answer: gb-3).",
+            ),
+        ];
+        for (outcome, line) in cases {
+            report.outcome = outcome;
+            let mut out = Vec::new();
+            summary(&s, &report, &mut out).expect("writes");
+            let text = String::from_utf8(out).expect("UTF-8");
+            assert!(text.contains(line), "{text}");
+        }
+    }
+}
