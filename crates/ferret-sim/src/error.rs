@@ -56,9 +56,11 @@ pub struct ScenarioError {
 pub enum ScenarioErrorKind {
     /// Not valid TOML, or a field of the wrong type, missing or unknown.
     Toml,
-    /// A map row of the wrong width, an unknown map character, an empty map.
+    /// A map row of the wrong width, an unknown map character, an empty map,
+    /// a map text past [`crate::map::MAX_MAP_CELLS`].
     Map,
-    /// An object, the start or a sector inside a wall or off the map.
+    /// An object, the start or a sector inside a wall or off the map;
+    /// objects that overlap, or one covering the start.
     Placement,
     /// A sector or object the robot cannot reach from its start.
     Unreachable,
@@ -69,9 +71,13 @@ pub enum ScenarioErrorKind {
     /// A template calls a robot primitive with arguments it does not accept:
     /// the wrong number, a variable of the wrong type, a constant.
     PrimitiveArguments,
-    /// A probability outside [0, 1], a negative range, speed or size.
+    /// A probability outside [0, 1], a non-positive range, speed or size,
+    /// an angle out of sense (`fov` past 360°), an object too big for the
+    /// map.
     OutOfRange,
-    /// Anything else: a duplicate id, an unknown sensor or profile.
+    /// Anything else: a duplicate id, an unknown sensor or profile, a
+    /// property value the domain does not declare, an empty name or one
+    /// holding a control character.
     Invalid,
     /// A file could not be read.
     Io,
