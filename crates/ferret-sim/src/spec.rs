@@ -13,7 +13,7 @@ use crate::map::Grid;
 use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 
-/// The parts of a scenario before validation ([`Scenario::new`]).
+/// The parts of a scenario before validation ([`crate::Scenario::new`]).
 #[derive(Clone, Debug)]
 pub struct ScenarioParts {
     /// Its name, e.g. `gas-bottles`.
