@@ -124,10 +124,10 @@ fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
     }
     let mut settings = scenario.engine_settings().clone();
     if let Some(c) = &args.checks {
-        settings.checks = ferret_eval::harness::parse_checks(c)?;
+        settings.config.checks = ferret_eval::harness::parse_checks(c)?;
     }
     if let Some(t) = &args.target {
-        settings.target = ferret_eval::harness::parse_target(t)?;
+        settings.config.target = ferret_eval::harness::parse_target(t)?;
     }
     scenario
         .with_engine(settings)
@@ -162,7 +162,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
 
 /// The engine's settings in a line: strategy, checks, target model.
 fn engine_text(scenario: &Scenario, strategy: &str) -> String {
-    let e = scenario.engine_settings();
+    let e = &scenario.engine_settings().config;
     let checks = match e.checks {
         ferret_core::Checks::Perfect => "perfect checks (the paper's)".to_owned(),
         ferret_core::Checks::Bayes => format!(
@@ -202,6 +202,17 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
                 shown(&scenario.answers().join(", "))
             )
         }
+        Outcome::Accepted {
+            object,
+            correct: true,
+        } => format!("accepted {object} unverified, which is right"),
+        Outcome::Accepted {
+            object,
+            correct: false,
+        } => format!(
+            "accepted {object} unverified, which is WRONG (the answer: {})",
+            scenario.answers().join(", ")
+        ),
         Outcome::Failed(f) => format!("failed ({f:?})"),
         Outcome::DecisionLimit => "stopped at the decision limit".to_owned(),
         Outcome::Refused(m) => format!("stopped: the engine refused a report: {}", shown(m)),
@@ -238,4 +249,46 @@ fn write_outputs(scenario: &Scenario, report: &EpisodeReport, dir: &Path) -> Res
     write("map.svg", map.svg().context("drawing the map")?.as_bytes())?;
     write("map.png", &map.png(900, 700).context("drawing the map")?)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ferret run` tells an answer accepted unverified apart from one found.
+    #[test]
+    fn the_result_line_says_accepted_apart_from_found() {
+        let s = ferret_sim::builtin(DEFAULT_SCENARIO).expect("embedded");
+        let mut report = ferret_sim::run_episode(&s, DEFAULT_SEED, &EpisodeOptions::fast());
+        let cases = [
+            (
+                Outcome::Found {
+                    object: "gb-3".into(),
+                    correct: true,
+                },
+                "Result: found gb-3, which is right.",
+            ),
+            (
+                Outcome::Accepted {
+                    object: "gb-3".into(),
+                    correct: true,
+                },
+                "Result: accepted gb-3 unverified, which is right.",
+            ),
+            (
+                Outcome::Accepted {
+                    object: "gb-1".into(),
+                    correct: false,
+                },
+                "Result: accepted gb-1 unverified, which is WRONG (the answer: gb-3).",
+            ),
+        ];
+        for (outcome, line) in cases {
+            report.outcome = outcome;
+            let mut out = Vec::new();
+            summary(&s, &report, &mut out).expect("writes");
+            let text = String::from_utf8(out).expect("UTF-8");
+            assert!(text.contains(line), "{text}");
+        }
+    }
 }

@@ -8,22 +8,20 @@ use std::path::Path;
 use std::sync::Arc;
 
 use ferret_core::Checks;
-use ferret_lang::Domain;
-use ferret_lang::ast::{Item, Term};
 use ferret_lang::model::TargetModel;
 use glam::Vec2;
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::domain_file::load_domain;
+use crate::error::{Invalid, Part, ScenarioError, ScenarioErrorKind as Kind};
 use crate::map::{Grid, MAX_CELL, MIN_CELL};
-use crate::scenario::{
-    EngineSettings, Invalid, ObjectSpec, PRIMITIVES, Part, RobotSpec, Scenario, ScenarioError,
-    ScenarioErrorKind as Kind, ScenarioParts, SectorSpec, Sensing, SensorModel,
-};
-use crate::validate::ArgView;
-
-/// The bundled paper domain, used when a scenario names none.
-pub const PAPER_DOMAIN: &str = include_str!("../../../domains/paper.fer");
+use crate::placement::MAX_OBJECTS;
+use crate::scenario::Scenario;
+use crate::sensor::TrueSensor;
+use crate::settings::EngineSettings;
+use crate::source::{MAX_FILE_BYTES, Source, read_text};
+use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
@@ -52,7 +50,7 @@ struct ScenarioFile {
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct RobotFile {
-    start: Spanned<[f32; 2]>,
+    start: Spanned<Vec<f32>>,
     heading: Option<Spanned<f32>>,
     speed: Option<Spanned<f32>>,
 }
@@ -61,7 +59,7 @@ struct RobotFile {
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct SectorFile {
     name: Spanned<String>,
-    at: Spanned<[f32; 2]>,
+    at: Spanned<Vec<f32>>,
 }
 
 #[derive(Deserialize)]
@@ -69,15 +67,39 @@ struct SectorFile {
 struct ObjectFile {
     id: Spanned<String>,
     class: String,
-    at: Spanned<[f32; 2]>,
+    at: Spanned<Vec<f32>>,
     radius: Option<Spanned<f32>>,
-    shape: Option<String>,
-    colour: Option<String>,
+    shape: Option<Spanned<String>>,
+    colour: Option<Spanned<String>>,
     mark: Option<Spanned<f32>>,
-    content: Option<String>,
-    smell: Option<String>,
+    content: Option<Spanned<String>>,
+    smell: Option<Spanned<String>>,
     #[serde(default)]
-    properties: BTreeMap<String, String>,
+    properties: BTreeMap<String, Spanned<String>>,
+}
+
+impl ObjectFile {
+    /// Its properties by name, with the span of each value: the named
+    /// fields (`shape`, `colour`, `content`, `smell`) over `properties`.
+    fn properties(&self) -> BTreeMap<&str, &Spanned<String>> {
+        let mut out: BTreeMap<&str, &Spanned<String>> = self
+            .properties
+            .iter()
+            .map(|(k, v)| (k.as_str(), v))
+            .collect();
+        let named = [
+            ("shape", &self.shape),
+            ("colour", &self.colour),
+            ("content", &self.content),
+            ("smell", &self.smell),
+        ];
+        for (k, v) in named {
+            if let Some(v) = v {
+                out.insert(k, v);
+            }
+        }
+        out
+    }
 }
 
 #[derive(Deserialize, Default)]
@@ -88,6 +110,34 @@ struct SensorsFile {
     camera: CameraFile,
     #[serde(default)]
     nose: NoseFile,
+}
+
+impl SensorsFile {
+    /// The span of the value of sensor field `name` (e.g. `camera.fov`),
+    /// when given.
+    fn span(&self, name: &str) -> Option<Range<usize>> {
+        let (c, n) = (&self.camera, &self.nose);
+        match name {
+            "camera.range" => span(&c.range),
+            "camera.fov" => span(&c.fov),
+            "camera.detect-near" => span(&c.detect_near),
+            "camera.detect-far" => span(&c.detect_far),
+            "camera.misclassify" => span(&c.misclassify),
+            "camera.miss-object" => span(&c.miss_object),
+            "camera.mark-window" => span(&c.mark_window),
+            "camera.mark-miss" => span(&c.mark_miss),
+            "camera.mark-false-positive" => span(&c.mark_false_positive),
+            "nose.reach" => span(&n.reach),
+            "nose.accuracy" => span(&n.accuracy),
+            "nose.undecided" => span(&n.undecided),
+            _ => None,
+        }
+    }
+}
+
+/// The span of an optional field's value.
+fn span<T>(v: &Option<Spanned<T>>) -> Option<Range<usize>> {
+    v.as_ref().map(Spanned::span)
 }
 
 #[derive(Deserialize, Default)]
@@ -131,21 +181,18 @@ struct EngineFile {
 impl EngineFile {
     /// The span of the value of `key` (as in the file), when given.
     fn span(&self, key: &str) -> Option<Range<usize>> {
-        fn s<T>(v: &Option<Spanned<T>>) -> Option<Range<usize>> {
-            v.as_ref().map(Spanned::span)
-        }
         match key {
-            "viewpoint-radius" => s(&self.viewpoint_radius),
-            "max-undecided" => s(&self.max_undecided),
-            "max-decisions" => s(&self.max_decisions),
-            "checks" => s(&self.checks),
-            "accept" => s(&self.accept),
-            "reject" => s(&self.reject),
-            "max-readings" => s(&self.max_readings),
-            "repeat-correlation" => s(&self.repeat_correlation),
-            "same-place" => s(&self.same_place),
-            "target" => s(&self.target),
-            "explore-below" => s(&self.explore_below),
+            "viewpoint-radius" => span(&self.viewpoint_radius),
+            "max-undecided" => span(&self.max_undecided),
+            "max-decisions" => span(&self.max_decisions),
+            "checks" => span(&self.checks),
+            "accept" => span(&self.accept),
+            "reject" => span(&self.reject),
+            "max-readings" => span(&self.max_readings),
+            "repeat-correlation" => span(&self.repeat_correlation),
+            "same-place" => span(&self.same_place),
+            "target" => span(&self.target),
+            "explore-below" => span(&self.explore_below),
             _ => None,
         }
     }
@@ -159,50 +206,20 @@ struct SensingFile {
     value: Option<String>,
 }
 
-/// Converts file offsets to lines and builds errors for one file.
-struct Source<'a> {
-    file: &'a str,
-    text: &'a str,
-}
-
-impl Source<'_> {
-    fn line(&self, offset: usize) -> usize {
-        let end = offset.min(self.text.len());
-        self.text.as_bytes()[..end]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
-    }
-
-    fn err(
-        &self,
-        span: Option<Range<usize>>,
-        kind: Kind,
-        message: impl Into<String>,
-    ) -> ScenarioError {
-        ScenarioError {
-            file: self.file.to_owned(),
-            line: span.map_or(0, |s| self.line(s.start)),
-            kind,
-            message: message.into(),
-        }
-    }
-
-    /// The line on which the content of a string literal starts (a
-    /// multi-line literal's content starts after its opening newline).
-    fn content_line(&self, span: &Range<usize>) -> usize {
-        let lit = self.text.get(span.start..).unwrap_or_default();
-        let opens_block = (lit.starts_with("\"\"\"") || lit.starts_with("'''"))
-            && matches!(lit.as_bytes().get(3), Some(b'\n') | Some(b'\r'));
-        self.line(span.start) + usize::from(opens_block)
-    }
-}
-
 /// Loads a scenario from TOML `text`. `file` names it in errors, and a
-/// `domain` path in it is read relative to `file`'s directory.
+/// `domain` path in it is read relative to `file`'s directory. A text past
+/// [`MAX_FILE_BYTES`] is refused, as [`load_file`] refuses such a file.
 pub fn load(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     let src = Source { file, text };
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(src.err(
+            None,
+            Kind::Limit,
+            format!(
+                "the scenario is larger than the limit MAX_FILE_BYTES = {MAX_FILE_BYTES} bytes"
+            ),
+        ));
+    }
     let f: ScenarioFile = toml::from_str(text).map_err(|e| {
         let message = e.message().trim().to_owned();
         src.err(e.span(), Kind::Toml, message)
@@ -210,20 +227,16 @@ pub fn load(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
     convert(&src, f)
 }
 
-/// Reads and loads the scenario file at `path`.
+/// Reads and loads the scenario file at `path` (at most [`MAX_FILE_BYTES`]
+/// of UTF-8 text).
 pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-        file: file.clone(),
-        line: 0,
-        kind: Kind::Io,
-        message: format!("cannot read the scenario: {e}"),
-    })?;
+    let text = read_text(path, &file, "scenario")?;
     load(&text, &file)
 }
 
 fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
-    let domain = load_domain(src, &f)?;
+    let domain = load_domain(src, &f.domain, &f.domain_source)?;
     let query = domain.query(f.query.get_ref()).cloned().ok_or_else(|| {
         let names: Vec<&str> = domain.queries.iter().map(|q| q.name.as_str()).collect();
         src.err(
@@ -262,14 +275,20 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         sectors: f
             .sector
             .iter()
-            .map(|s| SectorSpec {
-                name: s.name.get_ref().clone(),
-                at: vec2(&s.at),
+            .map(|s| {
+                Ok(SectorSpec {
+                    name: s.name.get_ref().clone(),
+                    at: vec2(src, "at", &s.at)?,
+                })
             })
-            .collect(),
-        objects: f.object.iter().map(object).collect(),
+            .collect::<Result<_, ScenarioError>>()?,
+        objects: f
+            .object
+            .iter()
+            .map(|o| object(src, o))
+            .collect::<Result<_, _>>()?,
         robot: RobotSpec {
-            start: vec2(&f.robot.start),
+            start: vec2(src, "start", &f.robot.start)?,
             heading: f
                 .robot
                 .heading
@@ -295,38 +314,48 @@ pub const DEFAULT_SPEED: f32 = 0.4;
 /// The default object radius, metres.
 pub const DEFAULT_RADIUS: f32 = 0.15;
 
-fn vec2(s: &Spanned<[f32; 2]>) -> Vec2 {
-    let [x, y] = *s.get_ref();
-    Vec2::new(x, y)
+/// A position `[x, y]`; refused with any other number of coordinates (a
+/// third one would otherwise be dropped without a word).
+fn vec2(src: &Source<'_>, key: &str, s: &Spanned<Vec<f32>>) -> Result<Vec2, ScenarioError> {
+    match s.get_ref()[..] {
+        [x, y] => Ok(Vec2::new(x, y)),
+        ref other => Err(src.err(
+            Some(s.span()),
+            Kind::Toml,
+            format!(
+                "`{key}` takes two coordinates [x, y] in metres, given {}",
+                other.len()
+            ),
+        )),
+    }
 }
 
-fn object(o: &ObjectFile) -> ObjectSpec {
-    let mut properties = o.properties.clone();
-    let named = [
-        ("shape", &o.shape),
-        ("colour", &o.colour),
-        ("content", &o.content),
-        ("smell", &o.smell),
-    ];
-    for (k, v) in named {
-        if let Some(v) = v {
-            properties.insert(k.to_owned(), v.clone());
-        }
-    }
-    ObjectSpec {
+fn object(src: &Source<'_>, o: &ObjectFile) -> Result<ObjectSpec, ScenarioError> {
+    Ok(ObjectSpec {
         id: o.id.get_ref().clone(),
         class: o.class.clone(),
-        at: vec2(&o.at),
+        at: vec2(src, "at", &o.at)?,
         radius: o.radius.as_ref().map_or(DEFAULT_RADIUS, |r| *r.get_ref()),
-        properties,
+        properties: o
+            .properties()
+            .into_iter()
+            .map(|(k, v)| (k.to_owned(), v.get_ref().clone()))
+            .collect(),
         mark: o.mark.as_ref().map(|m| m.get_ref().to_radians()),
-    }
+    })
 }
 
 /// Maps a validation problem to the line of the field it is about.
 fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     let span = match &e.part {
         Part::Whole if e.kind == Kind::Domain => Some(f.query.span()),
+        Part::Whole if e.kind == Kind::Limit => f.object.get(MAX_OBJECTS).map(|o| o.id.span()),
+        Part::Name => Some(f.name.span()),
+        Part::Property(i, name) => f.object.get(*i).map(|o| {
+            o.properties()
+                .get(name.as_str())
+                .map_or_else(|| o.id.span(), |v| v.span())
+        }),
         Part::Whole => None,
         // The field at fault: validation refuses a bad speed, then a bad
         // heading, then a bad start; a bad radius, then a bad mark.
@@ -344,8 +373,10 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
                 let bad = |v: &Option<Spanned<f32>>, ok: fn(f32) -> bool| {
                     v.as_ref().filter(|v| !ok(*v.get_ref())).map(|v| v.span())
                 };
+                // A radius that does not fit the map is refused last.
                 bad(&o.radius, |r| r.is_finite() && r > 0.0)
                     .or_else(|| bad(&o.mark, f32::is_finite))
+                    .or_else(|| o.radius.as_ref().map(|r| r.span()))
                     .unwrap_or_else(|| o.id.span())
             }
             Kind::Placement | Kind::Unreachable => o.at.span(),
@@ -355,238 +386,108 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
             Kind::Placement | Kind::Unreachable => s.at.span(),
             _ => s.name.span(),
         }),
-        Part::Sensor(_) => f.sensors.profile.as_ref().map(|p| p.span()),
+        Part::Sensor(name) => f
+            .sensors
+            .span(name)
+            .or_else(|| f.sensors.profile.as_ref().map(|p| p.span())),
         Part::Engine => None,
         Part::Sensing(feature) => f.sensing.get(feature).map(|s| s.span()),
     };
     src.err(span, e.kind, e.message)
 }
 
-fn load_domain(src: &Source<'_>, f: &ScenarioFile) -> Result<Domain, ScenarioError> {
-    match (&f.domain, &f.domain_source) {
-        (Some(_), Some(s)) => Err(src.err(
-            Some(s.span()),
-            Kind::Toml,
-            "give either `domain` (a path) or `domain-source` (the text), not both",
-        )),
-        (Some(path), None) => {
-            let base = Path::new(src.file).parent().unwrap_or(Path::new(""));
-            let full = base.join(path.get_ref());
-            let text = std::fs::read_to_string(&full).map_err(|e| {
-                src.err(
-                    Some(path.span()),
-                    Kind::Domain,
-                    format!("cannot read domain `{}`: {e}", full.display()),
-                )
-            })?;
-            let name = full.display().to_string();
-            check_domain(
-                &Source {
-                    file: &name,
-                    text: &text,
-                },
-                0,
-            )
-        }
-        (None, Some(s)) => {
-            let offset = src.content_line(&s.span()) - 1;
-            check_domain(
-                &Source {
-                    file: src.file,
-                    text: s.get_ref(),
-                },
-                offset,
-            )
-        }
-        (None, None) => check_domain(
-            &Source {
-                file: "domains/paper.fer",
-                text: PAPER_DOMAIN,
-            },
-            0,
-        ),
-    }
-}
-
-/// Checks domain text; `offset` lines are added (for text inlined in the
-/// scenario file). Refuses templates naming unknown primitives or calling
-/// one with arguments it does not accept.
-fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError> {
-    let at = |start: usize, kind, message: String| ScenarioError {
-        file: src.file.to_owned(),
-        line: src.line(start) + offset,
-        kind,
-        message,
-    };
-    let domain = Domain::parse(src.text).map_err(|diags| {
-        match diags.iter().find(|d| d.is_error()).or(diags.first()) {
-            Some(d) => at(
-                d.span.start,
-                Kind::Domain,
-                format!("the domain does not check: {}", d.message),
-            ),
-            None => at(0, Kind::Domain, "the domain does not check".into()),
-        }
-    })?;
-    if let Ok(ast) = ferret_lang::parse(src.text) {
-        for item in &ast.items {
-            let Item::Template(t) = item else { continue };
-            let params: Vec<(&str, &str)> = t
-                .params
-                .iter()
-                .map(|p| (p.var.name.as_str(), p.ty.text.as_str()))
-                .collect();
-            for a in &t.actions {
-                if !PRIMITIVES.contains(&a.name.text.as_str()) {
-                    let message = crate::validate::primitive_message(&t.name.text, &a.name.text);
-                    return Err(at(a.span.start, Kind::UnknownPrimitive, message));
-                }
-                let args: Vec<ArgView> = a
-                    .args
-                    .iter()
-                    .map(|t| match t {
-                        Term::Var(v) => ArgView::Var(v.name.clone()),
-                        Term::Symbol(s) => ArgView::Constant(s.text.clone()),
-                        Term::Number(x) => ArgView::Constant(x.value.to_string()),
-                    })
-                    .collect();
-                if let Some(message) =
-                    crate::validate::arguments_message(&t.name.text, &params, &a.name.text, &args)
-                {
-                    return Err(at(a.span.start, Kind::PrimitiveArguments, message));
-                }
-            }
-        }
-    }
-    Ok(domain)
-}
-
-fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<SensorModel, ScenarioError> {
+fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<TrueSensor, ScenarioError> {
     let mut m = match &s.profile {
-        None => SensorModel::perfect(),
-        Some(p) => SensorModel::profile(p.get_ref()).ok_or_else(|| {
+        None => TrueSensor::perfect(),
+        Some(p) => TrueSensor::profile(p.get_ref()).ok_or_else(|| {
             src.err(
                 Some(p.span()),
                 Kind::Invalid,
                 format!(
                     "unknown sensor profile `{}` (profiles: {})",
                     p.get_ref(),
-                    crate::scenario::PROFILES.join(", ")
+                    crate::sensor::PROFILES.join(", ")
                 ),
             )
         })?,
     };
-    let (c, n) = (&s.camera, &s.nose);
-    let prob =
-        |name: &str, v: &Option<Spanned<f64>>, into: &mut f64| -> Result<(), ScenarioError> {
-            if let Some(v) = v {
-                let p = *v.get_ref();
-                if !(0.0..=1.0).contains(&p) {
-                    return Err(src.err(
-                        Some(v.span()),
-                        Kind::OutOfRange,
-                        format!("probability {name} = {p} is outside [0, 1]"),
-                    ));
-                }
-                *into = p;
-            }
-            Ok(())
-        };
-    prob(
-        "camera.detect-near",
-        &c.detect_near,
-        &mut m.camera.detect_near,
-    )?;
-    prob("camera.detect-far", &c.detect_far, &mut m.camera.detect_far)?;
-    prob(
-        "camera.misclassify",
-        &c.misclassify,
-        &mut m.camera.misclassify,
-    )?;
-    prob(
-        "camera.miss-object",
-        &c.miss_object,
-        &mut m.camera.miss_object,
-    )?;
-    prob("camera.mark-miss", &c.mark_miss, &mut m.camera.mark_miss)?;
-    prob(
-        "camera.mark-false-positive",
-        &c.mark_false_positive,
-        &mut m.camera.mark_false_positive,
-    )?;
-    prob("nose.accuracy", &n.accuracy, &mut m.nose.accuracy)?;
-    prob("nose.undecided", &n.undecided, &mut m.nose.undecided)?;
-    let positive = |name: &str,
-                    v: &Option<Spanned<f32>>,
-                    scale: f32,
-                    into: &mut f32|
-     -> Result<(), ScenarioError> {
-        if let Some(v) = v {
-            let x = *v.get_ref();
-            if !(x.is_finite() && x > 0.0) {
-                return Err(src.err(
-                    Some(v.span()),
-                    Kind::OutOfRange,
-                    format!("{name} = {x} must be positive"),
-                ));
-            }
-            *into = x * scale;
-        }
-        Ok(())
-    };
-    let deg = 1f32.to_radians();
-    positive("camera.range", &c.range, 1.0, &mut m.camera.range)?;
-    positive("camera.fov", &c.fov, deg, &mut m.camera.fov)?;
-    positive(
-        "camera.mark-window",
-        &c.mark_window,
-        deg,
-        &mut m.camera.mark_window,
-    )?;
-    positive("nose.reach", &n.reach, 1.0, &mut m.nose.reach)?;
-    Ok(m)
-}
-
-fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioError> {
-    let mut s = EngineSettings::default();
-    let count =
-        |name: &str, v: &Option<Spanned<i64>>, into: &mut u32| -> Result<(), ScenarioError> {
-            if let Some(v) = v {
-                let n = *v.get_ref();
-                *into = u32::try_from(n)
-                    .ok()
-                    .filter(|&n| (1..=100_000).contains(&n))
-                    .ok_or_else(|| {
-                        src.err(
-                            Some(v.span()),
-                            Kind::OutOfRange,
-                            format!("{name} = {n} must be between 1 and 100000"),
-                        )
-                    })?;
-            }
-            Ok(())
-        };
-    count("max-undecided", &e.max_undecided, &mut s.max_undecided)?;
-    count("max-decisions", &e.max_decisions, &mut s.max_decisions)?;
-    count("max-readings", &e.max_readings, &mut s.max_readings)?;
+    // Ranges are checked once, with the whole scenario
+    // (`validate::check_sensors`); `locate` names the line of the field.
     fn set<T: Copy>(v: &Option<Spanned<T>>, into: &mut T) {
         if let Some(v) = v {
             *into = *v.get_ref();
         }
     }
-    set(&e.viewpoint_radius, &mut s.viewpoint_radius);
-    set(&e.accept, &mut s.accept);
-    set(&e.reject, &mut s.reject);
-    set(&e.repeat_correlation, &mut s.repeat_correlation);
-    set(&e.same_place, &mut s.same_place);
-    set(&e.explore_below, &mut s.explore_below);
-    if let Some(c) = &e.checks {
-        s.checks = match c.get_ref().as_str() {
+    fn degrees(v: &Option<Spanned<f32>>, into: &mut f32) {
+        if let Some(v) = v {
+            *into = v.get_ref().to_radians();
+        }
+    }
+    let (c, n, mc) = (&s.camera, &s.nose, &mut m.camera);
+    set(&c.range, &mut mc.range);
+    degrees(&c.fov, &mut mc.fov);
+    set(&c.detect_near, &mut mc.detect_near);
+    set(&c.detect_far, &mut mc.detect_far);
+    set(&c.misclassify, &mut mc.misclassify);
+    set(&c.miss_object, &mut mc.miss_object);
+    degrees(&c.mark_window, &mut mc.mark_window);
+    set(&c.mark_miss, &mut mc.mark_miss);
+    set(&c.mark_false_positive, &mut mc.mark_false_positive);
+    set(&n.reach, &mut m.nose.reach);
+    set(&n.accuracy, &mut m.nose.accuracy);
+    set(&n.undecided, &mut m.nose.undecided);
+    Ok(m)
+}
+
+/// The largest count an `[engine]` key (`max-undecided`, `max-decisions`,
+/// `max-readings`) may give: each bounds the work of one episode.
+pub const MAX_ENGINE_COUNT: u32 = 100_000;
+
+fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioError> {
+    let mut s = EngineSettings::default();
+    let c = &mut s.config;
+    // Ranges are checked once, on the whole settings, by
+    // `validate::engine_problem`; here only what cannot be represented.
+    let count = |name: &str, v: &Option<Spanned<i64>>, into: &mut u32| {
+        if let Some(v) = v {
+            let n = *v.get_ref();
+            *into = u32::try_from(n)
+                .ok()
+                .filter(|&n| n <= MAX_ENGINE_COUNT)
+                .ok_or_else(|| {
+                    src.err(
+                        Some(v.span()),
+                        Kind::OutOfRange,
+                        format!(
+                            "{name} = {n} is outside 0..={MAX_ENGINE_COUNT} (limit MAX_ENGINE_COUNT)"
+                        ),
+                    )
+                })?;
+        }
+        Ok::<(), ScenarioError>(())
+    };
+    count("max-undecided", &e.max_undecided, &mut c.max_undecided)?;
+    count("max-readings", &e.max_readings, &mut c.max_readings)?;
+    count("max-decisions", &e.max_decisions, &mut s.max_decisions)?;
+    fn set<T: Copy>(v: &Option<Spanned<T>>, into: &mut T) {
+        if let Some(v) = v {
+            *into = *v.get_ref();
+        }
+    }
+    let c = &mut s.config;
+    set(&e.viewpoint_radius, &mut c.viewpoint_radius);
+    set(&e.accept, &mut c.accept);
+    set(&e.reject, &mut c.reject);
+    set(&e.repeat_correlation, &mut c.repeat_correlation);
+    set(&e.same_place, &mut c.same_place);
+    set(&e.explore_below, &mut c.explore_below);
+    if let Some(v) = &e.checks {
+        c.checks = match v.get_ref().as_str() {
             "perfect" => Checks::Perfect,
             "bayes" => Checks::Bayes,
             other => {
                 return Err(src.err(
-                    Some(c.span()),
+                    Some(v.span()),
                     Kind::Invalid,
                     format!("unknown checks = `{other}` (checks: perfect, bayes)"),
                 ));
@@ -594,7 +495,7 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
         };
     }
     if let Some(t) = &e.target {
-        s.target = match t.get_ref().as_str() {
+        c.target = match t.get_ref().as_str() {
             "independent" => Some(TargetModel::Independent),
             "unique" => Some(TargetModel::Unique),
             other => {
@@ -607,7 +508,7 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
         };
     }
     if let Some((key, message)) = crate::validate::engine_problem(&s) {
-        return Err(src.err(e.span(key), Kind::OutOfRange, message));
+        return Err(src.err(e.span(&key), Kind::OutOfRange, message));
     }
     Ok(s)
 }

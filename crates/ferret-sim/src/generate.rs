@@ -18,12 +18,13 @@ use glam::Vec2;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-use crate::file::PAPER_DOMAIN;
+use crate::domain_file::PAPER_DOMAIN;
+use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Cell, Grid};
-use crate::scenario::{
-    EngineSettings, Invalid, ObjectSpec, Part, RobotSpec, Scenario, ScenarioErrorKind,
-    ScenarioParts, SectorSpec, SensorModel,
-};
+use crate::scenario::Scenario;
+use crate::sensor::TrueSensor;
+use crate::settings::EngineSettings;
+use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec};
 
 /// Settings of the random generator.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,7 +42,7 @@ pub struct GeneratorConfig {
     /// Cell size in metres.
     pub cell: f32,
     /// The true sensor model of the generated scenarios.
-    pub sensors: SensorModel,
+    pub sensors: TrueSensor,
     /// Engine settings (viewpoint radius, tries).
     pub engine: EngineSettings,
 }
@@ -55,7 +56,7 @@ impl Default for GeneratorConfig {
             width: 26,
             height: 18,
             cell: 0.5,
-            sensors: SensorModel::perfect(),
+            sensors: TrueSensor::perfect(),
             engine: EngineSettings::default(),
         }
     }
@@ -65,7 +66,7 @@ impl GeneratorConfig {
     /// The default layout with the `paper-noise` sensors.
     pub fn paper_noise() -> GeneratorConfig {
         GeneratorConfig {
-            sensors: SensorModel::paper_noise(),
+            sensors: TrueSensor::paper_noise(),
             ..GeneratorConfig::default()
         }
     }
@@ -150,7 +151,7 @@ pub fn try_generate(config: &GeneratorConfig, seed: u64) -> Result<Scenario, Inv
             config.width,
             config.height,
             config.cell,
-            config.engine.viewpoint_radius + CLEAR_MARGIN,
+            config.engine.config.viewpoint_radius + CLEAR_MARGIN,
             last.map(|e: Invalid| format!("; last refusal: {}", e.message))
                 .unwrap_or_default()
         ),
@@ -184,7 +185,7 @@ fn attempt_layout(
         stub_wall(&mut map, rng);
         furniture(&mut map, rng);
     }
-    let clear = config.engine.viewpoint_radius + CLEAR_MARGIN;
+    let clear = config.engine.config.viewpoint_radius + CLEAR_MARGIN;
     // The cells that may hold the start and an object: precomputed once
     // per map, then sampled (no rejection sampling over the whole map).
     let start_cells = clear_cells(&map, 1.0);

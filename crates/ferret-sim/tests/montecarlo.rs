@@ -1,23 +1,22 @@
 //! Seeded Monte-Carlo over the paper-protocol generator.
 
-use ferret_core::Checks;
 use ferret_core::strategy::by_name;
+use ferret_core::{Checks, EngineConfig};
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, generate, run_episode, run_episode_with,
 };
 
-/// The share of `seeds` whose episode (scenario and episode from the same
-/// seed) finds the right object, with the `strategy` engine strategy.
-fn success_rate_with(config: &GeneratorConfig, seeds: std::ops::Range<u64>, strategy: &str) -> f64 {
-    let n = seeds.end - seeds.start;
+/// How many of `seeds` give an episode (scenario and episode from the same
+/// seed) that finds the right object, with the `strategy` engine strategy.
+fn successes(config: &GeneratorConfig, seeds: std::ops::Range<u64>, strategy: &str) -> u64 {
     let ok = seeds
         .filter(|&seed| {
             let s = by_name(strategy).expect("a core strategy");
             run_episode_with(&generate(config, seed), seed, &EpisodeOptions::fast(), s).success()
         })
         .count();
-    ok as f64 / n as f64
+    ok as u64
 }
 
 /// The `paper-noise` generator with the paper-faithful engine: every
@@ -25,7 +24,7 @@ fn success_rate_with(config: &GeneratorConfig, seeds: std::ops::Range<u64>, stra
 fn paper_faithful_noise() -> GeneratorConfig {
     GeneratorConfig {
         engine: EngineSettings {
-            checks: Checks::Perfect,
+            config: EngineConfig::paper(),
             ..EngineSettings::default()
         },
         ..GeneratorConfig::paper_noise()
@@ -44,29 +43,54 @@ fn perfect_sensors_always_find_the_marked_gas_bottle() {
 
 /// The paper: "the success of the approach ranged from 60% to 90%". This is
 /// the paper-faithful engine ([`Checks::Perfect`]) under `paper-noise`.
+/// What it guards: `paper-noise` was calibrated to land in this band
+/// (docs/scenarios.md, "How `paper-noise` was chosen"), so the test holds
+/// that calibration and the paper-faithful engine against drift; it does
+/// not confirm the band independently.
 #[test]
 fn paper_noise_success_is_inside_the_papers_band() {
-    let rate = success_rate_with(&paper_faithful_noise(), 1000..1400, "paper");
+    let rate = successes(&paper_faithful_noise(), 1000..1400, "paper") as f64 / 400.0;
     assert!((0.6..=0.9).contains(&rate), "success rate {rate}");
 }
 
 /// The noise-aware engine (Bayes checks with the domain's sensor models,
 /// the default settings) with the `blackwell` strategy and a unique target
-/// finds the right object far more often than the paper's band under the
-/// same `paper-noise` sensors: 391 of these 400 episodes (97.75 %) when
-/// this test was written; the paper-faithful engine finds 351 (87.75 %).
+/// finds the right object more often than the paper reports for its own
+/// (60 %–90 %): the claim of docs/scenarios.md. The test derives its bound
+/// from the paper, not from a measured run: the 95 % Wilson interval of the
+/// success count on these 400 generated scenarios must lie wholly above
+/// 90 %, the top of the paper's band; and on the same seeds it must beat
+/// the paper-faithful engine (paired, common random numbers). When written:
+/// 391 of 400 (interval from 95.8 %), against 351 for the paper-faithful
+/// engine.
 #[test]
-fn noise_aware_engine_succeeds_on_95_percent_under_paper_noise() {
+fn noise_aware_engine_succeeds_beyond_the_papers_band_under_paper_noise() {
     let config = GeneratorConfig {
         engine: EngineSettings {
-            target: Some(TargetModel::Unique),
+            config: EngineConfig {
+                target: Some(TargetModel::Unique),
+                ..EngineConfig::default()
+            },
             ..EngineSettings::default()
         },
         ..GeneratorConfig::paper_noise()
     };
-    assert_eq!(config.engine.checks, Checks::Bayes);
-    let rate = success_rate_with(&config, 2000..2400, "blackwell");
-    assert!(rate >= 0.95, "success rate {rate}");
+    assert_eq!(config.engine.config.checks, Checks::Bayes);
+    let seeds = 2000..2400;
+    let n = seeds.end - seeds.start;
+    let aware = successes(&config, seeds.clone(), "blackwell");
+    let faithful = successes(&paper_faithful_noise(), seeds, "paper");
+    let low = wilson_low(aware, n);
+    assert!(low > 0.9, "{aware} of {n}: the interval starts at {low}");
+    assert!(aware > faithful, "{aware} vs paper-faithful {faithful}");
+}
+
+/// The lower end of the 95 % Wilson score interval of `k` successes in `n`.
+fn wilson_low(k: u64, n: u64) -> f64 {
+    let (n, p, z) = (n as f64, k as f64 / n as f64, 1.96f64);
+    let centre = p + z * z / (2.0 * n);
+    let half = z * ((p * (1.0 - p) + z * z / (4.0 * n)) / n).sqrt();
+    (centre - half) / (1.0 + z * z / n)
 }
 
 #[test]
@@ -84,7 +108,7 @@ fn generated_scenarios_follow_the_protocol_and_are_deterministic() {
             "seed {seed}: {bottles} candidates"
         );
         assert_eq!(s.answers().len(), 1, "exactly one marked gas-bottle");
-        assert_eq!(s.engine_settings().max_undecided, 3);
+        assert_eq!(s.engine_settings().config.max_undecided, 3);
         let t = generate(&config, seed);
         assert_eq!(s.objects(), t.objects());
         assert_eq!(s.map(), t.map());
