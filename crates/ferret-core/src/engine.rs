@@ -4,288 +4,33 @@
 use std::sync::Arc;
 
 use ferret_lang::Domain;
-use ferret_lang::model::{FeatureKind, Query, TargetModel};
+use ferret_lang::model::{Query, TargetModel};
 use glam::Vec2;
-use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 
+use crate::config::EngineConfig;
 use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
+use crate::odds::OddsTally;
 use crate::percept::Percept;
-use crate::strategy::{Probability, Strategy, TieBreak};
-use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
-use crate::tree::{NO_PARENT, NodeKind, Tree};
+use crate::strategy::Strategy;
+use crate::trace::TraceEvent;
 use crate::truth::Truth;
 use crate::world::{World, location_name};
 
+mod builder;
+mod candidate;
 mod index;
 mod monitor;
+mod policy;
+mod record;
 mod select;
 mod validate;
 
+pub use builder::EngineBuilder;
+use candidate::Candidate;
+pub use candidate::CandidateSummary;
 pub use validate::ConfigProblem;
-
-/// The candidates' match odds summed, for a unique target: certain
-/// candidates (infinite odds) are counted apart so that they never swamp the
-/// finite odds of the others.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct OddsTally {
-    /// The sum of the finite odds.
-    pub sum: f64,
-    /// How many candidates are certain.
-    pub certain: u32,
-}
-
-impl OddsTally {
-    /// The probability that the candidate with match odds `odds` is the
-    /// target: `odds / sum`, or an equal share among the certain ones.
-    pub fn share(&self, odds: f64) -> f64 {
-        if self.certain > 0 {
-            if odds.is_infinite() {
-                1.0 / f64::from(self.certain)
-            } else {
-                0.0
-            }
-        } else if self.sum > 0.0 {
-            (odds / self.sum).clamp(0.0, 1.0)
-        } else {
-            0.0
-        }
-    }
-
-    /// Takes `odds` into the tally (`sign` +1) or out of it (-1).
-    fn add(&mut self, odds: f64, sign: f64) {
-        if odds.is_infinite() {
-            self.certain = if sign > 0.0 {
-                self.certain + 1
-            } else {
-                self.certain.saturating_sub(1)
-            };
-        } else {
-            self.sum += sign * odds;
-        }
-    }
-}
-
-/// Settings of an [`Engine`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct EngineConfig {
-    /// How many checks of one simple feature instance may end undecided (u)
-    /// before it is given up. Bounds the search: it always terminates.
-    pub max_undecided: u32,
-    /// Radius in metres of the circle on which generated observation
-    /// locations are placed around an object.
-    pub viewpoint_radius: f32,
-    /// How ties between equally good options are broken.
-    pub tie_break: TieBreak,
-    /// Whether to record the [`TraceEvent`]s (turn off for mass simulation).
-    pub record_trace: bool,
-    /// How a reading is weighed: taken as the truth (the paper) or as
-    /// evidence under the template's declared sensor model.
-    pub checks: Checks,
-    /// A simple feature instance with at least one reading is decided true
-    /// (1) once P(it holds | readings) reaches this threshold.
-    pub accept: f64,
-    /// ... and decided false (0) once that posterior falls to this threshold.
-    pub reject: f64,
-    /// How many decided readings one simple feature instance may take while
-    /// it stays undecided; with [`EngineConfig::max_undecided`] this bounds
-    /// the search under noisy checks.
-    pub max_readings: u32,
-    /// ρ in [0, 1) of the repeated-look model: a reading taken within
-    /// [`EngineConfig::same_place`] of an earlier reading of the same fact
-    /// repeats that reading with probability ρ and is a fresh, independent
-    /// reading otherwise (see [`Checks::Bayes`]).
-    pub repeat_correlation: f64,
-    /// Readings of one fact taken within this many metres of each other
-    /// count as taken from the same place.
-    pub same_place: f32,
-    /// Independent candidates or a unique target; `None` takes the domain's
-    /// (`target unique;`), whose default is the paper's independent candidates.
-    pub target: Option<TargetModel>,
-    /// Soft elimination under [`Checks::Bayes`]: while an unvisited sector
-    /// remains, a candidate whose readings left P(c) below this waits, and
-    /// the robot explores first.
-    pub explore_below: f64,
-}
-
-/// How the engine weighs a reading of a simple feature.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Checks {
-    /// The paper's: every check is perfect (TPR 1, FPR 0). The first reading
-    /// of a fact decides it and later readings are ignored; declared sensor
-    /// models are not used. This is the paper-faithful engine.
-    Perfect,
-    /// Bayes' rule with the template's declared sensor model at the reading's
-    /// distance (a template without one is perfect, so a domain without
-    /// `sensor` items makes the decisions of [`Checks::Perfect`], except
-    /// that a check that came back undecided is retried from another
-    /// observation location first). Each fact keeps the
-    /// likelihood of its readings under each value; a leaf's probability is
-    /// the posterior P(value | readings) from its (conditional) prior; it is
-    /// decided at [`EngineConfig::accept`] / [`EngineConfig::reject`] and
-    /// otherwise stays undecided and may be checked again.
-    ///
-    /// Repeated looks from the same place are not independent: a reading
-    /// taken within [`EngineConfig::same_place`] of an earlier reading of the
-    /// same fact copies the latest such reading with probability ρ
-    /// ([`EngineConfig::repeat_correlation`]) and is fresh otherwise, so its
-    /// likelihood is `ρ·[same value as before] + (1-ρ)·P(value | truth)`.
-    /// Confirming the same value from the same place thus counts for less
-    /// than an independent look; a different value counts in full.
-    #[default]
-    Bayes,
-}
-
-impl Default for EngineConfig {
-    fn default() -> EngineConfig {
-        EngineConfig {
-            max_undecided: 3,
-            viewpoint_radius: 1.0,
-            tie_break: TieBreak::Random,
-            record_trace: true,
-            checks: Checks::Bayes,
-            accept: 0.99,
-            reject: 0.03,
-            max_readings: 6,
-            repeat_correlation: 0.2,
-            same_place: 0.5,
-            target: None,
-            explore_below: 0.1,
-        }
-    }
-}
-
-impl EngineConfig {
-    /// The paper-faithful settings: [`Checks::Perfect`], everything else
-    /// default.
-    pub fn paper() -> EngineConfig {
-        EngineConfig {
-            checks: Checks::Perfect,
-            ..EngineConfig::default()
-        }
-    }
-}
-
-/// Builds an [`Engine`]; see [`Engine::builder`].
-pub struct EngineBuilder {
-    domain: Arc<Domain>,
-    query: Query,
-    seed: u64,
-    config: EngineConfig,
-    strategy: Box<dyn Strategy>,
-}
-
-impl EngineBuilder {
-    /// The seed of the engine's only source of randomness (tie-breaks). Default 0.
-    pub fn seed(mut self, seed: u64) -> EngineBuilder {
-        self.seed = seed;
-        self
-    }
-
-    /// The selection criterion. Default: [`Probability`], the paper's.
-    pub fn strategy(mut self, strategy: impl Strategy + 'static) -> EngineBuilder {
-        self.strategy = Box::new(strategy);
-        self
-    }
-
-    /// A boxed selection criterion.
-    pub fn boxed_strategy(mut self, strategy: Box<dyn Strategy>) -> EngineBuilder {
-        self.strategy = strategy;
-        self
-    }
-
-    /// The settings.
-    pub fn config(mut self, config: EngineConfig) -> EngineBuilder {
-        self.config = config;
-        self
-    }
-
-    /// The engine, with no percept yet.
-    ///
-    /// # Panics
-    /// If the query does not belong to the domain or the settings are
-    /// invalid; [`EngineBuilder::try_build`] returns the reason instead. A
-    /// query from [`Domain::query`] or [`Domain::parse_query`] of the same
-    /// domain always belongs to it.
-    pub fn build(self) -> Engine {
-        match self.try_build() {
-            Ok(engine) => engine,
-            Err(e) => panic!("{e}"),
-        }
-    }
-
-    /// The engine, or why the query or the settings are refused: a query
-    /// naming features not in the domain, with wrong arities, unbound
-    /// variables, or generators around anything but an object; a
-    /// `max_undecided` of 0; a viewpoint radius that is not a positive number.
-    pub fn try_build(self) -> Result<Engine, EngineError> {
-        validate::query(&self.domain, &self.query)?;
-        validate::config(&self.config)?;
-        let leaf_costs = self
-            .domain
-            .features
-            .iter()
-            .map(|f| match &f.kind {
-                FeatureKind::Simple(s) => {
-                    let t = self.domain.template(s.template);
-                    t.actions.iter().map(|a| self.domain.cost(&a.name)).sum()
-                }
-                FeatureKind::Complex(_) => 0.0,
-            })
-            .collect();
-        let world = World {
-            viewpoint_radius: self.config.viewpoint_radius,
-            ..World::default()
-        };
-        let target = self.config.target.unwrap_or(self.domain.target);
-        Ok(Engine {
-            domain: self.domain,
-            query: self.query,
-            config: self.config,
-            strategy: self.strategy,
-            rng: ChaCha8Rng::seed_from_u64(self.seed),
-            world,
-            candidates: Vec::new(),
-            leaf_costs,
-            pending: None,
-            next_action: 1,
-            found: None,
-            found_traced: false,
-            accepted: None,
-            failed: None,
-            index: index::CandidateIndex::default(),
-            target,
-            odds: OddsTally::default(),
-            decisions: 0,
-            observations: 0,
-            evaluations: 0,
-            trace: Vec::new(),
-        })
-    }
-}
-
-/// A candidate: an object partially matching the query, with its tree.
-struct Candidate {
-    object: u32,
-    tree: Tree,
-    evaluations: u64,
-    /// Its match odds P/(1-P), as last added into [`Engine::odds`].
-    odds: f64,
-    /// P(c) when it became a candidate.
-    p_initial: f64,
-}
-
-/// The match odds P/(1-P) of a candidate's root: 0 eliminated, infinite
-/// when certain (matched, or P = 1).
-pub(crate) fn match_odds(p: f64, truth: Truth) -> f64 {
-    match truth {
-        Truth::False => 0.0,
-        Truth::True => f64::INFINITY,
-        Truth::Undecided if p >= 1.0 => f64::INFINITY,
-        Truth::Undecided => p.max(0.0) / (1.0 - p),
-    }
-}
 
 enum Target {
     Leaf {
@@ -380,37 +125,7 @@ pub struct Engine {
     trace: Vec<TraceEvent>,
 }
 
-/// A candidate's state, as [`Engine::candidates`] reports it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CandidateSummary {
-    /// The object's id.
-    pub object: String,
-    /// P(c): Eq. (1) for independent candidates; for a unique target the
-    /// probability that this candidate is the one, its match odds
-    /// normalised over all candidates (Blackwell's renormalisation).
-    pub p: f64,
-    /// Eq. (1) alone, P(c matches), whatever the target model.
-    pub p_match: f64,
-    /// u while a candidate; 1 matched; 0 eliminated.
-    pub truth: Truth,
-    /// Whether any undecided feature can still be checked.
-    pub checkable: bool,
-    /// Node evaluations spent on this candidate so far.
-    pub evaluations: u64,
-}
-
 impl Engine {
-    /// Starts building an engine that answers `query` in `domain`.
-    pub fn builder(domain: impl Into<Arc<Domain>>, query: Query) -> EngineBuilder {
-        EngineBuilder {
-            domain: domain.into(),
-            query,
-            seed: 0,
-            config: EngineConfig::default(),
-            strategy: Box::new(Probability),
-        }
-    }
-
     /// The domain.
     pub fn domain(&self) -> &Domain {
         &self.domain
@@ -460,22 +175,6 @@ impl Engine {
     /// The robot's last perceived position.
     pub fn robot(&self) -> Option<Vec2> {
         self.world.robot
-    }
-
-    /// Every object that became a candidate, in perception order, with its
-    /// current state (eliminated and matched ones included).
-    pub fn candidates(&self) -> Vec<CandidateSummary> {
-        self.candidates
-            .iter()
-            .map(|c| CandidateSummary {
-                object: self.world.objects[c.object as usize].id.clone(),
-                p: self.target_probability(c),
-                p_match: c.tree.root().p,
-                truth: c.tree.root().truth,
-                checkable: c.tree.root().open > 0,
-                evaluations: c.evaluations,
-            })
-            .collect()
     }
 
     /// The observation locations of object `id`, by name, with positions
@@ -554,41 +253,8 @@ impl Engine {
                     f.tried_at.extend(robot);
                     self.refresh_fact(fact, &mut Default::default());
                 }
-                let c = &self.candidates[candidate as usize];
-                let result = c.tree.nodes[node as usize].truth;
-                if self.config.record_trace {
-                    let mut folded = Vec::new();
-                    let mut n = c.tree.nodes[node as usize].parent;
-                    while n != NO_PARENT && n != 0 {
-                        let nd = &c.tree.nodes[n as usize];
-                        folded.push(FeatureRecord {
-                            feature: nd.label.clone(),
-                            truth: nd.truth,
-                            p: nd.p,
-                        });
-                        n = nd.parent;
-                    }
-                    let posterior = match c.tree.nodes[node as usize].kind {
-                        NodeKind::Leaf { wanted, given, .. } => {
-                            self.world.posterior(&self.domain, fact, wanted, given)
-                        }
-                        NodeKind::Junction(..) => c.tree.nodes[node as usize].p,
-                    };
-                    let event = TraceEvent::Checked {
-                        step: self.decisions,
-                        action: action.0,
-                        observation: self.observations,
-                        candidate: self.world.objects[c.object as usize].id.clone(),
-                        leaf: c.tree.nodes[node as usize].label.clone(),
-                        result,
-                        posterior,
-                        readings: self.world.readings(fact) as u32,
-                        folded,
-                        p: self.target_probability(c),
-                        truth: c.tree.root().truth,
-                    };
-                    self.trace.push(event);
-                }
+                let result = self.candidates[candidate as usize].tree.nodes[node as usize].truth;
+                self.trace_checked(action, candidate, node, fact);
                 Ok(Some(result))
             }
         }
@@ -649,121 +315,5 @@ impl Engine {
             self.trace_decision(&decision, reason);
         }
         decision
-    }
-
-    fn trace_decision(&mut self, decision: &Decision, reason: String) {
-        if self.config.record_trace {
-            let event = TraceEvent::Decided {
-                step: self.decisions,
-                observation: self.observations,
-                candidates: self.candidate_records(),
-                decision: self.decision_record(decision),
-                reason,
-            };
-            self.trace.push(event);
-        }
-    }
-
-    fn decision_record(&self, d: &Decision) -> DecisionRecord {
-        match d {
-            Decision::Check(c) => DecisionRecord::Check {
-                action: c.action.0,
-                candidate: c.candidate.clone(),
-                feature: c.feature.clone(),
-                path: c.path.clone(),
-                simple_feature: c.simple_feature.clone(),
-                args: c.args.clone(),
-                robot_actions: c.robot_actions.iter().map(|a| a.to_string()).collect(),
-            },
-            Decision::Explore(e) => DecisionRecord::Explore {
-                action: e.action.0,
-                sector: e.sector.clone(),
-            },
-            Decision::Found(f) => DecisionRecord::Found {
-                object: f.object.clone(),
-            },
-            Decision::Accepted(a) => DecisionRecord::Accepted {
-                object: a.object.clone(),
-                p: a.p,
-            },
-            Decision::Failed(f) => DecisionRecord::Failed {
-                reason: match f {
-                    Failed::NoCandidate => "no-candidate",
-                    Failed::Undecidable => "undecidable",
-                    Failed::GaveUp => "gave-up",
-                }
-                .to_owned(),
-            },
-        }
-    }
-
-    fn candidate_records(&self) -> Vec<CandidateRecord> {
-        self.candidates
-            .iter()
-            .map(|c| self.candidate_record(c))
-            .collect()
-    }
-
-    /// P(c) in the search's target model (see [`CandidateSummary::p`]).
-    fn target_probability(&self, c: &Candidate) -> f64 {
-        match self.target {
-            TargetModel::Independent => c.tree.root().p,
-            TargetModel::Unique => self.odds.share(c.odds),
-        }
-    }
-
-    /// Re-adds candidate `c`'s match odds into the unique-target sum after
-    /// its tree changed.
-    fn retally(&mut self, c: u32) {
-        let cand = &mut self.candidates[c as usize];
-        let root = cand.tree.root();
-        let (old, odds) = (cand.odds, match_odds(root.p, root.truth));
-        cand.odds = odds;
-        self.odds.add(old, -1.0);
-        self.odds.add(odds, 1.0);
-        // Taking a term much larger than what remains out of a running sum
-        // loses the remainder's precision: add the remainder up again.
-        if old.is_finite() && old > 1e4 * self.odds.sum.abs() {
-            self.odds.sum = self
-                .candidates
-                .iter()
-                .map(|c| c.odds)
-                .filter(|o| o.is_finite())
-                .sum();
-        }
-    }
-
-    /// Soft elimination (under [`Checks::Bayes`], for candidates read by an
-    /// imperfect sensor; the paper explores only when no candidate is
-    /// left): while an unvisited sector remains, a candidate waits when its
-    /// readings made it unlikely (P(c) below
-    /// [`EngineConfig::explore_below`]), or when every open check has been
-    /// read at least once and it became less likely than when it was
-    /// perceived, so that the robot explores before looking again at what
-    /// it has already seen.
-    fn set_aside(world: &World, config: &EngineConfig, unvisited: bool, c: &Candidate) -> bool {
-        if config.checks == Checks::Perfect || !unvisited {
-            return false;
-        }
-        // Only imperfect readings set a candidate aside: a perfect one
-        // decides its leaf, and the paper goes on with the candidate.
-        let root = c.tree.root();
-        c.tree.has_soft_reading(world)
-            && (root.p < config.explore_below
-                || (root.p < c.p_initial && c.tree.all_open_leaves_read(world)))
-    }
-
-    /// The unique-target sum, or `None` for independent candidates.
-    pub(crate) fn unique_odds(&self) -> Option<OddsTally> {
-        (self.target == TargetModel::Unique).then_some(self.odds)
-    }
-
-    fn candidate_record(&self, c: &Candidate) -> CandidateRecord {
-        CandidateRecord {
-            object: self.world.objects[c.object as usize].id.clone(),
-            p: self.target_probability(c),
-            truth: c.tree.root().truth,
-            checkable: c.tree.root().open > 0,
-        }
     }
 }

@@ -55,10 +55,12 @@
 //! to break ties. The same seed and inputs give the same decisions and trace.
 #![deny(missing_docs)]
 
+mod config;
 mod decision;
 mod engine;
 mod error;
 mod evidence;
+mod odds;
 mod percept;
 pub mod strategy;
 pub mod trace;
@@ -66,10 +68,11 @@ mod tree;
 mod truth;
 mod world;
 
+pub use config::{Checks, EngineConfig};
 pub use decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction,
 };
-pub use engine::{CandidateSummary, Checks, ConfigProblem, Engine, EngineBuilder, EngineConfig};
+pub use engine::{CandidateSummary, ConfigProblem, Engine, EngineBuilder};
 pub use error::{EngineError, EngineErrorKind};
 pub use glam::Vec2;
 pub use percept::{ObjectPercept, Observation, Observed, Percept};

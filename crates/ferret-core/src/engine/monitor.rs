@@ -7,7 +7,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use ferret_lang::model::{FeatureId, FeatureKind, Rates, TRUE};
 use glam::Vec2;
 
-use super::{Candidate, Checks, Engine};
+use super::{Candidate, Engine};
+use crate::config::Checks;
 use crate::error::{EngineError, EngineErrorKind};
 use crate::evidence::{Evidence, ReadingModel};
 use crate::percept::{ObjectPercept, Observed, Percept};

@@ -4,13 +4,13 @@
 use ferret_lang::model::Term;
 
 use super::index::Slot;
+use super::policy::another_location;
 use super::{Engine, Target};
+use crate::config::TieBreak;
 use crate::decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction,
 };
-use crate::strategy::{
-    CandidateView, Context, FeatureView, Pick, Stop, TieBreak, Ties, another_location,
-};
+use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, Ties};
 use crate::tree::NodeKind;
 use crate::truth::Truth;
 use crate::world::{ArgKey, simple};

@@ -35,35 +35,8 @@
 use ferret_lang::model::Junction;
 use glam::Vec2;
 
-use super::{CandidateView, travel};
+use super::view::{CandidateView, LeafHandle, travel};
 use crate::tree::NodeKind;
-
-/// Names one simple feature instance of one candidate in the engine: stable
-/// for the engine's lifetime (the candidate's index in perception order and
-/// the node's index in its tree). Returned by a [`super::LeafChoice`] to
-/// steer the engine to that leaf.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct LeafHandle {
-    pub(crate) candidate: u32,
-    pub(crate) node: u32,
-}
-
-impl LeafHandle {
-    /// The candidate's index ([`super::CandidateView::index`]).
-    pub fn candidate(&self) -> u32 {
-        self.candidate
-    }
-
-    /// The node's index in the candidate's tree.
-    pub fn node(&self) -> u32 {
-        self.node
-    }
-
-    /// One integer naming the leaf: `candidate << 32 | node`.
-    pub fn id(&self) -> u64 {
-        (u64::from(self.candidate) << 32) | u64::from(self.node)
-    }
-}
 
 /// Index of a node in one [`Formula`]'s arena.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

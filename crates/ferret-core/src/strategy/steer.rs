@@ -40,7 +40,8 @@
 //! # let _ = strategy;
 //! ```
 
-use super::formula::{Formula, LeafHandle};
+use super::formula::Formula;
+use super::view::LeafHandle;
 use super::{CandidateView, Choice, Context, FeatureView, Pick, Stop, Strategy, Ties};
 
 /// The leaf a [`LeafChoice`] chose, with its score and how many leaves tied

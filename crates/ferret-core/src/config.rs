@@ -1,0 +1,115 @@
+//! The engine's settings: how readings are weighed, when a feature is
+//! decided, how ties are broken, what is traced.
+
+use ferret_lang::model::TargetModel;
+
+/// Settings of an [`crate::Engine`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineConfig {
+    /// How many checks of one simple feature instance may end undecided (u)
+    /// before it is given up. Bounds the search: it always terminates.
+    pub max_undecided: u32,
+    /// Radius in metres of the circle on which generated observation
+    /// locations are placed around an object.
+    pub viewpoint_radius: f32,
+    /// How ties between equally good options are broken.
+    pub tie_break: TieBreak,
+    /// Whether to record the [`crate::TraceEvent`]s (turn off for mass simulation).
+    pub record_trace: bool,
+    /// How a reading is weighed: taken as the truth (the paper) or as
+    /// evidence under the template's declared sensor model.
+    pub checks: Checks,
+    /// A simple feature instance with at least one reading is decided true
+    /// (1) once P(it holds | readings) reaches this threshold.
+    pub accept: f64,
+    /// ... and decided false (0) once that posterior falls to this threshold.
+    pub reject: f64,
+    /// How many decided readings one simple feature instance may take while
+    /// it stays undecided; with [`EngineConfig::max_undecided`] this bounds
+    /// the search under noisy checks.
+    pub max_readings: u32,
+    /// ρ in [0, 1) of the repeated-look model: a reading taken within
+    /// [`EngineConfig::same_place`] of an earlier reading of the same fact
+    /// repeats that reading with probability ρ and is a fresh, independent
+    /// reading otherwise (see [`Checks::Bayes`]).
+    pub repeat_correlation: f64,
+    /// Readings of one fact taken within this many metres of each other
+    /// count as taken from the same place.
+    pub same_place: f32,
+    /// Independent candidates or a unique target; `None` takes the domain's
+    /// (`target unique;`), whose default is the paper's independent candidates.
+    pub target: Option<TargetModel>,
+    /// Soft elimination under [`Checks::Bayes`]: while an unvisited sector
+    /// remains, a candidate whose readings left P(c) below this waits, and
+    /// the robot explores first.
+    pub explore_below: f64,
+}
+
+/// How the engine weighs a reading of a simple feature.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Checks {
+    /// The paper's: every check is perfect (TPR 1, FPR 0). The first reading
+    /// of a fact decides it and later readings are ignored; declared sensor
+    /// models are not used. This is the paper-faithful engine.
+    Perfect,
+    /// Bayes' rule with the template's declared sensor model at the reading's
+    /// distance (a template without one is perfect, so a domain without
+    /// `sensor` items makes the decisions of [`Checks::Perfect`], except
+    /// that a check that came back undecided is retried from another
+    /// observation location first). Each fact keeps the
+    /// likelihood of its readings under each value; a leaf's probability is
+    /// the posterior P(value | readings) from its (conditional) prior; it is
+    /// decided at [`EngineConfig::accept`] / [`EngineConfig::reject`] and
+    /// otherwise stays undecided and may be checked again.
+    ///
+    /// Repeated looks from the same place are not independent: a reading
+    /// taken within [`EngineConfig::same_place`] of an earlier reading of the
+    /// same fact copies the latest such reading with probability ρ
+    /// ([`EngineConfig::repeat_correlation`]) and is fresh otherwise, so its
+    /// likelihood is `ρ·[same value as before] + (1-ρ)·P(value | truth)`.
+    /// Confirming the same value from the same place thus counts for less
+    /// than an independent look; a different value counts in full.
+    #[default]
+    Bayes,
+}
+
+impl Default for EngineConfig {
+    fn default() -> EngineConfig {
+        EngineConfig {
+            max_undecided: 3,
+            viewpoint_radius: 1.0,
+            tie_break: TieBreak::Random,
+            record_trace: true,
+            checks: Checks::Bayes,
+            accept: 0.99,
+            reject: 0.03,
+            max_readings: 6,
+            repeat_correlation: 0.2,
+            same_place: 0.5,
+            target: None,
+            explore_below: 0.1,
+        }
+    }
+}
+
+impl EngineConfig {
+    /// The paper-faithful settings: [`Checks::Perfect`], everything else
+    /// default.
+    pub fn paper() -> EngineConfig {
+        EngineConfig {
+            checks: Checks::Perfect,
+            ..EngineConfig::default()
+        }
+    }
+}
+
+/// How ties between equal best scores are broken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TieBreak {
+    /// Uniformly at random, from the engine's seeded generator (the paper:
+    /// "gb-2 is randomly selected").
+    #[default]
+    Random,
+    /// The first option in declaration / perception order.
+    First,
+}

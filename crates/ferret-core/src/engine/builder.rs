@@ -1,0 +1,127 @@
+//! Building an engine: the domain, the query, the seed, the strategy and
+//! the settings, checked once.
+
+use std::sync::Arc;
+
+use ferret_lang::Domain;
+use ferret_lang::model::{FeatureKind, Query};
+use rand::SeedableRng;
+use rand::rngs::ChaCha8Rng;
+
+use super::{Engine, index, validate};
+use crate::config::EngineConfig;
+use crate::error::EngineError;
+use crate::odds::OddsTally;
+use crate::strategy::{Probability, Strategy};
+use crate::world::World;
+
+/// Builds an [`Engine`]; see [`Engine::builder`].
+pub struct EngineBuilder {
+    domain: Arc<Domain>,
+    query: Query,
+    seed: u64,
+    config: EngineConfig,
+    strategy: Box<dyn Strategy>,
+}
+
+impl EngineBuilder {
+    /// The seed of the engine's only source of randomness (tie-breaks). Default 0.
+    pub fn seed(mut self, seed: u64) -> EngineBuilder {
+        self.seed = seed;
+        self
+    }
+
+    /// The selection criterion. Default: [`Probability`], the paper's.
+    pub fn strategy(mut self, strategy: impl Strategy + 'static) -> EngineBuilder {
+        self.strategy = Box::new(strategy);
+        self
+    }
+
+    /// A boxed selection criterion.
+    pub fn boxed_strategy(mut self, strategy: Box<dyn Strategy>) -> EngineBuilder {
+        self.strategy = strategy;
+        self
+    }
+
+    /// The settings.
+    pub fn config(mut self, config: EngineConfig) -> EngineBuilder {
+        self.config = config;
+        self
+    }
+
+    /// The engine, with no percept yet.
+    ///
+    /// # Panics
+    /// If the query does not belong to the domain or the settings are
+    /// invalid; [`EngineBuilder::try_build`] returns the reason instead. A
+    /// query from [`Domain::query`] or [`Domain::parse_query`] of the same
+    /// domain always belongs to it.
+    pub fn build(self) -> Engine {
+        match self.try_build() {
+            Ok(engine) => engine,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The engine, or why the query or the settings are refused: a query
+    /// naming features not in the domain, with wrong arities, unbound
+    /// variables, or generators around anything but an object; a
+    /// `max_undecided` of 0; a viewpoint radius that is not a positive number.
+    pub fn try_build(self) -> Result<Engine, EngineError> {
+        validate::query(&self.domain, &self.query)?;
+        validate::config(&self.config)?;
+        let leaf_costs = self
+            .domain
+            .features
+            .iter()
+            .map(|f| match &f.kind {
+                FeatureKind::Simple(s) => {
+                    let t = self.domain.template(s.template);
+                    t.actions.iter().map(|a| self.domain.cost(&a.name)).sum()
+                }
+                FeatureKind::Complex(_) => 0.0,
+            })
+            .collect();
+        let world = World {
+            viewpoint_radius: self.config.viewpoint_radius,
+            ..World::default()
+        };
+        let target = self.config.target.unwrap_or(self.domain.target);
+        Ok(Engine {
+            domain: self.domain,
+            query: self.query,
+            config: self.config,
+            strategy: self.strategy,
+            rng: ChaCha8Rng::seed_from_u64(self.seed),
+            world,
+            candidates: Vec::new(),
+            leaf_costs,
+            pending: None,
+            next_action: 1,
+            found: None,
+            found_traced: false,
+            accepted: None,
+            failed: None,
+            index: index::CandidateIndex::default(),
+            target,
+            odds: OddsTally::default(),
+            decisions: 0,
+            observations: 0,
+            evaluations: 0,
+            trace: Vec::new(),
+        })
+    }
+}
+
+impl Engine {
+    /// Starts building an engine that answers `query` in `domain`.
+    pub fn builder(domain: impl Into<Arc<Domain>>, query: Query) -> EngineBuilder {
+        EngineBuilder {
+            domain: domain.into(),
+            query,
+            seed: 0,
+            config: EngineConfig::default(),
+            strategy: Box::new(Probability),
+        }
+    }
+}

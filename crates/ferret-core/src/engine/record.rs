@@ -1,0 +1,112 @@
+//! Trace assembly: the [`TraceEvent`]s of decisions and checks, built from
+//! the engine's state when tracing is on.
+
+use super::{Candidate, Engine};
+use crate::decision::{ActionId, Decision, Failed};
+use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
+use crate::tree::{NO_PARENT, NodeKind};
+
+impl Engine {
+    /// Traces the report of a check of leaf `node` (fact `fact`) of
+    /// `candidate`: its result, posterior and what it folded into.
+    pub(super) fn trace_checked(&mut self, action: ActionId, candidate: u32, node: u32, fact: u32) {
+        if !self.config.record_trace {
+            return;
+        }
+        let c = &self.candidates[candidate as usize];
+        let result = c.tree.nodes[node as usize].truth;
+        let mut folded = Vec::new();
+        let mut n = c.tree.nodes[node as usize].parent;
+        while n != NO_PARENT && n != 0 {
+            let nd = &c.tree.nodes[n as usize];
+            folded.push(FeatureRecord {
+                feature: nd.label.clone(),
+                truth: nd.truth,
+                p: nd.p,
+            });
+            n = nd.parent;
+        }
+        let posterior = match c.tree.nodes[node as usize].kind {
+            NodeKind::Leaf { wanted, given, .. } => {
+                self.world.posterior(&self.domain, fact, wanted, given)
+            }
+            NodeKind::Junction(..) => c.tree.nodes[node as usize].p,
+        };
+        let event = TraceEvent::Checked {
+            step: self.decisions,
+            action: action.0,
+            observation: self.observations,
+            candidate: self.world.objects[c.object as usize].id.clone(),
+            leaf: c.tree.nodes[node as usize].label.clone(),
+            result,
+            posterior,
+            readings: self.world.readings(fact) as u32,
+            folded,
+            p: self.target_probability(c),
+            truth: c.tree.root().truth,
+        };
+        self.trace.push(event);
+    }
+
+    pub(super) fn trace_decision(&mut self, decision: &Decision, reason: String) {
+        if self.config.record_trace {
+            let event = TraceEvent::Decided {
+                step: self.decisions,
+                observation: self.observations,
+                candidates: self.candidate_records(),
+                decision: self.decision_record(decision),
+                reason,
+            };
+            self.trace.push(event);
+        }
+    }
+
+    fn decision_record(&self, d: &Decision) -> DecisionRecord {
+        match d {
+            Decision::Check(c) => DecisionRecord::Check {
+                action: c.action.0,
+                candidate: c.candidate.clone(),
+                feature: c.feature.clone(),
+                path: c.path.clone(),
+                simple_feature: c.simple_feature.clone(),
+                args: c.args.clone(),
+                robot_actions: c.robot_actions.iter().map(|a| a.to_string()).collect(),
+            },
+            Decision::Explore(e) => DecisionRecord::Explore {
+                action: e.action.0,
+                sector: e.sector.clone(),
+            },
+            Decision::Found(f) => DecisionRecord::Found {
+                object: f.object.clone(),
+            },
+            Decision::Accepted(a) => DecisionRecord::Accepted {
+                object: a.object.clone(),
+                p: a.p,
+            },
+            Decision::Failed(f) => DecisionRecord::Failed {
+                reason: match f {
+                    Failed::NoCandidate => "no-candidate",
+                    Failed::Undecidable => "undecidable",
+                    Failed::GaveUp => "gave-up",
+                }
+                .to_owned(),
+            },
+        }
+    }
+
+    fn candidate_records(&self) -> Vec<CandidateRecord> {
+        self.candidates
+            .iter()
+            .map(|c| self.candidate_record(c))
+            .collect()
+    }
+
+    pub(super) fn candidate_record(&self, c: &Candidate) -> CandidateRecord {
+        CandidateRecord {
+            object: self.world.objects[c.object as usize].id.clone(),
+            p: self.target_probability(c),
+            truth: c.tree.root().truth,
+            checkable: c.tree.root().open > 0,
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! Tie-breaking: the best of a list of scores, equal scores within a
+//! relative tolerance tied, ties broken from the engine's seed or by order.
+
+use rand::RngExt;
+use rand::rngs::ChaCha8Rng;
+
+use super::view::FeatureView;
+use crate::config::{Checks, TieBreak};
+
+/// The outcome of one choice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pick {
+    /// Index of the chosen option.
+    pub index: usize,
+    /// Its score.
+    pub score: f64,
+    /// How many options shared the best score (1: no tie).
+    pub tied: usize,
+}
+
+/// Breaks ties; handed to strategies by the engine.
+pub struct Ties<'r> {
+    pub(crate) rng: &'r mut ChaCha8Rng,
+    pub(crate) mode: TieBreak,
+}
+
+impl Ties<'_> {
+    /// The best of `scores` (NaN counts as the worst); equal scores within a
+    /// relative 1e-12 are tied. `scores` must not be empty.
+    pub fn best(&mut self, scores: &[f64]) -> Pick {
+        let clean = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
+        let max = scores
+            .iter()
+            .copied()
+            .map(clean)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let eps = if max.is_finite() {
+            1e-12 * max.abs().max(1.0)
+        } else {
+            0.0
+        };
+        let tied: Vec<usize> = (0..scores.len())
+            .filter(|&i| {
+                let s = clean(scores[i]);
+                s == max || (max - s) <= eps
+            })
+            .collect();
+        let index = match tied.len() {
+            0 => 0,
+            n => tied[self.among(n)],
+        };
+        Pick {
+            index,
+            score: scores.get(index).copied().unwrap_or(f64::NEG_INFINITY),
+            tied: tied.len().max(1),
+        }
+    }
+
+    /// Which of `n` tied options (in declaration order) to take: the first
+    /// under [`TieBreak::First`] or when `n` is 1, else one drawn from the
+    /// engine's generator. The engine's index and [`Ties::best`] share it,
+    /// so the same ties draw the same numbers.
+    pub fn among(&mut self, n: usize) -> usize {
+        match (self.mode, n) {
+            (TieBreak::First, _) | (_, 0 | 1) => 0,
+            (TieBreak::Random, n) => self.rng.random_range(0..n),
+        }
+    }
+
+    /// How ties are broken.
+    pub fn mode(&self) -> TieBreak {
+        self.mode
+    }
+
+    /// Whether score `s` ties the best score `max` in the sense of
+    /// [`Ties::best`] (NaN counts as -∞; relative tolerance 1e-12).
+    pub fn is_tied(max: f64, s: f64) -> bool {
+        let clean = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
+        let (max, s) = (clean(max), clean(s));
+        let eps = if max.is_finite() {
+            1e-12 * max.abs().max(1.0)
+        } else {
+            0.0
+        };
+        s == max || (max - s) <= eps
+    }
+}
+
+/// The best of `scores`; under [`Checks::Bayes`], among equal best scores,
+/// the features checked least often: after an undecided check, another
+/// observation location (a sibling leaf) before the same one again. (Under
+/// [`Checks::Perfect`] ties are broken as the paper's engine breaks them.)
+pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<'_>) -> Pick {
+    if features
+        .first()
+        .is_none_or(|f| f.ctx.checks == Checks::Perfect)
+    {
+        return ties.best(scores);
+    }
+    let max = scores.iter().copied().fold(
+        f64::NEG_INFINITY,
+        |m, s| {
+            if s.is_nan() { m } else { m.max(s) }
+        },
+    );
+    let tied: Vec<usize> = (0..scores.len())
+        .filter(|&i| Ties::is_tied(max, scores[i]))
+        .collect();
+    let checks = |i: usize| features.get(i).map_or(0, FeatureView::checks);
+    let fewest = tied.iter().map(|&i| checks(i)).min().unwrap_or(0);
+    if tied.iter().all(|&i| checks(i) == fewest) {
+        return ties.best(scores);
+    }
+    let fresh: Vec<f64> = (0..scores.len())
+        .map(|i| {
+            if tied.contains(&i) && checks(i) > fewest {
+                f64::NEG_INFINITY
+            } else {
+                scores[i]
+            }
+        })
+        .collect();
+    let mut pick = ties.best(&fresh);
+    pick.score = scores.get(pick.index).copied().unwrap_or(pick.score);
+    pick
+}
