@@ -9,6 +9,11 @@
 //! makes the same choice from the same state (the reported candidate is
 //! touched and re-keyed, as after a real check).
 //!
+//! `decision/default-config` times the same cycle at 100 000 candidates
+//! with the default settings (trace on, draining it as a driver would)
+//! beside the trace-off one: the default trace lists only the candidates
+//! that changed, so it must stay within 2x.
+//!
 //! `CARGO_TARGET_DIR=target-c cargo bench -p ferret-core --bench engine -- --warm-up-time 1 --measurement-time 2`
 
 use std::hint::black_box;
@@ -60,9 +65,17 @@ fn percepts(n: usize, travel: bool) -> Vec<Percept> {
 
 fn engine(d: &Domain, strategy: &str, n: usize, travel: bool) -> Engine {
     let config = EngineConfig {
-        max_undecided: u32::MAX,
         record_trace: false,
         ..EngineConfig::default()
+    };
+    engine_with(d, strategy, n, travel, config)
+}
+
+/// The bench engine with `config`, whatever its `max_undecided`.
+fn engine_with(d: &Domain, strategy: &str, n: usize, travel: bool, config: EngineConfig) -> Engine {
+    let config = EngineConfig {
+        max_undecided: u32::MAX,
+        ..config
     };
     let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
         .config(config)
@@ -101,6 +114,29 @@ fn decision_latency(c: &mut Criterion) {
     }
 }
 
+/// The default settings (trace on) beside trace-off, at 100 000 candidates.
+fn default_config(c: &mut Criterion) {
+    let d = domain();
+    let n = 100_000;
+    let mut group = c.benchmark_group("decision/default-config");
+    group.sample_size(10);
+    for (label, record_trace) in [("trace-off", false), ("default", true)] {
+        let config = EngineConfig {
+            record_trace,
+            ..EngineConfig::default()
+        };
+        let mut e = engine_with(&d, "paper", n, false, config);
+        cycle(&mut e);
+        group.bench_with_input(BenchmarkId::new(label, n), &n, |b, _| {
+            b.iter(|| {
+                cycle(&mut e);
+                black_box(e.take_trace());
+            })
+        });
+    }
+    group.finish();
+}
+
 fn ingestion(c: &mut Criterion) {
     let d = domain();
     let mut group = c.benchmark_group("perceive");
@@ -131,5 +167,5 @@ fn ingestion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, decision_latency, ingestion);
+criterion_group!(benches, decision_latency, default_config, ingestion);
 criterion_main!(benches);

@@ -16,6 +16,12 @@ pub struct EngineConfig {
     pub tie_break: TieBreak,
     /// Whether to record the [`crate::TraceEvent`]s (turn off for mass simulation).
     pub record_trace: bool,
+    /// Whether every `Decided` event lists every candidate (`true`) or only
+    /// those whose record changed since the previous `Decided` event (the
+    /// default), which keeps a traced decision from costing O(candidates).
+    /// A consumer that draws every candidate at every decision (the chart
+    /// of Figure 3) asks for all, or carries the last record forward.
+    pub trace_all_candidates: bool,
     /// How a reading is weighed: taken as the truth (the paper) or as
     /// evidence under the template's declared sensor model.
     pub checks: Checks,
@@ -80,6 +86,7 @@ impl Default for EngineConfig {
             viewpoint_radius: 1.0,
             tie_break: TieBreak::Random,
             record_trace: true,
+            trace_all_candidates: false,
             checks: Checks::Bayes,
             accept: 0.99,
             reject: 0.03,

@@ -21,6 +21,7 @@ use crate::world::{World, location_name};
 mod builder;
 mod candidate;
 mod index;
+mod marks;
 mod monitor;
 mod policy;
 mod record;
@@ -123,6 +124,8 @@ pub struct Engine {
     observations: u32,
     evaluations: u64,
     trace: Vec<TraceEvent>,
+    /// What changed since the last `Decided` event.
+    changed: record::Changed,
 }
 
 impl Engine {

@@ -31,7 +31,12 @@ pub enum TraceEvent {
         step: u32,
         /// Observations (checks) reported before it: the x-axis of Figure 3.
         observation: u32,
-        /// Every candidate with its P(c), in perception order.
+        /// In perception order, the candidates whose record (P(c), truth,
+        /// checkable) may have changed since the previous `Decided` event
+        /// (the first lists them all): those whose tree changed, and every
+        /// one when a unique target's odds sum moved (every share moves
+        /// with it). Every candidate with
+        /// [`crate::EngineConfig::trace_all_candidates`].
         candidates: Vec<CandidateRecord>,
         /// What was decided.
         decision: DecisionRecord,

@@ -108,8 +108,10 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
         "gb-3 is found at the fifth observation: {order:?}"
     );
 
-    // The chart of Figure 3 (right): P of each bottle per observation number.
-    let series: Vec<(u32, Vec<f64>)> = e
+    // The default trace lists, at each decision, only the bottles whose P
+    // changed since the decision before (all three at observation 1, where
+    // gb-2 and gb-3 were perceived; then the one just checked).
+    let listed: Vec<(u32, Vec<(String, f64)>)> = e
         .trace()
         .iter()
         .filter_map(|ev| match ev {
@@ -117,8 +119,44 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
                 observation,
                 candidates,
                 ..
-            } => Some((*observation, candidates.iter().map(|c| c.p).collect())),
+            } => Some((
+                *observation,
+                candidates.iter().map(|c| (c.object.clone(), c.p)).collect(),
+            )),
             _ => None,
+        })
+        .collect();
+    let one = |id: &str, p: f64| vec![(id.to_owned(), p)];
+    let all = |ps: [f64; 3]| {
+        ["gb-1", "gb-2", "gb-3"]
+            .iter()
+            .zip(ps)
+            .map(|(id, p)| (id.to_string(), p))
+            .collect::<Vec<_>>()
+    };
+    let expected_listed = vec![
+        (0, one("gb-1", 0.875)),
+        (1, all([0.75, 0.875, 0.875])),
+        (2, one("gb-2", 0.75)),
+        (3, one("gb-3", 0.75)),
+        (4, one("gb-2", 0.5)),
+        (5, one("gb-3", 1.0)),
+    ];
+    assert_eq!(listed, expected_listed);
+
+    // The chart of Figure 3 (right): P of each bottle per observation
+    // number, each bottle's last listed P carried forward.
+    let mut last: Vec<(String, f64)> = Vec::new();
+    let series: Vec<(u32, Vec<f64>)> = listed
+        .into_iter()
+        .map(|(observation, records)| {
+            for (id, p) in records {
+                match last.iter_mut().find(|(known, _)| *known == id) {
+                    Some(entry) => entry.1 = p,
+                    None => last.push((id, p)),
+                }
+            }
+            (observation, last.iter().map(|(_, p)| *p).collect())
         })
         .collect();
     let expected: Vec<(u32, Vec<f64>)> = vec![

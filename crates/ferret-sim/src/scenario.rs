@@ -361,6 +361,9 @@ impl EngineSettings {
             max_undecided: self.max_undecided,
             viewpoint_radius: self.viewpoint_radius,
             record_trace: record,
+            // A recorded episode is charted and narrated: every candidate
+            // at every decision.
+            trace_all_candidates: record,
             checks: self.checks,
             accept: self.accept,
             reject: self.reject,

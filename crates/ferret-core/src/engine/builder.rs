@@ -109,6 +109,7 @@ impl EngineBuilder {
             observations: 0,
             evaluations: 0,
             trace: Vec::new(),
+            changed: Default::default(),
         })
     }
 }

@@ -72,6 +72,9 @@ impl Engine {
         let root = cand.tree.root();
         let (old, odds) = (cand.odds, match_odds(root.p, root.truth));
         cand.odds = odds;
+        if self.config.record_trace {
+            self.changed.candidates.mark(c);
+        }
         self.odds.add(old, -1.0);
         self.odds.add(odds, 1.0);
         // Taking a term much larger than what remains out of a running sum

@@ -6,6 +6,7 @@
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
 
+use super::marks::Marks;
 use crate::strategy::Ties;
 
 /// A key ordered from the highest down (total order on f64).
@@ -50,8 +51,7 @@ pub(crate) struct CandidateIndex {
     set: BTreeSet<(Desc, u32)>,
     slots: Vec<Slot>,
     keyless: usize,
-    stale: Vec<u32>,
-    is_stale: Vec<bool>,
+    stale: Marks,
     /// Every key must be recomputed.
     pub rebuild: bool,
 }
@@ -59,15 +59,7 @@ pub(crate) struct CandidateIndex {
 impl CandidateIndex {
     /// Notes that candidate `c`'s key may have changed.
     pub fn touch(&mut self, c: u32) {
-        let i = c as usize;
-        if i >= self.is_stale.len() {
-            self.is_stale.resize(i + 1, false);
-            self.slots.resize(i + 1, Slot::Out);
-        }
-        if !self.is_stale[i] {
-            self.is_stale[i] = true;
-            self.stale.push(c);
-        }
+        self.stale.mark(c);
     }
 
     /// The candidates whose keys must be recomputed (all of the `n` ones
@@ -76,16 +68,9 @@ impl CandidateIndex {
         if self.rebuild {
             self.rebuild = false;
             self.stale.clear();
-            self.is_stale.clear();
-            self.is_stale.resize(n, false);
-            self.slots.resize(n, Slot::Out);
             return (0..n as u32).collect();
         }
-        let stale = std::mem::take(&mut self.stale);
-        for &c in &stale {
-            self.is_stale[c as usize] = false;
-        }
-        stale
+        self.stale.take()
     }
 
     /// Puts candidate `c` in `slot`.
@@ -93,7 +78,6 @@ impl CandidateIndex {
         let i = c as usize;
         if i >= self.slots.len() {
             self.slots.resize(i + 1, Slot::Out);
-            self.is_stale.resize(i + 1, false);
         }
         match self.slots[i] {
             Slot::Out => {}

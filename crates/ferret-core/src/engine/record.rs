@@ -1,8 +1,12 @@
 //! Trace assembly: the [`TraceEvent`]s of decisions and checks, built from
 //! the engine's state when tracing is on.
 
+use ferret_lang::model::TargetModel;
+
+use super::marks::Marks;
 use super::{Candidate, Engine};
 use crate::decision::{ActionId, Decision, Failed};
+use crate::odds::OddsTally;
 use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
 use crate::tree::{NO_PARENT, NodeKind};
 
@@ -94,10 +98,24 @@ impl Engine {
         }
     }
 
-    fn candidate_records(&self) -> Vec<CandidateRecord> {
-        self.candidates
-            .iter()
-            .map(|c| self.candidate_record(c))
+    /// The candidates a `Decided` event lists (see its docs), unmarking
+    /// them.
+    fn candidate_records(&mut self) -> Vec<CandidateRecord> {
+        let odds_moved = self.target == TargetModel::Unique && self.changed.odds != self.odds;
+        self.changed.odds = self.odds;
+        if self.config.trace_all_candidates || odds_moved {
+            self.changed.candidates.clear();
+            return self
+                .candidates
+                .iter()
+                .map(|c| self.candidate_record(c))
+                .collect();
+        }
+        let mut changed = self.changed.candidates.take();
+        changed.sort_unstable();
+        changed
+            .into_iter()
+            .map(|c| self.candidate_record(&self.candidates[c as usize]))
             .collect()
     }
 
@@ -109,4 +127,13 @@ impl Engine {
             checkable: c.tree.root().open > 0,
         }
     }
+}
+
+/// What changed since the last `Decided` event, so that it lists only that.
+#[derive(Debug, Default)]
+pub(super) struct Changed {
+    /// Candidates whose tree changed.
+    pub candidates: Marks,
+    /// The unique-target odds sum when last recorded.
+    pub odds: OddsTally,
 }
