@@ -151,14 +151,14 @@ fn first_step(file: &File, domain: &Domain, query: &str, out: &mut impl Write) -
                 .into(),
         ])
         .context("the example object was refused")?;
-    let Some(c) = engine.candidates().into_iter().next() else {
+    let Some(c) = engine.candidates().next() else {
         writeln!(out, "  an object of class `{class}` does not match")?;
         return Ok(());
     };
     writeln!(
         out,
         "  an object obj-1 perceived with nothing else known: P(c) = {:.4} (Eq. 1)",
-        c.p
+        c.target_share
     )?;
     match engine.next_decision() {
         Decision::Check(check) => {

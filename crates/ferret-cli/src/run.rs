@@ -159,8 +159,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
 fn engine_text(scenario: &Scenario, strategy: &str) -> String {
     let e = scenario.engine_settings();
     let checks = match e.checks {
-        ferret_core::Checks::Perfect => "perfect checks (the paper's)".to_owned(),
-        ferret_core::Checks::Bayes => format!(
+        ferret_core::CheckMode::Perfect => "perfect checks (the paper's)".to_owned(),
+        ferret_core::CheckMode::Bayes => format!(
             "Bayes checks (accept at P >= {}, reject at P <= {})",
             e.accept, e.reject
         ),

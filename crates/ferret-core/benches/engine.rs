@@ -19,7 +19,9 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use ferret_core::{Decision, Engine, EngineConfig, ObjectPercept, Percept, Vec2, strategy};
+use ferret_core::{
+    Decision, Engine, EngineConfig, ObjectPercept, Observed, Percept, Vec2, strategy,
+};
 use ferret_lang::Domain;
 
 const DOMAIN: &str = r#"
@@ -89,7 +91,7 @@ fn engine_with(d: &Domain, strategy: &str, n: usize, travel: bool, config: Engin
 fn cycle(e: &mut Engine) {
     match e.next_decision() {
         Decision::Check(c) => {
-            e.report(c.action, []).unwrap();
+            e.report(c.action, [c.answer(Observed::Undecided)]).unwrap();
             black_box(c);
         }
         other => panic!("expected a check, got {other:?}"),

@@ -24,7 +24,7 @@ pub struct EngineConfig {
     pub trace_all_candidates: bool,
     /// How a reading is weighed: taken as the truth (the paper) or as
     /// evidence under the template's declared sensor model.
-    pub checks: Checks,
+    pub check_mode: CheckMode,
     /// A simple feature instance with at least one reading is decided true
     /// (1) once P(it holds | readings) reaches this threshold.
     pub accept: f64,
@@ -37,7 +37,7 @@ pub struct EngineConfig {
     /// ρ in [0, 1) of the repeated-look model: a reading taken within
     /// [`EngineConfig::same_place`] of an earlier reading of the same fact
     /// repeats that reading with probability ρ and is a fresh, independent
-    /// reading otherwise (see [`Checks::Bayes`]).
+    /// reading otherwise (see [`CheckMode::Bayes`]).
     pub repeat_correlation: f64,
     /// Readings of one fact taken within this many metres of each other
     /// count as taken from the same place.
@@ -45,7 +45,7 @@ pub struct EngineConfig {
     /// Independent candidates or a unique target; `None` takes the domain's
     /// (`target unique;`), whose default is the paper's independent candidates.
     pub target: Option<TargetModel>,
-    /// Soft elimination under [`Checks::Bayes`]: while an unvisited sector
+    /// Soft elimination under [`CheckMode::Bayes`]: while an unvisited sector
     /// remains, a candidate whose readings left P(c) below this waits, and
     /// the robot explores first.
     pub explore_below: f64,
@@ -53,14 +53,14 @@ pub struct EngineConfig {
 
 /// How the engine weighs a reading of a simple feature.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Checks {
+pub enum CheckMode {
     /// The paper's: every check is perfect (TPR 1, FPR 0). The first reading
     /// of a fact decides it and later readings are ignored; declared sensor
     /// models are not used. This is the paper-faithful engine.
     Perfect,
     /// Bayes' rule with the template's declared sensor model at the reading's
     /// distance (a template without one is perfect, so a domain without
-    /// `sensor` items makes the decisions of [`Checks::Perfect`], except
+    /// `sensor` items makes the decisions of [`CheckMode::Perfect`], except
     /// that a check that came back undecided is retried from another
     /// observation location first). Each fact keeps the
     /// likelihood of its readings under each value; a leaf's probability is
@@ -87,7 +87,7 @@ impl Default for EngineConfig {
             tie_break: TieBreak::Random,
             record_trace: true,
             trace_all_candidates: false,
-            checks: Checks::Bayes,
+            check_mode: CheckMode::Bayes,
             accept: 0.99,
             reject: 0.03,
             max_readings: 6,
@@ -100,11 +100,11 @@ impl Default for EngineConfig {
 }
 
 impl EngineConfig {
-    /// The paper-faithful settings: [`Checks::Perfect`], everything else
+    /// The paper-faithful settings: [`CheckMode::Perfect`], everything else
     /// default.
     pub fn paper() -> EngineConfig {
         EngineConfig {
-            checks: Checks::Perfect,
+            check_mode: CheckMode::Perfect,
             ..EngineConfig::default()
         }
     }

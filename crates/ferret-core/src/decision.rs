@@ -3,6 +3,8 @@
 use glam::Vec2;
 use std::fmt;
 
+use crate::percept::{Observation, Observed, Percept};
+
 /// Identifies an issued action; the matching [`crate::Engine::report`] names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ActionId(pub u32);
@@ -84,6 +86,28 @@ pub struct Check {
     /// prefer another one: a look from the same place tells less
     /// ([`crate::EngineConfig::repeat_correlation`]).
     pub tried_from: Vec<Vec2>,
+}
+
+impl Check {
+    /// The percept that answers this check: the checked simple feature with
+    /// its arguments, observed as `value`, e.g. `check.answer(true)`,
+    /// `check.answer("cup")` or `check.answer(Observed::Undecided)` when the
+    /// look could not decide. [`crate::Engine::report`] refuses a report
+    /// that neither reads the checked fact nor says it stayed undecided.
+    pub fn answer(&self, value: impl Into<Observed>) -> Percept {
+        Observation {
+            feature: self.simple_feature.clone(),
+            args: self.args.clone(),
+            value: value.into(),
+        }
+        .into()
+    }
+
+    /// Whether `observation` is about the checked fact (same simple
+    /// feature, same arguments).
+    pub fn is_answered_by(&self, observation: &Observation) -> bool {
+        observation.feature == self.simple_feature && observation.args == self.args
+    }
 }
 
 /// A primitive robot action with bound arguments, e.g. `approach(cup-1)`.
@@ -168,6 +192,11 @@ pub struct Explore {
 pub struct Found {
     /// The id of the object that completely matches the query.
     pub object: String,
+    /// The action that was in flight when a percept completed the match:
+    /// it is cancelled, and a later report on it is refused as
+    /// [`crate::EngineErrorKind::Cancelled`]. (`Accepted` and `Failed` are
+    /// only decided when no action is in flight, so they cancel none.)
+    pub cancelled: Option<ActionId>,
 }
 
 /// An answer accepted unverified.

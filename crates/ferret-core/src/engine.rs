@@ -8,6 +8,7 @@ use ferret_lang::model::{Query, TargetModel};
 use glam::Vec2;
 use rand::rngs::ChaCha8Rng;
 
+use crate::belief::{BeliefState, location_name};
 use crate::config::EngineConfig;
 use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
@@ -16,7 +17,6 @@ use crate::percept::Percept;
 use crate::strategy::Strategy;
 use crate::trace::TraceEvent;
 use crate::truth::Truth;
-use crate::world::{World, location_name};
 
 mod builder;
 mod candidate;
@@ -73,7 +73,7 @@ struct Pending {
 /// # Example
 ///
 /// ```
-/// use ferret_core::{Decision, Engine, ObjectPercept, Observation, Observed};
+/// use ferret_core::{Decision, Engine, ObjectPercept};
 /// use ferret_lang::Domain;
 ///
 /// let domain = Domain::parse(r#"
@@ -90,8 +90,9 @@ struct Pending {
 /// assert_eq!(check.template, "look-for-mark");
 /// assert!(check.robot_actions[0].to_string().starts_with("move-to(gb-1/l")); // one of 3 locations
 ///
-/// let seen = Observation::new("observed-mark", &["gb-1", &check.args[1]], Observed::bool(true));
-/// engine.report(check.action, [seen.into()]).unwrap();
+/// engine.report(check.action, [check.answer(true)]).unwrap(); // the mark is seen
+/// assert_eq!(engine.report(check.action, [check.answer(true)]).unwrap_err().kind(),
+///            ferret_core::EngineErrorKind::UnknownAction); // closed once
 /// assert!(matches!(engine.next_decision(), Decision::Found(f) if f.object == "gb-1"));
 /// ```
 pub struct Engine {
@@ -100,7 +101,7 @@ pub struct Engine {
     config: EngineConfig,
     strategy: Box<dyn Strategy>,
     rng: ChaCha8Rng,
-    world: World,
+    belief: BeliefState,
     candidates: Vec<Candidate>,
     /// Declared cost of each simple feature's observation action, by feature id.
     leaf_costs: Vec<f64>,
@@ -109,6 +110,8 @@ pub struct Engine {
     found: Option<u32>,
     /// Whether the `Found` decision has been traced (it is traced once).
     found_traced: bool,
+    /// The action in flight when `Found` ended the search.
+    cancelled: Option<ActionId>,
     /// An answer the strategy accepted unverified (final, unless a
     /// complete match arrives).
     accepted: Option<Accepted>,
@@ -165,7 +168,7 @@ impl Engine {
         self.evaluations
     }
 
-    /// Checks reported so far.
+    /// CheckMode reported so far.
     pub fn observations(&self) -> u32 {
         self.observations
     }
@@ -177,18 +180,18 @@ impl Engine {
 
     /// The robot's last perceived position.
     pub fn robot(&self) -> Option<Vec2> {
-        self.world.robot
+        self.belief.robot
     }
 
     /// The observation locations of object `id`, by name, with positions
     /// where known.
     pub fn viewpoints(&self, id: &str) -> Vec<(String, Option<Vec2>)> {
-        let Some(o) = self.world.object(id) else {
+        let Some(o) = self.belief.object(id) else {
             return Vec::new();
         };
-        let obj = &self.world.objects[o as usize];
+        let obj = &self.belief.objects[o as usize];
         (0..obj.viewpoints.len() as u32)
-            .map(|k| (location_name(&obj.id, k), self.world.viewpoint(o, k)))
+            .map(|k| (location_name(&obj.id, k), self.belief.viewpoint(o, k)))
             .collect()
     }
 
@@ -213,15 +216,32 @@ impl Engine {
     ) -> Result<Option<Truth>, EngineError> {
         let pending_id = self.pending.as_ref().and_then(|p| p.decision.action());
         if pending_id != Some(action) {
+            if let (Some(o), true) = (self.found, self.cancelled == Some(action)) {
+                let object = &self.belief.objects[o as usize].id;
+                return Err(EngineError::cancelled(action, object));
+            }
             return Err(EngineError::unknown_action(action, pending_id));
         }
         let percepts: Vec<Percept> = percepts.into_iter().collect();
         self.validate(&percepts)?;
+        if let Some(Pending {
+            decision: Decision::Check(check),
+            ..
+        }) = &self.pending
+        {
+            let answered = percepts
+                .iter()
+                .any(|p| matches!(p, Percept::Observation(o) if check.is_answered_by(o)));
+            if !answered {
+                let fact = format!("{}({})", check.simple_feature, check.args.join(", "));
+                return Err(EngineError::unanswered(action, fact));
+            }
+        }
         let readings_before = match &self.pending {
             Some(Pending {
                 target: Target::Leaf { fact, .. },
                 ..
-            }) => self.world.readings(*fact),
+            }) => self.belief.readings(*fact),
             _ => 0,
         };
         self.apply(&percepts);
@@ -230,14 +250,14 @@ impl Engine {
         };
         match pending.target {
             Target::Sector(s) => {
-                self.world.sectors[s as usize].visited = true;
+                self.belief.sectors[s as usize].visited = true;
                 // Candidates set aside may come back (soft elimination).
                 self.index.rebuild = true;
                 if self.config.record_trace {
                     self.trace.push(TraceEvent::Explored {
                         step: self.decisions,
                         action: action.0,
-                        sector: self.world.sectors[s as usize].name.clone(),
+                        sector: self.belief.sectors[s as usize].name.clone(),
                     });
                 }
                 Ok(None)
@@ -248,10 +268,10 @@ impl Engine {
                 fact,
             } => {
                 self.observations += 1;
-                if self.world.readings(fact) == readings_before {
+                if self.belief.readings(fact) == readings_before {
                     // No decided reading: count the try; the leaf may now be given up.
-                    let robot = self.world.robot;
-                    let f = &mut self.world.facts[fact as usize];
+                    let robot = self.belief.robot;
+                    let f = &mut self.belief.facts[fact as usize];
                     f.tries += 1;
                     f.tried_at.extend(robot);
                     self.refresh_fact(fact, &mut Default::default());
@@ -301,15 +321,21 @@ impl Engine {
         decision
     }
 
-    /// `Found`, traced the first time; a pending action is moot.
+    /// `Found`, traced the first time, when the action in flight (if any)
+    /// is cancelled.
     fn found_decision(&mut self, o: u32) -> Decision {
-        let decision = Decision::Found(Found {
-            object: self.world.objects[o as usize].id.clone(),
-        });
-        if !self.found_traced {
+        let first = !self.found_traced;
+        if first {
             self.found_traced = true;
             self.decisions += 1;
-            let reason = match self.pending.take().and_then(|p| p.decision.action()) {
+            self.cancelled = self.pending.take().and_then(|p| p.decision.action());
+        }
+        let decision = Decision::Found(Found {
+            object: self.belief.objects[o as usize].id.clone(),
+            cancelled: self.cancelled,
+        });
+        if first {
+            let reason = match self.cancelled {
                 Some(a) => {
                     format!("a complete match: the answer (pending action {a} is cancelled)")
                 }

@@ -8,6 +8,12 @@ use crate::decision::ActionId;
 pub enum EngineErrorKind {
     /// A report for an action that is not awaiting one.
     UnknownAction,
+    /// A report for an action that was cancelled when the search ended
+    /// (see [`crate::Found::cancelled`]).
+    Cancelled,
+    /// A check's report neither reads the checked fact nor says it stayed
+    /// undecided (see [`crate::Check::answer`]).
+    Unanswered,
     /// A percept names a feature the domain does not declare, or a
     /// complex feature where only simple features can be observed.
     UnknownFeature,
@@ -67,6 +73,28 @@ impl EngineError {
         EngineError {
             kind: EngineErrorKind::UnknownAction,
             message,
+            percept: None,
+            action: Some(action),
+        }
+    }
+
+    pub(crate) fn cancelled(action: ActionId, object: &str) -> EngineError {
+        EngineError {
+            kind: EngineErrorKind::Cancelled,
+            message: format!(
+                "action {action} was cancelled when the search ended ({object} was found): its report is not needed"
+            ),
+            percept: None,
+            action: Some(action),
+        }
+    }
+
+    pub(crate) fn unanswered(action: ActionId, fact: String) -> EngineError {
+        EngineError {
+            kind: EngineErrorKind::Unanswered,
+            message: format!(
+                "the report of action {action} does not answer its check: expected an observation of {fact} (check.answer(value), or Observed::Undecided if the look could not decide)"
+            ),
             percept: None,
             action: Some(action),
         }

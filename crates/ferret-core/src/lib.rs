@@ -18,7 +18,7 @@
 //! and [`Engine::report`].
 //!
 //! ```
-//! use ferret_core::{Decision, Engine, ObjectPercept, Observation, Observed, Percept, Vec2};
+//! use ferret_core::{Decision, Engine, ObjectPercept, Vec2};
 //! use ferret_lang::Domain;
 //!
 //! // The paper's Example 2: which object is more likely marked?
@@ -38,15 +38,14 @@
 //!     ObjectPercept::new("box-1", "box").viewpoints(around(4)).into(),
 //!     ObjectPercept::new("gb-1", "gas-bottle").viewpoints(around(2)).into(),
 //! ])?;
-//! let p: Vec<f64> = engine.candidates().iter().map(|c| c.p).collect();
+//! let p: Vec<f64> = engine.candidates().map(|c| c.target_share).collect();
 //! assert_eq!(p, [15.0 / 16.0, 3.0 / 4.0]);
 //!
 //! // box-1 is the best candidate: look for its mark from one of its locations.
 //! let Decision::Check(check) = engine.next_decision() else { unreachable!() };
 //! assert_eq!(check.candidate, "box-1");
-//! let no_mark = Observation::new("observed-mark", &["box-1", &check.args[1]], Observed::bool(false));
-//! engine.report(check.action, [no_mark.into()])?;
-//! assert_eq!(engine.candidates()[0].p, 7.0 / 8.0);
+//! engine.report(check.action, [check.answer(false)])?; // no mark there
+//! assert_eq!(engine.candidates().next().unwrap().target_share, 7.0 / 8.0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
@@ -55,6 +54,7 @@
 //! to break ties. The same seed and inputs give the same decisions and trace.
 #![deny(missing_docs)]
 
+mod belief;
 mod config;
 mod decision;
 mod engine;
@@ -66,9 +66,8 @@ pub mod strategy;
 pub mod trace;
 mod tree;
 mod truth;
-mod world;
 
-pub use config::{Checks, EngineConfig};
+pub use config::{CheckMode, EngineConfig};
 pub use decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction,
 };

@@ -139,3 +139,21 @@ impl Observed {
         Observed::Value(if b { "true" } else { "false" }.to_owned())
     }
 }
+
+impl From<bool> for Observed {
+    fn from(b: bool) -> Observed {
+        Observed::bool(b)
+    }
+}
+
+impl From<&str> for Observed {
+    fn from(value: &str) -> Observed {
+        Observed::Value(value.to_owned())
+    }
+}
+
+impl From<String> for Observed {
+    fn from(value: String) -> Observed {
+        Observed::Value(value)
+    }
+}

@@ -4,14 +4,14 @@
 //! The root is the conjunction of the query's features; its children are the
 //! paper's `sat(c) ∪ undec(c)` (children with truth 1 are `sat`, those with u
 //! are `undec`). Leaves are simple feature instances, each reading one
-//! interned [`crate::world::Fact`].
+//! interned [`crate::belief::Fact`].
 
 use ferret_lang::Domain;
 use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term};
 
 use crate::EngineConfig;
+use crate::belief::{ArgKey, BeliefState, FactKey, LeafRef};
 use crate::truth::{Truth, junction_truth};
-use crate::world::{ArgKey, FactKey, LeafRef, World};
 
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
@@ -62,7 +62,7 @@ enum Bound {
 
 struct Builder<'a> {
     domain: &'a Domain,
-    world: &'a mut World,
+    belief: &'a mut BeliefState,
     candidate: u32,
     nodes: Vec<Node>,
 }
@@ -76,24 +76,24 @@ impl Tree {
         domain: &Domain,
         config: &EngineConfig,
         query: &Query,
-        world: &mut World,
+        belief: &mut BeliefState,
         object: u32,
         candidate: u32,
     ) -> (Tree, u64) {
         let mut b = Builder {
             domain,
-            world,
+            belief,
             candidate,
             nodes: Vec::new(),
         };
-        let name = b.world.objects[object as usize].name;
+        let name = b.belief.objects[object as usize].name;
         let env = vec![(query.var.clone(), Bound::Arg(ArgKey::Name(name)))];
         // Place the observation locations once, for the largest generator.
         let most = max_locations(domain, &query.body, 0);
         if most > 0 {
-            b.world.ensure_viewpoints(object, most);
+            b.belief.ensure_viewpoints(object, most);
         }
-        let label = format!("query({})", b.world.objects[object as usize].id);
+        let label = format!("query({})", b.belief.objects[object as usize].id);
         let root = b.push(label, NO_PARENT);
         // The query's features are the items of a top-level `and`.
         let top: Vec<&Expr> = match &query.body {
@@ -106,7 +106,7 @@ impl Tree {
         // Parents precede children, so the reverse order evaluates bottom-up.
         let mut evaluations = 0;
         for n in (0..tree.nodes.len()).rev() {
-            tree.eval(domain, config, world, n as u32);
+            tree.eval(domain, config, belief, n as u32);
             evaluations += 1;
         }
         (tree, evaluations)
@@ -118,12 +118,12 @@ impl Tree {
         &mut self,
         domain: &Domain,
         config: &EngineConfig,
-        world: &World,
+        belief: &BeliefState,
         mut n: u32,
     ) -> u64 {
         let mut evaluations = 0;
         while n != NO_PARENT {
-            self.eval(domain, config, world, n);
+            self.eval(domain, config, belief, n);
             evaluations += 1;
             n = self.nodes[n as usize].parent;
         }
@@ -131,24 +131,24 @@ impl Tree {
     }
 
     /// Evaluates node `n` from its fact or its children.
-    fn eval(&mut self, domain: &Domain, config: &EngineConfig, world: &World, n: u32) {
+    fn eval(&mut self, domain: &Domain, config: &EngineConfig, belief: &BeliefState, n: u32) {
         let (truth, p, open) = match &self.nodes[n as usize].kind {
             NodeKind::Leaf {
                 fact,
                 wanted,
                 given,
             } => {
-                let readings = world.readings(*fact);
+                let readings = belief.readings(*fact);
                 let open = u32::from(
-                    world.facts[*fact as usize].tries < config.max_undecided
+                    belief.facts[*fact as usize].tries < config.max_undecided
                         && readings < config.max_readings as usize,
                 );
                 if readings == 0 {
-                    let p = world.prior(domain, *fact, *wanted, *given);
+                    let p = belief.prior(domain, *fact, *wanted, *given);
                     (Truth::Undecided, p, open)
                 } else {
                     // Decided at a threshold; perfect readings give exactly 1 or 0.
-                    let q = world.posterior(domain, *fact, *wanted, *given);
+                    let q = belief.posterior(domain, *fact, *wanted, *given);
                     if q >= config.accept {
                         (Truth::True, 1.0, 0)
                     } else if q <= config.reject {
@@ -187,7 +187,7 @@ impl Tree {
 
     /// Whether the candidate has an open leaf and every open leaf has at
     /// least one decided reading.
-    pub fn all_open_leaves_read(&self, world: &World) -> bool {
+    pub fn all_open_leaves_read(&self, belief: &BeliefState) -> bool {
         let mut stack = vec![0u32];
         let mut any = false;
         while let Some(n) = stack.pop() {
@@ -197,7 +197,7 @@ impl Tree {
             }
             match &node.kind {
                 NodeKind::Leaf { fact, .. } => {
-                    if world.readings(*fact) == 0 {
+                    if belief.readings(*fact) == 0 {
                         return false;
                     }
                     any = true;
@@ -209,9 +209,9 @@ impl Tree {
     }
 
     /// Whether any leaf's fact was read by an imperfect sensor.
-    pub fn has_soft_reading(&self, world: &World) -> bool {
+    pub fn has_soft_reading(&self, belief: &BeliefState) -> bool {
         self.nodes.iter().any(|n| match &n.kind {
-            NodeKind::Leaf { fact, .. } => world.facts[*fact as usize]
+            NodeKind::Leaf { fact, .. } => belief.facts[*fact as usize]
                 .evidence
                 .as_ref()
                 .is_some_and(|e| e.soft),
@@ -253,7 +253,7 @@ impl Builder<'_> {
                 let value = match &atom.value {
                     Term::Var(v) => match lookup(env, v) {
                         Bound::Value(s) => s.clone(),
-                        Bound::Arg(a) => self.world.arg_name(a),
+                        Bound::Arg(a) => self.belief.arg_name(a),
                     },
                     Term::Symbol(s) => s.clone(),
                     Term::Number(x) => x.to_string(),
@@ -304,14 +304,14 @@ impl Builder<'_> {
                 let Generator::Locations { around, count } = &each.generator;
                 let n = self.push(String::new(), parent);
                 let around = match lookup(env, around) {
-                    Bound::Arg(a) => self.world.arg_object(a),
+                    Bound::Arg(a) => self.belief.arg_object(a),
                     Bound::Value(_) => None,
                 };
                 // Locations exist only around objects; the engine's query
                 // check refuses generators around anything else.
                 let children: Vec<u32> = match around {
                     Some(o) => {
-                        let have = self.world.ensure_viewpoints(o, *count);
+                        let have = self.belief.ensure_viewpoints(o, *count);
                         (0..have)
                             .map(|k| {
                                 let mut inner = env.to_vec();
@@ -343,15 +343,15 @@ impl Builder<'_> {
             self.nodes[n as usize].kind = NodeKind::Junction(Junction::Or, Vec::new());
             return;
         };
-        let fact = self.world.intern(FactKey { feature, args });
+        let fact = self.belief.intern(FactKey { feature, args });
         let at = LeafRef {
             candidate: self.candidate,
             node: n,
         };
-        self.world.facts[fact as usize].leaves.push(at);
-        let given = self.world.given_fact(self.domain, fact, wanted as u32);
+        self.belief.facts[fact as usize].leaves.push(at);
+        let given = self.belief.given_fact(self.domain, fact, wanted as u32);
         if let Some(on) = given {
-            self.world.facts[on as usize].dependents.push(at);
+            self.belief.facts[on as usize].dependents.push(at);
         }
         self.nodes[n as usize].kind = NodeKind::Leaf {
             fact,
@@ -364,15 +364,15 @@ impl Builder<'_> {
         match t {
             Term::Var(v) => match lookup(env, v) {
                 Bound::Arg(a) => a.clone(),
-                Bound::Value(s) => ArgKey::Name(self.world.name(s)),
+                Bound::Value(s) => ArgKey::Name(self.belief.name(s)),
             },
-            Term::Symbol(s) => ArgKey::Name(self.world.name(s)),
-            Term::Number(x) => ArgKey::Name(self.world.name(&x.to_string())),
+            Term::Symbol(s) => ArgKey::Name(self.belief.name(s)),
+            Term::Number(x) => ArgKey::Name(self.belief.name(&x.to_string())),
         }
     }
 
     fn call_label(&self, name: &str, args: &[ArgKey]) -> String {
-        let args: Vec<String> = args.iter().map(|a| self.world.arg_name(a)).collect();
+        let args: Vec<String> = args.iter().map(|a| self.belief.arg_name(a)).collect();
         format!("{name}({})", args.join(", "))
     }
 

@@ -4,6 +4,9 @@
 
 mod common;
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU32, Ordering};
+
 use common::domain;
 use ferret_core::strategy::{self, CandidateView, Choice, Context, FeatureView, Pick, Stop, Ties};
 use ferret_core::{
@@ -197,7 +200,7 @@ proptest! {
 /// Counts the scans: `best_candidate` calls.
 struct Counting {
     keys: bool,
-    scans: std::rc::Rc<std::cell::Cell<u32>>,
+    scans: Arc<AtomicU32>,
 }
 
 impl Strategy for Counting {
@@ -205,7 +208,7 @@ impl Strategy for Counting {
         ferret_core::Probability.score(choice)
     }
     fn best_candidate(&mut self, c: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
-        self.scans.set(self.scans.get() + 1);
+        self.scans.fetch_add(1, Ordering::Relaxed);
         ties.best(&c.iter().map(|c| c.probability()).collect::<Vec<_>>())
     }
     fn candidate_key(&mut self, c: &CandidateView<'_>) -> Option<f64> {
@@ -215,8 +218,9 @@ impl Strategy for Counting {
 
 #[test]
 fn with_keys_no_decision_scans() {
-    for (keys, scans_expected) in [(true, false), (false, true)] {
-        let scans = std::rc::Rc::new(std::cell::Cell::new(0));
+    // Without keys every one of the 6 decisions scans once; with them none does.
+    for (keys, scans_expected) in [(true, 0), (false, 6)] {
+        let scans = Arc::new(AtomicU32::new(0));
         let d = domain();
         let q = d.query("marked").unwrap().clone();
         let strategy = Counting {
@@ -232,7 +236,11 @@ fn with_keys_no_decision_scans() {
             };
             e.report(c.action, [answer(&c, 1)]).unwrap();
         }
-        assert_eq!(scans.get() > 0, scans_expected, "keys: {keys}");
+        assert_eq!(
+            scans.load(Ordering::Relaxed),
+            scans_expected,
+            "keys: {keys}"
+        );
     }
 }
 

@@ -6,8 +6,8 @@ mod common;
 
 use common::{close, p_of};
 use ferret_core::{
-    Checks, Decision, Engine, EngineConfig, Failed, ObjectPercept, Observation, Observed, Percept,
-    Truth, Vec2,
+    CheckMode, Decision, Engine, EngineConfig, Failed, ObjectPercept, Observation, Observed,
+    Percept, Truth, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::TargetModel;
@@ -128,7 +128,7 @@ fn thresholds_decide_leaves() {
             )
             .unwrap();
         }
-        let truth = e.candidates()[0].truth;
+        let truth = e.candidates().next().unwrap().truth;
         assert_eq!(truth, want, "{readings:?} accept {accept} reject {reject}");
     }
 }
@@ -184,12 +184,12 @@ fn thresholds_are_checked_when_the_engine_is_built() {
 fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
     // (checks, candidate's truth after 3 negatives, one per location).
     let cases = [
-        (Checks::Perfect, Truth::False),
-        (Checks::Bayes, Truth::Undecided),
+        (CheckMode::Perfect, Truth::False),
+        (CheckMode::Bayes, Truth::Undecided),
     ];
     for (checks, want) in cases {
         let config = EngineConfig {
-            checks,
+            check_mode: checks,
             ..EngineConfig::default()
         };
         let mut e = engine(NOISY, "marked", config);
@@ -203,12 +203,12 @@ fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
             e.report(c.action, [read(&c, Observed::bool(false))])
                 .unwrap();
             // A single negative never eliminates under the noisy model.
-            if checks == Checks::Bayes {
-                assert_eq!(e.candidates()[0].truth, Truth::Undecided);
+            if checks == CheckMode::Bayes {
+                assert_eq!(e.candidates().next().unwrap().truth, Truth::Undecided);
             }
         }
-        assert_eq!(e.candidates()[0].truth, want, "{checks:?}");
-        if checks == Checks::Bayes {
+        assert_eq!(e.candidates().next().unwrap().truth, want, "{checks:?}");
+        if checks == CheckMode::Bayes {
             // 1 - (1 - .1307)^3 = .3430: still the best (only) candidate.
             let leaf = 0.15 * 0.5 / (0.15 * 0.5 + 0.998 * 0.5);
             let p = 1.0 - (1.0 - leaf) * (1.0 - leaf) * (1.0 - leaf);
@@ -291,9 +291,9 @@ fn a_perfect_reading_never_sets_a_candidate_aside() {
         prior b(?x) : 0.05;
         query ab = find(object(?x)):(and <a(?x)>, <b(?x)>).
     "#;
-    for checks in [Checks::Perfect, Checks::Bayes] {
+    for checks in [CheckMode::Perfect, CheckMode::Bayes] {
         let config = EngineConfig {
-            checks,
+            check_mode: checks,
             ..EngineConfig::default()
         };
         let mut e = engine(src, "ab", config);
@@ -382,9 +382,9 @@ fn repeated_looks_from_the_same_place_are_not_independent() {
 #[test]
 fn without_sensor_models_bayes_is_the_paper() {
     for seed in 0..40u64 {
-        let run = |checks: Checks| {
+        let run = |checks: CheckMode| {
             let config = EngineConfig {
-                checks,
+                check_mode: checks,
                 ..EngineConfig::default()
             };
             let mut e = common::engine_with("marked-gas-bottle", seed, config);
@@ -411,9 +411,13 @@ fn without_sensor_models_bayes_is_the_paper() {
                 100,
             );
             let labels: Vec<String> = checks.iter().map(|c| c.leaf.clone()).collect();
-            (end, labels, e.candidates())
+            (end, labels, common::snapshot(&e))
         };
-        assert_eq!(run(Checks::Perfect), run(Checks::Bayes), "seed {seed}");
+        assert_eq!(
+            run(CheckMode::Perfect),
+            run(CheckMode::Bayes),
+            "seed {seed}"
+        );
     }
 }
 
@@ -468,7 +472,7 @@ fn a_unique_target_renormalises_as_in_blackwell() {
         });
     }
     e.perceive(percepts).unwrap();
-    let shares = |e: &Engine| e.candidates().iter().map(|c| c.p).collect::<Vec<_>>();
+    let shares = |e: &Engine| e.candidates().map(|c| c.target_share).collect::<Vec<_>>();
     let start = shares(&e);
     for (got, want) in start.iter().zip([0.5, 0.3, 0.2]) {
         assert!((got - want).abs() < 1e-12, "{start:?}");
@@ -528,7 +532,7 @@ fn the_target_model_comes_from_the_domain_or_the_settings() {
             p_of(&e, "a")
         );
         assert!(close(p_of(&e, "b"), want_b));
-        assert!(e.candidates().iter().all(|c| close(c.p_match, 0.3)));
+        assert!(e.candidates().all(|c| close(c.p_match, 0.3)));
     }
 }
 
@@ -548,7 +552,7 @@ fn a_candidate_read_everywhere_waits_for_the_unvisited_sectors() {
         e.report(c.action, [read(&c, Observed::bool(false))])
             .unwrap();
     }
-    assert_eq!(e.candidates()[0].truth, Truth::Undecided);
+    assert_eq!(e.candidates().next().unwrap().truth, Truth::Undecided);
     let Decision::Explore(x) = e.next_decision() else {
         panic!("expected exploration, got {:?}", e.next_decision())
     };
@@ -577,7 +581,11 @@ fn an_unlikely_candidate_waits_but_an_unread_one_does_not() {
             ObjectPercept::new("o", "thing").with("shape", shape).into(),
         ])
         .unwrap();
-        assert_eq!(e.candidates()[0].truth, Truth::Undecided, "{shape}");
+        assert_eq!(
+            e.candidates().next().unwrap().truth,
+            Truth::Undecided,
+            "{shape}"
+        );
         let d = e.next_decision();
         assert_eq!(
             matches!(d, Decision::Explore(_)),

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{close, drive, engine, p_of};
+use common::{close, drive, engine, p_of, snapshot};
 use ferret_core::{Decision, ObjectPercept, Observation, Observed, Percept, TraceEvent, Vec2};
 
 fn mark(object: &str, location: &str, seen: bool) -> Percept {
@@ -94,7 +94,8 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
     assert_eq!(
         end,
         Decision::Found(ferret_core::Found {
-            object: "gb-3".into()
+            object: "gb-3".into(),
+            cancelled: None
         })
     );
     let order: Vec<&str> = checks.iter().map(|c| c.candidate.as_str()).collect();
@@ -204,7 +205,8 @@ fn figure_3_story_holds_for_every_tie_break() {
         assert_eq!(
             end,
             Decision::Found(ferret_core::Found {
-                object: "gb-3".into()
+                object: "gb-3".into(),
+                cancelled: None
             }),
             "seed {seed}"
         );
@@ -244,7 +246,6 @@ fn second_series_cups_are_smelled_before_garbage_cans() {
         // box-1 does not match; the others are candidates.
         assert_eq!(
             e.candidates()
-                .iter()
                 .filter(|c| c.truth == ferret_core::Truth::Undecided)
                 .count(),
             4
@@ -267,7 +268,8 @@ fn second_series_cups_are_smelled_before_garbage_cans() {
         assert_eq!(
             end,
             Decision::Found(ferret_core::Found {
-                object: "gc-2".into()
+                object: "gc-2".into(),
+                cancelled: None
             }),
             "seed {seed}"
         );
@@ -296,11 +298,11 @@ fn reactive_new_candidate_touches_only_itself() {
     };
     e.report(c.action, [mark(&c.args[0], &c.args[1], false)])
         .unwrap();
-    let before = e.candidates();
+    let before = snapshot(&e);
     let total_before = e.evaluations();
 
     e.perceive([gas_bottle("gb-5", 9.0, 0.0)]).unwrap();
-    let after = e.candidates();
+    let after = snapshot(&e);
     for (b, a) in before.iter().zip(&after) {
         assert_eq!(
             b.evaluations, a.evaluations,
@@ -319,10 +321,10 @@ fn reactive_new_candidate_touches_only_itself() {
     let Decision::Check(c) = e.next_decision() else {
         panic!()
     };
-    let before = e.candidates();
+    let before = snapshot(&e);
     e.report(c.action, [mark(&c.args[0], &c.args[1], false)])
         .unwrap();
-    for (b, a) in before.iter().zip(e.candidates()) {
+    for (b, a) in before.iter().zip(snapshot(&e)) {
         let expected = if a.object == c.candidate { 3 } else { 0 }; // leaf, marked, root
         assert_eq!(a.evaluations - b.evaluations, expected, "{}", a.object);
     }

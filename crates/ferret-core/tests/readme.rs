@@ -2,7 +2,7 @@
 
 #[test]
 fn readme_example() {
-    use ferret_core::{Decision, Engine, ObjectPercept, Observation, Observed};
+    use ferret_core::{Decision, Engine, ObjectPercept};
     use ferret_lang::Domain;
 
     let domain = Domain::parse(include_str!("../../../domains/paper.fer")).expect("checks");
@@ -13,11 +13,10 @@ fn readme_example() {
         .perceive([ObjectPercept::new("gb-1", "gas-bottle").into()])
         .unwrap();
     while let Decision::Check(check) = engine.next_decision() {
-        // Execute check.robot_actions on the robot, then report what was seen.
-        let (object, location) = (check.args[0].as_str(), check.args[1].as_str());
-        let seen = Observed::bool(location == "gb-1/l2");
-        let result = Observation::new("observed-mark", &[object, location], seen);
-        engine.report(check.action, [result.into()]).unwrap();
+        // Execute check.robot_actions on the robot, then report what was seen:
+        // the check answers itself (true / false, a value, or Observed::Undecided).
+        let seen = check.args[1] == "gb-1/l2";
+        engine.report(check.action, [check.answer(seen)]).unwrap();
     }
     assert!(matches!(engine.next_decision(), Decision::Found(f) if f.object == "gb-1"));
 }

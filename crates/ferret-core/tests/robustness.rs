@@ -90,7 +90,10 @@ fn object_ids_do_not_capture_location_names() {
     e.perceive([seen.into()]).unwrap();
     assert_eq!(
         e.next_decision(),
-        Decision::Found(ferret_core::Found { object: "a".into() })
+        Decision::Found(ferret_core::Found {
+            object: "a".into(),
+            cancelled: None
+        })
     );
 }
 

@@ -66,7 +66,8 @@ fn explores_unvisited_sectors_then_fails() {
     assert_eq!(
         end,
         Decision::Found(ferret_core::Found {
-            object: "gb-7".into()
+            object: "gb-7".into(),
+            cancelled: None
         })
     );
     assert_eq!(checks.len(), 1);
@@ -112,7 +113,7 @@ fn undecided_checks_are_retried_a_bounded_number_of_times() {
             3 * max,
             "3 locations, {max} tries each"
         );
-        assert_eq!(e.candidates()[0].truth, Truth::Undecided);
+        assert_eq!(e.candidates().next().unwrap().truth, Truth::Undecided);
     }
 }
 
@@ -128,7 +129,8 @@ fn complete_match_is_answered_without_checking() {
     assert_eq!(
         e.next_decision(),
         Decision::Found(ferret_core::Found {
-            object: "cup-1".into()
+            object: "cup-1".into(),
+            cancelled: None
         })
     );
     assert_eq!(e.observations(), 0);

@@ -3,8 +3,7 @@
 //! issue's vectors, `utility`'s accept / give-up cases, the residual
 //! formula's shape.
 
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 use ferret_core::strategy::{self, Formula, LeafChoice, LeafPick, Ratio, Steer, Ties, Utility};
 use ferret_core::{
@@ -251,7 +250,7 @@ fn utility_checks_accepts_or_gives_up_as_documented() {
 }
 
 /// A probe: records the formula it is shown, then defers to `ratio`.
-struct Probe(Rc<RefCell<Vec<String>>>);
+struct Probe(Arc<Mutex<Vec<String>>>);
 
 impl LeafChoice for Probe {
     fn name(&self) -> &str {
@@ -269,7 +268,7 @@ impl LeafChoice for Probe {
                 l.handle.id()
             ));
         }
-        self.0.borrow_mut().push(s);
+        self.0.lock().unwrap().push(s);
         Ratio.choose_leaf(formula, ties)
     }
 }
@@ -281,7 +280,7 @@ fn the_formula_is_the_flattened_undecided_checkable_part() {
         &tests,
         "query q = find(object(?x)):(and <x0(?x)>, (and <x1(?x)>, (or <x2(?x)>, (or <x3(?x)>, <x4(?x)>)))).",
     );
-    let seen = Rc::new(RefCell::new(Vec::new()));
+    let seen = Arc::new(Mutex::new(Vec::new()));
     let mut e = engine(&d, "q", Box::new(Steer::new(Probe(seen.clone()))));
     e.perceive([ObjectPercept::new("k", "thing").into()])
         .unwrap();
@@ -296,7 +295,7 @@ fn the_formula_is_the_flattened_undecided_checkable_part() {
         let o = Observation::new(&c.simple_feature, &["k"], Observed::bool(value));
         e.report(c.action, [o.into()]).unwrap();
     }
-    let seen = seen.borrow();
+    let seen = seen.lock().unwrap();
     let first = seen[0].split(" [").next().unwrap();
     assert_eq!(first, "k: (and x0(k), x1(k), (or x2(k), x3(k), x4(k)))");
     assert!(

@@ -60,7 +60,7 @@ use ferret_core::strategy::{
     Ties,
 };
 use ferret_core::{
-    Checks, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept,
+    CheckMode, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept,
     Strategy, TieBreak, Vec2,
 };
 use ferret_lang::Domain;
@@ -252,7 +252,7 @@ impl<'a> Bridge<'a> {
             tie_break: TieBreak::First,
             record_trace: false,
             // The instance's tests are perfect: the paper-faithful engine.
-            checks: Checks::Perfect,
+            check_mode: CheckMode::Perfect,
             ..EngineConfig::default()
         };
         let mut engine = Engine::builder(Arc::clone(&self.domain), self.query.clone())

@@ -101,9 +101,13 @@ fn engine_view_matches_the_instance() {
         let e = b.engine(&s, paper()).unwrap();
         let cands = e.candidates();
         assert_eq!(cands.len(), i.candidates().len());
-        for (c, ic) in cands.iter().zip(i.candidates()) {
+        for (c, ic) in cands.zip(i.candidates()) {
             let p = s.probability(ic.root());
-            assert!((c.p - p).abs() < 1e-12, "{} vs {p}", c.p);
+            assert!(
+                (c.target_share - p).abs() < 1e-12,
+                "{} vs {p}",
+                c.target_share
+            );
         }
     }
 }
@@ -130,7 +134,7 @@ fn engine_nearest_runs_exactly() {
 /// What a recording strategy saw of one leaf: label, probability, cost, site.
 type Seen = (String, f64, f64, Option<[f32; 2]>);
 
-struct Recorder(std::rc::Rc<std::cell::RefCell<Vec<Seen>>>);
+struct Recorder(std::sync::Arc<std::sync::Mutex<Vec<Seen>>>);
 
 impl Strategy for Recorder {
     fn score(&mut self, _: &ferret_core::strategy::Choice<'_, '_>) -> f64 {
@@ -158,7 +162,7 @@ impl Strategy for Recorder {
             }
         }
         for c in candidates {
-            walk(&c.root(), &mut self.0.borrow_mut());
+            walk(&c.root(), &mut self.0.lock().unwrap());
         }
         ties.best(&vec![0.0; candidates.len()])
     }
@@ -171,10 +175,10 @@ fn engine_leaves_have_the_tests_cost_probability_and_site() {
         let i = fam.draw(&mut rng);
         let b = Bridge::new(&i).unwrap();
         let s = State::initial(&i);
-        let seen = std::rc::Rc::new(std::cell::RefCell::new(vec![]));
+        let seen = std::sync::Arc::new(std::sync::Mutex::new(vec![]));
         let mut e = b.engine(&s, Box::new(Recorder(seen.clone()))).unwrap();
         let _ = e.next_decision();
-        let seen = seen.borrow();
+        let seen = seen.lock().unwrap();
         assert_eq!(seen.len(), s.relevant().count(), "{}", b.domain_text());
         for (label, p, cost, site) in seen.iter() {
             // Labels are `t{i}(c{j}[, s{i}])`.

@@ -2,7 +2,7 @@
 //! success on perfect sensors, cost / optimum on instance families, the
 //! checks axis.
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_eval::harness::{
     self, Config, EpisodeRecord, HarnessErrorKind, Shard, Summary, Z95, wilson,
 };
@@ -391,7 +391,7 @@ fn gen_noise_has_a_bayes_row_and_a_perfect_row() {
 #[test]
 fn obs_vs_paper_is_empty_without_the_paper_faithful_row() {
     let records = harness::run(&Config {
-        checks: vec![Checks::Bayes],
+        checks: vec![CheckMode::Bayes],
         ..config(&["gas-bottles", "depth2"], &["paper", "nearest"], 3)
     })
     .unwrap();
@@ -421,8 +421,11 @@ fn obs_vs_paper_is_empty_without_the_paper_faithful_row() {
 
 #[test]
 fn checks_and_target_names_parse() {
-    assert_eq!(harness::parse_checks("perfect").unwrap(), Checks::Perfect);
-    assert_eq!(harness::parse_checks("bayes").unwrap(), Checks::Bayes);
+    assert_eq!(
+        harness::parse_checks("perfect").unwrap(),
+        CheckMode::Perfect
+    );
+    assert_eq!(harness::parse_checks("bayes").unwrap(), CheckMode::Bayes);
     let e = harness::parse_checks("fuzzy").unwrap_err();
     assert_eq!(e.kind(), HarnessErrorKind::BadSetting);
     assert!(
@@ -443,7 +446,7 @@ fn checks_and_target_names_parse() {
         e.message().contains("known: independent, unique, domain"),
         "{e}"
     );
-    for c in [Checks::Perfect, Checks::Bayes] {
+    for c in [CheckMode::Perfect, CheckMode::Bayes] {
         assert_eq!(harness::parse_checks(harness::checks_name(c)).unwrap(), c);
     }
     let e = harness::run(&Config {
@@ -460,7 +463,7 @@ fn checks_and_target_names_parse() {
 fn the_target_model_reaches_the_scenario_episodes() {
     let run = |target| {
         harness::run(&Config {
-            checks: vec![Checks::Bayes],
+            checks: vec![CheckMode::Bayes],
             target,
             ..config(&["gen-noise"], &["blackwell"], 10)
         })
@@ -504,7 +507,7 @@ fn shards_of_different_sweeps_are_refused() {
         ..base.clone()
     };
     let bayes_only = Config {
-        checks: vec![Checks::Bayes],
+        checks: vec![CheckMode::Bayes],
         ..base.clone()
     };
     // (second shard's sweep, what the refusal says)

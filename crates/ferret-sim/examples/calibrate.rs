@@ -1,10 +1,10 @@
 //! The sweep that chose the `paper-noise` profile: success rate (found and
-//! correct) of the paper-faithful engine (`Checks::Perfect`: every reading
+//! correct) of the paper-faithful engine (`CheckMode::Perfect`: every reading
 //! taken as the truth) over seeded generated gas-bottle scenarios.
 //!
 //! `cargo run --release -p ferret-sim --example calibrate [EPISODES]`
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate, run_episode,
 };
@@ -13,7 +13,7 @@ fn rate(sensors: &SensorModel, episodes: u64) -> (f64, [u64; 4]) {
     let config = GeneratorConfig {
         sensors: sensors.clone(),
         engine: EngineSettings {
-            checks: Checks::Perfect,
+            checks: CheckMode::Perfect,
             ..EngineSettings::default()
         },
         ..GeneratorConfig::default()

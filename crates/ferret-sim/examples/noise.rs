@@ -5,7 +5,7 @@
 //! with keys `checks` (perfect|bayes), `strategy`, `accept`, `reject`,
 //! `rho`, `readings`, `target` (independent|unique), `miss-object`.
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, SensorModel, generate,
@@ -24,8 +24,8 @@ fn main() {
         match k {
             "checks" => {
                 engine.checks = match v {
-                    "perfect" => Checks::Perfect,
-                    _ => Checks::Bayes,
+                    "perfect" => CheckMode::Perfect,
+                    _ => CheckMode::Bayes,
                 }
             }
             "strategy" => strategy = v.to_owned(),
@@ -63,7 +63,7 @@ fn main() {
         observations += u64::from(r.observations);
         if std::env::var_os("COMPARE").is_some() {
             let mut paper = config.clone();
-            paper.engine.checks = Checks::Perfect;
+            paper.engine.checks = CheckMode::Perfect;
             let ps = generate(&paper, seed);
             let pr = ferret_sim::run_episode(&ps, seed, &EpisodeOptions::fast());
             let ok = |o: &Outcome| matches!(o, Outcome::Found { correct: true, .. });

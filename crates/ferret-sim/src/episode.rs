@@ -69,7 +69,7 @@ pub struct ObjectRecord {
     /// Decisions made before it was perceived (`Some(0)`: at the start);
     /// `None`: never perceived.
     pub perceived_at_decision: Option<u32>,
-    /// Checks reported before it was perceived.
+    /// CheckMode reported before it was perceived.
     pub perceived_at_observation: Option<u32>,
     /// Where the robot was when it perceived it.
     pub perceived_from: Option<Vec2>,
@@ -86,7 +86,7 @@ pub struct EpisodeReport {
     pub outcome: Outcome,
     /// Decisions the engine made (checks and explorations).
     pub decisions: u32,
-    /// Checks reported (observation actions).
+    /// CheckMode reported (observation actions).
     pub observations: u32,
     /// Explorations done.
     pub explorations: u32,

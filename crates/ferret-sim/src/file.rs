@@ -7,7 +7,7 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Arc;
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::Domain;
 use ferret_lang::ast::{Item, Term};
 use ferret_lang::model::TargetModel;
@@ -408,7 +408,7 @@ fn load_domain(src: &Source<'_>, f: &ScenarioFile) -> Result<Domain, ScenarioErr
     }
 }
 
-/// Checks domain text; `offset` lines are added (for text inlined in the
+/// CheckMode domain text; `offset` lines are added (for text inlined in the
 /// scenario file). Refuses templates naming unknown primitives or calling
 /// one with arguments it does not accept.
 fn check_domain(src: &Source<'_>, offset: usize) -> Result<Domain, ScenarioError> {
@@ -582,8 +582,8 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
     set(&e.explore_below, &mut s.explore_below);
     if let Some(c) = &e.checks {
         s.checks = match c.get_ref().as_str() {
-            "perfect" => Checks::Perfect,
-            "bayes" => Checks::Bayes,
+            "perfect" => CheckMode::Perfect,
+            "bayes" => CheckMode::Bayes,
             other => {
                 return Err(src.err(
                     Some(c.span()),

@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use ferret_core::{Checks, EngineConfig};
+use ferret_core::{CheckMode, EngineConfig};
 use ferret_lang::Domain;
 use ferret_lang::model::{Query, TargetModel};
 use glam::Vec2;
@@ -316,9 +316,9 @@ pub struct EngineSettings {
     pub max_undecided: u32,
     /// A bound on decisions per episode (a safety net, never reached normally).
     pub max_decisions: u32,
-    /// How the engine weighs readings ([`ferret_core::Checks`]): the paper's
+    /// How the engine weighs readings ([`ferret_core::CheckMode`]): the paper's
     /// perfect checks or Bayes' rule with the domain's sensor models.
-    pub checks: Checks,
+    pub checks: CheckMode,
     /// [`ferret_core::EngineConfig::accept`].
     pub accept: f64,
     /// [`ferret_core::EngineConfig::reject`].
@@ -342,7 +342,7 @@ impl Default for EngineSettings {
             viewpoint_radius: 1.0,
             max_undecided: 3,
             max_decisions: 500,
-            checks: core.checks,
+            checks: core.check_mode,
             accept: core.accept,
             reject: core.reject,
             max_readings: core.max_readings,
@@ -364,7 +364,7 @@ impl EngineSettings {
             // A recorded episode is charted and narrated: every candidate
             // at every decision.
             trace_all_candidates: record,
-            checks: self.checks,
+            check_mode: self.checks,
             accept: self.accept,
             reject: self.reject,
             max_readings: self.max_readings,

@@ -49,7 +49,7 @@ pub struct Sighting {
     /// The decision during whose execution it was perceived, counted from 1
     /// (0: at the start, before any decision).
     pub decision: u32,
-    /// Checks reported before it was perceived.
+    /// CheckMode reported before it was perceived.
     pub observation: u32,
     /// Where the robot was.
     pub robot: Vec2,

@@ -1,6 +1,6 @@
 //! Seeded Monte-Carlo over the paper-protocol generator.
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_core::strategy::by_name;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
@@ -25,7 +25,7 @@ fn success_rate_with(config: &GeneratorConfig, seeds: std::ops::Range<u64>, stra
 fn paper_faithful_noise() -> GeneratorConfig {
     GeneratorConfig {
         engine: EngineSettings {
-            checks: Checks::Perfect,
+            checks: CheckMode::Perfect,
             ..EngineSettings::default()
         },
         ..GeneratorConfig::paper_noise()
@@ -43,7 +43,7 @@ fn perfect_sensors_always_find_the_marked_gas_bottle() {
 }
 
 /// The paper: "the success of the approach ranged from 60% to 90%". This is
-/// the paper-faithful engine ([`Checks::Perfect`]) under `paper-noise`.
+/// the paper-faithful engine ([`CheckMode::Perfect`]) under `paper-noise`.
 #[test]
 fn paper_noise_success_is_inside_the_papers_band() {
     let rate = success_rate_with(&paper_faithful_noise(), 1000..1400, "paper");
@@ -64,7 +64,7 @@ fn noise_aware_engine_succeeds_on_95_percent_under_paper_noise() {
         },
         ..GeneratorConfig::paper_noise()
     };
-    assert_eq!(config.engine.checks, Checks::Bayes);
+    assert_eq!(config.engine.checks, CheckMode::Bayes);
     let rate = success_rate_with(&config, 2000..2400, "blackwell");
     assert!(rate >= 0.95, "success rate {rate}");
 }

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use ferret_core::{Checks, Engine, EngineConfig};
+use ferret_core::{CheckMode, Engine, EngineConfig};
 use ferret_lang::Domain;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
@@ -135,7 +135,7 @@ fn the_engine_keys_of_noise_aware_checks_load() {
     );
     let s = ferret_sim::load(&text, "t.toml").expect("loads");
     let e = s.engine_settings();
-    assert_eq!(e.checks, Checks::Perfect);
+    assert_eq!(e.checks, CheckMode::Perfect);
     assert_eq!((e.accept, e.reject), (0.95, 0.05));
     assert_eq!(e.max_readings, 4);
     assert_eq!((e.repeat_correlation, e.same_place), (0.0, 1.0));
@@ -143,13 +143,16 @@ fn the_engine_keys_of_noise_aware_checks_load() {
     assert_eq!(e.explore_below, 0.2);
     let c = e.engine_config(false);
     assert_eq!(
-        (c.checks, c.target),
-        (Checks::Perfect, Some(TargetModel::Unique))
+        (c.check_mode, c.target),
+        (CheckMode::Perfect, Some(TargetModel::Unique))
     );
     // Absent keys: the engine's defaults, the domain's target model.
     let d = ferret_sim::load(ROOM, "t.toml").unwrap();
     assert_eq!(d.engine_settings(), &EngineSettings::default());
-    assert_eq!(d.engine_settings().checks, EngineConfig::default().checks);
+    assert_eq!(
+        d.engine_settings().checks,
+        EngineConfig::default().check_mode
+    );
     assert_eq!(d.engine_settings().target, None);
 }
 
@@ -161,7 +164,7 @@ fn edge_settings() -> Vec<(&'static str, EngineSettings)> {
         (
             "perfect",
             EngineSettings {
-                checks: Checks::Perfect,
+                checks: CheckMode::Perfect,
                 ..d()
             },
         ),

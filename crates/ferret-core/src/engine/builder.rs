@@ -9,11 +9,11 @@ use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
 
 use super::{Engine, index, validate};
+use crate::belief::BeliefState;
 use crate::config::EngineConfig;
 use crate::error::EngineError;
 use crate::odds::OddsTally;
 use crate::strategy::{Probability, Strategy};
-use crate::world::World;
 
 /// Builds an [`Engine`]; see [`Engine::builder`].
 pub struct EngineBuilder {
@@ -82,9 +82,9 @@ impl EngineBuilder {
                 FeatureKind::Complex(_) => 0.0,
             })
             .collect();
-        let world = World {
+        let belief = BeliefState {
             viewpoint_radius: self.config.viewpoint_radius,
-            ..World::default()
+            ..BeliefState::default()
         };
         let target = self.config.target.unwrap_or(self.domain.target);
         Ok(Engine {
@@ -93,13 +93,14 @@ impl EngineBuilder {
             config: self.config,
             strategy: self.strategy,
             rng: ChaCha8Rng::seed_from_u64(self.seed),
-            world,
+            belief,
             candidates: Vec::new(),
             leaf_costs,
             pending: None,
             next_action: 1,
             found: None,
             found_traced: false,
+            cancelled: None,
             accepted: None,
             failed: None,
             index: index::CandidateIndex::default(),

@@ -4,11 +4,11 @@
 use ferret_lang::model::TargetModel;
 
 use super::Engine;
-use crate::config::{Checks, EngineConfig};
+use crate::belief::BeliefState;
+use crate::config::{CheckMode, EngineConfig};
 use crate::odds::{OddsTally, match_odds};
 use crate::tree::Tree;
 use crate::truth::Truth;
-use crate::world::World;
 
 /// A candidate: an object partially matching the query, with its tree.
 pub(super) struct Candidate {
@@ -21,15 +21,18 @@ pub(super) struct Candidate {
     pub p_initial: f64,
 }
 
-/// A candidate's state, as [`Engine::candidates`] reports it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CandidateSummary {
+/// A candidate's state, as [`Engine::candidates`] reports it: borrowed
+/// from the engine, so that listing the candidates allocates nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CandidateSummary<'a> {
     /// The object's id.
-    pub object: String,
-    /// P(c): Eq. (1) for independent candidates; for a unique target the
-    /// probability that this candidate is the one, its match odds
-    /// normalised over all candidates (Blackwell's renormalisation).
-    pub p: f64,
+    pub object: &'a str,
+    /// The probability that this candidate is the object sought, as the
+    /// strategies see it ([`crate::strategy::CandidateView::target_probability`]):
+    /// P(c), Eq. (1), for independent candidates; for a unique target its
+    /// share of all candidates' match odds (Blackwell's renormalisation),
+    /// so that the shares sum to 1.
+    pub target_share: f64,
     /// Eq. (1) alone, P(c matches), whatever the target model.
     pub p_match: f64,
     /// u while a candidate; 1 matched; 0 eliminated.
@@ -42,22 +45,19 @@ pub struct CandidateSummary {
 
 impl Engine {
     /// Every object that became a candidate, in perception order, with its
-    /// current state (eliminated and matched ones included).
-    pub fn candidates(&self) -> Vec<CandidateSummary> {
-        self.candidates
-            .iter()
-            .map(|c| CandidateSummary {
-                object: self.world.objects[c.object as usize].id.clone(),
-                p: self.target_probability(c),
-                p_match: c.tree.root().p,
-                truth: c.tree.root().truth,
-                checkable: c.tree.root().open > 0,
-                evaluations: c.evaluations,
-            })
-            .collect()
+    /// current state (eliminated and matched ones included), borrowed.
+    pub fn candidates(&self) -> impl ExactSizeIterator<Item = CandidateSummary<'_>> + '_ {
+        self.candidates.iter().map(|c| CandidateSummary {
+            object: &self.belief.objects[c.object as usize].id,
+            target_share: self.target_probability(c),
+            p_match: c.tree.root().p,
+            truth: c.tree.root().truth,
+            checkable: c.tree.root().open > 0,
+            evaluations: c.evaluations,
+        })
     }
 
-    /// P(c) in the search's target model (see [`CandidateSummary::p`]).
+    /// P(c) in the search's target model (see [`CandidateSummary::target_share`]).
     pub(super) fn target_probability(&self, c: &Candidate) -> f64 {
         match self.target {
             TargetModel::Independent => c.tree.root().p,
@@ -89,7 +89,7 @@ impl Engine {
         }
     }
 
-    /// Soft elimination (under [`Checks::Bayes`], for candidates read by an
+    /// Soft elimination (under [`CheckMode::Bayes`], for candidates read by an
     /// imperfect sensor; the paper explores only when no candidate is
     /// left): while an unvisited sector remains, a candidate waits when its
     /// readings made it unlikely (P(c) below
@@ -98,20 +98,20 @@ impl Engine {
     /// perceived, so that the robot explores before looking again at what
     /// it has already seen.
     pub(super) fn set_aside(
-        world: &World,
+        belief: &BeliefState,
         config: &EngineConfig,
         unvisited: bool,
         c: &Candidate,
     ) -> bool {
-        if config.checks == Checks::Perfect || !unvisited {
+        if config.check_mode == CheckMode::Perfect || !unvisited {
             return false;
         }
         // Only imperfect readings set a candidate aside: a perfect one
         // decides its leaf, and the paper goes on with the candidate.
         let root = c.tree.root();
-        c.tree.has_soft_reading(world)
+        c.tree.has_soft_reading(belief)
             && (root.p < config.explore_below
-                || (root.p < c.p_initial && c.tree.all_open_leaves_read(world)))
+                || (root.p < c.p_initial && c.tree.all_open_leaves_read(belief)))
     }
 
     /// The unique-target sum, or `None` for independent candidates.

@@ -8,20 +8,20 @@ use ferret_lang::model::{FeatureId, FeatureKind, Rates, TRUE};
 use glam::Vec2;
 
 use super::{Candidate, Engine};
-use crate::config::Checks;
+use crate::belief::{FactKey, LOCATION, LeafRef, Object, Sector, Viewpoint, simple};
+use crate::config::CheckMode;
 use crate::error::{EngineError, EngineErrorKind};
 use crate::evidence::{Evidence, ReadingModel};
 use crate::percept::{ObjectPercept, Observed, Percept};
 use crate::trace::TraceEvent;
 use crate::tree::Tree;
 use crate::truth::Truth;
-use crate::world::{FactKey, LOCATION, LeafRef, Object, Sector, Viewpoint, simple};
 
 /// The candidates a batch of percepts touched, with their truth before it.
 type Touched = BTreeMap<u32, Truth>;
 
 impl Engine {
-    /// Checks every percept against the domain and the world model without
+    /// CheckMode every percept against the domain and the world model without
     /// changing anything.
     pub(super) fn validate(&self, percepts: &[Percept]) -> Result<(), EngineError> {
         let mut new_objects = BTreeSet::new();
@@ -46,7 +46,7 @@ impl Engine {
                         finite(i, &format!("object `{}`'s position", o.id), at)?;
                     }
                     if let Some(vs) = &o.viewpoints {
-                        let new = !self.world.by_id.contains_key(&o.id);
+                        let new = !self.belief.by_id.contains_key(&o.id);
                         if new && vs.is_empty() {
                             return err(
                                 EngineErrorKind::Invalid,
@@ -144,7 +144,7 @@ impl Engine {
         args: &[String],
         new_objects: &BTreeSet<&str>,
     ) -> Result<(), EngineError> {
-        let known = |id: &str| self.world.by_id.contains_key(id) || new_objects.contains(id);
+        let known = |id: &str| self.belief.by_id.contains_key(id) || new_objects.contains(id);
         let first = args.first().map(String::as_str).unwrap_or_default();
         if !known(first) {
             return Err(EngineError::percept(
@@ -158,8 +158,8 @@ impl Engine {
             if param.ty != LOCATION {
                 continue;
             }
-            let exists = match self.world.parse_location(arg) {
-                Some((o, k)) => (k as usize) < self.world.objects[o as usize].viewpoints.len(),
+            let exists = match self.belief.parse_location(arg) {
+                Some((o, k)) => (k as usize) < self.belief.objects[o as usize].viewpoints.len(),
                 // A location of an object new in this batch: its locations
                 // are placed when it is perceived, so only the name is checked.
                 None => arg.rsplit_once("/l").is_some_and(|(o, k)| {
@@ -187,12 +187,12 @@ impl Engine {
             match p {
                 Percept::Robot { at } => {
                     // Keys may depend on whether the robot's position is known.
-                    self.index.rebuild |= self.world.robot.is_none();
-                    self.world.robot = Some(*at);
+                    self.index.rebuild |= self.belief.robot.is_none();
+                    self.belief.robot = Some(*at);
                 }
                 Percept::Sector { name, at } => self.perceive_sector(name, *at),
                 Percept::Object(o) => {
-                    if !self.world.by_id.contains_key(&o.id) {
+                    if !self.belief.by_id.contains_key(&o.id) {
                         new_objects.push(o.id.clone());
                     }
                     self.perceive_object(o, &mut touched);
@@ -211,9 +211,9 @@ impl Engine {
                     p,
                 } => {
                     if let Some(fact) = self.fact(feature, args) {
-                        let s = simple(&self.domain, self.world.facts[fact as usize].key.feature);
+                        let s = simple(&self.domain, self.belief.facts[fact as usize].key.feature);
                         let v = s.value_index(value).unwrap_or(0) as u32;
-                        self.world.facts[fact as usize].belief = Some((v, *p));
+                        self.belief.facts[fact as usize].belief = Some((v, *p));
                         self.refresh_fact(fact, &mut touched);
                     }
                 }
@@ -253,10 +253,10 @@ impl Engine {
     }
 
     fn perceive_sector(&mut self, name: &str, at: Vec2) {
-        match self.world.sectors.iter_mut().find(|s| s.name == name) {
+        match self.belief.sectors.iter_mut().find(|s| s.name == name) {
             Some(s) => s.at = at,
             None => {
-                self.world.sectors.push(Sector {
+                self.belief.sectors.push(Sector {
                     name: name.to_owned(),
                     at,
                     visited: false,
@@ -268,9 +268,9 @@ impl Engine {
     }
 
     fn perceive_object(&mut self, o: &ObjectPercept, touched: &mut Touched) {
-        let idx = match self.world.by_id.get(&o.id) {
+        let idx = match self.belief.by_id.get(&o.id) {
             Some(&idx) => {
-                let obj = &mut self.world.objects[idx as usize];
+                let obj = &mut self.belief.objects[idx as usize];
                 // Keys may depend on which leaves have a site.
                 self.index.rebuild |= obj.at.is_none() && o.at.is_some();
                 if o.at.is_some() {
@@ -280,7 +280,7 @@ impl Engine {
             }
             None => {
                 // A name already used by some fact may now give it a site.
-                self.index.rebuild |= self.world.name_index.contains_key(&o.id);
+                self.index.rebuild |= self.belief.name_index.contains_key(&o.id);
                 self.new_object(o)
             }
         };
@@ -289,7 +289,7 @@ impl Engine {
                 self.observe(fact, value, touched);
             }
         }
-        let obj = &self.world.objects[idx as usize];
+        let obj = &self.belief.objects[idx as usize];
         let fits = self.query.class == "object" || self.query.class == obj.class;
         if obj.candidate.is_none() && fits {
             // The monitoring process: match the new object against the query.
@@ -298,11 +298,11 @@ impl Engine {
                 &self.domain,
                 &self.config,
                 &self.query,
-                &mut self.world,
+                &mut self.belief,
                 idx,
                 c,
             );
-            self.world.objects[idx as usize].candidate = Some(c);
+            self.belief.objects[idx as usize].candidate = Some(c);
             self.evaluations += evaluations;
             self.candidates.push(Candidate {
                 object: idx,
@@ -320,10 +320,10 @@ impl Engine {
     }
 
     fn new_object(&mut self, o: &ObjectPercept) -> u32 {
-        let idx = self.world.objects.len() as u32;
-        let name = self.world.name(&o.id);
-        self.world.object_of_name[name as usize] = Some(idx);
-        self.world.objects.push(Object {
+        let idx = self.belief.objects.len() as u32;
+        let name = self.belief.name(&o.id);
+        self.belief.object_of_name[name as usize] = Some(idx);
+        self.belief.objects.push(Object {
             id: o.id.clone(),
             name,
             class: o.class.clone(),
@@ -337,7 +337,7 @@ impl Engine {
                 .collect(),
             candidate: None,
         });
-        self.world.by_id.insert(o.id.clone(), idx);
+        self.belief.by_id.insert(o.id.clone(), idx);
         idx
     }
 
@@ -349,31 +349,31 @@ impl Engine {
         let args = params
             .iter()
             .zip(args)
-            .map(|(p, a)| self.world.resolve(&p.ty, a))
+            .map(|(p, a)| self.belief.resolve(&p.ty, a))
             .collect::<Option<Vec<_>>>()?;
-        Some(self.world.intern(FactKey { feature, args }))
+        Some(self.belief.intern(FactKey { feature, args }))
     }
 
-    /// Records a reading of `value`: under [`Checks::Perfect`] the first one
-    /// decides the fact and later ones are ignored; under [`Checks::Bayes`]
+    /// Records a reading of `value`: under [`CheckMode::Perfect`] the first one
+    /// decides the fact and later ones are ignored; under [`CheckMode::Bayes`]
     /// it is evidence weighed by the template's sensor model at the
     /// distance from the robot to the object.
     fn observe(&mut self, fact: u32, value: &str, touched: &mut Touched) {
-        let key = &self.world.facts[fact as usize].key;
+        let key = &self.belief.facts[fact as usize].key;
         let s = simple(&self.domain, key.feature);
         let Some(v) = s.value_index(value) else {
             return;
         };
-        let at = self.world.robot;
-        let object = key.args.first().and_then(|a| self.world.arg_position(a));
-        let model = match self.config.checks {
-            Checks::Perfect => ReadingModel {
+        let at = self.belief.robot;
+        let object = key.args.first().and_then(|a| self.belief.arg_position(a));
+        let model = match self.config.check_mode {
+            CheckMode::Perfect => ReadingModel {
                 rates: Rates::PERFECT,
                 true_index: None,
                 correlation: 0.0,
                 same_place: 0.0,
             },
-            Checks::Bayes => {
+            CheckMode::Bayes => {
                 let distance = at.zip(object).map(|(r, o)| f64::from(r.distance(o)));
                 ReadingModel {
                     rates: self.domain.sensor(s.template).at(distance),
@@ -387,7 +387,7 @@ impl Engine {
             }
         };
         let n = s.values.len();
-        let f = &mut self.world.facts[fact as usize];
+        let f = &mut self.belief.facts[fact as usize];
         let evidence = f.evidence.get_or_insert_with(|| Box::new(Evidence::new(n)));
         if evidence.add(&model, v as u32, at) {
             self.refresh_fact(fact, touched);
@@ -397,10 +397,10 @@ impl Engine {
     /// Re-evaluates every leaf reading `fact` or conditioned on it, noting
     /// the candidates touched with their truth before.
     pub(super) fn refresh_fact(&mut self, fact: u32, touched: &mut Touched) {
-        let f = &self.world.facts[fact as usize];
+        let f = &self.belief.facts[fact as usize];
         let (reading, conditioned) = (f.leaves.len(), f.dependents.len());
         for k in 0..reading + conditioned {
-            let f = &self.world.facts[fact as usize];
+            let f = &self.belief.facts[fact as usize];
             let LeafRef { candidate, node } = if k < reading {
                 f.leaves[k]
             } else {
@@ -411,7 +411,7 @@ impl Engine {
             self.index.touch(candidate);
             let n = c
                 .tree
-                .propagate(&self.domain, &self.config, &self.world, node);
+                .propagate(&self.domain, &self.config, &self.belief, node);
             c.evaluations += n;
             self.evaluations += n;
             self.retally(candidate);

@@ -3,10 +3,10 @@
 
 use ferret_lang::model::Junction;
 
-use crate::config::Checks;
+use crate::config::CheckMode;
 use crate::strategy::{FeatureView, Pick};
 
-/// Under [`Checks::Bayes`], inside an `or` (such as the observation
+/// Under [`CheckMode::Bayes`], inside an `or` (such as the observation
 /// locations of `marked`): when the strategy's pick was tried and came back
 /// undecided every time, a sibling never checked goes first, the first
 /// declared. The engine applies it to every strategy's sub-feature choice.
@@ -15,16 +15,16 @@ pub(super) fn another_location(
     subs: &[FeatureView<'_>],
     pick: Pick,
 ) -> Pick {
-    let bayes = parent.ctx.checks == Checks::Bayes;
+    let bayes = parent.ctx.check_mode == CheckMode::Bayes;
     let chosen = subs.get(pick.index);
     if !bayes
         || parent.junction() != Some(Junction::Or)
         // Only a pick never read but tried: undecided every time.
-        || chosen.is_none_or(|c| c.undecided_tries() == 0 || c.checks() > c.undecided_tries())
+        || chosen.is_none_or(|c| c.undecided_tries() == 0 || c.times_checked() > c.undecided_tries())
     {
         return pick;
     }
-    match subs.iter().position(|s| s.checks() == 0) {
+    match subs.iter().position(|s| s.times_checked() == 0) {
         Some(index) => Pick {
             index,
             tied: 1,

@@ -32,7 +32,7 @@ impl Engine {
         }
         let posterior = match c.tree.nodes[node as usize].kind {
             NodeKind::Leaf { wanted, given, .. } => {
-                self.world.posterior(&self.domain, fact, wanted, given)
+                self.belief.posterior(&self.domain, fact, wanted, given)
             }
             NodeKind::Junction(..) => c.tree.nodes[node as usize].p,
         };
@@ -40,11 +40,11 @@ impl Engine {
             step: self.decisions,
             action: action.0,
             observation: self.observations,
-            candidate: self.world.objects[c.object as usize].id.clone(),
+            candidate: self.belief.objects[c.object as usize].id.clone(),
             leaf: c.tree.nodes[node as usize].label.clone(),
             result,
             posterior,
-            readings: self.world.readings(fact) as u32,
+            readings: self.belief.readings(fact) as u32,
             folded,
             p: self.target_probability(c),
             truth: c.tree.root().truth,
@@ -121,7 +121,7 @@ impl Engine {
 
     pub(super) fn candidate_record(&self, c: &Candidate) -> CandidateRecord {
         CandidateRecord {
-            object: self.world.objects[c.object as usize].id.clone(),
+            object: self.belief.objects[c.object as usize].id.clone(),
             p: self.target_probability(c),
             truth: c.tree.root().truth,
             checkable: c.tree.root().open > 0,

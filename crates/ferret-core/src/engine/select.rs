@@ -6,6 +6,7 @@ use ferret_lang::model::Term;
 use super::index::Slot;
 use super::policy::another_location;
 use super::{Engine, Target};
+use crate::belief::{ArgKey, simple};
 use crate::config::TieBreak;
 use crate::decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction,
@@ -13,7 +14,6 @@ use crate::decision::{
 use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, Ties};
 use crate::tree::NodeKind;
 use crate::truth::Truth;
-use crate::world::{ArgKey, simple};
 
 /// What the choice came to.
 pub(super) enum Chosen {
@@ -29,19 +29,19 @@ impl Engine {
     fn refresh_index(&mut self) {
         let ctx = Context {
             domain: &self.domain,
-            world: &self.world,
+            belief: &self.belief,
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
-            checks: self.config.checks,
+            check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
         };
-        let unvisited = self.world.sectors.iter().any(|s| !s.visited);
+        let unvisited = self.belief.sectors.iter().any(|s| !s.visited);
         for c in self.index.take_stale(self.candidates.len()) {
             let cand = &self.candidates[c as usize];
             let root = cand.tree.root();
             let slot = if root.truth == Truth::Undecided
                 && root.open > 0
-                && !Engine::set_aside(&self.world, &self.config, unvisited, cand)
+                && !Engine::set_aside(&self.belief, &self.config, unvisited, cand)
             {
                 let view = CandidateView {
                     ctx,
@@ -70,10 +70,10 @@ impl Engine {
         self.refresh_index();
         let ctx = Context {
             domain: &self.domain,
-            world: &self.world,
+            belief: &self.belief,
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
-            checks: self.config.checks,
+            check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
         };
         let mode = self.config.tie_break;
@@ -112,13 +112,13 @@ impl Engine {
             };
             (view_of(c), pick, self.index.len())
         } else {
-            let unvisited = self.world.sectors.iter().any(|s| !s.visited);
+            let unvisited = self.belief.sectors.iter().any(|s| !s.visited);
             let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)
                 .map(view_of)
                 .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
                 .filter(|v| {
                     !Engine::set_aside(
-                        &self.world,
+                        &self.belief,
                         &self.config,
                         unvisited,
                         &self.candidates[v.index as usize],
@@ -208,7 +208,7 @@ impl Engine {
         feature: &str,
         path: Vec<String>,
     ) -> Check {
-        let key = &self.world.facts[fact as usize].key;
+        let key = &self.belief.facts[fact as usize].key;
         let s = simple(&self.domain, key.feature);
         let f = self.domain.feature(key.feature);
         let template = self.domain.template(s.template);
@@ -243,8 +243,8 @@ impl Engine {
                 args: a.args.iter().map(|t| bind(t, &template_params)).collect(),
             })
             .collect();
-        let args: Vec<String> = key.args.iter().map(|a| self.world.arg_name(a)).collect();
-        let known = &self.world.facts[fact as usize];
+        let args: Vec<String> = key.args.iter().map(|a| self.belief.arg_name(a)).collect();
+        let known = &self.belief.facts[fact as usize];
         let readings = known.evidence.iter().flat_map(|e| &e.readings);
         let tried_from = readings
             .filter_map(|r| r.at)
@@ -274,22 +274,22 @@ impl Engine {
     pub(super) fn action_arg(&self, a: &ArgKey) -> ActionArg {
         match a {
             ArgKey::Location { .. } => ActionArg::Location {
-                name: self.world.arg_name(a),
-                at: self.world.arg_position(a),
+                name: self.belief.arg_name(a),
+                at: self.belief.arg_position(a),
             },
-            ArgKey::Name(_) if self.world.arg_object(a).is_some() => ActionArg::Object {
-                id: self.world.arg_name(a),
-                at: self.world.arg_position(a),
+            ArgKey::Name(_) if self.belief.arg_object(a).is_some() => ActionArg::Object {
+                id: self.belief.arg_name(a),
+                at: self.belief.arg_position(a),
             },
-            ArgKey::Name(_) => ActionArg::Symbol(self.world.arg_name(a)),
+            ArgKey::Name(_) => ActionArg::Symbol(self.belief.arg_name(a)),
         }
     }
 
     /// No candidate can be checked: the paper's exploration task, or failure.
     pub(super) fn explore_or_fail(&mut self) -> (Decision, Option<Target>, String) {
-        let robot = self.world.robot;
+        let robot = self.belief.robot;
         let unvisited = self
-            .world
+            .belief
             .sectors
             .iter()
             .enumerate()

@@ -1,4 +1,4 @@
-//! Checks on what an engine is built from: the query must belong to the
+//! CheckMode on what an engine is built from: the query must belong to the
 //! domain (its fields are public, so it may not), the settings must make sense.
 
 use ferret_lang::Domain;

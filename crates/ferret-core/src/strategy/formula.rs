@@ -310,7 +310,7 @@ impl<'a> Formula<'a> {
                 let NodeKind::Leaf { fact, .. } = node.kind else {
                     unreachable!("shapes of leaves are made from leaves")
                 };
-                let feature = c.ctx.world.facts[fact as usize].key.feature;
+                let feature = c.ctx.belief.facts[fact as usize].key.feature;
                 self.nodes.push(FormulaNode {
                     kind: FormulaKind::Leaf(Leaf {
                         handle: LeafHandle {
@@ -320,7 +320,7 @@ impl<'a> Formula<'a> {
                         label: &node.label,
                         p: node.p,
                         cost: c.ctx.leaf_costs[feature.0 as usize],
-                        site: c.ctx.world.fact_site(fact),
+                        site: c.ctx.belief.fact_site(fact),
                     }),
                     p: node.p,
                     parent,

@@ -113,7 +113,10 @@ pub enum Stop {
 }
 
 /// A selection criterion. Only [`Strategy::score`] is required.
-pub trait Strategy {
+///
+/// `Send`, so that an [`crate::Engine`] holding one can move between
+/// threads (a service, a Python binding).
+pub trait Strategy: Send {
     /// Scores one option; the higher the better.
     fn score(&mut self, choice: &Choice<'_, '_>) -> f64;
 

@@ -69,7 +69,7 @@ impl LeafPick {
 
 /// A criterion that chooses one leaf of the residual formula; wrap it in
 /// [`Steer`] to use it as a [`Strategy`].
-pub trait LeafChoice {
+pub trait LeafChoice: Send {
     /// A short name for traces and reports.
     fn name(&self) -> &str;
 

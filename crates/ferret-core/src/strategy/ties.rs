@@ -5,7 +5,7 @@ use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
 use super::view::FeatureView;
-use crate::config::{Checks, TieBreak};
+use crate::config::{CheckMode, TieBreak};
 
 /// The outcome of one choice.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,14 +86,14 @@ impl Ties<'_> {
     }
 }
 
-/// The best of `scores`; under [`Checks::Bayes`], among equal best scores,
+/// The best of `scores`; under [`CheckMode::Bayes`], among equal best scores,
 /// the features checked least often: after an undecided check, another
 /// observation location (a sibling leaf) before the same one again. (Under
-/// [`Checks::Perfect`] ties are broken as the paper's engine breaks them.)
+/// [`CheckMode::Perfect`] ties are broken as the paper's engine breaks them.)
 pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<'_>) -> Pick {
     if features
         .first()
-        .is_none_or(|f| f.ctx.checks == Checks::Perfect)
+        .is_none_or(|f| f.ctx.check_mode == CheckMode::Perfect)
     {
         return ties.best(scores);
     }
@@ -106,7 +106,7 @@ pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<
     let tied: Vec<usize> = (0..scores.len())
         .filter(|&i| Ties::is_tied(max, scores[i]))
         .collect();
-    let checks = |i: usize| features.get(i).map_or(0, FeatureView::checks);
+    let checks = |i: usize| features.get(i).map_or(0, FeatureView::times_checked);
     let fewest = tied.iter().map(|&i| checks(i)).min().unwrap_or(0);
     if tied.iter().all(|&i| checks(i) == fewest) {
         return ties.best(scores);

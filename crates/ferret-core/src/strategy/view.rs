@@ -5,11 +5,11 @@ use ferret_lang::Domain;
 use ferret_lang::model::{Junction, Rates};
 use glam::Vec2;
 
-use crate::config::Checks;
+use crate::belief::BeliefState;
+use crate::config::CheckMode;
 use crate::odds::{OddsTally, match_odds};
 use crate::tree::{NO_PARENT, NodeKind, Tree};
 use crate::truth::Truth;
-use crate::world::World;
 
 /// Names one simple feature instance of one candidate in the engine: stable
 /// for the engine's lifetime (the candidate's index in perception order and
@@ -42,10 +42,10 @@ impl LeafHandle {
 #[derive(Clone, Copy)]
 pub struct Context<'a> {
     pub(crate) domain: &'a Domain,
-    pub(crate) world: &'a World,
+    pub(crate) belief: &'a BeliefState,
     pub(crate) leaf_costs: &'a [f64],
     pub(crate) decision: u32,
-    pub(crate) checks: Checks,
+    pub(crate) check_mode: CheckMode,
     /// The sum of all candidates' match odds when the target is unique.
     pub(crate) unique_odds: Option<OddsTally>,
 }
@@ -53,7 +53,7 @@ pub struct Context<'a> {
 impl<'a> Context<'a> {
     /// The robot's last perceived position.
     pub fn robot(&self) -> Option<Vec2> {
-        self.world.robot
+        self.belief.robot
     }
 
     /// The domain.
@@ -62,8 +62,8 @@ impl<'a> Context<'a> {
     }
 
     /// How readings are weighed.
-    pub fn checks(&self) -> Checks {
-        self.checks
+    pub fn check_mode(&self) -> CheckMode {
+        self.check_mode
     }
 
     /// Whether exactly one object is the target (the candidates'
@@ -92,7 +92,7 @@ pub struct CandidateView<'a> {
 impl<'a> CandidateView<'a> {
     /// The object's id.
     pub fn object(&self) -> &'a str {
-        &self.ctx.world.objects[self.object as usize].id
+        &self.ctx.belief.objects[self.object as usize].id
     }
 
     /// The candidate's index in the engine: its rank in perception order
@@ -104,12 +104,12 @@ impl<'a> CandidateView<'a> {
 
     /// The object's class.
     pub fn class(&self) -> &'a str {
-        &self.ctx.world.objects[self.object as usize].class
+        &self.ctx.belief.objects[self.object as usize].class
     }
 
     /// The object's position, if known.
     pub fn at(&self) -> Option<Vec2> {
-        self.ctx.world.objects[self.object as usize].at
+        self.ctx.belief.objects[self.object as usize].at
     }
 
     /// P(c), Eq. (1): the product of the probabilities of its undecided
@@ -233,27 +233,27 @@ impl<'a> FeatureView<'a> {
     /// For a simple feature: where checking it takes the robot.
     pub fn site(&self) -> Option<Vec2> {
         match &self.tree.nodes[self.node as usize].kind {
-            NodeKind::Leaf { fact, .. } => self.ctx.world.fact_site(*fact),
+            NodeKind::Leaf { fact, .. } => self.ctx.belief.fact_site(*fact),
             NodeKind::Junction(..) => None,
         }
     }
 
     /// For a simple feature: the rates its check is believed to have, from
     /// the template's sensor model at the distance from the check's site to
-    /// the object ([`Rates::PERFECT`] under [`Checks::Perfect`]). For a
+    /// the object ([`Rates::PERFECT`] under [`CheckMode::Perfect`]). For a
     /// complex one: `None`.
     pub fn rates(&self) -> Option<Rates> {
         let NodeKind::Leaf { fact, .. } = &self.tree.nodes[self.node as usize].kind else {
             return None;
         };
-        if self.ctx.checks == Checks::Perfect {
+        if self.ctx.check_mode == CheckMode::Perfect {
             return Some(Rates::PERFECT);
         }
-        let world = self.ctx.world;
-        let key = &world.facts[*fact as usize].key;
-        let template = crate::world::simple(self.ctx.domain, key.feature).template;
-        let object = key.args.first().and_then(|a| world.arg_position(a));
-        let distance = world
+        let belief = self.ctx.belief;
+        let key = &belief.facts[*fact as usize].key;
+        let template = crate::belief::simple(self.ctx.domain, key.feature).template;
+        let object = key.args.first().and_then(|a| belief.arg_position(a));
+        let distance = belief
             .fact_site(*fact)
             .zip(object)
             .map(|(s, o)| f64::from(s.distance(o)));
@@ -265,7 +265,7 @@ impl<'a> FeatureView<'a> {
     pub fn undecided_tries(&self) -> u32 {
         let mut total = 0;
         self.fold_open_leaves(0.0, |acc, _, fact| {
-            total += self.ctx.world.facts[fact as usize].tries;
+            total += self.ctx.belief.facts[fact as usize].tries;
             acc
         });
         total
@@ -273,11 +273,11 @@ impl<'a> FeatureView<'a> {
 
     /// For a simple feature: how often it was checked (decided readings and
     /// undecided tries); for a complex one, the sum over its open leaves.
-    pub fn checks(&self) -> u32 {
+    pub fn times_checked(&self) -> u32 {
         let mut total = 0;
         self.fold_open_leaves(0.0, |acc, _, fact| {
-            let f = &self.ctx.world.facts[fact as usize];
-            total += f.tries + self.ctx.world.readings(fact) as u32;
+            let f = &self.ctx.belief.facts[fact as usize];
+            total += f.tries + self.ctx.belief.readings(fact) as u32;
             acc
         });
         total
@@ -287,7 +287,7 @@ impl<'a> FeatureView<'a> {
     /// For a complex one: the cheapest such cost among its open leaves.
     pub fn cost(&self) -> f64 {
         self.fold_open_leaves(f64::INFINITY, |acc, _, fact| {
-            let feature = self.ctx.world.facts[fact as usize].key.feature;
+            let feature = self.ctx.belief.facts[fact as usize].key.feature;
             acc.min(self.ctx.leaf_costs[feature.0 as usize])
         })
     }
@@ -297,7 +297,7 @@ impl<'a> FeatureView<'a> {
     /// complex one: the smallest such cost among its open leaves.
     pub fn step_cost(&self) -> f64 {
         self.fold_open_leaves(f64::INFINITY, |acc, view, fact| {
-            let feature = self.ctx.world.facts[fact as usize].key.feature;
+            let feature = self.ctx.belief.facts[fact as usize].key.feature;
             let travel = travel(self.ctx.robot(), view.site());
             acc.min(travel + self.ctx.leaf_costs[feature.0 as usize])
         })

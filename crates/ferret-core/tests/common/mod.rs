@@ -1,7 +1,7 @@
 //! Shared fixtures: a small domain in the paper's terms and a scripted world.
 #![allow(dead_code)]
 
-use ferret_core::{Check, Decision, Engine, EngineConfig, Percept};
+use ferret_core::{Check, Decision, Engine, EngineConfig, Percept, Truth};
 use ferret_lang::Domain;
 
 /// The two experiment series of the paper, in the domain language.
@@ -77,12 +77,37 @@ pub fn drive(
 pub fn p_of(engine: &Engine, object: &str) -> f64 {
     engine
         .candidates()
-        .into_iter()
         .find(|c| c.object == object)
         .unwrap_or_else(|| panic!("{object} is not a candidate"))
-        .p
+        .target_share
 }
 
 pub fn close(a: f64, b: f64) -> bool {
     (a - b).abs() < 1e-12
+}
+
+/// A candidate's state, owned: to compare before and after a call.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    pub object: String,
+    pub p: f64,
+    pub p_match: f64,
+    pub truth: Truth,
+    pub checkable: bool,
+    pub evaluations: u64,
+}
+
+/// Every candidate's state, owned.
+pub fn snapshot(engine: &Engine) -> Vec<Snapshot> {
+    engine
+        .candidates()
+        .map(|c| Snapshot {
+            object: c.object.to_owned(),
+            p: c.target_share,
+            p_match: c.p_match,
+            truth: c.truth,
+            checkable: c.checkable,
+            evaluations: c.evaluations,
+        })
+        .collect()
 }

@@ -1,13 +1,13 @@
 //! The engine axis of a sweep: how the engine weighs a reading
-//! (`--checks`, [`Checks`]) and which target model it assumes
+//! (`--checks`, [`CheckMode`]) and which target model it assumes
 //! (`--target`, [`TargetModel`]).
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
 
 use super::error::{HarnessError, HarnessErrorKind};
 
-/// The names of the [`Checks`] values, in report order: `perfect` (the
+/// The names of the [`CheckMode`] values, in report order: `perfect` (the
 /// paper-faithful engine, every reading taken as the truth) and `bayes`
 /// (posteriors per leaf with the domain's sensor models).
 pub const CHECKS_NAMES: &[&str] = &["perfect", "bayes"];
@@ -17,18 +17,18 @@ pub const CHECKS_NAMES: &[&str] = &["perfect", "bayes"];
 pub const TARGET_NAMES: &[&str] = &["independent", "unique", "domain"];
 
 /// `perfect` or `bayes`.
-pub fn checks_name(checks: Checks) -> &'static str {
+pub fn checks_name(checks: CheckMode) -> &'static str {
     match checks {
-        Checks::Perfect => "perfect",
-        Checks::Bayes => "bayes",
+        CheckMode::Perfect => "perfect",
+        CheckMode::Bayes => "bayes",
     }
 }
 
-/// The [`Checks`] called `name`, or an error naming the allowed words.
-pub fn parse_checks(name: &str) -> Result<Checks, HarnessError> {
+/// The [`CheckMode`] called `name`, or an error naming the allowed words.
+pub fn parse_checks(name: &str) -> Result<CheckMode, HarnessError> {
     match name.trim() {
-        "perfect" => Ok(Checks::Perfect),
-        "bayes" => Ok(Checks::Bayes),
+        "perfect" => Ok(CheckMode::Perfect),
+        "bayes" => Ok(CheckMode::Bayes),
         other => Err(HarnessError::new(
             HarnessErrorKind::BadSetting,
             format!(

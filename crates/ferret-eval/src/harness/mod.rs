@@ -11,7 +11,7 @@
 //!   scenarios; on instances, the exact expected cost of the engine
 //!   driven by each (the bridge, `method = engine-bridge`), or of a
 //!   reference policy (`static-ratio`, `method = reference-policy`).
-//! - Checks ([`CHECKS_NAMES`]): on simulator workloads every (strategy,
+//! - CheckMode ([`CHECKS_NAMES`]): on simulator workloads every (strategy,
 //!   checks) pair runs on the same seeds, `perfect` (the paper-faithful
 //!   engine) and `bayes` (the noise-aware engine) by default
 //!   ([`Config::checks`]), with the target model of [`Config::target`].

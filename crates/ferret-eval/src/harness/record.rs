@@ -37,7 +37,7 @@ pub struct EpisodeRecord {
     pub outcome: String,
     /// Decisions the engine made (scenarios).
     pub decisions: Option<u32>,
-    /// Checks reported (scenarios).
+    /// CheckMode reported (scenarios).
     pub observations: Option<u32>,
     /// Metres driven (scenarios).
     pub path_length: Option<f64>,

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::str::FromStr;
 use std::time::Instant;
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario, generate, run_episode_with};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -68,7 +68,7 @@ pub struct Config {
     /// How the engine weighs readings on simulator workloads: each value
     /// runs every strategy on the same seeds. Instance workloads are exact
     /// with perfect tests and run once, recorded as `perfect`.
-    pub checks: Vec<Checks>,
+    pub checks: Vec<CheckMode>,
     /// The target model of the engine on simulator workloads; `None` keeps
     /// each scenario's setting (by default the domain's `target`).
     pub target: Option<TargetModel>,
@@ -100,7 +100,7 @@ impl Default for Config {
                 .into_iter()
                 .map(str::to_owned)
                 .collect(),
-            checks: vec![Checks::Perfect, Checks::Bayes],
+            checks: vec![CheckMode::Perfect, CheckMode::Bayes],
             target: None,
             episodes: 200,
             seed: 0,
@@ -160,7 +160,7 @@ pub fn resolve_strategies(names: &[String]) -> Result<Vec<StrategyInfo>, Harness
 pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let workloads = resolve_workloads(&config.workloads, config.family_tests)?;
     let strategies = resolve_strategies(&config.strategies)?;
-    let mut checks: Vec<Checks> = vec![];
+    let mut checks: Vec<CheckMode> = vec![];
     for &c in &config.checks {
         if !checks.contains(&c) {
             checks.push(c);
@@ -233,7 +233,7 @@ fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineAxis {
     /// Each value runs every strategy on the same seed ([`Config::checks`]).
-    pub checks: Vec<Checks>,
+    pub checks: Vec<CheckMode>,
     /// The target model; `None` keeps the scenario's ([`Config::target`]).
     pub target: Option<TargetModel>,
 }
@@ -261,7 +261,7 @@ pub fn run_unit(
 fn configured(
     workload: &Workload,
     scenario: &Scenario,
-    checks: Checks,
+    checks: CheckMode,
     target: Option<TargetModel>,
 ) -> Result<Scenario, HarnessError> {
     let mut settings = scenario.engine_settings().clone();
@@ -332,7 +332,7 @@ fn planner_fields(r: &mut EpisodeRecord, planner: Option<&crate::planner::Planne
 fn scenario_record(
     workload: &Workload,
     strategy: &str,
-    checks: Checks,
+    checks: CheckMode,
     report: &EpisodeReport,
     wall_us: f64,
 ) -> EpisodeRecord {
@@ -406,7 +406,7 @@ fn instance_unit(
             kind: Kind::Instance.as_str().to_owned(),
             seed,
             strategy: s.name.to_owned(),
-            checks: checks_name(Checks::Perfect).to_owned(),
+            checks: checks_name(CheckMode::Perfect).to_owned(),
             target: target_name(TargetModel::Independent).to_owned(),
             method: method.to_owned(),
             success: true,

@@ -1,5 +1,6 @@
-//! The engine's world model: perceived objects, the facts known about them,
-//! observation locations and map sectors.
+//! The engine's belief about the world (the paper's world model, not the
+//! simulator's ground truth): perceived objects, the facts known about
+//! them, observation locations and map sectors.
 //!
 //! This is the state the paper's monitoring process keeps. Facts are
 //! interned: every leaf of every candidate's feature tree points at one
@@ -98,9 +99,10 @@ pub(crate) struct Sector {
     pub visited: bool,
 }
 
-/// The world model.
+/// What the engine believes of the world: the paper's world model, built
+/// from percepts alone.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct World {
+pub(crate) struct BeliefState {
     pub objects: Vec<Object>,
     pub by_id: BTreeMap<String, u32>,
     /// Interned names, by id.
@@ -116,7 +118,7 @@ pub(crate) struct World {
     pub robot: Option<Vec2>,
 }
 
-impl World {
+impl BeliefState {
     /// The fact for `key`, created (unknown) if new.
     pub fn intern(&mut self, key: FactKey) -> u32 {
         if let Some(&i) = self.fact_index.get(&key) {
@@ -253,7 +255,7 @@ impl World {
 
     /// The prior probability that fact `fact` takes value `wanted`,
     /// conditioned on what is known of the object: `given` is the fact a
-    /// conditional prior of that value depends on (see [`World::given_fact`]),
+    /// conditional prior of that value depends on (see [`BeliefState::given_fact`]),
     /// weighed by its current posterior.
     pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
         let f = &self.facts[fact as usize];
@@ -285,7 +287,7 @@ impl World {
     }
 
     /// P(fact `fact` takes value `wanted` | its readings): the prior of
-    /// [`World::prior`] updated by Bayes' rule; the prior itself before any
+    /// [`BeliefState::prior`] updated by Bayes' rule; the prior itself before any
     /// reading.
     pub fn posterior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
         let Some(e) = &self.facts[fact as usize].evidence else {
