@@ -49,7 +49,7 @@ pub use nearest::Nearest;
 pub use paper::{PaperOrdered, Probability};
 pub use ratio::Ratio;
 pub use steer::{LeafChoice, LeafPick, Steer};
-pub use ties::{Pick, Ties, best_fresh};
+pub use ties::{Pick, TIE_TOLERANCE, Ties, best_fresh};
 pub use utility::Utility;
 pub use view::{CandidateView, Context, FeatureView, LeafHandle};
 

@@ -24,7 +24,7 @@ use super::{CandidateView, Ties};
 /// - Ties: inside a candidate, a stable sort (first declared wins, exact
 ///   equality); between candidates, [`Ties::best`] on their scores (first
 ///   perceived under [`super::TieBreak::First`], seeded draw under
-///   `Random`; scores within a relative 1e-12 are tied).
+///   `Random`; scores within [`super::TIE_TOLERANCE`] are tied: [`Ties::is_tied`]).
 ///
 /// This agrees with `ferret_eval::policy::ratio` on abstract instances
 /// (whose ties are first declared): it is optimal on depth-2 formulas with

@@ -24,26 +24,33 @@ pub struct Ties<'r> {
     pub(crate) mode: TieBreak,
 }
 
+/// Scores within this fraction of the best score's magnitude (or within
+/// this much absolutely, below a magnitude of 1) count as tied: the sums
+/// and products behind two equal scores may differ in their last bits.
+pub const TIE_TOLERANCE: f64 = 1e-12;
+
+/// NaN counts as the worst score.
+fn clean(s: f64) -> f64 {
+    if s.is_nan() { f64::NEG_INFINITY } else { s }
+}
+
+/// The best of `scores`, NaN counting as -∞ (-∞ when empty).
+fn best_score(scores: &[f64]) -> f64 {
+    scores
+        .iter()
+        .copied()
+        .map(clean)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 impl Ties<'_> {
-    /// The best of `scores` (NaN counts as the worst); equal scores within a
-    /// relative 1e-12 are tied. `scores` must not be empty.
+    /// The best of `scores` (NaN counts as the worst); scores within
+    /// [`TIE_TOLERANCE`] of it are tied ([`Ties::is_tied`]). `scores` must
+    /// not be empty.
     pub fn best(&mut self, scores: &[f64]) -> Pick {
-        let clean = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
-        let max = scores
-            .iter()
-            .copied()
-            .map(clean)
-            .fold(f64::NEG_INFINITY, f64::max);
-        let eps = if max.is_finite() {
-            1e-12 * max.abs().max(1.0)
-        } else {
-            0.0
-        };
+        let max = best_score(scores);
         let tied: Vec<usize> = (0..scores.len())
-            .filter(|&i| {
-                let s = clean(scores[i]);
-                s == max || (max - s) <= eps
-            })
+            .filter(|&i| Ties::is_tied(max, scores[i]))
             .collect();
         let index = match tied.len() {
             0 => 0,
@@ -72,13 +79,13 @@ impl Ties<'_> {
         self.mode
     }
 
-    /// Whether score `s` ties the best score `max` in the sense of
-    /// [`Ties::best`] (NaN counts as -∞; relative tolerance 1e-12).
+    /// Whether score `s` ties the best score `max`: equal, or below it by
+    /// at most [`TIE_TOLERANCE`] × max(|max|, 1); NaN counts as -∞, and
+    /// an infinite best ties only itself.
     pub fn is_tied(max: f64, s: f64) -> bool {
-        let clean = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
         let (max, s) = (clean(max), clean(s));
         let eps = if max.is_finite() {
-            1e-12 * max.abs().max(1.0)
+            TIE_TOLERANCE * max.abs().max(1.0)
         } else {
             0.0
         };
@@ -97,12 +104,7 @@ pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<
     {
         return ties.best(scores);
     }
-    let max = scores.iter().copied().fold(
-        f64::NEG_INFINITY,
-        |m, s| {
-            if s.is_nan() { m } else { m.max(s) }
-        },
-    );
+    let max = best_score(scores);
     let tied: Vec<usize> = (0..scores.len())
         .filter(|&i| Ties::is_tied(max, scores[i]))
         .collect();
@@ -123,4 +125,43 @@ pub fn best_fresh(scores: &[f64], features: &[FeatureView<'_>], ties: &mut Ties<
     let mut pick = ties.best(&fresh);
     pick.score = scores.get(pick.index).copied().unwrap_or(pick.score);
     pick
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+
+    use super::*;
+
+    /// How many of `scores` tie for the best, by hand from the tolerance.
+    #[test]
+    fn scores_within_the_tolerance_tie() {
+        let t = TIE_TOLERANCE;
+        let table: &[(&[f64], usize)] = &[
+            (&[1.0, 1.0], 2),
+            (&[1.0, 1.0 - 0.5 * t], 2),
+            (&[1.0, 1.0 - 2.0 * t], 1),
+            // Relative above magnitude 1: 1e6 · 1e-12 = 1e-6.
+            (&[1e6, 1e6 - 0.5e-6], 2),
+            (&[1e6, 1e6 - 2e-6], 1),
+            // Absolute below it.
+            (&[0.0, 0.5 * t], 2),
+            (&[0.0, 2.0 * t], 1),
+            (&[f64::NAN, 3.0, 3.0], 2),
+            (&[f64::INFINITY, f64::MAX], 1),
+            (&[f64::NAN, f64::NAN], 2),
+        ];
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(0);
+        for &(scores, want) in table {
+            let mut ties = Ties {
+                rng: &mut rng,
+                mode: TieBreak::First,
+            };
+            let pick = ties.best(scores);
+            assert_eq!(pick.tied, want, "{scores:?}");
+            let max = best_score(scores);
+            let by_is_tied = scores.iter().filter(|&&s| Ties::is_tied(max, s)).count();
+            assert_eq!(by_is_tied, want, "{scores:?}");
+        }
+    }
 }
