@@ -6,8 +6,8 @@ mod common;
 
 use common::{close, p_of};
 use ferret_core::{
-    CheckMode, Decision, Engine, EngineConfig, Failed, ObjectPercept, Observation, Observed,
-    Percept, Truth, Vec2,
+    CheckMode, Decision, Engine, EngineConfig, EngineErrorKind, Failed, ObjectPercept, Observation,
+    Observed, Percept, Truth, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::TargetModel;
@@ -133,48 +133,71 @@ fn thresholds_decide_leaves() {
     }
 }
 
+/// Each setting out of its range is refused when the engine is built, the
+/// error naming that setting (the field [`EngineConfig::problem`] names).
 #[test]
 fn thresholds_are_checked_when_the_engine_is_built() {
-    let bad = [
-        EngineConfig {
-            accept: 0.5,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            reject: 0.5,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            max_readings: 0,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            repeat_correlation: 1.5,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            same_place: f32::NAN,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            accept: f64::NAN,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            repeat_correlation: 1.0,
-            ..EngineConfig::default()
-        },
-        EngineConfig {
-            explore_below: 1.5,
-            ..EngineConfig::default()
-        },
+    let d = EngineConfig::default;
+    let bad: Vec<(&str, EngineConfig)> = vec![
+        ("accept", EngineConfig { accept: 0.5, ..d() }),
+        ("reject", EngineConfig { reject: 0.5, ..d() }),
+        (
+            "max_readings",
+            EngineConfig {
+                max_readings: 0,
+                ..d()
+            },
+        ),
+        (
+            "repeat_correlation",
+            EngineConfig {
+                repeat_correlation: 1.5,
+                ..d()
+            },
+        ),
+        (
+            "same_place",
+            EngineConfig {
+                same_place: f32::NAN,
+                ..d()
+            },
+        ),
+        (
+            "accept",
+            EngineConfig {
+                accept: f64::NAN,
+                ..d()
+            },
+        ),
+        (
+            "repeat_correlation",
+            EngineConfig {
+                repeat_correlation: 1.0,
+                ..d()
+            },
+        ),
+        (
+            "explore_below",
+            EngineConfig {
+                explore_below: 1.5,
+                ..d()
+            },
+        ),
     ];
-    for config in bad {
-        let d = Domain::parse(NOISY).unwrap();
-        let q = d.query("red").unwrap().clone();
-        let err = Engine::builder(d, q).config(config.clone()).try_build();
-        assert!(err.is_err(), "{config:?} accepted");
+    for (field, config) in bad {
+        assert_eq!(config.problem().map(|p| p.field), Some(field), "{config:?}");
+        let domain = Domain::parse(NOISY).unwrap();
+        let q = domain.query("red").unwrap().clone();
+        let Err(err) = Engine::builder(domain, q)
+            .config(config.clone())
+            .try_build()
+        else {
+            panic!("{config:?} accepted")
+        };
+        assert_eq!(err.kind(), EngineErrorKind::InvalidConfig, "{field}");
+        assert!(err.to_string().starts_with(&format!("{field} = ")), "{err}");
     }
+    assert_eq!(d().problem(), None, "the defaults are in range");
 }
 
 /// The paper's rule drops a candidate whose mark was not seen from any of

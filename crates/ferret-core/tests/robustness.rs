@@ -148,7 +148,9 @@ fn locations_follow_an_object_whose_position_is_learnt_later() {
     let Decision::Check(c) = e.next_decision() else {
         panic!()
     };
-    assert!(c.robot_actions[0].args[0].position().is_some());
+    // move-to(?l): the location checked, at the position listed for it.
+    let listed = vs.iter().find(|(name, _)| *name == c.args[1]).unwrap().1;
+    assert_eq!(c.robot_actions[0].args[0].position(), listed);
 }
 
 #[test]
@@ -195,11 +197,11 @@ fn generators_of_different_sizes_get_distinct_locations() {
         .into_iter()
         .map(|(_, at)| at.unwrap())
         .collect();
-    assert_eq!(vs.len(), 4);
-    for i in 0..4 {
-        for j in 0..i {
-            assert!(vs[i].distance(vs[j]) > 0.5, "{vs:?}");
-        }
+    // Regenerated for the larger count: 4 points a quarter turn apart on
+    // the default 1 m circle, from angle 0 (no robot to face).
+    let want = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)];
+    for (v, (x, y)) in vs.iter().zip(want) {
+        assert!(v.distance(Vec2::new(x, y)) < 1e-6, "{vs:?}");
     }
 }
 
