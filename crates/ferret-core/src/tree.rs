@@ -9,8 +9,8 @@
 use ferret_lang::Domain;
 use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term};
 
-use crate::EngineConfig;
 use crate::belief::{ArgKey, BeliefState, FactKey, LeafRef};
+use crate::config::EngineConfig;
 use crate::truth::{Truth, junction_truth};
 
 /// Marks the root's missing parent.

@@ -114,7 +114,7 @@ pub enum Stop {
 
 /// A selection criterion. Only [`Strategy::score`] is required.
 ///
-/// `Send`, so that an [`crate::Engine`] holding one can move between
+/// `Send`, so that an engine holding one can move between
 /// threads (a service, a Python binding).
 pub trait Strategy: Send {
     /// Scores one option; the higher the better.

@@ -97,7 +97,7 @@ impl<'a> CandidateView<'a> {
 
     /// The candidate's index in the engine: its rank in perception order
     /// among all candidates ever made (stable for the engine's lifetime;
-    /// [`crate::Engine::candidates`] lists them in this order).
+    /// the engine's `candidates()` lists them in this order).
     pub fn index(&self) -> u32 {
         self.index
     }
