@@ -1,6 +1,8 @@
 //! The paper's Active-Inference and Check-Feature choices: best candidate,
 //! best feature, best sub-feature, the instantiated action; exploration.
 
+use std::fmt::Write;
+
 use ferret_lang::model::Term;
 
 use super::index::Slot;
@@ -88,10 +90,8 @@ impl Engine {
         let mut note = |what: &str, label: &str, pick: &Pick, options: usize| {
             if traced {
                 let sep = if reason.is_empty() { "" } else { "; " };
-                reason.push_str(&format!(
-                    "{sep}{what} {label}{}",
-                    explain(pick, options, mode)
-                ));
+                let _ = write!(reason, "{sep}{what} {label}");
+                explain(&mut reason, pick, options, mode);
             }
         };
         let view_of = |c: u32| {
@@ -184,7 +184,8 @@ impl Engine {
             note(what, node.label(), &spick, subs.len());
         }
         if traced {
-            reason = format!("{}: {reason}", strategy.name());
+            reason.insert_str(0, ": ");
+            reason.insert_str(0, strategy.name());
         }
         let NodeKind::Leaf { fact, .. } = cand.tree.nodes[node.node as usize].kind else {
             return None;
@@ -338,20 +339,21 @@ impl Engine {
     }
 }
 
-fn explain(pick: &Pick, options: usize, mode: TieBreak) -> String {
-    let mut s = format!(" (score {:.4}", pick.score);
+/// Appends why `pick` won to `out`, written in place: traced decisions
+/// stay cheap.
+fn explain(out: &mut String, pick: &Pick, options: usize, mode: TieBreak) {
+    let _ = write!(out, " (score {:.4}", pick.score);
     if options > 1 {
-        s.push_str(&format!(", best of {options}"));
+        let _ = write!(out, ", best of {options}");
     }
     if pick.tied > 1 {
         let how = match mode {
             TieBreak::Random => "at random",
             TieBreak::First => "by order",
         };
-        s.push_str(&format!(", tie among {} broken {how}", pick.tied));
+        let _ = write!(out, ", tie among {} broken {how}", pick.tied);
     }
-    s.push(')');
-    s
+    out.push(')');
 }
 
 /// A strategy's pick, kept inside the options it was given.
