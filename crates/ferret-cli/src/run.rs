@@ -124,7 +124,7 @@ fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
     }
     let mut settings = scenario.engine_settings().clone();
     if let Some(c) = &args.checks {
-        settings.config.checks = ferret_eval::harness::parse_checks(c)?;
+        settings.config.check_mode = ferret_eval::harness::parse_checks(c)?;
     }
     if let Some(t) = &args.target {
         settings.config.target = ferret_eval::harness::parse_target(t)?;
@@ -163,9 +163,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
 /// The engine's settings in a line: strategy, checks, target model.
 fn engine_text(scenario: &Scenario, strategy: &str) -> String {
     let e = &scenario.engine_settings().config;
-    let checks = match e.checks {
-        ferret_core::Checks::Perfect => "perfect checks (the paper's)".to_owned(),
-        ferret_core::Checks::Bayes => format!(
+    let checks = match e.check_mode {
+        ferret_core::CheckMode::Perfect => "perfect checks (the paper's)".to_owned(),
+        ferret_core::CheckMode::Bayes => format!(
             "Bayes checks (accept at P >= {}, reject at P <= {})",
             e.accept, e.reject
         ),

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{close, drive, engine, p_of};
+use common::{close, drive, engine, p_of, snapshot};
 use ferret_core::{Decision, ObjectPercept, Observation, Observed, Percept, TraceEvent, Vec2};
 
 fn mark(object: &str, location: &str, seen: bool) -> Percept {
@@ -94,7 +94,8 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
     assert_eq!(
         end,
         Decision::Found(ferret_core::Found {
-            object: "gb-3".into()
+            object: "gb-3".into(),
+            cancelled: None
         })
     );
     let order: Vec<&str> = checks.iter().map(|c| c.candidate.as_str()).collect();
@@ -108,8 +109,10 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
         "gb-3 is found at the fifth observation: {order:?}"
     );
 
-    // The chart of Figure 3 (right): P of each bottle per observation number.
-    let series: Vec<(u32, Vec<f64>)> = e
+    // The default trace lists, at each decision, only the bottles whose P
+    // changed since the decision before (all three at observation 1, where
+    // gb-2 and gb-3 were perceived; then the one just checked).
+    let listed: Vec<(u32, Vec<(String, f64)>)> = e
         .trace()
         .iter()
         .filter_map(|ev| match ev {
@@ -117,8 +120,44 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
                 observation,
                 candidates,
                 ..
-            } => Some((*observation, candidates.iter().map(|c| c.p).collect())),
+            } => Some((
+                *observation,
+                candidates.iter().map(|c| (c.object.clone(), c.p)).collect(),
+            )),
             _ => None,
+        })
+        .collect();
+    let one = |id: &str, p: f64| vec![(id.to_owned(), p)];
+    let all = |ps: [f64; 3]| {
+        ["gb-1", "gb-2", "gb-3"]
+            .iter()
+            .zip(ps)
+            .map(|(id, p)| (id.to_string(), p))
+            .collect::<Vec<_>>()
+    };
+    let expected_listed = vec![
+        (0, one("gb-1", 0.875)),
+        (1, all([0.75, 0.875, 0.875])),
+        (2, one("gb-2", 0.75)),
+        (3, one("gb-3", 0.75)),
+        (4, one("gb-2", 0.5)),
+        (5, one("gb-3", 1.0)),
+    ];
+    assert_eq!(listed, expected_listed);
+
+    // The chart of Figure 3 (right): P of each bottle per observation
+    // number, each bottle's last listed P carried forward.
+    let mut last: Vec<(String, f64)> = Vec::new();
+    let series: Vec<(u32, Vec<f64>)> = listed
+        .into_iter()
+        .map(|(observation, records)| {
+            for (id, p) in records {
+                match last.iter_mut().find(|(known, _)| *known == id) {
+                    Some(entry) => entry.1 = p,
+                    None => last.push((id, p)),
+                }
+            }
+            (observation, last.iter().map(|(_, p)| *p).collect())
         })
         .collect();
     let expected: Vec<(u32, Vec<f64>)> = vec![
@@ -166,7 +205,8 @@ fn figure_3_story_holds_for_every_tie_break() {
         assert_eq!(
             end,
             Decision::Found(ferret_core::Found {
-                object: "gb-3".into()
+                object: "gb-3".into(),
+                cancelled: None
             }),
             "seed {seed}"
         );
@@ -206,7 +246,6 @@ fn second_series_cups_are_smelled_before_garbage_cans() {
         // box-1 does not match; the others are candidates.
         assert_eq!(
             e.candidates()
-                .iter()
                 .filter(|c| c.truth == ferret_core::Truth::Undecided)
                 .count(),
             4
@@ -229,7 +268,8 @@ fn second_series_cups_are_smelled_before_garbage_cans() {
         assert_eq!(
             end,
             Decision::Found(ferret_core::Found {
-                object: "gc-2".into()
+                object: "gc-2".into(),
+                cancelled: None
             }),
             "seed {seed}"
         );
@@ -258,11 +298,11 @@ fn reactive_new_candidate_touches_only_itself() {
     };
     e.report(c.action, [mark(&c.args[0], &c.args[1], false)])
         .unwrap();
-    let before = e.candidates();
+    let before = snapshot(&e);
     let total_before = e.evaluations();
 
     e.perceive([gas_bottle("gb-5", 9.0, 0.0)]).unwrap();
-    let after = e.candidates();
+    let after = snapshot(&e);
     for (b, a) in before.iter().zip(&after) {
         assert_eq!(
             b.evaluations, a.evaluations,
@@ -281,10 +321,10 @@ fn reactive_new_candidate_touches_only_itself() {
     let Decision::Check(c) = e.next_decision() else {
         panic!()
     };
-    let before = e.candidates();
+    let before = snapshot(&e);
     e.report(c.action, [mark(&c.args[0], &c.args[1], false)])
         .unwrap();
-    for (b, a) in before.iter().zip(e.candidates()) {
+    for (b, a) in before.iter().zip(snapshot(&e)) {
         let expected = if a.object == c.candidate { 3 } else { 0 }; // leaf, marked, root
         assert_eq!(a.evaluations - b.evaluations, expected, "{}", a.object);
     }

@@ -1,5 +1,5 @@
 //! The sweep that chose the `paper-noise` profile: success rate (found and
-//! correct) of the paper-faithful engine (`Checks::Perfect`: every reading
+//! correct) of the paper-faithful engine (`CheckMode::Perfect`: every reading
 //! taken as the truth) over seeded generated gas-bottle scenarios.
 //!
 //! `cargo run --release -p ferret-sim --example calibrate [EPISODES]`

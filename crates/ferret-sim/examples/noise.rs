@@ -5,7 +5,7 @@
 //! with keys `checks` (perfect|bayes), `strategy`, `accept`, `reject`,
 //! `rho`, `readings`, `target` (independent|unique), `miss-object`.
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, Outcome, TrueSensor, generate,
@@ -23,9 +23,9 @@ fn main() {
         let (k, v) = kv.split_once('=').expect("key=value");
         match k {
             "checks" => {
-                engine.config.checks = match v {
-                    "perfect" => Checks::Perfect,
-                    _ => Checks::Bayes,
+                engine.config.check_mode = match v {
+                    "perfect" => CheckMode::Perfect,
+                    _ => CheckMode::Bayes,
                 }
             }
             "strategy" => strategy = v.to_owned(),
@@ -63,7 +63,7 @@ fn main() {
         observations += u64::from(r.observations);
         if std::env::var_os("COMPARE").is_some() {
             let mut paper = config.clone();
-            paper.engine.config.checks = Checks::Perfect;
+            paper.engine.config.check_mode = CheckMode::Perfect;
             let ps = generate(&paper, seed);
             let pr = ferret_sim::run_episode(&ps, seed, &EpisodeOptions::fast());
             let ok = |o: &Outcome| matches!(o, Outcome::Found { correct: true, .. });

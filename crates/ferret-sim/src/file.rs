@@ -7,7 +7,7 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Arc;
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
 use glam::Vec2;
 use serde::Deserialize;
@@ -482,9 +482,9 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
     set(&e.same_place, &mut c.same_place);
     set(&e.explore_below, &mut c.explore_below);
     if let Some(v) = &e.checks {
-        c.checks = match v.get_ref().as_str() {
-            "perfect" => Checks::Perfect,
-            "bayes" => Checks::Bayes,
+        c.check_mode = match v.get_ref().as_str() {
+            "perfect" => CheckMode::Perfect,
+            "bayes" => CheckMode::Bayes,
             other => {
                 return Err(src.err(
                     Some(v.span()),

@@ -8,8 +8,9 @@ use ferret_core::EngineConfig;
 /// setting, its default and its range) plus what only the simulator has.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineSettings {
-    /// The engine's configuration. Its `record_trace` is not used: each
-    /// episode records as its [`crate::EpisodeOptions::record`] says.
+    /// The engine's configuration. Its `record_trace` and
+    /// `trace_all_candidates` are not used: each episode records as its
+    /// [`crate::EpisodeOptions::record`] says.
     pub config: EngineConfig,
     /// A bound on decisions per episode (a safety net, never reached normally).
     pub max_decisions: u32,
@@ -25,10 +26,13 @@ impl Default for EngineSettings {
 }
 
 impl EngineSettings {
-    /// The engine's settings for an episode (tracing as `record` says).
+    /// The engine's settings for an episode (tracing as `record` says). A
+    /// recorded episode is charted and narrated, so its trace lists every
+    /// candidate at every decision.
     pub fn engine_config(&self, record: bool) -> EngineConfig {
         EngineConfig {
             record_trace: record,
+            trace_all_candidates: record,
             ..self.config.clone()
         }
     }

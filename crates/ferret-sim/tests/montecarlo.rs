@@ -1,7 +1,7 @@
 //! Seeded Monte-Carlo over the paper-protocol generator.
 
 use ferret_core::strategy::by_name;
-use ferret_core::{Checks, EngineConfig};
+use ferret_core::{CheckMode, EngineConfig};
 use ferret_lang::model::TargetModel;
 use ferret_sim::{
     EngineSettings, EpisodeOptions, GeneratorConfig, generate, run_episode, run_episode_with,
@@ -42,7 +42,7 @@ fn perfect_sensors_always_find_the_marked_gas_bottle() {
 }
 
 /// The paper: "the success of the approach ranged from 60% to 90%". This is
-/// the paper-faithful engine ([`Checks::Perfect`]) under `paper-noise`.
+/// the paper-faithful engine ([`CheckMode::Perfect`]) under `paper-noise`.
 /// What it guards: `paper-noise` was calibrated to land in this band
 /// (docs/scenarios.md, "How `paper-noise` was chosen"), so the test holds
 /// that calibration and the paper-faithful engine against drift; it does
@@ -75,7 +75,7 @@ fn noise_aware_engine_succeeds_beyond_the_papers_band_under_paper_noise() {
         },
         ..GeneratorConfig::paper_noise()
     };
-    assert_eq!(config.engine.config.checks, Checks::Bayes);
+    assert_eq!(config.engine.config.check_mode, CheckMode::Bayes);
     let seeds = 2000..2400;
     let n = seeds.end - seeds.start;
     let aware = successes(&config, seeds.clone(), "blackwell");

@@ -1,19 +1,21 @@
 //! The paper's Active-Inference and Check-Feature choices: best candidate,
 //! best feature, best sub-feature, the instantiated action; exploration.
 
+use std::fmt::Write;
+
 use ferret_lang::model::Term;
 
 use super::index::Slot;
+use super::policy::another_location;
 use super::{Engine, Target};
+use crate::belief::{ArgKey, simple};
+use crate::config::TieBreak;
 use crate::decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction,
 };
-use crate::strategy::{
-    CandidateView, Context, FeatureView, Pick, Stop, TieBreak, Ties, another_location,
-};
+use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, Ties};
 use crate::tree::NodeKind;
 use crate::truth::Truth;
-use crate::world::{ArgKey, simple};
 
 /// What the choice came to.
 pub(super) enum Chosen {
@@ -29,19 +31,19 @@ impl Engine {
     fn refresh_index(&mut self) {
         let ctx = Context {
             domain: &self.domain,
-            world: &self.world,
+            belief: &self.belief,
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
-            checks: self.config.checks,
+            check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
         };
-        let unvisited = self.world.sectors.iter().any(|s| !s.visited);
+        let unvisited = self.belief.sectors.iter().any(|s| !s.visited);
         for c in self.index.take_stale(self.candidates.len()) {
             let cand = &self.candidates[c as usize];
             let root = cand.tree.root();
             let slot = if root.truth == Truth::Undecided
                 && root.open > 0
-                && !Engine::set_aside(&self.world, &self.config, unvisited, cand)
+                && !Engine::set_aside(&self.belief, &self.config, unvisited, cand)
             {
                 let view = CandidateView {
                     ctx,
@@ -70,10 +72,10 @@ impl Engine {
         self.refresh_index();
         let ctx = Context {
             domain: &self.domain,
-            world: &self.world,
+            belief: &self.belief,
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
-            checks: self.config.checks,
+            check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
         };
         let mode = self.config.tie_break;
@@ -88,10 +90,8 @@ impl Engine {
         let mut note = |what: &str, label: &str, pick: &Pick, options: usize| {
             if traced {
                 let sep = if reason.is_empty() { "" } else { "; " };
-                reason.push_str(&format!(
-                    "{sep}{what} {label}{}",
-                    explain(pick, options, mode)
-                ));
+                let _ = write!(reason, "{sep}{what} {label}");
+                explain(&mut reason, pick, options, mode);
             }
         };
         let view_of = |c: u32| {
@@ -112,13 +112,13 @@ impl Engine {
             };
             (view_of(c), pick, self.index.len())
         } else {
-            let unvisited = self.world.sectors.iter().any(|s| !s.visited);
+            let unvisited = self.belief.sectors.iter().any(|s| !s.visited);
             let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)
                 .map(view_of)
                 .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
                 .filter(|v| {
                     !Engine::set_aside(
-                        &self.world,
+                        &self.belief,
                         &self.config,
                         unvisited,
                         &self.candidates[v.index as usize],
@@ -184,7 +184,8 @@ impl Engine {
             note(what, node.label(), &spick, subs.len());
         }
         if traced {
-            reason = format!("{}: {reason}", strategy.name());
+            reason.insert_str(0, ": ");
+            reason.insert_str(0, strategy.name());
         }
         let NodeKind::Leaf { fact, .. } = cand.tree.nodes[node.node as usize].kind else {
             return None;
@@ -208,7 +209,7 @@ impl Engine {
         feature: &str,
         path: Vec<String>,
     ) -> Check {
-        let key = &self.world.facts[fact as usize].key;
+        let key = &self.belief.facts[fact as usize].key;
         let s = simple(&self.domain, key.feature);
         let f = self.domain.feature(key.feature);
         let template = self.domain.template(s.template);
@@ -243,8 +244,8 @@ impl Engine {
                 args: a.args.iter().map(|t| bind(t, &template_params)).collect(),
             })
             .collect();
-        let args: Vec<String> = key.args.iter().map(|a| self.world.arg_name(a)).collect();
-        let known = &self.world.facts[fact as usize];
+        let args: Vec<String> = key.args.iter().map(|a| self.belief.arg_name(a)).collect();
+        let known = &self.belief.facts[fact as usize];
         let readings = known.evidence.iter().flat_map(|e| &e.readings);
         let tried_from = readings
             .filter_map(|r| r.at)
@@ -274,22 +275,22 @@ impl Engine {
     pub(super) fn action_arg(&self, a: &ArgKey) -> ActionArg {
         match a {
             ArgKey::Location { .. } => ActionArg::Location {
-                name: self.world.arg_name(a),
-                at: self.world.arg_position(a),
+                name: self.belief.arg_name(a),
+                at: self.belief.arg_position(a),
             },
-            ArgKey::Name(_) if self.world.arg_object(a).is_some() => ActionArg::Object {
-                id: self.world.arg_name(a),
-                at: self.world.arg_position(a),
+            ArgKey::Name(_) if self.belief.arg_object(a).is_some() => ActionArg::Object {
+                id: self.belief.arg_name(a),
+                at: self.belief.arg_position(a),
             },
-            ArgKey::Name(_) => ActionArg::Symbol(self.world.arg_name(a)),
+            ArgKey::Name(_) => ActionArg::Symbol(self.belief.arg_name(a)),
         }
     }
 
     /// No candidate can be checked: the paper's exploration task, or failure.
     pub(super) fn explore_or_fail(&mut self) -> (Decision, Option<Target>, String) {
-        let robot = self.world.robot;
+        let robot = self.belief.robot;
         let unvisited = self
-            .world
+            .belief
             .sectors
             .iter()
             .enumerate()
@@ -338,20 +339,21 @@ impl Engine {
     }
 }
 
-fn explain(pick: &Pick, options: usize, mode: TieBreak) -> String {
-    let mut s = format!(" (score {:.4}", pick.score);
+/// Appends why `pick` won to `out`, written in place: traced decisions
+/// stay cheap.
+fn explain(out: &mut String, pick: &Pick, options: usize, mode: TieBreak) {
+    let _ = write!(out, " (score {:.4}", pick.score);
     if options > 1 {
-        s.push_str(&format!(", best of {options}"));
+        let _ = write!(out, ", best of {options}");
     }
     if pick.tied > 1 {
         let how = match mode {
             TieBreak::Random => "at random",
             TieBreak::First => "by order",
         };
-        s.push_str(&format!(", tie among {} broken {how}", pick.tied));
+        let _ = write!(out, ", tie among {} broken {how}", pick.tied);
     }
-    s.push(')');
-    s
+    out.push(')');
 }
 
 /// A strategy's pick, kept inside the options it was given.

@@ -35,35 +35,8 @@
 use ferret_lang::model::Junction;
 use glam::Vec2;
 
-use super::{CandidateView, travel};
+use super::view::{CandidateView, LeafHandle, travel};
 use crate::tree::NodeKind;
-
-/// Names one simple feature instance of one candidate in the engine: stable
-/// for the engine's lifetime (the candidate's index in perception order and
-/// the node's index in its tree). Returned by a [`super::LeafChoice`] to
-/// steer the engine to that leaf.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct LeafHandle {
-    pub(crate) candidate: u32,
-    pub(crate) node: u32,
-}
-
-impl LeafHandle {
-    /// The candidate's index ([`super::CandidateView::index`]).
-    pub fn candidate(&self) -> u32 {
-        self.candidate
-    }
-
-    /// The node's index in the candidate's tree.
-    pub fn node(&self) -> u32 {
-        self.node
-    }
-
-    /// One integer naming the leaf: `candidate << 32 | node`.
-    pub fn id(&self) -> u64 {
-        (u64::from(self.candidate) << 32) | u64::from(self.node)
-    }
-}
 
 /// Index of a node in one [`Formula`]'s arena.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -337,7 +310,7 @@ impl<'a> Formula<'a> {
                 let NodeKind::Leaf { fact, .. } = node.kind else {
                     unreachable!("shapes of leaves are made from leaves")
                 };
-                let feature = c.ctx.world.facts[fact as usize].key.feature;
+                let feature = c.ctx.belief.facts[fact as usize].key.feature;
                 self.nodes.push(FormulaNode {
                     kind: FormulaKind::Leaf(Leaf {
                         handle: LeafHandle {
@@ -347,7 +320,7 @@ impl<'a> Formula<'a> {
                         label: &node.label,
                         p: node.p,
                         cost: c.ctx.leaf_costs[feature.0 as usize],
-                        site: c.ctx.world.fact_site(fact),
+                        site: c.ctx.belief.fact_site(fact),
                     }),
                     p: node.p,
                     parent,

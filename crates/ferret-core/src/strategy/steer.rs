@@ -40,7 +40,8 @@
 //! # let _ = strategy;
 //! ```
 
-use super::formula::{Formula, LeafHandle};
+use super::formula::Formula;
+use super::view::LeafHandle;
 use super::{CandidateView, Choice, Context, FeatureView, Pick, Stop, Strategy, Ties};
 
 /// The leaf a [`LeafChoice`] chose, with its score and how many leaves tied
@@ -68,7 +69,7 @@ impl LeafPick {
 
 /// A criterion that chooses one leaf of the residual formula; wrap it in
 /// [`Steer`] to use it as a [`Strategy`].
-pub trait LeafChoice {
+pub trait LeafChoice: Send {
     /// A short name for traces and reports.
     fn name(&self) -> &str;
 

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::str::FromStr;
 use std::time::Instant;
 
-use ferret_core::Checks;
+use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
 use ferret_sim::{EpisodeOptions, EpisodeReport, Scenario, generate, run_episode_with};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -77,7 +77,7 @@ pub struct Config {
     /// How the engine weighs readings on simulator workloads: each value
     /// runs every strategy on the same seeds. Instance workloads are exact
     /// with perfect tests and run once, recorded as `perfect`.
-    pub checks: Vec<Checks>,
+    pub checks: Vec<CheckMode>,
     /// The target model of the engine on simulator workloads; `None` keeps
     /// each scenario's setting (by default the domain's `target`).
     pub target: Option<TargetModel>,
@@ -109,7 +109,7 @@ impl Default for Config {
                 .into_iter()
                 .map(str::to_owned)
                 .collect(),
-            checks: vec![Checks::Perfect, Checks::Bayes],
+            checks: vec![CheckMode::Perfect, CheckMode::Bayes],
             target: None,
             episodes: 200,
             seed: 0,
@@ -122,7 +122,7 @@ impl Default for Config {
 }
 
 /// A sweep's workloads, strategies and checks, resolved from their names.
-type Resolved = (Vec<Workload>, Vec<StrategyInfo>, Vec<Checks>);
+type Resolved = (Vec<Workload>, Vec<StrategyInfo>, Vec<CheckMode>);
 
 impl Config {
     /// Refuses, before any work, a setting out of range (0 episodes, 0
@@ -173,7 +173,7 @@ impl Config {
     fn resolved(&self) -> Result<Resolved, HarnessError> {
         let workloads = resolve_workloads(&self.workloads, self.family_tests)?;
         let strategies = resolve_strategies(&self.strategies)?;
-        let mut checks: Vec<Checks> = vec![];
+        let mut checks: Vec<CheckMode> = vec![];
         for &c in &self.checks {
             if !checks.contains(&c) {
                 checks.push(c);
@@ -298,7 +298,7 @@ fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineAxis {
     /// Each value runs every strategy on the same seed ([`Config::checks`]).
-    pub checks: Vec<Checks>,
+    pub checks: Vec<CheckMode>,
     /// The target model; `None` keeps the scenario's ([`Config::target`]).
     pub target: Option<TargetModel>,
 }
@@ -326,11 +326,11 @@ pub fn run_unit(
 fn configured(
     workload: &Workload,
     scenario: &Scenario,
-    checks: Checks,
+    checks: CheckMode,
     target: Option<TargetModel>,
 ) -> Result<Scenario, HarnessError> {
     let mut settings = scenario.engine_settings().clone();
-    settings.config.checks = checks;
+    settings.config.check_mode = checks;
     if target.is_some() {
         settings.config.target = target;
     }
@@ -398,7 +398,7 @@ fn planner_fields(r: &mut EpisodeRecord, planner: Option<&crate::planner::Planne
 fn scenario_record(
     workload: &Workload,
     strategy: &str,
-    checks: Checks,
+    checks: CheckMode,
     report: &EpisodeReport,
     wall_us: f64,
 ) -> EpisodeRecord {
@@ -474,7 +474,7 @@ fn instance_unit(
             kind: Kind::Instance.as_str().to_owned(),
             seed,
             strategy: s.name.to_owned(),
-            checks: checks_name(Checks::Perfect).to_owned(),
+            checks: checks_name(CheckMode::Perfect).to_owned(),
             target: target_name(TargetModel::Independent).to_owned(),
             method: method.to_owned(),
             success: true,
