@@ -12,6 +12,7 @@ use anyhow::{Context, Result};
 use ferret_eval::harness::{self, Config, Shard, Summary};
 
 use crate::Outcome;
+use crate::shown::shown_lines;
 
 /// Arguments of `ferret eval`.
 #[derive(clap::Args)]
@@ -85,38 +86,16 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     if let Some(Sub::Merge(m)) = &args.command {
         return merge(m, out);
     }
-    let mut config = Config {
-        episodes: args.episodes,
-        seed: args.seed,
-        progress: !args.quiet,
-        family_tests: args.tests,
-        threads: args.threads,
-        ..Config::default()
-    };
-    if !args.workloads.is_empty() {
-        config.workloads = args.workloads.clone();
-    }
-    if !args.strategies.is_empty() {
-        config.strategies = args.strategies.clone();
-    }
-    if !args.checks.is_empty() {
-        config.checks = args
-            .checks
-            .iter()
-            .map(|c| harness::parse_checks(c))
-            .collect::<Result<_, _>>()?;
-    }
-    config.target = harness::parse_target(&args.target)?;
-    config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    // Ranges and names first, so that a bad option fails before any work;
-    // a number out of range is bad input, reported as such.
-    if let Err(e) = config.check() {
-        if matches!(e.kind(), harness::HarnessErrorKind::OutOfRange(_)) {
-            eprintln!("ferret: error: {e}");
+    // Names, ranges and the shard first, so that a bad option fails before
+    // any work, as bad input (exit 1).
+    let config = match config_of(args) {
+        Ok(config) => config,
+        Err(e) if e.kind().is_bad_input() => {
+            eprintln!("ferret: error: {}", shown_lines(&e.to_string()));
             return Ok(Outcome::Rejected);
         }
-        return Err(e.into());
-    }
+        Err(e) => return Err(e.into()),
+    };
 
     let t = Instant::now();
     let records = harness::run(&config)?;
@@ -144,6 +123,35 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         report_written(&args.out, &records, &summary, out)?;
     }
     Ok(Outcome::Clean)
+}
+
+/// The sweep the arguments describe, checked.
+fn config_of(args: &Args) -> Result<Config, harness::HarnessError> {
+    let mut config = Config {
+        episodes: args.episodes,
+        seed: args.seed,
+        progress: !args.quiet,
+        family_tests: args.tests,
+        threads: args.threads,
+        ..Config::default()
+    };
+    if !args.workloads.is_empty() {
+        config.workloads = args.workloads.clone();
+    }
+    if !args.strategies.is_empty() {
+        config.strategies = args.strategies.clone();
+    }
+    if !args.checks.is_empty() {
+        config.checks = args
+            .checks
+            .iter()
+            .map(|c| harness::parse_checks(c))
+            .collect::<Result<_, _>>()?;
+    }
+    config.target = harness::parse_target(&args.target)?;
+    config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    config.check()?;
+    Ok(config)
 }
 
 fn merge(args: &MergeArgs, out: &mut impl Write) -> Result<Outcome> {

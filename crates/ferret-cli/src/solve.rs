@@ -58,6 +58,29 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     Ok(Outcome::Clean)
 }
 
+/// `a / b`, with 0 / 0 = 1 (a free search costs what the optimum costs);
+/// a positive cost against a free optimum is infinitely worse.
 fn ratio(a: f64, b: f64) -> f64 {
-    if b > 0.0 { a / b } else { 1.0 }
+    match (a > 0.0, b > 0.0) {
+        (_, true) => a / b,
+        (false, false) => 1.0,
+        (true, false) => f64::INFINITY,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ratio;
+
+    #[test]
+    fn a_cost_against_a_free_optimum_is_infinitely_worse() {
+        for (a, b, want) in [
+            (3.0, 2.0, 1.5),
+            (0.0, 0.0, 1.0),
+            (2.0, 0.0, f64::INFINITY),
+            (0.0, 4.0, 0.0),
+        ] {
+            assert_eq!(ratio(a, b), want, "{a} / {b}");
+        }
+    }
 }

@@ -28,7 +28,7 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn unknown_workload_lists_the_known_ones() {
     let o = ferret(&["eval", "--workloads", "gas-bottles,kitchen", "--quiet"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(e.contains("unknown workload `kitchen`"), "{e}");
     assert!(
@@ -41,7 +41,7 @@ fn unknown_workload_lists_the_known_ones() {
 #[test]
 fn unknown_strategy_lists_the_known_ones() {
     let o = ferret(&["eval", "--strategies", "paper,greedy", "--quiet"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(e.contains("unknown strategy `greedy`"), "{e}");
     assert!(e.contains("paper, paper-ordered, nearest, ratio"), "{e}");
@@ -50,7 +50,7 @@ fn unknown_strategy_lists_the_known_ones() {
 #[test]
 fn bad_shard_is_refused() {
     let o = ferret(&["eval", "--shard", "3/3", "--quiet"]);
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("bad shard `3/3`"), "{}", stderr(&o));
 }
 

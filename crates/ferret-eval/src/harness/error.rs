@@ -29,6 +29,27 @@ pub enum HarnessErrorKind {
     OutOfRange(Setting),
 }
 
+impl HarnessErrorKind {
+    /// Whether the sweep's own description was refused (an unknown name, a
+    /// bad shard or setting, nothing to run, a number out of range), as
+    /// opposed to a failure while running it: a driver reports the first as
+    /// bad input.
+    pub fn is_bad_input(self) -> bool {
+        match self {
+            HarnessErrorKind::UnknownWorkload
+            | HarnessErrorKind::UnknownStrategy
+            | HarnessErrorKind::BadShard
+            | HarnessErrorKind::BadSetting
+            | HarnessErrorKind::Empty
+            | HarnessErrorKind::OutOfRange(_) => true,
+            HarnessErrorKind::Threads
+            | HarnessErrorKind::Solve
+            | HarnessErrorKind::Shard
+            | HarnessErrorKind::Output => false,
+        }
+    }
+}
+
 /// A numeric setting of a sweep, as [`HarnessErrorKind::OutOfRange`] names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Setting {

@@ -126,7 +126,7 @@ type Resolved = (Vec<Workload>, Vec<StrategyInfo>, Vec<CheckMode>);
 
 impl Config {
     /// Refuses, before any work, a setting out of range (0 episodes, 0
-    /// threads, a family of 0 tests or more than [`super::FAMILY_MAX_TESTS`]),
+    /// threads, a family of 0 tests or more than [`workload::FAMILY_MAX_TESTS`]),
     /// an unknown workload or strategy, and an empty sweep.
     pub fn check(&self) -> Result<(), HarnessError> {
         self.check_ranges()?;
@@ -155,7 +155,7 @@ impl Config {
         range(
             Setting::FamilyTests,
             self.family_tests as u64,
-            super::FAMILY_MAX_TESTS as u64,
+            workload::FAMILY_MAX_TESTS as u64,
             "FAMILY_MAX_TESTS: rollout and planner plan at most that many tests",
         )?;
         if let Some(t) = self.threads {
