@@ -44,7 +44,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     if let Some(q) = &args.query
         && domain.query(q).is_none()
     {
-        let known: Vec<&str> = domain.queries.iter().map(|q| q.name.as_str()).collect();
+        let known: Vec<&str> = domain.queries().iter().map(|q| q.name()).collect();
         bail!(
             "{name} has no query `{q}`; its queries: {}",
             known.join(", ")
@@ -56,11 +56,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         diagnostics.len()
     )?;
     describe(&file, &domain, out)?;
-    for query in &domain.queries {
-        if args.query.as_ref().is_some_and(|q| q != &query.name) {
+    for query in domain.queries() {
+        if args.query.as_ref().is_some_and(|q| q != query.name()) {
             continue;
         }
-        first_step(&file, &domain, &query.name, out)?;
+        first_step(&file, &domain, query.name(), out)?;
     }
     Ok(Outcome::Clean)
 }
@@ -78,40 +78,40 @@ fn describe(file: &File, domain: &Domain, out: &mut impl Write) -> Result<()> {
         out,
         "\nObservation-action templates (cost = sum of the robot actions' costs):"
     )?;
-    for t in &domain.templates {
-        let cost: f64 = t.actions.iter().map(|a| domain.cost(&a.name)).sum();
-        let actions: Vec<&str> = t.actions.iter().map(|a| a.name.as_str()).collect();
+    for t in domain.templates() {
+        let cost: f64 = t.actions().iter().map(|a| domain.cost(a.name())).sum();
+        let actions: Vec<&str> = t.actions().iter().map(|a| a.name()).collect();
         writeln!(
             out,
             "  {:<16} {} -> cost {cost}",
-            t.name,
+            t.name(),
             actions.join("; ")
         )?;
     }
     writeln!(out, "\nFeatures:")?;
-    for f in &domain.features {
-        match &f.kind {
+    for f in domain.features() {
+        match &f.kind() {
             FeatureKind::Simple(s) => {
-                let template = &domain.template(s.template).name;
-                let values = if s.boolean {
+                let template = &domain.template(s.template()).name();
+                let values = if s.boolean() {
                     "boolean".to_owned()
                 } else {
-                    format!("{{{}}}", s.values.join(", "))
+                    format!("{{{}}}", s.values().join(", "))
                 };
                 writeln!(
                     out,
                     "  {:<16} simple, {values}, checked by {template}",
-                    f.name
+                    f.name()
                 )?;
             }
             FeatureKind::Complex(_) => {
                 let text = file
                     .items
                     .iter()
-                    .find(|i| matches!(i, Item::Feature(d) if d.name.text == f.name))
+                    .find(|i| matches!(i, Item::Feature(d) if d.name.text == f.name()))
                     .map(item_text)
                     .unwrap_or_default();
-                writeln!(out, "  {:<16} complex: {text}", f.name)?;
+                writeln!(out, "  {:<16} complex: {text}", f.name())?;
             }
         }
     }
@@ -138,10 +138,10 @@ fn first_step(file: &File, domain: &Domain, query: &str, out: &mut impl Write) -
     let mut engine = Engine::builder(domain.clone(), q.clone())
         .config(config)
         .build();
-    let class = if q.class == "object" {
+    let class = if q.class() == "object" {
         "thing"
     } else {
-        q.class.as_str()
+        q.class()
     };
     engine
         .perceive([

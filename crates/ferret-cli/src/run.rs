@@ -165,7 +165,7 @@ fn engine_text(scenario: &Scenario, strategy: &str) -> String {
             e.accept, e.reject
         ),
     };
-    let target = match e.target.unwrap_or(scenario.domain().target) {
+    let target = match e.target.unwrap_or(scenario.domain().target()) {
         ferret_lang::model::TargetModel::Independent => "independent candidates",
         ferret_lang::model::TargetModel::Unique => "a unique target",
     };
@@ -176,8 +176,8 @@ fn query_text(scenario: &Scenario) -> String {
     let q = scenario.query();
     format!(
         "{} ({})",
-        q.name,
-        scenario.domain().name.as_deref().unwrap_or("domain")
+        q.name(),
+        scenario.domain().name().unwrap_or("domain")
     )
 }
 

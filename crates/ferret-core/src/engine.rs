@@ -204,10 +204,11 @@ impl EngineBuilder {
     /// The engine, with no percept yet.
     ///
     /// # Panics
-    /// If the query does not belong to the domain or the settings are
+    /// If the query was minted by another domain or the settings are
     /// invalid; [`EngineBuilder::try_build`] returns the reason instead. A
     /// query from [`Domain::query`] or [`Domain::parse_query`] of the same
-    /// domain always belongs to it.
+    /// domain always belongs to it, and the checker has refused every query
+    /// the engine could not run.
     pub fn build(self) -> Engine {
         match self.try_build() {
             Ok(engine) => engine,
@@ -216,20 +217,19 @@ impl EngineBuilder {
     }
 
     /// The engine, or why the query or the settings are refused: a query
-    /// naming features not in the domain, with wrong arities, unbound
-    /// variables, or generators around anything but an object; a
-    /// `max_undecided` of 0; a viewpoint radius that is not a positive number.
+    /// checked against another domain ([`Domain::owns`]); a `max_undecided`
+    /// of 0; a viewpoint radius that is not a positive number.
     pub fn try_build(self) -> Result<Engine, EngineError> {
         validate::query(&self.domain, &self.query)?;
         validate::config(&self.config)?;
         let leaf_costs = self
             .domain
-            .features
+            .features()
             .iter()
-            .map(|f| match &f.kind {
+            .map(|f| match &f.kind() {
                 FeatureKind::Simple(s) => {
-                    let t = self.domain.template(s.template);
-                    t.actions.iter().map(|a| self.domain.cost(&a.name)).sum()
+                    let t = self.domain.template(s.template());
+                    t.actions().iter().map(|a| self.domain.cost(a.name())).sum()
                 }
                 FeatureKind::Complex(_) => 0.0,
             })
@@ -238,7 +238,7 @@ impl EngineBuilder {
             viewpoint_radius: self.config.viewpoint_radius,
             ..World::default()
         };
-        let target = self.config.target.unwrap_or(self.domain.target);
+        let target = self.config.target.unwrap_or(self.domain.target());
         Ok(Engine {
             domain: self.domain,
             query: self.query,

@@ -87,16 +87,16 @@ impl Tree {
             nodes: Vec::new(),
         };
         let name = b.world.objects[object as usize].name;
-        let env = vec![(query.var.clone(), Bound::Arg(ArgKey::Name(name)))];
+        let env = vec![(query.var().to_string(), Bound::Arg(ArgKey::Name(name)))];
         // Place the observation locations once, for the largest generator.
-        let most = max_locations(domain, &query.body, 0);
+        let most = max_locations(domain, query.body(), 0);
         if most > 0 {
             b.world.ensure_viewpoints(object, most);
         }
         let label = format!("query({})", b.world.objects[object as usize].id);
         let root = b.push(label, NO_PARENT);
         // The query's features are the items of a top-level `and`.
-        let top: Vec<&Expr> = match &query.body {
+        let top: Vec<&Expr> = match &query.body() {
             Expr::Junction(Junction::And, items) => items.iter().collect(),
             other => vec![other],
         };
@@ -249,8 +249,8 @@ impl Builder<'_> {
     fn expr(&mut self, e: &Expr, env: &[(String, Bound)], parent: u32) -> u32 {
         match e {
             Expr::Atom(atom) => {
-                let args: Vec<ArgKey> = atom.args.iter().map(|t| self.arg(t, env)).collect();
-                let value = match &atom.value {
+                let args: Vec<ArgKey> = atom.args().iter().map(|t| self.arg(t, env)).collect();
+                let value = match &atom.value() {
                     Term::Var(v) => match lookup(env, v) {
                         Bound::Value(s) => s.clone(),
                         Bound::Arg(a) => self.world.arg_name(a),
@@ -258,35 +258,35 @@ impl Builder<'_> {
                     Term::Symbol(s) => s.clone(),
                     Term::Number(x) => x.to_string(),
                 };
-                let feature = self.domain.feature(atom.feature);
-                let call = self.call_label(&feature.name, &args);
-                match &feature.kind {
+                let feature = self.domain.feature(atom.feature());
+                let call = self.call_label(feature.name(), &args);
+                match &feature.kind() {
                     FeatureKind::Simple(s) => {
-                        let label = if s.boolean && value == "true" {
+                        let label = if s.boolean() && value == "true" {
                             call
                         } else {
                             format!("{call} = {value}")
                         };
                         let n = self.push(label, parent);
-                        self.leaf(n, atom.feature, args, s.value_index(&value));
+                        self.leaf(n, atom.feature(), args, s.value_index(&value));
                         n
                     }
                     FeatureKind::Complex(c) => {
-                        let label = if c.value_param.is_some() {
+                        let label = if c.value_param().is_some() {
                             format!("{call} = {value}")
                         } else {
                             call
                         };
                         let mut inner: Vec<(String, Bound)> = feature
-                            .params
+                            .params()
                             .iter()
                             .zip(args)
-                            .map(|(p, a)| (p.name.clone(), Bound::Arg(a)))
+                            .map(|(p, a)| (p.name().to_string(), Bound::Arg(a)))
                             .collect();
-                        if let Some(v) = &c.value_param {
-                            inner.push((v.clone(), Bound::Value(value)));
+                        if let Some(v) = &c.value_param() {
+                            inner.push((v.to_string(), Bound::Value(value)));
                         }
-                        let n = self.expr(&c.body, &inner, parent);
+                        let n = self.expr(c.body(), &inner, parent);
                         // The complex feature names its defining node.
                         self.nodes[n as usize].label = label;
                         n
@@ -301,7 +301,7 @@ impl Builder<'_> {
                 n
             }
             Expr::Each(each) => {
-                let Generator::Locations { around, count } = &each.generator;
+                let Generator::Locations { around, count } = &each.generator();
                 let n = self.push(String::new(), parent);
                 let around = match lookup(env, around) {
                     Bound::Arg(a) => self.world.arg_object(a),
@@ -319,15 +319,15 @@ impl Builder<'_> {
                                     object: o,
                                     index: k,
                                 };
-                                inner.push((each.var.clone(), Bound::Arg(location)));
-                                self.expr(&each.body, &inner, n)
+                                inner.push((each.var().to_string(), Bound::Arg(location)));
+                                self.expr(each.body(), &inner, n)
                             })
                             .collect()
                     }
                     None => Vec::new(),
                 };
-                self.nodes[n as usize].label = self.junction_label(each.junction, &children);
-                self.nodes[n as usize].kind = NodeKind::Junction(each.junction, children);
+                self.nodes[n as usize].label = self.junction_label(each.junction(), &children);
+                self.nodes[n as usize].kind = NodeKind::Junction(each.junction(), children);
                 n
             }
         }
@@ -396,8 +396,8 @@ fn max_locations(domain: &Domain, e: &Expr, depth: u32) -> u32 {
         return 0;
     }
     match e {
-        Expr::Atom(a) => match &domain.features.get(a.feature.0 as usize).map(|f| &f.kind) {
-            Some(FeatureKind::Complex(c)) => max_locations(domain, &c.body, depth + 1),
+        Expr::Atom(a) => match &domain.features().get(a.feature().index()).map(|f| f.kind()) {
+            Some(FeatureKind::Complex(c)) => max_locations(domain, c.body(), depth + 1),
             _ => 0,
         },
         Expr::Junction(_, items) => items
@@ -406,8 +406,8 @@ fn max_locations(domain: &Domain, e: &Expr, depth: u32) -> u32 {
             .max()
             .unwrap_or(0),
         Expr::Each(each) => {
-            let Generator::Locations { count, .. } = &each.generator;
-            (*count).max(max_locations(domain, &each.body, depth + 1))
+            let Generator::Locations { count, .. } = &each.generator();
+            (*count).max(max_locations(domain, each.body(), depth + 1))
         }
     }
 }

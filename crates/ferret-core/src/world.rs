@@ -259,19 +259,19 @@ impl World {
         let f = &self.facts[fact as usize];
         let feature = simple(domain, f.key.feature);
         if let Some((v, p)) = f.belief {
-            return spread(p, v == wanted, feature.values.len());
+            return spread(p, v == wanted, feature.values().len());
         }
-        match &feature.priors[wanted as usize] {
+        match &feature.priors()[wanted as usize] {
             ValuePrior::Fixed(p) => *p,
             ValuePrior::Given(g) => {
-                let on = given.filter(|&on| self.facts[on as usize].key.feature == g.on);
+                let on = given.filter(|&on| self.facts[on as usize].key.feature == g.on());
                 let weights = match on {
                     Some(on) => self.distribution(domain, on),
                     // Marginalise over the conditioning feature's own
                     // (unconditional, checked by ferret-lang) priors.
-                    None => unconditional(domain, g.on),
+                    None => unconditional(domain, g.on()),
                 };
-                weights.iter().zip(&g.cases).map(|(w, c)| w * c).sum()
+                weights.iter().zip(g.cases()).map(|(w, c)| w * c).sum()
             }
         }
     }
@@ -302,7 +302,7 @@ impl World {
     /// checks).
     fn distribution(&self, domain: &Domain, fact: u32) -> Vec<f64> {
         let f = &self.facts[fact as usize];
-        let n = simple(domain, f.key.feature).values.len();
+        let n = simple(domain, f.key.feature).values().len();
         let priors = match f.belief {
             Some((v, p)) => (0..n).map(|k| spread(p, k as u32 == v, n)).collect(),
             None => unconditional(domain, f.key.feature),
@@ -317,16 +317,16 @@ impl World {
     /// on, interned; `None` when that prior is unconditional.
     pub fn given_fact(&mut self, domain: &Domain, fact: u32, wanted: u32) -> Option<u32> {
         let key = &self.facts[fact as usize].key;
-        let ValuePrior::Given(g) = &simple(domain, key.feature).priors[wanted as usize] else {
+        let ValuePrior::Given(g) = &simple(domain, key.feature).priors()[wanted as usize] else {
             return None;
         };
         let args = g
-            .on_args
+            .on_args()
             .iter()
             .filter_map(|&i| key.args.get(i).cloned())
             .collect();
         Some(self.intern(FactKey {
-            feature: g.on,
+            feature: g.on(),
             args,
         }))
     }
@@ -334,7 +334,7 @@ impl World {
 
 /// The priors of `feature`'s values, a conditional one counted as uniform.
 fn unconditional(domain: &Domain, feature: FeatureId) -> Vec<f64> {
-    let priors = &simple(domain, feature).priors;
+    let priors = &simple(domain, feature).priors();
     let n = priors.len();
     priors
         .iter()
@@ -359,7 +359,7 @@ fn spread(p: f64, same: bool, n: usize) -> f64 {
 
 /// The simple feature `id`. Facts are only ever made of simple features.
 pub(crate) fn simple(domain: &Domain, id: FeatureId) -> &SimpleFeature {
-    match &domain.feature(id).kind {
+    match &domain.feature(id).kind() {
         FeatureKind::Simple(s) => s,
         FeatureKind::Complex(_) => unreachable!("facts are made of simple features only"),
     }

@@ -13,6 +13,8 @@ use ferret_lang::Domain;
 
 #[test]
 fn a_query_from_another_domain_is_refused_by_try_build() {
+    // Feature #6 of `other` is `g`; in the test domain there is no such id
+    // (and #0 is another feature), so the query must not be taken.
     let other = Domain::parse(
         "v(?o : object){ robot-actions: (look-at(?o)) }
          feature a(?x : object) by v(?x); feature b(?x : object) by v(?x);
@@ -28,18 +30,19 @@ fn a_query_from_another_domain_is_refused_by_try_build() {
         .err()
         .unwrap();
     assert_eq!(err.kind(), EngineErrorKind::InvalidQuery);
-    assert!(err.to_string().contains("not in the domain"), "{err}");
-
-    let mut q = common::domain().query("marked").unwrap().clone();
-    q.var = "y".into();
-    let err = Engine::builder(common::domain(), q)
-        .try_build()
-        .err()
-        .unwrap();
     assert!(
-        err.to_string().contains("variable `?x` is not bound"),
+        err.to_string()
+            .contains("query `q` was checked against another domain"),
         "{err}"
     );
+}
+
+#[test]
+fn a_query_of_an_identical_domain_parsed_again_is_taken() {
+    // The fingerprint is of what the query's ids refer to, so parsing the
+    // same text twice gives domains that own each other's queries.
+    let q = common::domain().query("marked").unwrap().clone();
+    assert!(Engine::builder(common::domain(), q).try_build().is_ok());
 }
 
 #[test]

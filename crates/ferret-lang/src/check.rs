@@ -68,7 +68,10 @@ impl Domain {
             refs: Vec::new(),
             pending: Vec::new(),
         };
-        let query = resolve_query(&mut r, q, name);
+        let query = resolve_query(&mut r, q, name).map(|mut q| {
+            q.fingerprint = self.fingerprint;
+            q
+        });
         let pending = std::mem::take(&mut r.pending);
         let bodies: Vec<Option<&model::Expr>> = self
             .features
@@ -106,6 +109,8 @@ fn resolve_query(r: &mut Resolver<'_>, q: &ast::Query, name: &str) -> Option<mod
         class: q.class.text.clone(),
         var: q.var.name.clone(),
         body,
+        // Stamped by the domain that mints the query.
+        fingerprint: 0,
     })
 }
 
@@ -419,7 +424,11 @@ impl<'a> Checker<'a> {
                 kind,
             });
         }
-        let queries: Vec<model::Query> = model_queries.into_iter().collect::<Option<_>>()?;
+        let mut queries: Vec<model::Query> = model_queries.into_iter().collect::<Option<_>>()?;
+        let fingerprint = model::fingerprint(&features, &templates);
+        for q in &mut queries {
+            q.fingerprint = fingerprint;
+        }
         Some(Domain {
             name: domain_decl.map(|d| d.name.text.clone()),
             templates,
@@ -430,6 +439,7 @@ impl<'a> Checker<'a> {
                 None | Some(ast::TargetKind::Independent) => model::TargetModel::Independent,
                 Some(ast::TargetKind::Unique) => model::TargetModel::Unique,
             },
+            fingerprint,
         })
     }
 

@@ -34,7 +34,7 @@
 //!     query q = find(object(?x)):(and <shape(?x) = cup>, <smell(?x) = ethanol>).
 //! "#).expect("the domain checks");
 //! let q = domain.query("q").unwrap();
-//! assert!(matches!(&q.body, Expr::Junction(_, items) if items.len() == 2));
+//! assert!(matches!(q.body(), Expr::Junction(_, items) if items.len() == 2));
 //!
 //! // A mistake is reported with its place and a reason.
 //! let src = "query q = find(object(?x)):(<colour(?x) = red>).";

@@ -8,6 +8,7 @@
 //! disjoint and cover every distance.
 
 use std::collections::BTreeMap;
+use std::hash::{DefaultHasher, Hash, Hasher};
 
 mod sensor;
 
@@ -15,11 +16,25 @@ pub use sensor::{Band, Bound, Rates, SensorModel};
 
 /// Index of a feature in [`Domain::features`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct FeatureId(pub u32);
+pub struct FeatureId(pub(crate) u32);
+
+impl FeatureId {
+    /// The index into [`Domain::features`].
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
 
 /// Index of a template in [`Domain::templates`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct TemplateId(pub u32);
+pub struct TemplateId(pub(crate) u32);
+
+impl TemplateId {
+    /// The index into [`Domain::templates`].
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
 
 /// The value every boolean feature takes when it holds.
 pub const TRUE: &str = "true";
@@ -35,22 +50,73 @@ pub const DEFAULT_LOCATIONS: u32 = 3;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
     /// The name from `domain NAME;`, if any.
-    pub name: Option<String>,
+    pub(crate) name: Option<String>,
     /// Observation-action templates, indexed by [`TemplateId`].
-    pub templates: Vec<Template>,
+    pub(crate) templates: Vec<Template>,
     /// Features, indexed by [`FeatureId`], in declaration order.
-    pub features: Vec<Feature>,
+    pub(crate) features: Vec<Feature>,
     /// Named queries, in declaration order.
-    pub queries: Vec<Query>,
+    pub(crate) queries: Vec<Query>,
     /// Cost of each robot action that has one, by action name.
-    pub costs: BTreeMap<String, f64>,
+    pub(crate) costs: BTreeMap<String, f64>,
     /// Whether the candidates are independent or exactly one object matches
     /// (`target independent;` / `target unique;`); [`TargetModel::Independent`],
     /// the paper's search, when the file has no `target` item.
-    pub target: TargetModel,
+    pub(crate) target: TargetModel,
+    /// A digest of the features and templates, stamped on every query this
+    /// domain mints (see [`Domain::owns`]).
+    pub(crate) fingerprint: u64,
 }
 
 impl Domain {
+    /// The name from `domain NAME;`, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// Observation-action templates, indexed by [`TemplateId`].
+    pub fn templates(&self) -> &[Template] {
+        &self.templates
+    }
+
+    /// Features, indexed by [`FeatureId`], in declaration order.
+    pub fn features(&self) -> &[Feature] {
+        &self.features
+    }
+
+    /// Named queries, in declaration order.
+    pub fn queries(&self) -> &[Query] {
+        &self.queries
+    }
+
+    /// Cost of each robot action that has one, by action name.
+    pub fn costs(&self) -> &BTreeMap<String, f64> {
+        &self.costs
+    }
+
+    /// Whether the candidates are independent or exactly one object matches.
+    pub fn target(&self) -> TargetModel {
+        self.target
+    }
+
+    /// Whether `query` was checked against this domain, or one with the same
+    /// features and templates: only then do its feature ids mean the same
+    /// features here. The engine refuses a query this does not hold for.
+    ///
+    /// ```
+    /// use ferret_lang::Domain;
+    /// let a = Domain::parse("v(?o : object){ robot-actions: (look(?o)) }
+    ///     feature f(?x : object) by v(?x); query q = find(object(?x)):(<f(?x)>).").unwrap();
+    /// let b = Domain::parse("v(?o : object){ robot-actions: (look(?o)) }
+    ///     feature g(?x : object) by v(?x);").unwrap();
+    /// let q = a.query("q").unwrap();
+    /// assert!(a.owns(q));
+    /// assert!(!b.owns(q));
+    /// ```
+    pub fn owns(&self, query: &Query) -> bool {
+        query.fingerprint == self.fingerprint
+    }
+
     /// The feature called `name`.
     pub fn feature_id(&self, name: &str) -> Option<FeatureId> {
         self.features
@@ -130,32 +196,78 @@ pub enum TargetModel {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Template {
     /// The template's name.
-    pub name: String,
+    pub(crate) name: String,
     /// Its parameters.
-    pub params: Vec<Param>,
+    pub(crate) params: Vec<Param>,
     /// The robot actions, in execution order; every variable is a parameter.
-    pub actions: Vec<ActionPattern>,
+    pub(crate) actions: Vec<ActionPattern>,
     /// The declared sensor model (`sensor NAME { ... };`); `None` means
     /// perfect: see [`Domain::sensor`].
-    pub sensor: Option<SensorModel>,
+    pub(crate) sensor: Option<SensorModel>,
+}
+
+impl Template {
+    /// The template's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &[Param] {
+        &self.params
+    }
+
+    /// The robot actions, in execution order.
+    pub fn actions(&self) -> &[ActionPattern] {
+        &self.actions
+    }
+
+    /// The declared sensor model; `None` means perfect (see [`Domain::sensor`]).
+    pub fn sensor(&self) -> Option<&SensorModel> {
+        self.sensor.as_ref()
+    }
 }
 
 /// A typed parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Param {
     /// The variable's name, without `?`.
-    pub name: String,
+    pub(crate) name: String,
     /// The type, e.g. `object` or `location`.
-    pub ty: String,
+    pub(crate) ty: String,
+}
+
+impl Param {
+    /// The variable's name, without `?`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The type, e.g. `object` or `location`.
+    pub fn ty(&self) -> &str {
+        &self.ty
+    }
 }
 
 /// One robot action of a template, e.g. `approach(?obj)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ActionPattern {
     /// The primitive robot action.
-    pub name: String,
+    pub(crate) name: String,
     /// Its arguments; variables are template parameters.
-    pub args: Vec<Term>,
+    pub(crate) args: Vec<Term>,
+}
+
+impl ActionPattern {
+    /// The primitive robot action.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Its arguments; variables are template parameters.
+    pub fn args(&self) -> &[Term] {
+        &self.args
+    }
 }
 
 /// An argument in resolved form.
@@ -173,11 +285,28 @@ pub enum Term {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Feature {
     /// The feature's name.
-    pub name: String,
+    pub(crate) name: String,
     /// Its parameters; the first is the object the feature is about.
-    pub params: Vec<Param>,
+    pub(crate) params: Vec<Param>,
     /// Simple or complex.
-    pub kind: FeatureKind,
+    pub(crate) kind: FeatureKind,
+}
+
+impl Feature {
+    /// The feature's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Its parameters; the first is the object the feature is about.
+    pub fn params(&self) -> &[Param] {
+        &self.params
+    }
+
+    /// Simple or complex.
+    pub fn kind(&self) -> &FeatureKind {
+        &self.kind
+    }
 }
 
 /// The two kinds of feature.
@@ -194,18 +323,43 @@ pub enum FeatureKind {
 pub struct SimpleFeature {
     /// The values it can take. For a boolean feature exactly
     /// `[TRUE, FALSE]`, in that order.
-    pub values: Vec<String>,
+    pub(crate) values: Vec<String>,
     /// Whether the feature was declared boolean (no value list).
-    pub boolean: bool,
+    pub(crate) boolean: bool,
     /// The template that checks it.
-    pub template: TemplateId,
+    pub(crate) template: TemplateId,
     /// The template's arguments; variables are the feature's parameters.
-    pub template_args: Vec<Term>,
+    pub(crate) template_args: Vec<Term>,
     /// The prior of each value, index for index with `values`.
-    pub priors: Vec<ValuePrior>,
+    pub(crate) priors: Vec<ValuePrior>,
 }
 
 impl SimpleFeature {
+    /// The values it can take; for a boolean feature `[TRUE, FALSE]`.
+    pub fn values(&self) -> &[String] {
+        &self.values
+    }
+
+    /// Whether the feature was declared boolean (no value list).
+    pub fn boolean(&self) -> bool {
+        self.boolean
+    }
+
+    /// The template that checks it.
+    pub fn template(&self) -> TemplateId {
+        self.template
+    }
+
+    /// The template's arguments; variables are the feature's parameters.
+    pub fn template_args(&self) -> &[Term] {
+        &self.template_args
+    }
+
+    /// The prior of each value, index for index with [`SimpleFeature::values`].
+    pub fn priors(&self) -> &[ValuePrior] {
+        &self.priors
+    }
+
     /// Index of `value` in [`SimpleFeature::values`].
     pub fn value_index(&self, value: &str) -> Option<usize> {
         self.values.iter().position(|v| v == value)
@@ -233,12 +387,29 @@ pub enum ValuePrior {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GivenPrior {
     /// The conditioning simple feature. Its own priors are unconditional.
-    pub on: FeatureId,
+    pub(crate) on: FeatureId,
     /// Its arguments: indices into the conditioned feature's parameters.
-    pub on_args: Vec<usize>,
+    pub(crate) on_args: Vec<usize>,
     /// The probability for each value of `on`, index for index with that
     /// feature's values (`otherwise` already spread over the missing ones).
-    pub cases: Vec<f64>,
+    pub(crate) cases: Vec<f64>,
+}
+
+impl GivenPrior {
+    /// The conditioning simple feature.
+    pub fn on(&self) -> FeatureId {
+        self.on
+    }
+
+    /// Its arguments: indices into the conditioned feature's parameters.
+    pub fn on_args(&self) -> &[usize] {
+        &self.on_args
+    }
+
+    /// The probability for each value of [`GivenPrior::on`], index for index.
+    pub fn cases(&self) -> &[f64] {
+        &self.cases
+    }
 }
 
 /// A complex feature.
@@ -246,9 +417,21 @@ pub struct GivenPrior {
 pub struct ComplexFeature {
     /// The value variable (`?v` in `contains(?x) = ?v := ...`), bound to the
     /// value a query atom asks for; `None` for a boolean complex feature.
-    pub value_param: Option<String>,
+    pub(crate) value_param: Option<String>,
     /// The definition; its free variables are the parameters and `value_param`.
-    pub body: Expr,
+    pub(crate) body: Expr,
+}
+
+impl ComplexFeature {
+    /// The value variable, `None` for a boolean complex feature.
+    pub fn value_param(&self) -> Option<&str> {
+        self.value_param.as_deref()
+    }
+
+    /// The definition.
+    pub fn body(&self) -> &Expr {
+        &self.body
+    }
 }
 
 /// `and` or `or`.
@@ -275,27 +458,66 @@ pub enum Expr {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Atom {
     /// The feature.
-    pub feature: FeatureId,
+    pub(crate) feature: FeatureId,
     /// Its arguments, one per parameter.
-    pub args: Vec<Term>,
+    pub(crate) args: Vec<Term>,
     /// The required value: a symbol (`true` when left out) or, inside a
     /// valued complex feature, its value variable. For a simple feature a
     /// symbol value is one of its values; a complex feature without a value
     /// parameter is only ever asked for `true`.
-    pub value: Term,
+    pub(crate) value: Term,
+}
+
+impl Atom {
+    /// The feature.
+    pub fn feature(&self) -> FeatureId {
+        self.feature
+    }
+
+    /// Its arguments, one per parameter.
+    pub fn args(&self) -> &[Term] {
+        &self.args
+    }
+
+    /// The required value.
+    pub fn value(&self) -> &Term {
+        &self.value
+    }
 }
 
 /// `(or for ?l in locations(?x, 3) : body)`, resolved.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Each {
     /// How the instances combine.
-    pub junction: Junction,
+    pub(crate) junction: Junction,
     /// The bound variable's name.
-    pub var: String,
+    pub(crate) var: String,
     /// Where the bindings come from.
-    pub generator: Generator,
+    pub(crate) generator: Generator,
     /// The instantiated expression.
-    pub body: Box<Expr>,
+    pub(crate) body: Box<Expr>,
+}
+
+impl Each {
+    /// How the instances combine.
+    pub fn junction(&self) -> Junction {
+        self.junction
+    }
+
+    /// The bound variable's name.
+    pub fn var(&self) -> &str {
+        &self.var
+    }
+
+    /// Where the bindings come from.
+    pub fn generator(&self) -> &Generator {
+        &self.generator
+    }
+
+    /// The instantiated expression.
+    pub fn body(&self) -> &Expr {
+        &self.body
+    }
 }
 
 /// A run-time binding generator.
@@ -316,11 +538,44 @@ pub enum Generator {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Query {
     /// The query's name (`query NAME = ...`); `"query"` for a query parsed alone.
-    pub name: String,
+    pub(crate) name: String,
     /// The class sought; `object` matches every class.
-    pub class: String,
+    pub(crate) class: String,
     /// The object variable.
-    pub var: String,
+    pub(crate) var: String,
     /// The description, whose only free variable is `var`.
-    pub body: Expr,
+    pub(crate) body: Expr,
+    /// The fingerprint of the domain that checked it (see [`Domain::owns`]).
+    pub(crate) fingerprint: u64,
+}
+
+impl Query {
+    /// The query's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The class sought; `object` matches every class.
+    pub fn class(&self) -> &str {
+        &self.class
+    }
+
+    /// The object variable.
+    pub fn var(&self) -> &str {
+        &self.var
+    }
+
+    /// The description, whose only free variable is [`Query::var`].
+    pub fn body(&self) -> &Expr {
+        &self.body
+    }
+}
+
+/// The digest [`Domain::owns`] compares: what a query's ids refer to (the
+/// features and the templates they are checked by). `DefaultHasher::new()`
+/// has fixed keys, so equal domains get equal fingerprints in every process.
+pub(crate) fn fingerprint(features: &[Feature], templates: &[Template]) -> u64 {
+    let mut h = DefaultHasher::new();
+    format!("{features:?}{templates:?}").hash(&mut h);
+    h.finish()
 }

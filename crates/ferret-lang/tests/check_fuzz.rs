@@ -142,44 +142,51 @@ fn walk(e: &Expr, d: &Domain, f: &mut dyn FnMut(&ferret_lang::model::Atom, &Doma
                 walk(i, d, f);
             }
         }
-        Expr::Each(each) => walk(&each.body, d, f),
+        Expr::Each(each) => walk(each.body(), d, f),
     }
 }
 
 /// The invariants `model.rs` promises of every checked domain.
 fn assert_invariants(d: &Domain) {
     let atom_ok = |a: &ferret_lang::model::Atom, d: &Domain| {
-        assert!((a.feature.0 as usize) < d.features.len());
-        assert_eq!(a.args.len(), d.feature(a.feature).params.len());
+        assert!(a.feature().index() < d.features().len());
+        assert_eq!(a.args().len(), d.feature(a.feature()).params().len());
     };
-    for q in &d.queries {
-        walk(&q.body, d, &mut { atom_ok });
+    for q in d.queries() {
+        walk(q.body(), d, &mut { atom_ok });
     }
-    for f in &d.features {
-        match &f.kind {
+    for f in d.features() {
+        match &f.kind() {
             FeatureKind::Simple(s) => {
-                assert!((s.template.0 as usize) < d.templates.len());
-                assert_eq!(s.template_args.len(), d.template(s.template).params.len());
-                assert_eq!(s.priors.len(), s.values.len());
-                if s.boolean {
-                    assert_eq!(s.values, ["true", "false"]);
+                assert!(s.template().index() < d.templates().len());
+                assert_eq!(
+                    s.template_args().len(),
+                    d.template(s.template()).params().len()
+                );
+                assert_eq!(s.priors().len(), s.values().len());
+                if s.boolean() {
+                    assert_eq!(s.values(), ["true", "false"]);
                 }
-                for p in &s.priors {
+                for p in s.priors() {
                     match p {
                         ValuePrior::Fixed(p) => assert!((0.0..=1.0).contains(p), "{p}"),
                         ValuePrior::Given(g) => {
-                            let FeatureKind::Simple(on) = &d.feature(g.on).kind else {
+                            let FeatureKind::Simple(on) = &d.feature(g.on()).kind() else {
                                 panic!("conditioning feature is complex")
                             };
-                            assert_eq!(g.cases.len(), on.values.len());
-                            assert!(g.cases.iter().all(|p| (0.0..=1.0).contains(p)));
-                            assert!(on.priors.iter().all(|p| matches!(p, ValuePrior::Fixed(_))));
-                            assert!(g.on_args.iter().all(|&i| i < f.params.len()));
+                            assert_eq!(g.cases().len(), on.values().len());
+                            assert!(g.cases().iter().all(|p| (0.0..=1.0).contains(p)));
+                            assert!(
+                                on.priors()
+                                    .iter()
+                                    .all(|p| matches!(p, ValuePrior::Fixed(_)))
+                            );
+                            assert!(g.on_args().iter().all(|&i| i < f.params().len()));
                         }
                     }
                 }
             }
-            FeatureKind::Complex(c) => walk(&c.body, d, &mut { atom_ok }),
+            FeatureKind::Complex(c) => walk(c.body(), d, &mut { atom_ok }),
         }
     }
 }

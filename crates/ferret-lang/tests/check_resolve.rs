@@ -1,9 +1,7 @@
 //! Resolution rules: priors filled per value, expressions simplified,
 //! defaults applied.
 
-use ferret_lang::model::{
-    Expr, FeatureKind, Generator, GivenPrior, Junction, SimpleFeature, Term, ValuePrior,
-};
+use ferret_lang::model::{Expr, FeatureKind, Generator, Junction, SimpleFeature, Term, ValuePrior};
 use ferret_lang::{DiagnosticKind as K, Domain};
 
 const BASE: &str = "\
@@ -18,15 +16,15 @@ fn domain(extra: &str) -> Domain {
 }
 
 fn simple<'d>(d: &'d Domain, name: &str) -> &'d SimpleFeature {
-    match &d.feature(d.feature_id(name).unwrap()).kind {
+    match &d.feature(d.feature_id(name).unwrap()).kind() {
         FeatureKind::Simple(s) => s,
         FeatureKind::Complex(_) => panic!("{name} is complex"),
     }
 }
 
 fn body<'d>(d: &'d Domain, name: &str) -> &'d Expr {
-    match &d.feature(d.feature_id(name).unwrap()).kind {
-        FeatureKind::Complex(c) => &c.body,
+    match &d.feature(d.feature_id(name).unwrap()).kind() {
+        FeatureKind::Complex(c) => c.body(),
         FeatureKind::Simple(_) => panic!("{name} is simple"),
     }
 }
@@ -46,45 +44,45 @@ fn close(a: f64, b: f64) -> bool {
 fn boolean_features_default_to_one_half() {
     let d = domain("");
     let m = simple(&d, "marked");
-    assert!(m.boolean);
-    assert_eq!(m.values, ["true", "false"]);
-    assert_eq!(m.priors, [ValuePrior::Fixed(0.5), ValuePrior::Fixed(0.5)]);
+    assert!(m.boolean());
+    assert_eq!(m.values(), ["true", "false"]);
+    assert_eq!(m.priors(), [ValuePrior::Fixed(0.5), ValuePrior::Fixed(0.5)]);
 }
 
 #[test]
 fn boolean_prior_is_the_probability_of_true() {
     let d = domain("prior marked(?x) : 0.8;");
     let m = simple(&d, "marked");
-    assert_eq!(fixed(&m.priors[0]), 0.8);
-    assert!(close(fixed(&m.priors[1]), 0.2));
+    assert_eq!(fixed(&m.priors()[0]), 0.8);
+    assert!(close(fixed(&m.priors()[1]), 0.2));
     let d = domain("prior marked(?x) = true : 0.8;");
-    assert_eq!(simple(&d, "marked").priors[0], ValuePrior::Fixed(0.8));
+    assert_eq!(simple(&d, "marked").priors()[0], ValuePrior::Fixed(0.8));
 }
 
 #[test]
 fn boolean_prior_on_false_is_complemented() {
     let d = domain("prior marked(?x) = false : 0.9;");
     let m = simple(&d, "marked");
-    assert!(close(fixed(&m.priors[0]), 0.1));
-    assert_eq!(fixed(&m.priors[1]), 0.9);
+    assert!(close(fixed(&m.priors()[0]), 0.1));
+    assert_eq!(fixed(&m.priors()[1]), 0.9);
 }
 
 #[test]
 fn multi_valued_undeclared_values_share_the_remainder() {
     let d = domain("prior shape(?x) = cup : 0.4;\nprior shape(?x) = box : 0.2;");
     let s = simple(&d, "shape");
-    let p: Vec<f64> = s.priors.iter().map(fixed).collect();
+    let p: Vec<f64> = s.priors().iter().map(fixed).collect();
     assert_eq!(p[0], 0.4);
     assert_eq!(p[1], 0.2);
     assert!(close(p[2], 0.2) && close(p[3], 0.2), "{p:?}");
     // No prior at all: uniform.
     let d = domain("");
     let s = simple(&d, "shape");
-    assert!(s.priors.iter().all(|p| close(fixed(p), 0.25)));
+    assert!(s.priors().iter().all(|p| close(fixed(p), 0.25)));
     // Priors summing to exactly 1 leave nothing for the others.
     let d = domain("prior shape(?x) = cup : 0.5;\nprior shape(?x) = box : 0.5;");
     let s = simple(&d, "shape");
-    assert_eq!(fixed(&s.priors[2]), 0.0);
+    assert_eq!(fixed(&s.priors()[2]), 0.0);
 }
 
 #[test]
@@ -95,21 +93,19 @@ fn conditional_prior_fills_otherwise() {
     );
     let s = simple(&d, "smell");
     let shape = d.feature_id("shape").unwrap();
-    assert_eq!(
-        s.priors[0],
-        ValuePrior::Given(GivenPrior {
-            on: shape,
-            on_args: vec![0],
-            cases: vec![0.8, 0.05, 0.3, 0.05],
-        })
-    );
+    let ValuePrior::Given(g0) = &s.priors()[0] else {
+        panic!("{:?}", s.priors()[0])
+    };
+    assert_eq!(g0.on(), shape);
+    assert_eq!(g0.on_args(), [0]);
+    assert_eq!(g0.cases(), [0.8, 0.05, 0.3, 0.05]);
     // `garbage` has no prior: it gets what `ethanol` leaves, case by case.
-    let ValuePrior::Given(g) = &s.priors[1] else {
-        panic!("{:?}", s.priors[1])
+    let ValuePrior::Given(g) = &s.priors()[1] else {
+        panic!("{:?}", s.priors()[1])
     };
     let expected = [0.2, 0.95, 0.7, 0.95];
     assert!(
-        g.cases
+        g.cases()
             .iter()
             .zip(expected)
             .all(|(a, b)| (a - b).abs() < 1e-12),
@@ -121,22 +117,22 @@ fn conditional_prior_fills_otherwise() {
 fn conditional_prior_on_boolean_complements_false() {
     let d = domain("prior marked(?x) given shape(?x) { cup: 0.8, box: 0.6, otherwise: 0.1 };");
     let m = simple(&d, "marked");
-    let (ValuePrior::Given(t), ValuePrior::Given(f)) = (&m.priors[0], &m.priors[1]) else {
-        panic!("{:?}", m.priors)
+    let (ValuePrior::Given(t), ValuePrior::Given(f)) = (&m.priors()[0], &m.priors()[1]) else {
+        panic!("{:?}", m.priors())
     };
-    assert_eq!(t.cases, [0.8, 0.6, 0.1, 0.1]);
-    assert_eq!(f.on, t.on);
-    for (a, b) in t.cases.iter().zip(&f.cases) {
+    assert_eq!(t.cases(), [0.8, 0.6, 0.1, 0.1]);
+    assert_eq!(f.on(), t.on());
+    for (a, b) in t.cases().iter().zip(f.cases()) {
         assert!(close(a + b, 1.0));
     }
     // And on false: the true entry is the complement.
     let d = domain("prior marked(?x) = false given shape(?x) { cup: 0.25, otherwise: 0.5 };");
     let m = simple(&d, "marked");
-    let (ValuePrior::Given(t), ValuePrior::Given(f)) = (&m.priors[0], &m.priors[1]) else {
-        panic!("{:?}", m.priors)
+    let (ValuePrior::Given(t), ValuePrior::Given(f)) = (&m.priors()[0], &m.priors()[1]) else {
+        panic!("{:?}", m.priors())
     };
-    assert_eq!(f.cases, [0.25, 0.5, 0.5, 0.5]);
-    assert_eq!(t.cases, [0.75, 0.5, 0.5, 0.5]);
+    assert_eq!(f.cases(), [0.25, 0.5, 0.5, 0.5]);
+    assert_eq!(t.cases(), [0.75, 0.5, 0.5, 0.5]);
 }
 
 #[test]
@@ -146,19 +142,19 @@ fn conditional_prior_arguments_are_parameter_indices() {
          feature visible(?x : object, ?l : location) by seen(?x, ?l);\n\
          prior visible(?x, ?l) given shape(?x) { cup: 0.9, otherwise: 0.5 };",
     );
-    let ValuePrior::Given(g) = &simple(&d, "visible").priors[0] else {
+    let ValuePrior::Given(g) = &simple(&d, "visible").priors()[0] else {
         panic!()
     };
-    assert_eq!(g.on_args, [0]);
+    assert_eq!(g.on_args(), [0]);
     let d = domain(
         "seen(?o : object, ?l : location){ robot-actions: (move-to(?l);look-at(?o)) }\n\
          feature visible(?l : location, ?x : object) by seen(?x, ?l);\n\
          prior visible(?l, ?x) given shape(?x) { cup: 0.9, otherwise: 0.5 };",
     );
-    let ValuePrior::Given(g) = &simple(&d, "visible").priors[0] else {
+    let ValuePrior::Given(g) = &simple(&d, "visible").priors()[0] else {
         panic!()
     };
-    assert_eq!(g.on_args, [1]);
+    assert_eq!(g.on_args(), [1]);
 }
 
 #[test]
@@ -169,30 +165,30 @@ fn expressions_lose_plain_parentheses_and_get_defaults() {
          feature c(?x : object) := (or <shape(?x) = cup>, (and <marked(?x) = true>));",
     );
     let marked = d.feature_id("marked").unwrap();
-    let atom = Expr::Atom(ferret_lang::model::Atom {
-        feature: marked,
-        args: vec![Term::Var("x".into())],
-        value: Term::Symbol("true".into()),
-    });
+    let is_atom = |e: &Expr| {
+        matches!(e, Expr::Atom(a) if a.feature() == marked
+            && a.args() == [Term::Var("x".into())]
+            && *a.value() == Term::Symbol("true".into()))
+    };
     let Expr::Each(e) = body(&d, "m") else {
         panic!("{:?}", body(&d, "m"))
     };
-    assert_eq!(e.junction, Junction::Or);
-    assert_eq!(e.var, "l");
+    assert_eq!(e.junction(), Junction::Or);
+    assert_eq!(e.var(), "l");
     assert_eq!(
-        e.generator,
+        *e.generator(),
         Generator::Locations {
             around: "x".into(),
             count: 3
         }
     );
-    assert_eq!(*e.body, atom);
+    assert!(is_atom(e.body()), "{:?}", e.body());
     let Expr::Each(e) = body(&d, "n") else {
         panic!()
     };
-    assert_eq!(e.junction, Junction::And);
+    assert_eq!(e.junction(), Junction::And);
     assert_eq!(
-        e.generator,
+        *e.generator(),
         Generator::Locations {
             around: "x".into(),
             count: 5
@@ -201,7 +197,11 @@ fn expressions_lose_plain_parentheses_and_get_defaults() {
     let Expr::Junction(Junction::Or, items) = body(&d, "c") else {
         panic!()
     };
-    assert_eq!(items[1], Expr::Junction(Junction::And, vec![atom]));
+    assert!(
+        matches!(&items[1], Expr::Junction(Junction::And, inner) if inner.len() == 1 && is_atom(&inner[0])),
+        "{:?}",
+        items[1]
+    );
 }
 
 #[test]
@@ -212,10 +212,10 @@ fn valued_complex_features_check_values_through_their_parts() {
     let q = d
         .parse_query("find(cup(?y)):(<contains(?y) = water>)")
         .unwrap();
-    assert_eq!(q.class, "cup");
-    assert_eq!(q.var, "y");
-    let Expr::Atom(a) = &q.body else { panic!() };
-    assert_eq!(a.value, Term::Symbol("water".into()));
+    assert_eq!(q.class(), "cup");
+    assert_eq!(q.var(), "y");
+    let Expr::Atom(a) = &q.body() else { panic!() };
+    assert_eq!(*a.value(), Term::Symbol("water".into()));
     let err = d
         .parse_query("find(object(?x)):(<contains(?x)>)")
         .unwrap_err();
@@ -234,7 +234,7 @@ fn valued_complex_features_check_values_through_their_parts() {
 #[test]
 fn costs_and_domain_name() {
     let d = domain("domain test;\ncost look-at = 2.5;\ncost move-to = 10;");
-    assert_eq!(d.name.as_deref(), Some("test"));
+    assert_eq!(d.name(), Some("test"));
     assert_eq!(d.cost("look-at"), 2.5);
     assert_eq!(d.cost("move-to"), 10.0);
     assert_eq!(d.cost("approach"), 0.0);
@@ -263,11 +263,11 @@ fn undeclared_values_share_the_conditional_remainder_case_by_case() {
     )
     .unwrap();
     let id = d.feature_id("smell").unwrap();
-    let ferret_lang::model::FeatureKind::Simple(s) = &d.feature(id).kind else {
+    let ferret_lang::model::FeatureKind::Simple(s) = &d.feature(id).kind() else {
         panic!()
     };
-    let cases = |i: usize| match &s.priors[i] {
-        ferret_lang::model::ValuePrior::Given(g) => g.cases.clone(),
+    let cases = |i: usize| match &s.priors()[i] {
+        ferret_lang::model::ValuePrior::Given(g) => g.cases().to_vec(),
         other => panic!("{other:?}"),
     };
     assert_eq!(cases(0), [0.6, 0.2, 0.1]);

@@ -74,7 +74,7 @@ fn multi_valued_update_uses_the_value_read() {
 fn templates_without_a_sensor_are_perfect() {
     let d = domain("");
     let look = d.template_id("look").unwrap();
-    assert!(d.template(look).sensor.is_none());
+    assert!(d.template(look).sensor().is_none());
     assert_eq!(d.sensor(look), &SensorModel::PERFECT);
     assert_eq!(d.sensor(look).at(Some(3.0)), Rates::PERFECT);
     assert!(d.sensor(look).is_perfect());
@@ -106,7 +106,7 @@ fn bands_pick_the_rates_by_distance() {
          when distance >= 2 { tpr: 0.55, fpr: 0.3, undecided: 0.4 } };",
     );
     let s = d.sensor(d.template_id("sniff").unwrap());
-    assert_eq!(s.otherwise, None);
+    assert_eq!(s.otherwise(), None);
     assert_eq!(s.at(Some(0.0)).tpr, 0.9);
     assert_eq!(s.at(Some(-1.0)).tpr, 0.9);
     assert_eq!(s.at(Some(0.6)).tpr, 0.9);

@@ -33,16 +33,16 @@ fn both_words_parse_and_resolve() {
         assert_eq!(t.kind, kind);
         assert_eq!(&src[t.kind_span.start..t.kind_span.end], word);
         assert_eq!((t.span.start, t.span.end), (0, src.len()));
-        assert_eq!(domain(&src).target, model);
+        assert_eq!(domain(&src).target(), model);
         // Anywhere in the file, in any layout.
         let d = Domain::parse(&format!("target\n  {word} ;\n{BASE}")).unwrap();
-        assert_eq!(d.target, model);
+        assert_eq!(d.target(), model);
     }
 }
 
 #[test]
 fn without_a_target_item_the_candidates_are_independent() {
-    assert_eq!(domain("").target, TargetModel::Independent);
+    assert_eq!(domain("").target(), TargetModel::Independent);
     assert_eq!(TargetModel::default(), TargetModel::Independent);
 }
 
@@ -144,15 +144,15 @@ query target = find(target(?x)):(<target(?x) = target>).
 target unique;
 ";
     let d = Domain::parse(src).unwrap_or_else(|e| panic!("{e:#?}"));
-    assert_eq!(d.target, TargetModel::Unique);
+    assert_eq!(d.target(), TargetModel::Unique);
     let t = d.template_id("target").unwrap();
-    assert_eq!(d.template(t).actions[0].name, "target");
+    assert_eq!(d.template(t).actions()[0].name(), "target");
     let f = d.feature(d.feature_id("target").unwrap());
-    let FeatureKind::Simple(s) = &f.kind else {
+    let FeatureKind::Simple(s) = &f.kind() else {
         panic!("{f:#?}")
     };
-    assert_eq!(s.values, ["target", "unique"]);
-    assert_eq!(d.query("target").unwrap().class, "target");
+    assert_eq!(s.values(), ["target", "unique"]);
+    assert_eq!(d.query("target").unwrap().class(), "target");
     assert_eq!(d.cost("target"), 2.0);
     assert!(d.sensor(t).at(None).tpr == 0.9);
     // And the printed file reads back the same.

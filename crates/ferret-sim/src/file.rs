@@ -225,7 +225,7 @@ pub fn load_file(path: &Path) -> Result<Scenario, ScenarioError> {
 fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError> {
     let domain = load_domain(src, &f)?;
     let query = domain.query(f.query.get_ref()).cloned().ok_or_else(|| {
-        let names: Vec<&str> = domain.queries.iter().map(|q| q.name.as_str()).collect();
+        let names: Vec<&str> = domain.queries().iter().map(|q| q.name()).collect();
         src.err(
             Some(f.query.span()),
             Kind::Domain,

@@ -159,7 +159,7 @@ impl Scenario {
                 kind: ScenarioErrorKind::Domain,
                 message: format!(
                     "the engine refuses the query `{}`: {e}",
-                    scenario.query.name
+                    scenario.query.name()
                 ),
             });
         }

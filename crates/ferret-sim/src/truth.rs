@@ -27,12 +27,12 @@ use crate::scenario::{ObjectSpec, Scenario, Sensing};
 /// Whether `object` answers the scenario's query, by ground truth.
 pub(crate) fn matches(scenario: &Scenario, object: &ObjectSpec) -> bool {
     let q = &scenario.query;
-    if q.class != "object" && q.class != object.class {
+    if q.class() != "object" && q.class() != object.class {
         return false;
     }
     let mut env = BTreeMap::new();
-    env.insert(q.var.clone(), object.id.clone());
-    eval(scenario, object, &q.body, &env, 0)
+    env.insert(q.var().to_string(), object.id.clone());
+    eval(scenario, object, q.body(), &env, 0)
 }
 
 fn resolve(t: &Term, env: &BTreeMap<String, String>) -> String {
@@ -62,25 +62,25 @@ fn eval(
         Expr::Junction(Junction::Or, xs) => xs.iter().any(|x| eval(s, o, x, env, depth + 1)),
         Expr::Each(each) => {
             let mut env = env.clone();
-            env.insert(each.var.clone(), format!("{}/l*", o.id));
-            eval(s, o, &each.body, &env, depth + 1)
+            env.insert(each.var().to_string(), format!("{}/l*", o.id));
+            eval(s, o, each.body(), &env, depth + 1)
         }
         Expr::Atom(a) => {
-            let f = s.domain.feature(a.feature);
-            let value = resolve(&a.value, env);
-            match &f.kind {
-                FeatureKind::Simple(_) => simple(s, o, &f.name, &value),
+            let f = s.domain.feature(a.feature());
+            let value = resolve(a.value(), env);
+            match &f.kind() {
+                FeatureKind::Simple(_) => simple(s, o, f.name(), &value),
                 FeatureKind::Complex(c) => {
                     let mut inner = BTreeMap::new();
-                    for (p, t) in f.params.iter().zip(&a.args) {
-                        inner.insert(p.name.clone(), resolve(t, env));
+                    for (p, t) in f.params().iter().zip(a.args()) {
+                        inner.insert(p.name().to_string(), resolve(t, env));
                     }
-                    match &c.value_param {
+                    match &c.value_param() {
                         Some(v) => {
-                            inner.insert(v.clone(), value);
-                            eval(s, o, &c.body, &inner, depth + 1)
+                            inner.insert(v.to_string(), value);
+                            eval(s, o, c.body(), &inner, depth + 1)
                         }
-                        None => eval(s, o, &c.body, &inner, depth + 1) == (value == "true"),
+                        None => eval(s, o, c.body(), &inner, depth + 1) == (value == "true"),
                     }
                 }
             }

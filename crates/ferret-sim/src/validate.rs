@@ -21,20 +21,20 @@ fn invalid(part: Part, kind: ScenarioErrorKind, message: impl Into<String>) -> I
 
 /// Adds the default sensing rule of every simple feature without one.
 pub(crate) fn fill_sensing(domain: &Domain, sensing: &mut BTreeMap<String, Sensing>) {
-    for f in &domain.features {
-        if matches!(f.kind, FeatureKind::Simple(_)) && !sensing.contains_key(&f.name) {
-            sensing.insert(f.name.clone(), Sensing::default_for(&f.name));
+    for f in domain.features() {
+        if matches!(f.kind(), FeatureKind::Simple(_)) && !sensing.contains_key(f.name()) {
+            sensing.insert(f.name().to_string(), Sensing::default_for(f.name()));
         }
     }
 }
 
 /// The first template action naming a primitive the simulator lacks.
 pub(crate) fn unknown_primitive(domain: &Domain) -> Option<(String, String)> {
-    domain.templates.iter().find_map(|t| {
-        t.actions
+    domain.templates().iter().find_map(|t| {
+        t.actions()
             .iter()
-            .find(|a| !PRIMITIVES.contains(&a.name.as_str()))
-            .map(|a| (t.name.clone(), a.name.clone()))
+            .find(|a| !PRIMITIVES.contains(&a.name()))
+            .map(|a| (t.name().to_string(), a.name().to_string()))
     })
 }
 
@@ -149,15 +149,11 @@ pub(crate) fn arguments_message(
 
 /// The first template action whose arguments its primitive does not accept.
 fn bad_arguments(domain: &Domain) -> Option<String> {
-    domain.templates.iter().find_map(|t| {
-        let params: Vec<(&str, &str)> = t
-            .params
-            .iter()
-            .map(|p| (p.name.as_str(), p.ty.as_str()))
-            .collect();
-        t.actions.iter().find_map(|a| {
+    domain.templates().iter().find_map(|t| {
+        let params: Vec<(&str, &str)> = t.params().iter().map(|p| (p.name(), p.ty())).collect();
+        t.actions().iter().find_map(|a| {
             let args: Vec<ArgView> = a
-                .args
+                .args()
                 .iter()
                 .map(|t| match t {
                     Term::Var(v) => ArgView::Var(v.clone()),
@@ -165,7 +161,7 @@ fn bad_arguments(domain: &Domain) -> Option<String> {
                     Term::Number(x) => ArgView::Constant(x.to_string()),
                 })
                 .collect();
-            arguments_message(&t.name, &params, &a.name, &args)
+            arguments_message(t.name(), &params, a.name(), &args)
         })
     })
 }
@@ -321,20 +317,20 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
     for (feature, rule) in p.sensing.iter() {
         let simple = p.domain.feature_id(feature).and_then(|id| {
             let f = p.domain.feature(id);
-            match &f.kind {
+            match &f.kind() {
                 FeatureKind::Simple(s) => Some((f, s)),
                 FeatureKind::Complex(_) => None,
             }
         });
         if let Some((f, s)) = simple {
             let wrong = match rule {
-                Sensing::Mark if !s.boolean => {
+                Sensing::Mark if !s.boolean() => {
                     Some("`mark` answers true or false: it needs a boolean feature")
                 }
-                Sensing::Mark if !f.params.iter().any(|q| q.ty == "location") => Some(
+                Sensing::Mark if !f.params().iter().any(|q| q.ty() == "location") => Some(
                     "`mark` reads from an observation location: the feature needs a location parameter",
                 ),
-                Sensing::CameraEquals { .. } if !s.boolean => {
+                Sensing::CameraEquals { .. } if !s.boolean() => {
                     Some("`camera-equals` answers true or false: it needs a boolean feature")
                 }
                 _ => None,
@@ -350,7 +346,7 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
         let known = p
             .domain
             .feature_id(feature)
-            .is_some_and(|id| matches!(p.domain.feature(id).kind, FeatureKind::Simple(_)));
+            .is_some_and(|id| matches!(p.domain.feature(id).kind(), FeatureKind::Simple(_)));
         if !known {
             return Err(invalid(
                 Part::Sensing(feature.clone()),

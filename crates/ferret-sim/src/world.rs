@@ -625,13 +625,13 @@ fn bool_value(b: bool) -> String {
 fn is_unary(s: &Scenario, feature: &str) -> bool {
     s.domain
         .feature_id(feature)
-        .is_some_and(|id| s.domain.feature(id).params.len() == 1)
+        .is_some_and(|id| s.domain.feature(id).params().len() == 1)
 }
 
 fn values_of<'d>(s: &'d Scenario, feature: &str) -> Option<&'d [String]> {
     let id = s.domain.feature_id(feature)?;
-    match &s.domain.feature(id).kind {
-        FeatureKind::Simple(f) => Some(&f.values),
+    match &s.domain.feature(id).kind() {
+        FeatureKind::Simple(f) => Some(f.values()),
         FeatureKind::Complex(_) => None,
     }
 }

@@ -4,7 +4,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use ferret_lang::model::{FeatureId, FeatureKind, Rates, TRUE};
+use ferret_lang::model::{FeatureKind, Rates, TRUE};
 use glam::Vec2;
 
 use super::{Candidate, Checks, Engine};
@@ -105,18 +105,18 @@ impl Engine {
             );
         };
         let f = self.domain.feature(id);
-        let FeatureKind::Simple(s) = &f.kind else {
+        let FeatureKind::Simple(s) = &f.kind() else {
             return err(
                 EngineErrorKind::UnknownFeature,
                 format!("`{feature}` is a complex feature; only simple features are observed"),
             );
         };
-        if f.params.len() != arity || arity == 0 {
+        if f.params().len() != arity || arity == 0 {
             return err(
                 EngineErrorKind::WrongArity,
                 format!(
                     "feature `{feature}` takes {} argument(s), the percept gives {arity}",
-                    f.params.len()
+                    f.params().len()
                 ),
             );
         }
@@ -127,7 +127,7 @@ impl Engine {
                 EngineErrorKind::UnknownValue,
                 format!(
                     "`{v}` is not a value of `{feature}` (values: {})",
-                    s.values.join(", ")
+                    s.values().join(", ")
                 ),
             );
         }
@@ -152,9 +152,13 @@ impl Engine {
                 format!("object `{first}` was never perceived"),
             ));
         }
-        let id = self.domain.feature_id(feature).unwrap_or(FeatureId(0));
-        for (param, arg) in self.domain.feature(id).params.iter().zip(args) {
-            if param.ty != LOCATION {
+        let params = self
+            .domain
+            .feature_id(feature)
+            .map(|id| self.domain.feature(id).params())
+            .unwrap_or_default();
+        for (param, arg) in params.iter().zip(args) {
+            if param.ty() != LOCATION {
                 continue;
             }
             let exists = match self.world.parse_location(arg) {
@@ -289,7 +293,7 @@ impl Engine {
             }
         }
         let obj = &self.world.objects[idx as usize];
-        let fits = self.query.class == "object" || self.query.class == obj.class;
+        let fits = self.query.class() == "object" || self.query.class() == obj.class;
         if obj.candidate.is_none() && fits {
             // The monitoring process: match the new object against the query.
             let c = self.candidates.len() as u32;
@@ -344,11 +348,11 @@ impl Engine {
     /// parameters' types; `None` only for input validation refused.
     fn fact(&mut self, feature: &str, args: &[String]) -> Option<u32> {
         let feature = self.domain.feature_id(feature)?;
-        let params = &self.domain.feature(feature).params;
+        let params = &self.domain.feature(feature).params();
         let args = params
             .iter()
             .zip(args)
-            .map(|(p, a)| self.world.resolve(&p.ty, a))
+            .map(|(p, a)| self.world.resolve(p.ty(), a))
             .collect::<Option<Vec<_>>>()?;
         Some(self.world.intern(FactKey { feature, args }))
     }
@@ -375,9 +379,9 @@ impl Engine {
             Checks::Bayes => {
                 let distance = at.zip(object).map(|(r, o)| f64::from(r.distance(o)));
                 ReadingModel {
-                    rates: self.domain.sensor(s.template).at(distance),
+                    rates: self.domain.sensor(s.template()).at(distance),
                     true_index: s
-                        .boolean
+                        .boolean()
                         .then(|| s.value_index(TRUE).map(|t| t as u32))
                         .flatten(),
                     correlation: self.config.repeat_correlation,
@@ -385,7 +389,7 @@ impl Engine {
                 }
             }
         };
-        let n = s.values.len();
+        let n = s.values().len();
         let f = &mut self.world.facts[fact as usize];
         let evidence = f.evidence.get_or_insert_with(|| Box::new(Evidence::new(n)));
         if evidence.add(&model, v as u32, at) {

@@ -211,7 +211,7 @@ impl Engine {
         let key = &self.world.facts[fact as usize].key;
         let s = simple(&self.domain, key.feature);
         let f = self.domain.feature(key.feature);
-        let template = self.domain.template(s.template);
+        let template = self.domain.template(s.template());
         let bind = |t: &Term, params: &[(String, ActionArg)]| -> ActionArg {
             match t {
                 Term::Var(v) => params
@@ -224,23 +224,23 @@ impl Engine {
             }
         };
         let feature_params: Vec<(String, ActionArg)> = f
-            .params
+            .params()
             .iter()
             .zip(&key.args)
-            .map(|(p, a)| (p.name.clone(), self.action_arg(a)))
+            .map(|(p, a)| (p.name().to_string(), self.action_arg(a)))
             .collect();
         let template_params: Vec<(String, ActionArg)> = template
-            .params
+            .params()
             .iter()
-            .zip(&s.template_args)
-            .map(|(p, t)| (p.name.clone(), bind(t, &feature_params)))
+            .zip(s.template_args())
+            .map(|(p, t)| (p.name().to_string(), bind(t, &feature_params)))
             .collect();
         let robot_actions: Vec<RobotAction> = template
-            .actions
+            .actions()
             .iter()
             .map(|a| RobotAction {
-                name: a.name.clone(),
-                args: a.args.iter().map(|t| bind(t, &template_params)).collect(),
+                name: a.name().to_string(),
+                args: a.args().iter().map(|t| bind(t, &template_params)).collect(),
             })
             .collect();
         let args: Vec<String> = key.args.iter().map(|a| self.world.arg_name(a)).collect();
@@ -259,9 +259,9 @@ impl Engine {
             feature: feature.to_owned(),
             path,
             leaf,
-            simple_feature: f.name.clone(),
+            simple_feature: f.name().to_string(),
             args,
-            template: template.name.clone(),
+            template: template.name().to_string(),
             cost: robot_actions
                 .iter()
                 .map(|a| self.domain.cost(&a.name))

@@ -1,115 +1,26 @@
-//! Checks on what an engine is built from: the query must belong to the
-//! domain (its fields are public, so it may not), the settings must make sense.
+//! Checks on what an engine is built from: the query must have been minted
+//! by the domain (the checker already refused every query that does not fit
+//! it), the settings must make sense.
 
 use ferret_lang::Domain;
-use ferret_lang::model::{Expr, FeatureKind, Generator, Query, Term};
+use ferret_lang::model::Query;
 
 use crate::EngineConfig;
 use crate::error::{EngineError, EngineErrorKind};
 
-/// What a variable is bound to while walking an expression.
-#[derive(Clone, Copy, PartialEq)]
-enum Kind {
-    Object,
-    Location,
-    Value,
-}
-
-/// The query resolves in the domain: every feature exists, arities match,
-/// every variable is bound, generators range around objects.
+/// The query was checked against this domain (or one with the same
+/// features and templates), so its feature ids mean the same here.
 pub(super) fn query(domain: &Domain, query: &Query) -> Result<(), EngineError> {
-    let env = vec![(query.var.as_str(), Kind::Object)];
-    expr(domain, &query.body, &env, 0).map_err(|what| {
-        EngineError::build(
-            EngineErrorKind::InvalidQuery,
-            format!("query `{}` does not fit the domain: {what}", query.name),
-        )
-    })
-}
-
-fn expr(domain: &Domain, e: &Expr, env: &[(&str, Kind)], depth: u32) -> Result<(), String> {
-    if depth > 64 {
-        return Err("features nest more than 64 deep (a recursive feature?)".into());
+    if domain.owns(query) {
+        return Ok(());
     }
-    match e {
-        Expr::Junction(_, items) => items
-            .iter()
-            .try_for_each(|i| expr(domain, i, env, depth + 1)),
-        Expr::Each(each) => {
-            let Generator::Locations { around, count } = &each.generator;
-            if kind(env, around)? != Kind::Object {
-                return Err(format!(
-                    "locations are generated around objects, not `?{around}`"
-                ));
-            }
-            if *count == 0 {
-                return Err("a generator of 0 locations".into());
-            }
-            let mut inner = env.to_vec();
-            inner.push((each.var.as_str(), Kind::Location));
-            expr(domain, &each.body, &inner, depth + 1)
-        }
-        Expr::Atom(atom) => {
-            let Some(feature) = domain.features.get(atom.feature.0 as usize) else {
-                return Err(format!("feature #{} is not in the domain", atom.feature.0));
-            };
-            if feature.params.len() != atom.args.len() || feature.params.is_empty() {
-                return Err(format!(
-                    "`{}` takes {} argument(s), given {}",
-                    feature.name,
-                    feature.params.len(),
-                    atom.args.len()
-                ));
-            }
-            let kinds = atom
-                .args
-                .iter()
-                .map(|t| term_kind(env, t))
-                .collect::<Result<Vec<_>, _>>()?;
-            let value_kind = term_kind(env, &atom.value)?;
-            match &feature.kind {
-                FeatureKind::Simple(s) => {
-                    if domain.templates.get(s.template.0 as usize).is_none() {
-                        return Err(format!(
-                            "`{}` is checked by a template not in the domain",
-                            feature.name
-                        ));
-                    }
-                    if value_kind != Kind::Value {
-                        return Err(format!("the value of `{}` must be a symbol", feature.name));
-                    }
-                    Ok(())
-                }
-                FeatureKind::Complex(c) => {
-                    let mut inner: Vec<(&str, Kind)> = feature
-                        .params
-                        .iter()
-                        .map(|p| p.name.as_str())
-                        .zip(kinds)
-                        .collect();
-                    if let Some(v) = &c.value_param {
-                        inner.push((v.as_str(), Kind::Value));
-                    }
-                    expr(domain, &c.body, &inner, depth + 1)
-                }
-            }
-        }
-    }
-}
-
-fn kind(env: &[(&str, Kind)], var: &str) -> Result<Kind, String> {
-    env.iter()
-        .rev()
-        .find(|(n, _)| *n == var)
-        .map(|(_, k)| *k)
-        .ok_or_else(|| format!("variable `?{var}` is not bound"))
-}
-
-fn term_kind(env: &[(&str, Kind)], t: &Term) -> Result<Kind, String> {
-    match t {
-        Term::Var(v) => kind(env, v),
-        Term::Symbol(_) | Term::Number(_) => Ok(Kind::Value),
-    }
+    Err(EngineError::build(
+        EngineErrorKind::InvalidQuery,
+        format!(
+            "query `{}` was checked against another domain: take it from this domain's `query` or `parse_query`",
+            query.name()
+        ),
+    ))
 }
 
 /// The settings make sense.

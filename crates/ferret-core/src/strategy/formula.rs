@@ -346,7 +346,7 @@ impl<'a> Formula<'a> {
                         },
                         label: &node.label,
                         p: node.p,
-                        cost: c.ctx.leaf_costs[feature.0 as usize],
+                        cost: c.ctx.leaf_costs[feature.index()],
                         site: c.ctx.world.fact_site(fact),
                     }),
                     p: node.p,

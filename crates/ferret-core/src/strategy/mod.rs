@@ -300,7 +300,7 @@ impl<'a> FeatureView<'a> {
         }
         let world = self.ctx.world;
         let key = &world.facts[*fact as usize].key;
-        let template = crate::world::simple(self.ctx.domain, key.feature).template;
+        let template = crate::world::simple(self.ctx.domain, key.feature).template();
         let object = key.args.first().and_then(|a| world.arg_position(a));
         let distance = world
             .fact_site(*fact)
@@ -337,7 +337,7 @@ impl<'a> FeatureView<'a> {
     pub fn cost(&self) -> f64 {
         self.fold_open_leaves(f64::INFINITY, |acc, _, fact| {
             let feature = self.ctx.world.facts[fact as usize].key.feature;
-            acc.min(self.ctx.leaf_costs[feature.0 as usize])
+            acc.min(self.ctx.leaf_costs[feature.index()])
         })
     }
 
@@ -348,7 +348,7 @@ impl<'a> FeatureView<'a> {
         self.fold_open_leaves(f64::INFINITY, |acc, view, fact| {
             let feature = self.ctx.world.facts[fact as usize].key.feature;
             let travel = travel(self.ctx.robot(), view.site());
-            acc.min(travel + self.ctx.leaf_costs[feature.0 as usize])
+            acc.min(travel + self.ctx.leaf_costs[feature.index()])
         })
     }
 

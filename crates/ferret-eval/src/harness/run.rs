@@ -303,7 +303,7 @@ fn scenario_unit(
                 scenario
                     .engine_settings()
                     .target
-                    .unwrap_or(scenario.domain().target),
+                    .unwrap_or(scenario.domain().target()),
             )
             .to_owned();
             planner_fields(&mut r, strategy.planner.as_ref());

@@ -119,23 +119,50 @@ fn bayes(holds: f64, not: f64, prior: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bound {
     /// The distance in metres.
-    pub metres: f64,
+    pub(crate) metres: f64,
     /// Whether the bound itself belongs to the band.
-    pub inclusive: bool,
+    pub(crate) inclusive: bool,
+}
+
+impl Bound {
+    /// The distance in metres.
+    pub fn metres(&self) -> f64 {
+        self.metres
+    }
+
+    /// Whether the bound itself belongs to the band.
+    pub fn inclusive(&self) -> bool {
+        self.inclusive
+    }
 }
 
 /// The rates that apply within a distance band.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Band {
     /// The lower bound; `None` from 0.
-    pub lower: Option<Bound>,
+    pub(crate) lower: Option<Bound>,
     /// The upper bound; `None` without limit.
-    pub upper: Option<Bound>,
+    pub(crate) upper: Option<Bound>,
     /// The rates within the band.
-    pub rates: Rates,
+    pub(crate) rates: Rates,
 }
 
 impl Band {
+    /// The lower bound; `None` from 0.
+    pub fn lower(&self) -> Option<Bound> {
+        self.lower
+    }
+
+    /// The upper bound; `None` without limit.
+    pub fn upper(&self) -> Option<Bound> {
+        self.upper
+    }
+
+    /// The rates within the band.
+    pub fn rates(&self) -> Rates {
+        self.rates
+    }
+
     /// Whether `distance` (metres) is in the band.
     pub fn contains(&self, distance: f64) -> bool {
         let above = self
@@ -154,12 +181,22 @@ impl Band {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SensorModel {
     /// The bands, in declaration order; empty for fixed rates.
-    pub bands: Vec<Band>,
+    pub(crate) bands: Vec<Band>,
     /// The rates outside every band and when the distance is unknown.
-    pub otherwise: Option<Rates>,
+    pub(crate) otherwise: Option<Rates>,
 }
 
 impl SensorModel {
+    /// The bands, in declaration order; empty for fixed rates.
+    pub fn bands(&self) -> &[Band] {
+        &self.bands
+    }
+
+    /// The rates outside every band and when the distance is unknown.
+    pub fn otherwise(&self) -> Option<Rates> {
+        self.otherwise
+    }
+
     /// The paper's perfect sensor, the default of a template without a
     /// `sensor` declaration.
     pub const PERFECT: SensorModel = SensorModel::fixed(Rates::PERFECT);
