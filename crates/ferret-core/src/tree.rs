@@ -392,7 +392,7 @@ impl Builder<'_> {
 /// The largest `locations(?x, N)` count in `e`, through complex features.
 fn max_locations(domain: &Domain, e: &Expr, depth: u32) -> u32 {
     // The checker refuses recursive features; the bound guards hand-made domains.
-    if depth > 64 {
+    if depth > ferret_lang::MAX_NESTING {
         return 0;
     }
     match e {

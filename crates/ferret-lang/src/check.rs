@@ -8,13 +8,14 @@
 //! locations). It never stops at the first problem: it reports all of them.
 
 mod expr;
+mod nesting;
 mod priors;
 mod sensors;
 mod util;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
-use expr::{Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
+use expr::{ArgKind, Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
 use util::{closest, count, suggest};
 
 use crate::ast::{self, Span};
@@ -83,6 +84,16 @@ impl Domain {
             .collect();
         let domains = value_domains(&sigs, &bodies);
         check_pending(&pending, &sigs, &domains, &mut diags);
+        if let Some(query) = &query {
+            let depth = nesting::nesting(&query.body, &nesting::feature_nesting(&bodies));
+            if nesting::too_deep(depth) {
+                diags.push(nesting::too_deep_error(
+                    &format!("query `{name}`"),
+                    depth,
+                    q.span,
+                ));
+            }
+        }
         diags.sort_by_key(|d| (d.span.start, d.span.end));
         match query {
             Some(q) if !diags.iter().any(Diagnostic::is_error) => Ok(q),
@@ -100,7 +111,7 @@ impl Domain {
 
 fn resolve_query(r: &mut Resolver<'_>, q: &ast::Query, name: &str) -> Option<model::Query> {
     let mut scope = Scope {
-        vars: vec![q.var.name.clone()],
+        vars: vec![(q.var.name.clone(), ArgKind::Object)],
         value_param: None,
     };
     let body = r.expr(&q.body, &mut scope)?;
@@ -313,10 +324,34 @@ impl<'a> Checker<'a> {
                 }
                 ast::FeatureBody::Complex { value, expr } => {
                     let mut scope = Scope {
-                        vars: f.params.iter().map(|p| p.var.name.clone()).collect(),
+                        vars: f
+                            .params
+                            .iter()
+                            .map(|p| (p.var.name.clone(), ArgKind::of_type(&p.ty.text)))
+                            .collect(),
                         value_param: value.as_ref().map(|v| v.name.clone()),
                     };
-                    r.expr(expr, &mut scope).map(Kind::Complex)
+                    let body = r.expr(expr, &mut scope);
+                    if let (Some(v), Some(body)) = (value, &body)
+                        && !expr::uses_value(body, &v.name)
+                        && !f.params.iter().any(|p| p.var.name == v.name)
+                    {
+                        r.diags.push(
+                            Diagnostic::error(
+                                K::Invalid,
+                                v.span,
+                                format!(
+                                    "the value variable `?{}` of `{}` is not used in its definition: the feature would hold whatever value is asked of it",
+                                    v.name, f.name.text
+                                ),
+                            )
+                            .with_help(format!(
+                                "ask for it in the definition, e.g. `<g(?x) = ?{}>`, or drop `= ?{}` to make `{}` boolean",
+                                v.name, v.name, f.name.text
+                            )),
+                        );
+                    }
+                    body.map(Kind::Complex)
                 }
             };
             let refs = std::mem::take(&mut r.refs);
@@ -362,6 +397,7 @@ impl<'a> Checker<'a> {
         check_pending(&pending, &sigs, &domains, diags);
 
         self.cycles(&sigs, &edges, diags);
+        self.nesting(&bodies, &edges, &queries, &model_queries, diags);
 
         let filled = priors::resolve(&priors, &sigs, &self.feature_ids, diags);
 
@@ -546,7 +582,11 @@ impl<'a> Checker<'a> {
         };
         Sig {
             name: f.name.text.clone(),
-            arity: f.params.len(),
+            params: f
+                .params
+                .iter()
+                .map(|p| ArgKind::of_type(&p.ty.text))
+                .collect(),
             kind,
             decl: Some(f.name.span),
         }
@@ -592,6 +632,42 @@ impl<'a> Checker<'a> {
             return None;
         }
         Some((TemplateId(tid as u32), args?))
+    }
+
+    /// Reports every query, and every complex feature whose own use, nests
+    /// past [`crate::limits::MAX_NESTING`]; of a chain of features only the
+    /// first to cross the limit.
+    fn nesting(
+        &self,
+        bodies: &[Option<&model::Expr>],
+        edges: &[Vec<(usize, Span)>],
+        queries: &[&ast::QueryDecl],
+        model_queries: &[Option<model::Query>],
+        diags: &mut Vec<Diagnostic>,
+    ) {
+        let depths = nesting::feature_nesting(bodies);
+        let over = |d: Option<u32>| d.is_some_and(nesting::too_deep);
+        for (i, f) in self.features.iter().enumerate() {
+            if over(depths[i]) && !edges[i].iter().any(|(t, _)| over(depths[*t])) {
+                diags.push(nesting::too_deep_error(
+                    &format!("a use of feature `{}`", f.name.text),
+                    depths[i].unwrap_or_default(),
+                    f.name.span,
+                ));
+            }
+        }
+        for (decl, q) in queries.iter().zip(model_queries) {
+            if let Some(q) = q {
+                let depth = nesting::nesting(&q.body, &depths);
+                if nesting::too_deep(depth) {
+                    diags.push(nesting::too_deep_error(
+                        &format!("query `{}`", decl.name.text),
+                        depth,
+                        decl.name.span,
+                    ));
+                }
+            }
+        }
     }
 
     /// Reports every cycle among complex features.

@@ -35,6 +35,12 @@ pub enum DiagnosticKind {
     WrongArity,
     /// A variable is used where it is not bound.
     UnboundVariable,
+    /// An argument of the wrong kind: a location where an object is
+    /// expected (or the reverse), a constant or the value variable where
+    /// the engine needs a variable bound to an object or location.
+    WrongType,
+    /// A declared limit of the language is exceeded (the message names it).
+    Limit,
     /// A probability is outside `[0, 1]`, or the priors of one feature sum past 1.
     ProbabilityOutOfRange,
     /// A conditional prior leaves a value of its conditioning feature uncovered.
@@ -78,6 +84,8 @@ impl DiagnosticKind {
             DiagnosticKind::OverlappingBands => "overlapping-bands",
             DiagnosticKind::UncoveredDistance => "uncovered-distance",
             DiagnosticKind::UninformativeSensor => "uninformative-sensor",
+            DiagnosticKind::WrongType => "wrong-type",
+            DiagnosticKind::Limit => "limit",
         }
     }
 }

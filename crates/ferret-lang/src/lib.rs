@@ -47,6 +47,7 @@
 pub mod ast;
 mod check;
 pub mod diag;
+pub mod limits;
 pub mod model;
 mod parse;
 mod print;
@@ -54,6 +55,7 @@ mod render;
 
 pub use check::check;
 pub use diag::{Diagnostic, DiagnosticKind, Severity};
+pub use limits::{MAX_IDENTIFIER_BYTES, MAX_LOCATIONS, MAX_NESTING, MAX_SOURCE_BYTES, MAX_VALUES};
 pub use model::Domain;
 pub use parse::{parse, parse_query};
 pub use print::{print, print_expr, print_query};

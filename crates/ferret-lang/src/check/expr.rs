@@ -9,12 +9,40 @@ use std::collections::{BTreeSet, HashMap};
 use super::util::{bound_list, count, list, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::limits::MAX_LOCATIONS;
 use crate::model::{self, DEFAULT_LOCATIONS, FeatureId, TRUE};
+
+/// What the engine binds a variable to, from a parameter's type: a
+/// `location` is an observation location, any other type an object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum ArgKind {
+    Object,
+    Location,
+}
+
+impl ArgKind {
+    /// The kind of a parameter declared with type `ty`.
+    pub fn of_type(ty: &str) -> ArgKind {
+        if ty == "location" {
+            ArgKind::Location
+        } else {
+            ArgKind::Object
+        }
+    }
+
+    fn word(self) -> &'static str {
+        match self {
+            ArgKind::Object => "an object",
+            ArgKind::Location => "a location",
+        }
+    }
+}
 
 /// What an expression needs to know about a feature.
 pub(super) struct Sig {
     pub name: String,
-    pub arity: usize,
+    /// The kind of each parameter, in order.
+    pub params: Vec<ArgKind>,
     pub kind: SigKind,
     /// Where the feature's name is declared, when known.
     pub decl: Option<Span>,
@@ -40,11 +68,24 @@ impl Sig {
         };
         Sig {
             name: f.name.clone(),
-            arity: f.params.len(),
+            params: f.params.iter().map(|p| ArgKind::of_type(&p.ty)).collect(),
             kind,
             decl: None,
         }
     }
+}
+
+/// The value variable of a complex feature used as an argument.
+fn value_var_as_arg(v: &ast::Var) -> Diagnostic {
+    Diagnostic::error(
+        K::WrongType,
+        v.span,
+        format!(
+            "`?{}` is the feature's value variable: it can only be a value (`= ?{}`), not an argument",
+            v.name, v.name
+        ),
+    )
+    .with_help("an argument is the object or a location the feature is about, e.g. `?x`")
 }
 
 /// A symbol value asked of a valued complex feature; checked once the
@@ -57,21 +98,31 @@ pub(super) struct Pending {
 
 /// The variables bound at a point of an expression.
 pub(super) struct Scope {
-    /// Bound variables, in binding order (parameters, then generator variables).
-    pub vars: Vec<String>,
+    /// Bound variables with their kinds, in binding order (parameters, then
+    /// generator variables).
+    pub vars: Vec<(String, ArgKind)>,
     /// The value variable of the complex feature being defined, if any.
     pub value_param: Option<String>,
 }
 
 impl Scope {
     fn all(&self) -> Vec<String> {
-        let mut all = self.vars.clone();
+        let mut all: Vec<String> = self.vars.iter().map(|(v, _)| v.clone()).collect();
         all.extend(self.value_param.iter().cloned());
         all
     }
 
     fn binds(&self, v: &str) -> bool {
-        self.vars.iter().any(|b| b == v) || self.value_param.as_deref() == Some(v)
+        self.kind(v).is_some() || self.value_param.as_deref() == Some(v)
+    }
+
+    /// The kind of the innermost binding of `v`, unless it is the value variable.
+    fn kind(&self, v: &str) -> Option<ArgKind> {
+        self.vars
+            .iter()
+            .rev()
+            .find(|(b, _)| b == v)
+            .map(|(_, k)| *k)
     }
 }
 
@@ -185,9 +236,15 @@ impl Resolver<'_> {
                         .with_help("choose a new name for the generated variable"),
                     );
                 }
-                scope.vars.push(var.name.clone());
+                // A rebinding is already reported: the body keeps the old
+                // binding, so that it is not reported again as a wrong kind.
+                if fresh {
+                    scope.vars.push((var.name.clone(), ArgKind::Location));
+                }
                 let body = self.expr(body, scope);
-                scope.vars.pop();
+                if fresh {
+                    scope.vars.pop();
+                }
                 let (generator, body) = (generator?, body?);
                 fresh.then(|| {
                     model::Expr::Each(model::Each {
@@ -235,13 +292,22 @@ impl Resolver<'_> {
         let mut around = None;
         if let Some(first) = call.args.first() {
             match first {
-                ast::Term::Var(v) => {
-                    if scope.binds(&v.name) {
-                        around = Some(v.name.clone());
-                    } else {
-                        self.diags.push(unbound(v, &scope.all()));
-                    }
-                }
+                ast::Term::Var(v) => match scope.kind(&v.name) {
+                    Some(ArgKind::Object) => around = Some(v.name.clone()),
+                    Some(ArgKind::Location) => self.diags.push(
+                        Diagnostic::error(
+                            K::WrongType,
+                            v.span,
+                            format!(
+                                "`?{}` is a location: locations are generated around an object",
+                                v.name
+                            ),
+                        )
+                        .with_help("write the object's variable, e.g. `locations(?x)`"),
+                    ),
+                    None if scope.binds(&v.name) => self.diags.push(value_var_as_arg(v)),
+                    None => self.diags.push(unbound(v, &scope.all())),
+                },
                 other => {
                     self.diags.push(Diagnostic::error(
                         K::Invalid,
@@ -255,8 +321,24 @@ impl Resolver<'_> {
         if let Some(second) = call.args.get(1) {
             match second {
                 ast::Term::Number(n)
-                    if n.value >= 1.0 && n.value.fract() == 0.0 && n.value <= u32::MAX as f64 =>
+                    if n.value >= 1.0
+                        && n.value.fract() == 0.0
+                        && n.value > f64::from(MAX_LOCATIONS) =>
                 {
+                    ok = false;
+                    self.diags.push(
+                        Diagnostic::error(
+                            K::Limit,
+                            n.span,
+                            format!(
+                                "{} locations per object is past the limit of {MAX_LOCATIONS} (MAX_LOCATIONS)",
+                                n.value
+                            ),
+                        )
+                        .with_help("every location of every perceived object is placed and may be visited: use a few"),
+                    );
+                }
+                ast::Term::Number(n) if n.value >= 1.0 && n.value.fract() == 0.0 => {
                     count = n.value as u32;
                 }
                 other => {
@@ -287,15 +369,17 @@ impl Resolver<'_> {
     }
 
     fn atom(&mut self, a: &ast::Atom, scope: &Scope) -> Option<model::Atom> {
+        let fid = self.by_name.get(&a.feature.text).copied();
         let mut args = Some(Vec::with_capacity(a.args.len()));
-        for t in &a.args {
-            let r = self.term(t, scope);
+        for (i, t) in a.args.iter().enumerate() {
+            let expected = fid.and_then(|f| self.sigs[f].params.get(i).copied());
+            let r = self.argument(t, i, expected, a, scope);
             args = args.zip(r).map(|(mut v, r)| {
                 v.push(r);
                 v
             });
         }
-        let Some(&fid) = self.by_name.get(&a.feature.text) else {
+        let Some(fid) = fid else {
             let help = suggest(
                 &a.feature.text,
                 self.sigs.iter().map(|s| s.name.as_str()),
@@ -315,7 +399,7 @@ impl Resolver<'_> {
         self.refs.push((fid, a.feature.span));
         let sig = &self.sigs[fid];
         let mut ok = true;
-        if sig.arity != a.args.len() {
+        if sig.params.len() != a.args.len() {
             ok = false;
             let d = Diagnostic::error(
                 K::WrongArity,
@@ -323,7 +407,7 @@ impl Resolver<'_> {
                 format!(
                     "feature `{}` takes {}, given {}",
                     sig.name,
-                    count(sig.arity, "argument"),
+                    count(sig.params.len(), "argument"),
                     a.args.len()
                 ),
             );
@@ -338,6 +422,89 @@ impl Resolver<'_> {
                 value,
             }),
             _ => None,
+        }
+    }
+
+    /// Resolves argument `position` of atom `a`, which the engine binds to
+    /// `expected` (an object or a location; `None` when the feature is
+    /// unknown or takes fewer arguments). The engine instantiates an atom by
+    /// binding its arguments to perceived objects and their locations: the
+    /// first is the object the feature is about and must be a bound
+    /// variable; a symbol names an object only as a later object argument
+    /// of a simple feature (`<near(?x, table-1)>`), where the engine looks
+    /// the object up by name when the check is made.
+    fn argument(
+        &mut self,
+        t: &ast::Term,
+        position: usize,
+        expected: Option<ArgKind>,
+        a: &ast::Atom,
+        scope: &Scope,
+    ) -> Option<model::Term> {
+        let simple = self
+            .by_name
+            .get(&a.feature.text)
+            .is_some_and(|&f| matches!(self.sigs[f].kind, SigKind::Simple { .. }));
+        let ast::Term::Var(v) = t else {
+            let why = match (t, expected) {
+                (ast::Term::Symbol(s), Some(ArgKind::Object)) if position > 0 && simple => {
+                    return Some(model::Term::Symbol(s.text.clone()));
+                }
+                (ast::Term::Number(_), _) => "objects and locations are named, not numbered",
+                (_, Some(ArgKind::Location)) => {
+                    "a location is one generated around an object, bound by `for ?l in locations(?x)`"
+                }
+                _ if position == 0 => {
+                    "the first argument is the object the feature is about, bound by the query"
+                }
+                _ => "a complex feature's arguments are bound to perceived objects",
+            };
+            self.diags.push(
+                Diagnostic::error(
+                    K::WrongType,
+                    term_span(t),
+                    format!(
+                        "`{}` is a constant where `{}` needs a variable: {why}",
+                        term_text(t),
+                        a.feature.text
+                    ),
+                )
+                .with_help("use the query's object variable, e.g. `?x`, or a variable of `for ?l in locations(?x)`"),
+            );
+            return None;
+        };
+        let Some(kind) = scope.kind(&v.name) else {
+            if scope.binds(&v.name) {
+                self.diags.push(value_var_as_arg(v));
+            } else {
+                self.diags.push(unbound(v, &scope.all()));
+            }
+            return None;
+        };
+        match expected {
+            Some(want) if want != kind => {
+                self.diags.push(
+                    Diagnostic::error(
+                        K::WrongType,
+                        v.span,
+                        format!(
+                            "`?{}` is {}, but `{}` expects {} here",
+                            v.name,
+                            kind.word(),
+                            a.feature.text,
+                            want.word()
+                        ),
+                    )
+                    .with_help(match want {
+                        ArgKind::Object => "pass the object's variable, e.g. `?x`",
+                        ArgKind::Location => {
+                            "pass a location: `(or for ?l in locations(?x) : ...)` binds `?l`"
+                        }
+                    }),
+                );
+                None
+            }
+            _ => Some(model::Term::Var(v.name.clone())),
         }
     }
 
@@ -629,5 +796,14 @@ pub(super) fn check_pending(
             d = d.with_label(decl, "declared here");
         }
         diags.push(d);
+    }
+}
+
+/// Whether `body` asks some atom for the value variable `v`.
+pub(super) fn uses_value(body: &model::Expr, v: &str) -> bool {
+    match body {
+        model::Expr::Atom(a) => matches!(&a.value, model::Term::Var(x) if x == v),
+        model::Expr::Junction(_, items) => items.iter().any(|i| uses_value(i, v)),
+        model::Expr::Each(each) => uses_value(&each.body, v),
     }
 }

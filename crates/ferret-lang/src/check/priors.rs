@@ -193,7 +193,7 @@ fn entry<'a>(
         return None;
     };
     let mut ok = true;
-    if decl.args.len() != sig.arity {
+    if decl.args.len() != sig.params.len() {
         ok = false;
         diags.push(with_decl(
             Diagnostic::error(
@@ -202,7 +202,7 @@ fn entry<'a>(
                 format!(
                     "feature `{}` takes {}, given {}",
                     sig.name,
-                    count(sig.arity, "argument"),
+                    count(sig.params.len(), "argument"),
                     decl.args.len()
                 ),
             ),
@@ -350,7 +350,7 @@ fn check_body(
         ));
         return None;
     };
-    if on_args.len() != sig.arity {
+    if on_args.len() != sig.params.len() {
         ok = false;
         diags.push(with_decl(
             Diagnostic::error(
@@ -359,7 +359,7 @@ fn check_body(
                 format!(
                     "feature `{}` takes {}, given {}",
                     sig.name,
-                    count(sig.arity, "argument"),
+                    count(sig.params.len(), "argument"),
                     on_args.len()
                 ),
             ),

@@ -1,0 +1,84 @@
+//! How deeply queries and complex features nest once expanded, against
+//! [`MAX_NESTING`]: the depth the engine can instantiate.
+
+use crate::ast::Span;
+use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::limits::MAX_NESTING;
+use crate::model::Expr;
+
+/// The error for `what` (e.g. "query `q`") nesting `depth` levels.
+pub(super) fn too_deep_error(what: &str, depth: u32, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        K::Limit,
+        span,
+        format!(
+            "{what} nests {depth} levels deep once its complex features are expanded, past the limit of {MAX_NESTING} (MAX_NESTING)"
+        ),
+    )
+    .with_help("each `and`/`or`, generator and use of a complex feature is one level: define the feature with fewer intermediate features")
+}
+
+/// The nesting of an atom of each complex feature (1 + the nesting of its
+/// body), `None` for simple features and those on a cycle. Computed in
+/// dependency order, so the work is linear and the recursion never deeper
+/// than one body's syntax (itself bounded by the parser).
+pub(super) fn feature_nesting(bodies: &[Option<&Expr>]) -> Vec<Option<u32>> {
+    let n = bodies.len();
+    let mut uses: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut pending = vec![0usize; n];
+    for (i, body) in bodies.iter().enumerate() {
+        if let Some(body) = body {
+            let mut refs = Vec::new();
+            complex_refs(body, bodies, &mut refs);
+            refs.sort_unstable();
+            refs.dedup();
+            pending[i] = refs.len();
+            for r in refs {
+                uses[r].push(i);
+            }
+        }
+    }
+    let mut memo: Vec<Option<u32>> = vec![None; n];
+    let mut ready: Vec<usize> = (0..n)
+        .filter(|&i| bodies[i].is_some() && pending[i] == 0)
+        .collect();
+    while let Some(i) = ready.pop() {
+        if let Some(body) = bodies[i] {
+            memo[i] = Some(1 + nesting(body, &memo));
+        }
+        for &u in &uses[i] {
+            pending[u] -= 1;
+            if pending[u] == 0 {
+                ready.push(u);
+            }
+        }
+    }
+    memo
+}
+
+/// The nesting of `e`: 0 for an atom of a simple feature; `memo` gives that
+/// of each complex feature's atom.
+pub(super) fn nesting(e: &Expr, memo: &[Option<u32>]) -> u32 {
+    match e {
+        Expr::Atom(a) => memo.get(a.feature.index()).copied().flatten().unwrap_or(0),
+        Expr::Junction(_, items) => 1 + items.iter().map(|i| nesting(i, memo)).max().unwrap_or(0),
+        Expr::Each(each) => 1 + nesting(&each.body, memo),
+    }
+}
+
+/// Whether an expression of nesting `depth` is past the limit.
+pub(super) fn too_deep(depth: u32) -> bool {
+    depth > MAX_NESTING
+}
+
+fn complex_refs(e: &Expr, bodies: &[Option<&Expr>], out: &mut Vec<usize>) {
+    match e {
+        Expr::Atom(a) => {
+            if bodies.get(a.feature.index()).is_some_and(Option::is_some) {
+                out.push(a.feature.index());
+            }
+        }
+        Expr::Junction(_, items) => items.iter().for_each(|i| complex_refs(i, bodies, out)),
+        Expr::Each(each) => complex_refs(&each.body, bodies, out),
+    }
+}

@@ -1,0 +1,30 @@
+//! The limits of the language: past them a domain is refused when it is
+//! checked (or read), with the limit named, instead of making the engine
+//! overflow its stack, allocate without bound or search for minutes.
+
+/// How many levels a query may nest once the complex features it uses are
+/// expanded: each `and` / `or`, each generator and each use of a complex
+/// feature is one level. The engine instantiates and evaluates queries
+/// recursively and counts generated locations to this depth, so a deeper
+/// query is refused (a chain of 33 complex features of one `and` each nests
+/// 65 levels).
+pub const MAX_NESTING: u32 = 64;
+
+/// The most observation locations one generator may give per object
+/// (`locations(?x, N)`). The engine places every location of every
+/// perceived object and checks each, so N is a count of robot work: 1 000
+/// is far beyond any useful search, and small enough that placing them
+/// costs nothing.
+pub const MAX_LOCATIONS: u32 = 1_000;
+
+/// The most values a simple feature may declare.
+pub const MAX_VALUES: usize = 10_000;
+
+/// The longest identifier (feature, template, value or variable name), in
+/// bytes. Suggestions for a misspelled name compare it with every known
+/// name, so its length bounds that work.
+pub const MAX_IDENTIFIER_BYTES: usize = 256;
+
+/// The largest domain file [`crate::read_source`] reads, in bytes (1 MiB;
+/// the paper's domain is under 10 KiB).
+pub const MAX_SOURCE_BYTES: u64 = 1 << 20;
