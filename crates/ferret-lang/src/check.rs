@@ -20,6 +20,7 @@ use util::{closest, count, suggest};
 
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::limits::MAX_VALUES;
 use crate::model::{self, Domain, FALSE, TRUE, TemplateId};
 
 /// Checks a parsed file and resolves it into a [`Domain`].
@@ -534,16 +535,32 @@ impl<'a> Checker<'a> {
             ast::FeatureBody::Simple {
                 values: Some(vs), ..
             } => {
-                for (i, v) in vs.iter().enumerate() {
-                    if let Some(first) = vs[..i].iter().find(|o| o.text == v.text) {
+                if vs.len() > MAX_VALUES {
+                    diags.push(Diagnostic::error(
+                        K::Limit,
+                        f.name.span,
+                        format!(
+                            "feature `{}` lists {} values, past the limit of {MAX_VALUES} (MAX_VALUES)",
+                            f.name.text,
+                            vs.len()
+                        ),
+                    ));
+                }
+                // Why a map: a scan of the values before each one is
+                // quadratic in the length of the list.
+                let mut seen: HashMap<&str, Span> = HashMap::with_capacity(vs.len());
+                for v in vs {
+                    if let Some(&first) = seen.get(v.text.as_str()) {
                         diags.push(
                             Diagnostic::error(
                                 K::Duplicate,
                                 v.span,
                                 format!("value `{}` is listed twice", v.text),
                             )
-                            .with_label(first.span, "first listed here"),
+                            .with_label(first, "first listed here"),
                         );
+                    } else {
+                        seen.insert(&v.text, v.span);
                     }
                 }
                 if vs.is_empty() {

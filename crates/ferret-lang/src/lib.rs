@@ -52,6 +52,7 @@ pub mod model;
 mod parse;
 mod print;
 mod render;
+mod source;
 
 pub use check::check;
 pub use diag::{Diagnostic, DiagnosticKind, Severity};
@@ -60,3 +61,4 @@ pub use model::Domain;
 pub use parse::{parse, parse_query};
 pub use print::{print, print_expr, print_query};
 pub use render::line_col;
+pub use source::{SourceError, read_source};

@@ -53,6 +53,43 @@ fn clamp(src: &str, span: Span) -> Range<usize> {
     start..end
 }
 
+/// Whether `c` would not show as itself on a terminal: control characters,
+/// line and paragraph separators, zero-width and direction marks, the
+/// byte-order mark, and white space other than a plain space.
+fn invisible(c: char) -> bool {
+    c.is_control()
+        || (c.is_whitespace() && c != ' ')
+        || matches!(c, '\u{ad}' | '\u{200b}'..='\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2060}'..='\u{2064}' | '\u{feff}')
+}
+
+/// `c` as a message shows it: `` `c` `` when it is visible, else its escape
+/// (`'\u{200b}'`), so that an invisible character is named, not printed.
+pub(crate) fn shown_char(c: char) -> String {
+    if invisible(c) {
+        format!("'{}'", c.escape_unicode())
+    } else {
+        format!("`{c}`")
+    }
+}
+
+/// `text` with every invisible character escaped (`\u{7}`): a message may
+/// quote the source, and a raw control character could fake a line of
+/// output or hide what is wrong.
+fn escaped(text: &str) -> String {
+    if !text.chars().any(|c| invisible(c) && c != '\n') {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if invisible(c) && c != '\n' {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 fn severity_word(s: Severity) -> &'static str {
     match s {
         Severity::Error => "error",
@@ -69,11 +106,11 @@ impl Diagnostic {
     pub fn render(&self, file_name: &str, src: &str) -> String {
         let primary = clamp(src, self.span);
         let (line, col) = line_col(src, primary.start);
+        let message = escaped(&self.message);
         let mut out = format!(
-            "{file_name}:{line}:{col}: {}[{}]: {}\n",
+            "{file_name}:{line}:{col}: {}[{}]: {message}\n",
             severity_word(self.severity),
             self.kind.code(),
-            self.message
         );
         let kind = match self.severity {
             Severity::Error => ReportKind::Error,
@@ -85,14 +122,14 @@ impl Diagnostic {
         let mut report = Report::build(kind, (file_name, primary.clone()))
             .with_config(config)
             .with_code(self.kind.code())
-            .with_message(&self.message)
-            .with_label(Label::new((file_name, primary)).with_message(&self.message));
+            .with_message(&message)
+            .with_label(Label::new((file_name, primary)).with_message(&message));
         for (span, note) in &self.labels {
-            report =
-                report.with_label(Label::new((file_name, clamp(src, *span))).with_message(note));
+            report = report
+                .with_label(Label::new((file_name, clamp(src, *span))).with_message(escaped(note)));
         }
         if let Some(help) = &self.help {
-            report = report.with_help(help);
+            report = report.with_help(escaped(help));
         }
         let mut buf = Vec::new();
         if report

@@ -5,6 +5,11 @@
 
 use crate::ast::Span;
 use crate::diag::{Diagnostic, DiagnosticKind};
+use crate::limits::MAX_IDENTIFIER_BYTES;
+use crate::render::shown_char;
+
+/// The UTF-8 byte-order mark some editors put at the start of a file.
+const BOM: char = '\u{feff}';
 
 /// The kind of a token. Keywords are contextual, so they lex as identifiers.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,7 +56,12 @@ fn is_ident_continue(b: u8) -> bool {
 pub(crate) fn lex(src: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
     let bytes = src.as_bytes();
     let mut toks = Vec::new();
-    let mut i = 0;
+    // A byte-order mark at the start says only "this is UTF-8": skipped.
+    let mut i = if src.starts_with(BOM) {
+        BOM.len_utf8()
+    } else {
+        0
+    };
     let push = |toks: &mut Vec<Token>, tok, start, end| {
         toks.push(Token {
             tok,
@@ -88,6 +98,7 @@ pub(crate) fn lex(src: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
                     while i < bytes.len() && is_ident_continue(bytes[i]) {
                         i += 1;
                     }
+                    check_length(start + 1, i, diags);
                     push(&mut toks, Tok::Var, start, i);
                 } else {
                     diags.push(
@@ -107,6 +118,7 @@ pub(crate) fn lex(src: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
                 while i < bytes.len() && is_ident_continue(bytes[i]) {
                     i += 1;
                 }
+                check_length(start, i, diags);
                 push(&mut toks, Tok::Ident, start, i);
             }
             _ if b.is_ascii_digit() => {
@@ -158,15 +170,15 @@ pub(crate) fn lex(src: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
                 // Why: step over a whole UTF-8 character, never into the middle of one.
                 let c = src[i..].chars().next().unwrap_or('\u{fffd}');
                 i += c.len_utf8().max(1);
-                let shown = if c.is_control() {
-                    format!("{:?}", c)
+                let message = if c == BOM {
+                    "unexpected byte-order mark (U+FEFF): it may only start the file".to_string()
                 } else {
-                    format!("`{c}`")
+                    format!("unexpected character {}", shown_char(c))
                 };
                 diags.push(Diagnostic::error(
                     DiagnosticKind::Syntax,
                     Span::new(start, i),
-                    format!("unexpected character {shown}"),
+                    message,
                 ));
             }
         }
@@ -176,4 +188,19 @@ pub(crate) fn lex(src: &str, diags: &mut Vec<Diagnostic>) -> Vec<Token> {
     let end = toks.last().map_or(0, |t| t.span.end);
     push(&mut toks, Tok::Eof, end, end);
     toks
+}
+
+/// Refuses a name of `start..end` longer than [`MAX_IDENTIFIER_BYTES`]: the
+/// checker compares a misspelled name with every known one.
+fn check_length(start: usize, end: usize, diags: &mut Vec<Diagnostic>) {
+    if end - start > MAX_IDENTIFIER_BYTES {
+        diags.push(Diagnostic::error(
+            DiagnosticKind::Limit,
+            Span::new(start, end),
+            format!(
+                "a name of {} bytes is past the limit of {MAX_IDENTIFIER_BYTES} (MAX_IDENTIFIER_BYTES)",
+                end - start
+            ),
+        ));
+    }
 }

@@ -1,0 +1,162 @@
+//! The language's limits are refused with the limit named, and hostile
+//! bytes get a message that names them: a byte-order mark, invisible
+//! characters (escaped, never printed raw).
+
+use ferret_lang::{
+    Diagnostic, DiagnosticKind as K, Domain, MAX_IDENTIFIER_BYTES, MAX_SOURCE_BYTES, MAX_VALUES,
+    SourceError, read_source,
+};
+
+const BASE: &str = "look(?o : object){ robot-actions: (look-at(?o)) }\n";
+
+fn values(n: usize) -> String {
+    let list: Vec<String> = (0..n).map(|i| format!("v{i}")).collect();
+    format!(
+        "{BASE}feature f(?x : object) : {{{}}} by look(?x);\n",
+        list.join(", ")
+    )
+}
+
+fn errors(src: &str) -> Vec<Diagnostic> {
+    Domain::parse(src).err().unwrap_or_default()
+}
+
+#[test]
+fn values_per_feature_stop_at_max_values() {
+    assert!(Domain::parse(&values(MAX_VALUES)).is_ok());
+    let e = errors(&values(MAX_VALUES + 1));
+    assert_eq!(e.len(), 1, "{:?}", e.first());
+    assert_eq!(e[0].kind, K::Limit);
+    assert_eq!(
+        e[0].message,
+        format!(
+            "feature `f` lists {} values, past the limit of {MAX_VALUES} (MAX_VALUES)",
+            MAX_VALUES + 1
+        )
+    );
+    // 100 000 values: one diagnostic, no duplicates search gone quadratic
+    // (each value is looked up once in a map).
+    assert_eq!(errors(&values(100_000)).len(), 1);
+}
+
+#[test]
+fn a_value_listed_twice_in_a_long_list_points_at_its_first_listing() {
+    let src = values(MAX_VALUES).replace("v9999}", "v17}");
+    let e = errors(&src);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert_eq!(e[0].message, "value `v17` is listed twice");
+    let first = src.find("v17,").unwrap();
+    assert_eq!(e[0].labels[0].0.start, first);
+}
+
+#[test]
+fn names_stop_at_max_identifier_bytes() {
+    let name = |n: usize| format!("f{}", "x".repeat(n - 1));
+    let feature = |n: usize| format!("{BASE}feature {}(?x : object) by look(?x);", name(n));
+    assert!(Domain::parse(&feature(MAX_IDENTIFIER_BYTES)).is_ok());
+    let e = errors(&feature(MAX_IDENTIFIER_BYTES + 1));
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert_eq!(e[0].kind, K::Limit);
+    assert!(e[0].message.contains(&format!(
+        "a name of {} bytes is past the limit of {MAX_IDENTIFIER_BYTES} (MAX_IDENTIFIER_BYTES)",
+        MAX_IDENTIFIER_BYTES + 1
+    )));
+    // A misspelled 100 000-byte name (also as a variable) is refused by the
+    // lexer: no suggestion search runs over it.
+    let src = format!(
+        "{BASE}feature f(?x : object) by look(?x);\nquery q = find(object(?x)):(<{}(?{})>).",
+        name(100_000),
+        name(100_000)
+    );
+    let e = errors(&src);
+    assert_eq!(e.len(), 2, "{e:?}");
+    assert!(e.iter().all(|d| d.kind == K::Limit));
+}
+
+#[test]
+fn sources_stop_at_max_source_bytes() {
+    let dir = std::env::temp_dir().join(format!("ferret-lang-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let at = dir.join("at.fer");
+    let past = dir.join("past.fer");
+    std::fs::write(&at, " ".repeat(MAX_SOURCE_BYTES as usize)).unwrap();
+    std::fs::write(&past, " ".repeat(MAX_SOURCE_BYTES as usize + 1)).unwrap();
+    assert_eq!(read_source(&at).unwrap().len() as u64, MAX_SOURCE_BYTES);
+    assert!(matches!(
+        read_source(&past),
+        Err(SourceError::TooLarge { .. })
+    ));
+    let bad = dir.join("bad.fer");
+    std::fs::write(&bad, b"domain d;\xff").unwrap();
+    assert!(matches!(
+        read_source(&bad),
+        Err(SourceError::NotUtf8 { offset: 9, .. })
+    ));
+    assert!(matches!(
+        read_source(dir.join("missing.fer")),
+        Err(SourceError::Io { .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+    // An endless device stops at the limit.
+    if std::path::Path::new("/dev/zero").exists() {
+        let e = read_source("/dev/zero").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "/dev/zero is larger than {MAX_SOURCE_BYTES} bytes (MAX_SOURCE_BYTES): not a domain file?"
+            )
+        );
+    }
+}
+
+#[test]
+fn a_byte_order_mark_starts_a_file_and_is_named_elsewhere() {
+    let src = format!("\u{feff}{BASE}feature f(?x : object) by look(?x);");
+    assert!(Domain::parse(&src).is_ok());
+    let src = format!("{BASE}\u{feff}feature f(?x : object) by look(?x);");
+    let e = errors(&src);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert_eq!(
+        e[0].message,
+        "unexpected byte-order mark (U+FEFF): it may only start the file"
+    );
+}
+
+#[test]
+fn invisible_characters_are_shown_escaped() {
+    for (c, shown) in [
+        ('\u{200b}', r"'\u{200b}'"),
+        ('\u{7}', r"'\u{7}'"),
+        ('\u{1b}', r"'\u{1b}'"),
+        ('\u{a0}', r"'\u{a0}'"),
+        ('é', "`é`"),
+    ] {
+        let src = format!("{BASE}{c}");
+        let e = errors(&src);
+        assert_eq!(e.len(), 1, "{c:?}: {e:?}");
+        assert_eq!(e[0].message, format!("unexpected character {shown}"));
+        let text = e[0].render("f.fer", &src);
+        let first = text.lines().next().unwrap();
+        assert!(!first.chars().any(|c| c.is_control()), "{first:?}");
+    }
+}
+
+#[test]
+fn a_message_quoting_a_control_character_renders_it_escaped() {
+    let d = Diagnostic::error(
+        K::Invalid,
+        ferret_lang::ast::Span::new(0, 1),
+        "name `a\u{1b}[2Jb`",
+    )
+    .with_help("not `\u{7}`");
+    let text = d.render("f.fer", "x\n");
+    assert!(
+        text.starts_with("f.fer:1:1: error[invalid]: name `a\\u{1b}[2Jb`\n"),
+        "{text}"
+    );
+    assert!(text.contains("not `\\u{7}`"), "{text}");
+    assert!(
+        !text.chars().any(|c| c.is_control() && c != '\n'),
+        "{text:?}"
+    );
+}
