@@ -46,17 +46,7 @@ const ITEM_KEYWORDS: [&str; 7] = [
 /// ```
 pub fn parse(src: &str) -> Result<File, Vec<Diagnostic>> {
     let mut p = Parser::new(src);
-    let mut items = Vec::new();
-    while p.peek().tok != Tok::Eof {
-        let start = p.pos;
-        let template = p.peek().tok == Tok::Ident && !ITEM_KEYWORDS.contains(&p.text(p.peek()))
-            || p.at_keyword("sensor") && !p.at_sensor()
-            || p.at_keyword("target") && !p.at_target();
-        match p.item() {
-            Ok(item) => items.push(item),
-            Err(Failed) => p.recover(start, template),
-        }
-    }
+    let items = p.items();
     p.finish(File { items })
 }
 
@@ -96,6 +86,9 @@ struct Parser<'s> {
     diags: Vec<Diagnostic>,
     /// How many of `diags` come from the lexer (they are first).
     lexical: usize,
+    /// Token looks so far: the parser's work, bounded in tests by a
+    /// multiple of the token count (no step may rescan the input).
+    looks: std::cell::Cell<usize>,
 }
 
 impl<'s> Parser<'s> {
@@ -108,7 +101,25 @@ impl<'s> Parser<'s> {
             pos: 0,
             lexical: diags.len(),
             diags,
+            looks: std::cell::Cell::new(0),
         }
+    }
+
+    /// Every item up to the end of input, resuming after each error.
+    fn items(&mut self) -> Vec<crate::ast::Item> {
+        let mut items = Vec::new();
+        while self.peek().tok != Tok::Eof {
+            let start = self.pos;
+            let template = self.peek().tok == Tok::Ident
+                && !ITEM_KEYWORDS.contains(&self.text(self.peek()))
+                || self.at_keyword("sensor") && !self.at_sensor()
+                || self.at_keyword("target") && !self.at_target();
+            match self.item() {
+                Ok(item) => items.push(item),
+                Err(Failed) => self.recover(start, template),
+            }
+        }
+        items
     }
 
     fn into_diags(self) -> Vec<Diagnostic> {
@@ -142,6 +153,7 @@ impl<'s> Parser<'s> {
     }
 
     fn peek_at(&self, n: usize) -> Token {
+        self.looks.set(self.looks.get() + 1);
         let last = self.toks.len() - 1;
         self.toks[(self.pos + n).min(last)]
     }
@@ -294,5 +306,33 @@ pub(crate) fn expr_span(e: &Expr) -> Span {
     match e {
         Expr::Atom(a) => a.span,
         Expr::Group { span, .. } | Expr::Each { span, .. } => *span,
+    }
+}
+
+/// The work of parsing `src`: (tokens, token looks, diagnostics). A test
+/// hook: the parser is linear when looks stay a small multiple of tokens.
+#[cfg(test)]
+fn work(src: &str) -> (usize, usize, usize) {
+    let mut p = Parser::new(src);
+    p.items();
+    let (toks, looks) = (p.toks.len(), p.looks.get());
+    (toks, looks, p.into_diags().len())
+}
+
+#[cfg(test)]
+mod tests {
+    /// Many errors: the recovery after each one looks at each token a
+    /// bounded number of times, so the work grows linearly with the input
+    /// (a bound on work, not on time).
+    #[test]
+    fn error_recovery_is_linear_in_the_tokens() {
+        let (toks_small, looks_small, diags_small) = super::work(&"€ domain ; ".repeat(2_000));
+        let (toks, looks, diags) = super::work(&"€ domain ; ".repeat(20_000));
+        assert_eq!((diags_small, diags), (4_000, 40_000));
+        // `domain ;` and the Eof: 2 tokens a repetition.
+        assert_eq!((toks_small, toks), (4_001, 40_001));
+        assert!(looks <= 16 * toks, "{looks} looks for {toks} tokens");
+        // Ten times the input, at most ten times the work (+ a constant).
+        assert!(looks <= 10 * looks_small + 100, "{looks} vs {looks_small}");
     }
 }

@@ -786,12 +786,12 @@ fn the_mutation_base_is_valid() {
     assert_eq!(sample_tokens().concat(), SAMPLE);
 }
 
+/// The work of recovering from many errors is bounded by a count of token
+/// looks in the parser's own test (`parse::tests`), not by a clock.
 #[test]
-fn many_errors_stay_fast_and_ordered() {
+fn many_errors_are_all_reported_in_order() {
     let src = "€ domain ; ".repeat(20_000);
-    let start = std::time::Instant::now();
     let diags = parse(&src).unwrap_err();
-    assert!(start.elapsed() < std::time::Duration::from_secs(5));
     assert_eq!(diags.len(), 40_000);
     assert!(diags.windows(2).all(|w| w[0].span.start <= w[1].span.start));
 }
