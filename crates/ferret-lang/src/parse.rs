@@ -208,6 +208,30 @@ impl<'s> Parser<'s> {
         Err(Failed)
     }
 
+    /// After an item of a list: a `sep` (consumed; `Ok(None)`, another item
+    /// follows) or the `close` (consumed and returned). Anything else is
+    /// reported as "expected {what}{context}", with "opened here" on `open`
+    /// when given.
+    fn sep_or_close(
+        &mut self,
+        (sep, close): (Tok, Tok),
+        what: &str,
+        context: &str,
+        open: Option<Span>,
+    ) -> PResult<Option<Token>> {
+        match self.peek().tok {
+            t if t == sep => {
+                self.bump();
+                Ok(None)
+            }
+            t if t == close => Ok(Some(self.bump())),
+            _ => match open {
+                Some(open) => self.fail_unclosed(what, context, open),
+                None => self.fail(what, context),
+            },
+        }
+    }
+
     fn expect(&mut self, tok: Tok, what: &str, context: &str) -> PResult<Token> {
         if self.peek().tok == tok {
             Ok(self.bump())

@@ -45,17 +45,16 @@ impl Parser<'_> {
         }
         loop {
             args.push(self.term(&format!(" in the arguments of `{name}`"))?);
-            match self.peek().tok {
-                Tok::Comma => {
-                    self.bump();
-                }
-                Tok::RParen => return Ok((args, self.bump())),
-                _ => {
-                    let mut d = self.expected("`)`", &format!(" after the arguments of `{name}`"));
-                    if self.starts_term() {
-                        d = d.with_help("separate arguments with `,`");
+            let ctx = format!(" after the arguments of `{name}`");
+            match self.sep_or_close((Tok::Comma, Tok::RParen), "`)`", &ctx, None) {
+                Ok(None) => {}
+                Ok(Some(close)) => return Ok((args, close)),
+                Err(Failed) => {
+                    if self.starts_term()
+                        && let Some(d) = self.diags.last_mut()
+                    {
+                        d.help = Some("separate arguments with `,`".into());
                     }
-                    self.diags.push(d);
                     return Err(Failed);
                 }
             }
@@ -178,22 +177,14 @@ impl Parser<'_> {
         let mut items = Vec::new();
         loop {
             items.push(self.expr(depth + 1)?);
-            match self.peek().tok {
-                Tok::Comma => {
-                    self.bump();
-                }
-                Tok::RParen => {
-                    let close = self.bump();
-                    return Ok(Expr::Group {
-                        op: Some(op),
-                        items,
-                        span: Span::new(open.span.start, close.span.end),
-                    });
-                }
-                _ => {
-                    let ctx = format!(" in `({word} ...`");
-                    return self.fail_unclosed("`,` or `)`", &ctx, open.span);
-                }
+            let ctx = format!(" in `({word} ...`");
+            let pair = (Tok::Comma, Tok::RParen);
+            if let Some(close) = self.sep_or_close(pair, "`,` or `)`", &ctx, Some(open.span))? {
+                return Ok(Expr::Group {
+                    op: Some(op),
+                    items,
+                    span: Span::new(open.span.start, close.span.end),
+                });
             }
         }
     }

@@ -27,15 +27,10 @@ impl Parser<'_> {
             self.expect(Tok::Colon, "`:` and a type", &ctx)?;
             let ty = self.name("a type such as `object`", &format!(" after `{shown} :`"))?;
             params.push(Param { var, ty });
-            match self.peek().tok {
-                Tok::Comma => {
-                    self.bump();
-                }
-                Tok::RParen => {
-                    self.bump();
-                    return Ok(params);
-                }
-                _ => return self.fail("`,` or `)`", &format!(" after the parameters of {owner}")),
+            let ctx = format!(" after the parameters of {owner}");
+            let pair = (Tok::Comma, Tok::RParen);
+            if self.sep_or_close(pair, "`,` or `)`", &ctx, None)?.is_some() {
+                return Ok(params);
             }
         }
     }
@@ -52,18 +47,10 @@ impl Parser<'_> {
         }
         loop {
             vars.push(self.var("a variable", &format!(" in the arguments of `{name}`"))?);
-            match self.peek().tok {
-                Tok::Comma => {
-                    self.bump();
-                }
-                Tok::RParen => return Ok((vars, self.bump())),
-                _ => {
-                    return self.fail_unclosed(
-                        "`)`",
-                        &format!(" after the arguments of `{name}`"),
-                        open.span,
-                    );
-                }
+            let ctx = format!(" after the arguments of `{name}`");
+            let pair = (Tok::Comma, Tok::RParen);
+            if let Some(close) = self.sep_or_close(pair, "`)`", &ctx, Some(open.span))? {
+                return Ok((vars, close));
             }
         }
     }
@@ -149,21 +136,13 @@ impl Parser<'_> {
             let action = self.call("an action such as `approach(?x)`", &format!(" in {owner}"))?;
             let shown = action.name.text.clone();
             actions.push(action);
-            match self.peek().tok {
-                Tok::Semi => {
-                    self.bump();
-                }
-                Tok::RParen => {
-                    self.bump();
-                    break;
-                }
-                _ => {
-                    return self.fail_unclosed(
-                        "`;` or `)`",
-                        &format!(" after the action `{shown}(...)`"),
-                        paren.span,
-                    );
-                }
+            let ctx = format!(" after the action `{shown}(...)`");
+            let pair = (Tok::Semi, Tok::RParen);
+            if self
+                .sep_or_close(pair, "`;` or `)`", &ctx, Some(paren.span))?
+                .is_some()
+            {
+                break;
             }
         }
         if self.peek().tok != Tok::RBrace {
@@ -192,18 +171,10 @@ impl Parser<'_> {
                 let mut values = Vec::new();
                 loop {
                     values.push(self.name("a value", &format!(" in the values of {owner}"))?);
-                    match self.peek().tok {
-                        Tok::Comma => {
-                            self.bump();
-                        }
-                        Tok::RBrace => {
-                            self.bump();
-                            break;
-                        }
-                        _ => {
-                            return self
-                                .fail("`,` or `}`", &format!(" after the values of {owner}"));
-                        }
+                    let ctx = format!(" after the values of {owner}");
+                    let pair = (Tok::Comma, Tok::RBrace);
+                    if self.sep_or_close(pair, "`,` or `}`", &ctx, None)?.is_some() {
+                        break;
                     }
                 }
                 self.expect_keyword("by", &format!(" after the values of {owner}"))?;
@@ -304,21 +275,13 @@ impl Parser<'_> {
                         Some(label)
                     };
                     cases.push(PriorCase { value, p, span });
-                    match self.peek().tok {
-                        Tok::Comma => {
-                            self.bump();
-                        }
-                        Tok::RBrace => {
-                            self.bump();
-                            break;
-                        }
-                        _ => {
-                            return self.fail_unclosed(
-                                "`,` or `}`",
-                                &format!(" after the case `{shown}`"),
-                                open.span,
-                            );
-                        }
+                    let ctx = format!(" after the case `{shown}`");
+                    let pair = (Tok::Comma, Tok::RBrace);
+                    if self
+                        .sep_or_close(pair, "`,` or `}`", &ctx, Some(open.span))?
+                        .is_some()
+                    {
+                        break;
                     }
                 }
                 PriorBody::Given { on, on_args, cases }

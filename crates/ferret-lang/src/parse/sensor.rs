@@ -89,21 +89,13 @@ impl Parser<'_> {
             let rates = self.rates_fields(owner, inner)?;
             let span = Span::new(start, rates.span.end);
             cases.push(SensorCase { band, rates, span });
-            match self.peek().tok {
-                Tok::Comma => {
-                    self.bump();
-                }
-                Tok::RBrace => {
-                    self.bump();
-                    return Ok(cases);
-                }
-                _ => {
-                    return self.fail_unclosed(
-                        "`,` or `}`",
-                        &format!(" after a case of {owner}"),
-                        open.span,
-                    );
-                }
+            let ctx = format!(" after a case of {owner}");
+            let pair = (Tok::Comma, Tok::RBrace);
+            if self
+                .sep_or_close(pair, "`,` or `}`", &ctx, Some(open.span))?
+                .is_some()
+            {
+                return Ok(cases);
             }
         }
     }
@@ -203,9 +195,9 @@ impl Parser<'_> {
     /// `field ':' NUMBER (',' field ':' NUMBER)* [','] '}'`, the `{` already read.
     fn rates_fields(&mut self, owner: &str, open: Token) -> PResult<RatesDecl> {
         let mut got: [Option<(Number, Span)>; 3] = [None, None, None];
-        loop {
+        let close = loop {
             if self.peek().tok == Tok::RBrace && got.iter().any(Option::is_some) {
-                break;
+                break self.bump();
             }
             let t = self.peek();
             let field = if t.tok == Tok::Ident {
@@ -242,21 +234,12 @@ impl Parser<'_> {
                 return Err(Failed);
             }
             got[i] = Some((p, key.span));
-            match self.peek().tok {
-                Tok::Comma => {
-                    self.bump();
-                }
-                Tok::RBrace => break,
-                _ => {
-                    return self.fail_unclosed(
-                        "`,` or `}`",
-                        &format!(" after `{name}: ...`"),
-                        open.span,
-                    );
-                }
+            let ctx = format!(" after `{name}: ...`");
+            let pair = (Tok::Comma, Tok::RBrace);
+            if let Some(close) = self.sep_or_close(pair, "`,` or `}`", &ctx, Some(open.span))? {
+                break close;
             }
-        }
-        let close = self.bump();
+        };
         let span = Span::new(open.span.start, close.span.end);
         let [tpr, fpr, undecided] = got;
         for (missing, field, what) in [
