@@ -16,7 +16,7 @@ mod util;
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use expr::{ArgKind, Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
-use util::{closest, count, suggest};
+use util::{closest, count, declared_twice, suggest};
 
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
@@ -161,12 +161,9 @@ fn check_params(
     for (i, p) in params.iter().enumerate() {
         if let Some(first) = params[..i].iter().find(|o| o.var.name == p.var.name) {
             ok = false;
-            diags.push(first_declared(
-                Diagnostic::error(
-                    K::Duplicate,
-                    p.var.span,
-                    format!("parameter `?{}` is declared twice", p.var.name),
-                ),
+            diags.push(declared_twice(
+                &format!("parameter `?{}`", p.var.name),
+                p.var.span,
                 first.var.span,
             ));
         }
@@ -222,24 +219,18 @@ impl<'a> Checker<'a> {
         for item in &file.items {
             match item {
                 ast::Item::Domain(d) => match domain_decl {
-                    Some(first) => diags.push(first_declared(
-                        Diagnostic::error(
-                            K::Duplicate,
-                            d.name.span,
-                            "the domain name is declared twice",
-                        ),
+                    Some(first) => diags.push(declared_twice(
+                        "the domain name",
+                        d.name.span,
                         first.name.span,
                     )),
                     None => domain_decl = Some(d),
                 },
                 ast::Item::Template(t) => match self.template_ids.get(&t.name.text) {
                     Some(&first) => {
-                        diags.push(first_declared(
-                            Diagnostic::error(
-                                K::Duplicate,
-                                t.name.span,
-                                format!("template `{}` is declared twice", t.name.text),
-                            ),
+                        diags.push(declared_twice(
+                            &format!("template `{}`", t.name.text),
+                            t.name.span,
                             self.templates[first].name.span,
                         ));
                         extra_templates.push(t);
@@ -252,12 +243,9 @@ impl<'a> Checker<'a> {
                 },
                 ast::Item::Feature(f) => match self.feature_ids.get(&f.name.text) {
                     Some(&first) => {
-                        diags.push(first_declared(
-                            Diagnostic::error(
-                                K::Duplicate,
-                                f.name.span,
-                                format!("feature `{}` is declared twice", f.name.text),
-                            ),
+                        diags.push(declared_twice(
+                            &format!("feature `{}`", f.name.text),
+                            f.name.span,
                             self.features[first].name.span,
                         ));
                         extra_features.push(f);
@@ -273,17 +261,11 @@ impl<'a> Checker<'a> {
                 ast::Item::Query(q) => queries.push(q),
                 ast::Item::Sensor(s) => sensors.push(s),
                 ast::Item::Target(t) => match target {
-                    Some(first) => diags.push(first_declared(
-                        Diagnostic::error(
-                            K::Duplicate,
-                            t.span,
-                            "the target model is declared twice",
-                        )
-                        .with_help(
+                    Some(first) => diags.push(
+                        declared_twice("the target model", t.span, first.span).with_help(
                             "keep one `target` item: `target unique;` or `target independent;`",
                         ),
-                        first.span,
-                    )),
+                    ),
                     None => target = Some(t),
                 },
             }
@@ -371,12 +353,9 @@ impl<'a> Checker<'a> {
         let mut model_queries = Vec::with_capacity(queries.len());
         for q in &queries {
             if let Some(first) = query_names.get(q.name.text.as_str()) {
-                r.diags.push(first_declared(
-                    Diagnostic::error(
-                        K::Duplicate,
-                        q.name.span,
-                        format!("query `{}` is declared twice", q.name.text),
-                    ),
+                r.diags.push(declared_twice(
+                    &format!("query `{}`", q.name.text),
+                    q.name.span,
                     *first,
                 ));
             } else {
@@ -761,12 +740,9 @@ impl<'a> Checker<'a> {
         let mut first: HashMap<&str, Span> = HashMap::new();
         for c in costs {
             if let Some(f) = first.get(c.action.text.as_str()) {
-                diags.push(first_declared(
-                    Diagnostic::error(
-                        K::Duplicate,
-                        c.action.span,
-                        format!("cost of `{}` is declared twice", c.action.text),
-                    ),
+                diags.push(declared_twice(
+                    &format!("cost of `{}`", c.action.text),
+                    c.action.span,
                     *f,
                 ));
                 continue;

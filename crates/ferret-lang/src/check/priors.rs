@@ -3,13 +3,12 @@
 use std::collections::HashMap;
 
 use super::expr::{Sig, SigKind, unbound};
-use super::util::{count, list, prob, suggest};
+use super::util::{SUM_TOLERANCE, count, list, prob, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
 use crate::model::{FeatureId, GivenPrior, TRUE, ValuePrior};
 
 /// Tolerance for sums of probabilities written as decimals.
-const EPS: f64 = 1e-9;
 
 /// One checked `prior` item.
 struct Entry<'a> {
@@ -499,7 +498,7 @@ fn fill(
         }
     }
     let mut ok = true;
-    if fixed_sum > 1.0 + EPS {
+    if fixed_sum > 1.0 + SUM_TOLERANCE {
         ok = false;
         let last = fixed
             .last()
@@ -584,7 +583,7 @@ fn fill(
                         _ => 0.0,
                     })
                     .sum::<f64>();
-            if sum > 1.0 + EPS {
+            if sum > 1.0 + SUM_TOLERANCE {
                 ok = false;
                 let last = es.last().map(|e| e.decl.feature.span).unwrap_or_default();
                 let on = &sigs[g.on.0 as usize];

@@ -6,7 +6,7 @@
 use std::collections::HashMap;
 
 use super::priors::check_p;
-use super::util::{prob, suggest};
+use super::util::{SUM_TOLERANCE, declared_twice, prob, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
 use crate::model::{Band, Bound, Rates, SensorModel};
@@ -35,17 +35,11 @@ pub(super) fn resolve(
             continue;
         };
         if let Some(f) = first.get(&tid) {
-            diags.push(
-                Diagnostic::error(
-                    K::Duplicate,
-                    s.template.span,
-                    format!(
-                        "the sensor of template `{}` is declared twice",
-                        s.template.text
-                    ),
-                )
-                .with_label(*f, "first declared here"),
-            );
+            diags.push(declared_twice(
+                &format!("the sensor of template `{}`", s.template.text),
+                s.template.span,
+                *f,
+            ));
             continue;
         }
         first.insert(tid, s.template.span);
@@ -191,7 +185,7 @@ fn rates(
     };
     for (feature, n) in valued {
         let total = rates.tpr + (*n as f64 - 1.0) * rates.fpr;
-        if total > 1.0 + 1e-9 {
+        if total > 1.0 + SUM_TOLERANCE {
             diags.push(
                 Diagnostic::error(
                     K::ProbabilityOutOfRange,

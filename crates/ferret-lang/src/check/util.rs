@@ -1,5 +1,18 @@
 //! Small helpers shared by the checks: message formatting and suggestions.
 
+use crate::ast::Span;
+use crate::diag::{Diagnostic, DiagnosticKind as K};
+
+/// How far past 1 a sum of probabilities may go before it is refused: the
+/// rounding of decimal probabilities (0.1 + 0.2 + 0.7), not a real excess.
+pub(super) const SUM_TOLERANCE: f64 = 1e-9;
+
+/// "{what} is declared twice" at `span`, pointing at the first declaration.
+pub(super) fn declared_twice(what: &str, span: Span, first: Span) -> Diagnostic {
+    Diagnostic::error(K::Duplicate, span, format!("{what} is declared twice"))
+        .with_label(first, "first declared here")
+}
+
 /// `1 argument`, `2 arguments`.
 pub(super) fn count(n: usize, noun: &str) -> String {
     if n == 1 {
