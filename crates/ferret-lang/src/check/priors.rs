@@ -8,8 +8,6 @@ use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
 use crate::model::{FeatureId, GivenPrior, TRUE, ValuePrior};
 
-/// Tolerance for sums of probabilities written as decimals.
-
 /// One checked `prior` item.
 struct Entry<'a> {
     decl: &'a ast::PriorDecl,
