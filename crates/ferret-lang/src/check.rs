@@ -7,16 +7,21 @@
 //! `otherwise` cases, omitted atom values, the default number of generated
 //! locations). It never stops at the first problem: it reports all of them.
 
+mod args;
 mod expr;
 mod nesting;
 mod priors;
 mod sensors;
+mod sig;
 mod util;
+mod values;
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 
-use expr::{ArgKind, Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
+use expr::{Resolver, unbound};
+use sig::{ArgKind, Scope, Sig, SigKind};
 use util::{closest, count, declared_twice, suggest};
+use values::{check_pending, value_domains};
 
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
@@ -316,7 +321,7 @@ impl<'a> Checker<'a> {
                     };
                     let body = r.expr(expr, &mut scope);
                     if let (Some(v), Some(body)) = (value, &body)
-                        && !expr::uses_value(body, &v.name)
+                        && !values::uses_value(body, &v.name)
                         && !f.params.iter().any(|p| p.var.name == v.name)
                     {
                         r.diags.push(

@@ -2,7 +2,8 @@
 
 use std::collections::HashMap;
 
-use super::expr::{Sig, SigKind, unbound};
+use super::expr::unbound;
+use super::sig::{Sig, SigKind};
 use super::util::{SUM_TOLERANCE, count, list, prob, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
