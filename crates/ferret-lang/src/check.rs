@@ -8,6 +8,9 @@
 //! locations). It never stops at the first problem: it reports all of them.
 
 mod args;
+mod collect;
+mod costs;
+mod cycles;
 mod expr;
 mod nesting;
 mod priors;
@@ -16,11 +19,12 @@ mod sig;
 mod util;
 mod values;
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::HashMap;
 
+use collect::{Checker, Items};
 use expr::{Resolver, unbound};
 use sig::{ArgKind, Scope, Sig, SigKind};
-use util::{closest, count, declared_twice, suggest};
+use util::{count, declared_twice, suggest};
 use values::{check_pending, value_domains};
 
 use crate::ast::{self, Span};
@@ -34,7 +38,8 @@ use crate::model::{self, Domain, FALSE, TRUE, TemplateId};
 /// (warnings included) either way, ordered by position in the source.
 pub fn check(file: &ast::File) -> (Option<Domain>, Vec<Diagnostic>) {
     let mut diags = Vec::new();
-    let domain = Checker::default().run(file, &mut diags);
+    let (checker, items) = collect::collect(file, &mut diags);
+    let domain = checker.run(items, &mut diags);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
     let ok = !diags.iter().any(Diagnostic::is_error);
     (domain.filter(|_| ok), diags)
@@ -131,19 +136,6 @@ fn resolve_query(r: &mut Resolver<'_>, q: &ast::Query, name: &str) -> Option<mod
     })
 }
 
-/// The declarations of a file, grouped by kind, first declarations only.
-#[derive(Default)]
-struct Checker<'a> {
-    templates: Vec<&'a ast::TemplateDecl>,
-    template_ids: HashMap<String, usize>,
-    features: Vec<&'a ast::FeatureDecl>,
-    feature_ids: HashMap<String, usize>,
-    /// Robot actions some template performs.
-    used_actions: HashSet<String>,
-    /// Templates some feature uses.
-    used_templates: HashSet<String>,
-}
-
 fn first_declared(d: Diagnostic, first: Span) -> Diagnostic {
     d.with_label(first, "first declared here")
 }
@@ -211,70 +203,17 @@ fn call_args(
 }
 
 impl<'a> Checker<'a> {
-    fn run(mut self, file: &'a ast::File, diags: &mut Vec<Diagnostic>) -> Option<Domain> {
-        let mut domain_decl: Option<&ast::DomainDecl> = None;
-        let mut target: Option<&ast::TargetDecl> = None;
-        let mut priors: Vec<&ast::PriorDecl> = Vec::new();
-        let mut costs: Vec<&ast::CostDecl> = Vec::new();
-        let mut queries: Vec<&ast::QueryDecl> = Vec::new();
-        let mut sensors: Vec<&ast::SensorDecl> = Vec::new();
-        let mut extra_templates: Vec<&ast::TemplateDecl> = Vec::new();
-        let mut extra_features: Vec<&ast::FeatureDecl> = Vec::new();
-
-        for item in &file.items {
-            match item {
-                ast::Item::Domain(d) => match domain_decl {
-                    Some(first) => diags.push(declared_twice(
-                        "the domain name",
-                        d.name.span,
-                        first.name.span,
-                    )),
-                    None => domain_decl = Some(d),
-                },
-                ast::Item::Template(t) => match self.template_ids.get(&t.name.text) {
-                    Some(&first) => {
-                        diags.push(declared_twice(
-                            &format!("template `{}`", t.name.text),
-                            t.name.span,
-                            self.templates[first].name.span,
-                        ));
-                        extra_templates.push(t);
-                    }
-                    None => {
-                        self.template_ids
-                            .insert(t.name.text.clone(), self.templates.len());
-                        self.templates.push(t);
-                    }
-                },
-                ast::Item::Feature(f) => match self.feature_ids.get(&f.name.text) {
-                    Some(&first) => {
-                        diags.push(declared_twice(
-                            &format!("feature `{}`", f.name.text),
-                            f.name.span,
-                            self.features[first].name.span,
-                        ));
-                        extra_features.push(f);
-                    }
-                    None => {
-                        self.feature_ids
-                            .insert(f.name.text.clone(), self.features.len());
-                        self.features.push(f);
-                    }
-                },
-                ast::Item::Prior(p) => priors.push(p),
-                ast::Item::Cost(c) => costs.push(c),
-                ast::Item::Query(q) => queries.push(q),
-                ast::Item::Sensor(s) => sensors.push(s),
-                ast::Item::Target(t) => match target {
-                    Some(first) => diags.push(
-                        declared_twice("the target model", t.span, first.span).with_help(
-                            "keep one `target` item: `target unique;` or `target independent;`",
-                        ),
-                    ),
-                    None => target = Some(t),
-                },
-            }
-        }
+    fn run(mut self, items: Items<'a>, diags: &mut Vec<Diagnostic>) -> Option<Domain> {
+        let Items {
+            domain_decl,
+            target,
+            priors,
+            costs,
+            queries,
+            sensors,
+            extra_templates,
+            extra_features,
+        } = items;
 
         // Templates.
         let templates: Vec<Option<model::Template>> = self
@@ -381,70 +320,37 @@ impl<'a> Checker<'a> {
         let domains = value_domains(&sigs, &bodies);
         check_pending(&pending, &sigs, &domains, diags);
 
-        self.cycles(&sigs, &edges, diags);
-        self.nesting(&bodies, &edges, &queries, &model_queries, diags);
+        cycles::cycles(&sigs, &edges, diags);
+        nesting::report(
+            &self.features,
+            &bodies,
+            &edges,
+            &queries,
+            &model_queries,
+            diags,
+        );
 
         let filled = priors::resolve(&priors, &sigs, &self.feature_ids, diags);
 
-        let costs = self.costs(&costs, diags);
+        let costs = costs::costs(&costs, &self.used_actions, diags);
 
         let mut sensor_models =
             sensors::resolve(&sensors, &self.template_ids, &self.features, diags);
 
-        for t in &self.templates {
-            if !self.used_templates.contains(&t.name.text) {
-                diags.push(
-                    Diagnostic::warning(
-                        K::Unused,
-                        t.name.span,
-                        format!("template `{}` is not used by any feature", t.name.text),
-                    )
-                    .with_help(format!(
-                        "use it in a simple feature: `feature f(?x : object) by {}(?x);`",
-                        t.name.text
-                    )),
-                );
-            }
-        }
+        self.warn_unused_templates(diags);
 
         // Assemble; any error above left a `None` somewhere or a diagnostic.
         let mut templates: Vec<model::Template> = templates.into_iter().collect::<Option<_>>()?;
         for (i, t) in templates.iter_mut().enumerate() {
             t.sensor = sensor_models.remove(&i);
         }
-        let mut features = Vec::with_capacity(self.features.len());
-        for ((f, kind), priors) in self.features.iter().zip(kinds).zip(filled) {
-            let kind = match (kind?, &f.body) {
-                (
-                    Kind::Simple((template, template_args)),
-                    ast::FeatureBody::Simple { values, .. },
-                ) => {
-                    let (values, boolean) = match values {
-                        Some(vs) => (vs.iter().map(|v| v.text.clone()).collect(), false),
-                        None => (vec![TRUE.to_string(), FALSE.to_string()], true),
-                    };
-                    model::FeatureKind::Simple(model::SimpleFeature {
-                        values,
-                        boolean,
-                        template,
-                        template_args,
-                        priors: priors?,
-                    })
-                }
-                (Kind::Complex(body), ast::FeatureBody::Complex { value, .. }) => {
-                    model::FeatureKind::Complex(model::ComplexFeature {
-                        value_param: value.as_ref().map(|v| v.name.clone()),
-                        body,
-                    })
-                }
-                _ => return None,
-            };
-            features.push(model::Feature {
-                name: f.name.text.clone(),
-                params: model_params(&f.params),
-                kind,
-            });
-        }
+        let features: Vec<model::Feature> = self
+            .features
+            .iter()
+            .zip(kinds)
+            .zip(filled)
+            .map(|((f, kind), priors)| model_feature(f, kind?, priors))
+            .collect::<Option<_>>()?;
         let mut queries: Vec<model::Query> = model_queries.into_iter().collect::<Option<_>>()?;
         let fingerprint = model::fingerprint(&features, &templates);
         for q in &mut queries {
@@ -462,6 +368,25 @@ impl<'a> Checker<'a> {
             },
             fingerprint,
         })
+    }
+
+    /// Warns of every template no feature uses.
+    fn warn_unused_templates(&self, diags: &mut Vec<Diagnostic>) {
+        for t in &self.templates {
+            if !self.used_templates.contains(&t.name.text) {
+                diags.push(
+                    Diagnostic::warning(
+                        K::Unused,
+                        t.name.span,
+                        format!("template `{}` is not used by any feature", t.name.text),
+                    )
+                    .with_help(format!(
+                        "use it in a simple feature: `feature f(?x : object) by {}(?x);`",
+                        t.name.text
+                    )),
+                );
+            }
+        }
     }
 
     fn template(
@@ -634,153 +559,46 @@ impl<'a> Checker<'a> {
         }
         Some((TemplateId(tid as u32), args?))
     }
-
-    /// Reports every query, and every complex feature whose own use, nests
-    /// past [`crate::limits::MAX_NESTING`]; of a chain of features only the
-    /// first to cross the limit.
-    fn nesting(
-        &self,
-        bodies: &[Option<&model::Expr>],
-        edges: &[Vec<(usize, Span)>],
-        queries: &[&ast::QueryDecl],
-        model_queries: &[Option<model::Query>],
-        diags: &mut Vec<Diagnostic>,
-    ) {
-        let depths = nesting::feature_nesting(bodies);
-        let over = |d: Option<u32>| d.is_some_and(nesting::too_deep);
-        for (i, f) in self.features.iter().enumerate() {
-            if over(depths[i]) && !edges[i].iter().any(|(t, _)| over(depths[*t])) {
-                diags.push(nesting::too_deep_error(
-                    &format!("a use of feature `{}`", f.name.text),
-                    depths[i].unwrap_or_default(),
-                    f.name.span,
-                ));
-            }
-        }
-        for (decl, q) in queries.iter().zip(model_queries) {
-            if let Some(q) = q {
-                let depth = nesting::nesting(&q.body, &depths);
-                if nesting::too_deep(depth) {
-                    diags.push(nesting::too_deep_error(
-                        &format!("query `{}`", decl.name.text),
-                        depth,
-                        decl.name.span,
-                    ));
-                }
-            }
-        }
-    }
-
-    /// Reports every cycle among complex features.
-    fn cycles(&self, sigs: &[Sig], edges: &[Vec<(usize, Span)>], diags: &mut Vec<Diagnostic>) {
-        let n = edges.len();
-        let mut color = vec![0u8; n];
-        let mut stack = Vec::new();
-        for start in 0..n {
-            if color[start] == 0 {
-                dfs(start, sigs, edges, &mut color, &mut stack, diags);
-            }
-        }
-
-        fn dfs(
-            u: usize,
-            sigs: &[Sig],
-            edges: &[Vec<(usize, Span)>],
-            color: &mut [u8],
-            stack: &mut Vec<usize>,
-            diags: &mut Vec<Diagnostic>,
-        ) {
-            color[u] = 1;
-            stack.push(u);
-            let mut seen = HashSet::new();
-            for &(v, _) in &edges[u] {
-                if v >= edges.len() || !seen.insert(v) {
-                    continue;
-                }
-                match color[v] {
-                    0 => dfs(v, sigs, edges, color, stack, diags),
-                    1 => {
-                        let pos = stack.iter().position(|&x| x == v).unwrap_or(0);
-                        let mut cycle: Vec<usize> = stack[pos..].to_vec();
-                        cycle.push(v);
-                        let path: Vec<&str> =
-                            cycle.iter().map(|&i| sigs[i].name.as_str()).collect();
-                        let mut d = Diagnostic::error(
-                            K::RecursiveFeature,
-                            sigs[v].decl.unwrap_or_default(),
-                            format!(
-                                "complex feature `{}` is defined in terms of itself: {}",
-                                sigs[v].name,
-                                path.join(" -> ")
-                            ),
-                        )
-                        .with_help("a complex feature must bottom out in simple features");
-                        for w in cycle.windows(2) {
-                            if let Some(&(_, span)) = edges[w[0]].iter().find(|(t, _)| *t == w[1]) {
-                                d = d.with_label(
-                                    span,
-                                    format!(
-                                        "`{}` uses `{}` here",
-                                        sigs[w[0]].name, sigs[w[1]].name
-                                    ),
-                                );
-                            }
-                        }
-                        diags.push(d);
-                    }
-                    _ => {}
-                }
-            }
-            stack.pop();
-            color[u] = 2;
-        }
-    }
-
-    fn costs(
-        &self,
-        costs: &[&ast::CostDecl],
-        diags: &mut Vec<Diagnostic>,
-    ) -> BTreeMap<String, f64> {
-        let mut out = BTreeMap::new();
-        let mut first: HashMap<&str, Span> = HashMap::new();
-        for c in costs {
-            if let Some(f) = first.get(c.action.text.as_str()) {
-                diags.push(declared_twice(
-                    &format!("cost of `{}`", c.action.text),
-                    c.action.span,
-                    *f,
-                ));
-                continue;
-            }
-            first.insert(&c.action.text, c.action.span);
-            if !self.used_actions.contains(&c.action.text) {
-                let mut actions: Vec<&str> = self.used_actions.iter().map(String::as_str).collect();
-                actions.sort_unstable();
-                let mut d = Diagnostic::warning(
-                    K::Unused,
-                    c.action.span,
-                    format!(
-                        "no template uses robot action `{}`, so its cost is never paid",
-                        c.action.text
-                    ),
-                );
-                d = d.with_help(match closest(&c.action.text, actions.iter().copied()) {
-                    Some(name) => format!("did you mean `{name}`?"),
-                    None if actions.is_empty() => {
-                        "no template performs any robot action".to_string()
-                    }
-                    None => format!("the templates perform: {}", actions.join(", ")),
-                });
-                diags.push(d);
-            }
-            out.insert(c.action.text.clone(), c.cost.value);
-        }
-        out
-    }
 }
 
 /// A feature body, resolved.
 enum Kind {
     Simple((TemplateId, Vec<model::Term>)),
     Complex(model::Expr),
+}
+
+/// The checked form of feature `f`, from its resolved kind and priors;
+/// `None` when its priors had an error.
+fn model_feature(
+    f: &ast::FeatureDecl,
+    kind: Kind,
+    priors: Option<Vec<model::ValuePrior>>,
+) -> Option<model::Feature> {
+    let kind = match (kind, &f.body) {
+        (Kind::Simple((template, template_args)), ast::FeatureBody::Simple { values, .. }) => {
+            let (values, boolean) = match values {
+                Some(vs) => (vs.iter().map(|v| v.text.clone()).collect(), false),
+                None => (vec![TRUE.to_string(), FALSE.to_string()], true),
+            };
+            model::FeatureKind::Simple(model::SimpleFeature {
+                values,
+                boolean,
+                template,
+                template_args,
+                priors: priors?,
+            })
+        }
+        (Kind::Complex(body), ast::FeatureBody::Complex { value, .. }) => {
+            model::FeatureKind::Complex(model::ComplexFeature {
+                value_param: value.as_ref().map(|v| v.name.clone()),
+                body,
+            })
+        }
+        _ => return None,
+    };
+    Some(model::Feature {
+        name: f.name.text.clone(),
+        params: model_params(&f.params),
+        kind,
+    })
 }

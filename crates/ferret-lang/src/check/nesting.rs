@@ -1,10 +1,10 @@
 //! How deeply queries and complex features nest once expanded, against
 //! [`MAX_NESTING`]: the depth the engine can instantiate.
 
-use crate::ast::Span;
+use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
 use crate::limits::MAX_NESTING;
-use crate::model::Expr;
+use crate::model::{self, Expr};
 
 /// The error for `what` (e.g. "query `q`") nesting `depth` levels.
 pub(super) fn too_deep_error(what: &str, depth: u32, span: Span) -> Diagnostic {
@@ -80,5 +80,41 @@ fn complex_refs(e: &Expr, bodies: &[Option<&Expr>], out: &mut Vec<usize>) {
         }
         Expr::Junction(_, items) => items.iter().for_each(|i| complex_refs(i, bodies, out)),
         Expr::Each(each) => complex_refs(&each.body, bodies, out),
+    }
+}
+
+/// Reports every query, and every complex feature whose own use, nests
+/// past [`crate::limits::MAX_NESTING`]; of a chain of features only the
+/// first to cross the limit.
+pub(super) fn report(
+    features: &[&ast::FeatureDecl],
+    bodies: &[Option<&model::Expr>],
+    edges: &[Vec<(usize, Span)>],
+    queries: &[&ast::QueryDecl],
+    model_queries: &[Option<model::Query>],
+    diags: &mut Vec<Diagnostic>,
+) {
+    let depths = feature_nesting(bodies);
+    let over = |d: Option<u32>| d.is_some_and(too_deep);
+    for (i, f) in features.iter().enumerate() {
+        if over(depths[i]) && !edges[i].iter().any(|(t, _)| over(depths[*t])) {
+            diags.push(too_deep_error(
+                &format!("a use of feature `{}`", f.name.text),
+                depths[i].unwrap_or_default(),
+                f.name.span,
+            ));
+        }
+    }
+    for (decl, q) in queries.iter().zip(model_queries) {
+        if let Some(q) = q {
+            let depth = nesting(&q.body, &depths);
+            if too_deep(depth) {
+                diags.push(too_deep_error(
+                    &format!("query `{}`", decl.name.text),
+                    depth,
+                    decl.name.span,
+                ));
+            }
+        }
     }
 }
