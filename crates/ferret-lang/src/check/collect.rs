@@ -22,6 +22,7 @@ pub(super) struct Checker<'a> {
 
 /// The items that are not templates or features, and the templates and
 /// features declared again (still checked, for their own diagnostics).
+#[derive(Default)]
 pub(super) struct Items<'a> {
     pub(super) domain_decl: Option<&'a ast::DomainDecl>,
     pub(super) target: Option<&'a ast::TargetDecl>,
@@ -39,24 +40,17 @@ pub(super) fn collect<'a>(
     diags: &mut Vec<Diagnostic>,
 ) -> (Checker<'a>, Items<'a>) {
     let mut checker = Checker::default();
-    let mut domain_decl: Option<&ast::DomainDecl> = None;
-    let mut target: Option<&ast::TargetDecl> = None;
-    let mut priors: Vec<&ast::PriorDecl> = Vec::new();
-    let mut costs: Vec<&ast::CostDecl> = Vec::new();
-    let mut queries: Vec<&ast::QueryDecl> = Vec::new();
-    let mut sensors: Vec<&ast::SensorDecl> = Vec::new();
-    let mut extra_templates: Vec<&ast::TemplateDecl> = Vec::new();
-    let mut extra_features: Vec<&ast::FeatureDecl> = Vec::new();
+    let mut items = Items::default();
 
     for item in &file.items {
         match item {
-            ast::Item::Domain(d) => match domain_decl {
+            ast::Item::Domain(d) => match items.domain_decl {
                 Some(first) => diags.push(declared_twice(
                     "the domain name",
                     d.name.span,
                     first.name.span,
                 )),
-                None => domain_decl = Some(d),
+                None => items.domain_decl = Some(d),
             },
             ast::Item::Template(t) => match checker.template_ids.get(&t.name.text) {
                 Some(&first) => {
@@ -65,7 +59,7 @@ pub(super) fn collect<'a>(
                         t.name.span,
                         checker.templates[first].name.span,
                     ));
-                    extra_templates.push(t);
+                    items.extra_templates.push(t);
                 }
                 None => {
                     checker
@@ -81,7 +75,7 @@ pub(super) fn collect<'a>(
                         f.name.span,
                         checker.features[first].name.span,
                     ));
-                    extra_features.push(f);
+                    items.extra_features.push(f);
                 }
                 None => {
                     checker
@@ -90,30 +84,20 @@ pub(super) fn collect<'a>(
                     checker.features.push(f);
                 }
             },
-            ast::Item::Prior(p) => priors.push(p),
-            ast::Item::Cost(c) => costs.push(c),
-            ast::Item::Query(q) => queries.push(q),
-            ast::Item::Sensor(s) => sensors.push(s),
-            ast::Item::Target(t) => match target {
+            ast::Item::Prior(p) => items.priors.push(p),
+            ast::Item::Cost(c) => items.costs.push(c),
+            ast::Item::Query(q) => items.queries.push(q),
+            ast::Item::Sensor(s) => items.sensors.push(s),
+            ast::Item::Target(t) => match items.target {
                 Some(first) => diags.push(
                     declared_twice("the target model", t.span, first.span).with_help(
                         "keep one `target` item: `target unique;` or `target independent;`",
                     ),
                 ),
-                None => target = Some(t),
+                None => items.target = Some(t),
             },
         }
     }
 
-    let items = Items {
-        domain_decl,
-        target,
-        priors,
-        costs,
-        queries,
-        sensors,
-        extra_templates,
-        extra_features,
-    };
     (checker, items)
 }
