@@ -13,6 +13,8 @@ mod costs;
 mod cycles;
 mod expr;
 mod nesting;
+mod prior_entry;
+mod prior_fill;
 mod priors;
 mod sensors;
 mod sig;
