@@ -10,9 +10,10 @@
 //!   spans on every node; [`print()`] writes a tree back
 //!   (`parse(&print(&ast)) == Ok(ast)`);
 //! - [`check`] resolves names and runs the static checks (unknown feature or
-//!   template, wrong arity, unbound variable, probability outside [0, 1],
-//!   uncovered conditional prior, recursive complex feature, overlapping or
-//!   uncovered sensor bands, ...), giving a
+//!   template, wrong arity, unbound variable, an argument of the wrong kind,
+//!   probability outside [0, 1], uncovered conditional prior, recursive
+//!   complex feature, overlapping or uncovered sensor bands, a limit of
+//!   [`limits`] exceeded, ...), giving a
 //!   [`Domain`] (see [`model`]; [`Domain::sensor`] gives a template's sensor
 //!   model, perfect unless the file declares one, and [`Domain::target`]
 //!   whether the candidates are independent or exactly one object matches,

@@ -1,11 +1,17 @@
 //! The checked, resolved form of a domain: what the engine consumes.
 //!
-//! A [`Domain`] is produced only by [`crate::check`] (or [`Domain::parse`]),
-//! so every reference in it is known to resolve: feature and template ids are
-//! valid indices, arities match, every variable is bound, every probability
-//! is in `[0, 1]`, every conditional prior covers every case, no complex
-//! feature is defined in terms of itself, and every sensor model's bands are
-//! disjoint and cover every distance.
+//! A [`Domain`] is produced only by [`crate::check`] (or [`Domain::parse`]):
+//! the fields of it and of every type here are private, read through
+//! accessors, so nothing else can build or change one. Every reference in it
+//! is known to resolve: feature and template ids are valid indices, arities
+//! match, every variable is bound and of the kind its parameter needs, every
+//! probability is in `[0, 1]`, every conditional prior covers every case, no
+//! complex feature is defined in terms of itself, queries nest at most
+//! [`crate::MAX_NESTING`] levels, and every sensor model's bands are
+//! disjoint and cover every distance. A [`Query`] is minted only by its
+//! domain ([`Domain::query`], [`Domain::parse_query`]) and carries its
+//! fingerprint, so the engine can tell ([`Domain::owns`]) a query of another
+//! domain.
 
 use std::collections::BTreeMap;
 use std::hash::{DefaultHasher, Hash, Hasher};

@@ -467,6 +467,19 @@ const CASES: &[Case] = &[
         "template `unused` is not used by any feature",
         "unused",
     ),
+    // What the engine cannot bind, and the language's limits.
+    err(
+        "query q = find(object(?x)):(<shape(cup) = cup>).",
+        K::WrongType,
+        "`cup` is a constant where `shape` needs a variable: the first argument is the object the feature is about, bound by the query",
+        "cup",
+    ),
+    err(
+        "feature m(?x : object) := (or for ?l in locations(?x, 5000) : <marked(?x)>);",
+        K::Limit,
+        "5000 locations per object is past the limit of 1000 (MAX_LOCATIONS)",
+        "5000",
+    ),
 ];
 
 fn diagnostics(src: &str) -> Result<(bool, Vec<Diagnostic>), Vec<Diagnostic>> {
@@ -555,6 +568,8 @@ fn every_diagnostic_kind_of_the_checker_has_a_case() {
         K::OverlappingBands,
         K::UncoveredDistance,
         K::UninformativeSensor,
+        K::WrongType,
+        K::Limit,
     ];
     for k in kinds {
         assert!(CASES.iter().any(|c| c.kind == k), "no case for {k:?}");
