@@ -160,3 +160,34 @@ fn a_message_quoting_a_control_character_renders_it_escaped() {
         "{text:?}"
     );
 }
+
+/// A prior on every one of MAX_VALUES values, and one given twice: the
+/// duplicate is found (by a map, not a scan per item) and points at the
+/// first; without it every value keeps its declared prior.
+#[test]
+fn a_prior_on_every_value_of_a_long_list() {
+    let n = MAX_VALUES;
+    let mut src = values(n);
+    for i in 0..n {
+        src.push_str(&format!("prior f(?x) = v{i} : 0.0001;\n"));
+    }
+    let d = Domain::parse(&src).unwrap();
+    let f = d.feature(d.feature_id("f").unwrap());
+    let ferret_lang::model::FeatureKind::Simple(s) = f.kind() else {
+        panic!()
+    };
+    assert_eq!(s.priors().len(), n);
+    assert!(
+        s.priors()
+            .iter()
+            .all(|p| *p == ferret_lang::model::ValuePrior::Fixed(0.0001))
+    );
+    src.push_str("prior f(?x) = v17 : 0.0001;\n");
+    let e = errors(&src);
+    assert_eq!(e.len(), 1, "{:?}", e.first());
+    assert_eq!(e[0].message, "duplicate prior for `f` = `v17`");
+    assert_eq!(
+        e[0].labels[0].0.start,
+        src.find("prior f(?x) = v17 ").unwrap() + "prior ".len()
+    );
+}

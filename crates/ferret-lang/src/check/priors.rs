@@ -55,16 +55,28 @@ pub(super) fn resolve(
     by_name: &HashMap<String, usize>,
     diags: &mut Vec<Diagnostic>,
 ) -> Vec<Option<Vec<ValuePrior>>> {
+    // Why maps and groups here: scans of the entries for each entry (or for
+    // each feature) are quadratic in the size of the file.
     let mut entries: Vec<Entry> = Vec::new();
+    let mut first_of: HashMap<(usize, usize), usize> = HashMap::new();
     let mut failed = vec![false; sigs.len()];
+    let value_index: Vec<HashMap<&str, usize>> = sigs
+        .iter()
+        .map(|sig| match simple_values(sig) {
+            Some((values, _)) => values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.as_str(), i))
+                .collect(),
+            None => HashMap::new(),
+        })
+        .collect();
     for decl in decls {
-        if let Some(e) = entry(decl, sigs, by_name, diags) {
+        if let Some(e) = entry(decl, sigs, by_name, &value_index, diags) {
             if e.body.is_none() {
                 failed[e.feature] = true;
             }
-            let first = entries
-                .iter()
-                .find(|o| o.feature == e.feature && o.value == e.value);
+            let first = first_of.get(&(e.feature, e.value)).map(|&i| &entries[i]);
             if let Some(first) = first {
                 failed[e.feature] = true;
                 let sig = &sigs[e.feature];
@@ -88,6 +100,7 @@ pub(super) fn resolve(
                 }
                 diags.push(d);
             } else {
+                first_of.insert((e.feature, e.value), entries.len());
                 entries.push(e);
             }
         } else if let Some(&fid) = by_name.get(&decl.feature.text) {
@@ -96,16 +109,19 @@ pub(super) fn resolve(
     }
 
     // The conditioning feature's own priors must be unconditional.
+    let mut conditional: HashMap<usize, &Entry> = HashMap::new();
+    for e in &entries {
+        if matches!(e.body, Some(Body::Given(_))) {
+            conditional.entry(e.feature).or_insert(e);
+        }
+    }
     for e in &entries {
         let (Some(Body::Given(g)), ast::PriorBody::Given { on, .. }) = (&e.body, &e.decl.body)
         else {
             continue;
         };
         let on_id = g.on.0 as usize;
-        if let Some(cond) = entries
-            .iter()
-            .find(|o| o.feature == on_id && matches!(o.body, Some(Body::Given(_))))
-        {
+        if let Some(cond) = conditional.get(&on_id) {
             failed[e.feature] = true;
             diags.push(
                 Diagnostic::error(
@@ -122,6 +138,10 @@ pub(super) fn resolve(
         }
     }
 
+    let mut by_feature: Vec<Vec<&Entry>> = vec![Vec::new(); sigs.len()];
+    for e in &entries {
+        by_feature[e.feature].push(e);
+    }
     let mut out = Vec::with_capacity(sigs.len());
     for (fid, sig) in sigs.iter().enumerate() {
         let Some((values, boolean)) = simple_values(sig) else {
@@ -132,8 +152,7 @@ pub(super) fn resolve(
             out.push(None);
             continue;
         }
-        let mine: Vec<&Entry> = entries.iter().filter(|e| e.feature == fid).collect();
-        out.push(fill(sigs, sig, values, boolean, &mine, diags));
+        out.push(fill(sigs, sig, values, boolean, &by_feature[fid], diags));
     }
     out
 }
@@ -143,6 +162,7 @@ fn entry<'a>(
     decl: &'a ast::PriorDecl,
     sigs: &[Sig],
     by_name: &HashMap<String, usize>,
+    value_index: &[HashMap<&str, usize>],
     diags: &mut Vec<Diagnostic>,
 ) -> Option<Entry<'a>> {
     // The right-hand side is checked in any case, so that every error shows.
@@ -226,7 +246,7 @@ fn entry<'a>(
             check_body(decl, sigs, by_name, diags);
             return None;
         }
-        Some(v) => match values.iter().position(|x| *x == v.text) {
+        Some(v) => match value_index[fid].get(v.text.as_str()).copied() {
             Some(i) if boolean => (0, i == 1),
             Some(i) => (i, false),
             None => {
@@ -344,7 +364,14 @@ fn check_body(
     }
     let mut table: Vec<Option<f64>> = vec![None; values.len()];
     let mut otherwise: Option<&ast::PriorCase> = None;
-    let mut seen: Vec<(usize, Span)> = Vec::new();
+    // Why maps: a scan of the values (or of the cases seen) for each case is
+    // quadratic in the number of values, up to MAX_VALUES.
+    let index: HashMap<&str, usize> = values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v.as_str(), i))
+        .collect();
+    let mut seen: Vec<Option<Span>> = vec![None; values.len()];
     for c in cases {
         match &c.value {
             None => {
@@ -358,7 +385,7 @@ fn check_body(
                     otherwise = Some(c);
                 }
             }
-            Some(v) => match values.iter().position(|x| *x == v.text) {
+            Some(v) => match index.get(v.text.as_str()).copied() {
                 None => {
                     ok = false;
                     diags.push(with_decl(
@@ -376,7 +403,7 @@ fn check_body(
                     ));
                 }
                 Some(i) => {
-                    if let Some((_, first)) = seen.iter().find(|(j, _)| *j == i) {
+                    if let Some(first) = &seen[i] {
                         ok = false;
                         diags.push(
                             Diagnostic::error(
@@ -387,7 +414,7 @@ fn check_body(
                             .with_label(*first, "first given here"),
                         );
                     } else {
-                        seen.push((i, v.span));
+                        seen[i] = Some(v.span);
                         table[i] = Some(c.p.value);
                     }
                 }
