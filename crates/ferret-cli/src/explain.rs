@@ -46,7 +46,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     if let Some(q) = &args.query
         && domain.query(q).is_none()
     {
-        let known: Vec<&str> = domain.queries.iter().map(|q| q.name.as_str()).collect();
+        let known: Vec<&str> = domain.queries().iter().map(|q| q.name()).collect();
         bail!(
             "{name} has no query `{q}`; its queries: {}",
             known.join(", ")
@@ -56,15 +56,15 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     // diagnostic at the query, before explaining anything.
     let mut engines = Vec::new();
     let mut refused = 0;
-    for query in &domain.queries {
-        if args.query.as_ref().is_some_and(|q| q != &query.name) {
+    for query in domain.queries() {
+        if args.query.as_ref().is_some_and(|q| q != query.name()) {
             continue;
         }
         match engine(&domain, query) {
-            Ok(engine) => engines.push((query.name.as_str(), engine)),
+            Ok(engine) => engines.push((query.name(), engine)),
             Err(e) => {
                 refused += 1;
-                let d = refusal(&file, &query.name, &e);
+                let d = refusal(&file, query.name(), &e);
                 write!(out, "{}", shown_lines(&d.render(&name, &src)))?;
             }
         }
@@ -128,40 +128,40 @@ fn describe(file: &File, domain: &Domain, out: &mut impl Write) -> Result<()> {
         out,
         "\nObservation-action templates (cost = sum of the robot actions' costs):"
     )?;
-    for t in &domain.templates {
-        let cost: f64 = t.actions.iter().map(|a| domain.cost(&a.name)).sum();
-        let actions: Vec<&str> = t.actions.iter().map(|a| a.name.as_str()).collect();
+    for t in domain.templates() {
+        let cost: f64 = t.actions().iter().map(|a| domain.cost(a.name())).sum();
+        let actions: Vec<&str> = t.actions().iter().map(|a| a.name()).collect();
         writeln!(
             out,
             "  {:<16} {} -> cost {cost}",
-            t.name,
+            t.name(),
             actions.join("; ")
         )?;
     }
     writeln!(out, "\nFeatures:")?;
-    for f in &domain.features {
-        match &f.kind {
+    for f in domain.features() {
+        match &f.kind() {
             FeatureKind::Simple(s) => {
-                let template = &domain.template(s.template).name;
-                let values = if s.boolean {
+                let template = &domain.template(s.template()).name();
+                let values = if s.boolean() {
                     "boolean".to_owned()
                 } else {
-                    format!("{{{}}}", s.values.join(", "))
+                    format!("{{{}}}", s.values().join(", "))
                 };
                 writeln!(
                     out,
                     "  {:<16} simple, {values}, checked by {template}",
-                    f.name
+                    f.name()
                 )?;
             }
             FeatureKind::Complex(_) => {
                 let text = file
                     .items
                     .iter()
-                    .find(|i| matches!(i, Item::Feature(d) if d.name.text == f.name))
+                    .find(|i| matches!(i, Item::Feature(d) if d.name.text == f.name()))
                     .map(item_text)
                     .unwrap_or_default();
-                writeln!(out, "  {:<16} complex: {text}", f.name)?;
+                writeln!(out, "  {:<16} complex: {text}", f.name())?;
             }
         }
     }
@@ -178,7 +178,7 @@ fn first_step(file: &File, query: &str, mut engine: Engine, out: &mut impl Write
         .map(item_text)
         .unwrap_or_default();
     writeln!(out, "\n{text}")?;
-    let class = match engine.query().class.as_str() {
+    let class = match engine.query().class() {
         "object" => "thing".to_owned(),
         class => class.to_owned(),
     };

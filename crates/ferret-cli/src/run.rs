@@ -170,7 +170,7 @@ fn engine_text(scenario: &Scenario, strategy: &str) -> String {
             e.accept, e.reject
         ),
     };
-    let target = match e.target.unwrap_or(scenario.domain().target) {
+    let target = match e.target.unwrap_or(scenario.domain().target()) {
         ferret_lang::model::TargetModel::Independent => "independent candidates",
         ferret_lang::model::TargetModel::Unique => "a unique target",
     };
@@ -181,8 +181,8 @@ fn query_text(scenario: &Scenario) -> String {
     let q = scenario.query();
     format!(
         "{} ({})",
-        shown(&q.name),
-        shown(scenario.domain().name.as_deref().unwrap_or("domain"))
+        shown(q.name()),
+        shown(scenario.domain().name().unwrap_or("domain"))
     )
 }
 

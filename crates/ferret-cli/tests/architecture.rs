@@ -205,70 +205,101 @@ fn tree(
     i
 }
 
-/// Names that the crate root re-exports, by the module they come from.
-fn reexports(root_code: &str) -> BTreeMap<String, Vec<String>> {
-    let mut map = BTreeMap::new();
-    for stmt in root_code.split(';') {
-        let Some(at) = stmt.find("pub use ") else {
-            continue;
-        };
-        for path in paths(&stmt[at + 8..]) {
-            let name = path.last().unwrap().clone();
-            map.insert(name, path[..path.len() - 1].to_vec());
+/// The `pub use` statements of `code` (they hand names on: they are not
+/// imports), and the code without them.
+fn split_reexports(code: &str) -> (Vec<&str>, String) {
+    let mut reexports = Vec::new();
+    let mut rest = String::with_capacity(code.len());
+    for stmt in code.split_inclusive(';') {
+        let trimmed = stmt.trim_start();
+        let body = ["pub use ", "pub(crate) use ", "pub(super) use "]
+            .iter()
+            .find_map(|p| trimmed.strip_prefix(p));
+        match body {
+            Some(body) => reexports.push(body),
+            None => rest.push_str(stmt),
         }
     }
-    map
+    (reexports, rest)
 }
 
-/// The module graph of a crate: module -> the modules it refers to.
+fn split_path(m: &str) -> Vec<String> {
+    if m.is_empty() {
+        Vec::new()
+    } else {
+        m.split("::").map(str::to_owned).collect()
+    }
+}
+
+/// `path` as written in module `here`, made absolute (from the crate
+/// root); `None` for a path into another crate.
+fn absolute(
+    path: &[String],
+    here: &[String],
+    known: &BTreeSet<Vec<String>>,
+) -> Option<Vec<String>> {
+    match path[0].as_str() {
+        "crate" => Some(path[1..].to_vec()),
+        "super" => {
+            let up = path.iter().take_while(|s| *s == "super").count();
+            let keep = here.len().checked_sub(up)?;
+            Some(here[..keep].iter().chain(&path[up..]).cloned().collect())
+        }
+        "self" => Some(here.iter().chain(&path[1..]).cloned().collect()),
+        first => {
+            let mut child = here.to_vec();
+            child.push(first.to_owned());
+            known
+                .contains(&child)
+                .then(|| here.iter().chain(path).cloned().collect())
+        }
+    }
+}
+
+/// The module graph of a crate: module -> the modules it refers to. A name
+/// that a module re-exports stands for the module it comes from.
 fn graph(mods: &BTreeMap<String, String>) -> BTreeMap<String, BTreeSet<String>> {
-    let split = |m: &str| -> Vec<String> {
-        if m.is_empty() {
-            Vec::new()
-        } else {
-            m.split("::").map(str::to_owned).collect()
+    let known: BTreeSet<Vec<String>> = mods.keys().map(|m| split_path(m)).collect();
+    // (module, name) -> the absolute path the name comes from.
+    let mut exported: BTreeMap<(Vec<String>, String), Vec<String>> = BTreeMap::new();
+    let mut code_of_module = BTreeMap::new();
+    for (module, code) in mods {
+        let here = split_path(module);
+        let (reexports, rest) = split_reexports(code);
+        for body in reexports {
+            for path in paths(body) {
+                if let Some(abs) = absolute(&path, &here, &known) {
+                    exported.insert((here.clone(), path.last().unwrap().clone()), abs);
+                }
+            }
         }
-    };
-    let known: BTreeSet<Vec<String>> = mods.keys().map(|m| split(m)).collect();
-    let root_exports = reexports(mods.get("").map(String::as_str).unwrap_or(""));
+        code_of_module.insert(module.clone(), rest);
+    }
     let resolve = |mut abs: Vec<String>| -> Option<String> {
-        // A name the root re-exports stands for the module it comes from.
-        if abs.len() == 1
-            && let Some(from) = root_exports.get(&abs[0])
-        {
-            abs = from.clone();
+        // Follow re-exports (a bounded number of hops: they cannot loop in
+        // a crate that compiles, but a reader should not trust that).
+        for _ in 0..8 {
+            let n = (0..=abs.len()).rev().find(|&n| known.contains(&abs[..n]))?;
+            match abs
+                .get(n)
+                .and_then(|name| exported.get(&(abs[..n].to_vec(), name.clone())))
+            {
+                Some(from) => {
+                    let mut next = from.clone();
+                    next.extend(abs[n + 1..].iter().cloned());
+                    abs = next;
+                }
+                None => return Some(abs[..n].join("::")),
+            }
         }
-        (1..=abs.len())
-            .rev()
-            .map(|n| abs[..n].to_vec())
-            .find(|p| known.contains(p))
-            .map(|p| p.join("::"))
+        None
     };
     let mut g = BTreeMap::new();
-    for (module, code) in mods {
-        let here = split(module);
+    for (module, code) in &code_of_module {
+        let here = split_path(module);
         let mut edges = BTreeSet::new();
         for path in paths(code) {
-            let abs = match path[0].as_str() {
-                "crate" => path[1..].to_vec(),
-                "super" => {
-                    let up = path.iter().take_while(|s| *s == "super").count();
-                    let Some(keep) = here.len().checked_sub(up) else {
-                        continue;
-                    };
-                    here[..keep].iter().chain(&path[up..]).cloned().collect()
-                }
-                "self" => here.iter().chain(&path[1..]).cloned().collect(),
-                first => {
-                    let mut child = here.clone();
-                    child.push(first.to_owned());
-                    if !known.contains(&child) {
-                        continue;
-                    }
-                    here.iter().chain(&path).cloned().collect()
-                }
-            };
-            if let Some(target) = resolve(abs)
+            if let Some(target) = absolute(&path, &here, &known).and_then(&resolve)
                 && target != *module
                 && !target.is_empty()
             {
@@ -350,7 +381,7 @@ fn the_reader_sees_every_kind_of_import_and_finds_cycles() {
         ),
         ("trace", ""),
     ]);
-    let edges = |m: &str| g[m].iter().cloned().collect::<Vec<_>>();
+    let edges = |m: &str| edges_of(&g, m);
     assert_eq!(edges("engine"), ["engine::index", "strategy", "trace"]);
     assert_eq!(edges("engine::index"), ["strategy"]);
     assert_eq!(edges("strategy"), ["engine"]);
@@ -360,6 +391,43 @@ fn the_reader_sees_every_kind_of_import_and_finds_cycles() {
     );
     let acyclic = synthetic(&[("", "mod a; mod b;"), ("a", "use crate::b::X;"), ("b", "")]);
     assert_eq!(cycle(&acyclic), None);
+
+    // A module face hands names on: `strategy` re-exports its children, who
+    // import the trait through it, and that is no cycle; a registry in the
+    // face that builds a child is one.
+    let face = [
+        ("", "mod strategy;"),
+        (
+            "strategy",
+            "mod criterion; mod paper; pub use criterion::Strategy; pub use paper::Probability;",
+        ),
+        ("strategy::criterion", "pub trait Strategy {}"),
+        (
+            "strategy::paper",
+            "use super::Strategy; pub struct Probability;",
+        ),
+    ];
+    let g = synthetic(&face);
+    assert_eq!(edges_of(&g, "strategy::paper"), ["strategy::criterion"]);
+    assert!(edges_of(&g, "strategy").is_empty());
+    assert_eq!(cycle(&g), None);
+    // The trait defined in the face itself, beside a registry that builds
+    // a child: the child imports the face, the face imports the child.
+    let mut registry = face;
+    registry[1].1 = "mod paper; pub trait Strategy {} \
+                     fn by_name() -> Box<dyn Strategy> { Box::new(paper::Probability) }";
+    assert_eq!(
+        cycle(&synthetic(&registry)),
+        Some(vec![
+            "strategy".to_owned(),
+            "strategy::paper".to_owned(),
+            "strategy".to_owned()
+        ])
+    );
+}
+
+fn edges_of(g: &BTreeMap<String, BTreeSet<String>>, m: &str) -> Vec<String> {
+    g[m].iter().cloned().collect()
 }
 
 /// Architecture invariant: no module imports a module that imports it.

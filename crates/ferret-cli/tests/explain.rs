@@ -75,23 +75,32 @@ fn refused_queries_are_errors_not_panics() {
     }
 }
 
-/// The refusal is per query: a chain the engine runs is explained, and
-/// `--query` explains a good query of a domain that also has a bad one.
+/// A chain the engine runs is explained; a file with one query the engine
+/// could not run is refused whole by the checker, so even `--query` of its
+/// good query is refused: what `check` refuses, `explain` refuses.
 #[test]
-fn only_the_refused_query_is_an_error() {
+fn a_chain_the_engine_runs_is_explained_and_a_bad_query_refuses_the_file() {
     let o = ferret(&["explain", &scratch("chain-3.fer", &chain(3))]);
     assert_exit(&o, 0, "chain of 3");
     assert!(stdout(&o).contains("query q = find(object(?x))"));
 
-    let text = format!(
-        "{MARKS}query bad = find(object(?x)):(<marked(gb-1)>).\n\
-         query good = find(object(?x)):(<marked(?x)>).\n"
-    );
-    let path = scratch("good-and-bad.fer", &text);
-    let o = ferret(&["explain", &path, "--query", "good"]);
+    let good = format!("{MARKS}query good = find(object(?x)):(<marked(?x)>).\n");
+    let o = ferret(&["explain", &scratch("good.fer", &good), "--query", "good"]);
     assert_exit(&o, 0, "--query good");
     // 1 - (1/2)^3: three locations, each seeing the mark with P = 1/2.
     assert!(stdout(&o).contains("P(c) = 0.8750"), "{}", stdout(&o));
-    let o = ferret(&["explain", &path]);
-    assert_exit(&o, 1, "both queries");
+
+    let text =
+        format!("{MARKS}query bad = find(object(?x)):(<marked(gb-1)>).\n") + &good[MARKS.len()..];
+    let path = scratch("good-and-bad.fer", &text);
+    for args in [
+        vec!["explain", &path, "--query", "good"],
+        vec!["explain", &path],
+    ] {
+        let o = ferret(&args);
+        assert_exit(&o, 1, &args.join(" "));
+        assert!(first_error(&stdout(&o)).contains("gb-1"), "{}", stdout(&o));
+        let o = ferret(&["check", &path]);
+        assert_exit(&o, 1, "check agrees");
+    }
 }

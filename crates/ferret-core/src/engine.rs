@@ -12,40 +12,26 @@ use crate::belief::{BeliefState, location_name};
 use crate::config::EngineConfig;
 use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
-use crate::odds::OddsTally;
+use crate::odds::{OddsTally, match_odds};
 use crate::percept::Percept;
 use crate::strategy::Strategy;
 use crate::trace::TraceEvent;
 use crate::truth::Truth;
 
-mod builder;
+pub(crate) mod builder;
 mod candidate;
 mod index;
 mod marks;
 mod monitor;
+mod pending;
 mod policy;
 mod record;
 mod select;
 mod validate;
 
-pub use builder::EngineBuilder;
 use candidate::Candidate;
 pub use candidate::CandidateSummary;
-pub use validate::ConfigProblem;
-
-enum Target {
-    Leaf {
-        candidate: u32,
-        node: u32,
-        fact: u32,
-    },
-    Sector(u32),
-}
-
-struct Pending {
-    decision: Decision,
-    target: Target,
-}
+use pending::{Chosen, Pending, Target};
 
 /// The reactive object-finding engine.
 ///
@@ -68,7 +54,7 @@ struct Pending {
 ///   [`EngineConfig::max_undecided`] times).
 ///
 /// The engine does no I/O, reads no clock and holds no global state; its
-/// only randomness is a [`ChaCha8Rng`] seeded by [`EngineBuilder::seed`].
+/// only randomness is a [`ChaCha8Rng`] seeded by [`crate::EngineBuilder::seed`].
 ///
 /// # Example
 ///
@@ -128,7 +114,7 @@ pub struct Engine {
     evaluations: u64,
     trace: Vec<TraceEvent>,
     /// What changed since the last `Decided` event.
-    changed: record::Changed,
+    changed: marks::Changed,
 }
 
 impl Engine {
@@ -300,10 +286,10 @@ impl Engine {
         }
         self.decisions += 1;
         let (decision, target, reason) = match self.choose_check() {
-            Some(select::Chosen::Check(check, target, reason)) => {
+            Some(Chosen::Check(check, target, reason)) => {
                 (Decision::Check(check), Some(target), reason)
             }
-            Some(select::Chosen::Stop(decision, reason)) => (decision, None, reason),
+            Some(Chosen::Stop(decision, reason)) => (decision, None, reason),
             None => self.explore_or_fail(),
         };
         self.trace_decision(&decision, reason);
@@ -344,5 +330,57 @@ impl Engine {
             self.trace_decision(&decision, reason);
         }
         decision
+    }
+}
+
+impl Engine {
+    /// Every object that became a candidate, in perception order, with its
+    /// current state (eliminated and matched ones included), borrowed.
+    pub fn candidates(&self) -> impl ExactSizeIterator<Item = CandidateSummary<'_>> + '_ {
+        self.candidates.iter().map(|c| CandidateSummary {
+            object: &self.belief.objects[c.object as usize].id,
+            target_share: self.target_probability(c),
+            p_match: c.tree.root().p,
+            truth: c.tree.root().truth,
+            checkable: c.tree.root().open > 0,
+            evaluations: c.evaluations,
+        })
+    }
+
+    /// P(c) in the search's target model (see [`CandidateSummary::target_share`]).
+    fn target_probability(&self, c: &Candidate) -> f64 {
+        match self.target {
+            TargetModel::Independent => c.tree.root().p,
+            TargetModel::Unique => self.odds.share(c.odds),
+        }
+    }
+
+    /// Re-adds candidate `c`'s match odds into the unique-target sum after
+    /// its tree changed.
+    pub(crate) fn retally(&mut self, c: u32) {
+        let cand = &mut self.candidates[c as usize];
+        let root = cand.tree.root();
+        let (old, odds) = (cand.odds, match_odds(root.p, root.truth));
+        cand.odds = odds;
+        if self.config.record_trace {
+            self.changed.candidates.mark(c);
+        }
+        self.odds.add(old, -1.0);
+        self.odds.add(odds, 1.0);
+        // Taking a term much larger than what remains out of a running sum
+        // loses the remainder's precision: add the remainder up again.
+        if old.is_finite() && old > 1e4 * self.odds.sum.abs() {
+            self.odds.sum = self
+                .candidates
+                .iter()
+                .map(|c| c.odds)
+                .filter(|o| o.is_finite())
+                .sum();
+        }
+    }
+
+    /// The unique-target sum, or `None` for independent candidates.
+    pub(crate) fn unique_odds(&self) -> Option<OddsTally> {
+        (self.target == TargetModel::Unique).then_some(self.odds)
     }
 }

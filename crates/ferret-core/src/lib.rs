@@ -67,11 +67,13 @@ pub mod trace;
 mod tree;
 mod truth;
 
+pub use config::ConfigProblem;
 pub use config::{CheckMode, EngineConfig};
 pub use decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction,
 };
-pub use engine::{CandidateSummary, ConfigProblem, Engine, EngineBuilder};
+pub use engine::builder::EngineBuilder;
+pub use engine::{CandidateSummary, Engine};
 pub use error::{EngineError, EngineErrorKind};
 pub use glam::Vec2;
 pub use percept::{ObjectPercept, Observation, Observed, Percept};

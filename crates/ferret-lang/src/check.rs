@@ -7,18 +7,31 @@
 //! `otherwise` cases, omitted atom values, the default number of generated
 //! locations). It never stops at the first problem: it reports all of them.
 
+mod args;
+mod collect;
+mod costs;
+mod cycles;
 mod expr;
+mod nesting;
+mod prior_entry;
+mod prior_fill;
 mod priors;
 mod sensors;
+mod sig;
 mod util;
+mod values;
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::HashMap;
 
-use expr::{Resolver, Scope, Sig, SigKind, check_pending, unbound, value_domains};
-use util::{closest, count, suggest};
+use collect::{Checker, Items};
+use expr::{Resolver, unbound};
+use sig::{ArgKind, Scope, Sig, SigKind};
+use util::{count, declared_twice, suggest};
+use values::{check_pending, value_domains};
 
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::limits::MAX_VALUES;
 use crate::model::{self, Domain, FALSE, TRUE, TemplateId};
 
 /// Checks a parsed file and resolves it into a [`Domain`].
@@ -27,7 +40,8 @@ use crate::model::{self, Domain, FALSE, TRUE, TemplateId};
 /// (warnings included) either way, ordered by position in the source.
 pub fn check(file: &ast::File) -> (Option<Domain>, Vec<Diagnostic>) {
     let mut diags = Vec::new();
-    let domain = Checker::default().run(file, &mut diags);
+    let (checker, items) = collect::collect(file, &mut diags);
+    let domain = checker.run(items, &mut diags);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
     let ok = !diags.iter().any(Diagnostic::is_error);
     (domain.filter(|_| ok), diags)
@@ -68,7 +82,10 @@ impl Domain {
             refs: Vec::new(),
             pending: Vec::new(),
         };
-        let query = resolve_query(&mut r, q, name);
+        let query = resolve_query(&mut r, q, name).map(|mut q| {
+            q.fingerprint = self.fingerprint;
+            q
+        });
         let pending = std::mem::take(&mut r.pending);
         let bodies: Vec<Option<&model::Expr>> = self
             .features
@@ -80,6 +97,16 @@ impl Domain {
             .collect();
         let domains = value_domains(&sigs, &bodies);
         check_pending(&pending, &sigs, &domains, &mut diags);
+        if let Some(query) = &query {
+            let depth = nesting::nesting(&query.body, &nesting::feature_nesting(&bodies));
+            if nesting::too_deep(depth) {
+                diags.push(nesting::too_deep_error(
+                    &format!("query `{name}`"),
+                    depth,
+                    q.span,
+                ));
+            }
+        }
         diags.sort_by_key(|d| (d.span.start, d.span.end));
         match query {
             Some(q) if !diags.iter().any(Diagnostic::is_error) => Ok(q),
@@ -97,7 +124,7 @@ impl Domain {
 
 fn resolve_query(r: &mut Resolver<'_>, q: &ast::Query, name: &str) -> Option<model::Query> {
     let mut scope = Scope {
-        vars: vec![q.var.name.clone()],
+        vars: vec![(q.var.name.clone(), ArgKind::Object)],
         value_param: None,
     };
     let body = r.expr(&q.body, &mut scope)?;
@@ -106,20 +133,9 @@ fn resolve_query(r: &mut Resolver<'_>, q: &ast::Query, name: &str) -> Option<mod
         class: q.class.text.clone(),
         var: q.var.name.clone(),
         body,
+        // Stamped by the domain that mints the query.
+        fingerprint: 0,
     })
-}
-
-/// The declarations of a file, grouped by kind, first declarations only.
-#[derive(Default)]
-struct Checker<'a> {
-    templates: Vec<&'a ast::TemplateDecl>,
-    template_ids: HashMap<String, usize>,
-    features: Vec<&'a ast::FeatureDecl>,
-    feature_ids: HashMap<String, usize>,
-    /// Robot actions some template performs.
-    used_actions: HashSet<String>,
-    /// Templates some feature uses.
-    used_templates: HashSet<String>,
 }
 
 fn first_declared(d: Diagnostic, first: Span) -> Diagnostic {
@@ -144,12 +160,9 @@ fn check_params(
     for (i, p) in params.iter().enumerate() {
         if let Some(first) = params[..i].iter().find(|o| o.var.name == p.var.name) {
             ok = false;
-            diags.push(first_declared(
-                Diagnostic::error(
-                    K::Duplicate,
-                    p.var.span,
-                    format!("parameter `?{}` is declared twice", p.var.name),
-                ),
+            diags.push(declared_twice(
+                &format!("parameter `?{}`", p.var.name),
+                p.var.span,
                 first.var.span,
             ));
         }
@@ -192,85 +205,17 @@ fn call_args(
 }
 
 impl<'a> Checker<'a> {
-    fn run(mut self, file: &'a ast::File, diags: &mut Vec<Diagnostic>) -> Option<Domain> {
-        let mut domain_decl: Option<&ast::DomainDecl> = None;
-        let mut target: Option<&ast::TargetDecl> = None;
-        let mut priors: Vec<&ast::PriorDecl> = Vec::new();
-        let mut costs: Vec<&ast::CostDecl> = Vec::new();
-        let mut queries: Vec<&ast::QueryDecl> = Vec::new();
-        let mut sensors: Vec<&ast::SensorDecl> = Vec::new();
-        let mut extra_templates: Vec<&ast::TemplateDecl> = Vec::new();
-        let mut extra_features: Vec<&ast::FeatureDecl> = Vec::new();
-
-        for item in &file.items {
-            match item {
-                ast::Item::Domain(d) => match domain_decl {
-                    Some(first) => diags.push(first_declared(
-                        Diagnostic::error(
-                            K::Duplicate,
-                            d.name.span,
-                            "the domain name is declared twice",
-                        ),
-                        first.name.span,
-                    )),
-                    None => domain_decl = Some(d),
-                },
-                ast::Item::Template(t) => match self.template_ids.get(&t.name.text) {
-                    Some(&first) => {
-                        diags.push(first_declared(
-                            Diagnostic::error(
-                                K::Duplicate,
-                                t.name.span,
-                                format!("template `{}` is declared twice", t.name.text),
-                            ),
-                            self.templates[first].name.span,
-                        ));
-                        extra_templates.push(t);
-                    }
-                    None => {
-                        self.template_ids
-                            .insert(t.name.text.clone(), self.templates.len());
-                        self.templates.push(t);
-                    }
-                },
-                ast::Item::Feature(f) => match self.feature_ids.get(&f.name.text) {
-                    Some(&first) => {
-                        diags.push(first_declared(
-                            Diagnostic::error(
-                                K::Duplicate,
-                                f.name.span,
-                                format!("feature `{}` is declared twice", f.name.text),
-                            ),
-                            self.features[first].name.span,
-                        ));
-                        extra_features.push(f);
-                    }
-                    None => {
-                        self.feature_ids
-                            .insert(f.name.text.clone(), self.features.len());
-                        self.features.push(f);
-                    }
-                },
-                ast::Item::Prior(p) => priors.push(p),
-                ast::Item::Cost(c) => costs.push(c),
-                ast::Item::Query(q) => queries.push(q),
-                ast::Item::Sensor(s) => sensors.push(s),
-                ast::Item::Target(t) => match target {
-                    Some(first) => diags.push(first_declared(
-                        Diagnostic::error(
-                            K::Duplicate,
-                            t.span,
-                            "the target model is declared twice",
-                        )
-                        .with_help(
-                            "keep one `target` item: `target unique;` or `target independent;`",
-                        ),
-                        first.span,
-                    )),
-                    None => target = Some(t),
-                },
-            }
-        }
+    fn run(mut self, items: Items<'a>, diags: &mut Vec<Diagnostic>) -> Option<Domain> {
+        let Items {
+            domain_decl,
+            target,
+            priors,
+            costs,
+            queries,
+            sensors,
+            extra_templates,
+            extra_features,
+        } = items;
 
         // Templates.
         let templates: Vec<Option<model::Template>> = self
@@ -308,10 +253,34 @@ impl<'a> Checker<'a> {
                 }
                 ast::FeatureBody::Complex { value, expr } => {
                     let mut scope = Scope {
-                        vars: f.params.iter().map(|p| p.var.name.clone()).collect(),
+                        vars: f
+                            .params
+                            .iter()
+                            .map(|p| (p.var.name.clone(), ArgKind::of_type(&p.ty.text)))
+                            .collect(),
                         value_param: value.as_ref().map(|v| v.name.clone()),
                     };
-                    r.expr(expr, &mut scope).map(Kind::Complex)
+                    let body = r.expr(expr, &mut scope);
+                    if let (Some(v), Some(body)) = (value, &body)
+                        && !values::uses_value(body, &v.name)
+                        && !f.params.iter().any(|p| p.var.name == v.name)
+                    {
+                        r.diags.push(
+                            Diagnostic::error(
+                                K::Invalid,
+                                v.span,
+                                format!(
+                                    "the value variable `?{}` of `{}` is not used in its definition: the feature would hold whatever value is asked of it",
+                                    v.name, f.name.text
+                                ),
+                            )
+                            .with_help(format!(
+                                "ask for it in the definition, e.g. `<g(?x) = ?{}>`, or drop `= ?{}` to make `{}` boolean",
+                                v.name, v.name, f.name.text
+                            )),
+                        );
+                    }
+                    body.map(Kind::Complex)
                 }
             };
             let refs = std::mem::take(&mut r.refs);
@@ -330,12 +299,9 @@ impl<'a> Checker<'a> {
         let mut model_queries = Vec::with_capacity(queries.len());
         for q in &queries {
             if let Some(first) = query_names.get(q.name.text.as_str()) {
-                r.diags.push(first_declared(
-                    Diagnostic::error(
-                        K::Duplicate,
-                        q.name.span,
-                        format!("query `{}` is declared twice", q.name.text),
-                    ),
+                r.diags.push(declared_twice(
+                    &format!("query `{}`", q.name.text),
+                    q.name.span,
                     *first,
                 ));
             } else {
@@ -356,15 +322,58 @@ impl<'a> Checker<'a> {
         let domains = value_domains(&sigs, &bodies);
         check_pending(&pending, &sigs, &domains, diags);
 
-        self.cycles(&sigs, &edges, diags);
+        cycles::cycles(&sigs, &edges, diags);
+        nesting::report(
+            &self.features,
+            &bodies,
+            &edges,
+            &queries,
+            &model_queries,
+            diags,
+        );
 
         let filled = priors::resolve(&priors, &sigs, &self.feature_ids, diags);
 
-        let costs = self.costs(&costs, diags);
+        let costs = costs::costs(&costs, &self.used_actions, diags);
 
         let mut sensor_models =
             sensors::resolve(&sensors, &self.template_ids, &self.features, diags);
 
+        self.warn_unused_templates(diags);
+
+        // Assemble; any error above left a `None` somewhere or a diagnostic.
+        let mut templates: Vec<model::Template> = templates.into_iter().collect::<Option<_>>()?;
+        for (i, t) in templates.iter_mut().enumerate() {
+            t.sensor = sensor_models.remove(&i);
+        }
+        let features: Vec<model::Feature> = self
+            .features
+            .iter()
+            .zip(kinds)
+            .zip(filled)
+            .map(|((f, kind), priors)| model_feature(f, kind?, priors))
+            .collect::<Option<_>>()?;
+        let mut queries: Vec<model::Query> = model_queries.into_iter().collect::<Option<_>>()?;
+        let fingerprint = model::fingerprint(&features, &templates);
+        for q in &mut queries {
+            q.fingerprint = fingerprint;
+        }
+        Some(Domain {
+            name: domain_decl.map(|d| d.name.text.clone()),
+            templates,
+            features,
+            queries,
+            costs,
+            target: match target.map(|t| t.kind) {
+                None | Some(ast::TargetKind::Independent) => model::TargetModel::Independent,
+                Some(ast::TargetKind::Unique) => model::TargetModel::Unique,
+            },
+            fingerprint,
+        })
+    }
+
+    /// Warns of every template no feature uses.
+    fn warn_unused_templates(&self, diags: &mut Vec<Diagnostic>) {
         for t in &self.templates {
             if !self.used_templates.contains(&t.name.text) {
                 diags.push(
@@ -380,57 +389,6 @@ impl<'a> Checker<'a> {
                 );
             }
         }
-
-        // Assemble; any error above left a `None` somewhere or a diagnostic.
-        let mut templates: Vec<model::Template> = templates.into_iter().collect::<Option<_>>()?;
-        for (i, t) in templates.iter_mut().enumerate() {
-            t.sensor = sensor_models.remove(&i);
-        }
-        let mut features = Vec::with_capacity(self.features.len());
-        for ((f, kind), priors) in self.features.iter().zip(kinds).zip(filled) {
-            let kind = match (kind?, &f.body) {
-                (
-                    Kind::Simple((template, template_args)),
-                    ast::FeatureBody::Simple { values, .. },
-                ) => {
-                    let (values, boolean) = match values {
-                        Some(vs) => (vs.iter().map(|v| v.text.clone()).collect(), false),
-                        None => (vec![TRUE.to_string(), FALSE.to_string()], true),
-                    };
-                    model::FeatureKind::Simple(model::SimpleFeature {
-                        values,
-                        boolean,
-                        template,
-                        template_args,
-                        priors: priors?,
-                    })
-                }
-                (Kind::Complex(body), ast::FeatureBody::Complex { value, .. }) => {
-                    model::FeatureKind::Complex(model::ComplexFeature {
-                        value_param: value.as_ref().map(|v| v.name.clone()),
-                        body,
-                    })
-                }
-                _ => return None,
-            };
-            features.push(model::Feature {
-                name: f.name.text.clone(),
-                params: model_params(&f.params),
-                kind,
-            });
-        }
-        let queries: Vec<model::Query> = model_queries.into_iter().collect::<Option<_>>()?;
-        Some(Domain {
-            name: domain_decl.map(|d| d.name.text.clone()),
-            templates,
-            features,
-            queries,
-            costs,
-            target: match target.map(|t| t.kind) {
-                None | Some(ast::TargetKind::Independent) => model::TargetModel::Independent,
-                Some(ast::TargetKind::Unique) => model::TargetModel::Unique,
-            },
-        })
     }
 
     fn template(
@@ -488,16 +446,32 @@ impl<'a> Checker<'a> {
             ast::FeatureBody::Simple {
                 values: Some(vs), ..
             } => {
-                for (i, v) in vs.iter().enumerate() {
-                    if let Some(first) = vs[..i].iter().find(|o| o.text == v.text) {
+                if vs.len() > MAX_VALUES {
+                    diags.push(Diagnostic::error(
+                        K::Limit,
+                        f.name.span,
+                        format!(
+                            "feature `{}` lists {} values, past the limit of {MAX_VALUES} (MAX_VALUES)",
+                            f.name.text,
+                            vs.len()
+                        ),
+                    ));
+                }
+                // Why a map: a scan of the values before each one is
+                // quadratic in the length of the list.
+                let mut seen: HashMap<&str, Span> = HashMap::with_capacity(vs.len());
+                for v in vs {
+                    if let Some(&first) = seen.get(v.text.as_str()) {
                         diags.push(
                             Diagnostic::error(
                                 K::Duplicate,
                                 v.span,
                                 format!("value `{}` is listed twice", v.text),
                             )
-                            .with_label(first.span, "first listed here"),
+                            .with_label(first, "first listed here"),
                         );
+                    } else {
+                        seen.insert(&v.text, v.span);
                     }
                 }
                 if vs.is_empty() {
@@ -536,7 +510,11 @@ impl<'a> Checker<'a> {
         };
         Sig {
             name: f.name.text.clone(),
-            arity: f.params.len(),
+            params: f
+                .params
+                .iter()
+                .map(|p| ArgKind::of_type(&p.ty.text))
+                .collect(),
             kind,
             decl: Some(f.name.span),
         }
@@ -583,120 +561,46 @@ impl<'a> Checker<'a> {
         }
         Some((TemplateId(tid as u32), args?))
     }
-
-    /// Reports every cycle among complex features.
-    fn cycles(&self, sigs: &[Sig], edges: &[Vec<(usize, Span)>], diags: &mut Vec<Diagnostic>) {
-        let n = edges.len();
-        let mut color = vec![0u8; n];
-        let mut stack = Vec::new();
-        for start in 0..n {
-            if color[start] == 0 {
-                dfs(start, sigs, edges, &mut color, &mut stack, diags);
-            }
-        }
-
-        fn dfs(
-            u: usize,
-            sigs: &[Sig],
-            edges: &[Vec<(usize, Span)>],
-            color: &mut [u8],
-            stack: &mut Vec<usize>,
-            diags: &mut Vec<Diagnostic>,
-        ) {
-            color[u] = 1;
-            stack.push(u);
-            let mut seen = HashSet::new();
-            for &(v, _) in &edges[u] {
-                if v >= edges.len() || !seen.insert(v) {
-                    continue;
-                }
-                match color[v] {
-                    0 => dfs(v, sigs, edges, color, stack, diags),
-                    1 => {
-                        let pos = stack.iter().position(|&x| x == v).unwrap_or(0);
-                        let mut cycle: Vec<usize> = stack[pos..].to_vec();
-                        cycle.push(v);
-                        let path: Vec<&str> =
-                            cycle.iter().map(|&i| sigs[i].name.as_str()).collect();
-                        let mut d = Diagnostic::error(
-                            K::RecursiveFeature,
-                            sigs[v].decl.unwrap_or_default(),
-                            format!(
-                                "complex feature `{}` is defined in terms of itself: {}",
-                                sigs[v].name,
-                                path.join(" -> ")
-                            ),
-                        )
-                        .with_help("a complex feature must bottom out in simple features");
-                        for w in cycle.windows(2) {
-                            if let Some(&(_, span)) = edges[w[0]].iter().find(|(t, _)| *t == w[1]) {
-                                d = d.with_label(
-                                    span,
-                                    format!(
-                                        "`{}` uses `{}` here",
-                                        sigs[w[0]].name, sigs[w[1]].name
-                                    ),
-                                );
-                            }
-                        }
-                        diags.push(d);
-                    }
-                    _ => {}
-                }
-            }
-            stack.pop();
-            color[u] = 2;
-        }
-    }
-
-    fn costs(
-        &self,
-        costs: &[&ast::CostDecl],
-        diags: &mut Vec<Diagnostic>,
-    ) -> BTreeMap<String, f64> {
-        let mut out = BTreeMap::new();
-        let mut first: HashMap<&str, Span> = HashMap::new();
-        for c in costs {
-            if let Some(f) = first.get(c.action.text.as_str()) {
-                diags.push(first_declared(
-                    Diagnostic::error(
-                        K::Duplicate,
-                        c.action.span,
-                        format!("cost of `{}` is declared twice", c.action.text),
-                    ),
-                    *f,
-                ));
-                continue;
-            }
-            first.insert(&c.action.text, c.action.span);
-            if !self.used_actions.contains(&c.action.text) {
-                let mut actions: Vec<&str> = self.used_actions.iter().map(String::as_str).collect();
-                actions.sort_unstable();
-                let mut d = Diagnostic::warning(
-                    K::Unused,
-                    c.action.span,
-                    format!(
-                        "no template uses robot action `{}`, so its cost is never paid",
-                        c.action.text
-                    ),
-                );
-                d = d.with_help(match closest(&c.action.text, actions.iter().copied()) {
-                    Some(name) => format!("did you mean `{name}`?"),
-                    None if actions.is_empty() => {
-                        "no template performs any robot action".to_string()
-                    }
-                    None => format!("the templates perform: {}", actions.join(", ")),
-                });
-                diags.push(d);
-            }
-            out.insert(c.action.text.clone(), c.cost.value);
-        }
-        out
-    }
 }
 
 /// A feature body, resolved.
 enum Kind {
     Simple((TemplateId, Vec<model::Term>)),
     Complex(model::Expr),
+}
+
+/// The checked form of feature `f`, from its resolved kind and priors;
+/// `None` when its priors had an error.
+fn model_feature(
+    f: &ast::FeatureDecl,
+    kind: Kind,
+    priors: Option<Vec<model::ValuePrior>>,
+) -> Option<model::Feature> {
+    let kind = match (kind, &f.body) {
+        (Kind::Simple((template, template_args)), ast::FeatureBody::Simple { values, .. }) => {
+            let (values, boolean) = match values {
+                Some(vs) => (vs.iter().map(|v| v.text.clone()).collect(), false),
+                None => (vec![TRUE.to_string(), FALSE.to_string()], true),
+            };
+            model::FeatureKind::Simple(model::SimpleFeature {
+                values,
+                boolean,
+                template,
+                template_args,
+                priors: priors?,
+            })
+        }
+        (Kind::Complex(body), ast::FeatureBody::Complex { value, .. }) => {
+            model::FeatureKind::Complex(model::ComplexFeature {
+                value_param: value.as_ref().map(|v| v.name.clone()),
+                body,
+            })
+        }
+        _ => return None,
+    };
+    Some(model::Feature {
+        name: f.name.text.clone(),
+        params: model_params(&f.params),
+        kind,
+    })
 }

@@ -10,9 +10,10 @@
 //!   spans on every node; [`print()`] writes a tree back
 //!   (`parse(&print(&ast)) == Ok(ast)`);
 //! - [`check`] resolves names and runs the static checks (unknown feature or
-//!   template, wrong arity, unbound variable, probability outside [0, 1],
-//!   uncovered conditional prior, recursive complex feature, overlapping or
-//!   uncovered sensor bands, ...), giving a
+//!   template, wrong arity, unbound variable, an argument of the wrong kind,
+//!   probability outside [0, 1], uncovered conditional prior, recursive
+//!   complex feature, overlapping or uncovered sensor bands, a limit of
+//!   [`limits`] exceeded, ...), giving a
 //!   [`Domain`] (see [`model`]; [`Domain::sensor`] gives a template's sensor
 //!   model, perfect unless the file declares one, and [`Domain::target`]
 //!   whether the candidates are independent or exactly one object matches,
@@ -34,7 +35,7 @@
 //!     query q = find(object(?x)):(and <shape(?x) = cup>, <smell(?x) = ethanol>).
 //! "#).expect("the domain checks");
 //! let q = domain.query("q").unwrap();
-//! assert!(matches!(&q.body, Expr::Junction(_, items) if items.len() == 2));
+//! assert!(matches!(q.body(), Expr::Junction(_, items) if items.len() == 2));
 //!
 //! // A mistake is reported with its place and a reason.
 //! let src = "query q = find(object(?x)):(<colour(?x) = red>).";
@@ -47,14 +48,18 @@
 pub mod ast;
 mod check;
 pub mod diag;
+pub mod limits;
 pub mod model;
 mod parse;
 mod print;
 mod render;
+mod source;
 
 pub use check::check;
 pub use diag::{Diagnostic, DiagnosticKind, Severity};
+pub use limits::{MAX_IDENTIFIER_BYTES, MAX_LOCATIONS, MAX_NESTING, MAX_SOURCE_BYTES, MAX_VALUES};
 pub use model::Domain;
 pub use parse::{parse, parse_query};
 pub use print::{print, print_expr, print_query};
 pub use render::line_col;
+pub use source::{SourceError, read_source};

@@ -16,11 +16,11 @@ pub const PRIMITIVES: &[&str] = &[
 
 /// The first template action naming a primitive the simulator lacks.
 pub(crate) fn unknown_primitive(domain: &Domain) -> Option<(String, String)> {
-    domain.templates.iter().find_map(|t| {
-        t.actions
+    domain.templates().iter().find_map(|t| {
+        t.actions()
             .iter()
-            .find(|a| !PRIMITIVES.contains(&a.name.as_str()))
-            .map(|a| (t.name.clone(), a.name.clone()))
+            .find(|a| !PRIMITIVES.contains(&a.name()))
+            .map(|a| (t.name().to_owned(), a.name().to_owned()))
     })
 }
 
@@ -135,15 +135,11 @@ pub(crate) fn arguments_message(
 
 /// The first template action whose arguments its primitive does not accept.
 pub(crate) fn bad_arguments(domain: &Domain) -> Option<String> {
-    domain.templates.iter().find_map(|t| {
-        let params: Vec<(&str, &str)> = t
-            .params
-            .iter()
-            .map(|p| (p.name.as_str(), p.ty.as_str()))
-            .collect();
-        t.actions.iter().find_map(|a| {
+    domain.templates().iter().find_map(|t| {
+        let params: Vec<(&str, &str)> = t.params().iter().map(|p| (p.name(), p.ty())).collect();
+        t.actions().iter().find_map(|a| {
             let args: Vec<ArgView> = a
-                .args
+                .args()
                 .iter()
                 .map(|t| match t {
                     Term::Var(v) => ArgView::Var(v.clone()),
@@ -151,7 +147,7 @@ pub(crate) fn bad_arguments(domain: &Domain) -> Option<String> {
                     Term::Number(x) => ArgView::Constant(x.to_string()),
                 })
                 .collect();
-            arguments_message(&t.name, &params, &a.name, &args)
+            arguments_message(t.name(), &params, a.name(), &args)
         })
     })
 }

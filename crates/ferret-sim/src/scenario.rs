@@ -94,7 +94,7 @@ impl Scenario {
                 kind: ScenarioErrorKind::Domain,
                 message: format!(
                     "the engine refuses the query `{}`: {e}",
-                    scenario.query.name
+                    scenario.query.name()
                 ),
             });
         }

@@ -16,9 +16,9 @@ use crate::spec::{ObjectSpec, ScenarioParts, Sensing};
 
 /// Adds the default sensing rule of every simple feature without one.
 pub(crate) fn fill_sensing(domain: &Domain, sensing: &mut BTreeMap<String, Sensing>) {
-    for f in &domain.features {
-        if matches!(f.kind, FeatureKind::Simple(_)) && !sensing.contains_key(&f.name) {
-            sensing.insert(f.name.clone(), Sensing::default_for(&f.name));
+    for f in domain.features() {
+        if matches!(f.kind(), FeatureKind::Simple(_)) && !sensing.contains_key(f.name()) {
+            sensing.insert(f.name().to_owned(), Sensing::default_for(f.name()));
         }
     }
 }
@@ -108,8 +108,8 @@ fn check_values(p: &ScenarioParts) -> Result<(), Invalid> {
             let values =
                 p.domain
                     .feature_id(feature)
-                    .and_then(|id| match &p.domain.feature(id).kind {
-                        FeatureKind::Simple(s) => Some(&s.values),
+                    .and_then(|id| match &p.domain.feature(id).kind() {
+                        FeatureKind::Simple(s) => Some(s.values()),
                         FeatureKind::Complex(_) => None,
                     });
             let Some(values) = values.filter(|v| !v.contains(value)) else {
@@ -155,20 +155,20 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
     for (feature, rule) in p.sensing.iter() {
         let simple = p.domain.feature_id(feature).and_then(|id| {
             let f = p.domain.feature(id);
-            match &f.kind {
+            match &f.kind() {
                 FeatureKind::Simple(s) => Some((f, s)),
                 FeatureKind::Complex(_) => None,
             }
         });
         if let Some((f, s)) = simple {
             let wrong = match rule {
-                Sensing::Mark if !s.boolean => {
+                Sensing::Mark if !s.boolean() => {
                     Some("`mark` answers true or false: it needs a boolean feature")
                 }
-                Sensing::Mark if !f.params.iter().any(|q| q.ty == "location") => Some(
+                Sensing::Mark if !f.params().iter().any(|q| q.ty() == "location") => Some(
                     "`mark` reads from an observation location: the feature needs a location parameter",
                 ),
-                Sensing::CameraEquals { .. } if !s.boolean => {
+                Sensing::CameraEquals { .. } if !s.boolean() => {
                     Some("`camera-equals` answers true or false: it needs a boolean feature")
                 }
                 _ => None,
@@ -184,7 +184,7 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
         let known = p
             .domain
             .feature_id(feature)
-            .is_some_and(|id| matches!(p.domain.feature(id).kind, FeatureKind::Simple(_)));
+            .is_some_and(|id| matches!(p.domain.feature(id).kind(), FeatureKind::Simple(_)));
         if !known {
             return Err(invalid(
                 Part::Sensing(feature.clone()),

@@ -1,12 +1,8 @@
 //! The candidates: objects partially matching the query, each with its
 //! tree, and what the engine reports of them.
 
-use ferret_lang::model::TargetModel;
-
-use super::Engine;
 use crate::belief::BeliefState;
 use crate::config::{CheckMode, EngineConfig};
-use crate::odds::{OddsTally, match_odds};
 use crate::tree::Tree;
 use crate::truth::Truth;
 
@@ -43,52 +39,7 @@ pub struct CandidateSummary<'a> {
     pub evaluations: u64,
 }
 
-impl Engine {
-    /// Every object that became a candidate, in perception order, with its
-    /// current state (eliminated and matched ones included), borrowed.
-    pub fn candidates(&self) -> impl ExactSizeIterator<Item = CandidateSummary<'_>> + '_ {
-        self.candidates.iter().map(|c| CandidateSummary {
-            object: &self.belief.objects[c.object as usize].id,
-            target_share: self.target_probability(c),
-            p_match: c.tree.root().p,
-            truth: c.tree.root().truth,
-            checkable: c.tree.root().open > 0,
-            evaluations: c.evaluations,
-        })
-    }
-
-    /// P(c) in the search's target model (see [`CandidateSummary::target_share`]).
-    pub(super) fn target_probability(&self, c: &Candidate) -> f64 {
-        match self.target {
-            TargetModel::Independent => c.tree.root().p,
-            TargetModel::Unique => self.odds.share(c.odds),
-        }
-    }
-
-    /// Re-adds candidate `c`'s match odds into the unique-target sum after
-    /// its tree changed.
-    pub(super) fn retally(&mut self, c: u32) {
-        let cand = &mut self.candidates[c as usize];
-        let root = cand.tree.root();
-        let (old, odds) = (cand.odds, match_odds(root.p, root.truth));
-        cand.odds = odds;
-        if self.config.record_trace {
-            self.changed.candidates.mark(c);
-        }
-        self.odds.add(old, -1.0);
-        self.odds.add(odds, 1.0);
-        // Taking a term much larger than what remains out of a running sum
-        // loses the remainder's precision: add the remainder up again.
-        if old.is_finite() && old > 1e4 * self.odds.sum.abs() {
-            self.odds.sum = self
-                .candidates
-                .iter()
-                .map(|c| c.odds)
-                .filter(|o| o.is_finite())
-                .sum();
-        }
-    }
-
+impl Candidate {
     /// Soft elimination (under [`CheckMode::Bayes`], for candidates read by an
     /// imperfect sensor; the paper explores only when no candidate is
     /// left): while an unvisited sector remains, a candidate waits when its
@@ -98,11 +49,12 @@ impl Engine {
     /// perceived, so that the robot explores before looking again at what
     /// it has already seen.
     pub(super) fn set_aside(
+        &self,
         belief: &BeliefState,
         config: &EngineConfig,
         unvisited: bool,
-        c: &Candidate,
     ) -> bool {
+        let c = self;
         if config.check_mode == CheckMode::Perfect || !unvisited {
             return false;
         }
@@ -112,10 +64,5 @@ impl Engine {
         c.tree.has_soft_reading(belief)
             && (root.p < config.explore_below
                 || (root.p < c.p_initial && c.tree.all_open_leaves_read(belief)))
-    }
-
-    /// The unique-target sum, or `None` for independent candidates.
-    pub(crate) fn unique_odds(&self) -> Option<OddsTally> {
-        (self.target == TargetModel::Unique).then_some(self.odds)
     }
 }

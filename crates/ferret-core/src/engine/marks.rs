@@ -2,6 +2,8 @@
 //! per candidate, so that marking is O(1) and taking the set is O(marked):
 //! the index's stale keys and the trace's changed candidates.
 
+use crate::odds::OddsTally;
+
 /// Candidates marked since the set was last taken.
 #[derive(Debug, Default)]
 pub(super) struct Marks {
@@ -35,4 +37,13 @@ impl Marks {
     pub fn clear(&mut self) {
         self.take();
     }
+}
+
+/// What changed since the last `Decided` event, so that it lists only that.
+#[derive(Debug, Default)]
+pub(super) struct Changed {
+    /// Candidates whose tree changed.
+    pub candidates: Marks,
+    /// The unique-target odds sum when last recorded.
+    pub odds: OddsTally,
 }

@@ -3,10 +3,9 @@
 
 use ferret_lang::model::TargetModel;
 
-use super::marks::Marks;
-use super::{Candidate, Engine};
+use super::Engine;
+use super::candidate::Candidate;
 use crate::decision::{ActionId, Decision, Failed};
-use crate::odds::OddsTally;
 use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
 use crate::tree::{NO_PARENT, NodeKind};
 
@@ -127,13 +126,4 @@ impl Engine {
             checkable: c.tree.root().open > 0,
         }
     }
-}
-
-/// What changed since the last `Decided` event, so that it lists only that.
-#[derive(Debug, Default)]
-pub(super) struct Changed {
-    /// Candidates whose tree changed.
-    pub candidates: Marks,
-    /// The unique-target odds sum when last recorded.
-    pub odds: OddsTally,
 }

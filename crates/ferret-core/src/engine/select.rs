@@ -5,9 +5,10 @@ use std::fmt::Write;
 
 use ferret_lang::model::Term;
 
+use super::Engine;
 use super::index::Slot;
+use super::pending::{Chosen, Target};
 use super::policy::another_location;
-use super::{Engine, Target};
 use crate::belief::{ArgKey, simple};
 use crate::config::TieBreak;
 use crate::decision::{
@@ -16,14 +17,6 @@ use crate::decision::{
 use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, Ties};
 use crate::tree::NodeKind;
 use crate::truth::Truth;
-
-/// What the choice came to.
-pub(super) enum Chosen {
-    /// Check a leaf.
-    Check(Check, Target, String),
-    /// The strategy ended the search: `Accepted` or `Failed(GaveUp)`.
-    Stop(Decision, String),
-}
 
 impl Engine {
     /// Recomputes the index keys of the candidates touched since the last
@@ -43,7 +36,7 @@ impl Engine {
             let root = cand.tree.root();
             let slot = if root.truth == Truth::Undecided
                 && root.open > 0
-                && !Engine::set_aside(&self.belief, &self.config, unvisited, cand)
+                && !cand.set_aside(&self.belief, &self.config, unvisited)
             {
                 let view = CandidateView {
                     ctx,
@@ -117,11 +110,10 @@ impl Engine {
                 .map(view_of)
                 .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
                 .filter(|v| {
-                    !Engine::set_aside(
+                    !self.candidates[v.index as usize].set_aside(
                         &self.belief,
                         &self.config,
                         unvisited,
-                        &self.candidates[v.index as usize],
                     )
                 })
                 .collect();
@@ -212,7 +204,7 @@ impl Engine {
         let key = &self.belief.facts[fact as usize].key;
         let s = simple(&self.domain, key.feature);
         let f = self.domain.feature(key.feature);
-        let template = self.domain.template(s.template);
+        let template = self.domain.template(s.template());
         let bind = |t: &Term, params: &[(String, ActionArg)]| -> ActionArg {
             match t {
                 Term::Var(v) => params
@@ -225,23 +217,23 @@ impl Engine {
             }
         };
         let feature_params: Vec<(String, ActionArg)> = f
-            .params
+            .params()
             .iter()
             .zip(&key.args)
-            .map(|(p, a)| (p.name.clone(), self.action_arg(a)))
+            .map(|(p, a)| (p.name().to_string(), self.action_arg(a)))
             .collect();
         let template_params: Vec<(String, ActionArg)> = template
-            .params
+            .params()
             .iter()
-            .zip(&s.template_args)
-            .map(|(p, t)| (p.name.clone(), bind(t, &feature_params)))
+            .zip(s.template_args())
+            .map(|(p, t)| (p.name().to_string(), bind(t, &feature_params)))
             .collect();
         let robot_actions: Vec<RobotAction> = template
-            .actions
+            .actions()
             .iter()
             .map(|a| RobotAction {
-                name: a.name.clone(),
-                args: a.args.iter().map(|t| bind(t, &template_params)).collect(),
+                name: a.name().to_string(),
+                args: a.args().iter().map(|t| bind(t, &template_params)).collect(),
             })
             .collect();
         let args: Vec<String> = key.args.iter().map(|a| self.belief.arg_name(a)).collect();
@@ -260,9 +252,9 @@ impl Engine {
             feature: feature.to_owned(),
             path,
             leaf,
-            simple_feature: f.name.clone(),
+            simple_feature: f.name().to_string(),
             args,
-            template: template.name.clone(),
+            template: template.name().to_string(),
             cost: robot_actions
                 .iter()
                 .map(|a| self.domain.cost(&a.name))

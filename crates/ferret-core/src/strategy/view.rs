@@ -251,7 +251,7 @@ impl<'a> FeatureView<'a> {
         }
         let belief = self.ctx.belief;
         let key = &belief.facts[*fact as usize].key;
-        let template = crate::belief::simple(self.ctx.domain, key.feature).template;
+        let template = crate::belief::simple(self.ctx.domain, key.feature).template();
         let object = key.args.first().and_then(|a| belief.arg_position(a));
         let distance = belief
             .fact_site(*fact)
@@ -288,7 +288,7 @@ impl<'a> FeatureView<'a> {
     pub fn cost(&self) -> f64 {
         self.fold_open_leaves(f64::INFINITY, |acc, _, fact| {
             let feature = self.ctx.belief.facts[fact as usize].key.feature;
-            acc.min(self.ctx.leaf_costs[feature.0 as usize])
+            acc.min(self.ctx.leaf_costs[feature.index()])
         })
     }
 
@@ -299,7 +299,7 @@ impl<'a> FeatureView<'a> {
         self.fold_open_leaves(f64::INFINITY, |acc, view, fact| {
             let feature = self.ctx.belief.facts[fact as usize].key.feature;
             let travel = travel(self.ctx.robot(), view.site());
-            acc.min(travel + self.ctx.leaf_costs[feature.0 as usize])
+            acc.min(travel + self.ctx.leaf_costs[feature.index()])
         })
     }
 

@@ -369,7 +369,7 @@ fn scenario_unit(
                     .engine_settings()
                     .config
                     .target
-                    .unwrap_or(scenario.domain().target),
+                    .unwrap_or(scenario.domain().target()),
             )
             .to_owned();
             planner_fields(&mut r, strategy.planner.as_ref());

@@ -2,39 +2,15 @@
 
 use std::collections::HashMap;
 
-use super::expr::{Sig, SigKind, unbound};
-use super::util::{count, list, prob, suggest};
+use super::expr::unbound;
+use super::sig::Sig;
+use super::util::{count, list, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
 use crate::model::{FeatureId, GivenPrior, TRUE, ValuePrior};
 
-/// Tolerance for sums of probabilities written as decimals.
-const EPS: f64 = 1e-9;
-
-/// One checked `prior` item.
-struct Entry<'a> {
-    decl: &'a ast::PriorDecl,
-    feature: usize,
-    /// Index of the value in the feature's values (for a boolean feature
-    /// always the `true` entry).
-    value: usize,
-    /// A boolean feature's `= false` prior: the `true` entry is its complement.
-    negated: bool,
-    /// `None` when the right-hand side has an error.
-    body: Option<Body>,
-}
-
-enum Body {
-    Fixed(f64),
-    Given(GivenPrior),
-}
-
-fn simple_values(sig: &Sig) -> Option<(&[String], bool)> {
-    match &sig.kind {
-        SigKind::Simple { values, boolean } => Some((values, *boolean)),
-        SigKind::Complex { .. } => None,
-    }
-}
+use super::prior_entry::{Body, Entry, simple_values};
+use super::prior_fill::fill;
 
 pub(super) fn check_p(n: &ast::Number, diags: &mut Vec<Diagnostic>) -> bool {
     if (0.0..=1.0).contains(&n.value) {
@@ -79,16 +55,28 @@ pub(super) fn resolve(
     by_name: &HashMap<String, usize>,
     diags: &mut Vec<Diagnostic>,
 ) -> Vec<Option<Vec<ValuePrior>>> {
+    // Why maps and groups here: scans of the entries for each entry (or for
+    // each feature) are quadratic in the size of the file.
     let mut entries: Vec<Entry> = Vec::new();
+    let mut first_of: HashMap<(usize, usize), usize> = HashMap::new();
     let mut failed = vec![false; sigs.len()];
+    let value_index: Vec<HashMap<&str, usize>> = sigs
+        .iter()
+        .map(|sig| match simple_values(sig) {
+            Some((values, _)) => values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.as_str(), i))
+                .collect(),
+            None => HashMap::new(),
+        })
+        .collect();
     for decl in decls {
-        if let Some(e) = entry(decl, sigs, by_name, diags) {
+        if let Some(e) = entry(decl, sigs, by_name, &value_index, diags) {
             if e.body.is_none() {
                 failed[e.feature] = true;
             }
-            let first = entries
-                .iter()
-                .find(|o| o.feature == e.feature && o.value == e.value);
+            let first = first_of.get(&(e.feature, e.value)).map(|&i| &entries[i]);
             if let Some(first) = first {
                 failed[e.feature] = true;
                 let sig = &sigs[e.feature];
@@ -112,6 +100,7 @@ pub(super) fn resolve(
                 }
                 diags.push(d);
             } else {
+                first_of.insert((e.feature, e.value), entries.len());
                 entries.push(e);
             }
         } else if let Some(&fid) = by_name.get(&decl.feature.text) {
@@ -120,16 +109,19 @@ pub(super) fn resolve(
     }
 
     // The conditioning feature's own priors must be unconditional.
+    let mut conditional: HashMap<usize, &Entry> = HashMap::new();
+    for e in &entries {
+        if matches!(e.body, Some(Body::Given(_))) {
+            conditional.entry(e.feature).or_insert(e);
+        }
+    }
     for e in &entries {
         let (Some(Body::Given(g)), ast::PriorBody::Given { on, .. }) = (&e.body, &e.decl.body)
         else {
             continue;
         };
         let on_id = g.on.0 as usize;
-        if let Some(cond) = entries
-            .iter()
-            .find(|o| o.feature == on_id && matches!(o.body, Some(Body::Given(_))))
-        {
+        if let Some(cond) = conditional.get(&on_id) {
             failed[e.feature] = true;
             diags.push(
                 Diagnostic::error(
@@ -146,6 +138,10 @@ pub(super) fn resolve(
         }
     }
 
+    let mut by_feature: Vec<Vec<&Entry>> = vec![Vec::new(); sigs.len()];
+    for e in &entries {
+        by_feature[e.feature].push(e);
+    }
     let mut out = Vec::with_capacity(sigs.len());
     for (fid, sig) in sigs.iter().enumerate() {
         let Some((values, boolean)) = simple_values(sig) else {
@@ -156,8 +152,7 @@ pub(super) fn resolve(
             out.push(None);
             continue;
         }
-        let mine: Vec<&Entry> = entries.iter().filter(|e| e.feature == fid).collect();
-        out.push(fill(sigs, sig, values, boolean, &mine, diags));
+        out.push(fill(sigs, sig, values, boolean, &by_feature[fid], diags));
     }
     out
 }
@@ -167,6 +162,7 @@ fn entry<'a>(
     decl: &'a ast::PriorDecl,
     sigs: &[Sig],
     by_name: &HashMap<String, usize>,
+    value_index: &[HashMap<&str, usize>],
     diags: &mut Vec<Diagnostic>,
 ) -> Option<Entry<'a>> {
     // The right-hand side is checked in any case, so that every error shows.
@@ -193,7 +189,7 @@ fn entry<'a>(
         return None;
     };
     let mut ok = true;
-    if decl.args.len() != sig.arity {
+    if decl.args.len() != sig.params.len() {
         ok = false;
         diags.push(with_decl(
             Diagnostic::error(
@@ -202,7 +198,7 @@ fn entry<'a>(
                 format!(
                     "feature `{}` takes {}, given {}",
                     sig.name,
-                    count(sig.arity, "argument"),
+                    count(sig.params.len(), "argument"),
                     decl.args.len()
                 ),
             ),
@@ -250,7 +246,7 @@ fn entry<'a>(
             check_body(decl, sigs, by_name, diags);
             return None;
         }
-        Some(v) => match values.iter().position(|x| *x == v.text) {
+        Some(v) => match value_index[fid].get(v.text.as_str()).copied() {
             Some(i) if boolean => (0, i == 1),
             Some(i) => (i, false),
             None => {
@@ -350,7 +346,7 @@ fn check_body(
         ));
         return None;
     };
-    if on_args.len() != sig.arity {
+    if on_args.len() != sig.params.len() {
         ok = false;
         diags.push(with_decl(
             Diagnostic::error(
@@ -359,7 +355,7 @@ fn check_body(
                 format!(
                     "feature `{}` takes {}, given {}",
                     sig.name,
-                    count(sig.arity, "argument"),
+                    count(sig.params.len(), "argument"),
                     on_args.len()
                 ),
             ),
@@ -368,7 +364,14 @@ fn check_body(
     }
     let mut table: Vec<Option<f64>> = vec![None; values.len()];
     let mut otherwise: Option<&ast::PriorCase> = None;
-    let mut seen: Vec<(usize, Span)> = Vec::new();
+    // Why maps: a scan of the values (or of the cases seen) for each case is
+    // quadratic in the number of values, up to MAX_VALUES.
+    let index: HashMap<&str, usize> = values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v.as_str(), i))
+        .collect();
+    let mut seen: Vec<Option<Span>> = vec![None; values.len()];
     for c in cases {
         match &c.value {
             None => {
@@ -382,7 +385,7 @@ fn check_body(
                     otherwise = Some(c);
                 }
             }
-            Some(v) => match values.iter().position(|x| *x == v.text) {
+            Some(v) => match index.get(v.text.as_str()).copied() {
                 None => {
                     ok = false;
                     diags.push(with_decl(
@@ -400,7 +403,7 @@ fn check_body(
                     ));
                 }
                 Some(i) => {
-                    if let Some((_, first)) = seen.iter().find(|(j, _)| *j == i) {
+                    if let Some(first) = &seen[i] {
                         ok = false;
                         diags.push(
                             Diagnostic::error(
@@ -411,7 +414,7 @@ fn check_body(
                             .with_label(*first, "first given here"),
                         );
                     } else {
-                        seen.push((i, v.span));
+                        seen[i] = Some(v.span);
                         table[i] = Some(c.p.value);
                     }
                 }
@@ -453,200 +456,4 @@ fn check_body(
         on_args: arg_ix,
         cases: table.into_iter().map(|p| p.unwrap_or(fallback)).collect(),
     }))
-}
-
-fn complement(g: &GivenPrior) -> GivenPrior {
-    GivenPrior {
-        on: g.on,
-        on_args: g.on_args.clone(),
-        cases: g.cases.iter().map(|p| 1.0 - p).collect(),
-    }
-}
-
-/// Fills one prior per value, as [`ValuePrior`] documents.
-fn fill(
-    sigs: &[Sig],
-    sig: &Sig,
-    values: &[String],
-    boolean: bool,
-    entries: &[&Entry],
-    diags: &mut Vec<Diagnostic>,
-) -> Option<Vec<ValuePrior>> {
-    if boolean {
-        let Some(e) = entries.first() else {
-            return Some(vec![ValuePrior::Fixed(0.5), ValuePrior::Fixed(0.5)]);
-        };
-        let (t, f) = match e.body.as_ref()? {
-            Body::Fixed(p) => (ValuePrior::Fixed(*p), ValuePrior::Fixed(1.0 - p)),
-            Body::Given(g) => (
-                ValuePrior::Given(g.clone()),
-                ValuePrior::Given(complement(g)),
-            ),
-        };
-        return Some(if e.negated { vec![f, t] } else { vec![t, f] });
-    }
-    let mut out: Vec<Option<ValuePrior>> = vec![None; values.len()];
-    let mut fixed_sum = 0.0;
-    let mut fixed: Vec<&Entry> = Vec::new();
-    for e in entries {
-        match e.body.as_ref()? {
-            Body::Fixed(p) => {
-                fixed_sum += p;
-                fixed.push(e);
-                out[e.value] = Some(ValuePrior::Fixed(*p));
-            }
-            Body::Given(g) => out[e.value] = Some(ValuePrior::Given(g.clone())),
-        }
-    }
-    let mut ok = true;
-    if fixed_sum > 1.0 + EPS {
-        ok = false;
-        let last = fixed
-            .last()
-            .map(|e| e.decl.feature.span)
-            .unwrap_or_default();
-        let mut d = Diagnostic::error(
-            K::ProbabilityOutOfRange,
-            last,
-            format!(
-                "unconditional priors of `{}` sum to {}, more than 1",
-                sig.name,
-                prob(fixed_sum)
-            ),
-        )
-        .with_help("the priors of one feature's values are a distribution: they sum to at most 1");
-        for e in &fixed {
-            if let ast::PriorBody::Fixed(n) = &e.decl.body {
-                d = d.with_label(n.span, format!("`{}`: {}", values[e.value], n.value));
-            }
-        }
-        diags.push(d);
-    }
-    // Several conditional priors on the same feature: each case must still sum to at most 1.
-    let mut groups: Vec<(&GivenPrior, Vec<&Entry>)> = Vec::new();
-    for e in entries {
-        if let Some(Body::Given(g)) = &e.body {
-            match groups
-                .iter_mut()
-                .find(|(h, _)| h.on == g.on && h.on_args == g.on_args)
-            {
-                Some((_, es)) => es.push(e),
-                None => groups.push((g, vec![e])),
-            }
-        }
-    }
-    // One feature's values must be conditioned on one and the same fact:
-    // otherwise no case table makes them a distribution (and the engine
-    // weighs one conditioning fact per feature).
-    if let [(first, first_es), (_, es), ..] = groups.as_slice() {
-        let name = |id: FeatureId| sigs.get(id.0 as usize).map_or("?", |s| s.name.as_str());
-        let g = match &es[0].body {
-            Some(Body::Given(g)) => g,
-            _ => first,
-        };
-        let same_feature = g.on == first.on;
-        diags.push(
-            Diagnostic::error(
-                K::Invalid,
-                es[0].decl.feature.span,
-                if same_feature {
-                    format!(
-                        "priors of `{}` are conditioned on `{}` of different arguments",
-                        sig.name,
-                        name(g.on)
-                    )
-                } else {
-                    format!(
-                        "priors of `{}` are conditioned on different features, `{}` and `{}`",
-                        sig.name,
-                        name(first.on),
-                        name(g.on)
-                    )
-                },
-            )
-            .with_label(
-                first_es[0].decl.feature.span,
-                "first conditional prior here",
-            )
-            .with_help("condition every value of one feature on the same feature and arguments"),
-        );
-        return None;
-    }
-    for (g, es) in &groups {
-        if es.len() < 2 && fixed.is_empty() {
-            continue;
-        }
-        for case in 0..g.cases.len() {
-            let sum: f64 = fixed_sum
-                + es.iter()
-                    .map(|e| match &e.body {
-                        Some(Body::Given(h)) => h.cases[case],
-                        _ => 0.0,
-                    })
-                    .sum::<f64>();
-            if sum > 1.0 + EPS {
-                ok = false;
-                let last = es.last().map(|e| e.decl.feature.span).unwrap_or_default();
-                let on = &sigs[g.on.0 as usize];
-                let case_value = simple_values(on)
-                    .and_then(|(vs, _)| vs.get(case))
-                    .map(String::as_str)
-                    .unwrap_or("?");
-                diags.push(
-                    Diagnostic::error(
-                        K::ProbabilityOutOfRange,
-                        last,
-                        format!(
-                            "priors of `{}` sum to {} when `{}` is `{}`, more than 1",
-                            sig.name,
-                            prob(sum),
-                            on.name,
-                            case_value
-                        ),
-                    )
-                    .with_label(es[0].decl.span, "first conditional prior here"),
-                );
-                break;
-            }
-        }
-    }
-    if !ok {
-        return None;
-    }
-    let undeclared = out.iter().filter(|p| p.is_none()).count();
-    let remainder = |declared: f64| {
-        if undeclared == 0 {
-            0.0
-        } else {
-            (1.0 - declared).max(0.0) / undeclared as f64
-        }
-    };
-    // Values without a prior share what the declared ones leave. When the
-    // declared conditional priors are all conditioned on the same feature,
-    // they leave a different remainder in each case: share it case by case,
-    // so that every case is a distribution.
-    let filler = match groups.as_slice() {
-        [(g, es)] => ValuePrior::Given(GivenPrior {
-            on: g.on,
-            on_args: g.on_args.clone(),
-            cases: (0..g.cases.len())
-                .map(|case| {
-                    let given: f64 = es
-                        .iter()
-                        .map(|e| match &e.body {
-                            Some(Body::Given(h)) => h.cases[case],
-                            _ => 0.0,
-                        })
-                        .sum();
-                    remainder(fixed_sum + given)
-                })
-                .collect(),
-        }),
-        _ => ValuePrior::Fixed(remainder(fixed_sum)),
-    };
-    Some(
-        out.into_iter()
-            .map(|p| p.unwrap_or_else(|| filler.clone()))
-            .collect(),
-    )
 }
