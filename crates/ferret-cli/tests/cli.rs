@@ -171,7 +171,7 @@ fn a_domain_file_past_the_size_limit_is_refused() {
         let err = stderr(&o);
         assert!(
             err.contains(&format!(
-                "cannot read {}: it is larger than the limit of 1048576 bytes",
+                "cannot read {}: it is larger than the limit MAX_SOURCE_BYTES = 1048576 bytes",
                 args[1]
             )),
             "{args:?}: {err}"

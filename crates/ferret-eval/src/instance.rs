@@ -5,11 +5,11 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::error::{InstanceError, InstanceErrorKind as K};
-use crate::file::{ReadFailure, read_capped};
 use crate::limits::{
     MAX_JSON_BYTES, check_cost, check_depth, check_point, check_probability, check_text, test_field,
 };
 use crate::wire::{CandidateJson, FeatureJson, InstanceJson, Point, TestJson, TestsJson};
+use ferret_lang::SourceError;
 
 /// A test, by its index in declaration order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -162,17 +162,14 @@ impl Instance {
     /// Reads, parses and validates an instance file, reading at most
     /// [`crate::MAX_JSON_BYTES`] bytes of it.
     pub fn from_file(path: &Path) -> Result<Instance, InstanceError> {
-        let text = read_capped(path, MAX_JSON_BYTES).map_err(|e| match e {
-            ReadFailure::TooLarge => InstanceError::new(
-                K::TooLarge,
-                format!(
-                    "{} holds more than {} bytes, the most an instance may take (MAX_JSON_BYTES)",
-                    path.display(),
-                    MAX_JSON_BYTES
-                ),
-            ),
-            other => InstanceError::new(K::Read, format!("{}: {other}", path.display())),
-        })?;
+        let text = ferret_lang::read_bounded(path, MAX_JSON_BYTES as u64, "MAX_JSON_BYTES")
+            .map_err(|e| {
+                let kind = match e {
+                    SourceError::TooLarge { .. } => K::TooLarge,
+                    SourceError::Io { .. } | SourceError::NotUtf8 { .. } => K::Read,
+                };
+                InstanceError::new(kind, e.to_string())
+            })?;
         Instance::from_json(&text)
     }
 

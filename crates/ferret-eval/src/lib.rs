@@ -40,7 +40,6 @@ pub mod bridge;
 mod dp;
 mod error;
 mod eval;
-mod file;
 pub mod generate;
 pub mod harness;
 mod instance;

@@ -53,6 +53,21 @@ pub const DEFAULT_LOCATIONS: u32 = 3;
 
 /// A checked domain: templates, features with their priors, action costs and
 /// named queries.
+///
+/// Only the checker makes one ([`crate::check`], [`Domain::parse`]), and
+/// nobody changes one afterwards, so the engine may rely on what the checker
+/// verified. Neither building one by hand nor editing one compiles:
+///
+/// ```compile_fail
+/// let domain = ferret_lang::Domain::parse("domain d;").unwrap();
+/// let mut copy = domain.clone();
+/// copy.features.clear(); // private: a checked domain cannot be edited
+/// ```
+///
+/// ```compile_fail
+/// let domain = ferret_lang::Domain { name: None, templates: vec![], features: vec![],
+///     queries: vec![], costs: Default::default(), target: Default::default() };
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
     /// The name from `domain NAME;`, if any.
@@ -541,6 +556,18 @@ pub enum Generator {
 }
 
 /// A named query, `find(class(?var)):(body)`.
+///
+/// Only a [`Domain`] mints one ([`Domain::query`], [`Domain::parse_query`]),
+/// checked against it; one cannot be built or edited by hand:
+///
+/// ```compile_fail
+/// let domain = ferret_lang::Domain::parse(
+///     "v(?o : object){ robot-actions: (look(?o)) }
+///      feature f(?x : object) by v(?x); query q = find(object(?x)):(<f(?x)>).",
+/// ).unwrap();
+/// let mut q = domain.query("q").unwrap().clone();
+/// q.class = "box".into(); // private: a checked query cannot be edited
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Query {
     /// The query's name (`query NAME = ...`); `"query"` for a query parsed alone.

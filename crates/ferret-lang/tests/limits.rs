@@ -103,7 +103,7 @@ fn sources_stop_at_max_source_bytes() {
         assert_eq!(
             e.to_string(),
             format!(
-                "/dev/zero is larger than {MAX_SOURCE_BYTES} bytes (MAX_SOURCE_BYTES): not a domain file?"
+                "/dev/zero is larger than the limit MAX_SOURCE_BYTES = {MAX_SOURCE_BYTES} bytes"
             )
         );
     }

@@ -1,9 +1,10 @@
 //! A text being loaded: maps byte offsets to lines and builds the errors
 //! that name them.
 
-use std::io::Read;
 use std::ops::Range;
 use std::path::Path;
+
+use ferret_lang::SourceError;
 
 use crate::error::{ScenarioError, ScenarioErrorKind as Kind};
 
@@ -65,34 +66,23 @@ pub(crate) fn read_text(path: &Path, file: &str, what: &str) -> Result<String, S
         kind,
         message,
     };
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|e| error(0, Kind::Io, format!("cannot read {what} `{file}`: {e}")))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(error(
+    ferret_lang::read_bounded(path, MAX_FILE_BYTES, "MAX_FILE_BYTES").map_err(|e| match e {
+        SourceError::Io { source, .. } => {
+            error(0, Kind::Io, format!("cannot read {what} `{file}`: {source}"))
+        }
+        SourceError::TooLarge { limit, name, .. } => error(
             0,
             Kind::Limit,
-            format!("the {what} is larger than the limit MAX_FILE_BYTES = {MAX_FILE_BYTES} bytes"),
-        ));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = at
-            - bytes[..at]
-                .iter()
-                .rposition(|&b| b == b'\n')
-                .map_or(0, |p| p + 1)
-            + 1;
-        error(
+            format!("the {what} is larger than the limit {name} = {limit} bytes"),
+        ),
+        SourceError::NotUtf8 {
+            byte, line, column, ..
+        } => error(
             line,
             Kind::Encoding,
             format!(
-                "the {what} is not UTF-8 text: byte 0x{:02X} at column {column} (save it as UTF-8)",
-                bytes[at]
+                "the {what} is not UTF-8 text: byte 0x{byte:02X} at column {column} (save it as UTF-8)"
             ),
-        )
+        ),
     })
 }

@@ -48,18 +48,16 @@ pub fn write_records(path: &Path, records: &[EpisodeRecord]) -> Result<PathBuf, 
 pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let mut records = vec![];
     for p in paths {
-        let text = crate::file::read_capped(p, MAX_SHARD_BYTES).map_err(|e| {
-            let why = match e {
-                crate::file::ReadFailure::TooLarge => format!(
-                    "it holds more than {MAX_SHARD_BYTES} bytes (MAX_SHARD_BYTES); split the sweep into more shards"
-                ),
-                other => other.to_string(),
-            };
-            HarnessError::new(
-                HarnessErrorKind::Shard,
-                format!("cannot read {}: {why}", p.display()),
-            )
-        })?;
+        let text = ferret_lang::read_bounded(p, MAX_SHARD_BYTES as u64, "MAX_SHARD_BYTES")
+            .map_err(|e| {
+                let hint = match e {
+                    ferret_lang::SourceError::TooLarge { .. } => {
+                        ": split the sweep into more shards"
+                    }
+                    _ => "",
+                };
+                HarnessError::new(HarnessErrorKind::Shard, format!("{e}{hint}"))
+            })?;
         let mut rs = from_json_lines(&text).map_err(|(line, e)| {
             HarnessError::new(
                 HarnessErrorKind::Shard,
