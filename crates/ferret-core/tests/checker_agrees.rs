@@ -58,3 +58,34 @@ fn the_largest_accepted_generator_runs() {
     assert!(c.args[1].starts_with("gb-1/l"), "{:?}", c.args);
     assert!(Domain::parse(&chain(1, MAX_LOCATIONS + 1)).is_err());
 }
+
+/// Two nested generators of `a` and `b` locations under one feature: the
+/// tree has 1 (the candidate's root) + 1 (the outer generator's `or`, which
+/// is also `c0`'s node) + a·(1 + b) nodes (each outer location an `or` over
+/// `b` leaves).
+fn nested(a: u32, b: u32) -> String {
+    format!(
+        "{BASE}feature c0(?x : object) := (or for ?l in locations(?x, {a}) : \
+         (or for ?m in locations(?x, {b}) : <observed-mark(?x, ?m)>));\n\
+         query q = find(object(?x)):(<c0(?x)>)."
+    )
+}
+
+#[test]
+fn the_largest_accepted_tree_is_built_with_the_nodes_the_checker_counted() {
+    use ferret_lang::MAX_TREE_NODES;
+    assert_eq!(MAX_TREE_NODES, 10_000);
+    // 2 + 999·10 = 9 992 nodes: accepted, and the engine evaluates exactly
+    // that many nodes when the first object is perceived.
+    let d = Domain::parse(&nested(999, 9)).expect("checks");
+    let q = d.query("q").unwrap().clone();
+    let mut e = Engine::builder(d, q)
+        .try_build()
+        .expect("the engine takes it");
+    e.perceive([ObjectPercept::new("gb-1", "gas-bottle").into()])
+        .unwrap();
+    assert_eq!(e.evaluations(), 2 + 999 * 10);
+    assert!(matches!(e.next_decision(), Decision::Check(_)));
+    // 2 + 1 000·10 = 10 002 nodes: refused by the checker.
+    assert!(Domain::parse(&nested(1000, 9)).is_err());
+}

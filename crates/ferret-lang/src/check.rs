@@ -105,6 +105,8 @@ impl Domain {
                     depth,
                     q.span,
                 ));
+            } else if let Some(d) = nesting::query_size_error(query, &bodies, q.span) {
+                diags.push(d);
             }
         }
         diags.sort_by_key(|d| (d.span.start, d.span.end));

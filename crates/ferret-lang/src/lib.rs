@@ -57,7 +57,9 @@ mod source;
 
 pub use check::check;
 pub use diag::{Diagnostic, DiagnosticKind, Severity};
-pub use limits::{MAX_IDENTIFIER_BYTES, MAX_LOCATIONS, MAX_NESTING, MAX_SOURCE_BYTES, MAX_VALUES};
+pub use limits::{
+    MAX_IDENTIFIER_BYTES, MAX_LOCATIONS, MAX_NESTING, MAX_SOURCE_BYTES, MAX_TREE_NODES, MAX_VALUES,
+};
 pub use model::Domain;
 pub use parse::{parse, parse_query};
 pub use print::{print, print_expr, print_query};

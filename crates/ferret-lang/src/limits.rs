@@ -17,6 +17,16 @@ pub const MAX_NESTING: u32 = 64;
 /// costs nothing.
 pub const MAX_LOCATIONS: u32 = 1_000;
 
+/// The most nodes one candidate's feature tree may have once the query's
+/// complex features and generators are expanded (each atom, `and` / `or`
+/// and generator is a node; a generator of N locations copies its body N
+/// times). The engine instantiates this tree for every perceived object,
+/// so a query doubling a feature at each of 30 levels, or two nested
+/// generators of 1 000 locations, is refused instead of filling memory:
+/// 10 000 nodes is far beyond any search a robot can carry out (the paper's
+/// queries have fewer than 20).
+pub const MAX_TREE_NODES: u64 = 10_000;
+
 /// The most values a simple feature may declare.
 pub const MAX_VALUES: usize = 10_000;
 

@@ -211,3 +211,66 @@ fn a_query_parsed_alone_is_held_to_the_same_limits() {
     assert_eq!(err[0].kind, K::WrongType);
     assert!(d.parse_query("find(object(?x)):(<c31(?x)>)").is_ok());
 }
+
+/// Trees the engine would build per candidate, past `MAX_TREE_NODES`: a
+/// feature doubled at each of 30 levels (2^31 leaves, 61 levels deep, so
+/// within `MAX_NESTING`) and two nested generators of 1 000 locations
+/// (10^6 leaves). Both used to pass the checker and exhaust memory at the
+/// first percept; each is refused where the tree first grows too large.
+#[test]
+fn trees_past_max_tree_nodes_are_refused() {
+    use ferret_lang::MAX_TREE_NODES;
+    let mut doubling = String::from("feature d0(?x : object) := (and <marked(?x)>);\n");
+    for i in 1..=30 {
+        doubling += &format!(
+            "feature d{i}(?x : object) := (and <d{p}(?x)>, <d{p}(?x)>);\n",
+            p = i - 1
+        );
+    }
+    doubling += "query q = find(object(?x)):(<d30(?x)>).";
+    // marked: an `or` of 3 leaves, 4 nodes; d0: 5; d_i: 1 + 2·d_{i-1}, so
+    // d_i = 6·2^i − 1: d10 = 6 143 is within the limit, d11 = 12 287 is not.
+    let nested = "feature n(?x : object) := (or for ?l in locations(?x, 1000) : \
+                  (or for ?m in locations(?x, 1000) : <observed-mark(?x, ?m)>));\n\
+                  query q = find(object(?x)):(<n(?x)>).";
+    // Each is refused twice: where a feature first grows too large and at
+    // the query, with the node counts derived above (nested: 1 + 1 000 ·
+    // (1 + 1 000) nodes under n, one more for the root).
+    for (name, snippet, at, feature_nodes, query_nodes) in [
+        (
+            "doubling",
+            doubling.as_str(),
+            "d11",
+            6 * (1u64 << 11),
+            6 * (1u64 << 30),
+        ),
+        ("nested generators", nested, "n", 1_001_002, 1_001_002),
+    ] {
+        let (src, diags) = errors(snippet);
+        let limit: Vec<(&str, &str)> = diags
+            .iter()
+            .filter(|d| d.kind == K::Limit)
+            .map(|d| (&src[d.span.start..d.span.end], d.message.as_str()))
+            .collect();
+        let past = format!("past the limit of {MAX_TREE_NODES} (MAX_TREE_NODES)");
+        assert_eq!(
+            limit,
+            [
+                (at, format!("a use of feature `{at}` expands to {feature_nodes} tree nodes per candidate, {past}").as_str()),
+                ("q", format!("query `q` expands to {query_nodes} tree nodes per candidate, {past}").as_str()),
+            ],
+            "{name}"
+        );
+    }
+    // One level less of doubling is accepted: d10 under the query root is
+    // 6 144 nodes.
+    let mut ok = String::from("feature d0(?x : object) := (and <marked(?x)>);\n");
+    for i in 1..=10 {
+        ok += &format!(
+            "feature d{i}(?x : object) := (and <d{p}(?x)>, <d{p}(?x)>);\n",
+            p = i - 1
+        );
+    }
+    ok += "query q = find(object(?x)):(<d10(?x)>).";
+    assert_eq!(errors(&ok).1, vec![]);
+}
