@@ -55,7 +55,8 @@ pub(crate) struct Fact {
     pub evidence: Option<Box<Evidence>>,
     /// How many checks of this fact ended undecided.
     pub tries: u32,
-    /// Where the robot stood at those undecided checks, when known.
+    /// Where the robot stood at those undecided checks, when known, each
+    /// place once.
     pub tried_at: Vec<Vec2>,
     /// A graded belief replacing the prior: P(value index = .0) = .1.
     pub belief: Option<(u32, f64)>,

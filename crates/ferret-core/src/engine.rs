@@ -259,7 +259,13 @@ impl Engine {
                     let robot = self.belief.robot;
                     let f = &mut self.belief.facts[fact as usize];
                     f.tries += 1;
-                    f.tried_at.extend(robot);
+                    // A place tried again is still one place to avoid: the
+                    // list stays as long as the places, not the tries.
+                    if let Some(at) = robot
+                        && !f.tried_at.contains(&at)
+                    {
+                        f.tried_at.push(at);
+                    }
                     self.refresh_fact(fact, &mut Default::default());
                 }
                 let result = self.candidates[candidate as usize].tree.nodes[node as usize].truth;

@@ -679,3 +679,26 @@ fn a_repeated_check_says_where_it_was_tried() {
     // Decided readings first, then undecided tries.
     assert_eq!(c.tried_from, [places[1], places[0]]);
 }
+
+/// Undecided tries from one place list that place once: `tried_from` is
+/// where not to stand again, and it grows with the places, not the tries.
+#[test]
+fn a_place_tried_again_is_listed_once() {
+    let config = EngineConfig {
+        max_undecided: 10,
+        ..EngineConfig::default()
+    };
+    let mut e = engine(NOISY, "red", config);
+    e.perceive([ObjectPercept::new("a", "thing").at(Vec2::ZERO).into()])
+        .unwrap();
+    let (here, there) = (Vec2::new(1.0, 0.0), Vec2::new(0.0, 2.0));
+    for at in [here, here, there, here] {
+        let c = check(&mut e);
+        e.report(
+            c.action,
+            [Percept::Robot { at }, read(&c, Observed::Undecided)],
+        )
+        .unwrap();
+    }
+    assert_eq!(check(&mut e).tried_from, [here, there]);
+}
