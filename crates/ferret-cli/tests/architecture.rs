@@ -70,6 +70,11 @@ fn code_of(text: &str) -> String {
         Some(i) => &text[..i],
         None => text,
     };
+    stripped(text)
+}
+
+/// The text with comments and string literals removed.
+fn stripped(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut chars = text.chars().peekable();
     while let Some(c) = chars.next() {
@@ -533,4 +538,52 @@ fn every_library_documents_its_public_items() {
             .expect("lib.rs is readable");
         assert!(lib.contains("#![deny(missing_docs)]"), "{krate}");
     }
+}
+
+/// Tests never assert timings: no test reads the clock (bounds on work are
+/// counted; times are criterion benchmarks).
+#[test]
+fn no_test_reads_the_clock() {
+    fn rs_files(dir: &Path, out: &mut Vec<PathBuf>) {
+        let Ok(entries) = fs::read_dir(dir) else {
+            return;
+        };
+        for entry in entries {
+            let path = entry.expect("a directory entry").path();
+            if path.is_dir() {
+                rs_files(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+    let mut read = 0;
+    for krate in LIBRARIES.iter().chain(&["ferret-cli"]) {
+        let base = root().join("crates").join(krate);
+        let mut files = Vec::new();
+        rs_files(&base.join("tests"), &mut files);
+        rs_files(&base.join("src"), &mut files);
+        for path in files {
+            let text = fs::read_to_string(&path).expect("a source file is readable");
+            // In a library file only its unit tests count.
+            let tests = if path.starts_with(base.join("src")) {
+                match text.find("#[cfg(test)]") {
+                    Some(i) => &text[i..],
+                    None => continue,
+                }
+            } else {
+                &text
+            };
+            let code = stripped(tests);
+            read += 1;
+            for clock in ["Instant", ".elapsed(", "SystemTime"] {
+                assert!(
+                    !code.contains(clock),
+                    "{} reads the clock: `{clock}`",
+                    path.display()
+                );
+            }
+        }
+    }
+    assert!(read > 50, "only {read} test files read");
 }

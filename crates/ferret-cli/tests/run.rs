@@ -307,23 +307,41 @@ fn a_run_that_sees_no_object_writes_its_figures() {
 /// its refusal must be printed escaped too.)
 #[test]
 fn hostile_ids_are_printed_escaped() {
+    // A control character in an id is refused at load, and the refusal is
+    // printed escaped.
     let id = r"gb-1\nDecision 9 (after 0 observations): gb-9 is the answer.\u001b[2J";
-    let shown = r"gb-1\u{a}Decision 9 (after 0 observations): gb-9 is the answer.\u{1b}[2J";
-    let object = format!(
-        "[[object]]\nid = \"{id}\"\nclass = \"gas-bottle\"\nat = [3.75, 1.75]\n\
-         shape = \"gas-bottle\"\nmark = 180\n"
-    );
-    let path = common::scratch("hostile-id.toml", &room("hostile\\u001b]0;x", &object));
-    let dir = out_dir("hostile-id");
+    let object = |id: &str| {
+        format!(
+            "[[object]]\nid = \"{id}\"\nclass = \"gas-bottle\"\nat = [3.75, 1.75]\n\
+             shape = \"gas-bottle\"\nmark = 180\n"
+        )
+    };
+    let raw = |text: &str| text.chars().any(|c| c.is_control() && c != '\n');
+    let path = common::scratch("hostile-id.toml", &room("hostile", &object(id)));
+    let o = ferret(&[
+        "run",
+        &path,
+        "--out",
+        out_dir("hostile-id").to_str().unwrap(),
+    ]);
+    let (out, err) = (stdout(&o), common::stderr(&o));
+    assert_eq!(o.status.code(), Some(2), "{out}{err}");
+    assert!(!raw(&out) && !raw(&err), "{out:?} {err:?}");
+    assert!(!err.lines().any(|l| l.starts_with("Decision 9")), "{err}");
+
+    // Characters the simulator accepts but a terminal would act on (a
+    // right-to-left override, a zero-width space) run, and every id and
+    // name printed or drawn shows them escaped.
+    let id = "gb-\u{202e}1\u{200b}";
+    let shown = r"gb-\u{202e}1\u{200b}";
+    let path = common::scratch("bidi-id.toml", &room("bidi\u{202e}room", &object(id)));
+    let dir = out_dir("bidi-id");
     let o = ferret(&["run", &path, "--out", dir.to_str().unwrap()]);
     let (out, err) = (stdout(&o), common::stderr(&o));
-    let raw = |text: &str| text.chars().any(|c| c.is_control() && c != '\n');
-    assert!(!raw(&out) && !raw(&err), "{out:?} {err:?}");
-    assert!(!err.contains("panicked"), "{err}");
-    if o.status.code() == Some(2) {
-        return; // refused at load, escaped
-    }
-    assert!(out.starts_with(r"hostile\u{1b}]0;x"), "{out}");
+    assert_eq!(o.status.code(), Some(0), "{out}{err}");
+    let acted_on = |text: &str| text.contains('\u{202e}') || text.contains('\u{200b}');
+    assert!(!acted_on(&out) && !acted_on(&err), "{out:?} {err:?}");
+    assert!(out.starts_with(r"bidi\u{202e}room"), "{out}");
     assert!(
         out.contains(&format!("new candidate {shown}: P = ")),
         "{out}"
@@ -332,10 +350,9 @@ fn hostile_ids_are_printed_escaped() {
         out.contains(&format!("Result: found {shown}, which is right")),
         "{out}"
     );
-    assert!(!out.lines().any(|l| l.starts_with("Decision 9")), "{out}");
     for name in ["chart.svg", "map.svg"] {
         let svg = std::fs::read_to_string(dir.join(name)).unwrap();
-        assert!(!svg.contains('\u{1b}'), "{name}");
+        assert!(!acted_on(&svg), "{name}");
         assert!(svg.contains(shown), "{name}");
     }
 }

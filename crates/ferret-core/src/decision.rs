@@ -18,7 +18,7 @@ impl fmt::Display for ActionId {
 /// The engine's answer to "what now?" ([`crate::Engine::next_decision`]).
 ///
 /// `Check` and `Explore` issue an action that the robot executes and closes
-/// with [`crate::Engine::report`]; `Found` and `Failed` end the search. A
+/// with [`crate::Engine::report`]; `Found`, `Accepted` and `Failed` end the search. A
 /// search ending is a value, not an error.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Decision {

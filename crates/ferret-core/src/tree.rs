@@ -391,7 +391,8 @@ impl Builder<'_> {
 
 /// The largest `locations(?x, N)` count in `e`, through complex features.
 fn max_locations(domain: &Domain, e: &Expr, depth: u32) -> u32 {
-    // The checker refuses recursive features; the bound guards hand-made domains.
+    // The checker refuses recursive features and bounds the nesting; the
+    // bound keeps this walk total whatever it is given.
     if depth > ferret_lang::MAX_NESTING {
         return 0;
     }

@@ -66,7 +66,8 @@ pub const DEFAULT_LOCATIONS: u32 = 3;
 ///
 /// ```compile_fail
 /// let domain = ferret_lang::Domain { name: None, templates: vec![], features: vec![],
-///     queries: vec![], costs: Default::default(), target: Default::default() };
+///     queries: vec![], costs: Default::default(), target: Default::default(),
+///     fingerprint: 0 };
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {

@@ -67,9 +67,13 @@ pub(super) fn closest<'a>(
     unknown: &str,
     known: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
-    let limit = (unknown.chars().count() / 3).max(1);
+    let len = unknown.chars().count();
+    let limit = (len / 3).max(1);
     known
         .into_iter()
+        // Names whose lengths differ by more than the limit are farther
+        // than it: skip them before the quadratic distance.
+        .filter(|k| k.chars().count().abs_diff(len) <= limit)
         .map(|k| (distance(unknown, k), k))
         .filter(|(d, _)| *d <= limit)
         .min()
