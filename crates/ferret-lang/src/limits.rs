@@ -27,6 +27,10 @@ pub const MAX_LOCATIONS: u32 = 1_000;
 /// queries have fewer than 20).
 pub const MAX_TREE_NODES: u64 = 10_000;
 
+/// The largest cost of one robot action (`cost ACTION = C;`): 10¹², so
+/// that the sum of the costs of any search stays a finite number.
+pub const MAX_ACTION_COST: f64 = 1e12;
+
 /// The most values a simple feature may declare.
 pub const MAX_VALUES: usize = 10_000;
 

@@ -191,3 +191,22 @@ fn a_prior_on_every_value_of_a_long_list() {
         src.find("prior f(?x) = v17 ").unwrap() + "prior ".len()
     );
 }
+
+/// A cost past `MAX_ACTION_COST` is refused (1.7e308 made sums infinite);
+/// the limit itself is accepted.
+#[test]
+fn action_costs_stop_at_max_action_cost() {
+    assert_eq!(ferret_lang::MAX_ACTION_COST, 1e12);
+    let with = |cost: &str| format!("{BASE}cost look-at = {cost};\n");
+    assert_eq!(errors(&with("1000000000000")), vec![]);
+    let e: Vec<Diagnostic> = errors(&with("1000000000001"))
+        .into_iter()
+        .filter(Diagnostic::is_error)
+        .collect();
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert_eq!(e[0].kind, K::Limit);
+    assert_eq!(
+        e[0].message,
+        "the cost of `look-at` is 1000000000001, past the limit of 1e12 (MAX_ACTION_COST)"
+    );
+}

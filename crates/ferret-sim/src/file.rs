@@ -15,7 +15,7 @@ use toml::Spanned;
 
 use crate::domain_file::load_domain;
 use crate::error::{Invalid, Part, ScenarioError, ScenarioErrorKind as Kind};
-use crate::map::{Grid, MAX_CELL, MIN_CELL};
+use crate::map::{Grid, cell_problem};
 use crate::placement::MAX_OBJECTS;
 use crate::scenario::Scenario;
 use crate::sensor::TrueSensor;
@@ -250,12 +250,8 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         )
     })?;
     let cell = *f.cell.get_ref();
-    if !(MIN_CELL..=MAX_CELL).contains(&cell) {
-        return Err(src.err(
-            Some(f.cell.span()),
-            Kind::OutOfRange,
-            format!("cell size {cell} m is outside {MIN_CELL}..={MAX_CELL} m"),
-        ));
+    if let Some(message) = cell_problem(cell) {
+        return Err(src.err(Some(f.cell.span()), Kind::OutOfRange, message));
     }
     let map = Grid::parse(f.map.get_ref(), cell).map_err(|e| ScenarioError {
         file: src.file.to_owned(),

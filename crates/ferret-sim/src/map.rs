@@ -312,6 +312,13 @@ pub const MAX_MAP_CELLS: usize = 250_000;
 /// The largest cell size a map may have, metres.
 pub const MAX_CELL: f32 = 100.0;
 
+/// Why `cell` metres is no cell size, or `None` when it is one: the one
+/// statement of the range, for files and for scenarios built in code.
+pub(crate) fn cell_problem(cell: f32) -> Option<String> {
+    (!(MIN_CELL..=MAX_CELL).contains(&cell))
+        .then(|| format!("cell size {cell} m is outside {MIN_CELL}..={MAX_CELL} m"))
+}
+
 /// One episode's A* paths by (from, to). A cached path is the one A* would
 /// compute again: the cache saves time, never changes a result.
 pub(crate) type PathCache = HashMap<(u32, u32), Arc<[u32]>>;

@@ -6,7 +6,7 @@ use ferret_lang::Domain;
 use ferret_lang::model::FeatureKind;
 
 use crate::error::{Invalid, Part, ScenarioErrorKind, invalid};
-use crate::map::{Grid, MAX_CELL, MAX_MAP_CELLS, MIN_CELL, Nav};
+use crate::map::{Grid, MAX_MAP_CELLS, Nav, cell_problem};
 use crate::names::name_problem;
 use crate::placement::{check_objects, check_robot, free_cell};
 use crate::primitives::{bad_arguments, primitive_message, unknown_primitive};
@@ -36,13 +36,8 @@ pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
     if let Some(message) = bad_arguments(&p.domain) {
         return Err(invalid(Part::Whole, K::PrimitiveArguments, message));
     }
-    let cell = p.map.cell_size();
-    if !(MIN_CELL..=MAX_CELL).contains(&cell) {
-        return Err(invalid(
-            Part::Whole,
-            K::OutOfRange,
-            format!("cell size {cell} m is outside {MIN_CELL}..={MAX_CELL} m"),
-        ));
+    if let Some(message) = cell_problem(p.map.cell_size()) {
+        return Err(invalid(Part::Whole, K::OutOfRange, message));
     }
     if p.map.is_empty() {
         return Err(invalid(Part::Whole, K::Map, "the map is empty"));

@@ -6,6 +6,7 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 use super::util::{closest, declared_twice};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
+use crate::limits::MAX_ACTION_COST;
 
 /// The declared cost of each robot action.
 pub(super) fn costs(
@@ -25,6 +26,20 @@ pub(super) fn costs(
             continue;
         }
         first.insert(&c.action.text, c.action.span);
+        if c.cost.value > MAX_ACTION_COST {
+            diags.push(
+                Diagnostic::error(
+                    K::Limit,
+                    c.cost.span,
+                    format!(
+                        "the cost of `{}` is {}, past the limit of {MAX_ACTION_COST:e} (MAX_ACTION_COST)",
+                        c.action.text, c.cost.value
+                    ),
+                )
+                .with_help("costs are relative: scale them all down"),
+            );
+            continue;
+        }
         if !used_actions.contains(&c.action.text) {
             let mut actions: Vec<&str> = used_actions.iter().map(String::as_str).collect();
             actions.sort_unstable();
