@@ -89,3 +89,97 @@ fn the_largest_accepted_tree_is_built_with_the_nodes_the_checker_counted() {
     // 2 + 1 000·10 = 10 002 nodes: refused by the checker.
     assert!(Domain::parse(&nested(1000, 9)).is_err());
 }
+
+mod random_domains {
+    //! On random domains built from a small grammar (complex features over
+    //! two simple ones, nested junctions, generators, features used inside
+    //! features, now and then an argument of the wrong kind or a constant),
+    //! whatever the checker accepts the engine builds, and it makes its first
+    //! decisions for a perceived object without an error.
+
+    use ferret_core::{Decision, Engine, ObjectPercept, Observed, Vec2};
+    use ferret_lang::Domain;
+    use proptest::prelude::*;
+    use rand::rngs::ChaCha8Rng;
+    use rand::{RngExt, SeedableRng};
+
+    const SIMPLE: &str = "\
+look(?o : object){ robot-actions: (look-at(?o)) }
+look-from(?o : object, ?l : location){ robot-actions: (move-to(?l);look-at(?o)) }
+feature shape(?x : object) : {a, b} by look(?x);
+feature mark(?x : object, ?l : location) by look-from(?x, ?l);
+";
+
+    fn expr(rng: &mut ChaCha8Rng, features: usize, depth: u32) -> String {
+        let pick = rng.random_range(0..if depth == 0 { 5 } else { 8 });
+        match pick {
+            0 => "<shape(?x) = a>".into(),
+            1 => "<shape(?x) = b>".into(),
+            2 if features > 0 => format!("<f{}(?x)>", rng.random_range(0..features)),
+            3 => format!(
+                "(or for ?l in locations(?x, {}) : <mark(?x, ?l)>)",
+                rng.random_range(1..5u32)
+            ),
+            // Now and then what the engine cannot bind: the checker must
+            // refuse it.
+            4 => ["<mark(?x, ?x)>", "<shape(gb-1) = a>", "<shape(?x) = c>"][rng.random_range(0..3)]
+                .into(),
+            5.. if depth > 0 => {
+                let n = rng.random_range(1..4);
+                let items: Vec<String> = (0..n).map(|_| expr(rng, features, depth - 1)).collect();
+                let junction = if rng.random() { "and" } else { "or" };
+                format!("({junction} {})", items.join(", "))
+            }
+            _ => "<shape(?x) = a>".into(),
+        }
+    }
+
+    fn domain(seed: u64) -> String {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut src = SIMPLE.to_owned();
+        let features = rng.random_range(0..5);
+        for i in 0..features {
+            let e = expr(&mut rng, i, 2);
+            src += &format!("feature f{i}(?x : object) := {e};\n");
+        }
+        let e = expr(&mut rng, features, 3);
+        src += &format!("query q = find(object(?x)):{e}.\n");
+        src
+    }
+
+    /// The generator makes domains the checker accepts often enough for the
+    /// property to mean something (counted over fixed seeds).
+    #[test]
+    fn most_random_domains_check() {
+        let accepted = (0..400)
+            .filter(|&s| Domain::parse(&domain(s)).is_ok())
+            .count();
+        assert!(accepted >= 100, "only {accepted} of 400 check");
+        assert!(
+            accepted < 400,
+            "no domain is refused: the hostile atoms never appear"
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+        #[test]
+        fn what_the_checker_accepts_the_engine_runs(seed in any::<u64>()) {
+            let src = domain(seed);
+            let Ok(domain) = Domain::parse(&src) else { return Ok(()) };
+            let query = domain.query("q").expect("the query").clone();
+            let fail = |e: ferret_core::EngineError| TestCaseError::fail(format!("{e}\n{src}"));
+            let mut e = Engine::builder(domain, query).try_build().map_err(fail)?;
+            e.perceive([ObjectPercept::new("o-1", "thing").at(Vec2::ZERO).into()])
+                .map_err(fail)?;
+            for _ in 0..4 {
+                match e.next_decision() {
+                    Decision::Check(c) => e.report(c.action, [c.answer(Observed::Undecided)]),
+                    Decision::Explore(x) => e.report(x.action, []),
+                    _ => break,
+                }
+                .map_err(fail)?;
+            }
+        }
+    }
+}
