@@ -62,6 +62,11 @@ fn distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
+/// How many known names of a plausible length a suggestion compares with
+/// `unknown` at most (the first declared): the edit distance is quadratic
+/// in the names' lengths, so this bounds a lookup's work at 64 · 256².
+const MAX_COMPARED: usize = 64;
+
 /// The known name closest to `unknown`, if it is plausibly a misspelling.
 pub(super) fn closest<'a>(
     unknown: &str,
@@ -74,6 +79,7 @@ pub(super) fn closest<'a>(
         // Names whose lengths differ by more than the limit are farther
         // than it: skip them before the quadratic distance.
         .filter(|k| k.chars().count().abs_diff(len) <= limit)
+        .take(MAX_COMPARED)
         .map(|k| (distance(unknown, k), k))
         .filter(|(d, _)| *d <= limit)
         .min()
@@ -124,6 +130,23 @@ mod tests {
             suggest("zzz", [], "feature").as_deref(),
             Some("no feature is declared")
         );
+    }
+
+    /// A name of another length is never compared; of the names of a
+    /// plausible length only the first `MAX_COMPARED` are (so a file of
+    /// thousands of similar names cannot make each lookup quadratic in it).
+    #[test]
+    fn closest_compares_a_bounded_number_of_names() {
+        assert_eq!(
+            closest("colour", ["colours-and-shapes", "color"]),
+            Some("color")
+        );
+        let fillers: Vec<String> = (0..MAX_COMPARED).map(|i| format!("zz{i:04}")).collect();
+        let mut known: Vec<&str> = fillers.iter().map(String::as_str).collect();
+        known.push("colr");
+        assert_eq!(closest("color", known.iter().copied()), None);
+        known.insert(0, "colr");
+        assert_eq!(closest("color", known.iter().copied()), Some("colr"));
     }
 
     #[test]
