@@ -11,13 +11,13 @@ pub(super) struct Candidate {
     pub object: u32,
     pub tree: Tree,
     pub evaluations: u64,
-    /// Its match odds P/(1-P), as last added into [`Engine::odds`].
+    /// Its match odds P/(1-P), as last added into [`crate::Engine::odds`].
     pub odds: f64,
     /// P(c) when it became a candidate.
     pub p_initial: f64,
 }
 
-/// A candidate's state, as [`Engine::candidates`] reports it: borrowed
+/// A candidate's state, as [`crate::Engine::candidates`] reports it: borrowed
 /// from the engine, so that listing the candidates allocates nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CandidateSummary<'a> {
