@@ -60,6 +60,32 @@ pub struct Row {
     pub success_low: f64,
     /// The 95 % Wilson interval's upper end.
     pub success_high: f64,
+    /// Episodes that answered a wrong object (outcome `wrong` or
+    /// `accepted-wrong`): worse than a failure, so counted apart.
+    #[serde(default)]
+    pub wrong: u64,
+    /// `wrong / episodes`.
+    #[serde(default)]
+    pub wrong_rate: f64,
+    /// The 95 % Wilson interval of `wrong_rate`, lower end.
+    #[serde(default)]
+    pub wrong_low: f64,
+    /// Its upper end.
+    #[serde(default)]
+    pub wrong_high: f64,
+    /// Episodes that ended without an answer (`failed`, `decision-limit`,
+    /// `refused`): `episodes − successes − wrong`.
+    #[serde(default)]
+    pub failed: u64,
+    /// `failed / episodes`.
+    #[serde(default)]
+    pub failed_rate: f64,
+    /// The 95 % Wilson interval of `failed_rate`, lower end.
+    #[serde(default)]
+    pub failed_low: f64,
+    /// Its upper end.
+    #[serde(default)]
+    pub failed_high: f64,
     /// Mean checks per episode (scenarios).
     pub mean_observations: Option<f64>,
     /// `mean_observations` over that of the paper-faithful row of the same
@@ -110,6 +136,14 @@ pub const CSV_COLUMNS: &[&str] = &[
     "success_rate",
     "success_low",
     "success_high",
+    "wrong",
+    "wrong_rate",
+    "wrong_low",
+    "wrong_high",
+    "failed",
+    "failed_rate",
+    "failed_low",
+    "failed_high",
     "mean_observations",
     "obs_vs_paper",
     "mean_path_length",
@@ -134,6 +168,7 @@ type Group = (GroupKey, String, String, Acc);
 struct Acc {
     n: u64,
     successes: u64,
+    wrong: u64,
     accepted: u64,
     obs: (f64, u64),
     path: (f64, u64),
@@ -180,6 +215,7 @@ impl Summary {
             a.n += 1;
             a.successes += u64::from(r.success);
             a.accepted += u64::from(r.outcome.starts_with("accepted"));
+            a.wrong += u64::from(matches!(r.outcome.as_str(), "wrong" | "accepted-wrong"));
             if let Some(o) = r.observations {
                 a.obs.0 += f64::from(o);
                 a.obs.1 += 1;
@@ -211,6 +247,9 @@ impl Summary {
             .into_iter()
             .map(|((_, workload, _, strategy, _, checks), kind, method, a)| {
                 let (lo, hi) = wilson(a.successes, a.n, Z95);
+                let failed = a.n - a.successes - a.wrong;
+                let (wrong_low, wrong_high) = wilson(a.wrong, a.n, Z95);
+                let (failed_low, failed_high) = wilson(failed, a.n, Z95);
                 let n = a.n as f64;
                 Row {
                     workload,
@@ -224,6 +263,14 @@ impl Summary {
                     success_rate: a.successes as f64 / n,
                     success_low: lo,
                     success_high: hi,
+                    wrong: a.wrong,
+                    wrong_rate: a.wrong as f64 / n,
+                    wrong_low,
+                    wrong_high,
+                    failed,
+                    failed_rate: failed as f64 / n,
+                    failed_low,
+                    failed_high,
                     mean_observations: mean(a.obs),
                     obs_vs_paper: None,
                     mean_path_length: mean(a.path),
@@ -311,6 +358,14 @@ impl Summary {
                 format!("{}", r.success_rate),
                 format!("{}", r.success_low),
                 format!("{}", r.success_high),
+                r.wrong.to_string(),
+                format!("{}", r.wrong_rate),
+                format!("{}", r.wrong_low),
+                format!("{}", r.wrong_high),
+                r.failed.to_string(),
+                format!("{}", r.failed_rate),
+                format!("{}", r.failed_low),
+                format!("{}", r.failed_high),
                 opt(r.mean_observations),
                 opt(r.obs_vs_paper),
                 opt(r.mean_path_length),
@@ -339,6 +394,10 @@ impl Summary {
             "n",
             "success",
             "95% CI",
+            "wrong",
+            "95% CI",
+            "failed",
+            "95% CI",
             "accepted",
             "obs",
             "obs/paper",
@@ -363,11 +422,11 @@ impl Summary {
                 r.method.clone(),
                 r.episodes.to_string(),
                 format!("{:.1}%", 100.0 * r.success_rate),
-                format!(
-                    "[{:.1}, {:.1}]",
-                    100.0 * r.success_low,
-                    100.0 * r.success_high
-                ),
+                interval(r.success_low, r.success_high),
+                format!("{:.1}%", 100.0 * r.wrong_rate),
+                interval(r.wrong_low, r.wrong_high),
+                format!("{:.1}%", 100.0 * r.failed_rate),
+                interval(r.failed_low, r.failed_high),
                 r.accepted.to_string(),
                 opt(r.mean_observations, 2),
                 opt(r.obs_vs_paper, 3),
@@ -412,6 +471,11 @@ impl Summary {
         }
         s
     }
+}
+
+/// A 95 % interval in percent, as the table shows it.
+fn interval(low: f64, high: f64) -> String {
+    format!("[{:.1}, {:.1}]", 100.0 * low, 100.0 * high)
 }
 
 fn csv_field(s: &str) -> String {
