@@ -24,6 +24,11 @@ pub struct Args {
     /// gen-noise, gen-noise-harsh, depth2, depth3, travel].
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
+    /// A scenario file, or a directory of `.toml` scenario files, each file
+    /// a workload named by its path (repeatable); with no --workloads only
+    /// these run.
+    #[arg(long = "scenario", value_name = "PATH")]
+    scenarios: Vec<PathBuf>,
     /// Episodes (seeds) per workload, 1 to 100000.
     #[arg(long, default_value_t = 200)]
     episodes: u64,
@@ -135,9 +140,10 @@ fn config_of(args: &Args) -> Result<Config, harness::HarnessError> {
         threads: args.threads,
         ..Config::default()
     };
-    if !args.workloads.is_empty() {
+    if !args.workloads.is_empty() || !args.scenarios.is_empty() {
         config.workloads = args.workloads.clone();
     }
+    config.scenarios = args.scenarios.clone();
     if !args.strategies.is_empty() {
         config.strategies = args.strategies.clone();
     }

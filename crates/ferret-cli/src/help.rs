@@ -99,6 +99,10 @@ pub const EXAMPLES: &[(&[&str], &[Example])] = &[
                 "ferret eval --shard 0/4 --out shards",
                 "the first quarter of a sweep (then `ferret eval merge`)",
             ),
+            ex(
+                "ferret eval --scenario my-house.toml --strategies paper --episodes 300",
+                "your own scenario file (or a directory of them), every seed",
+            ),
         ],
     ),
     (

@@ -233,3 +233,118 @@ fn bad_checks_and_target_are_refused() {
         assert!(stdout(&o).is_empty());
     }
 }
+
+/// `--scenario` runs a user's scenario files (a file or a directory of
+/// them) as workloads named by their paths. A copy of a built-in scenario
+/// gives, seed for seed, the built-in workload's figures (the same
+/// episodes, reached by another path); a bad file is refused with its
+/// line before any work, and an empty directory is refused.
+#[test]
+fn scenario_files_are_workloads() {
+    let dir = scratch("eval-scenario-files");
+    let files = dir.join("files");
+    std::fs::create_dir_all(&files).unwrap();
+    for name in ["gas-bottles", "ethanol"] {
+        let text = ferret_sim::builtin_source(name).unwrap();
+        std::fs::write(files.join(format!("{name}.toml")), text).unwrap();
+    }
+    std::fs::write(files.join("notes.txt"), "not a scenario").unwrap();
+    let run = |source: &[&str], out: &str| {
+        let mut args = vec!["eval"];
+        args.extend_from_slice(source);
+        args.extend([
+            "--strategies",
+            "paper,ratio",
+            "--episodes",
+            "6",
+            "--seed",
+            "4",
+            "--quiet",
+            "--out",
+            out,
+        ]);
+        let o = ferret(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let text = std::fs::read_to_string(PathBuf::from(out).join("summary.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["rows"].as_array().unwrap().clone()
+    };
+    let files_dir = files.display().to_string();
+    let from_files = run(
+        &["--scenario", &files_dir],
+        &dir.join("a").display().to_string(),
+    );
+    let builtin = run(
+        &["--workloads", "gas-bottles,ethanol"],
+        &dir.join("b").display().to_string(),
+    );
+    // Two files (the .txt is skipped) × two strategies × two checks.
+    assert_eq!(from_files.len(), 8);
+    let key = |row: &serde_json::Value| {
+        let mut row = row.as_object().unwrap().clone();
+        for k in [
+            "decision_us",
+            "episode_us",
+            "planner_time_ms",
+            "obs_vs_paper",
+        ] {
+            row.remove(k);
+        }
+        let w = row.remove("workload").unwrap();
+        let w = w.as_str().unwrap();
+        let stem = std::path::Path::new(w)
+            .file_stem()
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_owned();
+        (stem, row)
+    };
+    let mut a: Vec<_> = from_files.iter().map(key).collect();
+    let mut b: Vec<_> = builtin.iter().map(key).collect();
+    a.sort_by(|x, y| format!("{x:?}").cmp(&format!("{y:?}")));
+    b.sort_by(|x, y| format!("{x:?}").cmp(&format!("{y:?}")));
+    assert_eq!(a, b);
+    assert!(
+        from_files[0]["workload"]
+            .as_str()
+            .unwrap()
+            .ends_with(".toml")
+    );
+
+    // A bad file: refused with its line, exit 1, nothing run.
+    let bad = dir.join("bad.toml");
+    let text = ferret_sim::builtin_source("gas-bottles").unwrap().replacen(
+        "shape = \"gas-bottle\"",
+        "shape = \"gas-botle\"",
+        1,
+    );
+    std::fs::write(&bad, text).unwrap();
+    let bad = bad.display().to_string();
+    let o = ferret(&[
+        "eval",
+        "--scenario",
+        &bad,
+        "--quiet",
+        "--out",
+        &dir.join("c").display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains(&format!("{bad}:")), "{}", stderr(&o));
+    assert!(stderr(&o).contains("gas-botle"), "{}", stderr(&o));
+    // An empty directory.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = ferret(&[
+        "eval",
+        "--scenario",
+        &empty.display().to_string(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds no .toml scenario file"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -16,6 +16,8 @@ pub enum HarnessErrorKind {
     BadSetting,
     /// No workload, no strategy or no checks.
     Empty,
+    /// A scenario file (`--scenario`) could not be read or is refused.
+    Scenario,
     /// The thread pool could not be built.
     Threads,
     /// An instance could not be solved or evaluated.
@@ -41,6 +43,7 @@ impl HarnessErrorKind {
             | HarnessErrorKind::BadShard
             | HarnessErrorKind::BadSetting
             | HarnessErrorKind::Empty
+            | HarnessErrorKind::Scenario
             | HarnessErrorKind::OutOfRange(_) => true,
             HarnessErrorKind::Threads
             | HarnessErrorKind::Solve

@@ -72,5 +72,6 @@ pub use run::{
 };
 pub use summary::{CSV_COLUMNS, Row, Summary, Z95, wilson};
 pub use workload::{
-    FAMILY_MAX_TESTS, FAMILY_TESTS, Kind, Source, Workload, workload, workload_names, workload_with,
+    FAMILY_MAX_TESTS, FAMILY_TESTS, Kind, Source, Workload, scenario_workloads, workload,
+    workload_names, workload_with,
 };

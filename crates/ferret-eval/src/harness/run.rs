@@ -2,6 +2,7 @@
 //! (strategy, checks) pair on the same seed.
 
 use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::str::FromStr;
 use std::time::Instant;
 
@@ -72,6 +73,10 @@ pub const MAX_THREADS: usize = 1024;
 pub struct Config {
     /// The workloads, by name ([`workload::workload_names`]).
     pub workloads: Vec<String>,
+    /// Scenario files, or directories of `.toml` scenario files, each file a
+    /// workload named by its path ([`workload::scenario_workloads`]), run
+    /// after the named workloads.
+    pub scenarios: Vec<PathBuf>,
     /// The strategies, by name ([`registry::strategy_names`]).
     pub strategies: Vec<String>,
     /// How the engine weighs readings on simulator workloads: each value
@@ -105,6 +110,7 @@ impl Default for Config {
                 .into_iter()
                 .map(str::to_owned)
                 .collect(),
+            scenarios: vec![],
             strategies: registry::strategy_names()
                 .into_iter()
                 .map(str::to_owned)
@@ -171,7 +177,8 @@ impl Config {
 
     /// The workloads, strategies and checks of the sweep, without repeats.
     fn resolved(&self) -> Result<Resolved, HarnessError> {
-        let workloads = resolve_workloads(&self.workloads, self.family_tests)?;
+        let mut workloads = resolve_workloads(&self.workloads, self.family_tests)?;
+        workloads.extend(workload::scenario_workloads(&self.scenarios)?);
         let strategies = resolve_strategies(&self.strategies)?;
         let mut checks: Vec<CheckMode> = vec![];
         for &c in &self.checks {
@@ -312,7 +319,7 @@ pub fn run_unit(
     engine: &EngineAxis,
 ) -> Result<Vec<EpisodeRecord>, HarnessError> {
     match &workload.source {
-        Source::Fixed(s) => scenario_unit(workload, s, seed, strategies, engine),
+        Source::Fixed(s) | Source::File(s) => scenario_unit(workload, s, seed, strategies, engine),
         Source::Generated(cfg) => {
             let s = generate(cfg, seed);
             scenario_unit(workload, &s, seed, strategies, engine)

@@ -1,7 +1,11 @@
 //! Workloads: simulator scenarios (the built-ins and generated families)
 //! and seeded families of abstract instances.
 
+use std::path::{Path, PathBuf};
+
 use ferret_sim::{GeneratorConfig, Scenario, TrueSensor};
+
+use super::error::{HarnessError, HarnessErrorKind};
 
 use crate::generate::{Family, Shape};
 
@@ -48,6 +52,8 @@ impl Kind {
 pub enum Source {
     /// The same scenario for every seed (a built-in).
     Fixed(Box<Scenario>),
+    /// The same scenario for every seed, from a user's file.
+    File(Box<Scenario>),
     /// A scenario generated from each seed.
     Generated(Box<GeneratorConfig>),
     /// An instance drawn from each seed.
@@ -67,7 +73,7 @@ impl Workload {
     /// Scenario or instance.
     pub fn kind(&self) -> Kind {
         match self.source {
-            Source::Fixed(_) | Source::Generated(_) => Kind::Scenario,
+            Source::Fixed(_) | Source::File(_) | Source::Generated(_) => Kind::Scenario,
             Source::Family(_) => Kind::Instance,
         }
     }
@@ -76,6 +82,7 @@ impl Workload {
     pub fn describe(&self) -> String {
         match &self.source {
             Source::Fixed(s) => format!("built-in scenario `{}`", s.name()),
+            Source::File(s) => format!("scenario `{}` from {}", s.name(), self.name),
             Source::Generated(_) => format!(
                 "generated scenarios (paper protocol, {})",
                 match self.name.as_str() {
@@ -162,4 +169,50 @@ pub(crate) fn order(name: &str) -> usize {
         .iter()
         .position(|&n| n == name)
         .unwrap_or(usize::MAX)
+}
+
+/// The workloads of scenario files: each path is a `.toml` scenario file or
+/// a directory whose `.toml` files (not its subdirectories) are taken in
+/// name order; each file is a workload named by its path. A file is
+/// refused with its `file:line` and the reason, as `ferret run` refuses it.
+pub fn scenario_workloads(paths: &[PathBuf]) -> Result<Vec<Workload>, HarnessError> {
+    let bad = |message: String| HarnessError::new(HarnessErrorKind::Scenario, message);
+    let mut files: Vec<PathBuf> = vec![];
+    for path in paths {
+        if path.is_dir() {
+            let entries = std::fs::read_dir(path)
+                .map_err(|e| bad(format!("cannot read directory {}: {e}", path.display())))?;
+            let mut inside: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            if inside.is_empty() {
+                return Err(bad(format!(
+                    "directory {} holds no .toml scenario file",
+                    path.display()
+                )));
+            }
+            inside.sort();
+            files.extend(inside);
+        } else {
+            files.push(path.clone());
+        }
+    }
+    let mut out: Vec<Workload> = vec![];
+    for file in files {
+        let name = file.display().to_string();
+        if out.iter().any(|w| w.name == name) {
+            continue;
+        }
+        let scenario = load(&file).map_err(bad)?;
+        out.push(Workload {
+            name,
+            source: Source::File(Box::new(scenario)),
+        });
+    }
+    Ok(out)
+}
+
+fn load(file: &Path) -> Result<Scenario, String> {
+    ferret_sim::load_file(file).map_err(|e| e.to_string())
 }
