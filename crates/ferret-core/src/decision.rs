@@ -197,6 +197,13 @@ pub struct Found {
     /// [`crate::EngineErrorKind::Cancelled`]. (`Accepted` and `Failed` are
     /// only decided when no action is in flight, so they cancel none.)
     pub cancelled: Option<ActionId>,
+    /// How sure the answer is: P(the object is a complete match) with every
+    /// leaf of its tree at its posterior (each reading weighed by the
+    /// domain's sensor model, passive percepts included), rather than at
+    /// the truth the thresholds decided. 1 under
+    /// [`crate::CheckMode::Perfect`], which takes every reading as the
+    /// truth.
+    pub confidence: f64,
 }
 
 /// An answer accepted unverified.

@@ -9,7 +9,7 @@ use glam::Vec2;
 use rand::rngs::ChaCha8Rng;
 
 use crate::belief::{BeliefState, location_name};
-use crate::config::EngineConfig;
+use crate::config::{CheckMode, EngineConfig};
 use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
 use crate::odds::{OddsTally, match_odds};
@@ -322,9 +322,20 @@ impl Engine {
             self.decisions += 1;
             self.cancelled = self.pending.take().and_then(|p| p.decision.action());
         }
+        let confidence = match self.config.check_mode {
+            CheckMode::Perfect => 1.0,
+            CheckMode::Bayes => self
+                .candidates
+                .iter()
+                .find(|c| c.object == o)
+                .map_or(1.0, |c| {
+                    c.tree.match_probability(&self.domain, &self.belief)
+                }),
+        };
         let decision = Decision::Found(Found {
             object: self.belief.objects[o as usize].id.clone(),
             cancelled: self.cancelled,
+            confidence,
         });
         if first {
             let reason = match self.cancelled {

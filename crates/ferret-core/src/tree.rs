@@ -224,6 +224,34 @@ impl Tree {
         &self.nodes[0]
     }
 
+    /// P(the candidate is a complete match) with every leaf at its
+    /// posterior, decided or not (Eq. 2 with independent leaves): how sure
+    /// an answer is, as opposed to the node probabilities, which take a
+    /// decided leaf as certain.
+    pub fn match_probability(&self, domain: &Domain, belief: &BeliefState) -> f64 {
+        self.probability_of(0, domain, belief)
+    }
+
+    fn probability_of(&self, n: u32, domain: &Domain, belief: &BeliefState) -> f64 {
+        match &self.nodes[n as usize].kind {
+            NodeKind::Leaf {
+                fact,
+                wanted,
+                given,
+            } => belief.posterior(domain, *fact, *wanted, *given),
+            NodeKind::Junction(Junction::And, c) => c
+                .iter()
+                .map(|&k| self.probability_of(k, domain, belief))
+                .product(),
+            NodeKind::Junction(Junction::Or, c) => {
+                1.0 - c
+                    .iter()
+                    .map(|&k| 1.0 - self.probability_of(k, domain, belief))
+                    .product::<f64>()
+            }
+        }
+    }
+
     /// The children of node `n` (none for a leaf).
     pub fn children(&self, n: u32) -> &[u32] {
         match &self.nodes[n as usize].kind {

@@ -247,9 +247,11 @@ fn a_late_report_on_a_cancelled_action_says_so() {
     };
     // The mark is seen by another sensor before the robot reports.
     e.perceive([c.answer(true)]).unwrap();
+    // The test domain declares no sensor model: a reading is certain.
     let found = ferret_core::Found {
         object: "gb-1".into(),
         cancelled: Some(c.action),
+        confidence: 1.0,
     };
     assert_eq!(e.next_decision(), Decision::Found(found.clone()));
     assert_eq!(e.next_decision(), Decision::Found(found), "asked again");
@@ -281,7 +283,8 @@ fn found_on_a_report_cancels_nothing() {
         e.next_decision(),
         Decision::Found(ferret_core::Found {
             object: "gb-1".into(),
-            cancelled: None
+            cancelled: None,
+            confidence: 1.0,
         })
     );
 }

@@ -702,3 +702,32 @@ fn a_place_tried_again_is_listed_once() {
     }
     assert_eq!(check(&mut e).tried_from, [here, there]);
 }
+
+/// A `Found` says how sure it is: P(complete match) with every leaf at its
+/// posterior. One mark seen (TPR .85, FPR .002, prior .5) gives the leaf
+/// .85 / .852 ≥ accept, so the search ends; the other two locations are
+/// still at their prior, so the answer is a match with probability
+/// 1 − (1 − .85/.852) · .5 · .5. The paper-faithful engine takes the
+/// reading as the truth: confidence 1.
+#[test]
+fn found_carries_the_answers_confidence() {
+    for (config, want) in [
+        (EngineConfig::default(), 1.0 - (1.0 - 0.85 / 0.852) * 0.25),
+        (EngineConfig::paper(), 1.0),
+    ] {
+        let mut e = engine(NOISY, "marked", config);
+        e.perceive([ObjectPercept::new("gb", "gas-bottle").at(Vec2::ZERO).into()])
+            .unwrap();
+        let c = check(&mut e);
+        e.report(c.action, [read(&c, Observed::bool(true))])
+            .unwrap();
+        let Decision::Found(f) = e.next_decision() else {
+            panic!("expected the answer")
+        };
+        assert!(
+            (f.confidence - want).abs() < 1e-12,
+            "{} vs {want}",
+            f.confidence
+        );
+    }
+}

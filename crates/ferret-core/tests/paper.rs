@@ -95,7 +95,8 @@ fn figure_3_marked_gas_bottle_found_at_fifth_observation() {
         end,
         Decision::Found(ferret_core::Found {
             object: "gb-3".into(),
-            cancelled: None
+            cancelled: None,
+            confidence: 1.0,
         })
     );
     let order: Vec<&str> = checks.iter().map(|c| c.candidate.as_str()).collect();
@@ -206,7 +207,8 @@ fn figure_3_story_holds_for_every_tie_break() {
             end,
             Decision::Found(ferret_core::Found {
                 object: "gb-3".into(),
-                cancelled: None
+                cancelled: None,
+                confidence: 1.0,
             }),
             "seed {seed}"
         );
@@ -269,7 +271,8 @@ fn second_series_cups_are_smelled_before_garbage_cans() {
             end,
             Decision::Found(ferret_core::Found {
                 object: "gc-2".into(),
-                cancelled: None
+                cancelled: None,
+                confidence: 1.0,
             }),
             "seed {seed}"
         );

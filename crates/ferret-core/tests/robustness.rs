@@ -95,7 +95,8 @@ fn object_ids_do_not_capture_location_names() {
         e.next_decision(),
         Decision::Found(ferret_core::Found {
             object: "a".into(),
-            cancelled: None
+            cancelled: None,
+            confidence: 1.0,
         })
     );
 }

@@ -67,7 +67,8 @@ fn explores_unvisited_sectors_then_fails() {
         end,
         Decision::Found(ferret_core::Found {
             object: "gb-7".into(),
-            cancelled: None
+            cancelled: None,
+            confidence: 1.0,
         })
     );
     assert_eq!(checks.len(), 1);
@@ -130,7 +131,8 @@ fn complete_match_is_answered_without_checking() {
         e.next_decision(),
         Decision::Found(ferret_core::Found {
             object: "cup-1".into(),
-            cancelled: None
+            cancelled: None,
+            confidence: 1.0,
         })
     );
     assert_eq!(e.observations(), 0);

@@ -15,6 +15,7 @@ fn record(seed: u64, outcome: &str, success: bool) -> EpisodeRecord {
         method: "engine".into(),
         success,
         outcome: outcome.into(),
+        confidence: None,
         decisions: Some(1),
         observations: Some(0),
         path_length: Some(0.0),
@@ -90,4 +91,54 @@ fn found_wrong_and_failed_are_counted_apart_with_intervals() {
     let body = table.lines().nth(1).unwrap();
     assert!(body.contains("33.3%  [9.7, 70.0]"), "{body}");
     assert!(body.contains("16.7%  [3.0, 56.4]"), "{body}");
+}
+
+/// The calibration table on hand-made records: each answer's confidence
+/// in its bin, against how many in the bin were right (Wilson intervals by
+/// hand: 1 of 2 → [0.094531, 0.905469], 0 of 1 → [0, 0.793451]); records
+/// without a confidence (no answer) are left out.
+#[test]
+fn the_calibration_table_bins_confidence_against_right_answers() {
+    use ferret_eval::harness::{CALIBRATION_BINS, calibration, calibration_csv};
+    let with = |seed, outcome: &str, success, confidence| EpisodeRecord {
+        confidence,
+        ..record(seed, outcome, success)
+    };
+    let records = [
+        with(1, "wrong", false, Some(0.3)),
+        with(2, "found", true, Some(0.95)),
+        with(3, "wrong", false, Some(0.95)),
+        with(4, "found", true, Some(0.995)),
+        with(5, "found", true, Some(0.9995)),
+        with(6, "found", true, Some(1.0)),
+        with(7, "failed", false, None),
+    ];
+    assert_eq!(CALIBRATION_BINS, [0.0, 0.5, 0.9, 0.99, 0.999, 0.9999]);
+    let rows = calibration(&records);
+    let got: Vec<(f64, f64, u64, u64)> = rows
+        .iter()
+        .map(|r| (r.low, r.high, r.answers, r.right))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            (0.0, 0.5, 1, 0),
+            (0.9, 0.99, 2, 1),
+            (0.99, 0.999, 1, 1),
+            (0.999, 0.9999, 1, 1),
+            (0.9999, 1.0, 1, 1),
+        ]
+    );
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-6;
+    assert!(close(rows[1].mean_confidence, 0.95) && close(rows[1].fraction_right, 0.5));
+    assert!(close(rows[1].right_low, 0.094531) && close(rows[1].right_high, 0.905469));
+    assert!(close(rows[0].right_low, 0.0) && close(rows[0].right_high, 0.793451));
+    let csv = calibration_csv(&rows);
+    assert_eq!(csv.lines().count(), 1 + 5);
+    assert!(
+        csv.lines()
+            .nth(2)
+            .unwrap()
+            .starts_with("gen,utility,bayes,0.9,0.99,2,1,0.5,")
+    );
 }

@@ -311,6 +311,7 @@ fn outputs_are_written() {
             "summary.csv",
             "summary.json",
             "episodes.jsonl",
+            "calibration.csv",
             "success.svg",
             "success.png",
             "cost-ratio.svg",

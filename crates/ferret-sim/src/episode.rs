@@ -119,6 +119,10 @@ pub struct EpisodeReport {
     pub seed: u64,
     /// How it ended.
     pub outcome: Outcome,
+    /// How sure the engine was of its answer ([`ferret_core::Found::confidence`],
+    /// or the target share of an answer accepted unverified); `None`
+    /// without an answer.
+    pub confidence: Option<f64>,
     /// Decisions the engine made (checks and explorations).
     pub decisions: u32,
     /// Checks reported (observation actions).
@@ -241,6 +245,7 @@ pub fn drive(
     log.engine(engine);
     let mut explorations = 0;
     let mut decisions = 0;
+    let mut confidence = None;
     let outcome = loop {
         if decisions >= limit {
             break Outcome::DecisionLimit;
@@ -255,12 +260,14 @@ pub fn drive(
                 (e.action, world.execute_explore(e))
             }
             Decision::Found(f) => {
+                confidence = Some(f.confidence);
                 break Outcome::Found {
                     object: f.object.clone(),
                     correct: scenario.matches(&f.object),
                 };
             }
             Decision::Accepted(a) => {
+                confidence = Some(a.p);
                 break Outcome::Accepted {
                     object: a.object.clone(),
                     correct: scenario.matches(&a.object),
@@ -278,7 +285,7 @@ pub fn drive(
         }
         log.engine(engine);
     };
-    report(
+    let mut r = report(
         engine,
         world,
         seed,
@@ -286,7 +293,9 @@ pub fn drive(
         decisions,
         explorations,
         log.events,
-    )
+    );
+    r.confidence = confidence;
+    r
 }
 
 fn perceive(engine: &mut Engine, percepts: Vec<Percept>) {
@@ -358,6 +367,7 @@ fn report(
         scenario: scenario.name.clone(),
         seed,
         outcome,
+        confidence: None,
         decisions,
         observations: engine.observations(),
         explorations,

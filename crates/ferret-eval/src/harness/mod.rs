@@ -47,6 +47,7 @@
 //! # Ok::<(), ferret_eval::harness::HarnessError>(())
 //! ```
 
+mod calibration;
 mod checks;
 mod error;
 mod output;
@@ -56,6 +57,7 @@ mod run;
 mod summary;
 mod workload;
 
+pub use calibration::{CALIBRATION_BINS, CalibrationRow, calibration, calibration_csv};
 pub use checks::{CHECKS_NAMES, TARGET_NAMES, checks_name, parse_checks, parse_target};
 pub use error::{HarnessError, HarnessErrorKind, Setting};
 pub use output::{

@@ -218,7 +218,8 @@ fn chart(
     })
 }
 
-/// Writes `summary.csv`, `summary.json`, `episodes.jsonl` and the plots
+/// Writes `summary.csv`, `summary.json`, `episodes.jsonl`, `calibration.csv`
+/// (the answers' confidence against how often they were right) and the plots
 /// (`success.svg/png`, `cost-ratio.svg/png`) into `dir`; returns the
 /// paths written.
 pub fn write_outputs(
@@ -231,6 +232,10 @@ pub fn write_outputs(
         write(&dir.join("summary.csv"), summary.to_csv())?,
         write(&dir.join("summary.json"), summary.to_json() + "\n")?,
         write(&dir.join("episodes.jsonl"), to_json_lines(records))?,
+        write(
+            &dir.join("calibration.csv"),
+            super::calibration::calibration_csv(&super::calibration::calibration(records)),
+        )?,
     ];
     for (name, c) in charts(summary) {
         let svg = dir.join(format!("{name}.svg"));

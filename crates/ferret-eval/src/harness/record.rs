@@ -36,6 +36,10 @@ pub struct EpisodeRecord {
     /// `accepted` (the right object answered unverified), `accepted-wrong`,
     /// `failed`, `decision-limit`, `refused`; or `exact` for instances.
     pub outcome: String,
+    /// How sure the engine was of its answer (scenarios that ended with
+    /// one: `ferret_sim::EpisodeReport::confidence`).
+    #[serde(default)]
+    pub confidence: Option<f64>,
     /// Decisions the engine made (scenarios).
     pub decisions: Option<u32>,
     /// Checks reported (scenarios).
