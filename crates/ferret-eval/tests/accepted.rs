@@ -133,6 +133,35 @@ fn the_calibration_table_bins_confidence_against_right_answers() {
     assert!(close(rows[1].mean_confidence, 0.95) && close(rows[1].fraction_right, 0.5));
     assert!(close(rows[1].right_low, 0.094531) && close(rows[1].right_high, 0.905469));
     assert!(close(rows[0].right_low, 0.0) && close(rows[0].right_high, 0.793451));
+    // The chart: a group per bin that holds answers, and the claimed and
+    // right bars of the one (workload, strategy, checks), in percent.
+    let chart = ferret_eval::harness::calibration_chart(&rows).expect("answers");
+    assert_eq!(
+        chart.groups,
+        [
+            "[0, 0.5)",
+            "[0.9, 0.99)",
+            "[0.99, 0.999)",
+            "[0.999, 0.9999)",
+            "[0.9999, 1]"
+        ]
+    );
+    let names: Vec<&str> = chart.series.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        ["gen utility (bayes): claimed", "gen utility (bayes): right"]
+    );
+    let claimed = &chart.series[0].1;
+    let right = &chart.series[1].1;
+    let want_claimed = [30.0, 95.0, 99.5, 99.95, 100.0];
+    let want_right = [0.0, 50.0, 100.0, 100.0, 100.0];
+    for i in 0..5 {
+        assert!(
+            close(claimed[i], want_claimed[i]) && close(right[i], want_right[i]),
+            "bin {i}"
+        );
+    }
+    assert_eq!(ferret_eval::harness::calibration_chart(&[]), None);
     let csv = calibration_csv(&rows);
     assert_eq!(csv.lines().count(), 1 + 5);
     assert!(

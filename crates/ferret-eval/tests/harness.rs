@@ -315,7 +315,9 @@ fn outputs_are_written() {
             "success.svg",
             "success.png",
             "cost-ratio.svg",
-            "cost-ratio.png"
+            "cost-ratio.png",
+            "calibration.svg",
+            "calibration.png"
         ]
     );
     let csv = std::fs::read_to_string(dir.join("summary.csv")).unwrap();

@@ -3,6 +3,7 @@
 //! well-calibrated engine is right in about the share it claims; a wrong
 //! answer given at 0.999 is the worst kind.
 
+use ferret_plot::BarChart;
 use serde::{Deserialize, Serialize};
 
 use super::record::{EpisodeRecord, sort_records};
@@ -125,4 +126,62 @@ pub fn calibration_csv(rows: &[CalibrationRow]) -> String {
         ));
     }
     s
+}
+
+/// The calibration chart: one group per confidence bin, and for each
+/// (workload, strategy, checks) two bars, the mean confidence claimed and
+/// the share of answers that were right, in percent (a bin without answers
+/// leaves its bars out). `None` when no answer carried a confidence.
+pub fn calibration_chart(rows: &[CalibrationRow]) -> Option<BarChart> {
+    if rows.is_empty() {
+        return None;
+    }
+    let label = |low: f64| {
+        // The last bin holds 1 itself.
+        match CALIBRATION_BINS.iter().find(|&&b| b > low) {
+            Some(high) => format!("[{low}, {high})"),
+            None => format!("[{low}, 1]"),
+        }
+    };
+    let groups: Vec<String> = CALIBRATION_BINS
+        .iter()
+        .filter(|&&low| rows.iter().any(|r| r.low == low))
+        .map(|&low| label(low))
+        .collect();
+    let mut keys: Vec<(&str, &str, &str)> = vec![];
+    for r in rows {
+        let key = (r.workload.as_str(), r.strategy.as_str(), r.checks.as_str());
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    let mut series = vec![];
+    for (w, s, c) in keys {
+        let of = |value: &dyn Fn(&CalibrationRow) -> f64| -> Vec<f64> {
+            groups
+                .iter()
+                .map(|g| {
+                    rows.iter()
+                        .find(|r| {
+                            r.workload == w
+                                && r.strategy == s
+                                && r.checks == c
+                                && label(r.low) == *g
+                        })
+                        .map_or(f64::NAN, |r| 100.0 * value(r))
+                })
+                .collect()
+        };
+        series.push((
+            format!("{w} {s} ({c}): claimed"),
+            of(&|r| r.mean_confidence),
+        ));
+        series.push((format!("{w} {s} ({c}): right"), of(&|r| r.fraction_right)));
+    }
+    Some(BarChart {
+        title: "Calibration: the answers' confidence against how often they were right".into(),
+        y_label: "% (claimed: mean confidence; right: share of answers)".into(),
+        groups,
+        series,
+    })
 }

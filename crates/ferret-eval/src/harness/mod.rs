@@ -57,7 +57,9 @@ mod run;
 mod summary;
 mod workload;
 
-pub use calibration::{CALIBRATION_BINS, CalibrationRow, calibration, calibration_csv};
+pub use calibration::{
+    CALIBRATION_BINS, CalibrationRow, calibration, calibration_chart, calibration_csv,
+};
 pub use checks::{CHECKS_NAMES, TARGET_NAMES, checks_name, parse_checks, parse_target};
 pub use error::{HarnessError, HarnessErrorKind, Setting};
 pub use output::{

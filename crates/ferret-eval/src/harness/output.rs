@@ -220,7 +220,7 @@ fn chart(
 
 /// Writes `summary.csv`, `summary.json`, `episodes.jsonl`, `calibration.csv`
 /// (the answers' confidence against how often they were right) and the plots
-/// (`success.svg/png`, `cost-ratio.svg/png`) into `dir`; returns the
+/// (`success.svg/png`, `cost-ratio.svg/png`, `calibration.svg/png`) into `dir`; returns the
 /// paths written.
 pub fn write_outputs(
     dir: &Path,
@@ -232,12 +232,15 @@ pub fn write_outputs(
         write(&dir.join("summary.csv"), summary.to_csv())?,
         write(&dir.join("summary.json"), summary.to_json() + "\n")?,
         write(&dir.join("episodes.jsonl"), to_json_lines(records))?,
-        write(
-            &dir.join("calibration.csv"),
-            super::calibration::calibration_csv(&super::calibration::calibration(records)),
-        )?,
     ];
-    for (name, c) in charts(summary) {
+    let calibration = super::calibration::calibration(records);
+    written.push(write(
+        &dir.join("calibration.csv"),
+        super::calibration::calibration_csv(&calibration),
+    )?);
+    let mut charts = charts(summary);
+    charts.extend(super::calibration::calibration_chart(&calibration).map(|c| ("calibration", c)));
+    for (name, c) in charts {
         let svg = dir.join(format!("{name}.svg"));
         let text = c
             .svg_sized(PNG_SIZE.0, PNG_SIZE.1)
