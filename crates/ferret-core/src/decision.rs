@@ -211,8 +211,10 @@ pub struct Found {
 pub struct Accepted {
     /// The id of the object answered.
     pub object: String,
-    /// Its P(c) when it was accepted.
-    pub p: f64,
+    /// How sure the answer is: its P(c) in the search's target model when
+    /// it was accepted (the name [`Found::confidence`] has for an answer
+    /// found).
+    pub confidence: f64,
 }
 
 /// Why the search failed.

@@ -27,7 +27,9 @@ fn chain(n: usize, count: u32) -> String {
     s
 }
 
-fn first_decision(src: &str) -> Decision {
+/// The engine of `src`'s query `q`, which must check and build, after it
+/// perceived one object.
+fn perceived(src: &str) -> Engine {
     let d = Domain::parse(src).expect("checks");
     let q = d.query("q").unwrap().clone();
     let mut e = Engine::builder(d, q)
@@ -35,7 +37,11 @@ fn first_decision(src: &str) -> Decision {
         .expect("the engine takes it");
     e.perceive([ObjectPercept::new("gb-1", "gas-bottle").into()])
         .unwrap();
-    e.next_decision()
+    e
+}
+
+fn first_decision(src: &str) -> Decision {
+    perceived(src).next_decision()
 }
 
 #[test]
@@ -77,13 +83,7 @@ fn the_largest_accepted_tree_is_built_with_the_nodes_the_checker_counted() {
     assert_eq!(MAX_TREE_NODES, 10_000);
     // 2 + 999·10 = 9 992 nodes: accepted, and the engine evaluates exactly
     // that many nodes when the first object is perceived.
-    let d = Domain::parse(&nested(999, 9)).expect("checks");
-    let q = d.query("q").unwrap().clone();
-    let mut e = Engine::builder(d, q)
-        .try_build()
-        .expect("the engine takes it");
-    e.perceive([ObjectPercept::new("gb-1", "gas-bottle").into()])
-        .unwrap();
+    let mut e = perceived(&nested(999, 9));
     assert_eq!(e.evaluations(), 2 + 999 * 10);
     assert!(matches!(e.next_decision(), Decision::Check(_)));
     // 2 + 1 000·10 = 10 002 nodes: refused by the checker.

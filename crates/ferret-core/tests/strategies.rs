@@ -229,7 +229,7 @@ fn utility_checks_accepts_or_gives_up_as_documented() {
             Decision::Check(_) => "check",
             Decision::Accepted(a) => {
                 assert_eq!(a.object, "k");
-                assert!((a.p - p).abs() < 1e-12);
+                assert!((a.confidence - p).abs() < 1e-12);
                 "accept"
             }
             Decision::Failed(Failed::GaveUp) => "give-up",

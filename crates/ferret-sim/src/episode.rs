@@ -267,7 +267,7 @@ pub fn drive(
                 };
             }
             Decision::Accepted(a) => {
-                confidence = Some(a.p);
+                confidence = Some(a.confidence);
                 break Outcome::Accepted {
                     object: a.object.clone(),
                     correct: scenario.matches(&a.object),

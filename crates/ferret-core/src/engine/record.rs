@@ -84,7 +84,7 @@ impl Engine {
             },
             Decision::Accepted(a) => DecisionRecord::Accepted {
                 object: a.object.clone(),
-                p: a.p,
+                p: a.confidence,
             },
             Decision::Failed(f) => DecisionRecord::Failed {
                 reason: match f {

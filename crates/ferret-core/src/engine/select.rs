@@ -132,7 +132,7 @@ impl Engine {
                         );
                         let accepted = Accepted {
                             object: v.object().to_owned(),
-                            p: v.target_probability(),
+                            confidence: v.target_probability(),
                         };
                         Chosen::Stop(Decision::Accepted(accepted), reason)
                     }

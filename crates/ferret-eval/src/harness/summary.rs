@@ -169,6 +169,7 @@ struct Acc {
     n: u64,
     successes: u64,
     wrong: u64,
+    failed: u64,
     accepted: u64,
     obs: (f64, u64),
     path: (f64, u64),
@@ -215,7 +216,10 @@ impl Summary {
             a.n += 1;
             a.successes += u64::from(r.success);
             a.accepted += u64::from(r.outcome.starts_with("accepted"));
-            a.wrong += u64::from(matches!(r.outcome.as_str(), "wrong" | "accepted-wrong"));
+            // Each episode is exactly one of right, wrong or failed.
+            let wrong = matches!(r.outcome.as_str(), "wrong" | "accepted-wrong");
+            a.wrong += u64::from(wrong);
+            a.failed += u64::from(!r.success && !wrong);
             if let Some(o) = r.observations {
                 a.obs.0 += f64::from(o);
                 a.obs.1 += 1;
@@ -247,7 +251,7 @@ impl Summary {
             .into_iter()
             .map(|((_, workload, _, strategy, _, checks), kind, method, a)| {
                 let (lo, hi) = wilson(a.successes, a.n, Z95);
-                let failed = a.n - a.successes - a.wrong;
+                let failed = a.failed;
                 let (wrong_low, wrong_high) = wilson(a.wrong, a.n, Z95);
                 let (failed_low, failed_high) = wilson(failed, a.n, Z95);
                 let n = a.n as f64;
