@@ -98,6 +98,8 @@ pub(crate) struct Sector {
     pub name: String,
     pub at: Vec2,
     pub visited: bool,
+    /// The coverage last reported for it, if any.
+    pub coverage: Option<f64>,
 }
 
 /// What the engine believes of the world: the paper's world model, built

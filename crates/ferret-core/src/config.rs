@@ -49,6 +49,9 @@ pub struct EngineConfig {
     /// remains, a candidate whose readings left P(c) below this waits, and
     /// the robot explores first.
     pub explore_below: f64,
+    /// A sector whose reported [`crate::Percept::Coverage`] reaches this
+    /// fraction counts as explored; below it, it may be explored again.
+    pub explore_coverage: f64,
 }
 
 /// How the engine weighs a reading of a simple feature.
@@ -95,6 +98,7 @@ impl Default for EngineConfig {
             same_place: 0.5,
             target: None,
             explore_below: 0.1,
+            explore_coverage: 0.95,
         }
     }
 }

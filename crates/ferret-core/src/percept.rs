@@ -22,6 +22,16 @@ pub enum Percept {
         /// Where the robot goes to explore it.
         at: Vec2,
     },
+    /// How much of a sector's floor the robot has seen so far, in `[0, 1]`,
+    /// reported with an exploration: a sector explored to less than
+    /// [`crate::EngineConfig::explore_coverage`] may be explored again. An
+    /// exploration reported without one counts as complete (coverage 1).
+    Coverage {
+        /// The sector's name (a perceived sector).
+        sector: String,
+        /// The fraction of its visible free floor seen, in `[0, 1]`.
+        coverage: f64,
+    },
     /// An object was detected (or detected again).
     Object(ObjectPercept),
     /// The result of observing one simple feature of an object.

@@ -275,6 +275,7 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
                 Ok(SectorSpec {
                     name: s.name.get_ref().clone(),
                     at: vec2(src, "at", &s.at)?,
+                    area: Vec::new(),
                 })
             })
             .collect::<Result<_, ScenarioError>>()?,

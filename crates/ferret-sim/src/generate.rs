@@ -398,6 +398,7 @@ fn sectors(map: &Grid, points: &[Vec2]) -> Vec<SectorSpec> {
             Some(SectorSpec {
                 name: name.to_owned(),
                 at: map.centre(best),
+                area: Vec::new(),
             })
         })
         .collect()

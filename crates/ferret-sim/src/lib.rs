@@ -70,6 +70,6 @@ pub use sensor::{CameraModel, NoseModel, PROFILES, TrueSensor};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use source::MAX_FILE_BYTES;
-pub use spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+pub use spec::{Area, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 pub use validate::MAX_SENSOR_RANGE;
 pub use world::World;

@@ -48,6 +48,26 @@ pub struct SectorSpec {
     pub name: String,
     /// Where the robot goes to explore it (a free, reachable cell centre).
     pub at: Vec2,
+    /// The floor it covers, as rectangles; empty: the free cells nearer
+    /// (by path) to this sector's point than to any other sector's.
+    pub area: Vec<Area>,
+}
+
+/// An axis-aligned rectangle of floor, in metres: the cells whose centres
+/// lie inside it (bounds included) belong to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Area {
+    /// Its lower-left corner.
+    pub min: Vec2,
+    /// Its upper-right corner.
+    pub max: Vec2,
+}
+
+impl Area {
+    /// Whether `p` lies inside (bounds included).
+    pub fn contains(&self, p: Vec2) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
 }
 
 /// An object and its ground truth.

@@ -39,6 +39,26 @@ impl Engine {
                     }
                     finite(i, &format!("sector `{name}`'s position"), *at)?;
                 }
+                Percept::Coverage { sector, coverage } => {
+                    let known = self.belief.sectors.iter().any(|s| &s.name == sector)
+                        || percepts[..i]
+                            .iter()
+                            .any(|p| matches!(p, Percept::Sector { name, .. } if name == sector));
+                    if !known {
+                        return err(
+                            EngineErrorKind::Invalid,
+                            format!("coverage of sector `{sector}`, which was never perceived"),
+                        );
+                    }
+                    if !(0.0..=1.0).contains(coverage) {
+                        return err(
+                            EngineErrorKind::ProbabilityOutOfRange,
+                            format!(
+                                "coverage {coverage} of sector `{sector}` is outside [0, 1]: it is a fraction of its floor"
+                            ),
+                        );
+                    }
+                }
                 Percept::Object(o) => {
                     if o.id.is_empty() {
                         return err(EngineErrorKind::Invalid, "an object has an empty id".into());
@@ -196,6 +216,11 @@ impl Engine {
                     self.belief.robot = Some(*at);
                 }
                 Percept::Sector { name, at } => self.perceive_sector(name, *at),
+                Percept::Coverage { sector, coverage } => {
+                    if let Some(s) = self.belief.sectors.iter_mut().find(|s| &s.name == sector) {
+                        s.coverage = Some(*coverage);
+                    }
+                }
                 Percept::Object(o) => {
                     if !self.belief.by_id.contains_key(&o.id) {
                         new_objects.push(o.id.clone());
@@ -265,6 +290,7 @@ impl Engine {
                     name: name.to_owned(),
                     at,
                     visited: false,
+                    coverage: None,
                 });
                 // Candidates may now be set aside (soft elimination).
                 self.index.rebuild = true;
