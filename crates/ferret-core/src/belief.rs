@@ -13,6 +13,7 @@ use ferret_lang::Domain;
 use ferret_lang::model::{FeatureId, FeatureKind, SimpleFeature, ValuePrior};
 use glam::Vec2;
 
+use crate::config::EngineConfig;
 use crate::evidence::{self, Evidence};
 
 /// An argument of a fact, resolved to the world model.
@@ -92,14 +93,28 @@ pub(crate) enum Viewpoint {
     Around(f32),
 }
 
-/// A map sector that exploration may visit.
+/// A map sector that exploration may visit, possibly more than once: an
+/// exploration may see only part of it.
 #[derive(Clone, Debug)]
 pub(crate) struct Sector {
     pub name: String,
     pub at: Vec2,
-    pub visited: bool,
-    /// The coverage last reported for it, if any.
-    pub coverage: Option<f64>,
+    /// How many explorations of it were reported.
+    pub visits: u32,
+    /// The fraction of its floor seen so far, as last reported
+    /// ([`crate::Percept::Coverage`]); an exploration reported without one
+    /// sets it to 1.
+    pub coverage: f64,
+}
+
+impl Sector {
+    /// Whether exploring it again is pointless: covered to
+    /// [`EngineConfig::explore_coverage`], or explored
+    /// [`EngineConfig::max_sector_visits`] times (what a viewpoint cannot
+    /// see, another visit will not see either: the search stays bounded).
+    pub fn done(&self, config: &EngineConfig) -> bool {
+        self.coverage >= config.explore_coverage || self.visits >= config.max_sector_visits
+    }
 }
 
 /// What the engine believes of the world: the paper's world model, built
@@ -122,6 +137,12 @@ pub(crate) struct BeliefState {
 }
 
 impl BeliefState {
+    /// Whether a sector remains to explore (or to cover further): what
+    /// soft elimination waits for.
+    pub fn unexplored(&self, config: &EngineConfig) -> bool {
+        self.sectors.iter().any(|s| !s.done(config))
+    }
+
     /// The fact for `key`, created (unknown) if new.
     pub fn intern(&mut self, key: FactKey) -> u32 {
         if let Some(&i) = self.fact_index.get(&key) {

@@ -52,6 +52,10 @@ pub struct EngineConfig {
     /// A sector whose reported [`crate::Percept::Coverage`] reaches this
     /// fraction counts as explored; below it, it may be explored again.
     pub explore_coverage: f64,
+    /// How many times one sector may be explored: a sector that never
+    /// reaches [`EngineConfig::explore_coverage`] (part of it cannot be
+    /// seen) is done after this many explorations, so the search ends.
+    pub max_sector_visits: u32,
 }
 
 /// How the engine weighs a reading of a simple feature.
@@ -99,6 +103,7 @@ impl Default for EngineConfig {
             target: None,
             explore_below: 0.1,
             explore_coverage: 0.95,
+            max_sector_visits: 8,
         }
     }
 }
@@ -140,7 +145,7 @@ impl EngineConfig {
     /// a driver that reads them from a file can name the field itself.
     pub fn problem(&self) -> Option<ConfigProblem> {
         let c = self;
-        let problems: [(&'static str, bool, String); 8] = [
+        let problems: [(&'static str, bool, String); 10] = [
             (
                 "viewpoint_radius",
                 c.viewpoint_radius.is_finite() && c.viewpoint_radius > 0.0,
@@ -189,6 +194,19 @@ impl EngineConfig {
                 "explore_below",
                 (0.0..=1.0).contains(&c.explore_below),
                 format!("{} is outside [0, 1]: it is a probability", c.explore_below),
+            ),
+            (
+                "explore_coverage",
+                c.explore_coverage > 0.0 && c.explore_coverage <= 1.0,
+                format!(
+                    "{} is outside (0, 1]: a fraction of a sector's floor (at 0 no sector would ever be explored)",
+                    c.explore_coverage
+                ),
+            ),
+            (
+                "max_sector_visits",
+                c.max_sector_visits > 0,
+                "0 must be at least 1: no sector could ever be explored".into(),
             ),
         ];
         problems

@@ -24,7 +24,7 @@ impl fmt::Display for ActionId {
 pub enum Decision {
     /// Check one undecided simple feature of a candidate.
     Check(Check),
-    /// No candidate can be checked: explore a sector not yet visited.
+    /// No candidate can be checked: explore a sector not yet covered.
     Explore(Explore),
     /// A candidate is a complete match: the answer.
     Found(Found),
@@ -185,6 +185,13 @@ pub struct Explore {
     pub sector: String,
     /// Where to go.
     pub at: Vec2,
+    /// The fraction of the sector's floor seen so far, as reported
+    /// ([`crate::Percept::Coverage`]); 0 before the first exploration. A
+    /// bridge that plans viewpoints may skip what it has already seen.
+    pub coverage: f64,
+    /// How many explorations of this sector were reported before: above
+    /// 0 this is a return to a partly covered sector.
+    pub visits: u32,
 }
 
 /// The answer.

@@ -20,6 +20,7 @@ use crate::truth::Truth;
 
 pub(crate) mod builder;
 mod candidate;
+mod explore;
 mod index;
 mod marks;
 mod monitor;
@@ -236,14 +237,25 @@ impl Engine {
         };
         match pending.target {
             Target::Sector(s) => {
-                self.belief.sectors[s as usize].visited = true;
+                let sector = &mut self.belief.sectors[s as usize];
+                let reported = percepts.iter().any(
+                    |p| matches!(p, Percept::Coverage { sector: name, .. } if *name == sector.name),
+                );
+                sector.visits += 1;
+                // Why 1 without a report: a bridge that knows nothing of
+                // coverage explores a sector once, as the paper does.
+                if !reported {
+                    sector.coverage = 1.0;
+                }
                 // Candidates set aside may come back (soft elimination).
                 self.index.rebuild = true;
                 if self.config.record_trace {
+                    let sector = &self.belief.sectors[s as usize];
                     self.trace.push(TraceEvent::Explored {
                         step: self.decisions,
                         action: action.0,
-                        sector: self.belief.sectors[s as usize].name.clone(),
+                        sector: sector.name.clone(),
+                        coverage: sector.coverage,
                     });
                 }
                 Ok(None)

@@ -78,6 +78,9 @@ pub enum TraceEvent {
         action: u32,
         /// The sector, now visited.
         sector: String,
+        /// The fraction of its floor seen so far: as reported with the
+        /// exploration, 1 when none was reported.
+        coverage: f64,
     },
 }
 

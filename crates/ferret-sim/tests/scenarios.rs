@@ -250,6 +250,8 @@ fn a_drive_on_a_hand_made_map_has_the_length_and_time_of_its_cells() {
             action: ferret_core::ActionId(1),
             sector: "room".into(),
             at,
+            coverage: 0.0,
+            visits: 0,
         };
         world.execute_explore(&explore);
         assert!(

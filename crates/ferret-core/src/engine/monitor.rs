@@ -216,11 +216,7 @@ impl Engine {
                     self.belief.robot = Some(*at);
                 }
                 Percept::Sector { name, at } => self.perceive_sector(name, *at),
-                Percept::Coverage { sector, coverage } => {
-                    if let Some(s) = self.belief.sectors.iter_mut().find(|s| &s.name == sector) {
-                        s.coverage = Some(*coverage);
-                    }
-                }
+                Percept::Coverage { sector, coverage } => self.perceive_coverage(sector, *coverage),
                 Percept::Object(o) => {
                     if !self.belief.by_id.contains_key(&o.id) {
                         new_objects.push(o.id.clone());
@@ -282,6 +278,15 @@ impl Engine {
         }
     }
 
+    /// Records how much of `sector` has been seen. A sector may become done
+    /// (or explorable again), so candidates set aside are reconsidered.
+    pub(super) fn perceive_coverage(&mut self, sector: &str, coverage: f64) {
+        if let Some(s) = self.belief.sectors.iter_mut().find(|s| s.name == sector) {
+            s.coverage = coverage;
+            self.index.rebuild = true;
+        }
+    }
+
     fn perceive_sector(&mut self, name: &str, at: Vec2) {
         match self.belief.sectors.iter_mut().find(|s| s.name == name) {
             Some(s) => s.at = at,
@@ -289,8 +294,8 @@ impl Engine {
                 self.belief.sectors.push(Sector {
                     name: name.to_owned(),
                     at,
-                    visited: false,
-                    coverage: None,
+                    visits: 0,
+                    coverage: 0.0,
                 });
                 // Candidates may now be set aside (soft elimination).
                 self.index.rebuild = true;

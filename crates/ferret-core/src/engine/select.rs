@@ -30,7 +30,7 @@ impl Engine {
             check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
         };
-        let unvisited = self.belief.sectors.iter().any(|s| !s.visited);
+        let unvisited = self.belief.unexplored(&self.config);
         for c in self.index.take_stale(self.candidates.len()) {
             let cand = &self.candidates[c as usize];
             let root = cand.tree.root();
@@ -105,7 +105,7 @@ impl Engine {
             };
             (view_of(c), pick, self.index.len())
         } else {
-            let unvisited = self.belief.sectors.iter().any(|s| !s.visited);
+            let unvisited = self.belief.unexplored(&self.config);
             let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)
                 .map(view_of)
                 .filter(|v| v.tree.root().truth == Truth::Undecided && v.tree.root().open > 0)
@@ -280,18 +280,7 @@ impl Engine {
 
     /// No candidate can be checked: the paper's exploration task, or failure.
     pub(super) fn explore_or_fail(&mut self) -> (Decision, Option<Target>, String) {
-        let robot = self.belief.robot;
-        let unvisited = self
-            .belief
-            .sectors
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| !s.visited);
-        let best = match robot {
-            Some(r) => unvisited.min_by(|a, b| a.1.at.distance(r).total_cmp(&b.1.at.distance(r))),
-            None => unvisited.min_by_key(|(i, _)| *i),
-        };
-        if let Some((i, sector)) = best {
+        if let Some((i, choice)) = self.next_sector() {
             let action = ActionId(self.next_action);
             self.next_action += 1;
             let aside = self
@@ -303,19 +292,16 @@ impl Engine {
             } else {
                 "no checkable candidate"
             };
-            let reason = match robot {
-                Some(_) => format!(
-                    "{why}: explore the nearest unvisited sector {}",
-                    sector.name
-                ),
-                None => format!("{why}: explore unvisited sector {}", sector.name),
-            };
+            let reason = format!("{why}: {choice}");
+            let sector = &self.belief.sectors[i as usize];
             let decision = Decision::Explore(Explore {
                 action,
                 sector: sector.name.clone(),
                 at: sector.at,
+                coverage: sector.coverage,
+                visits: sector.visits,
             });
-            return (decision, Some(Target::Sector(i as u32)), reason);
+            return (decision, Some(Target::Sector(i)), reason);
         }
         let undecidable = self
             .candidates
