@@ -65,6 +65,9 @@ pub enum Item {
     Feature(FeatureDecl),
     /// `prior ...;`: the prior of a simple feature's value.
     Prior(PriorDecl),
+    /// `prior in-sector(?x, SECTOR) ...;`: how likely the object sought is
+    /// in a map sector (a where-prior), which guides exploration.
+    WherePrior(WherePriorDecl),
     /// `cost ACTION = NUMBER;`: the cost of one robot action.
     Cost(CostDecl),
     /// `query NAME = find(...):(...);`: a named query.
@@ -258,6 +261,29 @@ pub struct PriorDecl {
     pub value: Option<Name>,
     /// The probability or the table of conditional probabilities.
     pub body: PriorBody,
+    /// The whole item.
+    pub span: Span,
+}
+
+/// The built-in name of where-priors, `prior in-sector(?x, kitchen) ...;`:
+/// no feature may take it.
+pub const IN_SECTOR: &str = "in-sector";
+
+/// `prior in-sector(?x, SECTOR) : P;` or
+/// `prior in-sector(?x, SECTOR) given FEATURE(?x) { v1: p1, ..., otherwise: p };`:
+/// the probability that the object sought lies in sector `SECTOR`,
+/// possibly given the value of one of its features.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WherePriorDecl {
+    /// The object variable.
+    pub var: Var,
+    /// The sector: a symbol, resolved at run time against the sectors the
+    /// robot perceives (sectors are not declared in a domain).
+    pub sector: Name,
+    /// The probability or the table of conditional probabilities.
+    pub body: PriorBody,
+    /// The word `in-sector`.
+    pub keyword: Span,
     /// The whole item.
     pub span: Span,
 }

@@ -20,6 +20,7 @@ mod sensors;
 mod sig;
 mod util;
 mod values;
+mod where_priors;
 
 use std::collections::HashMap;
 
@@ -212,6 +213,7 @@ impl<'a> Checker<'a> {
             domain_decl,
             target,
             priors,
+            where_priors,
             costs,
             queries,
             sensors,
@@ -335,6 +337,9 @@ impl<'a> Checker<'a> {
         );
 
         let filled = priors::resolve(&priors, &sigs, &self.feature_ids, diags);
+        where_priors::reserved(&sigs, diags);
+        let where_priors =
+            where_priors::resolve(&where_priors, &sigs, &self.feature_ids, &filled, diags);
 
         let costs = costs::costs(&costs, &self.used_actions, diags);
 
@@ -370,6 +375,7 @@ impl<'a> Checker<'a> {
                 None | Some(ast::TargetKind::Independent) => model::TargetModel::Independent,
                 Some(ast::TargetKind::Unique) => model::TargetModel::Unique,
             },
+            where_priors,
             fingerprint,
         })
     }

@@ -31,6 +31,11 @@ pub const MAX_TREE_NODES: u64 = 10_000;
 /// that the sum of the costs of any search stays a finite number.
 pub const MAX_ACTION_COST: f64 = 1e12;
 
+/// The most where-priors (`prior in-sector(?x, SECTOR) ...;`) a domain
+/// may declare: the engine weighs each perceived sector at every
+/// exploration, and a house has tens of rooms, not thousands.
+pub const MAX_WHERE_PRIORS: usize = 1_000;
+
 /// The most values a simple feature may declare.
 pub const MAX_VALUES: usize = 10_000;
 

@@ -19,10 +19,12 @@ use std::hash::{DefaultHasher, Hash, Hasher};
 mod expr;
 mod ids;
 mod sensor;
+mod where_prior;
 
 pub use expr::{Atom, Each, Expr, Generator, Junction, Query};
 pub use ids::{FeatureId, TemplateId, Term};
 pub use sensor::{Band, Bound, Rates, SensorModel};
+pub use where_prior::WherePrior;
 
 /// The value every boolean feature takes when it holds.
 pub const TRUE: &str = "true";
@@ -49,7 +51,7 @@ pub const DEFAULT_LOCATIONS: u32 = 3;
 /// ```compile_fail
 /// let domain = ferret_lang::Domain { name: None, templates: vec![], features: vec![],
 ///     queries: vec![], costs: Default::default(), target: Default::default(),
-///     fingerprint: 0 };
+///     where_priors: vec![], fingerprint: 0 };
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
@@ -67,6 +69,9 @@ pub struct Domain {
     /// (`target independent;` / `target unique;`); [`TargetModel::Independent`],
     /// the paper's search, when the file has no `target` item.
     pub(crate) target: TargetModel,
+    /// Where the object sought is likely to be (`prior in-sector(...)`),
+    /// in declaration order.
+    pub(crate) where_priors: Vec<WherePrior>,
     /// A digest of the features and templates, stamped on every query this
     /// domain mints (see [`Domain::owns`]).
     pub(crate) fingerprint: u64,
@@ -101,6 +106,13 @@ impl Domain {
     /// Whether the candidates are independent or exactly one object matches.
     pub fn target(&self) -> TargetModel {
         self.target
+    }
+
+    /// The where-priors (`prior in-sector(?x, SECTOR) ...;`), in
+    /// declaration order: exploration weighs them against travel. Empty
+    /// when the file has none (then the nearest sector is explored first).
+    pub fn where_priors(&self) -> &[WherePrior] {
+        &self.where_priors
     }
 
     /// Whether `query` was checked against this domain, or one with the same

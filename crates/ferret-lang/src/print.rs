@@ -10,12 +10,13 @@
 //! invariants documented in [`crate::ast`] (an empty junction, plain
 //! parentheses around several items, a name that is not an identifier, a
 //! negative number, a case value spelled `otherwise`, a distance band
-//! without bounds) are printed as well as
+//! without bounds, a feature prior on a feature named `in-sector`, which
+//! reads back as a where-prior) are printed as well as
 //! possible but cannot round-trip.
 
 use crate::ast::{
-    Atom, BandDecl, Call, Expr, FeatureBody, File, Item, Junction, Param, PriorBody, Query,
-    RatesDecl, SensorBody, SensorDecl, Term, Var,
+    Atom, BandDecl, Call, Expr, FeatureBody, File, IN_SECTOR, Item, Junction, Param, PriorBody,
+    Query, RatesDecl, SensorBody, SensorDecl, Term, Var,
 };
 use std::fmt::Write;
 
@@ -110,24 +111,12 @@ fn print_item(out: &mut String, item: &Item) {
             if let Some(v) = &p.value {
                 let _ = write!(out, " = {}", v.text);
             }
-            match &p.body {
-                PriorBody::Fixed(n) => {
-                    let _ = write!(out, " : {}", n.value);
-                }
-                PriorBody::Given { on, on_args, cases } => {
-                    let _ = write!(out, " given {}", on.text);
-                    write_vars(out, on_args);
-                    out.push_str(" { ");
-                    for (i, c) in cases.iter().enumerate() {
-                        if i > 0 {
-                            out.push_str(", ");
-                        }
-                        let label = c.value.as_ref().map_or("otherwise", |v| v.text.as_str());
-                        let _ = write!(out, "{label}: {}", c.p.value);
-                    }
-                    out.push_str(" }");
-                }
-            }
+            write_prior_body(out, &p.body);
+            out.push(';');
+        }
+        Item::WherePrior(w) => {
+            let _ = write!(out, "prior {IN_SECTOR}(?{}, {})", w.var.name, w.sector.text);
+            write_prior_body(out, &w.body);
             out.push(';');
         }
         Item::Cost(c) => {
@@ -311,6 +300,28 @@ fn write_expr(out: &mut String, e: &Expr) {
             out.push_str(" : ");
             write_expr(out, body);
             out.push(')');
+        }
+    }
+}
+
+/// ` : P` or ` given F(?vars) { v: p, ... }`: the right-hand side of a prior.
+fn write_prior_body(out: &mut String, body: &PriorBody) {
+    match body {
+        PriorBody::Fixed(n) => {
+            let _ = write!(out, " : {}", n.value);
+        }
+        PriorBody::Given { on, on_args, cases } => {
+            let _ = write!(out, " given {}", on.text);
+            write_vars(out, on_args);
+            out.push_str(" { ");
+            for (i, c) in cases.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                let label = c.value.as_ref().map_or("otherwise", |v| v.text.as_str());
+                let _ = write!(out, "{label}: {}", c.p.value);
+            }
+            out.push_str(" }");
         }
     }
 }

@@ -182,6 +182,7 @@ fn the_sample_file_parses_with_every_item_kind() {
             Item::Template(_) => "template",
             Item::Feature(_) => "feature",
             Item::Prior(_) => "prior",
+            Item::WherePrior(_) => "where-prior",
             Item::Cost(_) => "cost",
             Item::Query(_) => "query",
             Item::Sensor(_) => "sensor",

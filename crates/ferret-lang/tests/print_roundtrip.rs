@@ -18,6 +18,7 @@ feature contains(?x : object) = ?v := (and <empty(?x) = false>, <content(?x) = ?
 feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(?x, ?l)>));
 prior observed-mark(?x, ?l) : 0.50;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05, };
+prior in-sector( ?x,kitchen ) given shape(?x) {cup:0.6, otherwise:0.2};
 cost approach = 4;
 target   unique ;
 query tea-cup = find(object(?x)):(and <shape(?x) = cup>,<contains(?x) = tea>).
@@ -32,6 +33,7 @@ feature contains(?x : object) = ?v := (and <empty(?x) = false>, <content(?x) = ?
 feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(?x, ?l)>));
 prior observed-mark(?x, ?l) : 0.5;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05 };
+prior in-sector(?x, kitchen) given shape(?x) { cup: 0.6, otherwise: 0.2 };
 cost approach = 4;
 target unique;
 query tea-cup = find(object(?x)):(and <shape(?x) = cup>, <contains(?x) = tea>);
@@ -296,6 +298,24 @@ fn any_sensor() -> impl Strategy<Value = Item> {
     })
 }
 
+/// The right-hand side of a where-prior: `: P` or `given F(?vars) { ... }`.
+fn any_where_body() -> impl Strategy<Value = PriorBody> {
+    let d = Span::default();
+    prop_oneof![
+        any_number().prop_map(PriorBody::Fixed),
+        (
+            any_name(),
+            prop::collection::vec(any_var(), 1..3),
+            prop::collection::vec(
+                (prop::option::of(case_value()), any_number())
+                    .prop_map(move |(value, p)| PriorCase { value, p, span: d }),
+                1..4
+            )
+        )
+            .prop_map(|(on, on_args, cases)| PriorBody::Given { on, on_args, cases }),
+    ]
+}
+
 fn any_item() -> impl Strategy<Value = Item> {
     let d = Span::default();
     prop_oneof![
@@ -390,6 +410,15 @@ fn any_item() -> impl Strategy<Value = Item> {
                 span: d,
             })
         ),
+        (any_var(), any_name(), any_where_body()).prop_map(move |(var, sector, body)| {
+            Item::WherePrior(WherePriorDecl {
+                var,
+                sector,
+                body,
+                keyword: d,
+                span: d,
+            })
+        }),
         any_sensor(),
         prop_oneof![Just(TargetKind::Unique), Just(TargetKind::Independent)].prop_map(
             move |kind| Item::Target(TargetDecl {
@@ -483,6 +512,22 @@ fn check_spans(src: &str, file: &File) {
             name(&p.ty);
         }
     };
+    let prior_body = |body: &PriorBody| match body {
+        PriorBody::Fixed(n) => number(n),
+        PriorBody::Given { on, on_args, cases } => {
+            name(on);
+            on_args.iter().for_each(var);
+            for c in cases {
+                c.value.iter().for_each(name);
+                number(&c.p);
+                let text = at(c.span);
+                assert!(
+                    text.starts_with(c.value.as_ref().map_or("otherwise", |v| v.text.as_str()))
+                );
+                assert_eq!(c.span.end, c.p.span.end);
+            }
+        }
+    };
     for item in &file.items {
         match item {
             Item::Domain(d) => {
@@ -515,23 +560,15 @@ fn check_spans(src: &str, file: &File) {
                 name(&p.feature);
                 p.args.iter().for_each(var);
                 p.value.iter().for_each(name);
-                match &p.body {
-                    PriorBody::Fixed(n) => number(n),
-                    PriorBody::Given { on, on_args, cases } => {
-                        name(on);
-                        on_args.iter().for_each(var);
-                        for c in cases {
-                            c.value.iter().for_each(name);
-                            number(&c.p);
-                            let text = at(c.span);
-                            assert!(text.starts_with(
-                                c.value.as_ref().map_or("otherwise", |v| v.text.as_str())
-                            ));
-                            assert_eq!(c.span.end, c.p.span.end);
-                        }
-                    }
-                }
+                prior_body(&p.body);
                 assert!(at(p.span).starts_with("prior ") && at(p.span).ends_with(';'));
+            }
+            Item::WherePrior(w) => {
+                var(&w.var);
+                name(&w.sector);
+                assert_eq!(at(w.keyword), "in-sector");
+                prior_body(&w.body);
+                assert!(at(w.span).starts_with("prior ") && at(w.span).ends_with(';'));
             }
             Item::Cost(c) => {
                 name(&c.action);

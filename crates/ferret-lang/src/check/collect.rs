@@ -27,6 +27,7 @@ pub(super) struct Items<'a> {
     pub(super) domain_decl: Option<&'a ast::DomainDecl>,
     pub(super) target: Option<&'a ast::TargetDecl>,
     pub(super) priors: Vec<&'a ast::PriorDecl>,
+    pub(super) where_priors: Vec<&'a ast::WherePriorDecl>,
     pub(super) costs: Vec<&'a ast::CostDecl>,
     pub(super) queries: Vec<&'a ast::QueryDecl>,
     pub(super) sensors: Vec<&'a ast::SensorDecl>,
@@ -85,6 +86,7 @@ pub(super) fn collect<'a>(
                 }
             },
             ast::Item::Prior(p) => items.priors.push(p),
+            ast::Item::WherePrior(w) => items.where_priors.push(w),
             ast::Item::Cost(c) => items.costs.push(c),
             ast::Item::Query(q) => items.queries.push(q),
             ast::Item::Sensor(s) => items.sensors.push(s),

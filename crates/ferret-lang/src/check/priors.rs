@@ -28,7 +28,7 @@ pub(super) fn check_p(n: &ast::Number, diags: &mut Vec<Diagnostic>) -> bool {
     }
 }
 
-fn unknown_feature(name: &ast::Name, sigs: &[Sig]) -> Diagnostic {
+pub(super) fn unknown_feature(name: &ast::Name, sigs: &[Sig]) -> Diagnostic {
     let mut d = Diagnostic::error(
         K::UnknownFeature,
         name.span,
@@ -40,7 +40,7 @@ fn unknown_feature(name: &ast::Name, sigs: &[Sig]) -> Diagnostic {
     d
 }
 
-fn with_decl(d: Diagnostic, sig: &Sig) -> Diagnostic {
+pub(super) fn with_decl(d: Diagnostic, sig: &Sig) -> Diagnostic {
     match sig.decl {
         Some(span) => d.with_label(span, "declared here"),
         None => d,
@@ -300,7 +300,7 @@ fn entry<'a>(
 }
 
 /// Checks the right-hand side of a prior.
-fn check_body(
+pub(super) fn check_body(
     decl: &ast::PriorDecl,
     sigs: &[Sig],
     by_name: &HashMap<String, usize>,

@@ -2,9 +2,10 @@
 
 use super::lexer::{Tok, Token};
 use super::{Failed, PResult, Parser, expr_span};
+use crate::ast::IN_SECTOR;
 use crate::ast::{
     CostDecl, DomainDecl, FeatureBody, FeatureDecl, Item, Name, Param, PriorBody, PriorCase,
-    PriorDecl, Query, QueryDecl, Span, TargetDecl, TargetKind, TemplateDecl, Var,
+    PriorDecl, Query, QueryDecl, Span, TargetDecl, TargetKind, TemplateDecl, Var, WherePriorDecl,
 };
 use crate::diag::{Diagnostic, DiagnosticKind};
 
@@ -67,6 +68,7 @@ impl Parser<'_> {
         match self.text(t) {
             "domain" => self.domain().map(Item::Domain),
             "feature" => self.feature().map(Item::Feature),
+            "prior" if self.at_where_prior() => self.where_prior().map(Item::WherePrior),
             "prior" => self.prior().map(Item::Prior),
             "cost" => self.cost().map(Item::Cost),
             "query" => self.query_decl().map(Item::Query),
@@ -248,44 +250,7 @@ impl Parser<'_> {
                 self.bump();
                 PriorBody::Fixed(self.number("a probability", " after `:`")?)
             }
-            Tok::Ident if self.text(t) == "given" => {
-                self.bump();
-                let on = self.name("the feature the prior is conditioned on", " after `given`")?;
-                let (on_args, _) = self.var_args(&on.text, false)?;
-                let open = self.expect(
-                    Tok::LBrace,
-                    "`{`",
-                    &format!(" after `given {}(...)`", on.text),
-                )?;
-                let mut cases = Vec::new();
-                loop {
-                    if self.peek().tok == Tok::RBrace && !cases.is_empty() {
-                        self.bump();
-                        break;
-                    }
-                    let label =
-                        self.name("a value or `otherwise`", " in the cases of the prior")?;
-                    let shown = label.text.clone();
-                    self.expect(Tok::Colon, "`:`", &format!(" after `{shown}`"))?;
-                    let p = self.number("a probability", &format!(" after `{shown}:`"))?;
-                    let span = Span::new(label.span.start, p.span.end);
-                    let value = if label.text == "otherwise" {
-                        None
-                    } else {
-                        Some(label)
-                    };
-                    cases.push(PriorCase { value, p, span });
-                    let ctx = format!(" after the case `{shown}`");
-                    let pair = (Tok::Comma, Tok::RBrace);
-                    if self
-                        .sep_or_close(pair, "`,` or `}`", &ctx, Some(open.span))?
-                        .is_some()
-                    {
-                        break;
-                    }
-                }
-                PriorBody::Given { on, on_args, cases }
-            }
+            Tok::Ident if self.text(t) == "given" => self.given()?,
             _ => {
                 let what = if value.is_some() {
                     "`:` or `given`"
@@ -305,6 +270,102 @@ impl Parser<'_> {
             args,
             value,
             body,
+            span: Span::new(kw.span.start, semi.span.end),
+        })
+    }
+
+    /// `given FEATURE(?vars) { v: p, ..., otherwise: p }`, at `given`.
+    fn given(&mut self) -> PResult<PriorBody> {
+        self.bump();
+        let on = self.name("the feature the prior is conditioned on", " after `given`")?;
+        let (on_args, _) = self.var_args(&on.text, false)?;
+        let open = self.expect(
+            Tok::LBrace,
+            "`{`",
+            &format!(" after `given {}(...)`", on.text),
+        )?;
+        let mut cases = Vec::new();
+        loop {
+            if self.peek().tok == Tok::RBrace && !cases.is_empty() {
+                self.bump();
+                break;
+            }
+            let label = self.name("a value or `otherwise`", " in the cases of the prior")?;
+            let shown = label.text.clone();
+            self.expect(Tok::Colon, "`:`", &format!(" after `{shown}`"))?;
+            let p = self.number("a probability", &format!(" after `{shown}:`"))?;
+            let span = Span::new(label.span.start, p.span.end);
+            let value = if label.text == "otherwise" {
+                None
+            } else {
+                Some(label)
+            };
+            cases.push(PriorCase { value, p, span });
+            let ctx = format!(" after the case `{shown}`");
+            let pair = (Tok::Comma, Tok::RBrace);
+            if self
+                .sep_or_close(pair, "`,` or `}`", &ctx, Some(open.span))?
+                .is_some()
+            {
+                break;
+            }
+        }
+        Ok(PriorBody::Given { on, on_args, cases })
+    }
+
+    /// Whether the next tokens start a where-prior: `prior in-sector`.
+    fn at_where_prior(&self) -> bool {
+        let next = self.peek_at(1);
+        next.tok == Tok::Ident && self.text(next) == IN_SECTOR
+    }
+
+    /// `prior in-sector(?x, SECTOR) : P;` or `... given F(?x) { ... };`
+    fn where_prior(&mut self) -> PResult<WherePriorDecl> {
+        let kw = self.bump();
+        let keyword = self.bump().span;
+        self.expect(Tok::LParen, "`(`", &format!(" after `{IN_SECTOR}`"))?;
+        let var = self.var(
+            "the object variable, e.g. `?x`",
+            &format!(" in `{IN_SECTOR}(?x, SECTOR)`"),
+        )?;
+        self.expect(
+            Tok::Comma,
+            "`,` and a sector",
+            &format!(" after `{IN_SECTOR}(?{}`", var.name),
+        )?;
+        let sector = self.name(
+            "a sector name, e.g. `kitchen`",
+            &format!(" in `{IN_SECTOR}(?{}, SECTOR)`", var.name),
+        )?;
+        let ctx = format!(" after `{IN_SECTOR}(?{}, {}`", var.name, sector.text);
+        self.expect(Tok::RParen, "`)`", &ctx)?;
+        let t = self.peek();
+        let body = match t.tok {
+            Tok::Colon => {
+                self.bump();
+                PriorBody::Fixed(self.number("a probability", " after `:`")?)
+            }
+            Tok::Ident if self.text(t) == "given" => self.given()?,
+            _ => {
+                return self.fail(
+                    "`:` or `given`",
+                    &format!(" after `prior {IN_SECTOR}(...)`"),
+                );
+            }
+        };
+        let semi = self.expect(
+            Tok::Semi,
+            "`;`",
+            &format!(
+                " at the end of the prior `{IN_SECTOR}(?{}, {})`",
+                var.name, sector.text
+            ),
+        )?;
+        Ok(WherePriorDecl {
+            var,
+            sector,
+            body,
+            keyword,
             span: Span::new(kw.span.start, semi.span.end),
         })
     }
