@@ -141,3 +141,83 @@ fn every_sector_is_explored_in_the_end() {
     }
     assert_eq!(order, ["kitchen", "hall", "office", "den"]);
 }
+
+/// An engine for the `cup` query over `n` sectors `s0`, `s1`, ... on a line
+/// (and one no where-prior names, `far`), with the where-priors `priors`.
+fn line_of_sectors(priors: &str, n: usize) -> Engine {
+    let d = domain(priors);
+    let q = d.query("cup").expect("query").clone();
+    let mut e = Engine::builder(d, q).seed(1).build();
+    let mut percepts = vec![Percept::Robot { at: Vec2::ZERO }];
+    for i in 0..n {
+        percepts.push(Percept::Sector {
+            name: format!("s{i}"),
+            at: Vec2::new(1.0 + i as f32, 0.0),
+        });
+    }
+    percepts.push(Percept::Sector {
+        name: "far".into(),
+        at: Vec2::new(100.0, 0.0),
+    });
+    e.perceive(percepts).unwrap();
+    e
+}
+
+/// Explores until the search ends, each exploration reported without
+/// coverage; the sectors in the order explored.
+fn explore_to_the_end(e: &mut Engine) -> Vec<String> {
+    let mut order = Vec::new();
+    while let Decision::Explore(x) = e.next_decision() {
+        order.push(x.sector.clone());
+        e.report(x.action, []).unwrap();
+        assert!(order.len() <= 10_000, "the search does not end");
+    }
+    order
+}
+
+/// What the checker accepts the engine runs: the most where-priors the
+/// checker takes, summing to 1 up to its rounding tolerance (the sector no
+/// where-prior names gets nothing, and is explored last all the same).
+#[test]
+fn the_most_where_priors_the_checker_accepts_run() {
+    let n = ferret_lang::MAX_WHERE_PRIORS;
+    let priors: String = (0..n)
+        .map(|i| format!("prior in-sector(?x, s{i}) : 0.001;\n"))
+        .collect();
+    let mut e = line_of_sectors(&priors, 40);
+    let order = explore_to_the_end(&mut e);
+    // Equal P: nearest first, then `far`, the unnamed one.
+    let mut want: Vec<String> = (0..40).map(|i| format!("s{i}")).collect();
+    want.push("far".into());
+    assert_eq!(order, want);
+}
+
+proptest::proptest! {
+    /// Whatever where-priors the checker accepts, the engine explores every
+    /// perceived sector exactly once (reports without coverage) and ends.
+    #[test]
+    fn accepted_where_priors_explore_every_sector_once(
+        ps in proptest::collection::vec((0u32..=100, 0u32..=100), 0..6),
+    ) {
+        let total: u32 = ps.iter().map(|(a, b)| a.max(b)).sum();
+        let scale = f64::from(total.max(100));
+        let priors: String = ps
+            .iter()
+            .enumerate()
+            .map(|(i, (cup, other))| {
+                format!(
+                    "prior in-sector(?x, s{i}) given shape(?x) {{ cup: {}, otherwise: {} }};\n",
+                    f64::from(*cup) / scale,
+                    f64::from(*other) / scale
+                )
+            })
+            .collect();
+        let mut e = line_of_sectors(&priors, 6);
+        let mut order = explore_to_the_end(&mut e);
+        order.sort();
+        let mut want: Vec<String> = (0..6).map(|i| format!("s{i}")).collect();
+        want.push("far".into());
+        want.sort();
+        proptest::prop_assert_eq!(order, want);
+    }
+}
