@@ -105,15 +105,21 @@ pub(crate) struct Sector {
     /// ([`crate::Percept::Coverage`]); an exploration reported without one
     /// sets it to 1.
     pub coverage: f64,
+    /// Whether its last exploration saw nothing new (its reported coverage
+    /// did not grow).
+    pub stalled: bool,
 }
 
 impl Sector {
     /// Whether exploring it again is pointless: covered to
-    /// [`EngineConfig::explore_coverage`], or explored
-    /// [`EngineConfig::max_sector_visits`] times (what a viewpoint cannot
-    /// see, another visit will not see either: the search stays bounded).
+    /// [`EngineConfig::explore_coverage`], explored
+    /// [`EngineConfig::max_sector_visits`] times (the search stays
+    /// bounded), or its last exploration saw nothing new (what the robot
+    /// could not see, another visit would not see either).
     pub fn done(&self, config: &EngineConfig) -> bool {
-        self.coverage >= config.explore_coverage || self.visits >= config.max_sector_visits
+        self.coverage >= config.explore_coverage
+            || self.visits >= config.max_sector_visits
+            || self.stalled
     }
 }
 

@@ -53,8 +53,9 @@ pub struct EngineConfig {
     /// fraction counts as explored; below it, it may be explored again.
     pub explore_coverage: f64,
     /// How many times one sector may be explored: a sector that never
-    /// reaches [`EngineConfig::explore_coverage`] (part of it cannot be
-    /// seen) is done after this many explorations, so the search ends.
+    /// reaches [`EngineConfig::explore_coverage`] is done after this many
+    /// explorations, so the search ends. (An exploration that sees nothing
+    /// new ends its sector at once, whatever this bound.)
     pub max_sector_visits: u32,
 }
 

@@ -231,6 +231,13 @@ impl Engine {
             }) => self.belief.readings(*fact),
             _ => 0,
         };
+        let coverage_before = match &self.pending {
+            Some(Pending {
+                target: Target::Sector(s),
+                ..
+            }) => self.belief.sectors[*s as usize].coverage,
+            _ => 0.0,
+        };
         self.apply(&percepts);
         let Some(pending) = self.pending.take() else {
             return Err(EngineError::unknown_action(action, None));
@@ -247,6 +254,7 @@ impl Engine {
                 if !reported {
                     sector.coverage = 1.0;
                 }
+                sector.stalled = sector.coverage <= coverage_before;
                 // Candidates set aside may come back (soft elimination).
                 self.index.rebuild = true;
                 if self.config.record_trace {

@@ -1,7 +1,7 @@
 //! Coverage exploration in the engine (geometry-free): an exploration
 //! reports the fraction of the sector seen, a sector is done when covered
-//! to `explore_coverage` or explored `max_sector_visits` times, and a
-//! partly covered one may be explored again.
+//! to `explore_coverage`, explored `max_sector_visits` times, or when an
+//! exploration saw nothing new; a partly covered one may be explored again.
 
 mod common;
 
@@ -78,6 +78,11 @@ fn a_partly_covered_sector_is_explored_again_and_a_covered_one_is_not() {
         (&[Some(0.5), Some(0.97), None], &["near", "near", "far"]),
         // Half seen, then a report without coverage ends it.
         (&[Some(0.5), None, None], &["near", "near", "far"]),
+        // A return that sees nothing new ends the sector: what the robot
+        // could not see, another visit would not see either.
+        (&[Some(0.5), Some(0.5), None], &["near", "near", "far"]),
+        (&[Some(0.0), None], &["near", "far"]),
+        (&[Some(0.5), Some(0.4), None], &["near", "near", "far"]),
         // The far sector is partly covered too.
         (
             &[None, Some(0.2), Some(0.6), Some(0.99)],
@@ -114,7 +119,8 @@ fn max_sector_visits_bounds_the_explorations_of_a_sector() {
             max_sector_visits: visits,
             ..EngineConfig::default()
         };
-        let reports = vec![Some(0.1); 50];
+        // Each exploration sees a little more: 1 %, 2 %, ...
+        let reports: Vec<Option<f64>> = (1..50).map(|k| Some(f64::from(k) / 100.0)).collect();
         let (explored, end) = explore_all(config, &reports);
         let mut want = vec!["near"; visits as usize];
         want.extend(vec!["far"; visits as usize]);

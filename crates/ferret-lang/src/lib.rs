@@ -17,7 +17,8 @@
 //!   [`Domain`] (see [`model`]; [`Domain::sensor`] gives a template's sensor
 //!   model, perfect unless the file declares one, and [`Domain::target`]
 //!   whether the candidates are independent or exactly one object matches,
-//!   `target unique;`).
+//!   `target unique;`, and [`Domain::where_priors`] where the object sought
+//!   is likely to be, `prior in-sector(?x, kitchen) ...;`).
 //!
 //! [`Diagnostic::render`] shows a diagnostic as `file:line:col` with the
 //! offending line; [`Diagnostic::to_json`] is the machine-readable form. The

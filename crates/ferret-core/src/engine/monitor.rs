@@ -296,6 +296,7 @@ impl Engine {
                     at,
                     visits: 0,
                     coverage: 0.0,
+                    stalled: false,
                 });
                 // Candidates may now be set aside (soft elimination).
                 self.index.rebuild = true;
