@@ -166,7 +166,7 @@ fn engine(out: &mut String, e: &TraceEvent) {
                     "\nDecision {step}: no candidate left to check; explore sector {}.\n  why: {reason}",
                     shown(sector)
                 ),
-                DecisionRecord::Found { object } => writeln!(
+                DecisionRecord::Found { object, .. } => writeln!(
                     out,
                     "\nDecision {step} (after {observation} observations): {} is the answer. Candidates: {}.",
                     shown(object),

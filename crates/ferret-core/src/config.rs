@@ -52,6 +52,19 @@ pub struct EngineConfig {
     /// A sector whose reported [`crate::Percept::Coverage`] reaches this
     /// fraction counts as explored; below it, it may be explored again.
     pub explore_coverage: f64,
+    /// Answer-level acceptance under [`CheckMode::Bayes`]: a candidate whose
+    /// tree is satisfied is the answer only once P(complete match), every
+    /// leaf at its posterior ([`crate::Found::confidence`]), reaches this;
+    /// below it the engine reads the answer's weakest leaf again. Apart from
+    /// [`EngineConfig::accept`] because a leaf at `accept` may be one of
+    /// several doubts an answer adds up (0 answers at once, as in issue 9).
+    pub accept_answer: f64,
+    /// Recovery under [`CheckMode::Bayes`]: when nothing is checkable and no
+    /// sector is left, a candidate rejected by imperfect readings is taken
+    /// up again (best P(complete match) first) if that P is at least this;
+    /// the search fails only when every candidate left is below it, or has
+    /// no reading left. 1 never recovers (issue 9).
+    pub recover_floor: f64,
 }
 
 /// How the engine weighs a reading of a simple feature.
@@ -99,6 +112,8 @@ impl Default for EngineConfig {
             target: None,
             explore_below: 0.1,
             explore_coverage: 0.95,
+            accept_answer: 0.9995,
+            recover_floor: 0.01,
         }
     }
 }
@@ -109,6 +124,18 @@ impl EngineConfig {
     pub fn paper() -> EngineConfig {
         EngineConfig {
             check_mode: CheckMode::Perfect,
+            ..EngineConfig::default()
+        }
+    }
+
+    /// The noise-aware defaults before issue 10's points 2 and 3 (kept
+    /// reachable for comparison): a satisfied tree is the answer at once
+    /// (`accept_answer` 0) and a rejected candidate is never taken up again
+    /// (`recover_floor` 1).
+    pub fn issue9() -> EngineConfig {
+        EngineConfig {
+            accept_answer: 0.0,
+            recover_floor: 1.0,
             ..EngineConfig::default()
         }
     }
@@ -140,7 +167,7 @@ impl EngineConfig {
     /// a driver that reads them from a file can name the field itself.
     pub fn problem(&self) -> Option<ConfigProblem> {
         let c = self;
-        let problems: [(&'static str, bool, String); 8] = [
+        let problems: [(&'static str, bool, String); 10] = [
             (
                 "viewpoint_radius",
                 c.viewpoint_radius.is_finite() && c.viewpoint_radius > 0.0,
@@ -189,6 +216,19 @@ impl EngineConfig {
                 "explore_below",
                 (0.0..=1.0).contains(&c.explore_below),
                 format!("{} is outside [0, 1]: it is a probability", c.explore_below),
+            ),
+            (
+                "accept_answer",
+                (0.0..=1.0).contains(&c.accept_answer),
+                format!("{} is outside [0, 1]: it is a probability", c.accept_answer),
+            ),
+            (
+                "recover_floor",
+                c.recover_floor > 0.0 && c.recover_floor <= 1.0,
+                format!(
+                    "{} is outside (0, 1]: a probability above 0 (at 0 every rejected candidate, however unlikely, would be read again)",
+                    c.recover_floor
+                ),
             ),
         ];
         problems

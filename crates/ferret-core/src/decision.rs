@@ -2,6 +2,7 @@
 
 use glam::Vec2;
 use std::fmt;
+use std::sync::Arc;
 
 use crate::percept::{Observation, Observed, Percept};
 
@@ -217,9 +218,32 @@ pub struct Accepted {
     pub confidence: f64,
 }
 
+/// The search ended without an answer: why, and which candidates were left.
+///
+/// Cheap to clone (the list is shared): [`crate::Engine::next_decision`]
+/// returns the same failure until new percepts arrive.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failed {
+    /// Why, in one word.
+    pub kind: FailedKind,
+    /// Every candidate that was not the answer, in perception order, with
+    /// its P(complete match) and why it was not taken further.
+    pub left: Arc<[LeftCandidate]>,
+}
+
+impl Failed {
+    /// A failure of `kind` with no candidate left to list.
+    pub fn new(kind: FailedKind) -> Failed {
+        Failed {
+            kind,
+            left: Arc::from([]),
+        }
+    }
+}
+
 /// Why the search failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Failed {
+pub enum FailedKind {
     /// Every candidate was eliminated (or none was ever perceived) and every sector visited.
     NoCandidate,
     /// Candidates remain, but each has only features that stayed undecided
@@ -228,4 +252,31 @@ pub enum Failed {
     /// The strategy ended the search without an answer
     /// ([`crate::strategy::Stop::GiveUp`]): no check was worth its cost.
     GaveUp,
+}
+
+/// A candidate left when the search failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LeftCandidate {
+    /// The object's id.
+    pub object: String,
+    /// P(it is a complete match), every leaf at its posterior
+    /// ([`Found::confidence`]'s measure).
+    pub p: f64,
+    /// Why the search did not go on with it.
+    pub why: LeftWhy,
+}
+
+/// Why a candidate left was not checked further.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LeftWhy {
+    /// A perfect reading (or a reading that left no doubt) eliminated it:
+    /// no further reading could change that.
+    Decisive,
+    /// Its P(complete match) is below
+    /// [`crate::EngineConfig::recover_floor`]: not worth reading again.
+    BelowFloor,
+    /// Every leaf that could bring it back has used up its
+    /// [`crate::EngineConfig::max_readings`] or
+    /// [`crate::EngineConfig::max_undecided`].
+    Exhausted,
 }

@@ -9,7 +9,7 @@ use glam::Vec2;
 use rand::rngs::ChaCha8Rng;
 
 use crate::belief::{BeliefState, location_name};
-use crate::config::{CheckMode, EngineConfig};
+use crate::config::EngineConfig;
 use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
 use crate::odds::{OddsTally, match_odds};
@@ -26,8 +26,10 @@ mod monitor;
 mod pending;
 mod policy;
 mod record;
+mod recover;
 mod select;
 mod validate;
+mod verify;
 
 use candidate::Candidate;
 pub use candidate::CandidateSummary;
@@ -103,6 +105,11 @@ pub struct Engine {
     accepted: Option<Accepted>,
     /// A failure already decided and traced, until new percepts arrive.
     failed: Option<Failed>,
+    /// Candidates whose tree is satisfied but whose P(complete match) is
+    /// below `accept_answer` (Bayes): to verify before answering.
+    satisfied: Vec<u32>,
+    /// Why the answer was given below `accept_answer`, for the trace.
+    found_note: Option<String>,
     /// Candidates by the strategy's key.
     index: index::CandidateIndex,
     /// Independent candidates or a unique target.
@@ -287,8 +294,11 @@ impl Engine {
         if let Some(p) = &self.pending {
             return p.decision.clone();
         }
-        if let Some(f) = self.failed {
-            return Decision::Failed(f);
+        if let Some(f) = &self.failed {
+            return Decision::Failed(f.clone());
+        }
+        if let Some(d) = self.verify() {
+            return d;
         }
         self.decisions += 1;
         let (decision, target, reason) = match self.choose_check() {
@@ -306,7 +316,7 @@ impl Engine {
                     target,
                 });
             }
-            (None, Decision::Failed(f)) => self.failed = Some(*f),
+            (None, Decision::Failed(f)) => self.failed = Some(f.clone()),
             (None, Decision::Accepted(a)) => self.accepted = Some(a.clone()),
             (None, _) => {}
         }
@@ -322,28 +332,27 @@ impl Engine {
             self.decisions += 1;
             self.cancelled = self.pending.take().and_then(|p| p.decision.action());
         }
-        let confidence = match self.config.check_mode {
-            CheckMode::Perfect => 1.0,
-            CheckMode::Bayes => self
-                .candidates
-                .iter()
-                .find(|c| c.object == o)
-                .map_or(1.0, |c| {
-                    c.tree.match_probability(&self.domain, &self.belief)
-                }),
-        };
+        let confidence = self
+            .candidates
+            .iter()
+            .position(|c| c.object == o)
+            .map_or(1.0, |c| self.confidence(c as u32));
         let decision = Decision::Found(Found {
             object: self.belief.objects[o as usize].id.clone(),
             cancelled: self.cancelled,
             confidence,
         });
         if first {
-            let reason = match self.cancelled {
+            let mut reason = match self.cancelled {
                 Some(a) => {
                     format!("a complete match: the answer (pending action {a} is cancelled)")
                 }
                 None => "a complete match: the answer".to_owned(),
             };
+            if let Some(note) = self.found_note.take() {
+                reason.push_str("; ");
+                reason.push_str(&note);
+            }
             self.trace_decision(&decision, reason);
         }
         decision

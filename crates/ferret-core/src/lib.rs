@@ -70,7 +70,8 @@ mod truth;
 pub use config::ConfigProblem;
 pub use config::{CheckMode, EngineConfig};
 pub use decision::{
-    Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, Found, RobotAction,
+    Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, FailedKind, Found,
+    LeftCandidate, LeftWhy, RobotAction,
 };
 pub use engine::builder::EngineBuilder;
 pub use engine::{CandidateSummary, Engine};

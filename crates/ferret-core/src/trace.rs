@@ -146,6 +146,8 @@ pub enum DecisionRecord {
     Found {
         /// The object.
         object: String,
+        /// P(it is a complete match) ([`crate::Found::confidence`]).
+        confidence: f64,
     },
     /// A candidate was answered unverified.
     Accepted {

@@ -13,6 +13,8 @@ use crate::belief::{ArgKey, BeliefState, FactKey, LeafRef};
 use crate::config::EngineConfig;
 use crate::truth::{Truth, junction_truth};
 
+mod reopen;
+
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
 
@@ -30,6 +32,11 @@ pub(crate) struct Node {
     pub p: f64,
     /// Undecided leaves under undecided nodes that may still be checked.
     pub open: u32,
+    /// A leaf re-opened (by recovery or to verify an answer) when its fact
+    /// had this many decided readings: it stays undecided, whatever its
+    /// posterior, until one more reading or until it can no longer be
+    /// checked; then the thresholds decide it again.
+    pub reopened: Option<usize>,
 }
 
 /// What a node is.
@@ -143,9 +150,16 @@ impl Tree {
                     belief.facts[*fact as usize].tries < config.max_undecided
                         && readings < config.max_readings as usize,
                 );
+                let held = open == 1
+                    && self.nodes[n as usize]
+                        .reopened
+                        .is_some_and(|r| readings <= r);
                 if readings == 0 {
                     let p = belief.prior(domain, *fact, *wanted, *given);
                     (Truth::Undecided, p, open)
+                } else if held {
+                    let q = belief.posterior(domain, *fact, *wanted, *given);
+                    (Truth::Undecided, q, open)
                 } else {
                     // Decided at a threshold; perfect readings give exactly 1 or 0.
                     let q = belief.posterior(domain, *fact, *wanted, *given);
@@ -229,11 +243,24 @@ impl Tree {
     /// an answer is, as opposed to the node probabilities, which take a
     /// decided leaf as certain.
     pub fn match_probability(&self, domain: &Domain, belief: &BeliefState) -> f64 {
-        self.probability_of(0, domain, belief)
+        self.probability(0, domain, belief, None)
     }
 
-    fn probability_of(&self, n: u32, domain: &Domain, belief: &BeliefState) -> f64 {
+    /// [`Tree::match_probability`] of the subtree at `n` were leaf `sure`
+    /// certain to hold: what reading `sure` again could bring at most.
+    pub(crate) fn probability_given(
+        &self,
+        n: u32,
+        domain: &Domain,
+        belief: &BeliefState,
+        sure: u32,
+    ) -> f64 {
+        self.probability(n, domain, belief, Some(sure))
+    }
+
+    fn probability(&self, n: u32, domain: &Domain, belief: &BeliefState, sure: Option<u32>) -> f64 {
         match &self.nodes[n as usize].kind {
+            NodeKind::Leaf { .. } if sure == Some(n) => 1.0,
             NodeKind::Leaf {
                 fact,
                 wanted,
@@ -241,12 +268,12 @@ impl Tree {
             } => belief.posterior(domain, *fact, *wanted, *given),
             NodeKind::Junction(Junction::And, c) => c
                 .iter()
-                .map(|&k| self.probability_of(k, domain, belief))
+                .map(|&k| self.probability(k, domain, belief, sure))
                 .product(),
             NodeKind::Junction(Junction::Or, c) => {
                 1.0 - c
                     .iter()
-                    .map(|&k| 1.0 - self.probability_of(k, domain, belief))
+                    .map(|&k| 1.0 - self.probability(k, domain, belief, sure))
                     .product::<f64>()
             }
         }
@@ -270,6 +297,7 @@ impl Builder<'_> {
             truth: Truth::Undecided,
             p: 1.0,
             open: 0,
+            reopened: None,
         });
         (self.nodes.len() - 1) as u32
     }

@@ -6,8 +6,8 @@ mod common;
 
 use common::{close, p_of};
 use ferret_core::{
-    CheckMode, Decision, Engine, EngineConfig, EngineErrorKind, Failed, ObjectPercept, Observation,
-    Observed, Percept, Truth, Vec2,
+    CheckMode, Decision, Engine, EngineConfig, EngineErrorKind, FailedKind, ObjectPercept,
+    Observation, Observed, Percept, Truth, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::TargetModel;
@@ -238,7 +238,9 @@ fn no_candidate_is_eliminated_by_a_single_negative_from_an_unreliable_sensor() {
             assert!((p_of(&e, "gb") - p).abs() < 1e-9, "{}", p_of(&e, "gb"));
             assert!(matches!(e.next_decision(), Decision::Check(_)));
         } else {
-            assert_eq!(e.next_decision(), Decision::Failed(Failed::NoCandidate));
+            assert!(
+                matches!(e.next_decision(), Decision::Failed(f) if f.kind == FailedKind::NoCandidate)
+            );
         }
     }
 }
@@ -708,11 +710,12 @@ fn a_place_tried_again_is_listed_once() {
 /// .85 / .852 ≥ accept, so the search ends; the other two locations are
 /// still at their prior, so the answer is a match with probability
 /// 1 − (1 − .85/.852) · .5 · .5. The paper-faithful engine takes the
-/// reading as the truth: confidence 1.
+/// reading as the truth: confidence 1. (Issue 9's settings answer at
+/// once; the default verifies an answer this unsure first.)
 #[test]
 fn found_carries_the_answers_confidence() {
     for (config, want) in [
-        (EngineConfig::default(), 1.0 - (1.0 - 0.85 / 0.852) * 0.25),
+        (EngineConfig::issue9(), 1.0 - (1.0 - 0.85 / 0.852) * 0.25),
         (EngineConfig::paper(), 1.0),
     ] {
         let mut e = engine(NOISY, "marked", config);

@@ -286,10 +286,10 @@ fn a_candidate_with_a_given_up_conjunct_is_not_checked_further() {
         [Observation::new("shape", &["c"], Observed::Undecided).into()],
     )
     .unwrap();
-    assert_eq!(
+    assert!(matches!(
         e.next_decision(),
-        Decision::Failed(ferret_core::Failed::Undecidable)
-    );
+        Decision::Failed(f) if f.kind == ferret_core::FailedKind::Undecidable
+    ));
     assert_eq!(e.observations(), 1);
 }
 

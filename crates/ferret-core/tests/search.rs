@@ -5,8 +5,8 @@ mod common;
 
 use common::{drive, engine, engine_with};
 use ferret_core::{
-    Decision, EngineConfig, Failed, Nearest, ObjectPercept, Observation, Observed, Percept, Truth,
-    Vec2,
+    Decision, EngineConfig, FailedKind, Nearest, ObjectPercept, Observation, Observed, Percept,
+    Truth, Vec2,
 };
 use proptest::prelude::*;
 
@@ -76,7 +76,7 @@ fn explores_unvisited_sectors_then_fails() {
     let mut e = engine("marked-gas-bottle", 0);
     e.perceive([sector("hall", 1.0)]).unwrap();
     let (end, _) = drive(&mut e, |_| vec![], |_| vec![], 10);
-    assert_eq!(end, Decision::Failed(Failed::NoCandidate));
+    assert!(matches!(end, Decision::Failed(f) if f.kind == FailedKind::NoCandidate));
 }
 
 /// A leaf that keeps returning u is retried at most `max_undecided` times;
@@ -108,7 +108,7 @@ fn undecided_checks_are_retried_a_bounded_number_of_times() {
             |_| vec![],
             100,
         );
-        assert_eq!(end, Decision::Failed(Failed::Undecidable));
+        assert!(matches!(end, Decision::Failed(f) if f.kind == FailedKind::Undecidable));
         assert_eq!(
             checks.len() as u32,
             3 * max,

@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use ferret_core::strategy::{self, Formula, LeafChoice, LeafPick, Ratio, Steer, Ties, Utility};
 use ferret_core::{
-    Decision, Engine, EngineConfig, Failed, ObjectPercept, Observation, Observed, Percept,
+    Decision, Engine, EngineConfig, FailedKind, ObjectPercept, Observation, Observed, Percept,
     Strategy, TieBreak, TraceEvent, Vec2,
 };
 use ferret_lang::Domain;
@@ -232,7 +232,7 @@ fn utility_checks_accepts_or_gives_up_as_documented() {
                 assert!((a.confidence - p).abs() < 1e-12);
                 "accept"
             }
-            Decision::Failed(Failed::GaveUp) => "give-up",
+            Decision::Failed(f) if f.kind == FailedKind::GaveUp => "give-up",
             other => panic!("{other:?}"),
         };
         assert_eq!(got, want, "R {r} F {f} p {p} c {c}");

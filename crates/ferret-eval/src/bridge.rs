@@ -304,7 +304,8 @@ impl<'a> Bridge<'a> {
                 }
                 Ok(Some(TestId(i as u32)))
             }
-            Decision::Accepted(_) | Decision::Failed(ferret_core::Failed::GaveUp) => Ok(None),
+            Decision::Accepted(_) => Ok(None),
+            Decision::Failed(f) if f.kind == ferret_core::FailedKind::GaveUp => Ok(None),
             other => Err(bridge_error(format!(
                 "the engine answered {other:?} in a state where the search is not over"
             ))),

@@ -273,7 +273,7 @@ pub fn drive(
                     correct: scenario.matches(&a.object),
                 };
             }
-            Decision::Failed(f) => break Outcome::Failed(*f),
+            Decision::Failed(f) => break Outcome::Failed(f.clone()),
         };
         decisions += 1;
         log.sim(world);

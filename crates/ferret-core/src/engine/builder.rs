@@ -103,6 +103,8 @@ impl EngineBuilder {
             cancelled: None,
             accepted: None,
             failed: None,
+            satisfied: Vec::new(),
+            found_note: None,
             index: index::CandidateIndex::default(),
             target,
             odds: OddsTally::default(),

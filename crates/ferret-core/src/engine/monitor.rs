@@ -256,7 +256,13 @@ impl Engine {
         for &c in touched.keys() {
             let root = self.candidates[c as usize].tree.root();
             if root.truth == Truth::True && self.found.is_none() {
-                self.found = Some(self.candidates[c as usize].object);
+                // Under Bayes an answer must be sure as a whole; one that is
+                // not is verified first (see `Engine::verify`).
+                if self.answers_at_once(c) {
+                    self.found = Some(self.candidates[c as usize].object);
+                } else if !self.satisfied.contains(&c) {
+                    self.satisfied.push(c);
+                }
             }
         }
         if self.config.record_trace && (!new_objects.is_empty() || !touched.is_empty()) {

@@ -5,7 +5,7 @@ use ferret_lang::model::TargetModel;
 
 use super::Engine;
 use super::candidate::Candidate;
-use crate::decision::{ActionId, Decision, Failed};
+use crate::decision::{ActionId, Decision, FailedKind};
 use crate::trace::{CandidateRecord, DecisionRecord, FeatureRecord, TraceEvent};
 use crate::tree::{NO_PARENT, NodeKind};
 
@@ -81,16 +81,17 @@ impl Engine {
             },
             Decision::Found(f) => DecisionRecord::Found {
                 object: f.object.clone(),
+                confidence: f.confidence,
             },
             Decision::Accepted(a) => DecisionRecord::Accepted {
                 object: a.object.clone(),
                 p: a.confidence,
             },
             Decision::Failed(f) => DecisionRecord::Failed {
-                reason: match f {
-                    Failed::NoCandidate => "no-candidate",
-                    Failed::Undecidable => "undecidable",
-                    Failed::GaveUp => "gave-up",
+                reason: match f.kind {
+                    FailedKind::NoCandidate => "no-candidate",
+                    FailedKind::Undecidable => "undecidable",
+                    FailedKind::GaveUp => "gave-up",
                 }
                 .to_owned(),
             },

@@ -12,7 +12,8 @@ use super::policy::another_location;
 use crate::belief::{ArgKey, simple};
 use crate::config::TieBreak;
 use crate::decision::{
-    Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, RobotAction,
+    Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, FailedKind, LeftWhy,
+    RobotAction,
 };
 use crate::strategy::{CandidateView, Context, FeatureView, Pick, Stop, Ties};
 use crate::tree::NodeKind;
@@ -140,7 +141,7 @@ impl Engine {
                         let reason = format!(
                             "{name}: give up: no check is worth its cost and no candidate is probable enough to accept"
                         );
-                        Chosen::Stop(Decision::Failed(Failed::GaveUp), reason)
+                        Chosen::Stop(Decision::Failed(Failed::new(FailedKind::GaveUp)), reason)
                     }
                 });
             }
@@ -317,17 +318,39 @@ impl Engine {
             });
             return (decision, Some(Target::Sector(i as u32)), reason);
         }
+        // No sector left: recovery (Bayes) before failing.
+        if let Some(chosen) = self.recover() {
+            return match chosen {
+                Chosen::Check(check, target, reason) => {
+                    (Decision::Check(check), Some(target), reason)
+                }
+                Chosen::Stop(decision, reason) => (decision, None, reason),
+            };
+        }
+        let left = self.left_candidates();
         let undecidable = self
             .candidates
             .iter()
             .any(|c| c.tree.root().truth == Truth::Undecided);
-        if undecidable {
-            let reason = "every remaining candidate has only features that stayed undecided, and no sector is left".to_owned();
-            (Decision::Failed(Failed::Undecidable), None, reason)
+        let (kind, mut reason) = if undecidable {
+            let reason = "every remaining candidate has only features that stayed undecided, and no sector is left";
+            (FailedKind::Undecidable, reason.to_owned())
         } else {
-            let reason = "no candidate is left and every sector was visited".to_owned();
-            (Decision::Failed(Failed::NoCandidate), None, reason)
+            let reason = "no candidate is left and every sector was visited";
+            (FailedKind::NoCandidate, reason.to_owned())
+        };
+        if self.config.record_trace && !left.is_empty() {
+            reason.push_str("; left:");
+            for l in left.iter() {
+                let why = match l.why {
+                    LeftWhy::Decisive => "eliminated for certain",
+                    LeftWhy::BelowFloor => "below recover_floor",
+                    LeftWhy::Exhausted => "no reading left",
+                };
+                let _ = write!(reason, " {} (P = {:.4}, {why})", l.object, l.p);
+            }
         }
+        (Decision::Failed(Failed { kind, left }), None, reason)
     }
 }
 

@@ -33,7 +33,7 @@ pub enum Stop {
     /// Answer the candidate at this index of the `candidates` slice given
     /// to [`Strategy::stop`], unverified ([`crate::Decision::Accepted`]).
     Accept(usize),
-    /// End the search without an answer ([`crate::Failed::GaveUp`]).
+    /// End the search without an answer ([`crate::FailedKind::GaveUp`]).
     GiveUp,
 }
 
