@@ -243,24 +243,11 @@ impl Tree {
     /// an answer is, as opposed to the node probabilities, which take a
     /// decided leaf as certain.
     pub fn match_probability(&self, domain: &Domain, belief: &BeliefState) -> f64 {
-        self.probability(0, domain, belief, None)
+        self.probability(0, domain, belief)
     }
 
-    /// [`Tree::match_probability`] of the subtree at `n` were leaf `sure`
-    /// certain to hold: what reading `sure` again could bring at most.
-    pub(crate) fn probability_given(
-        &self,
-        n: u32,
-        domain: &Domain,
-        belief: &BeliefState,
-        sure: u32,
-    ) -> f64 {
-        self.probability(n, domain, belief, Some(sure))
-    }
-
-    fn probability(&self, n: u32, domain: &Domain, belief: &BeliefState, sure: Option<u32>) -> f64 {
+    fn probability(&self, n: u32, domain: &Domain, belief: &BeliefState) -> f64 {
         match &self.nodes[n as usize].kind {
-            NodeKind::Leaf { .. } if sure == Some(n) => 1.0,
             NodeKind::Leaf {
                 fact,
                 wanted,
@@ -268,12 +255,12 @@ impl Tree {
             } => belief.posterior(domain, *fact, *wanted, *given),
             NodeKind::Junction(Junction::And, c) => c
                 .iter()
-                .map(|&k| self.probability(k, domain, belief, sure))
+                .map(|&k| self.probability(k, domain, belief))
                 .product(),
             NodeKind::Junction(Junction::Or, c) => {
                 1.0 - c
                     .iter()
-                    .map(|&k| 1.0 - self.probability(k, domain, belief, sure))
+                    .map(|&k| 1.0 - self.probability(k, domain, belief))
                     .product::<f64>()
             }
         }

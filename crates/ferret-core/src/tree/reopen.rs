@@ -82,10 +82,11 @@ impl Tree {
         out
     }
 
-    /// The leaf an answer most depends on among those it rests on that may
-    /// be read again: the one whose doubt costs P(complete match) most
-    /// (P(match | the leaf holds) highest), fewer readings first on a tie;
-    /// `None` when none may be read again.
+    /// The leaf to read again before answering: the least certain of those
+    /// the answer rests on that may be read again (fewer readings first on
+    /// a tie); `None` when none may be. The least certain rather than the
+    /// one whose doubt costs P(match) most: a look that re-reads a mark
+    /// perceives the object, and so its shape, in passing as well.
     pub fn weakest_holding(
         &self,
         domain: &Domain,
@@ -97,14 +98,19 @@ impl Tree {
             if !self.readable_again(n, domain, config, belief) {
                 continue;
             }
-            let NodeKind::Leaf { fact, .. } = self.nodes[n as usize].kind else {
+            let NodeKind::Leaf {
+                fact,
+                wanted,
+                given,
+            } = self.nodes[n as usize].kind
+            else {
                 continue;
             };
-            let gain = self.probability_given(0, domain, belief, n);
+            let q = belief.posterior(domain, fact, wanted, given);
             let readings = belief.readings(fact);
-            let better = best.is_none_or(|(g, r, _)| gain > g || (gain == g && readings < r));
+            let better = best.is_none_or(|(p, r, _)| q < p || (q == p && readings < r));
             if better {
-                best = Some((gain, readings, n));
+                best = Some((q, readings, n));
             }
         }
         best.map(|(_, _, n)| n)
