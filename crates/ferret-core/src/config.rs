@@ -112,7 +112,7 @@ impl Default for EngineConfig {
             target: None,
             explore_below: 0.1,
             explore_coverage: 0.95,
-            accept_answer: 0.998,
+            accept_answer: 0.9975,
             recover_floor: 0.01,
         }
     }

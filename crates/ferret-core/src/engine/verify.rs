@@ -87,7 +87,7 @@ impl Engine {
         let check = self.instantiate(fact, &id, &feature, path);
         self.decisions += 1;
         let reason = format!(
-            "verify the answer: {id} is satisfied but P(complete match) = {confidence:.4} < accept_answer {}: read {label} again, the leaf it depends on most",
+            "verify the answer: {id} is satisfied but P(complete match) = {confidence:.4} < accept_answer {}: read {label} again, the least certain leaf it rests on",
             self.config.accept_answer
         );
         let decision = Decision::Check(check);
