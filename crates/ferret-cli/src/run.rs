@@ -213,7 +213,7 @@ fn summary(scenario: &Scenario, report: &EpisodeReport, out: &mut impl Write) ->
             "accepted {object} unverified, which is WRONG (the answer: {})",
             scenario.answers().join(", ")
         ),
-        Outcome::Failed(f) => format!("failed ({f:?})"),
+        Outcome::Failed(f) => format!("failed ({:?})", f.kind),
         Outcome::DecisionLimit => "stopped at the decision limit".to_owned(),
         Outcome::Refused(m) => format!("stopped: the engine refused a report: {}", shown(m)),
     };
