@@ -306,6 +306,15 @@ fn an_answer_that_cannot_be_read_again_comes_with_its_confidence() {
         matches!(t, ferret_core::TraceEvent::Decided { reason, .. } if reason.contains("no leaf of the answer can be read again"))
     });
     assert!(traced, "the trace says why the answer is not surer");
+    // The trace's `found` record carries the same confidence.
+    let recorded = e.trace().iter().find_map(|t| match t {
+        ferret_core::TraceEvent::Decided {
+            decision: ferret_core::trace::DecisionRecord::Found { confidence, .. },
+            ..
+        } => Some(*confidence),
+        _ => None,
+    });
+    assert_eq!(recorded, Some(f.confidence));
 }
 
 proptest! {
@@ -360,4 +369,32 @@ proptest! {
             }
         }
     }
+}
+
+/// The two settings are validated: a probability for `accept_answer`
+/// (0 answers at once), one above 0 for `recover_floor` (1 never recovers).
+#[test]
+fn the_new_settings_are_validated() {
+    let cases = [
+        (0.0, 1.0, None),
+        (1.0, 0.01, None),
+        (1.5, 0.01, Some("accept_answer")),
+        (-0.1, 0.01, Some("accept_answer")),
+        (0.9975, 0.0, Some("recover_floor")),
+        (0.9975, 1.01, Some("recover_floor")),
+        (f64::NAN, 0.01, Some("accept_answer")),
+    ];
+    for (accept_answer, recover_floor, want) in cases {
+        let c = EngineConfig {
+            accept_answer,
+            recover_floor,
+            ..EngineConfig::default()
+        };
+        assert_eq!(
+            c.problem().map(|p| p.field),
+            want,
+            "{accept_answer} {recover_floor}"
+        );
+    }
+    assert_eq!(EngineConfig::issue9().problem(), None);
 }
