@@ -27,9 +27,14 @@ pub enum Decision {
     Check(Check),
     /// No candidate can be checked: explore a sector not yet visited.
     Explore(Explore),
-    /// A candidate is a complete match: the answer.
+    /// A candidate is a complete match: the answer (under
+    /// [`crate::CheckMode::Bayes`], once its P(complete match) reaches
+    /// [`crate::EngineConfig::accept_answer`] or nothing of it can be read
+    /// again).
     Found(Found),
-    /// No candidate and no unvisited sector is left, or the strategy gave up.
+    /// No candidate and no unvisited sector is left (under
+    /// [`crate::CheckMode::Bayes`], none set aside worth reading again
+    /// either), or the strategy gave up.
     Failed(Failed),
     /// The strategy answered a candidate without verifying it
     /// ([`crate::strategy::Stop::Accept`]): further checking was not worth it.

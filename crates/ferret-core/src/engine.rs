@@ -51,7 +51,8 @@ use pending::{Chosen, Pending, Target};
 ///   ([`Decision::Found`], [`Decision::Failed`]). Asking again before the
 ///   report returns the same decision.
 /// - [`Engine::report`] closes the pending action with the percepts it
-///   produced and evaluates the checked feature: 0 eliminates the candidate,
+///   produced and evaluates the checked feature: 0 eliminates the candidate
+///   (under [`crate::CheckMode::Bayes`], sets it aside: see `recover.rs`),
 ///   1 moves the feature towards `sat(c)`, u leaves it undecided (at most
 ///   [`EngineConfig::max_undecided`] times).
 ///
