@@ -7,8 +7,8 @@ mod common;
 
 use common::{engine, engine_with};
 use ferret_core::{
-    Decision, EngineConfig, EngineErrorKind, Failed, ObjectPercept, Observation, Observed, Percept,
-    TraceEvent, Vec2,
+    Decision, EngineConfig, EngineErrorKind, FailedKind, ObjectPercept, Observation, Observed,
+    Percept, TraceEvent, Vec2,
 };
 
 fn sector(name: &str, x: f32) -> Percept {
@@ -92,7 +92,10 @@ fn a_partly_covered_sector_is_explored_again_and_a_covered_one_is_not() {
     for (reports, want) in cases {
         let (explored, end) = explore_all(EngineConfig::default(), reports);
         assert_eq!(names(&explored), *want, "{reports:?}");
-        assert_eq!(end, Decision::Failed(Failed::NoCandidate), "{reports:?}");
+        assert!(
+            matches!(&end, Decision::Failed(f) if f.kind == FailedKind::NoCandidate),
+            "{reports:?}"
+        );
     }
 }
 
@@ -125,7 +128,7 @@ fn max_sector_visits_bounds_the_explorations_of_a_sector() {
         let mut want = vec!["near"; visits as usize];
         want.extend(vec!["far"; visits as usize]);
         assert_eq!(names(&explored), want, "max {visits}");
-        assert_eq!(end, Decision::Failed(Failed::NoCandidate));
+        assert!(matches!(&end, Decision::Failed(f) if f.kind == FailedKind::NoCandidate));
     }
 }
 
