@@ -80,6 +80,18 @@ fn sim(out: &mut String, e: &SimEvent) {
                 xy(*at)
             )
         }
+        SimEvent::Leg {
+            sector,
+            leg,
+            viewpoints,
+            coverage,
+            ..
+        } => writeln!(
+            out,
+            "    robot: explored {}, leg {leg} (plan of {viewpoints} viewpoints): {:.0}% of its visible floor seen",
+            shown(sector),
+            coverage * 100.0
+        ),
         SimEvent::Reading {
             feature,
             args,

@@ -17,6 +17,8 @@ pub enum Part {
     Property(usize, String),
     /// Sector number `i`.
     Sector(usize),
+    /// Rectangle number `j` of sector number `i`'s `area`.
+    Area(usize, usize),
     /// The sensor model field with this name (e.g. `camera.mark-miss`).
     Sensor(&'static str),
     /// The engine settings.

@@ -55,6 +55,24 @@ pub enum SimEvent {
         /// The properties reported with it (possibly misclassified).
         properties: Vec<(String, String)>,
     },
+    /// One leg of a coverage exploration ended: the robot looked around
+    /// at a viewpoint of the sector's plan (`"event": "leg"`; the engine's
+    /// own `explored` event follows the report).
+    Leg {
+        /// The engine's action id.
+        action: u32,
+        /// The sector.
+        sector: String,
+        /// Which leg of this sector's exploration, from 1.
+        leg: u32,
+        /// The viewpoints in the sector's plan.
+        viewpoints: u32,
+        /// Where the robot looked around.
+        at: [f32; 2],
+        /// The fraction of the sector's visible floor seen so far by
+        /// look-arounds, reported to the engine.
+        coverage: f64,
+    },
     /// A sensor reading answering a check.
     Reading {
         /// The engine's action id.

@@ -21,7 +21,7 @@ use crate::scenario::Scenario;
 use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 use crate::source::{MAX_FILE_BYTES, Source, read_text};
-use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+use crate::spec::{Area, Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
@@ -45,6 +45,14 @@ struct ScenarioFile {
     engine: EngineFile,
     #[serde(default)]
     sensing: BTreeMap<String, Spanned<SensingFile>>,
+    #[serde(default)]
+    exploration: ExplorationFile,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct ExplorationFile {
+    mode: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -60,6 +68,8 @@ struct RobotFile {
 struct SectorFile {
     name: Spanned<String>,
     at: Spanned<Vec<f32>>,
+    #[serde(default)]
+    area: Vec<Spanned<Vec<f32>>>,
 }
 
 #[derive(Deserialize)]
@@ -176,6 +186,7 @@ struct EngineFile {
     same_place: Option<Spanned<f32>>,
     target: Option<Spanned<String>>,
     explore_below: Option<Spanned<f64>>,
+    explore_coverage: Option<Spanned<f64>>,
 }
 
 impl EngineFile {
@@ -193,6 +204,7 @@ impl EngineFile {
             "same-place" => span(&self.same_place),
             "target" => span(&self.target),
             "explore-below" => span(&self.explore_below),
+            "explore-coverage" => span(&self.explore_coverage),
             _ => None,
         }
     }
@@ -275,7 +287,11 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
                 Ok(SectorSpec {
                     name: s.name.get_ref().clone(),
                     at: vec2(src, "at", &s.at)?,
-                    area: Vec::new(),
+                    area: s
+                        .area
+                        .iter()
+                        .map(|a| area(src, a))
+                        .collect::<Result<_, _>>()?,
                 })
             })
             .collect::<Result<_, ScenarioError>>()?,
@@ -301,7 +317,45 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         sensing,
         engine,
     };
-    Scenario::new(parts).map_err(|e| locate(src, &f, e))
+    let exploration = exploration(src, &f.exploration)?;
+    Scenario::new(parts)
+        .map(|s| s.with_exploration(exploration))
+        .map_err(|e| locate(src, &f, e))
+}
+
+fn exploration(src: &Source<'_>, e: &ExplorationFile) -> Result<Exploration, ScenarioError> {
+    let Some(mode) = &e.mode else {
+        return Ok(Exploration::default());
+    };
+    Exploration::from_name(mode.get_ref()).ok_or_else(|| {
+        src.err(
+            Some(mode.span()),
+            Kind::Invalid,
+            format!(
+                "unknown exploration mode `{}` (modes: coverage, point)",
+                mode.get_ref()
+            ),
+        )
+    })
+}
+
+/// A rectangle `[x0, y0, x1, y1]`; refused with any other number of
+/// coordinates.
+fn area(src: &Source<'_>, s: &Spanned<Vec<f32>>) -> Result<Area, ScenarioError> {
+    match s.get_ref()[..] {
+        [x0, y0, x1, y1] => Ok(Area {
+            min: Vec2::new(x0, y0),
+            max: Vec2::new(x1, y1),
+        }),
+        ref other => Err(src.err(
+            Some(s.span()),
+            Kind::Toml,
+            format!(
+                "an `area` rectangle takes four coordinates [x0, y0, x1, y1] in metres, given {}",
+                other.len()
+            ),
+        )),
+    }
 }
 
 /// The robot's default speed, metres per second (a Magellan Pro drives at
@@ -379,6 +433,10 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
             Kind::Placement | Kind::Unreachable => o.at.span(),
             _ => o.id.span(),
         }),
+        Part::Area(i, j) => f
+            .sector
+            .get(*i)
+            .map(|s| s.area.get(*j).map_or_else(|| s.name.span(), |a| a.span())),
         Part::Sector(i) => f.sector.get(*i).map(|s| match e.kind {
             Kind::Placement | Kind::Unreachable => s.at.span(),
             _ => s.name.span(),
@@ -478,6 +536,7 @@ fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioEr
     set(&e.repeat_correlation, &mut c.repeat_correlation);
     set(&e.same_place, &mut c.same_place);
     set(&e.explore_below, &mut c.explore_below);
+    set(&e.explore_coverage, &mut c.explore_coverage);
     if let Some(v) = &e.checks {
         c.check_mode = match v.get_ref().as_str() {
             "perfect" => CheckMode::Perfect,

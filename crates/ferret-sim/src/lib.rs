@@ -31,11 +31,13 @@
 #![deny(missing_docs)]
 
 mod builtin;
+mod coverage;
 mod domain_file;
 mod episode;
 mod error;
 mod event;
 mod file;
+mod floor;
 pub mod generate;
 pub mod map;
 mod names;
@@ -70,6 +72,6 @@ pub use sensor::{CameraModel, NoseModel, PROFILES, TrueSensor};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use source::MAX_FILE_BYTES;
-pub use spec::{Area, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+pub use spec::{Area, Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 pub use validate::MAX_SENSOR_RANGE;
 pub use world::World;

@@ -362,7 +362,10 @@ impl Nav {
     /// of a cell ([`STRAIGHT`], [`DIAGONAL`]: independent of the cell size,
     /// so nothing overflows or rounds to 0); a diagonal step needs both
     /// orthogonal cells free (no corner cutting).
-    fn neighbours(&self, c: u32) -> std::iter::Take<std::array::IntoIter<(u32, u64), 8>> {
+    pub(crate) fn neighbours(
+        &self,
+        c: u32,
+    ) -> std::iter::Take<std::array::IntoIter<(u32, u64), 8>> {
         let mut out = [(0u32, 0u64); 8];
         let mut n = 0;
         let w = self.width as i64;

@@ -7,16 +7,17 @@
 //! the line and the reason.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use ferret_lang::Domain;
 use ferret_lang::model::Query;
 
+use crate::coverage::Plan;
 use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Grid, Nav};
 use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
-use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+use crate::spec::{Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 use crate::truth::Truth;
 
 /// A ready-to-run, validated scenario. Build one with [`crate::load`]
@@ -37,6 +38,13 @@ pub struct Scenario {
     pub(crate) sensing: BTreeMap<String, Sensing>,
     pub(crate) engine: EngineSettings,
     pub(crate) nav: Nav,
+    pub(crate) exploration: Exploration,
+    /// Per sector: its floor cells (`floor.rs`), computed once.
+    pub(crate) floors: Arc<Vec<Vec<u32>>>,
+    /// Per sector: its coverage plan, computed the first time an episode
+    /// explores it (geometry is static; clones with the same map, camera
+    /// and coverage target share it).
+    pub(crate) plans: Arc<Vec<OnceLock<Plan>>>,
 }
 
 impl Scenario {
@@ -59,6 +67,8 @@ impl Scenario {
             parts.map.index_of(parts.robot.start),
         );
         crate::validate::check_reachable(&parts, &nav)?;
+        crate::floor::check_areas(&parts.map, &nav, &parts.sectors)?;
+        let floors = crate::floor::floors(&parts.map, &nav, &parts.sectors, &object_cells);
         let ScenarioParts {
             name,
             description,
@@ -85,7 +95,11 @@ impl Scenario {
             sensing,
             engine,
             nav,
+            exploration: Exploration::default(),
+            floors: Arc::new(floors),
+            plans: Arc::new(Vec::new()),
         };
+        let scenario = scenario.fresh_plans();
         // The engine's own check: the query belongs to the domain and the
         // engine settings are acceptable, so `run_episode` cannot panic.
         if let Err(e) = scenario.engine_builder(0, false).try_build() {
@@ -175,7 +189,8 @@ impl Scenario {
         )?;
         let mut s = self.clone();
         s.sensors = sensors;
-        Ok(s)
+        // The camera's range changes what each viewpoint sees.
+        Ok(s.fresh_plans())
     }
 
     /// The same scenario with other engine settings.
@@ -183,7 +198,64 @@ impl Scenario {
         crate::validate::check_engine(&engine)?;
         let mut s = self.clone();
         s.engine = engine;
-        Ok(s)
+        // The coverage target (`explore_coverage`) shapes the plans.
+        Ok(s.fresh_plans())
+    }
+
+    /// How explorations are executed: by default
+    /// [`Exploration::Coverage`]; a scenario file may say
+    /// `[exploration] mode = "point"`.
+    pub fn exploration(&self) -> Exploration {
+        self.exploration
+    }
+
+    /// The same scenario with explorations executed in `mode` (e.g. to
+    /// compare coverage exploration with one look-around per sector).
+    pub fn with_exploration(&self, mode: Exploration) -> Scenario {
+        let mut s = self.clone();
+        s.exploration = mode;
+        s
+    }
+
+    /// The floor of sector number `i` (in declaration order): the indices
+    /// of its cells in [`Scenario::map`], sorted; empty for no such sector.
+    /// From its `area` when it declares one, otherwise the floor cells
+    /// nearer by path to its point than to any other sector's (ties to the
+    /// first declared); floor cells are the free cells reachable from the
+    /// start and the cells objects stand on.
+    pub fn floor(&self, i: usize) -> &[u32] {
+        self.floors.get(i).map_or(&[], Vec::as_slice)
+    }
+
+    /// Where coverage exploration of sector number `i` looks around, in
+    /// plan order (its point first), and how many of them reach the
+    /// coverage target (`explore_coverage`); the rest continue towards
+    /// its whole visible floor. Computed on first use, then cached.
+    pub fn coverage_viewpoints(&self, i: usize) -> (Vec<glam::Vec2>, usize) {
+        self.plan(i).map_or((Vec::new(), 0), |p| {
+            (p.viewpoints.iter().map(|v| v.at).collect(), p.first)
+        })
+    }
+
+    /// Sector number `i`'s coverage plan, computed on first use.
+    pub(crate) fn plan(&self, i: usize) -> Option<&Plan> {
+        let (cell, sector) = (self.plans.get(i)?, self.sectors.get(i)?);
+        Some(cell.get_or_init(|| {
+            Plan::new(
+                &self.map,
+                &self.nav,
+                self.sensors.camera.range,
+                self.floor(i),
+                sector.at,
+                self.engine.config.explore_coverage,
+            )
+        }))
+    }
+
+    /// The same scenario with its coverage plans not computed yet.
+    fn fresh_plans(mut self) -> Scenario {
+        self.plans = Arc::new((0..self.sectors.len()).map(|_| OnceLock::new()).collect());
+        self
     }
 
     /// The ground truth: whether object `id` answers the query. See

@@ -70,6 +70,40 @@ impl Area {
     }
 }
 
+/// How the simulator executes an exploration of a sector.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Exploration {
+    /// One look-around from the sector's point, reported without a
+    /// coverage: the engine counts the sector as explored (the behaviour
+    /// before coverage exploration).
+    Point,
+    /// Each exploration is one leg of a plan of viewpoints that together
+    /// see the sector's visible floor, and reports the coverage reached
+    /// ([`ferret_core::Percept::Coverage`]), so that a sector the robot has
+    /// not seen enough of may be explored again.
+    #[default]
+    Coverage,
+}
+
+impl Exploration {
+    /// Its name in scenario files: `point` or `coverage`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Exploration::Point => "point",
+            Exploration::Coverage => "coverage",
+        }
+    }
+
+    /// The mode called `name` in scenario files.
+    pub fn from_name(name: &str) -> Option<Exploration> {
+        match name {
+            "point" => Some(Exploration::Point),
+            "coverage" => Some(Exploration::Coverage),
+            _ => None,
+        }
+    }
+}
+
 /// An object and its ground truth.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectSpec {

@@ -4,11 +4,13 @@
 use ferret_core::{ActionArg, Check, Explore, Observation, Percept, RobotAction};
 use glam::Vec2;
 
+use crate::coverage::Progress;
 use crate::event::{SimEvent, xy};
 use crate::map::PathCache;
 use crate::perceive::{Pose, Senses, Sighting, View};
 use crate::scenario::Scenario;
 use crate::sensor::APPROACH_FRACTION;
+use crate::spec::Exploration;
 
 /// The simulated world of one episode: it owns the robot's state and its
 /// senses, the only source of sensor noise (a ChaCha8 stream seeded from the
@@ -31,6 +33,10 @@ pub struct World<'s> {
     events: Vec<SimEvent>,
     /// This episode's A* paths.
     paths: PathCache,
+    /// Where the robot looked around, in order (coverage counts these).
+    looks: Vec<Vec2>,
+    /// Per sector: what coverage exploration has seen and visited.
+    progress: Vec<Option<Progress>>,
 }
 
 impl<'s> World<'s> {
@@ -51,6 +57,8 @@ impl<'s> World<'s> {
             record,
             events: Vec::new(),
             paths: PathCache::default(),
+            looks: Vec::new(),
+            progress: vec![None; scenario.sectors.len()],
         }
     }
 
@@ -143,8 +151,89 @@ impl<'s> World<'s> {
         out
     }
 
-    /// Explores a sector: drives there and looks around.
+    /// Explores a sector. In [`Exploration::Point`] mode: drives to its
+    /// point and looks around. In [`Exploration::Coverage`] mode (the
+    /// default), one leg of the sector's coverage plan: drives to the next
+    /// viewpoint (its point on the first leg), perceiving on the way, looks
+    /// around, and reports [`Percept::Coverage`]: the fraction of the
+    /// sector's visible floor seen so far by the episode's look-arounds
+    /// (the start's included; cells seen only while driving do not count).
+    /// Once every useful viewpoint is visited, it looks around where it
+    /// stands and reports the coverage reached.
     pub fn execute_explore(&mut self, explore: &Explore) -> Vec<Percept> {
+        let sector = self
+            .scenario
+            .sectors
+            .iter()
+            .position(|s| s.name == explore.sector);
+        match (self.scenario.exploration, sector) {
+            (Exploration::Coverage, Some(i)) => self.explore_leg(i, explore),
+            _ => self.explore_point(explore),
+        }
+    }
+
+    /// Coverage exploration's progress in sector number `i`: the legs
+    /// executed and the coverage reached; `None` before its first leg.
+    pub fn coverage_of(&self, i: usize) -> Option<(u32, f64)> {
+        let p = self.progress.get(i)?.as_ref()?;
+        let plan = self.scenario.plan(i)?;
+        let mut p = p.clone();
+        let range = self.scenario.sensors.camera.range;
+        p.update(&self.scenario.map, range, plan, &self.looks);
+        Some((p.legs, p.coverage(plan)))
+    }
+
+    fn explore_leg(&mut self, i: usize, explore: &Explore) -> Vec<Percept> {
+        let s = self.scenario;
+        let Some(plan) = s.plan(i) else {
+            return self.explore_point(explore);
+        };
+        let range = s.sensors.camera.range;
+        let mut out = Vec::new();
+        let id = explore.action.0;
+        let progress = self.progress[i].get_or_insert_with(|| Progress::new(plan));
+        progress.update(&s.map, range, plan, &self.looks);
+        let next = progress.next(plan, self.pos);
+        let d = &s.domain;
+        if let Some(k) = next {
+            self.log_executed(id, || format!("move-to({})", explore.sector));
+            let goal = if k == 0 {
+                explore.at
+            } else {
+                plan.viewpoints[k].at
+            };
+            self.drive_to(goal, false, &mut out);
+            self.action_cost += d.cost("move-to");
+        }
+        self.log_executed(id, || "look-around()".to_owned());
+        self.perceive(View::Around, &mut out);
+        self.action_cost += d.cost("look-around");
+        let (pos, looks) = (self.pos, &self.looks);
+        let progress = self.progress[i].get_or_insert_with(|| Progress::new(plan));
+        progress.update(&s.map, range, plan, looks);
+        progress.legs += 1;
+        let (leg, coverage) = (progress.legs, progress.coverage(plan));
+        if self.record {
+            self.events.push(SimEvent::Leg {
+                action: id,
+                sector: explore.sector.clone(),
+                leg,
+                viewpoints: plan.viewpoints.len() as u32,
+                at: xy(pos),
+                coverage,
+            });
+        }
+        out.push(Percept::Robot { at: pos });
+        out.push(Percept::Coverage {
+            sector: explore.sector.clone(),
+            coverage,
+        });
+        out
+    }
+
+    /// One look-around from the sector's point, as before coverage
+    /// exploration: no coverage is reported.
+    fn explore_point(&mut self, explore: &Explore) -> Vec<Percept> {
         let mut out = Vec::new();
         let id = explore.action.0;
         self.log_executed(id, || format!("move-to({})", explore.sector));
@@ -324,6 +413,9 @@ impl<'s> World<'s> {
     /// One camera frame from where the robot stands.
     fn perceive(&mut self, view: View, out: &mut Vec<Percept>) {
         let pose = self.pose();
+        if view == View::Around && self.looks.last() != Some(&pose.pos) {
+            self.looks.push(pose.pos);
+        }
         self.senses.perceive(pose, view, out, &mut self.events);
     }
 }
