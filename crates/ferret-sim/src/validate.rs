@@ -273,13 +273,22 @@ pub(crate) fn check_engine(e: &EngineSettings) -> Result<(), Invalid> {
 /// The first engine setting outside its range: its key in the scenario
 /// file's `[engine]` table (the field's name in kebab case) and the reason,
 /// naming the range. The ranges are ferret-core's own
-/// ([`ferret_core::EngineConfig::problem`]); only `max-decisions` is the
-/// simulator's.
+/// ([`ferret_core::EngineConfig::problem`]); only `max-decisions` and
+/// `explore-coverage` (the coverage plans' target) are the simulator's.
 pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(String, String)> {
     if e.max_decisions == 0 {
         return Some((
             "max-decisions".into(),
             "max-decisions = 0 must be at least 1".into(),
+        ));
+    }
+    let coverage = e.config.explore_coverage;
+    if !(0.0..=1.0).contains(&coverage) {
+        return Some((
+            "explore-coverage".into(),
+            format!(
+                "explore-coverage = {coverage} is outside [0, 1]: it is a fraction of a sector's visible floor"
+            ),
         ));
     }
     let p = e.config.problem()?;
