@@ -4,7 +4,7 @@
 //! mode. (The end-to-end search that needs the engine to come back to a
 //! partly covered sector is in `coverage_e2e.rs`.)
 
-use ferret_core::{ActionId, Explore, Percept};
+use ferret_core::{ActionId, Decision, Explore, Percept};
 use ferret_sim::{
     EpisodeOptions, Exploration, Outcome, Scenario, SimEvent, World, load, load_file, run_episode,
 };
@@ -17,13 +17,38 @@ fn occluded() -> Scenario {
     load_file(std::path::Path::new(path)).expect("occluded.toml loads")
 }
 
-/// The explore decision the engine would send for sector `i`.
+/// The explore decision the engine would send for sector `i`. Taken from
+/// an engine's own first decision (on a room whose only object is hidden
+/// from the start), so that fields the engine adds keep its values.
 fn explore(s: &Scenario, i: usize, action: u32) -> Explore {
     let sector = &s.sectors()[i];
     Explore {
         action: ActionId(action),
         sector: sector.name.clone(),
         at: sector.at,
+        ..template()
+    }
+}
+
+/// ROOM made taller, with a wall stub hiding the bottle from the start.
+fn stub_room() -> String {
+    common::ROOM
+        .replace(
+            "#######\n#.....#\n#.....#\n#######",
+            "#########\n#.......#\n#.......#\n#...#...#\n#########",
+        )
+        .replace("at = [3.5, 1.5]", "at = [4.5, 3.5]")
+        .replace("at = [4.5, 2.5]", "at = [6.5, 1.5]")
+}
+
+fn template() -> Explore {
+    let s = load(&stub_room(), "stub.toml").expect("loads");
+    let mut engine = s.engine_builder(0, false).build();
+    let mut world = World::new(&s, 0, false);
+    engine.perceive(world.start()).expect("start percepts");
+    match engine.next_decision() {
+        Decision::Explore(e) => e,
+        other => panic!("the engine explores first, not {other:?}"),
     }
 }
 
@@ -144,13 +169,7 @@ fn an_object_behind_the_shelf_is_perceived_only_from_where_it_is_in_view() {
 #[test]
 fn a_sector_its_point_sees_whole_is_explored_as_before() {
     // No object in sight from the start: the engine must explore.
-    let text = common::ROOM
-        .replace(
-            "#######\n#.....#\n#.....#\n#######",
-            "#########\n#.......#\n#.......#\n#...#...#\n#########",
-        )
-        .replace("at = [3.5, 1.5]", "at = [4.5, 3.5]")
-        .replace("at = [4.5, 2.5]", "at = [6.5, 1.5]");
+    let text = stub_room();
     let s = load(&text, "room.toml").expect("loads");
     assert_eq!(s.coverage_viewpoints(0), (vec![Vec2::new(4.5, 3.5)], 1));
     for seed in 0..10 {
