@@ -22,12 +22,11 @@ fn occluded() -> Scenario {
 /// from the start), so that fields the engine adds keep its values.
 fn explore(s: &Scenario, i: usize, action: u32) -> Explore {
     let sector = &s.sectors()[i];
-    Explore {
-        action: ActionId(action),
-        sector: sector.name.clone(),
-        at: sector.at,
-        ..template()
-    }
+    let mut e = template();
+    e.action = ActionId(action);
+    e.sector = sector.name.clone();
+    e.at = sector.at;
+    e
 }
 
 /// ROOM made taller, with a wall stub hiding the bottle from the start.
