@@ -10,10 +10,11 @@ use crate::map::{Grid, Nav};
 
 /// The most candidate viewpoints a plan weighs (the sector's point and a
 /// lattice of its free cells): with [`MAX_SAMPLES`], this bounds a plan's
-/// line-of-sight work to about 6 000 walks, well under a millisecond.
-pub(crate) const MAX_VIEWPOINTS: usize = 32;
+/// line-of-sight work to about 1 600 walks (about 0.25 ms for a 12 m × 10 m
+/// room of 0.25 m cells, release build).
+pub(crate) const MAX_VIEWPOINTS: usize = 16;
 /// The most floor cells a plan samples to measure coverage.
-pub(crate) const MAX_SAMPLES: usize = 192;
+pub(crate) const MAX_SAMPLES: usize = 96;
 
 /// A set of sample indices.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
