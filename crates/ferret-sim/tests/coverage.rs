@@ -234,3 +234,42 @@ fn an_exhausted_plan_looks_around_in_place() {
         (last, at, path)
     );
 }
+
+/// On generated layouts (a partition with a door, wall stubs, furniture),
+/// every sector's plan starts at its point, and visiting its viewpoints one
+/// leg at a time reports a coverage that never falls, stays in [0, 1],
+/// passes the target within the first `first` legs, and ends at 1: the
+/// plan's viewpoints see its whole visible floor.
+#[test]
+fn legs_on_generated_layouts_cover_the_visible_floor() {
+    let config = ferret_sim::GeneratorConfig::default();
+    let target = 0.95;
+    for seed in 0..40 {
+        let s = ferret_sim::generate(&config, seed);
+        for (i, sector) in s.sectors().iter().enumerate() {
+            let (viewpoints, first) = s.coverage_viewpoints(i);
+            assert_eq!(viewpoints.first(), Some(&sector.at), "seed {seed}");
+            assert!(first >= 1 && first <= viewpoints.len(), "seed {seed}");
+            let mut world = World::new(&s, seed, false);
+            let mut last = 0.0;
+            let mut reached_at = None;
+            for leg in 1..=viewpoints.len() {
+                let c = coverage(&world.execute_explore(&explore(&s, i, leg as u32)))
+                    .expect("a coverage percept");
+                assert!(
+                    (0.0..=1.0).contains(&c) && c >= last,
+                    "seed {seed}: {c} after {last}"
+                );
+                if c >= target && reached_at.is_none() {
+                    reached_at = Some(leg);
+                }
+                last = c;
+            }
+            assert_eq!(last, 1.0, "seed {seed}, sector {}", sector.name);
+            assert!(
+                reached_at.is_some_and(|l| l <= first),
+                "seed {seed}: {reached_at:?} > {first}"
+            );
+        }
+    }
+}
