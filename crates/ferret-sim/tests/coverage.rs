@@ -273,3 +273,35 @@ fn legs_on_generated_layouts_cover_the_visible_floor() {
         }
     }
 }
+
+/// A leg is logged as a `leg` event (not the engine's `explored`), with
+/// the sector, the leg, the plan's size, where and the coverage.
+#[test]
+fn a_leg_is_a_leg_event_in_the_json_log() {
+    let s = occluded();
+    let mut world = World::new(&s, 1, true);
+    world.start();
+    world.take_events();
+    world.execute_explore(&explore(&s, 0, 5));
+    let legs: Vec<String> = world
+        .take_events()
+        .into_iter()
+        .filter(|e| matches!(e, SimEvent::Leg { .. }))
+        .map(|e| ferret_sim::LogEvent::Sim(e).to_json_line())
+        .collect();
+    assert_eq!(legs.len(), 1);
+    let v: serde_json::Value = serde_json::from_str(&legs[0]).expect("JSON");
+    assert_eq!(v["event"], "leg");
+    assert_eq!(
+        (v["action"].as_u64(), v["leg"].as_u64()),
+        (Some(5), Some(1))
+    );
+    assert_eq!(v["sector"], "room");
+    assert_eq!(
+        v["viewpoints"].as_u64(),
+        Some(s.coverage_viewpoints(0).0.len() as u64)
+    );
+    assert_eq!(v["at"], serde_json::json!([4.25, 2.25]));
+    let c = v["coverage"].as_f64().expect("a number");
+    assert!(c > 0.5 && c < 0.95, "{c}");
+}
