@@ -167,10 +167,9 @@ impl Plan {
                 .filter(|k| !chosen.contains(k))
                 .map(|k| (sees[k].gain(&covered), k))
                 .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)));
-            let Some((gain, k)) = best.filter(|b| b.0 > 0) else {
+            let Some((_, k)) = best.filter(|b| b.0 > 0) else {
                 break;
             };
-            debug_assert!(gain > 0);
             covered.union(&sees[k]);
             chosen.push(k);
         }

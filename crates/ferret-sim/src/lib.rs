@@ -25,6 +25,12 @@
 //! line of sight and A* navigation), [`EpisodeReport`] (outcome, costs,
 //! trajectory, sightings, the interleaved event log).
 //!
+//! **Exploration.** By default ([`Exploration::Coverage`]) the world plans,
+//! per sector, viewpoints that together see its visible floor (greedy set
+//! cover, cached in the scenario) and executes one leg per exploration,
+//! reporting the coverage reached; the engine stays geometry-free.
+//! [`Exploration::Point`] keeps one look-around from the sector's point.
+//!
 //! **Determinism.** The only randomness is a `ChaCha8Rng` seeded from the
 //! episode seed: the same scenario and seed give the same percepts, hence a
 //! byte-identical engine trace.
