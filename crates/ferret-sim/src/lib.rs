@@ -25,17 +25,25 @@
 //! line of sight and A* navigation), [`EpisodeReport`] (outcome, costs,
 //! trajectory, sightings, the interleaved event log).
 //!
+//! **Exploration.** By default ([`Exploration::Coverage`]) the world plans,
+//! per sector, viewpoints that together see its visible floor (greedy set
+//! cover, cached in the scenario) and executes one leg per exploration,
+//! reporting the coverage reached; the engine stays geometry-free.
+//! [`Exploration::Point`] keeps one look-around from the sector's point.
+//!
 //! **Determinism.** The only randomness is a `ChaCha8Rng` seeded from the
 //! episode seed: the same scenario and seed give the same percepts, hence a
 //! byte-identical engine trace.
 #![deny(missing_docs)]
 
 mod builtin;
+mod coverage;
 mod domain_file;
 mod episode;
 mod error;
 mod event;
 mod file;
+mod floor;
 pub mod generate;
 pub mod map;
 mod names;
@@ -70,6 +78,6 @@ pub use sensor::{CameraModel, NoseModel, PROFILES, TrueSensor};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use source::MAX_FILE_BYTES;
-pub use spec::{Area, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+pub use spec::{Area, Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
 pub use validate::MAX_SENSOR_RANGE;
 pub use world::World;
