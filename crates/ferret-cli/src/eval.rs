@@ -10,6 +10,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use ferret_eval::harness::{self, Config, Shard, Summary};
+use ferret_sim::Exploration;
 
 use crate::Outcome;
 use crate::shown::shown_lines;
@@ -64,6 +65,16 @@ pub struct Args {
     /// Worker threads, 1 to 1024 [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
+    /// An engine setting on top of each scenario's, KEY=VALUE with a key of
+    /// a scenario file's `[engine]` table, e.g. `accept-answer=0.998`
+    /// (repeatable; docs/scenarios.md).
+    #[arg(long = "engine", value_name = "KEY=VALUE")]
+    engine: Vec<String>,
+    /// How the simulator explores a sector: `coverage` (viewpoints that see
+    /// the sector's floor) or `point` (one look-around from its point, as
+    /// before coverage) [default: each scenario's].
+    #[arg(long, value_parser = ["coverage", "point"])]
+    exploration: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -156,6 +167,11 @@ fn config_of(args: &Args) -> Result<Config, harness::HarnessError> {
     }
     config.target = harness::parse_target(&args.target)?;
     config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
+    config.engine = harness::engine_assignments(&args.engine)?;
+    config.exploration = args.exploration.as_deref().map(|m| match m {
+        "point" => Exploration::Point,
+        _ => Exploration::Coverage,
+    });
     config.check()?;
     Ok(config)
 }

@@ -7,13 +7,12 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Arc;
 
-use ferret_core::CheckMode;
-use ferret_lang::model::TargetModel;
 use glam::Vec2;
 use serde::Deserialize;
 use toml::Spanned;
 
 use crate::domain_file::load_domain;
+use crate::engine_file::{EngineFile, engine};
 use crate::error::{Invalid, Part, ScenarioError, ScenarioErrorKind as Kind};
 use crate::map::{Grid, cell_problem};
 use crate::placement::MAX_OBJECTS;
@@ -172,44 +171,6 @@ struct NoseFile {
     undecided: Option<Spanned<f64>>,
 }
 
-#[derive(Deserialize, Default)]
-#[serde(rename_all = "kebab-case", deny_unknown_fields)]
-struct EngineFile {
-    viewpoint_radius: Option<Spanned<f32>>,
-    max_undecided: Option<Spanned<i64>>,
-    max_decisions: Option<Spanned<i64>>,
-    checks: Option<Spanned<String>>,
-    accept: Option<Spanned<f64>>,
-    reject: Option<Spanned<f64>>,
-    max_readings: Option<Spanned<i64>>,
-    repeat_correlation: Option<Spanned<f64>>,
-    same_place: Option<Spanned<f32>>,
-    target: Option<Spanned<String>>,
-    explore_below: Option<Spanned<f64>>,
-    explore_coverage: Option<Spanned<f64>>,
-}
-
-impl EngineFile {
-    /// The span of the value of `key` (as in the file), when given.
-    fn span(&self, key: &str) -> Option<Range<usize>> {
-        match key {
-            "viewpoint-radius" => span(&self.viewpoint_radius),
-            "max-undecided" => span(&self.max_undecided),
-            "max-decisions" => span(&self.max_decisions),
-            "checks" => span(&self.checks),
-            "accept" => span(&self.accept),
-            "reject" => span(&self.reject),
-            "max-readings" => span(&self.max_readings),
-            "repeat-correlation" => span(&self.repeat_correlation),
-            "same-place" => span(&self.same_place),
-            "target" => span(&self.target),
-            "explore-below" => span(&self.explore_below),
-            "explore-coverage" => span(&self.explore_coverage),
-            _ => None,
-        }
-    }
-}
-
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct SensingFile {
@@ -272,7 +233,7 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
         message: e.message,
     })?;
     let sensors = sensors(src, &f.sensors)?;
-    let engine = engine(src, &f.engine)?;
+    let engine = engine(src, &f.engine, EngineSettings::default())?;
     let sensing = sensing(src, &f.sensing)?;
     let parts = ScenarioParts {
         name: f.name.get_ref().clone(),
@@ -497,77 +458,6 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<TrueSensor, ScenarioErro
 /// The largest count an `[engine]` key (`max-undecided`, `max-decisions`,
 /// `max-readings`) may give: each bounds the work of one episode.
 pub const MAX_ENGINE_COUNT: u32 = 100_000;
-
-fn engine(src: &Source<'_>, e: &EngineFile) -> Result<EngineSettings, ScenarioError> {
-    let mut s = EngineSettings::default();
-    let c = &mut s.config;
-    // Ranges are checked once, on the whole settings, by
-    // `validate::engine_problem`; here only what cannot be represented.
-    let count = |name: &str, v: &Option<Spanned<i64>>, into: &mut u32| {
-        if let Some(v) = v {
-            let n = *v.get_ref();
-            *into = u32::try_from(n)
-                .ok()
-                .filter(|&n| n <= MAX_ENGINE_COUNT)
-                .ok_or_else(|| {
-                    src.err(
-                        Some(v.span()),
-                        Kind::OutOfRange,
-                        format!(
-                            "{name} = {n} is outside 0..={MAX_ENGINE_COUNT} (limit MAX_ENGINE_COUNT)"
-                        ),
-                    )
-                })?;
-        }
-        Ok::<(), ScenarioError>(())
-    };
-    count("max-undecided", &e.max_undecided, &mut c.max_undecided)?;
-    count("max-readings", &e.max_readings, &mut c.max_readings)?;
-    count("max-decisions", &e.max_decisions, &mut s.max_decisions)?;
-    fn set<T: Copy>(v: &Option<Spanned<T>>, into: &mut T) {
-        if let Some(v) = v {
-            *into = *v.get_ref();
-        }
-    }
-    let c = &mut s.config;
-    set(&e.viewpoint_radius, &mut c.viewpoint_radius);
-    set(&e.accept, &mut c.accept);
-    set(&e.reject, &mut c.reject);
-    set(&e.repeat_correlation, &mut c.repeat_correlation);
-    set(&e.same_place, &mut c.same_place);
-    set(&e.explore_below, &mut c.explore_below);
-    set(&e.explore_coverage, &mut c.explore_coverage);
-    if let Some(v) = &e.checks {
-        c.check_mode = match v.get_ref().as_str() {
-            "perfect" => CheckMode::Perfect,
-            "bayes" => CheckMode::Bayes,
-            other => {
-                return Err(src.err(
-                    Some(v.span()),
-                    Kind::Invalid,
-                    format!("unknown checks = `{other}` (checks: perfect, bayes)"),
-                ));
-            }
-        };
-    }
-    if let Some(t) = &e.target {
-        c.target = match t.get_ref().as_str() {
-            "independent" => Some(TargetModel::Independent),
-            "unique" => Some(TargetModel::Unique),
-            other => {
-                return Err(src.err(
-                    Some(t.span()),
-                    Kind::Invalid,
-                    format!("unknown target = `{other}` (targets: independent, unique)"),
-                ));
-            }
-        };
-    }
-    if let Some((key, message)) = crate::validate::engine_problem(&s) {
-        return Err(src.err(e.span(&key), Kind::OutOfRange, message));
-    }
-    Ok(s)
-}
 
 fn sensing(
     src: &Source<'_>,

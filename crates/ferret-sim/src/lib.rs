@@ -39,6 +39,7 @@
 mod builtin;
 mod coverage;
 mod domain_file;
+mod engine_file;
 mod episode;
 mod error;
 mod event;
@@ -62,6 +63,7 @@ mod world;
 
 pub use builtin::{builtin, builtin_names, builtin_source};
 pub use domain_file::PAPER_DOMAIN;
+pub use engine_file::override_engine;
 pub use episode::{
     EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, Viewpoints, drive, run_episode,
     run_episode_with,

@@ -282,15 +282,6 @@ pub(crate) fn engine_problem(e: &EngineSettings) -> Option<(String, String)> {
             "max-decisions = 0 must be at least 1".into(),
         ));
     }
-    let coverage = e.config.explore_coverage;
-    if !(0.0..=1.0).contains(&coverage) {
-        return Some((
-            "explore-coverage".into(),
-            format!(
-                "explore-coverage = {coverage} is outside [0, 1]: it is a fraction of a sector's visible floor"
-            ),
-        ));
-    }
     let p = e.config.problem()?;
     let key = p.field.replace('_', "-");
     let message = format!("{key} = {}", p.what);

@@ -71,8 +71,8 @@ pub use registry::{
     engine_strategy, strategies, strategy_names,
 };
 pub use run::{
-    Config, EngineAxis, MAX_EPISODES, MAX_THREADS, Shard, draw_instance, resolve_strategies,
-    resolve_workloads, run, run_unit,
+    Config, EngineAxis, MAX_EPISODES, MAX_THREADS, Shard, draw_instance, engine_assignments,
+    resolve_strategies, resolve_workloads, run, run_unit,
 };
 pub use summary::{CSV_COLUMNS, Row, Summary, Z95, wilson};
 pub use workload::{

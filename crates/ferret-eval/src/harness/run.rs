@@ -8,7 +8,10 @@ use std::time::Instant;
 
 use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
-use ferret_sim::{EpisodeOptions, EpisodeReport, Scenario, generate, run_episode_with};
+use ferret_sim::{
+    EngineSettings, EpisodeOptions, EpisodeReport, Exploration, Scenario, generate,
+    override_engine, run_episode_with,
+};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -98,6 +101,14 @@ pub struct Config {
     pub family_tests: usize,
     /// Worker threads; `None`: rayon's default (all cores).
     pub threads: Option<usize>,
+    /// Engine settings put on top of each scenario's on simulator
+    /// workloads: TOML `key = value` lines with the keys of a scenario
+    /// file's `[engine]` table ([`ferret_sim::override_engine`]), e.g.
+    /// `accept-answer = 0.998`; empty: none. `checks` and `target` have
+    /// their own fields.
+    pub engine: String,
+    /// How the simulator explores a sector; `None` keeps each scenario's.
+    pub exploration: Option<Exploration>,
 }
 
 impl Default for Config {
@@ -123,6 +134,8 @@ impl Default for Config {
             progress: false,
             family_tests: workload::FAMILY_TESTS,
             threads: None,
+            engine: String::new(),
+            exploration: None,
         }
     }
 }
@@ -172,7 +185,35 @@ impl Config {
                 "MAX_THREADS",
             )?;
         }
-        Ok(())
+        self.check_engine()
+    }
+
+    /// The engine overrides, checked once on the default settings before
+    /// any work (each scenario's are checked again when it runs).
+    fn check_engine(&self) -> Result<(), HarnessError> {
+        if self.engine.is_empty() {
+            return Ok(());
+        }
+        let bad = |message: String| {
+            Err(HarnessError::new(
+                HarnessErrorKind::BadSetting,
+                format!("--engine: {message}"),
+            ))
+        };
+        for own in ["checks", "target"] {
+            let set = self.engine.lines().any(|l| {
+                l.split('=')
+                    .next()
+                    .is_some_and(|k| k.trim().trim_matches('"') == own)
+            });
+            if set {
+                return bad(format!("`{own}` has its own option, --{own}"));
+            }
+        }
+        match override_engine(&EngineSettings::default(), &self.engine, "--engine") {
+            Ok(_) => Ok(()),
+            Err(e) => bad(e.message),
+        }
     }
 
     /// The workloads, strategies and checks of the sweep, without repeats.
@@ -247,6 +288,8 @@ pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let engine = EngineAxis {
         checks,
         target: config.target,
+        overrides: config.engine.clone(),
+        exploration: config.exploration,
     };
     // The units, numbered workload-major; a shard keeps index % n == i.
     let units: Vec<(usize, u64)> = (0..workloads.len())
@@ -301,6 +344,22 @@ fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
     bar
 }
 
+/// `KEY=VALUE` settings (`ferret eval --engine`) as the TOML lines of
+/// [`Config::engine`]; an error for one without `=`.
+pub fn engine_assignments(pairs: &[String]) -> Result<String, HarnessError> {
+    let mut lines = String::new();
+    for pair in pairs {
+        let Some((key, value)) = pair.split_once('=') else {
+            return Err(HarnessError::new(
+                HarnessErrorKind::BadSetting,
+                format!("--engine {pair:?}: expected KEY=VALUE, e.g. accept-answer=0.998"),
+            ));
+        };
+        lines.push_str(&format!("{} = {}\n", key.trim(), value.trim()));
+    }
+    Ok(lines)
+}
+
 /// The engine settings a sweep varies on simulator workloads.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineAxis {
@@ -308,6 +367,10 @@ pub struct EngineAxis {
     pub checks: Vec<CheckMode>,
     /// The target model; `None` keeps the scenario's ([`Config::target`]).
     pub target: Option<TargetModel>,
+    /// Engine settings on top of the scenario's ([`Config::engine`]).
+    pub overrides: String,
+    /// The exploration mode; `None` keeps the scenario's ([`Config::exploration`]).
+    pub exploration: Option<Exploration>,
 }
 
 /// One (workload, seed) with every (strategy, checks) pair that can run on
@@ -328,19 +391,31 @@ pub fn run_unit(
     }
 }
 
-/// `scenario` with the engine weighing readings by `checks`, and with
-/// `target` when given.
+/// `scenario` with the sweep's engine overrides, the engine weighing
+/// readings by `checks`, and `target` and the exploration mode when given.
 fn configured(
     workload: &Workload,
     scenario: &Scenario,
     checks: CheckMode,
-    target: Option<TargetModel>,
+    engine: &EngineAxis,
 ) -> Result<Scenario, HarnessError> {
     let mut settings = scenario.engine_settings().clone();
-    settings.config.check_mode = checks;
-    if target.is_some() {
-        settings.config.target = target;
+    if !engine.overrides.is_empty() {
+        settings = override_engine(&settings, &engine.overrides, "--engine").map_err(|e| {
+            HarnessError::new(
+                HarnessErrorKind::BadSetting,
+                format!("{}: --engine: {}", workload.name, e.message),
+            )
+        })?;
     }
+    settings.config.check_mode = checks;
+    if engine.target.is_some() {
+        settings.config.target = engine.target;
+    }
+    let scenario = match engine.exploration {
+        Some(mode) => scenario.with_exploration(mode),
+        None => scenario.clone(),
+    };
     scenario.with_engine(settings).map_err(|e| {
         HarnessError::new(
             HarnessErrorKind::BadSetting,
@@ -362,7 +437,7 @@ fn scenario_unit(
     let options = EpisodeOptions::fast();
     let mut out = vec![];
     for &checks in &engine.checks {
-        let scenario = configured(workload, scenario, checks, engine.target)?;
+        let scenario = configured(workload, scenario, checks, engine)?;
         for s in strategies {
             let Some(strategy) = registry::engine_strategy(s.name) else {
                 continue;

@@ -1,0 +1,94 @@
+//! `Config::engine` (`ferret eval --engine KEY=VALUE`) and
+//! `Config::exploration`: settings put on top of every scenario's, with
+//! the keys of a scenario file's `[engine]` table.
+
+use ferret_core::{CheckMode, EngineConfig};
+use ferret_eval::harness::{self, Config, EpisodeRecord, HarnessErrorKind};
+use ferret_sim::{EpisodeOptions, Exploration, generate, run_episode};
+
+fn config(engine: &str) -> Config {
+    Config {
+        workloads: vec!["gen-noise".into()],
+        strategies: vec!["paper".into()],
+        checks: vec![CheckMode::Bayes],
+        episodes: 40,
+        seed: 300,
+        engine: engine.to_owned(),
+        ..Config::default()
+    }
+}
+
+fn outcomes(records: &[EpisodeRecord]) -> Vec<(u64, String, Option<u32>)> {
+    records
+        .iter()
+        .map(|r| (r.seed, r.outcome.clone(), r.observations))
+        .collect()
+}
+
+/// The overrides reach the engine: with issue 9's acceptance and no
+/// recovery set by keys, each episode is the one a scenario run with
+/// `EngineConfig::issue9()` gives (a second way to the same settings).
+#[test]
+fn overrides_give_the_settings_they_name() {
+    let records =
+        harness::run(&config("accept-answer = 0\nrecover-floor = 1\n")).expect("runs");
+    assert_eq!(records.len(), 40);
+    for r in &records {
+        let scenario = generate(&ferret_sim::GeneratorConfig::paper_noise(), r.seed);
+        let mut settings = scenario.engine_settings().clone();
+        settings.config = EngineConfig {
+            check_mode: CheckMode::Bayes,
+            target: settings.config.target,
+            ..EngineConfig::issue9()
+        };
+        let scenario = scenario.with_engine(settings).expect("valid");
+        let report = run_episode(&scenario, r.seed, &EpisodeOptions::fast());
+        assert_eq!(Some(report.observations), r.observations, "seed {}", r.seed);
+        assert_eq!(report.outcome.name(), r.outcome, "seed {}", r.seed);
+    }
+    // And the defaults differ somewhere on these seeds, so the test can fail.
+    let default = harness::run(&config("")).expect("runs");
+    assert_ne!(outcomes(&default), outcomes(&records));
+}
+
+#[test]
+fn bad_overrides_are_refused_before_any_work() {
+    let table = [
+        ("accept-answer = 2\n", "accept-answer"),
+        ("recover-floor = 0\n", "recover-floor"),
+        ("no-such-key = 1\n", "no-such-key"),
+        ("checks = \"perfect\"\n", "--checks"),
+        ("target = \"unique\"\n", "--target"),
+        ("max-readings = -1\n", "max-readings"),
+    ];
+    for (engine, named) in table {
+        let e = config(engine).check().expect_err(engine);
+        assert_eq!(e.kind(), HarnessErrorKind::BadSetting, "{engine}");
+        assert!(e.kind().is_bad_input());
+        assert!(e.to_string().contains(named), "{engine}: {e}");
+    }
+    let e = harness::engine_assignments(&["accept-answer".into()]).expect_err("no =");
+    assert!(e.to_string().contains("KEY=VALUE"), "{e}");
+    assert_eq!(
+        harness::engine_assignments(&["accept-answer=0.5".into(), " reject = 0.01".into()])
+            .expect("pairs"),
+        "accept-answer = 0.5\nreject = 0.01\n"
+    );
+}
+
+/// Point exploration chosen by the sweep is the scenario's point mode.
+#[test]
+fn exploration_mode_reaches_the_world() {
+    let mut c = config("");
+    c.workloads = vec!["houses".into()];
+    c.checks = vec![CheckMode::Perfect];
+    c.episodes = 12;
+    c.exploration = Some(Exploration::Point);
+    let point = harness::run(&c).expect("runs");
+    c.exploration = Some(Exploration::Coverage);
+    let coverage = harness::run(&c).expect("runs");
+    c.exploration = None;
+    let default = harness::run(&c).expect("runs");
+    assert_eq!(outcomes(&coverage), outcomes(&default));
+    assert_ne!(outcomes(&point), outcomes(&coverage));
+}
