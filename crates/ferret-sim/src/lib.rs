@@ -61,7 +61,10 @@ pub use episode::{
 pub use error::{Invalid, Part, ScenarioError, ScenarioErrorKind};
 pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, MAX_ENGINE_COUNT, load, load_file};
-pub use generate::{GeneratorConfig, generate, try_generate};
+pub use generate::{
+    Generator, GeneratorConfig, HouseConfig, generate, generate_house, generate2, try_generate,
+    try_generate_house, try_generate2,
+};
 pub use perceive::Sighting;
 pub use placement::MAX_OBJECTS;
 pub use primitives::PRIMITIVES;

@@ -1,0 +1,80 @@
+//! Random scenarios, one generator per module: [`series1`] (the paper's
+//! first series: a marked gas bottle, `gen`), [`series2`] (the second: a
+//! cup or garbage can smelling of ethanol, `gen2`) and [`houses`]
+//! (procedural homes of 2–6 rooms with occluding furniture, either
+//! series, `houses`). Each is deterministic: the same config and seed give
+//! the same scenario, and every scenario it returns passed
+//! [`Scenario::new`]. [`Generator`] names one of them with its config, for
+//! the evaluation workloads.
+
+mod common;
+pub mod houses;
+mod plan;
+pub mod series1;
+pub mod series2;
+
+pub use houses::{HouseConfig, generate_house, try_generate_house};
+pub use series1::{GeneratorConfig, generate, try_generate};
+pub use series2::{generate2, try_generate2};
+
+use crate::error::Invalid;
+use crate::scenario::Scenario;
+use crate::sensor::TrueSensor;
+
+/// A generator with its config: what a generated workload draws each
+/// seed's scenario from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Generator {
+    /// Series 1 in one open room ([`try_generate`]).
+    Series1(GeneratorConfig),
+    /// Series 2 in one open room ([`try_generate2`]).
+    Series2(GeneratorConfig),
+    /// Homes, either series ([`try_generate_house`]).
+    Houses(HouseConfig),
+}
+
+impl Generator {
+    /// The scenario of `seed`, or why the config cannot make one.
+    pub fn try_generate(&self, seed: u64) -> Result<Scenario, Invalid> {
+        match self {
+            Generator::Series1(c) => try_generate(c, seed),
+            Generator::Series2(c) => try_generate2(c, seed),
+            Generator::Houses(c) => try_generate_house(c, seed),
+        }
+    }
+
+    /// The scenario of `seed`.
+    ///
+    /// # Panics
+    ///
+    /// When the config cannot make one, as [`generate`].
+    pub fn generate(&self, seed: u64) -> Scenario {
+        unwrap_generated(self.try_generate(seed))
+    }
+
+    /// The true sensors of its scenarios.
+    pub fn sensors(&self) -> &TrueSensor {
+        match self {
+            Generator::Series1(c) | Generator::Series2(c) => &c.sensors,
+            Generator::Houses(c) => &c.sensors,
+        }
+    }
+}
+
+impl Default for Generator {
+    /// Series 1 with the default config (`gen`).
+    fn default() -> Generator {
+        Generator::Series1(GeneratorConfig::default())
+    }
+}
+
+/// The scenario, or a panic naming why the config made none.
+fn unwrap_generated(r: Result<Scenario, Invalid>) -> Scenario {
+    match r {
+        Ok(s) => s,
+        Err(e) => panic!(
+            "ferret_sim::generate: invalid generator config ({:?}, {:?}): {}",
+            e.part, e.kind, e.message
+        ),
+    }
+}
