@@ -107,12 +107,21 @@ pub(super) struct Layout {
     pub objects: Vec<Vec2>,
 }
 
-/// An open layout whose placement `accept` takes, given for each object
-/// whether it is in sight from the start; `None` when no placement of
-/// [`PLACEMENTS`] fits on the drawn map.
+/// A placement an open layout offers its caller: the map, the sectors,
+/// the start and the objects' positions.
+pub(super) struct Offer<'a> {
+    pub map: &'a Grid,
+    pub sectors: &'a [SectorSpec],
+    pub start: Vec2,
+    pub objects: &'a [Vec2],
+}
+
+/// An open layout whose placement `accept` takes (every object is already
+/// in sight, walls only, from the start or a sector point); `None` when
+/// no placement of [`PLACEMENTS`] fits on the drawn map.
 pub(super) fn open_layout(
     open: &Open,
-    accept: impl Fn(&[bool]) -> bool,
+    accept: impl Fn(&Offer<'_>) -> bool,
     rng: &mut ChaCha8Rng,
 ) -> Option<Layout> {
     let (w, h, cell) = open.size;
@@ -133,7 +142,6 @@ pub(super) fn open_layout(
     let start_cells = clear_cells(&map, 1.0);
     let object_cells = clear_cells(&map, open.clear);
     let sectors = sectors(&map, &sectors_at);
-    let in_sight = |p: Vec2, o: Vec2| p.distance(o) <= open.range && map.line_of_sight(p, o);
     let placed = (0..PLACEMENTS).find_map(|_| {
         let start = *pick(&start_cells, rng, &[], 0.0)?;
         let mut taken = vec![start];
@@ -144,10 +152,15 @@ pub(super) fn open_layout(
         let seen = |o: &Vec2| {
             std::iter::once(start)
                 .chain(sectors.iter().map(|s| s.at))
-                .any(|p| in_sight(p, *o))
+                .any(|p| p.distance(*o) <= open.range && map.line_of_sight(p, *o))
         };
-        let from_start: Vec<bool> = taken[1..].iter().map(|&o| in_sight(start, o)).collect();
-        (taken[1..].iter().all(seen) && accept(&from_start)).then_some(taken)
+        let offer = Offer {
+            map: &map,
+            sectors: &sectors,
+            start,
+            objects: &taken[1..],
+        };
+        (taken[1..].iter().all(seen) && accept(&offer)).then_some(taken)
     })?;
     Some(Layout {
         start: placed[0],
@@ -155,6 +168,18 @@ pub(super) fn open_layout(
         map,
         sectors,
     })
+}
+
+/// Whether the camera sees the object `k` of `objects` (position, radius)
+/// from `p`: within `range`, no wall and no other object's disc between.
+pub(super) fn sees(map: &Grid, range: f32, p: Vec2, k: usize, objects: &[(Vec2, f32)]) -> bool {
+    let o = objects[k].0;
+    p.distance(o) <= range
+        && map.line_of_sight(p, o)
+        && objects
+            .iter()
+            .enumerate()
+            .all(|(j, &(c, r))| j == k || !crate::sight::segment_hits_disc(p, o, c, r))
 }
 
 /// Walls all around the map.

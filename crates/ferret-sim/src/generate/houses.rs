@@ -7,8 +7,8 @@
 //! smells of ethanol, as [`super::generate2`]); the scenario's name says
 //! which, e.g. `houses-s2-1234`.
 //!
-//! Objects stand anywhere on the rooms' floor, about half of them drawn
-//! among the spots hidden from their room's point (behind a shelf, round
+//! Objects stand anywhere on the rooms' floor, 60 % of them drawn among
+//! the spots hidden from their room's point (behind a shelf, round
 //! a corner), so that a look-around from the point misses them. Each one
 //! stands in a clear zone (the viewpoint radius plus a margin, free), so
 //! it is seen from the free cells around it in its room, its observation
@@ -34,7 +34,7 @@ use crate::spec::{Area, SectorSpec};
 pub const HOUSE_CELL: f32 = 0.5;
 /// The share of objects drawn among the spots hidden from their room's
 /// sector point (when there are such spots free).
-pub const HIDDEN_SHARE: f64 = 0.5;
+pub const HIDDEN_SHARE: f64 = 0.6;
 
 /// Settings of the home generator.
 #[derive(Clone, Debug, PartialEq)]

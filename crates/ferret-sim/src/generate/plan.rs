@@ -236,14 +236,14 @@ impl Plan {
         Some(out)
     }
 
-    /// One or two pieces of tall furniture (shelves, cabinets) and up to
+    /// Two or three pieces of tall furniture (shelves, cabinets) and up to
     /// two of low furniture (tables, sofas, beds) in `room`.
     fn furnish(&mut self, room: Rect, rng: &mut ChaCha8Rng) {
-        let tall = rng.random_range(1..=2);
+        let tall = rng.random_range(2..=3);
         let low = rng.random_range(0..=2);
         for k in 0..tall + low {
             let (cell, (a, b)) = if k < tall {
-                (Cell::Wall, *one_of(&[(1, 3), (1, 4), (1, 5), (2, 2)], rng))
+                (Cell::Wall, *one_of(&[(1, 4), (1, 5), (1, 6), (2, 3)], rng))
             } else {
                 (
                     Cell::Furniture,

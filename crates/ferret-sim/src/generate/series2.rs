@@ -20,7 +20,7 @@ use glam::Vec2;
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
-use super::common::{self, Drawn, Layout, one_of};
+use super::common::{self, Drawn, Layout, Offer, one_of};
 use super::series1::GeneratorConfig;
 use crate::error::Invalid;
 use crate::scenario::Scenario;
@@ -93,23 +93,39 @@ impl Series2Draw {
         self.shapes.len() + self.distractors.len()
     }
 
+    /// The class of object `i` (candidates first) and its id prefix and
+    /// radius.
+    fn class(&self, i: usize) -> (&'static str, &'static str, f32) {
+        let class = self
+            .shapes
+            .get(i)
+            .or_else(|| self.distractors.get(i - self.shapes.len()))
+            .copied()
+            .unwrap_or("box");
+        let (prefix, radius) = match class {
+            "cup" => ("cup", 0.05),
+            "garbage-can" => ("gc", 0.25),
+            "box" => ("box", 0.25),
+            _ => ("gb", 0.15),
+        };
+        (class, prefix, radius)
+    }
+
+    /// The radius of object `i`.
+    pub(super) fn radius(&self, i: usize) -> f32 {
+        self.class(i).2
+    }
+
     /// The objects at `at` (candidates first), in drawn colours; cups hold
     /// a drawn drink, or the ethanol.
     pub(super) fn place(&self, at: &[Vec2], rng: &mut ChaCha8Rng) -> Vec<ObjectSpec> {
         let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
-        let classes = self.shapes.iter().chain(&self.distractors);
-        classes
-            .zip(at)
+        at.iter()
             .enumerate()
-            .map(|(i, (&class, &at))| {
+            .map(|(i, &at)| {
+                let (class, prefix, radius) = self.class(i);
                 let n = counts.entry(class).or_default();
                 *n += 1;
-                let (prefix, radius) = match class {
-                    "cup" => ("cup", 0.05),
-                    "garbage-can" => ("gc", 0.25),
-                    "box" => ("box", 0.25),
-                    _ => ("gb", 0.15),
-                };
                 let mut o = common::object_spec(format!("{prefix}-{n}"), class, at, radius, rng);
                 let smell = match i {
                     i if i == self.target => "ethanol",
@@ -167,11 +183,25 @@ fn attempt_layout(
     let query = common::paper_query("ethanol-container")?;
     let open = config.open(true, plain, draw.objects());
     let c = draw.candidates();
-    // Some candidates in view from the start, some hidden at first (a
-    // plain room hides nothing, so it only needs the first).
-    let accept = |from_start: &[bool]| {
-        let seen = &from_start[..c];
-        seen.iter().any(|&v| v) && (plain || seen.iter().any(|&v| !v))
+    let range = config.sensors.camera.range;
+    // Every object in full view (other objects hide too) from the start or
+    // a sector point; some candidates in view at the start, some hidden at
+    // first (a plain room hides nothing, so it only needs the first).
+    let accept = |offer: &Offer<'_>| {
+        let discs: Vec<(Vec2, f32)> = offer
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, &at)| (at, draw.radius(i)))
+            .collect();
+        let sees = |p: Vec2, k: usize| common::sees(offer.map, range, p, k, &discs);
+        let points: Vec<Vec2> = std::iter::once(offer.start)
+            .chain(offer.sectors.iter().map(|s| s.at))
+            .collect();
+        let from_start: Vec<bool> = (0..c).map(|k| sees(offer.start, k)).collect();
+        (0..discs.len()).all(|k| points.iter().any(|&p| sees(p, k)))
+            && from_start.iter().any(|&v| v)
+            && (plain || from_start.iter().any(|&v| !v))
     };
     let Layout {
         map,
