@@ -20,8 +20,9 @@ use crate::shown::shown_lines;
 pub struct Args {
     #[command(subcommand)]
     command: Option<Sub>,
-    /// Workloads, comma-separated [default: all: gas-bottles, ethanol, gen,
-    /// gen-noise, gen-noise-harsh, depth2, depth3, travel].
+    /// Workloads, comma-separated [default: gas-bottles, ethanol, gen,
+    /// gen-noise, gen-noise-harsh, depth2, depth3, travel]; also, when
+    /// named: gen2, gen2-noise (series 2), houses, houses-noise (homes).
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
     /// A scenario file, or a directory of `.toml` scenario files, each file

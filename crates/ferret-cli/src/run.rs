@@ -99,7 +99,8 @@ pub fn scenario(name: &str) -> Result<Scenario> {
             let seed: u64 = seed.parse().map_err(|_| {
                 anyhow::anyhow!("`{name}`: the generator seed `{seed}` is not a whole number")
             })?;
-            return ferret_sim::try_generate(&config, seed)
+            return config
+                .try_generate(seed)
                 .map_err(|e| anyhow::anyhow!("`{name}`: no scenario generated: {}", e.message));
         }
     }
@@ -115,7 +116,15 @@ pub fn scenario(name: &str) -> Result<Scenario> {
 }
 
 /// The generated scenarios `ferret run` knows, as `WORKLOAD:SEED`.
-const GENERATED: &[&str] = &["gen:SEED", "gen-noise:SEED", "gen-noise-harsh:SEED"];
+const GENERATED: &[&str] = &[
+    "gen:SEED",
+    "gen-noise:SEED",
+    "gen-noise-harsh:SEED",
+    "gen2:SEED",
+    "gen2-noise:SEED",
+    "houses:SEED",
+    "houses-noise:SEED",
+];
 
 /// `scenario` with the engine settings `--checks` and `--target` override.
 fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {

@@ -49,10 +49,15 @@ fn wilson_interval_table() {
     assert_eq!(wilson(0, 0, Z95), (0.0, 1.0));
 }
 
+/// The generated workloads run only when named.
+const NAMED_ONLY: &[&str] = &["gen2", "gen2-noise", "houses", "houses-noise"];
+
 #[test]
 fn every_workload_and_strategy_is_known() {
-    assert_eq!(harness::workload_names(), ALL);
-    for w in ALL {
+    assert_eq!(harness::default_workload_names(), ALL);
+    let every: Vec<&str> = ALL.iter().chain(NAMED_ONLY).copied().collect();
+    assert_eq!(harness::workload_names(), every);
+    for w in every {
         assert!(harness::workload(w).is_some(), "{w}");
     }
     let names = harness::strategy_names();

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use ferret_core::CheckMode;
 use ferret_lang::model::TargetModel;
-use ferret_sim::{EpisodeOptions, EpisodeReport, Scenario, generate, run_episode_with};
+use ferret_sim::{EpisodeOptions, EpisodeReport, Scenario, run_episode_with};
 use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
@@ -101,12 +101,13 @@ pub struct Config {
 }
 
 impl Default for Config {
-    /// All workloads, all strategies, both checks (`perfect`, `bayes`),
+    /// The default workloads ([`workload::default_workload_names`]: all
+    /// but series 2 and the homes, which run when named), all strategies, both checks (`perfect`, `bayes`),
     /// the scenarios' target model, 200 episodes from seed 0, no shard, no
     /// progress bar.
     fn default() -> Config {
         Config {
-            workloads: workload::workload_names()
+            workloads: workload::default_workload_names()
                 .into_iter()
                 .map(str::to_owned)
                 .collect(),
@@ -321,7 +322,7 @@ pub fn run_unit(
     match &workload.source {
         Source::Fixed(s) | Source::File(s) => scenario_unit(workload, s, seed, strategies, engine),
         Source::Generated(cfg) => {
-            let s = generate(cfg, seed);
+            let s = cfg.generate(seed);
             scenario_unit(workload, &s, seed, strategies, engine)
         }
         Source::Family(f) => instance_unit(workload, f, seed, strategies),

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ferret_sim::{GeneratorConfig, Scenario, TrueSensor};
+use ferret_sim::{Generator, GeneratorConfig, HouseConfig, PROFILES, Scenario, TrueSensor};
 
 use super::error::{HarnessError, HarnessErrorKind};
 
@@ -55,7 +55,7 @@ pub enum Source {
     /// The same scenario for every seed, from a user's file.
     File(Box<Scenario>),
     /// A scenario generated from each seed.
-    Generated(Box<GeneratorConfig>),
+    Generated(Box<Generator>),
     /// An instance drawn from each seed.
     Family(Family),
 }
@@ -83,14 +83,21 @@ impl Workload {
         match &self.source {
             Source::Fixed(s) => format!("built-in scenario `{}`", s.name()),
             Source::File(s) => format!("scenario `{}` from {}", s.name(), self.name),
-            Source::Generated(_) => format!(
-                "generated scenarios (paper protocol, {})",
-                match self.name.as_str() {
-                    "gen" => "perfect sensors",
-                    "gen-noise-harsh" => "paper-noise-harsh",
-                    _ => "paper-noise",
-                }
-            ),
+            Source::Generated(g) => {
+                let what = match **g {
+                    Generator::Series1(_) => "generated scenarios (paper protocol, series 1",
+                    Generator::Series2(_) => "generated scenarios (paper protocol, series 2",
+                    Generator::Houses(_) => "generated homes (2-6 rooms, either series",
+                };
+                let sensors = PROFILES
+                    .iter()
+                    .find(|p| TrueSensor::profile(p).as_ref() == Some(g.sensors()))
+                    .map_or("custom sensors", |&p| match p {
+                        "perfect" => "perfect sensors",
+                        other => other,
+                    });
+                format!("{what}, {sensors})")
+            }
             Source::Family(f) => format!(
                 "instances: {} tests, {}{}",
                 f.tests,
@@ -110,7 +117,8 @@ impl Workload {
     }
 }
 
-/// The generated and family workloads, after the built-ins.
+/// The generated and family workloads of the default run, after the
+/// built-ins.
 const OTHERS: &[&str] = &[
     "gen",
     "gen-noise",
@@ -120,13 +128,28 @@ const OTHERS: &[&str] = &[
     "travel",
 ];
 
-/// Every workload name, in report order: the built-in scenarios, `gen`
-/// (generated, perfect sensors), `gen-noise` (generated, paper-noise),
-/// `gen-noise-harsh` (generated, paper-noise-harsh), `depth2` (OR of ANDs, fixed costs), `depth3` (fixed costs), `travel`
+/// The generated workloads run only when named: series 2 and homes, whose
+/// figures are measured on 2000 episodes each, apart from the default run.
+const NAMED_ONLY: &[&str] = &["gen2", "gen2-noise", "houses", "houses-noise"];
+
+/// The workloads of a run that names none, in report order: the built-in
+/// scenarios, `gen` (generated, perfect sensors), `gen-noise` (generated,
+/// paper-noise), `gen-noise-harsh` (generated, paper-noise-harsh),
+/// `depth2` (OR of ANDs, fixed costs), `depth3` (fixed costs), `travel`
 /// (OR of ANDs with travel).
-pub fn workload_names() -> Vec<&'static str> {
+pub fn default_workload_names() -> Vec<&'static str> {
     let mut v = ferret_sim::builtin_names();
     v.extend_from_slice(OTHERS);
+    v
+}
+
+/// Every workload name, in report order: [`default_workload_names`], then
+/// `gen2` and `gen2-noise` (series 2 generated, perfect sensors and
+/// paper-noise), `houses` and `houses-noise` (generated homes, either
+/// series, perfect sensors and paper-noise).
+pub fn workload_names() -> Vec<&'static str> {
+    let mut v = default_workload_names();
+    v.extend_from_slice(NAMED_ONLY);
     v
 }
 
@@ -146,12 +169,16 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
         })
     };
     let source = match name {
-        "gen" => Source::Generated(Box::default()),
-        "gen-noise" => Source::Generated(Box::new(GeneratorConfig::paper_noise())),
-        "gen-noise-harsh" => Source::Generated(Box::new(GeneratorConfig {
+        "gen" => generated(Generator::default()),
+        "gen-noise" => generated(Generator::Series1(GeneratorConfig::paper_noise())),
+        "gen-noise-harsh" => generated(Generator::Series1(GeneratorConfig {
             sensors: TrueSensor::paper_noise_harsh(),
             ..GeneratorConfig::default()
         })),
+        "gen2" => generated(Generator::Series2(GeneratorConfig::default())),
+        "gen2-noise" => generated(Generator::Series2(GeneratorConfig::paper_noise())),
+        "houses" => generated(Generator::Houses(HouseConfig::default())),
+        "houses-noise" => generated(Generator::Houses(HouseConfig::paper_noise())),
         "depth2" => family(Shape::OrOfAnds, false),
         "depth3" => family(Shape::Depth3, false),
         "travel" => family(Shape::OrOfAnds, true),
@@ -161,6 +188,10 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
         name: name.to_owned(),
         source,
     })
+}
+
+fn generated(g: Generator) -> Source {
+    Source::Generated(Box::new(g))
 }
 
 /// The position of `name` in report order (unknown names last).
