@@ -1,7 +1,10 @@
 //! The cost of one episode, tracing off, as the evaluation harness runs them.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ferret_sim::{EpisodeOptions, GeneratorConfig, TrueSensor, builtin, generate, run_episode};
+use ferret_sim::{
+    EpisodeOptions, GeneratorConfig, HouseConfig, Scenario, TrueSensor, builtin, generate,
+    generate_house, generate2, run_episode,
+};
 
 fn episodes(c: &mut Criterion) {
     let options = EpisodeOptions::fast();
@@ -48,5 +51,49 @@ fn episodes(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, episodes);
+/// Homes of 32 seeds, generated before timing: each iteration runs the
+/// next one's episode, so the figure is a mean over layouts and series.
+fn homes(config: &HouseConfig) -> Vec<Scenario> {
+    (0..32).map(|seed| generate_house(config, seed)).collect()
+}
+
+/// One episode of `houses` and `houses-noise` (the target: under 1 ms),
+/// one of `gen2-noise`, and generation plus episode of `houses-noise`.
+fn houses(c: &mut Criterion) {
+    let options = EpisodeOptions::fast();
+    for (name, config) in [
+        ("houses", HouseConfig::default()),
+        ("houses-noise", HouseConfig::paper_noise()),
+    ] {
+        let scenarios = homes(&config);
+        let mut seed = 0u64;
+        c.bench_function(&format!("episode/{name}"), |b| {
+            b.iter(|| {
+                seed = seed.wrapping_add(1);
+                let s = &scenarios[seed as usize % scenarios.len()];
+                run_episode(s, seed, &options)
+            })
+        });
+    }
+    let gen2: Vec<Scenario> = (0..32)
+        .map(|seed| generate2(&GeneratorConfig::paper_noise(), seed))
+        .collect();
+    let mut seed = 0u64;
+    c.bench_function("episode/gen2-noise", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            run_episode(&gen2[seed as usize % gen2.len()], seed, &options)
+        })
+    });
+    let config = HouseConfig::paper_noise();
+    let mut seed = 0u64;
+    c.bench_function("generate+episode/houses-noise", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            run_episode(&generate_house(&config, seed), seed, &options)
+        })
+    });
+}
+
+criterion_group!(benches, episodes, houses);
 criterion_main!(benches);
