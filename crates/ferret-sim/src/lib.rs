@@ -6,8 +6,9 @@
 //! sensor models) plus the domain and query the engine is given. Load one
 //! from TOML ([`load`], [`load_file`]; the format is in docs/scenarios.md),
 //! take an embedded paper experiment ([`builtin`]) or generate one following
-//! the paper's protocol ([`generate()`]), then run an episode with
-//! [`run_episode`]:
+//! the paper's protocol ([`generate()`] for series 1, [`generate2`] for
+//! series 2, [`generate_house`] for homes of several rooms; [`Generator`]
+//! names one), then run an episode with [`run_episode`]:
 //!
 //! ```
 //! use ferret_sim::{EpisodeOptions, Outcome, builtin, run_episode};

@@ -5,7 +5,9 @@
 mod generate_support;
 
 use ferret_sim::map::{Cell, Grid};
-use ferret_sim::{HouseConfig, Scenario, TrueSensor, generate_house, try_generate_house};
+use ferret_sim::{
+    HouseConfig, Part, Scenario, ScenarioErrorKind, TrueSensor, generate_house, try_generate_house,
+};
 use generate_support::{art, sees};
 use glam::Vec2;
 use proptest::prelude::*;
@@ -171,4 +173,34 @@ fn drawn_counts_fall_in_range_over_200_seeds() {
     assert!(corridors >= 20, "{corridors} homes with a corridor");
     let hidden_share = f64::from(hidden) / f64::from(objects);
     assert!(hidden_share >= 0.15, "{hidden} of {objects} objects hidden");
+}
+
+#[test]
+fn an_invalid_config_is_refused_naming_the_setting() {
+    let mut config = HouseConfig::default();
+    config.sensors.camera.mark_miss = 2.0;
+    let e = try_generate_house(&config, 1).expect_err("a probability of 2 is refused");
+    assert_eq!(e.part, Part::Sensor("camera.mark-miss"));
+    assert_eq!(e.kind, ScenarioErrorKind::OutOfRange);
+}
+
+/// The smallest sizes allowed still give homes, or an error saying what
+/// did not fit: never a panic.
+#[test]
+fn the_smallest_homes_are_made_or_refused_with_a_reason() {
+    let config = HouseConfig {
+        min_rooms: 6,
+        max_rooms: 9,
+        max_width: 0,
+        max_height: 0,
+        max_candidates: 8,
+        min_candidates: 8,
+        ..HouseConfig::default()
+    };
+    for seed in 0..5 {
+        match try_generate_house(&config, seed) {
+            Ok(s) => check_home(&s, seed),
+            Err(e) => assert!(e.message.contains("fits in 24 × 18 cells"), "{}", e.message),
+        }
+    }
 }

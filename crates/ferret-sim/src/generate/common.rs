@@ -435,3 +435,14 @@ pub(super) fn draw_counts(
         rng.random_range(0..=max_distractors.min(4)),
     )
 }
+
+/// The scenario, or a panic naming why the config made none.
+pub(super) fn unwrap_generated(r: Result<Scenario, Invalid>) -> Scenario {
+    match r {
+        Ok(s) => s,
+        Err(e) => panic!(
+            "ferret_sim::generate: invalid generator config ({:?}, {:?}): {}",
+            e.part, e.kind, e.message
+        ),
+    }
+}

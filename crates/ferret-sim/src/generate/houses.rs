@@ -104,7 +104,7 @@ struct Draw {
 /// As [`super::generate`]: on an invalid config or when no layout fits;
 /// [`try_generate_house`] returns these as errors.
 pub fn generate_house(config: &HouseConfig, seed: u64) -> Scenario {
-    super::unwrap_generated(try_generate_house(config, seed))
+    common::unwrap_generated(try_generate_house(config, seed))
 }
 
 /// A random home, or why `config` cannot make one (invalid sensors or
@@ -127,17 +127,24 @@ pub fn try_generate_house(config: &HouseConfig, seed: u64) -> Result<Scenario, I
         distractors,
         series2: series2.then(|| Series2Draw::new(candidates, distractors, &mut rng)),
     };
+    let (w, h) = size(config);
     let misfit = || {
         format!(
-            "no home of {rooms} rooms with {candidates} candidates and {distractors} distractors fits in {} × {} cells of {HOUSE_CELL} m with clear zones of {} m (seed {seed})",
-            config.max_width,
-            config.max_height,
+            "no home of {rooms} rooms with {candidates} candidates and {distractors} distractors fits in {w} × {h} cells of {HOUSE_CELL} m with clear zones of {} m (seed {seed})",
             clear(config)
         )
     };
     common::retry(misfit, |plain| {
         attempt_layout(config, seed, &draw, plain, &mut rng)
     })
+}
+
+/// The largest home of `config`, in cells, as clamped.
+fn size(config: &HouseConfig) -> (usize, usize) {
+    (
+        config.max_width.clamp(24, 80),
+        config.max_height.clamp(18, 60),
+    )
 }
 
 fn clear(config: &HouseConfig) -> f32 {
@@ -155,11 +162,7 @@ fn attempt_layout(
         Some(_) => "ethanol-container",
         None => "marked-gas-bottle",
     })?;
-    let size = (
-        config.max_width.clamp(24, 80),
-        config.max_height.clamp(18, 60),
-    );
-    let Plan { map, rooms, .. } = plan(draw.rooms, size, HOUSE_CELL, plain, rng)?;
+    let Plan { map, rooms, .. } = plan(draw.rooms, size(config), HOUSE_CELL, plain, rng)?;
     let sectors: Vec<SectorSpec> = rooms
         .iter()
         .map(|r| sector(&map, r))

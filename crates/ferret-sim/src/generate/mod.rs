@@ -5,7 +5,19 @@
 //! series, `houses`). Each is deterministic: the same config and seed give
 //! the same scenario, and every scenario it returns passed
 //! [`Scenario::new`]. [`Generator`] names one of them with its config, for
-//! the evaluation workloads.
+//! the evaluation workloads:
+//!
+//! ```
+//! use ferret_sim::{Generator, HouseConfig};
+//!
+//! let homes = Generator::Houses(HouseConfig::default());
+//! let s = homes.generate(1234);
+//! // The name says the series drawn: houses-s1-1234 or houses-s2-1234.
+//! assert!(s.name().starts_with("houses-s"));
+//! // Every room is a sector with its floor, and one object is the answer.
+//! assert!(s.sectors().iter().all(|k| k.area.len() == 1));
+//! assert_eq!(s.answers().len(), 1);
+//! ```
 
 mod common;
 pub mod houses;
@@ -49,7 +61,7 @@ impl Generator {
     ///
     /// When the config cannot make one, as [`generate`].
     pub fn generate(&self, seed: u64) -> Scenario {
-        unwrap_generated(self.try_generate(seed))
+        common::unwrap_generated(self.try_generate(seed))
     }
 
     /// The true sensors of its scenarios.
@@ -65,16 +77,5 @@ impl Default for Generator {
     /// Series 1 with the default config (`gen`).
     fn default() -> Generator {
         Generator::Series1(GeneratorConfig::default())
-    }
-}
-
-/// The scenario, or a panic naming why the config made none.
-fn unwrap_generated(r: Result<Scenario, Invalid>) -> Scenario {
-    match r {
-        Ok(s) => s,
-        Err(e) => panic!(
-            "ferret_sim::generate: invalid generator config ({:?}, {:?}): {}",
-            e.part, e.kind, e.message
-        ),
     }
 }

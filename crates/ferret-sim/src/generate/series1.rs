@@ -123,7 +123,7 @@ struct Draw {
 /// viewpoint radius, ...) or no layout fits in the map; the message names
 /// the problem. [`try_generate`] returns these as errors instead.
 pub fn generate(config: &GeneratorConfig, seed: u64) -> Scenario {
-    super::unwrap_generated(try_generate(config, seed))
+    common::unwrap_generated(try_generate(config, seed))
 }
 
 /// A random series-1 scenario, or why `config` cannot make one: the

@@ -155,7 +155,7 @@ impl Series2Draw {
 /// As [`super::generate`]: on an invalid config or when no layout fits;
 /// [`try_generate2`] returns these as errors.
 pub fn generate2(config: &GeneratorConfig, seed: u64) -> Scenario {
-    super::unwrap_generated(try_generate2(config, seed))
+    common::unwrap_generated(try_generate2(config, seed))
 }
 
 /// A random series-2 scenario, or why `config` cannot make one (as
