@@ -1,0 +1,67 @@
+//! `ferret run` and `ferret eval` on the generators of series 2 and of
+//! homes: `gen2-noise:15`, `houses:7`, `--workloads houses-noise`.
+
+mod common;
+
+use common::{ferret, out_dir, stdout};
+
+#[test]
+fn ferret_run_takes_series_2_and_homes_by_seed() {
+    let dir = out_dir("generated-new");
+    // (argument, the scenario's name the output starts with)
+    let cases = [
+        ("gen2-noise:15", "gen2-15"),
+        ("gen2:3", "gen2-3"),
+        ("houses:7", "houses-s"),
+        ("houses-noise:7", "houses-s"),
+    ];
+    for (arg, name) in cases {
+        let o = ferret(&["run", arg, "--quiet", "--out", dir.to_str().unwrap()]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{arg}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let out = stdout(&o);
+        assert!(out.starts_with(name), "{arg}: {out}");
+        assert!(out.contains("Result:"), "{arg}: {out}");
+    }
+    let o = ferret(&["run", "houses:x", "--quiet", "--out", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("the generator seed `x` is not a whole number"),
+        "{err}"
+    );
+}
+
+#[test]
+fn ferret_eval_runs_the_homes_when_named() {
+    let dir = out_dir("eval-houses");
+    let o = ferret(&[
+        "eval",
+        "--workloads",
+        "houses-noise",
+        "--strategies",
+        "paper",
+        "--episodes",
+        "20",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let jsonl = std::fs::read_to_string(dir.join("episodes.jsonl")).expect("episodes.jsonl");
+    // 20 seeds × 1 strategy × 2 checks.
+    assert_eq!(jsonl.lines().count(), 40);
+    assert!(
+        jsonl
+            .lines()
+            .all(|l| l.contains("\"workload\":\"houses-noise\""))
+    );
+}
