@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{ferret, out_dir, stdout};
+use common::{assert_exit, ferret, out_dir, stderr, stdout};
 
 #[test]
 fn ferret_run_takes_series_2_and_homes_by_seed() {
@@ -17,19 +17,14 @@ fn ferret_run_takes_series_2_and_homes_by_seed() {
     ];
     for (arg, name) in cases {
         let o = ferret(&["run", arg, "--quiet", "--out", dir.to_str().unwrap()]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{arg}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 0, arg);
         let out = stdout(&o);
         assert!(out.starts_with(name), "{arg}: {out}");
         assert!(out.contains("Result:"), "{arg}: {out}");
     }
     let o = ferret(&["run", "houses:x", "--quiet", "--out", dir.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
+    assert_exit(&o, 2, "houses:x");
+    let err = stderr(&o);
     assert!(
         err.contains("the generator seed `x` is not a whole number"),
         "{err}"
@@ -50,12 +45,7 @@ fn ferret_eval_runs_the_homes_when_named() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "eval houses-noise");
     let jsonl = std::fs::read_to_string(dir.join("episodes.jsonl")).expect("episodes.jsonl");
     // 20 seeds × 1 strategy × 2 checks.
     assert_eq!(jsonl.lines().count(), 40);
