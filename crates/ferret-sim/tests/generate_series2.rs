@@ -110,16 +110,18 @@ fn cup_share() -> f64 {
 
 /// Over 1000 seeds the target is a cup as often as the prior says (a
 /// share of 1000 draws has a standard error under 1.6 points: ±5 points
-/// asked), and half the candidates are cups.
+/// asked), half the candidates are cups, and (nearly) every room has
+/// its partition wall.
 #[test]
 fn targets_are_drawn_by_the_shape_prior() {
     const SEEDS: u64 = 1000;
     let config = GeneratorConfig::default();
-    let (mut cups, mut candidates, mut cup_candidates) = (0u32, 0u32, 0u32);
+    let (mut cups, mut candidates, mut cup_candidates, mut plain) = (0u32, 0u32, 0u32, 0u32);
     for seed in 0..SEEDS {
         let s = generate2(&config, seed);
         let target = s.object(s.answers()[0]).expect("an object");
         cups += u32::from(target.class == "cup");
+        plain += u32::from(s.sectors().len() == 1);
         for o in s.objects().iter().filter(|o| is_candidate(&o.class)) {
             candidates += 1;
             cup_candidates += u32::from(o.class == "cup");
@@ -134,6 +136,8 @@ fn targets_are_drawn_by_the_shape_prior() {
         (share - expected).abs() <= 0.05,
         "cups hold the ethanol in {share}, expected {expected}"
     );
+    // The partition wall is given up only when no layout with it fits.
+    assert!(plain <= 10, "{plain} of {SEEDS} rooms without a partition");
     let half = f64::from(cup_candidates) / f64::from(candidates);
     assert!(
         (0.46..=0.54).contains(&half),
