@@ -21,6 +21,7 @@
 
 mod common;
 pub mod houses;
+mod open;
 mod plan;
 pub mod series1;
 pub mod series2;

@@ -14,7 +14,8 @@ use glam::Vec2;
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
-use super::common::{self, CLEAR_MARGIN, Drawn, Layout, Open};
+use super::common::{self, CLEAR_MARGIN, Drawn};
+use super::open::{self, Layout, Open};
 use crate::error::Invalid;
 use crate::scenario::Scenario;
 use crate::sensor::TrueSensor;
@@ -92,7 +93,7 @@ impl GeneratorConfig {
     /// The open layout of this config holding `objects` objects.
     pub(super) fn open(&self, partition: bool, plain: bool, objects: usize) -> Open {
         Open {
-            size: common::open_size(self.width, self.height, self.cell),
+            size: open::open_size(self.width, self.height, self.cell),
             partition,
             plain,
             objects,
@@ -160,7 +161,7 @@ fn attempt_layout(
         sectors,
         start,
         objects,
-    } = common::open_layout(&open, |_| true, rng)?;
+    } = open::open_layout(&open, |_| true, rng)?;
     let (candidates, distractors) = (draw.candidates, draw.distractors);
     let drawn = Drawn {
         name: format!("generated-{seed}"),

@@ -20,7 +20,8 @@ use glam::Vec2;
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
-use super::common::{self, Drawn, Layout, Offer, one_of};
+use super::common::{self, Drawn, one_of};
+use super::open::{self, Layout, Offer};
 use super::series1::GeneratorConfig;
 use crate::error::Invalid;
 use crate::scenario::Scenario;
@@ -194,7 +195,7 @@ fn attempt_layout(
             .enumerate()
             .map(|(i, &at)| (at, draw.radius(i)))
             .collect();
-        let sees = |p: Vec2, k: usize| common::sees(offer.map, range, p, k, &discs);
+        let sees = |p: Vec2, k: usize| open::sees(offer.map, range, p, k, &discs);
         let points: Vec<Vec2> = std::iter::once(offer.start)
             .chain(offer.sectors.iter().map(|s| s.at))
             .collect();
@@ -208,7 +209,7 @@ fn attempt_layout(
         sectors,
         start,
         objects,
-    } = common::open_layout(&open, accept, rng)?;
+    } = open::open_layout(&open, accept, rng)?;
     let drawn = Drawn {
         name: format!("gen2-{seed}"),
         description: format!(
