@@ -86,6 +86,15 @@ fn houses(c: &mut Criterion) {
         })
     });
     let config = HouseConfig::paper_noise();
+    let mut generated = 0u64;
+    // Generation alone: the harness generates a seed's home once for all
+    // the (strategy, checks) pairs it runs there.
+    c.bench_function("generate/houses", |b| {
+        b.iter(|| {
+            generated += 1;
+            generate_house(&config, generated)
+        })
+    });
     let mut seed = 0u64;
     c.bench_function("generate+episode/houses-noise", |b| {
         b.iter(|| {
