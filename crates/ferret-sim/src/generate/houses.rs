@@ -171,10 +171,10 @@ fn attempt_layout(
     let spots = spots(&map, &rooms, &sectors, clear(config), range);
     let start_cells = common::clear_cells(&map, 1.0);
     let start = *common::pick(&start_cells, rng, &[], 0.0)?;
+    let hidden: Vec<Vec2> = spots.iter().filter(|s| s.1).map(|s| s.0).collect();
+    let all: Vec<Vec2> = spots.iter().map(|s| s.0).collect();
     let mut taken = vec![start];
     for _ in 0..draw.candidates + draw.distractors {
-        let hidden: Vec<Vec2> = spots.iter().filter(|s| s.1).map(|s| s.0).collect();
-        let all: Vec<Vec2> = spots.iter().map(|s| s.0).collect();
         let hide = rng.random_bool(HIDDEN_SHARE);
         let at = match hide.then(|| common::pick(&hidden, rng, &taken, OBJECT_SPACING)) {
             Some(Some(&at)) => at,
