@@ -30,8 +30,7 @@ fn outcomes(records: &[EpisodeRecord]) -> Vec<(u64, String, Option<u32>)> {
 /// `EngineConfig::issue9()` gives (a second way to the same settings).
 #[test]
 fn overrides_give_the_settings_they_name() {
-    let records =
-        harness::run(&config("accept-answer = 0\nrecover-floor = 1\n")).expect("runs");
+    let records = harness::run(&config("accept-answer = 0\nrecover-floor = 1\n")).expect("runs");
     assert_eq!(records.len(), 40);
     for r in &records {
         let scenario = generate(&ferret_sim::GeneratorConfig::paper_noise(), r.seed);
