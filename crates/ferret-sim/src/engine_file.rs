@@ -10,9 +10,13 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::error::{ScenarioError, ScenarioErrorKind as Kind};
-use crate::file::MAX_ENGINE_COUNT;
 use crate::settings::EngineSettings;
 use crate::source::Source;
+
+/// The largest count an `[engine]` key (`max-undecided`, `max-decisions`,
+/// `max-readings`, `max-sector-visits`) may give: each bounds the work of
+/// one episode.
+pub const MAX_ENGINE_COUNT: u32 = 100_000;
 
 #[derive(Deserialize, Default)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]

@@ -455,10 +455,6 @@ fn sensors(src: &Source<'_>, s: &SensorsFile) -> Result<TrueSensor, ScenarioErro
     Ok(m)
 }
 
-/// The largest count an `[engine]` key (`max-undecided`, `max-decisions`,
-/// `max-readings`) may give: each bounds the work of one episode.
-pub const MAX_ENGINE_COUNT: u32 = 100_000;
-
 fn sensing(
     src: &Source<'_>,
     table: &BTreeMap<String, Spanned<SensingFile>>,

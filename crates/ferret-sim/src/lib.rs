@@ -64,14 +64,14 @@ mod world;
 
 pub use builtin::{builtin, builtin_names, builtin_source};
 pub use domain_file::PAPER_DOMAIN;
-pub use engine_file::override_engine;
+pub use engine_file::{MAX_ENGINE_COUNT, override_engine};
 pub use episode::{
     EpisodeOptions, EpisodeReport, ObjectRecord, Outcome, Viewpoints, drive, run_episode,
     run_episode_with,
 };
 pub use error::{Invalid, Part, ScenarioError, ScenarioErrorKind};
 pub use event::{LogEvent, SimEvent};
-pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, MAX_ENGINE_COUNT, load, load_file};
+pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
 pub use generate::{
     Generator, GeneratorConfig, HouseConfig, generate, generate_house, generate2, try_generate,
     try_generate_house, try_generate2,

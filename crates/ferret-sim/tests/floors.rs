@@ -162,7 +162,7 @@ fn bad_areas_and_modes_are_refused_at_their_line() {
             format!("{ROOM}[engine]\nexplore-coverage = 1.5\n"),
             K::OutOfRange,
             22,
-            "explore-coverage = 1.5 is outside [0, 1]",
+            "explore-coverage = 1.5 is outside (0, 1]",
         ),
     ];
     for (what, text, kind, line, says) in cases {
