@@ -175,6 +175,12 @@ impl<'s> Senses<'s> {
         percept
     }
 
+    /// Whether object `k` would be in view looking around from `at`: in
+    /// range, no wall and no other object in between.
+    pub(crate) fn sees(&mut self, at: Pose, k: usize) -> bool {
+        self.in_view(at, k, View::Around)
+    }
+
     /// Whether object `k` is in the camera's view from where the robot stands.
     fn in_view(&mut self, at: Pose, k: usize, view: View) -> bool {
         let o = &self.scenario.objects[k];

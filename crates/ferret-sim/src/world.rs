@@ -271,6 +271,9 @@ impl<'s> World<'s> {
                 self.face(t);
             }
             ("look-at", Some(t)) => {
+                if let Some(k) = action.args.first().and_then(|a| self.object_index(a)) {
+                    self.get_in_view(t, k, out);
+                }
                 self.face(t);
                 self.perceive(View::Looking, out);
             }
@@ -289,6 +292,51 @@ impl<'s> World<'s> {
             ActionArg::Object { id, at } => self.scenario.object(id).map(|o| o.at).or(*at),
             ActionArg::Location { at, .. } => *at,
             ActionArg::Symbol(_) | ActionArg::Number(_) => None,
+        }
+    }
+
+    /// The index of the scenario object an argument names.
+    fn object_index(&self, arg: &ActionArg) -> Option<usize> {
+        match arg {
+            ActionArg::Object { id, .. } => self.scenario.objects.iter().position(|o| o.id == *id),
+            _ => None,
+        }
+    }
+
+    /// Before `look-at(object k)` at `t`: when the object is not in view
+    /// from here (out of range, behind a wall or another object), drives to
+    /// the nearest reachable cell (as the crow flies, ties to the lower
+    /// index) from which it is, as a robot repositions to get an image; stays
+    /// when there is none, and the look comes back undecided.
+    fn get_in_view(&mut self, t: Vec2, k: usize, out: &mut Vec<Percept>) {
+        if self.senses.sees(self.pose(), k) {
+            return;
+        }
+        let s = self.scenario;
+        let range = s.sensors.camera.range;
+        let mut cells: Vec<u32> = (0..s.map.len() as u32)
+            .filter(|&c| s.nav.reachable[c as usize])
+            .filter(|&c| s.map.centre(c as usize).distance(t) <= range)
+            .collect();
+        let here = self.pos;
+        cells.sort_by(|&a, &b| {
+            let (da, db) = (
+                s.map.centre(a as usize).distance_squared(here),
+                s.map.centre(b as usize).distance_squared(here),
+            );
+            da.total_cmp(&db).then(a.cmp(&b))
+        });
+        let heading = self.heading;
+        let view = cells.into_iter().find(|&c| {
+            let pose = Pose {
+                pos: s.map.centre(c as usize),
+                cell: c,
+                heading,
+            };
+            self.senses.sees(pose, k)
+        });
+        if let Some(c) = view {
+            self.drive_to_cell(t, c, out);
         }
     }
 

@@ -70,9 +70,19 @@ proptest! {
 /// point, and approachable for the nose).
 #[test]
 fn perfect_sensors_find_the_ethanol_every_time() {
+    // Both engines: the noise-aware one does not trust a shape seen once in
+    // passing (the domain's camera model) and looks at it again, from
+    // wherever the object is in view (`look-at` repositions when it is not;
+    // before it did, 9.6 % of the tuning seeds failed so).
+    for config in [EngineConfig::paper(), EngineConfig::default()] {
+        every_seed_finds_the_ethanol(config);
+    }
+}
+
+fn every_seed_finds_the_ethanol(engine: EngineConfig) {
     let config = GeneratorConfig {
         engine: EngineSettings {
-            config: EngineConfig::paper(),
+            config: engine,
             ..EngineSettings::default()
         },
         ..GeneratorConfig::default()
