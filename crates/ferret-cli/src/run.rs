@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use ferret_core::Strategy;
-use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario};
+use ferret_sim::{EpisodeOptions, EpisodeReport, Exploration, Outcome, Scenario};
 
 use crate::Outcome as Exit;
 use crate::figures::{map_view, probability_chart};
@@ -52,6 +52,15 @@ pub struct Args {
     /// [default: the scenario's `target`, else the domain's].
     #[arg(long, value_parser = ["independent", "unique"])]
     target: Option<String>,
+    /// An engine setting on top of the scenario's, KEY=VALUE with a key of
+    /// a scenario file's `[engine]` table, e.g. `accept-answer=0.998`
+    /// (repeatable; as `ferret eval --engine`).
+    #[arg(long = "engine", value_name = "KEY=VALUE")]
+    engine: Vec<String>,
+    /// How the simulator explores a sector: `coverage` or `point` (one
+    /// look-around from its point) [default: the scenario's].
+    #[arg(long, value_parser = ["coverage", "point"])]
+    exploration: Option<String>,
     /// Print only the summary, not the narration.
     #[arg(long)]
     quiet: bool,
@@ -66,6 +75,8 @@ impl Default for Args {
             strategy: "paper".to_owned(),
             checks: None,
             target: None,
+            engine: Vec::new(),
+            exploration: None,
             quiet: false,
         }
     }
@@ -126,12 +137,23 @@ const GENERATED: &[&str] = &[
     "houses-noise:SEED",
 ];
 
-/// `scenario` with the engine settings `--checks` and `--target` override.
+/// `scenario` with the engine settings `--engine`, `--checks` and
+/// `--target` override, and the exploration mode `--exploration` names.
 fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
-    if args.checks.is_none() && args.target.is_none() {
+    let scenario = match args.exploration.as_deref() {
+        Some("point") => scenario.with_exploration(Exploration::Point),
+        Some(_) => scenario.with_exploration(Exploration::Coverage),
+        None => scenario,
+    };
+    if args.checks.is_none() && args.target.is_none() && args.engine.is_empty() {
         return Ok(scenario);
     }
     let mut settings = scenario.engine_settings().clone();
+    if !args.engine.is_empty() {
+        let lines = ferret_eval::harness::engine_assignments(&args.engine)?;
+        settings = ferret_sim::override_engine(&settings, &lines, "--engine")
+            .map_err(|e| anyhow::anyhow!("--engine: {}", e.message))?;
+    }
     if let Some(c) = &args.checks {
         settings.config.check_mode = ferret_eval::harness::parse_checks(c)?;
     }

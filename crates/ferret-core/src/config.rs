@@ -111,7 +111,7 @@ impl Default for EngineConfig {
             check_mode: CheckMode::Bayes,
             accept: 0.99,
             reject: 0.03,
-            max_readings: 6,
+            max_readings: 10,
             repeat_correlation: 0.2,
             same_place: 0.5,
             target: None,
@@ -136,11 +136,13 @@ impl EngineConfig {
 
     /// The noise-aware defaults before issue 10's points 2 and 3 (kept
     /// reachable for comparison): a satisfied tree is the answer at once
-    /// (`accept_answer` 0) and a rejected candidate is never taken up again
-    /// (`recover_floor` 1).
+    /// (`accept_answer` 0), a rejected candidate is never taken up again
+    /// (`recover_floor` 1), and a fact takes at most 6 decided readings
+    /// (`max_readings`; 10 since recovery re-reads what was rejected).
     pub fn issue9() -> EngineConfig {
         EngineConfig {
             accept_answer: 0.0,
+            max_readings: 6,
             recover_floor: 1.0,
             ..EngineConfig::default()
         }

@@ -176,6 +176,36 @@ fn the_floor_stops_recovery_and_failed_lists_the_candidates_left() {
     assert_eq!(e.next_decision(), Decision::Failed(f));
 }
 
+/// For a unique target the floor is on a candidate's share of P(complete
+/// match): exactly one object is sought, so when every one was made
+/// unlikely the least unlikely is still probably it. At recover_floor .03,
+/// where independent candidates all fail (above), `b`'s share is
+/// .025641 / (.025641 + 2 · .011561) = .5258 and it is taken up again;
+/// `a`'s and `c`'s .2371 are above the floor too, `b` goes first.
+#[test]
+fn under_a_unique_target_the_floor_is_on_the_share() {
+    let share = ethanol(0.2, 1, 0) / (ethanol(0.2, 1, 0) + 2.0 * ethanol(0.1, 1, 0));
+    assert!((share - 0.5258).abs() < 1e-4, "{share}");
+    let (mut e, _) = wrong_reading_on_the_right_candidate(EngineConfig {
+        recover_floor: 0.03,
+        target: Some(ferret_lang::model::TargetModel::Unique),
+        ..config()
+    });
+    let Decision::Check(c) = e.next_decision() else {
+        panic!("expected recovery")
+    };
+    assert_eq!(c.candidate, "b");
+    let why = e.trace().iter().rev().find_map(|t| match t {
+        ferret_core::TraceEvent::Decided { reason, .. } => Some(reason.clone()),
+        _ => None,
+    });
+    let why = why.expect("traced");
+    assert!(
+        why.contains(&format!("its share of P(complete match) = {share:.4}")),
+        "{why}"
+    );
+}
+
 /// A perfect reading stays decisive: the perfect nose's wrong `garbage`
 /// eliminates for good, and the failure says so.
 #[test]

@@ -508,6 +508,42 @@ impl Nav {
             })
     }
 
+    /// The reachable cell other than `at`'s own whose centre is within
+    /// `within` of `at`, nearest to it (ties to the lower index), and farther
+    /// than `radius` from every point of `avoid`; `None` when `avoid` is
+    /// empty or no cell qualifies.
+    pub fn cell_within_avoiding(
+        &self,
+        at: Vec2,
+        at_cell: Option<usize>,
+        within: f32,
+        avoid: &[Vec2],
+        radius: f32,
+    ) -> Option<u32> {
+        if avoid.is_empty() || !within.is_finite() {
+            return None;
+        }
+        let w = self.width as i64;
+        let h = (self.blocked.len() / self.width) as i64;
+        let span = (within / self.cell).ceil() as i64 + 1;
+        let (cx, cy) = ((at.x / self.cell) as i64, (at.y / self.cell) as i64);
+        let mut best: Option<(f32, u32)> = None;
+        for y in (cy - span).max(0)..=(cy + span).min(h - 1) {
+            for x in (cx - span).max(0)..=(cx + span).min(w - 1) {
+                let c = (y * w + x) as u32;
+                if !self.reachable[c as usize] || Some(c as usize) == at_cell {
+                    continue;
+                }
+                let d = self.centre(c).distance(at);
+                let fresh = avoid.iter().all(|a| a.distance(self.centre(c)) > radius);
+                if d <= within && fresh && best.is_none_or(|(bd, bc)| (d, c) < (bd, bc)) {
+                    best = Some((d, c));
+                }
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
     /// The cells of a shortest path from `from` to `to` (both included), or
     /// `None` when `to` cannot be reached. Cached in `cache` per (from, to).
     pub fn path(&self, from: u32, to: u32, cache: &mut PathCache) -> Option<Arc<[u32]>> {

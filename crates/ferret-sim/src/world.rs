@@ -138,7 +138,7 @@ impl<'s> World<'s> {
     pub fn execute_check(&mut self, check: &Check) -> Vec<Percept> {
         let mut out = Vec::new();
         for action in &check.robot_actions {
-            self.execute(check.action.0, action, &mut out);
+            self.execute(check.action.0, action, &check.tried_from, &mut out);
         }
         out.push(Percept::Robot { at: self.pos });
         let pose = self.pose();
@@ -255,7 +255,7 @@ impl<'s> World<'s> {
         }
     }
 
-    fn execute(&mut self, id: u32, action: &RobotAction, out: &mut Vec<Percept>) {
+    fn execute(&mut self, id: u32, action: &RobotAction, tried: &[Vec2], out: &mut Vec<Percept>) {
         self.log_executed(id, || action.to_string());
         self.action_cost += self.scenario.domain.cost(&action.name);
         let target = action.args.first().and_then(|a| self.target(a));
@@ -267,7 +267,7 @@ impl<'s> World<'s> {
             }
             ("approach", Some(t)) => {
                 let radius = action.args.first().map_or(0.0, |a| self.radius_of(a));
-                self.approach(t, radius, out);
+                self.approach(t, radius, tried, out);
                 self.face(t);
             }
             ("look-at", Some(t)) => {
@@ -354,12 +354,29 @@ impl<'s> World<'s> {
     /// cells), straight on towards the object until within 90% of the
     /// reach of its edge. Without such a way (refused when the scenario
     /// loads), to the nearest cell beside it.
-    fn approach(&mut self, t: Vec2, radius: f32, out: &mut Vec<Percept>) {
+    ///
+    /// When the check was read before (`tried`, [`ferret_core::Check::tried_from`]),
+    /// the robot goes instead to the cell within reach nearest the object
+    /// that is not within the engine's `same-place` of any of those places,
+    /// if there is one: a reading from elsewhere is a fresh one.
+    fn approach(&mut self, t: Vec2, radius: f32, tried: &[Vec2], out: &mut Vec<Percept>) {
         let s = self.scenario;
         let reach = s.sensors.nose.reach;
+        let t_cell = s.map.index_of(t);
+        let elsewhere = s.nav.cell_within_avoiding(
+            t,
+            t_cell,
+            reach + radius,
+            tried,
+            s.engine_settings().config.same_place,
+        );
+        if let Some(cell) = elsewhere {
+            self.drive_to_cell(t, cell, out);
+            return;
+        }
         let plan = s.nav.approach(
             t,
-            s.map.index_of(t),
+            t_cell,
             reach + radius,
             radius + APPROACH_FRACTION * reach,
         );

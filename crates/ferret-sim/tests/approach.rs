@@ -61,3 +61,46 @@ fn an_object_the_nose_cannot_reach_is_refused_at_its_line() {
     let text = format!("{text}[sensors.nose]\nreach = 1.5\n");
     load(&text, "far.toml").expect("a nose reaching 1.5 m + 0.15 m");
 }
+
+/// A check read before is read from elsewhere: `approach` goes to the cell
+/// within the nose's reach nearest the object that is farther than the
+/// engine's `same-place` from every place in `Check::tried_from`, so that
+/// the new reading is a fresh one (not a repeat of the last).
+#[test]
+fn a_smell_read_before_is_read_from_another_place() {
+    let s = ferret_sim::builtin("ethanol").expect("embedded");
+    let mut engine = s.engine_builder(3, false).build();
+    let mut world = ferret_sim::World::new(&s, 3, false);
+    engine.perceive(world.start()).expect("valid percepts");
+    let check = loop {
+        match engine.next_decision() {
+            ferret_core::Decision::Check(c) if c.template == "smell-of" => break c,
+            ferret_core::Decision::Check(c) => {
+                let p = world.execute_check(&c);
+                engine.report(c.action, p).expect("valid report");
+            }
+            ferret_core::Decision::Explore(x) => {
+                let p = world.execute_explore(&x);
+                engine.report(x.action, p).expect("valid report");
+            }
+            other => panic!("no smell check before {other:?}"),
+        }
+    };
+    let object = s.object(&check.candidate).expect("an object").clone();
+    let reach = s.sensors().nose.reach + object.radius;
+    let same = s.engine_settings().config.same_place;
+    world.execute_check(&check);
+    let first = world.position();
+    assert!(first.distance(object.at) <= reach, "{first}");
+    let again = ferret_core::Check {
+        tried_from: vec![first],
+        ..check.clone()
+    };
+    world.execute_check(&again);
+    let second = world.position();
+    assert!(second.distance(first) > same, "{first} then {second}");
+    assert!(second.distance(object.at) <= reach, "{second} out of reach");
+    // Without a place to avoid it goes back where it first stood.
+    world.execute_check(&check);
+    assert_eq!(world.position(), first);
+}

@@ -1,8 +1,15 @@
 //! Recovery under [`crate::CheckMode::Bayes`]: a candidate rejected by
 //! imperfect readings is set aside, not forgotten. When nothing is
-//! checkable and no sector is left, the best of them (by P(complete
-//! match), at least [`crate::EngineConfig::recover_floor`]) has its
+//! checkable and no sector is left, the best of them (by its recovery
+//! score, at least [`crate::EngineConfig::recover_floor`]) has its
 //! rejected leaves re-opened for more readings, before the search fails.
+//!
+//! The score is the candidate's P(complete match) for independent
+//! candidates; for a unique target it is that P's share of the sum over
+//! every candidate not matched: exactly one object is sought, so when all
+//! were made unlikely the least unlikely is still probably it. (A shape
+//! misread once in passing leaves the target at P ≈ 0.0005, far below any
+//! absolute floor; its share among the rest is what says to look again.)
 //!
 //! # Termination
 //!
@@ -25,6 +32,7 @@ use super::pending::Chosen;
 use crate::config::CheckMode;
 use crate::decision::{LeftCandidate, LeftWhy};
 use crate::truth::Truth;
+use ferret_lang::model::TargetModel;
 
 impl Engine {
     /// Takes up the best set-aside candidate again and chooses its check;
@@ -33,9 +41,10 @@ impl Engine {
         if self.config.check_mode != CheckMode::Bayes {
             return None;
         }
+        let scores = self.recovery_scores();
         let mut order: Vec<(u32, f64)> = (0..self.candidates.len() as u32)
             .filter(|&c| self.candidates[c as usize].tree.root().truth == Truth::False)
-            .map(|c| (c, self.confidence(c)))
+            .map(|c| (c, scores[c as usize]))
             .filter(|&(_, p)| p >= self.config.recover_floor)
             .collect();
         order.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
@@ -68,10 +77,14 @@ impl Engine {
             let id = self.belief.objects[self.candidates[c as usize].object as usize]
                 .id
                 .clone();
+            let what = match self.target {
+                TargetModel::Unique => "its share of P(complete match)",
+                TargetModel::Independent => "P(complete match)",
+            };
             return self.choose_check().map(|chosen| match chosen {
                 Chosen::Check(check, target, reason) => {
                     let why = format!(
-                        "nothing else to check and no sector left: {id}, rejected by imperfect readings, is taken up again (P(complete match) = {p:.4} >= recover_floor {}); {reason}",
+                        "nothing else to check and no sector left: {id}, rejected by imperfect readings, is taken up again ({what} = {p:.4} >= recover_floor {}); {reason}",
                         self.config.recover_floor
                     );
                     Chosen::Check(check, target, why)
@@ -82,9 +95,28 @@ impl Engine {
         None
     }
 
+    /// Each candidate's recovery score (see the module's documentation),
+    /// by candidate index: P(complete match), or its share for a unique
+    /// target.
+    fn recovery_scores(&self) -> Vec<f64> {
+        let p: Vec<f64> = (0..self.candidates.len() as u32)
+            .map(|c| self.confidence(c))
+            .collect();
+        match self.target {
+            TargetModel::Independent => p,
+            TargetModel::Unique => {
+                let total: f64 = p.iter().sum();
+                p.iter()
+                    .map(|&q| if total > 0.0 { q / total } else { 0.0 })
+                    .collect()
+            }
+        }
+    }
+
     /// Every candidate that is not the answer, with its P(complete match)
     /// and why the search did not go on with it.
     pub(super) fn left_candidates(&self) -> Arc<[LeftCandidate]> {
+        let scores = self.recovery_scores();
         (0..self.candidates.len() as u32)
             .filter(|&c| self.candidates[c as usize].tree.root().truth != Truth::True)
             .map(|c| {
@@ -97,7 +129,7 @@ impl Engine {
                     || !tree.rejected_softly(&self.domain, &self.belief)
                 {
                     LeftWhy::Decisive
-                } else if p < self.config.recover_floor {
+                } else if scores[c as usize] < self.config.recover_floor {
                     LeftWhy::BelowFloor
                 } else {
                     LeftWhy::Exhausted
