@@ -118,7 +118,7 @@ impl Default for EngineConfig {
             explore_below: 0.1,
             explore_coverage: 0.95,
             max_sector_visits: 8,
-            accept_answer: 0.9975,
+            accept_answer: 0.998,
             recover_floor: 0.01,
         }
     }

@@ -109,7 +109,7 @@ fn wrong_reading_on_the_right_candidate(config: EngineConfig) -> (Engine, Vec<St
 
 /// Recovery: the search comes back to `b`, the best set aside (.025641
 /// against .011561), and three right readings give P = ethanol(.2, 1, 3) =
-/// .99353 ≥ accept: satisfied, but below accept_answer (.9975), so the leaf
+/// .99353 ≥ accept: satisfied, but below accept_answer (.998), so the leaf
 /// is read once more: ethanol(.2, 1, 4) = .99964, the answer. Issue 9's
 /// settings fail instead.
 #[test]
@@ -228,12 +228,13 @@ fn a_perfect_reading_is_never_reopened() {
 /// leaf is .7·.98 / (.7·.98 + .3·.005) = .997818 and one mark seen .85 /
 /// .852 = .997653 (the two other locations at .5), so P(complete match) =
 /// .997818 · (1 − .002347 · .25) = .997232: issue 9 answers at once (a
-/// wrong answer). The default (.9975) reads the least certain leaf, the
-/// mark, again instead of answering (in the simulator that look perceives
-/// the shape in passing too); the mark seen twice (.999994) leaves
-/// P(match) = .997817. At accept_answer .998 that is not enough either:
-/// the engine reads the shape itself, the box reads `box`, and after three
-/// such readings the candidate is eliminated: no wrong answer.
+/// wrong answer). At accept_answer .9975 (the first tuning) the engine
+/// reads the least certain leaf, the mark, again instead of answering (in
+/// the simulator that look perceives the shape in passing too); the mark
+/// seen twice (.999994) leaves P(match) = .997817, and it answers, wrongly.
+/// At the default, .998, that is not enough: the engine reads the shape
+/// itself, the box reads `box`, and after three such readings the
+/// candidate is eliminated: no wrong answer.
 #[test]
 fn a_passively_misread_shape_is_verified_before_the_answer() {
     let shape: f64 = 0.7 * 0.98 / (0.7 * 0.98 + 0.3 * 0.005);
@@ -248,15 +249,20 @@ fn a_passively_misread_shape_is_verified_before_the_answer() {
         repeat_correlation: 0.0,
         ..EngineConfig::issue9()
     };
-    let strict = EngineConfig {
-        accept_answer: 0.998,
+    let first_tuning = EngineConfig {
+        accept_answer: 0.9975,
         ..config()
     };
+    assert_eq!(config().accept_answer, 0.998);
     let cases: [(EngineConfig, &[&str], Option<f64>); 3] = [
         (issue9, &["look-for-mark"], Some(p)),
-        (config(), &["look-for-mark", "look-for-mark"], Some(p_twice)),
         (
-            strict,
+            first_tuning,
+            &["look-for-mark", "look-for-mark"],
+            Some(p_twice),
+        ),
+        (
+            config(),
             &[
                 "look-for-mark",
                 "look-for-mark",
