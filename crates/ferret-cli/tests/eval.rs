@@ -348,3 +348,82 @@ fn scenario_files_are_workloads() {
         stderr(&o)
     );
 }
+
+/// `--engine KEY=VALUE` puts scenario-file `[engine]` keys on top of every
+/// scenario's settings: bad ones are refused before any work (exit 1,
+/// naming the key or the expected form), good ones change the figures.
+#[test]
+fn engine_overrides_are_checked_and_applied() {
+    for (pair, says) in [
+        ("accept-answer", "KEY=VALUE"),
+        ("no-such-key=1", "no-such-key"),
+        ("recover-floor=0", "recover-floor"),
+        ("checks=\"perfect\"", "--checks"),
+    ] {
+        let o = ferret(&[
+            "eval",
+            "--workloads",
+            "gen-noise",
+            "--engine",
+            pair,
+            "--quiet",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{pair}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{pair}: {}", stderr(&o));
+        assert!(stdout(&o).is_empty(), "{pair}");
+    }
+    let run = |engine: &[&str]| {
+        let out = scratch(&format!("engine-overrides-{}", engine.len()));
+        let mut args = vec![
+            "eval",
+            "--workloads",
+            "gen-noise",
+            "--strategies",
+            "paper",
+            "--checks",
+            "bayes",
+            "--episodes",
+            "60",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        for e in engine {
+            args.extend(["--engine", e]);
+        }
+        let o = ferret(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        std::fs::read_to_string(out.join("summary.csv")).expect("summary written")
+    };
+    // Issue 9's engine answers at once: fewer observations, so another table.
+    assert_ne!(
+        run(&[]),
+        run(&["accept-answer=0", "recover-floor=1", "max-readings=6"])
+    );
+}
+
+/// `ferret run` takes the same overrides and the exploration mode.
+#[test]
+fn run_takes_engine_overrides_and_the_exploration_mode() {
+    let out = scratch("run-engine");
+    let o = ferret(&[
+        "run",
+        "houses:3",
+        "--seed",
+        "3",
+        "--engine",
+        "accept-answer=0.999",
+        "--exploration",
+        "point",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("Result:"), "{}", stdout(&o));
+    // As any setting `ferret run` refuses (a bad --seed, an unknown
+    // scenario): exit 2, naming the key and its range.
+    let o = ferret(&["run", "houses:3", "--engine", "reject=0.7", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("reject"), "{}", stderr(&o));
+}
