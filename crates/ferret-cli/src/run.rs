@@ -24,14 +24,17 @@ pub const DEFAULT_SEED: u64 = 2;
 #[derive(clap::Args)]
 pub struct Args {
     /// A built-in scenario (`gas-bottles`, `ethanol`), a generated one
-    /// (`gen:SEED`, `gen-noise:SEED`, `gen-noise-harsh:SEED`: the
-    /// evaluation's scenario of that seed), or a scenario TOML file.
+    /// (`gen:SEED`, `gen-noise:SEED`, `gen-noise-harsh:SEED`, `gen2:SEED`,
+    /// `gen2-noise:SEED`, `houses:SEED`, `houses-noise:SEED`: the
+    /// evaluation's episode of that seed, unless --seed is given), or a
+    /// scenario TOML file.
     #[arg(default_value = DEFAULT_SCENARIO)]
     scenario: String,
-    /// The seed of the engine's tie-breaks and of the simulated sensors' noise.
-    #[arg(long, default_value_t = DEFAULT_SEED, allow_negative_numbers = true,
-          value_parser = crate::values::seed)]
-    seed: u64,
+    /// The seed of the engine's tie-breaks and of the simulated sensors'
+    /// noise [default: a generated scenario's seed, as `ferret eval` runs
+    /// it; otherwise 2].
+    #[arg(long, allow_negative_numbers = true, value_parser = crate::values::seed)]
+    seed: Option<u64>,
     /// Where to write trace.jsonl, chart.svg/png and map.svg/png.
     #[arg(long, default_value = "ferret-out")]
     out: PathBuf,
@@ -70,7 +73,7 @@ impl Default for Args {
     fn default() -> Args {
         Args {
             scenario: DEFAULT_SCENARIO.to_owned(),
-            seed: DEFAULT_SEED,
+            seed: None,
             out: PathBuf::from("ferret-out"),
             strategy: "paper".to_owned(),
             checks: None,
@@ -126,6 +129,22 @@ pub fn scenario(name: &str) -> Result<Scenario> {
     Ok(ferret_sim::load_file(path)?)
 }
 
+/// The episode's seed: `--seed`, else a generated scenario's own seed (so
+/// that `ferret run gen-noise:15` is episode 15 of `ferret eval`), else
+/// [`DEFAULT_SEED`].
+fn episode_seed(args: &Args) -> u64 {
+    let generated = args
+        .scenario
+        .split_once(':')
+        .filter(|(w, _)| {
+            GENERATED
+                .iter()
+                .any(|g| g.split_once(':').is_some_and(|(n, _)| n == *w))
+        })
+        .and_then(|(_, s)| s.parse().ok());
+    args.seed.or(generated).unwrap_or(DEFAULT_SEED)
+}
+
 /// The generated scenarios `ferret run` knows, as `WORKLOAD:SEED`.
 const GENERATED: &[&str] = &[
     "gen:SEED",
@@ -169,8 +188,12 @@ fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     let scenario = configured(scenario(&args.scenario)?, args)?;
     let strategy = strategy(&args.strategy)?;
-    let report =
-        ferret_sim::run_episode_with(&scenario, args.seed, &EpisodeOptions::default(), strategy);
+    let report = ferret_sim::run_episode_with(
+        &scenario,
+        episode_seed(args),
+        &EpisodeOptions::default(),
+        strategy,
+    );
 
     match scenario.description() {
         "" => writeln!(out, "{}", shown(scenario.name()))?,

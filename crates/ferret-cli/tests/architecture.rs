@@ -15,6 +15,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
 use std::path::{Path, PathBuf};
 
+mod common;
+use common::rs_files;
+
 /// The workspace's root directory.
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -32,18 +35,8 @@ const LIBRARIES: [&str; 5] = [
 /// A crate's modules: module path (`engine::index`, `` for the root) to the
 /// file's text, without comments and without its unit-test module.
 fn modules(src: &Path) -> BTreeMap<String, String> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for entry in fs::read_dir(dir).expect("src is readable") {
-            let path = entry.expect("a directory entry").path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "rs") {
-                out.push(path);
-            }
-        }
-    }
     let mut files = Vec::new();
-    walk(src, &mut files);
+    rs_files(src, &mut files);
     files
         .into_iter()
         .map(|path| {

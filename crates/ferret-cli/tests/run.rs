@@ -356,3 +356,54 @@ fn hostile_ids_are_printed_escaped() {
         assert!(svg.contains(shown), "{name}");
     }
 }
+
+/// `ferret run W:S` is episode S of `ferret eval --workloads W` (the
+/// generated scenario and the episode's noise both from S), unless
+/// `--seed` says otherwise: the figures of one record can be watched.
+#[test]
+fn a_generated_scenario_runs_as_the_evaluation_ran_it() {
+    let dir = out_dir("eval-episode");
+    let eval_dir = out_dir("eval-episode-eval");
+    for (workload, seed) in [("gen2-noise", "100003"), ("houses-noise", "12")] {
+        let name = format!("{workload}:{seed}");
+        let d = dir.to_str().unwrap();
+        let o = ferret(&["run", &name, "--quiet", "--target", "unique", "--out", d]);
+        assert_eq!(o.status.code(), Some(0));
+        let run = stdout(&o);
+        let explicit = ferret(&[
+            "run", &name, "--seed", seed, "--quiet", "--target", "unique", "--out", d,
+        ]);
+        assert_eq!(stdout(&explicit), run);
+        let e = eval_dir.to_str().unwrap();
+        let o = ferret(&[
+            "eval",
+            "--workloads",
+            workload,
+            "--strategies",
+            "paper",
+            "--checks",
+            "bayes",
+            "--target",
+            "unique",
+            "--episodes",
+            "1",
+            "--seed",
+            seed,
+            "--quiet",
+            "--out",
+            e,
+        ]);
+        assert_eq!(o.status.code(), Some(0));
+        let record = std::fs::read_to_string(eval_dir.join("episodes.jsonl")).unwrap();
+        let observations = record
+            .split("\"observations\":")
+            .nth(1)
+            .and_then(|r| r.split(',').next())
+            .expect("a record with observations")
+            .to_owned();
+        assert!(
+            run.contains(&format!(" {observations} observations,")),
+            "{name}: eval took {observations} observations; run said:\n{run}"
+        );
+    }
+}

@@ -4,7 +4,7 @@
 // Each test crate uses a different part of this module.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// Runs `ferret ARGS` from the workspace root (so `domains/paper.fer` resolves).
@@ -57,4 +57,16 @@ pub fn assert_exit(o: &Output, code: i32, what: &str) {
         stderr(o)
     );
     assert!(!stderr(o).contains("panicked"), "{what}: {}", stderr(o));
+}
+
+/// Every `.rs` file under `dir`, recursively, in directory order.
+pub fn rs_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).expect("a source directory") {
+        let path = entry.expect("a directory entry").path();
+        if path.is_dir() {
+            rs_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
 }
