@@ -1,0 +1,155 @@
+"""The step API, driven as ferret-core's doc examples drive the Rust engine."""
+
+import threading
+
+import pytest
+
+import ferret
+
+
+def test_gb1_marked_step_by_step(marked):
+    # ferret-core's Engine example: one gas bottle, three generated
+    # locations around it; the mark is seen from the first look.
+    engine = ferret.Engine(marked, "marked", seed=1)
+    engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle")])
+
+    check = engine.next_decision()
+    assert isinstance(check, ferret.Check)
+    assert check.kind == "check"
+    assert check.candidate == "gb-1"
+    assert check.template == "look-for-mark"
+    assert check.simple_feature == "observed-mark"
+    assert check.feature == "marked(gb-1)"
+    assert check.args[0] == "gb-1"
+    assert check.args[1] in {"gb-1/l1", "gb-1/l2", "gb-1/l3"}
+    assert check.leaf == f"observed-mark(gb-1, {check.args[1]})"
+    names = [a.name for a in check.robot_actions]
+    assert names == ["move-to", "look-at"]
+    assert check.robot_actions[0].args == [check.args[1]]
+    assert check.robot_actions[1].args == ["gb-1"]
+    assert str(check.robot_actions[0]).startswith("move-to(gb-1/l")
+    # Asking again before the report returns the same decision.
+    again = engine.next_decision()
+    assert (again.action, again.leaf) == (check.action, check.leaf)
+    assert engine.pending().action == check.action
+
+    assert engine.report(check.action, [check.answer(True)]) is True
+    with pytest.raises(ferret.EngineError) as e:
+        engine.report(check.action, [check.answer(True)])
+    assert e.value.kind == "unknown-action"
+    assert e.value.action == check.action
+
+    found = engine.next_decision()
+    assert isinstance(found, ferret.Found)
+    assert (found.kind, found.object, found.confidence) == ("found", "gb-1", 1.0)
+    assert engine.pending() is None
+    assert [(c.id, c.state) for c in engine.candidates()] == [("gb-1", "matched")]
+
+
+def test_example2_probabilities(example2):
+    # The paper's Example 2 (ferret-core's crate example): each location's
+    # mark has prior 1/2, so P(marked) = 1 - (1/2)^n with n locations.
+    engine = ferret.Engine(example2, "marked", seed=42)
+    around = lambda n: [(float(k), 1.0) for k in range(n)]  # noqa: E731
+    engine.perceive(
+        [
+            ferret.ObjectPercept("box-1", "box", viewpoints=around(4)),
+            ferret.ObjectPercept("gb-1", "gas-bottle", viewpoints=around(2)),
+        ]
+    )
+    assert [(c.id, c.p) for c in engine.candidates()] == [
+        ("box-1", 15 / 16),
+        ("gb-1", 3 / 4),
+    ]
+    assert engine.viewpoints("gb-1") == [("gb-1/l1", (0.0, 1.0)), ("gb-1/l2", (1.0, 1.0))]
+
+    check = engine.next_decision()
+    assert check.candidate == "box-1"
+    assert engine.report(check, [check.answer(False)]) is False  # no mark there
+    # Three locations left: 1 - (1/2)^3.
+    assert engine.candidates()[0].p == 7 / 8
+    assert engine.observations == 1
+
+
+def test_undecided_reading_keeps_the_candidate(example2):
+    engine = ferret.Engine(example2, "marked", seed=42)
+    engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle", viewpoints=[(0.0, 1.0)])])
+    check = engine.next_decision()
+    assert engine.report(check, [check.answer(ferret.UNDECIDED)]) is ferret.UNDECIDED
+    assert engine.candidates()[0].p == 1 / 2
+
+
+def test_explore_then_fail_without_candidates(marked):
+    # No object yet: the engine explores the one sector; reported without
+    # coverage it counts as seen whole, and then nothing is left.
+    engine = ferret.Engine(marked, "marked", checks="perfect")
+    engine.perceive([ferret.RobotPose(0.0, 0.0), ferret.Sector("kitchen", at=(3.0, 4.0))])
+    explore = engine.next_decision()
+    assert isinstance(explore, ferret.Explore)
+    assert (explore.kind, explore.sector, explore.at) == ("explore", "kitchen", (3.0, 4.0))
+    assert (explore.coverage, explore.visits) == (0.0, 0)
+    assert engine.report(explore.action, []) is None
+    failed = engine.next_decision()
+    assert isinstance(failed, ferret.Failed)
+    assert (failed.kind, failed.reason, failed.left) == ("failed", "no-candidate", [])
+
+
+def test_partial_coverage_explores_again(marked):
+    # A sector seen to 40 % (below the default explore_coverage .95) is
+    # explored again, its coverage and visit count carried.
+    engine = ferret.Engine(marked, "marked")
+    engine.perceive([ferret.Sector("hall", at=(1.0, 1.0))])
+    first = engine.next_decision()
+    engine.report(first, [ferret.Coverage("hall", 0.4)])
+    second = engine.next_decision()
+    assert isinstance(second, ferret.Explore)
+    assert (second.sector, second.coverage, second.visits) == ("hall", 0.4, 1)
+
+
+def test_properties_decide_a_candidate_at_once():
+    # A detection that brings the only feature's value completes the match
+    # on perception: the answer comes without a check.
+    d = ferret.Domain.parse(
+        """
+        look-at-shape(?o : object){ robot-actions: (look-at(?o)) }
+        feature shape(?x : object) : {gas-bottle, box} by look-at-shape(?x);
+        query bottle = find(object(?x)):(<shape(?x) = gas-bottle>).
+        """
+    )
+    engine = ferret.Engine(d, "bottle", checks="perfect")
+    engine.perceive(
+        [
+            ferret.ObjectPercept("b", "thing", properties={"shape": "box"}),
+            ferret.ObjectPercept("g", "thing", properties=[("shape", "gas-bottle")]),
+        ]
+    )
+    found = engine.next_decision()
+    assert (found.kind, found.object) == ("found", "g")
+    # The box's shape rules it out on perception; it stays listed, eliminated.
+    assert [(c.id, c.state) for c in engine.candidates()] == [
+        ("b", "eliminated"),
+        ("g", "matched"),
+    ]
+
+
+def test_engine_moves_between_threads(marked):
+    # The engine is Send: built here, driven from another thread.
+    engine = ferret.Engine(marked, "marked", seed=1)
+    out = []
+
+    def drive():
+        engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle")])
+        c = engine.next_decision()
+        engine.report(c, [c.answer(True)])
+        out.append(engine.next_decision().object)
+
+    t = threading.Thread(target=drive)
+    t.start()
+    t.join()
+    assert out == ["gb-1"]
+
+
+def test_help_and_version():
+    assert ferret.__version__ == "0.1.0"
+    for obj in (ferret.Engine, ferret.Domain, ferret.Check, ferret.sim.run, ferret.ObjectPercept):
+        assert obj.__doc__ and len(obj.__doc__) > 20, obj
