@@ -11,7 +11,7 @@ use crate::domain::Domain;
 use crate::errors::{EngineError, config_error, with_attrs};
 use crate::guard::{detached, internal, unwinding};
 use crate::names;
-use crate::percepts::{Point, Undecided};
+use crate::percepts::Point;
 
 /// A candidate object and its current state.
 #[pyclass(module = "ferret", frozen, get_all)]
@@ -163,7 +163,7 @@ impl Engine {
             None => Ok(py.None()),
             Some(Truth::True) => Ok(true.into_pyobject(py)?.to_owned().into_any().unbind()),
             Some(Truth::False) => Ok(false.into_pyobject(py)?.to_owned().into_any().unbind()),
-            Some(Truth::Undecided) => Ok(Py::new(py, Undecided)?.into_any()),
+            Some(Truth::Undecided) => Ok(crate::percepts::undecided(py)?.clone_ref(py).into_any()),
         }
     }
 
@@ -221,6 +221,24 @@ impl Engine {
             .into_iter()
             .map(|(n, at)| (n, at.map(|v| (f64::from(v.x), f64::from(v.y)))))
             .collect())
+    }
+
+    /// For python/bench/overhead.py: `iterations` decision + report cycles
+    /// (each check answered undecided) inside Rust, with the GIL held, the
+    /// reference the same cycles through Python are timed against.
+    /// Returns how many cycles were checks.
+    fn _rust_cycles(&self, iterations: u32) -> PyResult<u32> {
+        let mut e = self.lock().map_err(|m| internal("_rust_cycles", &m))?;
+        let mut checks = 0;
+        for _ in 0..iterations {
+            if let ferret_core::Decision::Check(c) = e.next_decision() {
+                let answer = c.answer(ferret_core::Observed::Undecided);
+                if e.report(c.action, [answer]).is_ok() {
+                    checks += 1;
+                }
+            }
+        }
+        Ok(checks)
     }
 
     /// The selection criterion's name.

@@ -39,7 +39,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<percepts::Coverage>()?;
     m.add_class::<percepts::Belief>()?;
     m.add_class::<percepts::Undecided>()?;
-    m.add("UNDECIDED", Py::new(m.py(), percepts::Undecided)?)?;
+    m.add("UNDECIDED", percepts::undecided(m.py())?.clone_ref(m.py()))?;
     m.add_class::<decisions::RobotAction>()?;
     m.add_class::<decisions::Check>()?;
     m.add_class::<decisions::Explore>()?;

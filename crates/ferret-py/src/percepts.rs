@@ -16,6 +16,13 @@ fn vec2((x, y): Point) -> Vec2 {
     Vec2::new(x as f32, y as f32)
 }
 
+/// `ferret.UNDECIDED`, made once, so that `is ferret.UNDECIDED` holds for
+/// what the engine returns.
+pub fn undecided(py: Python<'_>) -> PyResult<&Py<Undecided>> {
+    static UNDECIDED: pyo3::sync::PyOnceLock<Py<Undecided>> = pyo3::sync::PyOnceLock::new();
+    UNDECIDED.get_or_try_init(py, || Py::new(py, Undecided))
+}
+
 /// The type of `UNDECIDED`: an observation that could not decide.
 #[pyclass(module = "ferret", frozen)]
 pub struct Undecided;
@@ -323,10 +330,20 @@ pub fn percept(obj: &Bound<'_, PyAny>) -> PyResult<Percept> {
     )))
 }
 
+/// Whether `obj` is one percept (not a batch of them).
+fn is_percept(obj: &Bound<'_, PyAny>) -> bool {
+    obj.is_instance_of::<ObjectPercept>()
+        || obj.is_instance_of::<Sector>()
+        || obj.is_instance_of::<RobotPose>()
+        || obj.is_instance_of::<Observation>()
+        || obj.is_instance_of::<Coverage>()
+        || obj.is_instance_of::<Belief>()
+}
+
 /// The core percepts of an iterable of Python percepts; a wrong item is a
 /// `TypeError` naming its index.
 pub fn percepts(items: &Bound<'_, PyAny>) -> PyResult<Vec<Percept>> {
-    if items.cast::<PyString>().is_ok() || percept(items).is_ok() {
+    if items.cast::<PyString>().is_ok() || is_percept(items) {
         return Err(PyTypeError::new_err(
             "percepts: expected a list of percepts (wrap a single percept in [ ])",
         ));
