@@ -2,21 +2,24 @@
 
 The engine of Bouguerra's *A Reactive Approach for Object Finding in Real
 World Environments* as a native package (Rust, PyO3). A robot bridge drives
-it with three calls::
+it with three calls: ``perceive`` what the robot sees, ask
+``next_decision``, execute it and ``report`` what came of it:
 
-    import ferret
+>>> import ferret
+>>> engine = ferret.Engine(ferret.paper_domain(), "marked", seed=2)
+>>> engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle", at=(1.0, 2.0))])
+>>> check = engine.next_decision()
+>>> check.kind, [str(a) for a in check.robot_actions]
+('check', ['move-to(gb-1/l1)', 'look-at(gb-1)'])
+>>> engine.report(check, [check.answer(True)])  # the mark is seen
+True
+>>> found = engine.next_decision()
+>>> found.kind, found.object
+('found', 'gb-1')
 
-    engine = ferret.Engine(ferret.paper_domain(), "gas-bottle", seed=2)
-    engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle", at=(1.0, 2.0))])
-    while True:
-        d = engine.next_decision()
-        if d.kind == "check":          # execute d.robot_actions, then read
-            engine.report(d, [d.answer(True)])
-        elif d.kind == "explore":      # go to d.at, look around
-            engine.report(d, [ferret.Coverage(d.sector, 1.0)])
-        else:                          # found, accepted or failed
-            break
-
+A decision's ``kind`` is ``check`` (execute ``robot_actions``, answer with
+``check.answer(value)``), ``explore`` (go to ``at``, report a ``Coverage``),
+or, once the search has ended, ``found``, ``accepted`` or ``failed``.
 ``ferret.sim.run("gas-bottles", seed=7)`` runs one episode of the bundled
 simulator. Every error is a ``ferret.FerretError``.
 """

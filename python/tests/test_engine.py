@@ -153,3 +153,15 @@ def test_help_and_version():
     assert ferret.__version__ == "0.1.0"
     for obj in (ferret.Engine, ferret.Domain, ferret.Check, ferret.sim.run, ferret.ObjectPercept):
         assert obj.__doc__ and len(obj.__doc__) > 20, obj
+
+
+def test_failed_lists_the_candidates_left(example2):
+    # Perfect checks: one location, no mark there, so gb-1 is out for good
+    # (P = 0, decisive) and, with no sector to explore, the search fails.
+    engine = ferret.Engine(example2, "marked", checks="perfect")
+    engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle", viewpoints=[(0.0, 1.0)])])
+    check = engine.next_decision()
+    engine.report(check, [check.answer(False)])
+    failed = engine.next_decision()
+    assert (failed.kind, failed.reason) == ("failed", "no-candidate")
+    assert [(l.object, l.p, l.why) for l in failed.left] == [("gb-1", 0.0, "decisive")]

@@ -44,12 +44,14 @@ impl Candidate {
 
 /// The reactive object-finding engine, driven step by step.
 ///
-/// ```python
-/// engine = ferret.Engine(ferret.paper_domain(), "gas-bottle", seed=2)
-/// engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle")])
-/// d = engine.next_decision()          # a Check, Explore, Found, Accepted or Failed
-/// engine.report(d.action, [d.answer(True)])
-/// ```
+/// >>> import ferret
+/// >>> engine = ferret.Engine(ferret.paper_domain(), "marked", seed=2)
+/// >>> engine.perceive([ferret.ObjectPercept("gb-1", "gas-bottle")])
+/// >>> d = engine.next_decision()  # a Check, Explore, Found, Accepted or Failed
+/// >>> d.kind, d.candidate
+/// ('check', 'gb-1')
+/// >>> engine.report(d, [d.answer(True)])
+/// True
 ///
 /// `strategy` names the selection criterion (`paper`, `ratio`, ...),
 /// `checks` how a reading is weighed (`perfect`: the truth; `bayes`: evidence
