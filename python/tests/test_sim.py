@@ -71,6 +71,14 @@ def test_builtin_scenarios():
     assert {"gas-bottles", "ethanol"} <= set(ferret.sim.builtin_scenarios())
 
 
+def test_scenario_toml_path_runs_as_the_builtin():
+    # The built-in gas-bottles is this file, embedded: the same run.
+    path = ROOT / "crates" / "ferret-sim" / "scenarios" / "gas-bottles.toml"
+    from_file = ferret.sim.run(str(path), seed=7)
+    assert (from_file.outcome, from_file.answer) == ("found", "gb-3")
+    assert from_file.json_lines == ferret.sim.run("gas-bottles", seed=7).json_lines
+
+
 def test_scenario_file(tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text('name = "x"\nmap = [\n')

@@ -243,6 +243,18 @@ impl Engine {
         Ok(checks)
     }
 
+    fn __repr__(&self) -> String {
+        match self.lock() {
+            Ok(e) => format!(
+                "Engine(query={:?}, strategy={:?}, candidates={})",
+                e.query().name(),
+                e.strategy_name(),
+                e.candidates().len()
+            ),
+            Err(_) => "Engine(<unusable after a panic>)".to_owned(),
+        }
+    }
+
     /// The selection criterion's name.
     #[getter]
     fn strategy(&self) -> PyResult<String> {
