@@ -87,10 +87,11 @@ pub fn run(
         if target.is_some() {
             settings.config.target = names::target(py, target)?;
         }
+        let setting = if checks.is_some() { "checks" } else { "target" };
         s = s.with_engine(settings).map_err(|e| {
             config_error(
                 py,
-                "checks",
+                setting,
                 format!("the engine settings are refused: {}", e.message),
             )
         })?;
