@@ -148,7 +148,7 @@ fn resolve(py: Python<'_>, name: &str) -> PyResult<Scenario> {
                     format!("`{name}`: the generator seed `{seed}` is not a whole number"),
                 )
             })?;
-            return ferret_sim::try_generate(&config, seed).map_err(|e| {
+            return config.try_generate(seed).map_err(|e| {
                 scenario_error(
                     py,
                     &names::kebab(&e.kind),
@@ -164,7 +164,7 @@ fn resolve(py: Python<'_>, name: &str) -> PyResult<Scenario> {
             "unknown-scenario",
             0,
             format!(
-                "no built-in scenario `{name}` (built-in: {}; generated: gen:SEED, gen-noise:SEED, gen-noise-harsh:SEED), and no such file",
+                "no built-in scenario `{name}` (built-in: {}; generated: gen:SEED, gen-noise:SEED, gen-noise-harsh:SEED, gen2:SEED, gen2-noise:SEED, houses:SEED, houses-noise:SEED), and no such file",
                 ferret_sim::builtin_names().join(", ")
             ),
         ));
