@@ -108,7 +108,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     let config = match config_of(args) {
         Ok(config) => config,
         Err(e) if e.kind().is_bad_input() => {
-            eprintln!("ferret: error: {}", shown_lines(&e.to_string()));
+            // Not eprintln!: it panics when stderr is a closed pipe.
+            let _ = writeln!(
+                std::io::stderr(),
+                "ferret: error: {}",
+                shown_lines(&e.to_string())
+            );
             return Ok(Outcome::Rejected);
         }
         Err(e) => return Err(e.into()),

@@ -15,6 +15,7 @@ mod solve;
 mod source;
 mod values;
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -69,11 +70,24 @@ fn main() -> ExitCode {
     match result {
         Ok(Outcome::Clean) => ExitCode::SUCCESS,
         Ok(Outcome::Rejected) => ExitCode::from(1),
+        // The reader of our output went away (`ferret run | head`): not an
+        // error of ours, and nothing left to tell anyone (as ripgrep does).
+        Err(e) if broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("ferret: error: {}", shown::shown_lines(&format!("{e:#}")));
+            // Why not eprintln!: it panics when stderr is a closed pipe too.
+            let text = shown::shown_lines(&format!("{e:#}"));
+            let _ = writeln!(std::io::stderr(), "ferret: error: {text}");
             ExitCode::from(2)
         }
     }
+}
+
+/// Whether `e` comes from writing to a pipe whose reader has gone.
+fn broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// How a command ended, when it could run at all.

@@ -407,3 +407,25 @@ fn a_generated_scenario_runs_as_the_evaluation_ran_it() {
         );
     }
 }
+
+/// A reader that goes away (`ferret run | true`) ends the run quietly:
+/// exit 0, no panic (exit 101) from writing the error to a closed stderr.
+#[test]
+fn a_closed_pipe_is_not_a_panic() {
+    let bin = env!("CARGO_BIN_EXE_ferret");
+    for _ in 0..3 {
+        let o = std::process::Command::new("bash")
+            .arg("-c")
+            .arg(format!(
+                "'{bin}' run gas-bottles 2>&1 | true; exit ${{PIPESTATUS[0]}}"
+            ))
+            .output()
+            .expect("bash runs");
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}

@@ -66,8 +66,20 @@ fn bad_overrides_are_refused_before_any_work() {
         assert!(e.kind().is_bad_input());
         assert!(e.to_string().contains(named), "{engine}: {e}");
     }
-    let e = harness::engine_assignments(&["accept-answer".into()]).expect_err("no =");
-    assert!(e.to_string().contains("KEY=VALUE"), "{e}");
+    for (pairs, says) in [
+        (&["accept-answer"][..], "KEY=VALUE"),
+        (&["accept=0.99\nreject=0.1"][..], "not a number"),
+        (&["[x]=1"][..], "not a setting's name"),
+        (&["accept=0.9", "accept=0.5"][..], "`accept` is given twice"),
+        (&["checks=bayes"][..], "--checks"),
+        (&["target=unique"][..], "--target"),
+        (&["accept-answer="][..], "not a number"),
+    ] {
+        let pairs: Vec<String> = pairs.iter().map(|p| p.to_string()).collect();
+        let e = harness::engine_assignments(&pairs).expect_err(says);
+        assert_eq!(e.kind(), HarnessErrorKind::BadSetting);
+        assert!(e.to_string().contains(says), "{pairs:?}: {e}");
+    }
     assert_eq!(
         harness::engine_assignments(&["accept-answer=0.5".into(), " reject = 0.01".into()])
             .expect("pairs"),

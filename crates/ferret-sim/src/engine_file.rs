@@ -83,7 +83,7 @@ pub(crate) fn engine(
                         Some(v.span()),
                         Kind::OutOfRange,
                         format!(
-                            "{name} = {n} is outside 0..={MAX_ENGINE_COUNT} (limit MAX_ENGINE_COUNT)"
+                            "{name} = {n} is outside 1..={MAX_ENGINE_COUNT} (at least 1; limit MAX_ENGINE_COUNT)"
                         ),
                     )
                 })?;

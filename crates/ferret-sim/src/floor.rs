@@ -12,6 +12,11 @@ use crate::error::{Invalid, Part, ScenarioErrorKind as K, invalid};
 use crate::map::{Grid, Nav};
 use crate::spec::{Area, SectorSpec};
 
+/// The most `area` rectangles one sector may have: each is checked and
+/// each floor cell tested against them, so their number bounds the work of
+/// loading a scenario.
+pub const MAX_AREA_RECTANGLES: usize = 64;
+
 /// Every sector's `area` makes sense: finite corners, `min ≤ max`, inside
 /// the map, each rectangle holding at least one free cell reachable from the
 /// start, and the sector's point inside one of its rectangles (otherwise
@@ -19,6 +24,17 @@ use crate::spec::{Area, SectorSpec};
 pub(crate) fn check_areas(map: &Grid, nav: &Nav, sectors: &[SectorSpec]) -> Result<(), Invalid> {
     let size = map.size();
     for (i, s) in sectors.iter().enumerate() {
+        if s.area.len() > MAX_AREA_RECTANGLES {
+            return Err(invalid(
+                Part::Area(i, MAX_AREA_RECTANGLES),
+                K::OutOfRange,
+                format!(
+                    "sector `{}` has {} area rectangles, more than {MAX_AREA_RECTANGLES} (limit MAX_AREA_RECTANGLES): describe its floor with fewer",
+                    s.name,
+                    s.area.len()
+                ),
+            ));
+        }
         for (j, a) in s.area.iter().enumerate() {
             let what = format!("sector `{}`: area rectangle {}", s.name, j + 1);
             let corners = format!("[{}, {}, {}, {}]", a.min.x, a.min.y, a.max.x, a.max.y);
@@ -121,11 +137,11 @@ pub(crate) fn floors(
                 );
                 v
             } else {
+                // Each cell once, whatever the overlap of the rectangles.
                 let is_floor = |c: usize| nav.reachable[c] || objects.contains(&c);
-                s.area
-                    .iter()
-                    .flat_map(|a| cells_in(map, a))
+                (0..map.len())
                     .filter(|&c| is_floor(c))
+                    .filter(|&c| s.area.iter().any(|a| a.contains(map.centre(c))))
                     .map(|c| c as u32)
                     .collect()
             };

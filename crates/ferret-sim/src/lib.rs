@@ -72,6 +72,7 @@ pub use episode::{
 pub use error::{Invalid, Part, ScenarioError, ScenarioErrorKind};
 pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
+pub use floor::MAX_AREA_RECTANGLES;
 pub use generate::{
     Generator, GeneratorConfig, HouseConfig, generate, generate_house, generate2, try_generate,
     try_generate_house, try_generate2,

@@ -36,6 +36,26 @@ pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
     if let Some(message) = bad_arguments(&p.domain) {
         return Err(invalid(Part::Whole, K::PrimitiveArguments, message));
     }
+    // A where-prior names a sector by its symbol; a typo would give its
+    // probability to a sector that never comes, and change the order.
+    for w in p.domain.where_priors() {
+        if !p.sectors.iter().any(|s| s.name == w.sector()) {
+            let known: Vec<&str> = p.sectors.iter().map(|s| s.name.as_str()).collect();
+            return Err(invalid(
+                Part::Whole,
+                K::Domain,
+                format!(
+                    "the domain's where-prior names sector `{}`, which the scenario does not declare (sectors: {})",
+                    w.sector(),
+                    if known.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        known.join(", ")
+                    }
+                ),
+            ));
+        }
+    }
     if let Some(message) = cell_problem(p.map.cell_size()) {
         return Err(invalid(Part::Whole, K::OutOfRange, message));
     }

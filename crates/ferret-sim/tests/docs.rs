@@ -37,3 +37,22 @@ fn every_toml_block_of_the_doc_loads_and_runs() {
         assert!(!r.events.is_empty(), "block {}", i + 1);
     }
 }
+
+/// The where-prior example, with the sector misspelt in the domain: the
+/// scenario is refused, naming the sector and those it declares (a typo
+/// would otherwise give the kitchen's probability to no sector).
+#[test]
+fn a_where_prior_of_an_undeclared_sector_is_refused() {
+    let block = toml_blocks(DOC)
+        .into_iter()
+        .find(|b| b.contains("prior in-sector(?x, kitchen)"))
+        .expect("the where-prior example");
+    assert!(load(&block, "kitchen.toml").is_ok());
+    let typo = block.replace("in-sector(?x, kitchen)", "in-sector(?x, kitchn)");
+    let e = load(&typo, "kitchn.toml").expect_err("kitchn is no sector");
+    assert_eq!(e.kind, ferret_sim::ScenarioErrorKind::Domain, "{e}");
+    assert!(
+        e.message.contains("`kitchn`") && e.message.contains("office, kitchen"),
+        "{e}"
+    );
+}

@@ -240,14 +240,14 @@ fn bad_scenarios_are_refused_with_kind_line_and_reason() {
             format!("{BASE}[engine]\nmax-readings = 100001\n"),
             K::OutOfRange,
             22,
-            "max-readings = 100001 is outside 0..=100000 (limit MAX_ENGINE_COUNT)",
+            "max-readings = 100001 is outside 1..=100000 (at least 1; limit MAX_ENGINE_COUNT)",
         ),
         (
             "negative decisions",
             format!("{BASE}[engine]\nmax-decisions = -1\n"),
             K::OutOfRange,
             22,
-            "max-decisions = -1 is outside 0..=100000 (limit MAX_ENGINE_COUNT)",
+            "max-decisions = -1 is outside 1..=100000 (at least 1; limit MAX_ENGINE_COUNT)",
         ),
         (
             "zero decisions",

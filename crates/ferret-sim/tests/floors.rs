@@ -144,6 +144,16 @@ fn bad_areas_and_modes_are_refused_at_their_line() {
             "area rectangle 2",
         ),
         (
+            "too many rectangles",
+            with_area(&format!(
+                "[{}]",
+                vec!["[0.0, 0.0, 7.0, 4.0]"; ferret_sim::MAX_AREA_RECTANGLES + 1].join(", ")
+            )),
+            K::OutOfRange,
+            15,
+            "limit MAX_AREA_RECTANGLES",
+        ),
+        (
             "point outside",
             with_area("[[0.0, 0.0, 2.0, 4.0]]"),
             K::Placement,

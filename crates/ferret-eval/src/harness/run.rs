@@ -348,15 +348,44 @@ fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
 /// `KEY=VALUE` settings (`ferret eval --engine`) as the TOML lines of
 /// [`Config::engine`]; an error for one without `=`.
 pub fn engine_assignments(pairs: &[String]) -> Result<String, HarnessError> {
+    let bad = |pair: &str, why: String| {
+        Err(HarnessError::new(
+            HarnessErrorKind::BadSetting,
+            format!("--engine {pair:?}: {why}"),
+        ))
+    };
     let mut lines = String::new();
+    let mut seen: Vec<&str> = Vec::new();
     for pair in pairs {
         let Some((key, value)) = pair.split_once('=') else {
-            return Err(HarnessError::new(
-                HarnessErrorKind::BadSetting,
-                format!("--engine {pair:?}: expected KEY=VALUE, e.g. accept-answer=0.998"),
-            ));
+            return bad(pair, "expected KEY=VALUE, e.g. accept-answer=0.998".into());
         };
-        lines.push_str(&format!("{} = {}\n", key.trim(), value.trim()));
+        let (key, value) = (key.trim(), value.trim());
+        // One key, one plain value: the text goes into a TOML table, and
+        // anything else (a newline, a table header) would set more.
+        if key.is_empty() || !key.bytes().all(|b| b.is_ascii_lowercase() || b == b'-') {
+            return bad(
+                pair,
+                format!(
+                    "`{key}` is not a setting's name (lower-case words joined by `-`, as in a scenario file's [engine] table)"
+                ),
+            );
+        }
+        if ["checks", "target"].contains(&key) {
+            return bad(pair, format!("`{key}` has its own option, --{key}"));
+        }
+        let number = !value.is_empty()
+            && value
+                .bytes()
+                .all(|b| b.is_ascii_digit() || b"+-.eE_".contains(&b));
+        if !number {
+            return bad(pair, format!("`{value}` is not a number"));
+        }
+        if seen.contains(&key) {
+            return bad(pair, format!("`{key}` is given twice"));
+        }
+        seen.push(key);
+        lines.push_str(&format!("{key} = {value}\n"));
     }
     Ok(lines)
 }
