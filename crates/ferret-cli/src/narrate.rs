@@ -233,6 +233,14 @@ fn engine(out: &mut String, e: &TraceEvent) {
                 shown(candidate)
             )
         }
+        TraceEvent::Explored {
+            sector, coverage, ..
+        } if *coverage < 1.0 => writeln!(
+            out,
+            "  sector {} explored to {:.0}% of its visible floor",
+            shown(sector),
+            100.0 * coverage
+        ),
         TraceEvent::Explored { sector, .. } => {
             writeln!(out, "  sector {} explored", shown(sector))
         }
