@@ -8,13 +8,24 @@ use glam::Vec2;
 
 use crate::map::{Grid, Nav};
 
-/// The most candidate viewpoints a plan weighs (the sector's point and a
-/// lattice of its free cells): with [`MAX_SAMPLES`], this bounds a plan's
-/// line-of-sight work to about 1 600 walks (about 0.25 ms for a 12 m × 10 m
-/// room of 0.25 m cells, release build).
-pub(crate) const MAX_VIEWPOINTS: usize = 16;
-/// The most floor cells a plan samples to measure coverage.
-pub(crate) const MAX_SAMPLES: usize = 96;
+/// The fewest candidate viewpoints a plan weighs (the sector's point and a
+/// lattice of its free cells), and the fewest floor cells it samples to
+/// measure coverage: a small room is planned from all of them.
+pub(crate) const MIN_VIEWPOINTS: usize = 16;
+/// The fewest floor cells a plan samples.
+pub(crate) const MIN_SAMPLES: usize = 96;
+/// Past the minimums a plan weighs one candidate per [`CELLS_PER_VIEWPOINT`]
+/// free cells and samples one floor cell in [`CELLS_PER_SAMPLE`], so that a
+/// large room's aisles are not missed between lattice points, up to
+/// [`MAX_VIEWPOINTS`] and [`MAX_SAMPLES`]: at most about 33 000
+/// line-of-sight walks for the largest room, once per sector and scenario.
+pub(crate) const CELLS_PER_VIEWPOINT: usize = 6;
+/// See [`CELLS_PER_VIEWPOINT`].
+pub(crate) const CELLS_PER_SAMPLE: usize = 2;
+/// The most candidate viewpoints a plan weighs.
+pub(crate) const MAX_VIEWPOINTS: usize = 64;
+/// The most floor cells a plan samples.
+pub(crate) const MAX_SAMPLES: usize = 512;
 
 /// A set of sample indices.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -127,16 +138,18 @@ impl Plan {
         at: Vec2,
         target: f64,
     ) -> Plan {
-        let samples = lattice(map, floor, MAX_SAMPLES);
+        let sampled = (floor.len() / CELLS_PER_SAMPLE).clamp(MIN_SAMPLES, MAX_SAMPLES);
+        let samples = lattice(map, floor, sampled);
         let free: Vec<u32> = floor
             .iter()
             .copied()
             .filter(|&c| nav.reachable[c as usize])
             .collect();
+        let weighed = (free.len() / CELLS_PER_VIEWPOINT).clamp(MIN_VIEWPOINTS, MAX_VIEWPOINTS);
         let at_cell = map.index_of(at).map(|c| c as u32);
         let candidates: Vec<Vec2> = std::iter::once(at)
             .chain(
-                lattice(map, &free, MAX_VIEWPOINTS)
+                lattice(map, &free, weighed)
                     .into_iter()
                     .filter(|&c| Some(c) != at_cell)
                     .map(|c| map.centre(c as usize)),
