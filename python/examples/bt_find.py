@@ -5,7 +5,7 @@ approach, smell, explore) acts in a small world given below as a dict;
 ``FindObject`` runs the paper's query ``marked-gas-bottle`` over it. Run
 
     python python/examples/bt_find.py            # every action succeeds
-    python python/examples/bt_find.py --fail 0.3 --seed 4   # 30 % of moves fail
+    python python/examples/bt_find.py --fail 0.3 --seed 1   # 30 % of drives fail
 
 It ticks the tree until the search is done and prints the outcome. Needs the
 package with its ``bt`` extra: ``pip install ./python[bt]``.

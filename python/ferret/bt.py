@@ -110,13 +110,6 @@ class Step:
     decision: Decision
     index: int
 
-    @property
-    def last(self) -> bool:
-        """Whether this is the decision's last robot action (the reading one)."""
-        if isinstance(self.decision, ferret.Explore):
-            return True
-        return self.index == len(self.decision.robot_actions) - 1
-
 
 @dataclasses.dataclass(frozen=True)
 class Answer:
@@ -149,6 +142,10 @@ class _Unset:
 
 
 _UNSET = _Unset()
+
+
+class _BadReading(Exception):
+    """A reading that is no value at all (an int, a list)."""
 
 
 class RobotBehaviour(py_trees.behaviour.Behaviour):
@@ -251,13 +248,14 @@ class FindObject(py_trees.behaviour.Behaviour):
             if self._decision is None:
                 return self._decide()
             return self._act()
-        except ferret.FerretError as err:
-            # Bad data from a child (a malformed percept): the engine kept its
-            # state, the decision pending; close it undecided, then give up.
+        except (ferret.FerretError, _BadReading) as err:
+            # Bad data from a child (a malformed percept or reading): the
+            # engine kept its state, the decision pending; close it
+            # undecided, then give up.
             self._clear_decision()
             pending = self.engine.pending()
             if pending is not None:
-                self._report(pending, [], _UNSET, failed=True)
+                self._close_undecided(pending, [])
             return self._fail(f"engine refused the report: {err}")
 
     def terminate(self, new_status: Status) -> None:
@@ -268,7 +266,7 @@ class FindObject(py_trees.behaviour.Behaviour):
             if child.status == Status.RUNNING:
                 child.stop(Status.INVALID)
         self.interrupted = self._decision
-        self._report(self._decision, self._take_percepts(), _UNSET, failed=True)
+        self._close_undecided(self._decision, self._take_percepts())
         self._clear_decision()
         self.feedback_message = "interrupted; the pending action reported undecided"
 
@@ -293,7 +291,7 @@ class FindObject(py_trees.behaviour.Behaviour):
         missing = [s.name for s in steps if s.name not in self._actions]
         if missing:
             # Answer it undecided so the engine holds no pending action.
-            self._report(decision, [], _UNSET, failed=True)
+            self._close_undecided(decision, [])
             return self._fail(f"no behaviour for robot action '{missing[0]}'")
         self._decision = decision
         self._steps = steps
@@ -338,7 +336,11 @@ class FindObject(py_trees.behaviour.Behaviour):
         assert self.engine is not None
         if isinstance(decision, ferret.Check):
             value = ferret.UNDECIDED if reading is _UNSET or reading is None else reading
-            percepts = percepts + [decision.answer(value)]
+            try:
+                observation = decision.answer(value)
+            except TypeError as err:
+                raise _BadReading(f"the reading of {decision.leaf}: {err}") from err
+            percepts = percepts + [observation]
         elif failed and not any(
             isinstance(p, ferret.Coverage) and p.sector == decision.sector for p in percepts
         ):
@@ -347,6 +349,17 @@ class FindObject(py_trees.behaviour.Behaviour):
             percepts = percepts + [ferret.Coverage(decision.sector, decision.coverage)]
         self.engine.report(decision, percepts)
 
+    def _close_undecided(self, decision: Decision, percepts: list) -> None:
+        """Close a decision that could not be carried out, leaving none pending.
+
+        Percepts the engine refuses are dropped rather than leaving the
+        decision open.
+        """
+        try:
+            self._report(decision, percepts, _UNSET, failed=True)
+        except ferret.FerretError:
+            self._report(decision, [], _UNSET, failed=True)
+
     def _take_percepts(self) -> list:
         """Drain the ``percepts`` key."""
         percepts = list(self.board.percepts or [])
@@ -354,10 +367,12 @@ class FindObject(py_trees.behaviour.Behaviour):
         return percepts
 
     def _clear_decision(self) -> None:
+        """Forget the current decision (it was reported or given up)."""
         self._decision = None
         self._steps = []
 
     def _fail(self, reason: str) -> Status:
+        """End the run with FAILURE, the reason on the blackboard."""
         self.board.reason = reason
         self.feedback_message = f"failed: {reason}"
         return Status.FAILURE

@@ -285,6 +285,35 @@ def test_a_bad_percept_fails_with_the_engines_words(marked):
 
 
 @pytest.mark.parametrize(
+    "reading, why",
+    [
+        (3, "an observed value is True, False, a string or ferret.UNDECIDED, not int"),
+        ("red", "`red` is not a value of `observed-mark`"),
+    ],
+)
+def test_a_bad_reading_fails_with_the_check_named(marked, reading, why):
+    root, _ = find_gb1(marked, move, lambda step, robot: (Status.SUCCESS, reading, []))
+    assert tick_until_done(root)[-1] == Status.FAILURE
+    reason = board().get("/find/reason")
+    assert reason.startswith("engine refused the report: ")
+    assert why in reason
+    assert root.engine.pending() is None
+
+
+def test_interrupted_with_bad_percepts_still_closes_the_action(marked):
+    # A percept the engine refuses is dropped so the decision still closes.
+    bad = [ferret.Coverage("nowhere", 1.0)]
+    root, actions = find_gb1(marked, lambda s, r: (Status.SUCCESS, None, bad), look_for(set()))
+    actions["look-at"].ticks = 3
+    for _ in range(3):  # decide, move (the bad percept waits), look RUNNING
+        root.tick_once()
+    assert actions["look-at"].status == Status.RUNNING
+    root.stop(Status.INVALID)
+    assert root.engine.pending() is None
+    assert [r for _, r in checked(root.engine)] == ["undecided"]
+
+
+@pytest.mark.parametrize(
     "failures, retries, outcome",
     [
         # Two failed tries, two retries: the third try sees gb-1.
@@ -324,13 +353,18 @@ def test_negative_retries_are_refused(marked):
         FindObject("find", engine_of(marked, []), {}, explore_retries=-1)
 
 
-def test_the_example_tree_finds_the_marked_bottle():
+@pytest.fixture
+def example():
     path = Path(__file__).resolve().parents[1] / "examples" / "bt_find.py"
     spec = importlib.util.spec_from_file_location("bt_find", path)
-    example = importlib.util.module_from_spec(spec)
-    sys.modules["bt_find"] = example
-    spec.loader.exec_module(example)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bt_find"] = module
+    spec.loader.exec_module(module)
+    yield module
+    del sys.modules["bt_find"]
 
+
+def test_the_example_tree_finds_the_marked_bottle(example):
     root, robot, ticks = example.run()
     assert root.status == Status.SUCCESS
     assert board().get("/find/answer") == Answer("gb-2", 1.0)
@@ -345,6 +379,26 @@ def test_the_example_tree_finds_the_marked_bottle():
     assert log[-1] == "look-at(gb-2)"
     assert all(entry.startswith(("move-to(gb-2/", "look-at(gb-2)")) for entry in log[lab + 1 :])
     assert ticks < 1000
+
+
+def test_the_example_prints_its_outcome(example, monkeypatch, capsys):
+    monkeypatch.setattr(sys, "argv", ["bt_find.py"])
+    example.main()
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first == "SUCCESS: gb-2 (confidence 1.00)"
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_failing_drives_never_yield_a_wrong_answer(example, seed):
+    # Looks never lie and a failed drive reads undecided, so whatever the
+    # failures, the answer is gb-2 (the only marked gas bottle) or none.
+    root, robot, _ = example.run(fail=0.3, seed=seed)
+    answer = board().get("/find/answer")
+    if root.status == Status.SUCCESS:
+        assert answer == Answer("gb-2", 1.0)
+    else:
+        assert root.status == Status.FAILURE and answer is None
+        assert board().get("/find/reason") in {"no-candidate", "undecidable"}
 
 
 def test_the_module_docstring_example_runs():
