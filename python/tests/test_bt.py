@@ -300,6 +300,25 @@ def test_a_bad_reading_fails_with_the_check_named(marked, reading, why):
     assert root.engine.pending() is None
 
 
+def test_a_higher_priority_branch_preempts_the_search(marked):
+    # py_trees' own preemption: in a reactive Selector, a branch before the
+    # search that starts succeeding stops it (INVALID) mid-move.
+    root, actions = find_gb1(marked, move, look_for(LOCATIONS), ticks=5)
+    alarm = py_trees.behaviours.StatusQueue(
+        "alarm", queue=[Status.FAILURE, Status.FAILURE], eventually=Status.SUCCESS
+    )
+    top = py_trees.composites.Selector("top", memory=False, children=[alarm, root])
+    tree = py_trees.trees.BehaviourTree(top)
+    tree.tick()  # alarm fails; the search decides
+    tree.tick()  # alarm fails; move-to starts
+    assert actions["move-to"].status == Status.RUNNING
+    tree.tick()  # the alarm succeeds: the search is stopped
+    assert root.status == Status.INVALID
+    assert actions["move-to"].status == Status.INVALID
+    assert root.engine.pending() is None
+    assert [r for _, r in checked(root.engine)] == ["undecided"]
+
+
 def test_interrupted_with_bad_percepts_still_closes_the_action(marked):
     # A percept the engine refuses is dropped so the decision still closes.
     bad = [ferret.Coverage("nowhere", 1.0)]
