@@ -15,14 +15,7 @@ import pytest
 from py_trees.common import Status
 
 import ferret
-
-# Test the checkout's ferret/bt.py even when the installed package predates
-# it (the native part is installed, not rebuilt, for these tests).
-_SRC = Path(__file__).resolve().parents[1] / "ferret"
-if str(_SRC) not in ferret.__path__:
-    ferret.__path__.insert(0, str(_SRC))
-
-from ferret.bt import Answer, FindObject, RobotBehaviour  # noqa: E402
+from ferret.bt import Answer, FindObject, RobotBehaviour
 
 # Three viewpoints, so gb-1's locations are gb-1/l1, gb-1/l2, gb-1/l3.
 AROUND = [(0.0, 1.0), (1.0, 1.0), (2.0, 1.0)]
