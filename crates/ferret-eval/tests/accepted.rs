@@ -13,6 +13,7 @@ fn record(seed: u64, outcome: &str, success: bool) -> EpisodeRecord {
         checks: "bayes".into(),
         target: "independent".into(),
         method: "engine".into(),
+        settings: String::new(),
         success,
         outcome: outcome.into(),
         confidence: None,

@@ -103,3 +103,48 @@ fn exploration_mode_reaches_the_world() {
     assert_eq!(outcomes(&coverage), outcomes(&default));
     assert_ne!(outcomes(&point), outcomes(&coverage));
 }
+
+/// Records carry the sweep's settings beyond checks and target, and shards
+/// of sweeps with different `--engine` or `--exploration` are not merged
+/// into one row; without either the records are as before (no field).
+#[test]
+fn shards_of_different_settings_are_not_merged() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("settings-shards");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut shards = Vec::new();
+    for (i, (engine, exploration)) in [
+        ("accept-answer = 0\n", None),
+        ("", Some(Exploration::Point)),
+        ("", None),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut c = config(engine);
+        c.episodes = 4;
+        c.exploration = exploration;
+        c.shard = Some(format!("{i}/3").parse().unwrap());
+        let records = harness::run(&c).expect("runs");
+        let path = harness::write_records(&dir.join(format!("shard-{i}.jsonl")), &records)
+            .expect("written");
+        shards.push((records, path));
+    }
+    assert_eq!(shards[0].0[0].settings, "accept-answer = 0");
+    assert_eq!(shards[1].0[0].settings, "exploration = point");
+    assert_eq!(shards[2].0[0].settings, "");
+    assert!(!harness::to_json_lines(&shards[2].0).contains("settings"));
+    for (a, b, says) in [
+        (0, 1, "`accept-answer = 0` and with `exploration = point`"),
+        (
+            0,
+            2,
+            "`accept-answer = 0` and with the scenarios' own settings",
+        ),
+    ] {
+        let e = harness::read_shards(&[shards[a].1.clone(), shards[b].1.clone()])
+            .expect_err("different sweeps");
+        assert_eq!(e.kind(), HarnessErrorKind::Shard);
+        assert!(e.to_string().contains(says), "{e}");
+    }
+}

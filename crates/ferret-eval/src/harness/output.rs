@@ -97,16 +97,36 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
 /// row of the summary compares the same episodes.
 fn one_sweep(records: &[EpisodeRecord]) -> Result<(), HarnessError> {
     type Rows<'a> = BTreeSet<(&'a str, &'a str)>;
-    let mut target: BTreeMap<&str, &str> = BTreeMap::new();
+    let mut target: BTreeMap<&str, (&str, &str)> = BTreeMap::new();
     let mut rows: BTreeMap<(&str, u64), Rows<'_>> = BTreeMap::new();
+    let shown = |s: &str| {
+        if s.is_empty() {
+            "the scenarios' own settings".to_owned()
+        } else {
+            format!("`{s}`")
+        }
+    };
     for r in records {
-        let t = target.entry(&r.workload).or_insert(&r.target);
-        if *t != r.target {
+        let (t, settings) = *target
+            .entry(&r.workload)
+            .or_insert((&r.target, &r.settings));
+        if t != r.target {
             return Err(HarnessError::new(
                 HarnessErrorKind::Shard,
                 format!(
                     "workload {} was run with the {} and the {} target model: shards of different sweeps",
                     r.workload, t, r.target
+                ),
+            ));
+        }
+        if settings != r.settings {
+            return Err(HarnessError::new(
+                HarnessErrorKind::Shard,
+                format!(
+                    "workload {} was run with {} and with {}: shards of different sweeps (--engine or --exploration differ)",
+                    r.workload,
+                    shown(settings),
+                    shown(&r.settings)
                 ),
             ));
         }

@@ -30,6 +30,12 @@ pub struct EpisodeRecord {
     pub target: String,
     /// How the numbers were obtained (`engine`, `reference-policy`, ...).
     pub method: String,
+    /// The sweep's settings beyond checks and target, when it had any:
+    /// `--engine` overrides and `--exploration`, e.g.
+    /// `accept-answer = 0; exploration = point`; empty (and left out of the
+    /// JSON line) for a sweep with the scenarios' own.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub settings: String,
     /// The right object answered (found, or accepted unverified).
     pub success: bool,
     /// How it ended ([`ferret_sim::Outcome::name`]): `found`, `wrong`,

@@ -403,6 +403,21 @@ pub struct EngineAxis {
     pub exploration: Option<Exploration>,
 }
 
+impl EngineAxis {
+    /// The settings beyond checks and target, as records carry them
+    /// ([`EpisodeRecord::settings`]): the overrides' lines joined by `; `,
+    /// then the exploration mode; empty when there are none.
+    pub fn settings(&self) -> String {
+        let mut parts: Vec<String> = self.overrides.lines().map(str::to_owned).collect();
+        match self.exploration {
+            Some(Exploration::Point) => parts.push("exploration = point".into()),
+            Some(Exploration::Coverage) => parts.push("exploration = coverage".into()),
+            None => {}
+        }
+        parts.join("; ")
+    }
+}
+
 /// One (workload, seed) with every (strategy, checks) pair that can run on
 /// it (instances: every strategy, once, as `perfect`).
 pub fn run_unit(
@@ -484,6 +499,7 @@ fn scenario_unit(
                     .unwrap_or(scenario.domain().target()),
             )
             .to_owned();
+            r.settings = engine.settings();
             planner_fields(&mut r, strategy.planner.as_ref());
             out.push(r);
         }
@@ -523,6 +539,7 @@ fn scenario_record(
         checks: checks_name(checks).to_owned(),
         target: target_name(TargetModel::Independent).to_owned(),
         method: METHOD_ENGINE.to_owned(),
+        settings: String::new(),
         success: report.success(),
         outcome: outcome.to_owned(),
         confidence: report.confidence,
@@ -590,6 +607,7 @@ fn instance_unit(
             checks: checks_name(CheckMode::Perfect).to_owned(),
             target: target_name(TargetModel::Independent).to_owned(),
             method: method.to_owned(),
+            settings: String::new(),
             success: true,
             outcome: "exact".to_owned(),
             confidence: None,
