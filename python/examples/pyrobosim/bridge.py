@@ -13,7 +13,8 @@ know comes from pyrobosim alone:
   open, detect ``x``; its value is whether ``x`` is there and the location is
   one that opens (a trash can, a cupboard: map knowledge, not object truth);
 * any pyrobosim action whose result is not a success makes the reading
-  ``ferret.UNDECIDED`` (a check) or leaves the spawn unexplored (coverage 0).
+  ``ferret.UNDECIDED`` (a check); an explore retries, then reports the spawn
+  unseen (coverage 0).
 
 Every navigation, open and detect the robot is asked to do is counted in
 ``Bridge.counts``, successful or not.
@@ -37,7 +38,7 @@ ACTIONS = ("navigate", "open", "detect")
 #: Decisions after which an episode is given up (a search that cannot end).
 MAX_DECISIONS = 200
 
-#: Attempts of one spawn before the bridge stops offering it again.
+#: Attempts at one spawn (go, open, detect) before it is given up.
 MAX_VISITS = 4
 
 
@@ -49,6 +50,7 @@ def test_world_path() -> str:
 def load_world(path: str, seed: int, success_probability: float | None = None):
     """Load a pyrobosim world headless, seeded, with optional action failures.
 
+    The seed also picks the room the robot starts in (``seed % rooms``).
     ``success_probability`` (e.g. 0.9) is given to pyrobosim's own
     ``ExecutionOptions`` for navigate, open and detect, each with its own
     seeded RNG so an episode is reproducible.
@@ -57,6 +59,10 @@ def load_world(path: str, seed: int, success_probability: float | None = None):
     world = WorldYamlLoader().from_file(path)
     robot = world.robots[0]
     robot.partial_obs_objects = True
+    # The seed picks the room the robot starts in (at its first nav pose).
+    room = world.rooms[seed % len(world.rooms)]
+    robot.set_pose(room.nav_poses[0])
+    robot.location = room
     if success_probability is not None:
         robot.action_execution_options = {
             name: ExecutionOptions(
@@ -127,7 +133,6 @@ class Bridge:
         self.counts = {name: 0 for name in ACTIONS}
         self.closed = closed_at_start(world)
         self.where: dict[str, str] = {}  # object name -> spawn it was detected at
-        self.visits: dict[str, int] = {}
 
     # -- pyrobosim actions, counted; each returns success ------------------
     def _navigate(self, spawn) -> bool:
@@ -178,14 +183,18 @@ class Bridge:
 
     # -- decisions ----------------------------------------------------------
     def explore(self, decision: ferret.Explore) -> list:
-        """Go to the spawn, open it if closed, detect: the percepts to report."""
+        """Go to the spawn, open it if closed, detect: the percepts to report.
+
+        The engine takes an explored sector as visited whatever its coverage,
+        so a failed action is retried here, at most ``MAX_VISITS`` attempts
+        (as the baseline does); a spawn still unseen is reported at coverage 0.
+        """
         spawn = self.world.get_entity_by_name(decision.sector)
-        self.visits[spawn.name] = self.visits.get(spawn.name, 0) + 1
-        objects = self._go_open_detect(spawn)
-        if objects is None:  # an action failed: the spawn is still unseen
-            cover = 1.0 if self.visits[spawn.name] >= MAX_VISITS else 0.0
-            return [self._pose(), ferret.Coverage(spawn.name, cover)]
-        return self._percepts(spawn, objects) + [ferret.Coverage(spawn.name, 1.0)]
+        for _ in range(MAX_VISITS):
+            objects = self._go_open_detect(spawn)
+            if objects is not None:
+                return self._percepts(spawn, objects) + [ferret.Coverage(spawn.name, 1.0)]
+        return [self._pose(), ferret.Coverage(spawn.name, 0.0)]
 
     def check(self, decision: ferret.Check) -> list:
         """Read ``enclosed(x)``: go where x was seen, open, detect x."""
