@@ -15,7 +15,7 @@ import bridge
 
 def run_baseline(task, seed: int, success_probability: float | None = None):
     """One baseline episode of ``task``; returns a ``bridge.Outcome``."""
-    world = bridge.load_world(task.world, seed, success_probability)
+    world = bridge.load_world(task.world_path(seed), seed, success_probability)
     robot = bridge.Bridge.__new__(bridge.Bridge)  # the counted actions, no engine
     robot.world, robot.robot = world, world.robots[0]
     robot.counts = {name: 0 for name in bridge.ACTIONS}

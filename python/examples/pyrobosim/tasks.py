@@ -20,8 +20,12 @@ class Task:
     """One search task."""
 
     name: str
-    world: str  # path of the world's YAML
+    world: object  # the world's YAML path, or a function of the seed giving one
     category: str
+
+    def world_path(self, seed: int) -> str:
+        """The YAML of episode ``seed``'s world."""
+        return self.world(seed) if callable(self.world) else self.world
 
     def judge(self, closed: set[str]):
         """The test of an answer: the category, inside a container closed at the start."""
@@ -47,7 +51,7 @@ def test_world_task() -> Task:
 
 def run_ferret(task: Task, seed: int, success_probability: float | None = None):
     """One ferret-driven episode of ``task``; returns a ``bridge.Outcome``."""
-    world = bridge.load_world(task.world, seed, success_probability)
+    world = bridge.load_world(task.world_path(seed), seed, success_probability)
     domain = ferret.Domain.parse(bridge.domain_text(world, task.category))
     robot = bridge.Bridge(world, domain, "enclosed", seed=seed)
     return robot.run(task.judge(bridge.closed_at_start(world)))
