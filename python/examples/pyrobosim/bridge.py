@@ -59,6 +59,9 @@ def load_world(path: str, seed: int, success_probability: float | None = None):
     world = WorldYamlLoader().from_file(path)
     robot = world.robots[0]
     robot.partial_obs_objects = True
+    # RRT stops at 2 s of wall clock by default, which makes a loaded machine
+    # fail navigations: stop by its node count only, so a seed is a run.
+    robot.path_planner.max_time = float("inf")
     # The seed picks the room the robot starts in (at its first nav pose).
     room = world.rooms[seed % len(world.rooms)]
     robot.set_pose(room.nav_poses[0])
