@@ -19,10 +19,10 @@ import ferret  # noqa: E402
 EXAMPLE = pathlib.Path(__file__).resolve().parents[1] / "examples" / "pyrobosim"
 sys.path.insert(0, str(EXAMPLE))
 
-import baseline  # noqa: E402
-import bridge  # noqa: E402
-import homes  # noqa: E402
-import tasks  # noqa: E402
+import robosim_baseline as baseline  # noqa: E402
+import robosim_bridge as bridge  # noqa: E402
+import robosim_homes as homes  # noqa: E402
+import robosim_tasks as tasks  # noqa: E402
 
 from pyrobosim.planning.actions import ExecutionOptions  # noqa: E402
 

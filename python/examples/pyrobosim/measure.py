@@ -17,9 +17,9 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-import baseline  # noqa: E402
-import homes  # noqa: E402
-import tasks  # noqa: E402
+import robosim_baseline as baseline  # noqa: E402
+import robosim_homes as homes  # noqa: E402
+import robosim_tasks as tasks  # noqa: E402
 
 DRIVERS = {"ferret": tasks.run_ferret, "baseline": baseline.run_baseline}
 

@@ -5,24 +5,23 @@ order of locations, then of each location's spawns), opens a closed
 location, detects, and stops at the first detected object that the task's
 judge accepts (the category, in a location closed at the start: the baseline
 is told the same as ferret's query). A failed action is retried, at most
-``bridge.MAX_VISITS`` attempts per spawn, as the bridge does.
+``robosim_bridge.MAX_VISITS`` attempts per spawn, as the bridge does.
 """
 
 from __future__ import annotations
 
-import bridge
+import robosim_bridge as bridge
+from robosim_actions import CountedRobot
 
 
 def run_baseline(task, seed: int, success_probability: float | None = None):
-    """One baseline episode of ``task``; returns a ``bridge.Outcome``."""
+    """One baseline episode of ``task``; returns a ``robosim_bridge.Outcome``."""
     world = bridge.load_world(task.world_path(seed), seed, success_probability)
-    robot = bridge.Bridge.__new__(bridge.Bridge)  # the counted actions, no engine
-    robot.world, robot.robot = world, world.robots[0]
-    robot.counts = {name: 0 for name in bridge.ACTIONS}
+    robot = CountedRobot(world.robots[0])
     is_target = task.judge(bridge.closed_at_start(world))
     for spawn in bridge.spawns(world):
         for _ in range(bridge.MAX_VISITS):
-            objects = robot._go_open_detect(spawn)
+            objects = robot.go_open_detect(spawn)
             if objects is not None:
                 break
         for obj in objects or []:

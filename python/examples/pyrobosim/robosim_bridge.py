@@ -17,7 +17,7 @@ know comes from pyrobosim alone:
   unseen (coverage 0).
 
 Every navigation, open and detect the robot is asked to do is counted in
-``Bridge.counts``, successful or not.
+``Bridge.counts`` (see robosim_actions.py), successful or not.
 """
 
 from __future__ import annotations
@@ -32,8 +32,7 @@ from pyrobosim.core import WorldYamlLoader
 from pyrobosim.planning.actions import ExecutionOptions
 from pyrobosim.utils.general import get_data_folder
 
-#: The pyrobosim actions the bridge counts.
-ACTIONS = ("navigate", "open", "detect")
+from robosim_actions import ACTIONS, CountedRobot
 
 #: Decisions after which an episode is given up (a search that cannot end).
 MAX_DECISIONS = 200
@@ -132,33 +131,11 @@ class Bridge:
     def __init__(self, world, domain: ferret.Domain, query: str, *, seed: int = 0):
         self.world = world
         self.robot = world.robots[0]
+        self.actions = CountedRobot(self.robot)
+        self.counts = self.actions.counts
         self.engine = ferret.Engine(domain, query, seed=seed)
-        self.counts = {name: 0 for name in ACTIONS}
         self.closed = closed_at_start(world)
         self.where: dict[str, str] = {}  # object name -> spawn it was detected at
-
-    # -- pyrobosim actions, counted; each returns success ------------------
-    def _navigate(self, spawn) -> bool:
-        if self.robot.location is spawn:
-            return True
-        self.counts["navigate"] += 1
-        return self.robot.navigate(goal=spawn, realtime_factor=-1).is_success()
-
-    def _open(self, spawn) -> bool:
-        if spawn.parent.is_open:
-            return True
-        self.counts["open"] += 1
-        return self.robot.open_location().is_success()
-
-    def _detect(self, target: str | None = None) -> list | None:
-        self.counts["detect"] += 1
-        result = self.robot.detect_objects(target)
-        return list(self.robot.last_detected_objects) if result.is_success() else None
-
-    def _go_open_detect(self, spawn, target: str | None = None) -> list | None:
-        if not self._navigate(spawn) or not self._open(spawn):
-            return None
-        return self._detect(target)
 
     # -- percepts -----------------------------------------------------------
     def _pose(self) -> ferret.RobotPose:
@@ -194,7 +171,7 @@ class Bridge:
         """
         spawn = self.world.get_entity_by_name(decision.sector)
         for _ in range(MAX_VISITS):
-            objects = self._go_open_detect(spawn)
+            objects = self.actions.go_open_detect(spawn)
             if objects is not None:
                 return self._percepts(spawn, objects) + [ferret.Coverage(spawn.name, 1.0)]
         return [self._pose(), ferret.Coverage(spawn.name, 0.0)]
@@ -204,7 +181,7 @@ class Bridge:
         if decision.simple_feature != "enclosed":
             raise ValueError(f"the bridge cannot check {decision.simple_feature!r}")
         spawn = self.world.get_entity_by_name(self.where[decision.candidate])
-        objects = self._go_open_detect(spawn, decision.candidate)
+        objects = self.actions.go_open_detect(spawn, decision.candidate)
         if objects is None:
             return [self._pose(), decision.answer(ferret.UNDECIDED)]
         seen = any(obj.name == decision.candidate for obj in objects)

@@ -3,7 +3,7 @@
 A task is a world (pyrobosim YAML), the category sought, and the judge of an
 answer: an object of that category in a location that was closed when the
 world was loaded. ``run_ferret`` drives the robot with ferret
-(:mod:`bridge`); ``baseline.run_baseline`` does without.
+(robosim_bridge.py); ``robosim_baseline.run_baseline`` does without.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import ferret
 
-import bridge
+import robosim_bridge as bridge
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ def test_world_task() -> Task:
 
 
 def run_ferret(task: Task, seed: int, success_probability: float | None = None):
-    """One ferret-driven episode of ``task``; returns a ``bridge.Outcome``."""
+    """One ferret-driven episode of ``task``; returns a ``robosim_bridge.Outcome``."""
     world = bridge.load_world(task.world_path(seed), seed, success_probability)
     domain = ferret.Domain.parse(bridge.domain_text(world, task.category))
     robot = bridge.Bridge(world, domain, "enclosed", seed=seed)

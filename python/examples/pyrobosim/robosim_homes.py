@@ -18,7 +18,7 @@ import tempfile
 
 import yaml
 
-import tasks
+import robosim_tasks as tasks
 
 #: Rooms of a generated home, in grid order.
 ROOMS = ("kitchen", "living", "bedroom", "office", "bathroom", "hall")
