@@ -153,3 +153,16 @@ def test_generated_home_ferret_opens_containers_first(seed):
     assert 1 <= out.counts["navigate"] <= homes.CONTAINER_ROOMS
     assert out.counts["open"] == out.counts["navigate"]
     assert out.counts["detect"] == out.counts["navigate"] + 1
+
+
+def test_a_check_that_does_not_see_the_candidate_reads_false():
+    # The detect succeeds but fuji is gone: false, not undecided (a detect
+    # for fuji alone would fail, which the bridge must not read as undecided).
+    robot = _bridge()
+    robot.engine.perceive([robot._pose(), *robot.sectors()])
+    explore = robot.engine.next_decision()
+    robot.engine.report(explore, robot.explore(explore))
+    check = robot.engine.next_decision()
+    assert robot.world.remove_object("fuji")
+    reading = robot.check(check)[-1]
+    assert reading.value is False

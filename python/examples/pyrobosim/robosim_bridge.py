@@ -103,7 +103,7 @@ def domain_text(world, category: str, container_prior: float = 0.9) -> str:
         "feature enclosed(?x : object) by look-inside(?x);",
         "prior enclosed(?x) : 0.2;",
     ]
-    for name in inside:
+    for name in inside:  # no where-prior at all when nothing is closed
         lines.append(f"prior in-sector(?x, {name}) : {container_prior / len(inside):.6f};")
     lines.append(f"query enclosed = find({category}(?x)):(<enclosed(?x)>).")
     return "\n".join(lines) + "\n"
@@ -177,16 +177,35 @@ class Bridge:
         return [self._pose(), ferret.Coverage(spawn.name, 0.0)]
 
     def check(self, decision: ferret.Check) -> list:
-        """Read ``enclosed(x)``: go where x was seen, open, detect x."""
+        """Read ``enclosed(x)`` by executing the template's robot actions.
+
+        ``go-to(x)`` goes to the spawn ``x`` was detected at, ``open(x)`` opens
+        it if closed, ``detect(x)`` detects there; the first failed action ends
+        the check ``UNDECIDED``. The value is whether ``x`` was detected, at a
+        location closed when the world was loaded.
+        """
         if decision.simple_feature != "enclosed":
             raise ValueError(f"the bridge cannot check {decision.simple_feature!r}")
         spawn = self.world.get_entity_by_name(self.where[decision.candidate])
-        objects = self.actions.go_open_detect(spawn, decision.candidate)
-        if objects is None:
+        steps = {
+            "go-to": lambda: self.actions.navigate(spawn),
+            "open": lambda: self.actions.open(spawn),
+            # Detect everything and look for x: a detect for x alone fails
+            # when x is absent, which would read as undecided, not false.
+            "detect": lambda: self.actions.detect(),
+        }
+        seen = None
+        for action in decision.robot_actions:
+            if action.name not in steps:
+                raise ValueError(f"the bridge has no robot action {action.name!r}")
+            result = steps[action.name]()
+            if result is False or result is None:  # pyrobosim reported no success
+                return [self._pose(), decision.answer(ferret.UNDECIDED)]
+            if action.name == "detect":
+                seen = any(obj.name == decision.candidate for obj in result)
+        if seen is None:
             return [self._pose(), decision.answer(ferret.UNDECIDED)]
-        seen = any(obj.name == decision.candidate for obj in objects)
-        value = seen and spawn.parent.name in self.closed
-        return [self._pose(), decision.answer(value)]
+        return [self._pose(), decision.answer(seen and spawn.parent.name in self.closed)]
 
     def run(self, is_target) -> Outcome:
         """Search until ferret ends; ``is_target(obj)`` judges the answer."""
