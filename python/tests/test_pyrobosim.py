@@ -79,12 +79,17 @@ def test_candidates_come_only_from_detect():
     assert [c.id for c in robot.engine.candidates()] == ["fuji"]
 
 
-def test_a_failed_detect_is_reported_undecided():
+def _at_check():
+    # The test world after its first explore: the check of fuji is next.
     robot = _bridge()
     robot.engine.perceive([robot._pose(), *robot.sectors()])
     explore = robot.engine.next_decision()
     robot.engine.report(explore, robot.explore(explore))
-    check = robot.engine.next_decision()
+    return robot, robot.engine.next_decision()
+
+
+def test_a_failed_detect_is_reported_undecided():
+    robot, check = _at_check()
     assert (check.kind, check.candidate, check.simple_feature) == ("check", "fuji", "enclosed")
     robot.robot.action_execution_options = {"detect": ExecutionOptions(success_probability=0.0)}
     reading = robot.check(check)[-1]
@@ -158,11 +163,7 @@ def test_generated_home_ferret_opens_containers_first(seed):
 def test_a_check_that_does_not_see_the_candidate_reads_false():
     # The detect succeeds but fuji is gone: false, not undecided (a detect
     # for fuji alone would fail, which the bridge must not read as undecided).
-    robot = _bridge()
-    robot.engine.perceive([robot._pose(), *robot.sectors()])
-    explore = robot.engine.next_decision()
-    robot.engine.report(explore, robot.explore(explore))
-    check = robot.engine.next_decision()
+    robot, check = _at_check()
     assert robot.world.remove_object("fuji")
     reading = robot.check(check)[-1]
     assert reading.value is False
