@@ -167,3 +167,26 @@ def test_a_check_that_does_not_see_the_candidate_reads_false():
     assert robot.world.remove_object("fuji")
     reading = robot.check(check)[-1]
     assert reading.value is False
+
+
+@pytest.mark.parametrize(
+    "container_prior, where_priors",
+    [
+        (0.9, ["prior in-sector(?x, trash_top) : 0.900000;"]),  # the one closed spawn
+        (None, []),  # ferret-nearest: no where-prior
+    ],
+)
+def test_domain_where_priors(container_prior, where_priors):
+    world = bridge.load_world(TEST_WORLD.world_path(0), 0)
+    text = bridge.domain_text(world, "apple", container_prior)
+    assert [line for line in text.splitlines() if "in-sector" in line] == where_priors
+    assert ferret.Domain.parse(text).queries() == ["enclosed"]
+
+
+def test_home_where_prior_is_shared_by_the_container_spawns():
+    # 4 containers of one spawn each (trash can top, cupboard inside): 0.225.
+    world = bridge.load_world(HOME.world_path(0), 0)
+    text = bridge.domain_text(world, "apple")
+    lines = [line for line in text.splitlines() if "in-sector" in line]
+    assert len(lines) == homes.CONTAINER_ROOMS
+    assert all(line.endswith(": 0.225000;") for line in lines)

@@ -85,15 +85,19 @@ def closed_at_start(world) -> set[str]:
     return {loc.name for loc in world.locations if not loc.is_open}
 
 
-def domain_text(world, category: str, container_prior: float = 0.9) -> str:
+def domain_text(world, category: str, container_prior: float | None = 0.9) -> str:
     """The ferret domain of the task "find the CATEGORY inside a closed container".
 
     The where-prior says the sought object is in one of the locations closed
     at the start with probability ``container_prior``, shared equally between
     their spawns; the other spawns share the rest (the engine's default).
+    With ``container_prior=None`` there is no where-prior: the engine then
+    explores the nearest spawn first, as the paper does.
     """
     closed = closed_at_start(world)
     inside = [s.name for s in spawns(world) if s.parent.name in closed]
+    if container_prior is None:
+        inside = []
     lines = [
         "domain pyrobosim;",
         "cost go-to = 1;",

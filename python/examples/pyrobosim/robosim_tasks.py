@@ -49,9 +49,18 @@ def test_world_task() -> Task:
     return Task("test-world-apple", bridge.test_world_path(), "apple")
 
 
-def run_ferret(task: Task, seed: int, success_probability: float | None = None):
-    """One ferret-driven episode of ``task``; returns a ``robosim_bridge.Outcome``."""
+def run_ferret(
+    task: Task,
+    seed: int,
+    success_probability: float | None = None,
+    container_prior: float | None = 0.9,
+):
+    """One ferret-driven episode of ``task``; returns a ``robosim_bridge.Outcome``.
+
+    ``container_prior`` is the where-prior of the closed locations
+    (``robosim_bridge.domain_text``); None drops it (nearest spawn first).
+    """
     world = bridge.load_world(task.world_path(seed), seed, success_probability)
-    domain = ferret.Domain.parse(bridge.domain_text(world, task.category))
+    domain = ferret.Domain.parse(bridge.domain_text(world, task.category, container_prior))
     robot = bridge.Bridge(world, domain, "enclosed", seed=seed)
     return robot.run(task.judge(bridge.closed_at_start(world)))
