@@ -85,7 +85,8 @@ def home_dict(seed: int) -> dict:
             (containers if closed else open_spots).append(name)
     objects = [{"name": "apple-target", "category": "apple", "parent": rng.choice(containers)}]
     for i in range(DISTRACTORS):
-        objects.append({"name": f"apple-{i}", "category": "apple", "parent": rng.choice(open_spots)})
+        parent = rng.choice(open_spots)
+        objects.append({"name": f"apple-{i}", "category": "apple", "parent": parent})
     for i in range(OTHERS):
         category = rng.choice(("banana", "water", "coke"))
         parent = rng.choice(open_spots + containers)
