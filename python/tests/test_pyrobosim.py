@@ -190,3 +190,11 @@ def test_home_where_prior_is_shared_by_the_container_spawns():
     lines = [line for line in text.splitlines() if "in-sector" in line]
     assert len(lines) == homes.CONTAINER_ROOMS
     assert all(line.endswith(": 0.225000;") for line in lines)
+
+
+def test_a_stale_home_file_is_rewritten(tmp_path):
+    path = homes.home_yaml(1, str(tmp_path))
+    fresh = pathlib.Path(path).read_text()
+    pathlib.Path(path).write_text("stale: true\n")
+    assert homes.home_yaml(1, str(tmp_path)) == path
+    assert pathlib.Path(path).read_text() == fresh

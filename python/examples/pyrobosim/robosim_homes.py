@@ -130,13 +130,24 @@ def home_dict(seed: int) -> dict:
 
 
 def home_yaml(seed: int, folder: str | None = None) -> str:
-    """Write home ``seed`` as YAML (once per folder) and return its path."""
+    """Write home ``seed`` as YAML and return its path.
+
+    The file is rewritten unless it already holds exactly this home, so a
+    changed generator never leaves a stale home behind; the write is atomic,
+    so runs in parallel may share the folder.
+    """
     folder = folder or os.path.join(tempfile.gettempdir(), "ferret-pyrobosim-homes")
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, f"home-{seed}.yaml")
-    if not os.path.exists(path):
-        with open(path, "w", encoding="utf-8") as out:
-            yaml.safe_dump(home_dict(seed), out, sort_keys=False)
+    text = yaml.safe_dump(home_dict(seed), sort_keys=False)
+    if os.path.exists(path):
+        with open(path, encoding="utf-8") as current:
+            if current.read() == text:
+                return path
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".yaml")
+    with os.fdopen(fd, "w", encoding="utf-8") as out:
+        out.write(text)
+    os.replace(tmp, path)
     return path
 
 
