@@ -57,6 +57,9 @@ def main(argv=None) -> None:
     parser.add_argument(
         "--driver", action="append", choices=sorted(DRIVERS), help="default: all"
     )
+    parser.add_argument(
+        "--p", action="append", type=float, help="success probability (default: 1.0 and 0.9)"
+    )
     args = parser.parse_args(argv)
     logging.disable(logging.WARNING)  # pyrobosim logs every action
     all_tasks = [tasks.test_world_task(), homes.home_task()]
@@ -64,7 +67,7 @@ def main(argv=None) -> None:
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     print("task               driver         p    episodes success  nav   open  detect actions")
     for task in chosen:
-        for p in (None, 0.9):
+        for p in [None if p == 1.0 else p for p in args.p or (1.0, 0.9)]:
             for driver in args.driver or DRIVERS:
                 r = measure(task, driver, seeds, p)
                 print(
