@@ -24,12 +24,13 @@ fn root() -> PathBuf {
 }
 
 /// Every library crate of the workspace (the binary crate is ferret-cli).
-const LIBRARIES: [&str; 5] = [
+const LIBRARIES: [&str; 6] = [
     "ferret-lang",
     "ferret-core",
     "ferret-sim",
     "ferret-eval",
     "ferret-plot",
+    "ferret-py",
 ];
 
 /// A crate's modules: module path (`engine::index`, `` for the root) to the
@@ -510,7 +511,13 @@ fn dependencies_run_one_way() {
     assert!(dependencies("ferret-cli").contains(&"anyhow".to_owned()));
     let core = dependencies("ferret-core");
     assert!(core.contains(&"ferret-lang".to_owned()));
-    for above in ["ferret-sim", "ferret-eval", "ferret-plot", "ferret-cli"] {
+    for above in [
+        "ferret-sim",
+        "ferret-eval",
+        "ferret-plot",
+        "ferret-cli",
+        "ferret-py",
+    ] {
         assert!(
             !core.contains(&above.to_owned()),
             "ferret-core depends on {above}"
