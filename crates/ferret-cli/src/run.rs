@@ -104,57 +104,16 @@ pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
 /// A built-in scenario by name, a generated one (`gen-noise:7`: the
 /// evaluation workload `gen-noise`'s scenario of seed 7), or a scenario file.
 pub fn scenario(name: &str) -> Result<Scenario> {
-    if let Some(s) = ferret_sim::builtin(name) {
-        return Ok(s);
-    }
-    if let Some((workload, seed)) = name.split_once(':') {
-        let source = ferret_eval::harness::workload(workload).map(|w| w.source);
-        if let Some(ferret_eval::harness::Source::Generated(config)) = source {
-            let seed: u64 = seed.parse().map_err(|_| {
-                anyhow::anyhow!("`{name}`: the generator seed `{seed}` is not a whole number")
-            })?;
-            return config
-                .try_generate(seed)
-                .map_err(|e| anyhow::anyhow!("`{name}`: no scenario generated: {}", e.message));
-        }
-    }
-    let path = Path::new(name);
-    if !path.exists() {
-        bail!(
-            "no built-in scenario `{name}` (built-in: {}; generated: {}), and no such file",
-            ferret_sim::builtin_names().join(", "),
-            GENERATED.join(", ")
-        );
-    }
-    Ok(ferret_sim::load_file(path)?)
+    Ok(ferret_eval::harness::named_scenario(name)?)
 }
 
 /// The episode's seed: `--seed`, else a generated scenario's own seed (so
 /// that `ferret run gen-noise:15` is episode 15 of `ferret eval`), else
 /// [`DEFAULT_SEED`].
 fn episode_seed(args: &Args) -> u64 {
-    let generated = args
-        .scenario
-        .split_once(':')
-        .filter(|(w, _)| {
-            GENERATED
-                .iter()
-                .any(|g| g.split_once(':').is_some_and(|(n, _)| n == *w))
-        })
-        .and_then(|(_, s)| s.parse().ok());
+    let generated = ferret_eval::harness::generated_seed(&args.scenario);
     args.seed.or(generated).unwrap_or(DEFAULT_SEED)
 }
-
-/// The generated scenarios `ferret run` knows, as `WORKLOAD:SEED`.
-const GENERATED: &[&str] = &[
-    "gen:SEED",
-    "gen-noise:SEED",
-    "gen-noise-harsh:SEED",
-    "gen2:SEED",
-    "gen2-noise:SEED",
-    "houses:SEED",
-    "houses-noise:SEED",
-];
 
 /// `scenario` with the engine settings `--engine`, `--checks` and
 /// `--target` override, and the exploration mode `--exploration` names.

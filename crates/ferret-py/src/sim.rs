@@ -1,7 +1,6 @@
 //! `ferret.sim.run`: one simulated episode of a built-in, generated or
 //! TOML scenario, with its outcome and records.
 
-use std::path::Path;
 
 use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario};
 use pyo3::prelude::*;
@@ -132,45 +131,19 @@ fn result(py: Python<'_>, r: &EpisodeReport) -> PyResult<SimResult> {
     })
 }
 
-/// The scenario `name` names: built-in, `WORKLOAD:SEED`, or a file.
+/// The scenario `name` names: built-in, `WORKLOAD:SEED`, or a file (the
+/// harness's lookup, as `ferret run` uses it).
 fn resolve(py: Python<'_>, name: &str) -> PyResult<Scenario> {
-    if let Some(s) = ferret_sim::builtin(name) {
-        return Ok(s);
-    }
-    if let Some((workload, seed)) = name.split_once(':') {
-        let source = ferret_eval::harness::workload(workload).map(|w| w.source);
-        if let Some(ferret_eval::harness::Source::Generated(config)) = source {
-            let seed: u64 = seed.parse().map_err(|_| {
-                scenario_error(
-                    py,
-                    "bad-seed",
-                    0,
-                    format!("`{name}`: the generator seed `{seed}` is not a whole number"),
-                )
-            })?;
-            return config.try_generate(seed).map_err(|e| {
-                scenario_error(
-                    py,
-                    &names::kebab(&e.kind),
-                    0,
-                    format!("`{name}`: no scenario generated: {}", e.message),
-                )
-            });
+    use ferret_eval::harness::{NamedScenarioError as E, named_scenario};
+    named_scenario(name).map_err(|e| {
+        let message = e.to_string();
+        match e {
+            E::BadSeed { .. } => scenario_error(py, "bad-seed", 0, message),
+            E::NotGenerated { why, .. } => scenario_error(py, &names::kebab(&why.kind), 0, message),
+            E::Unknown { .. } => scenario_error(py, "unknown-scenario", 0, message),
+            E::File(f) => scenario_error(py, &names::kebab(&f.kind), f.line, f.to_string()),
         }
-    }
-    if !Path::new(name).exists() {
-        return Err(scenario_error(
-            py,
-            "unknown-scenario",
-            0,
-            format!(
-                "no built-in scenario `{name}` (built-in: {}; generated: gen:SEED, gen-noise:SEED, gen-noise-harsh:SEED, gen2:SEED, gen2-noise:SEED, houses:SEED, houses-noise:SEED), and no such file",
-                ferret_sim::builtin_names().join(", ")
-            ),
-        ));
-    }
-    ferret_sim::load_file(Path::new(name))
-        .map_err(|e| scenario_error(py, &names::kebab(&e.kind), e.line, e.to_string()))
+    })
 }
 
 fn scenario_error(py: Python<'_>, kind: &str, line: usize, message: String) -> PyErr {

@@ -52,6 +52,7 @@
 mod calibration;
 mod checks;
 mod error;
+mod named;
 mod output;
 mod record;
 mod registry;
@@ -64,6 +65,7 @@ pub use calibration::{
 };
 pub use checks::{CHECKS_NAMES, TARGET_NAMES, checks_name, parse_checks, parse_target};
 pub use error::{HarnessError, HarnessErrorKind, Setting};
+pub use named::{NamedScenarioError, generated_names, generated_seed, named_scenario};
 pub use output::{
     MAX_SHARD_BYTES, PNG_SIZE, charts, read_shards, shard_file_name, write_outputs, write_records,
 };
