@@ -15,10 +15,18 @@ fn names_give_their_scenarios_or_say_why_not() {
         Err(NamedScenarioError::BadSeed { .. })
     ));
     let too_big = named_scenario("houses:18446744073709551616").unwrap_err();
-    assert!(too_big.to_string().contains("from 0 to 18446744073709551615"), "{too_big}");
+    assert!(
+        too_big
+            .to_string()
+            .contains("from 0 to 18446744073709551615"),
+        "{too_big}"
+    );
     let unknown = named_scenario("no-such-scenario").unwrap_err();
     assert!(matches!(unknown, NamedScenarioError::Unknown { .. }));
-    assert!(unknown.to_string().contains("houses-noise:SEED"), "{unknown}");
+    assert!(
+        unknown.to_string().contains("houses-noise:SEED"),
+        "{unknown}"
+    );
     let file = named_scenario("../../domains/paper.fer").unwrap_err();
     assert!(matches!(file, NamedScenarioError::File(_)), "{file}");
 }
@@ -26,7 +34,12 @@ fn names_give_their_scenarios_or_say_why_not() {
 #[test]
 fn generated_names_and_seeds() {
     let names = generated_names();
-    for n in ["gen:SEED", "gen-noise:SEED", "gen2-noise:SEED", "houses-noise:SEED"] {
+    for n in [
+        "gen:SEED",
+        "gen-noise:SEED",
+        "gen2-noise:SEED",
+        "houses-noise:SEED",
+    ] {
         assert!(names.iter().any(|g| g == n), "{names:?}");
     }
     assert!(!names.iter().any(|g| g.starts_with("depth2")), "{names:?}");

@@ -1,7 +1,6 @@
 //! `ferret.sim.run`: one simulated episode of a built-in, generated or
 //! TOML scenario, with its outcome and records.
 
-
 use ferret_sim::{EpisodeOptions, EpisodeReport, Outcome, Scenario};
 use pyo3::prelude::*;
 
