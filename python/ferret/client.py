@@ -30,6 +30,7 @@ import subprocess
 import tempfile
 import threading
 import time
+import warnings
 from typing import Any, Iterable, Mapping, Optional, Sequence, Union
 
 from . import _native
@@ -413,6 +414,7 @@ class Session:
         # exploration (as Engine.report returns them).
         self._kinds: dict[int, str] = {}
         self._trace: list[dict[str, Any]] = []
+        self._trace_next = 0
         self._closed = False
 
     def __enter__(self) -> "Session":
@@ -472,9 +474,22 @@ class Session:
 
     def trace(self) -> list[dict[str, Any]]:
         """The trace so far as a list of dicts (the engine's JSON-lines
-        records); fetched from where the last call stopped."""
-        got = self._call("trace", since=len(self._trace))
+        records); fetched from where the last call stopped. The server holds
+        a session's last ``max_trace_records`` records: records it dropped
+        before they were fetched are missing here, with a ``RuntimeWarning``
+        saying which."""
+        since = self._trace_next
+        got = self._call("trace", since=since)
+        if got["first"] > since:
+            warnings.warn(
+                f"session {self._handle}: the server dropped trace records "
+                f"{since}..{got['first'] - 1} before they were fetched "
+                "(its max_trace_records); call trace() more often",
+                RuntimeWarning,
+                stacklevel=2,
+            )
         self._trace.extend(got["records"])
+        self._trace_next = got["next"]
         return copy.deepcopy(self._trace)
 
     def trace_json_lines(self) -> str:

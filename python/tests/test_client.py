@@ -225,6 +225,39 @@ def test_a_served_search_is_the_in_process_one_decision_by_decision(client, seed
         assert served.trace_json_lines().endswith("\n")
 
 
+def test_a_trace_fetched_often_enough_is_whole_and_a_gap_is_warned(binary):
+    """With ``--max-trace-records 3``, fetching after every call keeps the
+    whole trace (no call makes more than 3 records here); fetching once at
+    the end gives the in-process trace's last 3 records and a warning that
+    names the records dropped."""
+    domain = ferret.paper_domain()
+    here = ferret.Engine(domain, "ethanol-container", seed=1, max_undecided=2)
+    with ferret.Client.spawn(binary, args=["--max-trace-records", "3"]) as c:
+        often = c.open(domain, "ethanol-container", seed=1, max_undecided=2)
+        late = c.open(domain, "ethanol-container", seed=1, max_undecided=2)
+        world = World(1)
+        start = world.start()
+        for e in (here, often, late):
+            e.perceive(start)
+        often.trace()
+        for step in range(40):
+            d = here.next_decision()
+            for e in (often, late):
+                e.next_decision()
+            often.trace()
+            if d.kind not in ("check", "explore"):
+                break
+            percepts = world.answer(d, step)
+            for e in (here, often, late):
+                e.report(d.action, percepts)
+            often.trace()
+        whole = here.trace()
+        assert len(whole) > 3
+        assert often.trace() == whole
+        with pytest.warns(RuntimeWarning, match=rf"dropped trace records 0\.\.{len(whole) - 4} "):
+            assert late.trace() == whole[-3:]
+
+
 def test_the_in_process_trace_dicts_are_its_json_lines_to_the_bit():
     """The reference the served traces are compared with: Engine.trace()
     once parsed its lines with serde_json's default float parsing, one unit

@@ -42,6 +42,9 @@ pub struct Args {
     /// TCP connections open at once.
     #[arg(long, value_name = "N", default_value_t = Limits::default().max_connections)]
     max_connections: usize,
+    /// Trace records a session opened with `"trace": true` holds (its last).
+    #[arg(long, value_name = "N", default_value_t = Limits::default().max_trace_records)]
+    max_trace_records: usize,
     /// Write each session opened with `"log": true` as an MCAP file here
     /// (docs/logs.md); without it, such an open is refused.
     #[arg(long, value_name = "DIR")]
@@ -57,6 +60,7 @@ pub fn run(args: &Args) -> anyhow::Result<Outcome> {
         idle_timeout_s: args.idle_timeout,
         max_candidates: args.max_candidates,
         max_connections: args.max_connections,
+        max_trace_records: args.max_trace_records,
     };
     let mut server = Server::new(limits);
     if let Some(path) = &args.token_file {

@@ -6,7 +6,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use ferret_core::{ActionId, Decision, Percept, Truth};
+use ferret_core::{ActionId, Decision, Percept, TraceEvent, Truth};
 use ferret_mcap::{LogError, SessionLog};
 use ferret_serve::{OpenInfo, SessionLogs, SessionRecorder};
 
@@ -92,6 +92,10 @@ impl SessionRecorder for McapRecorder {
 
     fn on_report(&mut self, action: ActionId, percepts: &[Percept], result: Option<Truth>) {
         self.write(|log| log.reported(action, percepts, result));
+    }
+
+    fn on_records(&mut self, records: &[TraceEvent]) {
+        self.write(|log| log.records(records));
     }
 
     fn on_close(&mut self) {

@@ -84,8 +84,11 @@ fn serve_beyond_loopback_needs_a_token_file() {
 
 /// `--log-dir`: a session opened with `"log": true` is an MCAP file there
 /// once closed, holding one `/decisions` message per decision the server
-/// gave (two here: the check, then the answer) and the session's query in
-/// its metadata (perfect checks: one reading decides); a `--log-dir` that is not a directory is refused at start.
+/// gave (two here: the check, then the answer), gb-1's P over time on
+/// `/candidates` (the prior, then 1 once its mark was read: perfect checks,
+/// one reading decides), the engine's records although the session asked
+/// for no trace, and the session's query in its metadata; a `--log-dir`
+/// that is not a directory is refused at start.
 #[test]
 fn serve_log_dir_writes_each_logged_session_as_mcap() {
     let dir = common::out_dir("serve-log-dir");
@@ -111,7 +114,7 @@ fn serve_log_dir_writes_each_logged_session_as_mcap() {
     let open = call(
         1,
         "open",
-        json!({"domain": {"bundled": "paper"}, "query": "marked", "checks": "perfect", "log": true}),
+        json!({"domain": {"bundled": "paper"}, "query": "marked", "checks": "perfect", "log": true, "trace": false}),
     );
     let s = open["session"].clone();
     let object = json!({"type": "object", "id": "gb-1", "cls": "gas-bottle", "at": [1.0, 2.0]});
@@ -143,6 +146,26 @@ fn serve_log_dir_writes_each_logged_session_as_mcap() {
         .filter(|m| m.as_ref().unwrap().channel.topic == "/decisions")
         .count();
     assert_eq!(decisions, 2);
+    let on = |topic: &str| -> Vec<Value> {
+        mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .filter(|m| m.channel.topic == topic)
+            .map(|m| serde_json::from_slice(&m.data).unwrap())
+            .collect()
+    };
+    let p: Vec<(f64, String)> = on("/candidates")
+        .iter()
+        .map(|c| {
+            assert_eq!(c["object"], "gb-1");
+            (c["p"].as_f64().unwrap(), c["truth"].as_str().unwrap().to_owned())
+        })
+        .collect();
+    let (first, last) = (p.first().unwrap(), p.last().unwrap());
+    assert!(first.0 > 0.0 && first.0 < 1.0 && first.1 == "undecided", "{p:?}");
+    assert_eq!(*last, (1.0, "true".to_owned()), "{p:?}");
+    let events: Vec<Value> = on("/engine/records").iter().map(|r| r["event"].clone()).collect();
+    assert!(events.contains(&json!("checked")), "{events:?}");
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
     let meta = summary
         .metadata_indexes

@@ -37,6 +37,7 @@ mod limits;
 pub mod messages;
 mod methods;
 pub mod recorder;
+pub mod records;
 pub mod rpc;
 pub mod schema;
 mod server;

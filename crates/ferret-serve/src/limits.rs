@@ -23,6 +23,10 @@ pub struct Limits {
     pub max_candidates: usize,
     /// TCP connections open at once (default 128): `connections`.
     pub max_connections: usize,
+    /// Trace records a session opened with `trace: true` holds for
+    /// `trace` (default 10 000): the oldest go first, and `trace` says
+    /// where the held ones start. It bounds a long search's memory.
+    pub max_trace_records: usize,
 }
 
 impl Default for Limits {
@@ -34,6 +38,7 @@ impl Default for Limits {
             idle_timeout_s: 600,
             max_candidates: 10_000,
             max_connections: 128,
+            max_trace_records: 10_000,
         }
     }
 }
@@ -48,6 +53,7 @@ impl Limits {
             idle_timeout_s: self.idle_timeout_s,
             max_candidates: self.max_candidates as u64,
             max_connections: self.max_connections as u64,
+            max_trace_records: self.max_trace_records as u64,
         }
     }
 

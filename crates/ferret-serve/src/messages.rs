@@ -46,6 +46,8 @@ pub struct LimitsWire {
     pub max_candidates: u64,
     /// TCP connections open at once.
     pub max_connections: u64,
+    /// Trace records a session holds for `trace` (the last ones).
+    pub max_trace_records: u64,
 }
 
 /// `status`'s result.
@@ -215,8 +217,11 @@ pub struct TraceParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TraceResult {
-    /// The engine's JSON-lines records from `since`, as objects.
+    /// The engine's JSON-lines records from `first`, as objects.
     pub records: Vec<serde_json::Map<String, serde_json::Value>>,
+    /// The index of the first record returned: `since`, or more when the
+    /// records from `since` were dropped (past `max_trace_records`).
+    pub first: u64,
     /// The index to ask from next time.
     pub next: u64,
 }

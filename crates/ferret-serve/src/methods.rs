@@ -129,6 +129,7 @@ pub fn call(
             if let Some(r) = &mut s.recorder {
                 r.on_perceive(&percepts);
             }
+            s.take_records();
             to_value(PerceiveResult {
                 candidates: s.engine.candidates().len() as u64,
             })
@@ -140,6 +141,7 @@ pub fn call(
             if let Some(r) = &mut s.recorder {
                 r.on_decision(&d);
             }
+            s.take_records();
             to_value(DecisionWire::from(&d))
         }
         "report" => {
@@ -156,6 +158,7 @@ pub fn call(
             if let Some(r) = &mut s.recorder {
                 r.on_report(action, &percepts, result);
             }
+            s.take_records();
             to_value(ReportResult {
                 result: reading(result),
             })
@@ -184,12 +187,15 @@ pub fn call(
         "trace" => {
             let p: TraceParams = params(raw)?;
             let s = table.get(server, &p.session)?;
-            let all = s.engine.trace();
-            let from = usize::try_from(p.since)
-                .unwrap_or(usize::MAX)
-                .min(all.len());
-            let records = all[from..]
-                .iter()
+            let Some(kept) = &s.records else {
+                return to_value(TraceResult {
+                    records: Vec::new(),
+                    first: 0,
+                    next: 0,
+                });
+            };
+            let (first, held) = kept.since(p.since);
+            let records = held
                 .map(|t| match serde_json::from_str::<Value>(&t.to_json_line()) {
                     Ok(Value::Object(m)) => Ok(m),
                     _ => Err(RpcError::new(
@@ -200,7 +206,8 @@ pub fn call(
                 .collect::<Result<_, _>>()?;
             to_value(TraceResult {
                 records,
-                next: all.len() as u64,
+                first,
+                next: kept.next(),
             })
         }
         "close" => {
@@ -227,6 +234,7 @@ fn open(server: &Server, table: &mut SessionTable, p: OpenParams) -> Result<Valu
         id: id.clone(),
         logs: server.logs(),
         now_ms: server.now_ms(),
+        max_trace_records: server.limits().max_trace_records,
     };
     match Session::open(&p, cx) {
         Ok(s) => {

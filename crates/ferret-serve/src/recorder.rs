@@ -4,7 +4,7 @@
 //! Every method has a no-op default, so a recorder implements only what it
 //! writes.
 
-use ferret_core::{ActionId, Decision, Percept, Truth};
+use ferret_core::{ActionId, Decision, Percept, TraceEvent, Truth};
 
 /// What a session was opened with, for its log's header.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,6 +33,10 @@ pub trait SessionRecorder: Send {
     fn on_decision(&mut self, _decision: &Decision) {}
     /// A report was accepted; the engine made `result` of it.
     fn on_report(&mut self, _action: ActionId, _percepts: &[Percept], _result: Option<Truth>) {}
+    /// The engine's trace records of the call just made (after the
+    /// `on_perceive`, `on_decision` or `on_report` of the same call): the
+    /// candidates' P over time and the strategy's reasons.
+    fn on_records(&mut self, _records: &[TraceEvent]) {}
     /// The session is closed (by `close`, the idle timeout, its connection
     /// ending, or the server shutting down): flush here.
     fn on_close(&mut self) {}

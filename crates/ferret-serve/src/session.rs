@@ -12,6 +12,7 @@ use ferret_sim::EngineSettings;
 
 use crate::messages::{DomainSource, OpenParams};
 use crate::recorder::{OpenInfo, SessionLogs, SessionRecorder};
+use crate::records::TraceRecords;
 use crate::rpc::{ErrorKind, RpcError};
 
 /// A served search.
@@ -30,6 +31,8 @@ pub struct Session {
     pub checks: &'static str,
     /// `independent` or `unique`.
     pub target: &'static str,
+    /// The records kept for `trace`, when opened with `trace: true`.
+    pub records: Option<TraceRecords>,
 }
 
 /// A config error about `setting`.
@@ -157,6 +160,8 @@ pub struct OpenContext<'a> {
     pub logs: Option<&'a dyn SessionLogs>,
     /// Now, by the server's clock.
     pub now_ms: u64,
+    /// [`crate::Limits::max_trace_records`].
+    pub max_trace_records: usize,
 }
 
 impl Session {
@@ -202,7 +207,8 @@ impl Session {
         let base = EngineConfig {
             check_mode,
             target,
-            record_trace: params.trace,
+            // The log draws each candidate's P from the trace.
+            record_trace: params.trace || params.log,
             trace_all_candidates: false,
             ..EngineConfig::default()
         };
@@ -245,7 +251,23 @@ impl Session {
             recorder,
             last_ms: cx.now_ms,
             known: HashSet::new(),
+            records: params.trace.then(|| TraceRecords::new(cx.max_trace_records)),
         })
+    }
+
+    /// Moves the records the last engine call made to the recorder and to
+    /// the records kept for `trace`: the engine holds none between calls.
+    pub fn take_records(&mut self) {
+        if !self.engine.config().record_trace {
+            return;
+        }
+        let events = self.engine.take_trace();
+        if let Some(r) = &mut self.recorder {
+            r.on_records(&events);
+        }
+        if let Some(kept) = &mut self.records {
+            kept.extend(events);
+        }
     }
 
     /// The object ids of `percepts` this session does not know yet.

@@ -97,7 +97,7 @@ fn a_session_goes_through_every_method() {
     assert_eq!(trace["records"].as_array().unwrap().len() as u64, next);
     assert!(next >= 2, "a decision and a check at least: {trace}");
     let later = c.ok("trace", json!({"session": s, "since": next}));
-    assert_eq!(later, json!({"records": [], "next": next}));
+    assert_eq!(later, json!({"records": [], "first": next, "next": next}));
 
     assert_eq!(
         c.ok("close", json!({"session": s})),
@@ -368,5 +368,57 @@ fn engine_errors_carry_the_engine_kind_and_change_nothing() {
     assert_eq!(
         c.ok("next_decision", json!({"session": s}))["kind"],
         "check"
+    );
+}
+
+/// The same calls on a server holding every record and on one holding
+/// `max_trace_records` = 2: the second's `trace` from 0 is the first's last
+/// two records, starting at `first` = n - 2 (the gap said, not hidden);
+/// asked from `first`, the same; a session without `trace` holds none.
+#[test]
+fn a_session_holds_its_last_max_trace_records() {
+    let run = |limits: Limits, trace: bool| -> Value {
+        let server = TestServer::start(Server::new(limits));
+        let mut c = server.client();
+        let open = c.ok(
+            "open",
+            json!({"domain": {"text": EXAMPLE_2}, "query": "marked", "trace": trace}),
+        );
+        let s = open["session"].clone();
+        c.ok(
+            "perceive",
+            json!({"session": s, "percepts": [
+                {"type": "object", "id": "box-1", "cls": "box", "viewpoints": around(4)},
+            ]}),
+        );
+        for _ in 0..3 {
+            let d = c.ok("next_decision", json!({"session": s}));
+            let answer = json!({"type": "observation", "feature": "observed-mark", "args": d["args"], "value": false});
+            c.ok(
+                "report",
+                json!({"session": s, "action": d["action"], "percepts": [answer]}),
+            );
+        }
+        c.ok("trace", json!({"session": s}))
+    };
+    let all = run(Limits::default(), true);
+    let n = all["next"].as_u64().unwrap();
+    let records = all["records"].as_array().unwrap();
+    assert_eq!(records.len() as u64, n);
+    assert!(n > 4, "a perceived record, and a decision and a check per round: {all}");
+    let held = run(
+        Limits {
+            max_trace_records: 2,
+            ..Limits::default()
+        },
+        true,
+    );
+    assert_eq!(
+        held,
+        json!({"records": records[records.len() - 2..], "first": n - 2, "next": n})
+    );
+    assert_eq!(
+        run(Limits::default(), false),
+        json!({"records": [], "first": 0, "next": 0})
     );
 }
