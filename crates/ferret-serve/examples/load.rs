@@ -1,11 +1,15 @@
-//! Load generator: N client threads, each on its own loopback connection,
-//! run simulated episodes (the world here, the engine in the server, in
-//! this process) until the calls add up to the target; then a churn of
-//! connections opened and dropped. Prints decisions/s, p50/p99 round trip
-//! per call, errors, lost sessions, and the process's RSS before and after.
+//! Load generator: N client threads, each on its own loopback connection
+//! with K sessions at once (K = 1 by default), run simulated episodes (the
+//! world here, the engine in the server, in this process) until the calls
+//! add up to the target; then a churn of connections opened and dropped.
+//! A thread with K sessions interleaves them one decision at a time, as a
+//! fleet manager or a multi-robot client would, so N x K sessions are open
+//! and searching at once while N calls are in flight. Prints decisions/s,
+//! p50/p99 round trip per call, errors, lost sessions, and the process's
+//! RSS before and after.
 //!
-//! `cargo run --release -p ferret-serve --example load -- [THREADS] [CALLS] [CHURN]`
-//! (defaults 64, 200000, 10000).
+//! `cargo run --release -p ferret-serve --example load -- [THREADS] [CALLS] [CHURN] [K]`
+//! (defaults 64, 200000, 10000, 1).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -14,7 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use common::{TestServer, episode};
+use common::{TestServer, WireEpisode};
 use ferret_serve::{Limits, Server};
 
 fn rss_kib() -> u64 {
@@ -39,6 +43,7 @@ fn main() {
     let threads = arg(1, 64);
     let target = arg(2, 200_000);
     let churn = arg(3, 10_000);
+    let per_connection = arg(4, 1).max(1);
     let server = TestServer::start(Server::new(Limits {
         max_connections: 1024,
         ..Limits::default()
@@ -77,16 +82,34 @@ fn main() {
                     sink.lock().unwrap().push(us);
                 }
             }));
-            let mut seed = t;
-            while calls.load(Ordering::Relaxed) < target {
-                let scenario = &scenarios[(seed % scenarios.len() as u64) as usize];
-                let before = mine.lock().unwrap().len() as u64;
-                let w = episode(&mut client, scenario, seed);
-                let made = mine.lock().unwrap().len() as u64 - before;
-                calls.fetch_add(made, Ordering::Relaxed);
-                decisions.fetch_add(u64::from(w.decisions) + 1, Ordering::Relaxed);
-                seed += threads;
+            // Session k of thread t runs seeds t*K + k, then + N*K, ...
+            let stride = threads * per_connection;
+            let pick = |seed: u64| &scenarios[(seed % scenarios.len() as u64) as usize];
+            let mut running: Vec<(u64, WireEpisode)> = (0..per_connection)
+                .map(|k| {
+                    let seed = t * per_connection + k;
+                    (seed, WireEpisode::open(&mut client, pick(seed), seed))
+                })
+                .collect();
+            'load: loop {
+                for (seed, e) in running.iter_mut() {
+                    if calls.load(Ordering::Relaxed) >= target {
+                        break 'load;
+                    }
+                    let before = mine.lock().unwrap().len() as u64;
+                    // Each step is one decision (its last one the answer).
+                    decisions.fetch_add(1, Ordering::Relaxed);
+                    if e.step(&mut client).is_some() {
+                        *seed += stride;
+                        *e = WireEpisode::open(&mut client, pick(*seed), *seed);
+                    }
+                    let made = mine.lock().unwrap().len() as u64 - before;
+                    calls.fetch_add(made, Ordering::Relaxed);
+                }
             }
+            // Episodes cut short by the target: their sessions close here.
+            drop(running);
+            client.kill();
             latencies
                 .lock()
                 .unwrap()
@@ -100,6 +123,8 @@ fn main() {
         }
     }
     let seconds = started.elapsed().as_secs_f64();
+    // Sessions of the cut-short episodes end with their connections.
+    server.eventually(|s| s.connections() == 0);
     let lost = server.server.sessions();
     let rss_load = rss_kib();
     let churn_started = Instant::now();
@@ -125,7 +150,9 @@ fn main() {
     };
     let n = calls.load(Ordering::Relaxed);
     let d = decisions.load(Ordering::Relaxed);
-    println!("threads {threads}, calls {n}, decisions {d} in {seconds:.2} s");
+    println!(
+        "threads {threads} x {per_connection} sessions each, calls {n}, decisions {d} in {seconds:.2} s"
+    );
     println!(
         "decisions/s {:.0}, calls/s {:.0}",
         d as f64 / seconds,

@@ -38,31 +38,58 @@ pub fn bind(server: &Server, addr: SocketAddr) -> Result<TcpListener, ServeError
 /// sessions.
 pub fn serve(server: &Arc<Server>, listener: TcpListener) -> Result<(), ServeError> {
     let io = |what: &str, e| ServeError::io(ServeErrorKind::Io, what.to_owned(), e);
-    // Why non-blocking: a blocked accept would not see the shutdown flag.
-    listener
-        .set_nonblocking(true)
-        .map_err(|e| io("cannot poll the listener", e))?;
+    let _ = listener.set_nonblocking(false);
+    let local = listener
+        .local_addr()
+        .map_err(|e| io("cannot read the listener's address", e))?;
+    // Why a waker: accept blocks (a new connection waits for nothing), so
+    // a shutdown, which only sets a flag (a signal handler can do no
+    // more), is made visible to it by one connection of our own.
+    let waker = {
+        let server = server.clone();
+        std::thread::Builder::new()
+            .name("ferret-waker".to_owned())
+            .spawn(move || {
+                while !server.is_shutting_down() {
+                    std::thread::sleep(TICK);
+                }
+                let _ = TcpStream::connect_timeout(&reachable(local), TICK);
+            })
+            .map_err(|e| io("cannot start the shutdown waker", e))?
+    };
     let mut threads: Vec<JoinHandle<()>> = Vec::new();
     while !server.is_shutting_down() {
         match listener.accept() {
+            Ok(_) if server.is_shutting_down() => break,
             Ok((stream, _)) => {
                 threads.retain(|t| !t.is_finished());
                 if let Some(t) = spawn(server, stream) {
                     threads.push(t);
                 }
             }
-            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-                std::thread::sleep(Duration::from_millis(5));
-            }
             // Out of file descriptors, a connection reset before accept:
             // the listener itself is fine; wait a little and go on.
             Err(_) => std::thread::sleep(Duration::from_millis(20)),
         }
     }
+    let _ = waker.join();
     for t in threads {
         let _ = t.join();
     }
     Ok(())
+}
+
+/// An address that reaches a listener bound to `local` from this host
+/// (a listener on 0.0.0.0 or :: is reached on loopback).
+fn reachable(local: SocketAddr) -> SocketAddr {
+    let mut to = local;
+    if to.ip().is_unspecified() {
+        to.set_ip(match to {
+            SocketAddr::V4(_) => std::net::Ipv4Addr::LOCALHOST.into(),
+            SocketAddr::V6(_) => std::net::Ipv6Addr::LOCALHOST.into(),
+        });
+    }
+    to
 }
 
 /// Serves one accepted connection on its own thread, or refuses it when

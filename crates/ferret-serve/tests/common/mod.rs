@@ -279,33 +279,56 @@ pub fn open_params(scenario: &Scenario, seed: u64) -> Value {
     })
 }
 
-/// Runs one episode of `scenario` (seed `seed`) with the engine in the
-/// server and the world here, as `ferret_sim::drive` does in-process.
-pub fn episode(client: &mut Client, scenario: &Scenario, seed: u64) -> WireOutcome {
-    let session = client.ok("open", open_params(scenario, seed))["session"]
-        .as_str()
-        .unwrap()
-        .to_owned();
-    let mut world = World::new(scenario, seed, false);
-    let start = world.start();
-    client.ok(
-        "perceive",
-        json!({"session": session, "percepts": wire(&start)}),
-    );
-    let (mut decisions, mut observations) = (0, 0);
-    let end = loop {
+/// One episode of a scenario with the engine in the server and the world
+/// here, as `ferret_sim::drive` does in-process, advanced one decision at
+/// a time (so that a client can interleave several sessions).
+pub struct WireEpisode<'s> {
+    scenario: &'s Scenario,
+    session: String,
+    world: World<'s>,
+    decisions: u32,
+    observations: u32,
+}
+
+impl<'s> WireEpisode<'s> {
+    /// Opens the session and perceives the start.
+    pub fn open(client: &mut Client, scenario: &'s Scenario, seed: u64) -> WireEpisode<'s> {
+        let session = client.ok("open", open_params(scenario, seed))["session"]
+            .as_str()
+            .unwrap()
+            .to_owned();
+        let mut world = World::new(scenario, seed, false);
+        let start = world.start();
+        client.ok(
+            "perceive",
+            json!({"session": session, "percepts": wire(&start)}),
+        );
+        WireEpisode {
+            scenario,
+            session,
+            world,
+            decisions: 0,
+            observations: 0,
+        }
+    }
+
+    /// One decision and its report; at the end, closes the session and
+    /// says how it ended.
+    pub fn step(&mut self, client: &mut Client) -> Option<WireOutcome> {
+        let scenario = self.scenario;
         assert!(
-            decisions < scenario.engine_settings().max_decisions,
+            self.decisions < scenario.engine_settings().max_decisions,
             "bounded"
         );
+        let session = self.session.as_str();
         let d = client.ok("next_decision", json!({"session": session}));
         let d: DecisionWire = serde_json::from_value(d).expect("a decision");
-        world.set_step(decisions + 1, observations);
+        self.world.set_step(self.decisions + 1, self.observations);
         let (action, percepts) = match &d {
             DecisionWire::Check { action, .. } => {
-                observations += 1;
+                self.observations += 1;
                 let check = core_check(&d, scenario).unwrap();
-                (*action, world.execute_check(&check))
+                (*action, self.world.execute_check(&check))
             }
             DecisionWire::Explore {
                 action,
@@ -321,25 +344,38 @@ pub fn episode(client: &mut Client, scenario: &Scenario, seed: u64) -> WireOutco
                     coverage: *coverage,
                     visits: *visits,
                 };
-                (*action, world.execute_explore(&e))
+                (*action, self.world.execute_explore(&e))
             }
-            DecisionWire::Found { object, .. } => break ("found".to_owned(), object.clone()),
-            DecisionWire::Accepted { object, .. } => {
-                break ("accepted".to_owned(), object.clone());
-            }
-            DecisionWire::Failed { reason, .. } => break ("failed".to_owned(), reason.clone()),
+            DecisionWire::Found { object, .. } => return self.end(client, "found", object),
+            DecisionWire::Accepted { object, .. } => return self.end(client, "accepted", object),
+            DecisionWire::Failed { reason, .. } => return self.end(client, "failed", reason),
         };
-        decisions += 1;
+        self.decisions += 1;
         client.ok(
             "report",
             json!({"session": session, "action": action, "percepts": wire(&percepts)}),
         );
-    };
-    client.ok("close", json!({"session": session}));
-    WireOutcome {
-        end,
-        decisions,
-        observations,
+        None
+    }
+
+    fn end(&self, client: &mut Client, kind: &str, what: &str) -> Option<WireOutcome> {
+        client.ok("close", json!({"session": self.session}));
+        Some(WireOutcome {
+            end: (kind.to_owned(), what.to_owned()),
+            decisions: self.decisions,
+            observations: self.observations,
+        })
+    }
+}
+
+/// Runs one episode of `scenario` (seed `seed`) with the engine in the
+/// server and the world here, as `ferret_sim::drive` does in-process.
+pub fn episode(client: &mut Client, scenario: &Scenario, seed: u64) -> WireOutcome {
+    let mut e = WireEpisode::open(client, scenario, seed);
+    loop {
+        if let Some(outcome) = e.step(client) {
+            return outcome;
+        }
     }
 }
 
