@@ -158,13 +158,22 @@ fn serve_log_dir_writes_each_logged_session_as_mcap() {
         .iter()
         .map(|c| {
             assert_eq!(c["object"], "gb-1");
-            (c["p"].as_f64().unwrap(), c["truth"].as_str().unwrap().to_owned())
+            (
+                c["p"].as_f64().unwrap(),
+                c["truth"].as_str().unwrap().to_owned(),
+            )
         })
         .collect();
     let (first, last) = (p.first().unwrap(), p.last().unwrap());
-    assert!(first.0 > 0.0 && first.0 < 1.0 && first.1 == "undecided", "{p:?}");
+    assert!(
+        first.0 > 0.0 && first.0 < 1.0 && first.1 == "undecided",
+        "{p:?}"
+    );
     assert_eq!(*last, (1.0, "true".to_owned()), "{p:?}");
-    let events: Vec<Value> = on("/engine/records").iter().map(|r| r["event"].clone()).collect();
+    let events: Vec<Value> = on("/engine/records")
+        .iter()
+        .map(|r| r["event"].clone())
+        .collect();
     assert!(events.contains(&json!("checked")), "{events:?}");
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
     let meta = summary

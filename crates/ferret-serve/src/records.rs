@@ -81,11 +81,13 @@ mod tests {
         .collect()
     }
 
-    /// (limit, records added, since) → (first returned, steps returned, next),
-    /// worked out by hand: the last `limit` of 0..added are held.
+    /// (limit, records added, since) → (first returned, steps returned, next).
+    type Case = (usize, u32, u64, u64, &'static [u32], u64);
+
+    /// Worked out by hand: the last `limit` of 0..added are held.
     #[test]
     fn holds_the_last_records_and_says_where_they_start() {
-        let table: &[(usize, u32, u64, u64, &[u32], u64)] = &[
+        let table: &[Case] = &[
             (10, 3, 0, 0, &[0, 1, 2], 3),
             (10, 3, 2, 2, &[2], 3),
             (10, 3, 7, 3, &[], 3),

@@ -251,7 +251,9 @@ impl Session {
             recorder,
             last_ms: cx.now_ms,
             known: HashSet::new(),
-            records: params.trace.then(|| TraceRecords::new(cx.max_trace_records)),
+            records: params
+                .trace
+                .then(|| TraceRecords::new(cx.max_trace_records)),
         })
     }
 

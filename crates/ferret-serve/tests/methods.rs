@@ -405,7 +405,10 @@ fn a_session_holds_its_last_max_trace_records() {
     let n = all["next"].as_u64().unwrap();
     let records = all["records"].as_array().unwrap();
     assert_eq!(records.len() as u64, n);
-    assert!(n > 4, "a perceived record, and a decision and a check per round: {all}");
+    assert!(
+        n > 4,
+        "a perceived record, and a decision and a check per round: {all}"
+    );
     let held = run(
         Limits {
             max_trace_records: 2,
