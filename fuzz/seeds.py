@@ -4,7 +4,9 @@
 The seeds are the repository's own inputs, read where they live (never
 copied by hand): the domain files, the fenced examples of the docs and the
 README (```fer and ```fer-error for `domain`, ```toml for `scenario`,
-```json for `instance`) and the scenario files the simulator bundles.
+```json for `instance`), the scenario files the simulator bundles, and
+the requests of docs/protocol.md (its `→` lines) for `protocol`: each
+alone, and all of them as one conversation.
 The structure-aware targets (scenario_structured, engine_steps) start
 from nothing: libFuzzer's own inputs are their descriptions.
 
@@ -22,6 +24,7 @@ import re
 
 FUZZ = pathlib.Path(__file__).resolve().parent
 ROOT = FUZZ.parent
+REQUEST = re.compile(r"^→ (.*)$", re.M)
 FENCE = re.compile(r"^```([a-z-]+)\n(.*?)^```", re.M | re.S)
 TARGETS = {"fer": "domain", "fer-error": "domain", "toml": "scenario", "json": "instance"}
 
@@ -36,6 +39,10 @@ def seeds():
         yield "domain", fer.read_text()
     for toml in sorted(ROOT.glob("crates/*/scenarios/*.toml")):
         yield "scenario", toml.read_text()
+    requests = REQUEST.findall((ROOT / "docs" / "protocol.md").read_text())
+    for r in requests:
+        yield "protocol", r + "\n"
+    yield "protocol", "".join(r + "\n" for r in requests)
 
 
 TOKENS = {
@@ -44,6 +51,8 @@ TOKENS = {
     # Keys before `=`, and [section] / [[array]] headers.
     "scenario": re.compile(r"^\s*(\[\[?[a-z.-]+\]\]?|[a-z-]+ =)", re.M),
     "instance": re.compile(r'"[a-z]+"'),
+    # Keys and string values of the requests.
+    "protocol": re.compile(r'"[a-z_-]+"'),
 }
 
 

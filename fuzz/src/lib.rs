@@ -84,3 +84,27 @@ pub fn drive(engine: &mut Engine, answers: &[Observed], limit: usize) -> Option<
     }
     None
 }
+
+/// Checks one reply line of `ferret serve`: a JSON-RPC 2.0 response with
+/// exactly one of `result` and `error`; an error with an integer `code`, a
+/// string `message` and a string `data.kind`, and never -32603 (a panic
+/// caught inside the server is a bug). Returns the result, or the error
+/// object.
+///
+/// Panics when the line breaks one of these rules.
+pub fn check_reply(line: &str) -> Result<serde_json::Value, serde_json::Value> {
+    let reply: serde_json::Value = serde_json::from_str(line).expect("a reply is JSON");
+    assert_eq!(reply["jsonrpc"], "2.0", "{line}");
+    assert!(reply.get("id").is_some(), "a reply has an id: {line}");
+    match (reply.get("result"), reply.get("error")) {
+        (Some(r), None) => Ok(r.clone()),
+        (None, Some(e)) => {
+            let code = e["code"].as_i64().expect("an integer code");
+            assert_ne!(code, -32603, "an internal error (a caught panic): {line}");
+            assert!(e["message"].is_string(), "{line}");
+            assert!(e["data"]["kind"].is_string(), "{line}");
+            Err(e.clone())
+        }
+        _ => panic!("exactly one of result and error: {line}"),
+    }
+}
