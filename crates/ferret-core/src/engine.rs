@@ -21,6 +21,7 @@ use crate::truth::Truth;
 pub(crate) mod builder;
 mod candidate;
 mod explore;
+mod grow;
 mod index;
 mod marks;
 mod monitor;
@@ -124,6 +125,8 @@ pub struct Engine {
     trace: Vec<TraceEvent>,
     /// What changed since the last `Decided` event.
     changed: marks::Changed,
+    /// The candidates whose trees go through each class of objects.
+    watchers: grow::Watchers,
 }
 
 impl Engine {

@@ -13,7 +13,10 @@ use crate::belief::{ArgKey, BeliefState, FactKey, LeafRef};
 use crate::config::EngineConfig;
 use crate::truth::{Truth, junction_truth};
 
+mod grow;
 mod reopen;
+
+pub(crate) use grow::Watch;
 
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
@@ -37,6 +40,10 @@ pub(crate) struct Node {
     /// posterior, until one more reading or until it can no longer be
     /// checked; then the thresholds decide it again.
     pub reopened: Option<usize>,
+    /// Whether this is an `objects(CLASS)` generator's junction, which
+    /// grows as objects are perceived: while it may still grow, its `or`
+    /// is never 0 and its `and` never 1 (they stay u).
+    pub grows: bool,
 }
 
 /// What a node is.
@@ -57,6 +64,9 @@ pub(crate) enum NodeKind {
 #[derive(Clone, Debug)]
 pub(crate) struct Tree {
     pub nodes: Vec<Node>,
+    /// The `objects(CLASS)` generators of the tree, each with what it needs
+    /// to add the instance of a newly perceived object ([`Tree::grow`]).
+    pub watches: Vec<Watch>,
 }
 
 /// A variable binding during instantiation.
@@ -72,6 +82,8 @@ struct Builder<'a> {
     belief: &'a mut BeliefState,
     candidate: u32,
     nodes: Vec<Node>,
+    /// The objects generators instantiated so far.
+    watches: Vec<Watch>,
 }
 
 impl Tree {
@@ -92,6 +104,7 @@ impl Tree {
             belief,
             candidate,
             nodes: Vec::new(),
+            watches: Vec::new(),
         };
         let name = b.belief.objects[object as usize].name;
         let env = vec![(query.var().to_string(), Bound::Arg(ArgKey::Name(name)))];
@@ -109,7 +122,10 @@ impl Tree {
         };
         let children = top.iter().map(|e| b.expr(e, &env, root)).collect();
         b.nodes[root as usize].kind = NodeKind::Junction(Junction::And, children);
-        let mut tree = Tree { nodes: b.nodes };
+        let mut tree = Tree {
+            nodes: b.nodes,
+            watches: b.watches,
+        };
         // Parents precede children, so the reverse order evaluates bottom-up.
         let mut evaluations = 0;
         for n in (0..tree.nodes.len()).rev() {
@@ -175,6 +191,11 @@ impl Tree {
             NodeKind::Junction(j, children) => {
                 let kids = children.iter().map(|&c| &self.nodes[c as usize]);
                 let truth = junction_truth(*j, kids.clone().map(|k| k.truth));
+                let truth = if self.nodes[n as usize].grows {
+                    grow::open_world(*j, truth)
+                } else {
+                    truth
+                };
                 let p = match j {
                     Junction::And => kids.clone().map(|k| k.p).product(),
                     Junction::Or => 1.0 - kids.clone().map(|k| 1.0 - k.p).product::<f64>(),
@@ -285,6 +306,7 @@ impl Builder<'_> {
             p: 1.0,
             open: 0,
             reopened: None,
+            grows: false,
         });
         (self.nodes.len() - 1) as u32
     }
@@ -344,7 +366,12 @@ impl Builder<'_> {
                 n
             }
             Expr::Each(each) => {
-                let Generator::Locations { around, count } = &each.generator();
+                let (around, count) = match each.generator() {
+                    Generator::Locations { around, count } => (around, count),
+                    Generator::Objects { class } => {
+                        return self.objects(each, class.as_deref(), env, parent);
+                    }
+                };
                 let n = self.push(String::new(), parent);
                 let around = match lookup(env, around) {
                     Bound::Arg(a) => self.belief.arg_object(a),
@@ -450,8 +477,11 @@ fn max_locations(domain: &Domain, e: &Expr, depth: u32) -> u32 {
             .max()
             .unwrap_or(0),
         Expr::Each(each) => {
-            let Generator::Locations { count, .. } = &each.generator();
-            (*count).max(max_locations(domain, each.body(), depth + 1))
+            let count = match each.generator() {
+                Generator::Locations { count, .. } => *count,
+                Generator::Objects { .. } => 0,
+            };
+            count.max(max_locations(domain, each.body(), depth + 1))
         }
     }
 }

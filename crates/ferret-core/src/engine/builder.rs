@@ -113,6 +113,7 @@ impl EngineBuilder {
             evaluations: 0,
             trace: Vec::new(),
             changed: Default::default(),
+            watchers: Default::default(),
         })
     }
 }

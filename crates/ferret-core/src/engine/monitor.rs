@@ -311,6 +311,7 @@ impl Engine {
     }
 
     fn perceive_object(&mut self, o: &ObjectPercept, touched: &mut Touched) {
+        let is_new = !self.belief.by_id.contains_key(&o.id);
         let idx = match self.belief.by_id.get(&o.id) {
             Some(&idx) => {
                 let obj = &mut self.belief.objects[idx as usize];
@@ -359,6 +360,13 @@ impl Engine {
             self.retally(c);
             touched.insert(c, Truth::Undecided);
             self.index.touch(c);
+            self.watch(c);
+        }
+        if is_new {
+            // A new object may be the one a relation of another candidate needs.
+            for (c, before) in self.grow_trees(idx) {
+                touched.entry(c).or_insert(before);
+            }
         }
     }
 

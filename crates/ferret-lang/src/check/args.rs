@@ -3,7 +3,7 @@
 //! the engine never receives an argument it cannot bind.
 
 use super::expr::{Resolver, term_span, term_text, unbound};
-use super::sig::{ArgKind, Scope, SigKind};
+use super::sig::{ArgKind, OBJECTS, Scope, SigKind};
 use crate::ast;
 use crate::diag::{Diagnostic, DiagnosticKind as K};
 use crate::limits::MAX_LOCATIONS;
@@ -23,13 +23,17 @@ fn value_var_as_arg(v: &ast::Var) -> Diagnostic {
 }
 
 impl Resolver<'_> {
-    /// Checks `locations(?x)` / `locations(?x, N)`.
+    /// Checks `locations(?x)` / `locations(?x, N)` / `objects(CLASS)` /
+    /// `objects()`.
     pub(super) fn generator(
         &mut self,
         call: &ast::Call,
         scope: &Scope,
     ) -> Option<model::Generator> {
         let mut ok = true;
+        if call.name.text == OBJECTS {
+            return self.objects_generator(call, scope);
+        }
         if call.name.text != "locations" {
             for arg in &call.args {
                 self.term(arg, scope);
@@ -40,7 +44,9 @@ impl Resolver<'_> {
                     call.name.span,
                     format!("unknown generator `{}`", call.name.text),
                 )
-                .with_help("the only generator is `locations(?x)` or `locations(?x, N)`"),
+                .with_help(
+                    "the generators are `locations(?x)`, `locations(?x, N)`, `objects(CLASS)` and `objects()`",
+                ),
             );
             return None;
         }
@@ -137,6 +143,55 @@ impl Resolver<'_> {
         }
     }
 
+    /// Checks `objects(CLASS)` / `objects()`: at most one argument, a class
+    /// name (`object` for every class).
+    fn objects_generator(&mut self, call: &ast::Call, scope: &Scope) -> Option<model::Generator> {
+        if call.args.len() > 1 {
+            for arg in &call.args {
+                if let ast::Term::Var(_) = arg {
+                    self.term(arg, scope);
+                }
+            }
+            self.diags.push(
+                Diagnostic::error(
+                    K::WrongArity,
+                    call.name.span,
+                    format!(
+                        "generator `{OBJECTS}` takes 0 or 1 arguments, given {}",
+                        call.args.len()
+                    ),
+                )
+                .with_help(
+                    "write `objects(CLASS)` for the objects of one class, `objects()` for all",
+                ),
+            );
+            return None;
+        }
+        match call.args.first() {
+            None => Some(model::Generator::Objects { class: None }),
+            Some(ast::Term::Symbol(s)) => Some(model::Generator::Objects {
+                class: (s.text != "object").then(|| s.text.clone()),
+            }),
+            Some(other) => {
+                if let ast::Term::Var(_) = other {
+                    self.term(other, scope);
+                }
+                self.diags.push(
+                    Diagnostic::error(
+                        K::WrongType,
+                        term_span(other),
+                        format!(
+                            "`{}` is not a class: `{OBJECTS}` takes the class of the objects to go through",
+                            term_text(other)
+                        ),
+                    )
+                    .with_help("write a class name, e.g. `objects(table)`, or `objects()` for every class"),
+                );
+                None
+            }
+        }
+    }
+
     /// Resolves argument `position` of atom `a`, which the engine binds to
     /// `expected` (an object or a location; `None` when the feature is
     /// unknown or takes fewer arguments). The engine instantiates an atom by
@@ -181,7 +236,7 @@ impl Resolver<'_> {
                         a.feature.text
                     ),
                 )
-                .with_help("use the query's object variable, e.g. `?x`, or a variable of `for ?l in locations(?x)`"),
+                .with_help("use the query's object variable, e.g. `?x`, or a variable of `for ?l in locations(?x)` or `for ?y in objects(CLASS)`"),
             );
             return None;
         };

@@ -6,7 +6,7 @@
 
 use std::collections::HashMap;
 
-use super::sig::{ArgKind, Pending, Scope, Sig, SigKind};
+use super::sig::{ArgKind, OBJECTS, Pending, Scope, Sig, SigKind};
 use super::util::{bound_list, count, list, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};
@@ -109,6 +109,11 @@ impl Resolver<'_> {
                 body,
                 ..
             } => {
+                let kind = if generator.name.text == OBJECTS {
+                    ArgKind::Object
+                } else {
+                    ArgKind::Location
+                };
                 let generator = self.generator(generator, scope);
                 let mut fresh = true;
                 if scope.binds(&var.name) {
@@ -125,7 +130,7 @@ impl Resolver<'_> {
                 // A rebinding is already reported: the body keeps the old
                 // binding, so that it is not reported again as a wrong kind.
                 if fresh {
-                    scope.vars.push((var.name.clone(), ArgKind::Location));
+                    scope.vars.push((var.name.clone(), kind));
                 }
                 let body = self.expr(body, scope);
                 if fresh {

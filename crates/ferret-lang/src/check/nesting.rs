@@ -36,9 +36,14 @@ fn size(e: &Expr, memo: &[Option<u64>]) -> u64 {
             .iter()
             .fold(1u64, |n, i| n.saturating_add(size(i, memo))),
         Expr::Each(each) => {
-            let Generator::Locations { count, .. } = &each.generator;
+            // An objects generator grows at run time, one body per object
+            // perceived: counted here for one.
+            let count = match &each.generator {
+                Generator::Locations { count, .. } => u64::from(*count),
+                Generator::Objects { .. } => 1,
+            };
             size(&each.body, memo)
-                .saturating_mul(u64::from(*count))
+                .saturating_mul(count)
                 .saturating_add(1)
         }
     }

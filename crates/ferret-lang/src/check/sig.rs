@@ -5,6 +5,10 @@
 use crate::ast::Span;
 use crate::model;
 
+/// The name of the generator over perceived objects (`objects(CLASS)`),
+/// whose variable is an object; every other generator yields locations.
+pub(super) const OBJECTS: &str = "objects";
+
 /// What the engine binds a variable to, from a parameter's type: a
 /// `location` is an observation location, any other type an object.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

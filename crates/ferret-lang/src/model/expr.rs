@@ -53,7 +53,8 @@ impl Atom {
     }
 }
 
-/// `(or for ?l in locations(?x, 3) : body)`, resolved.
+/// `(or for ?l in locations(?x, 3) : body)` or
+/// `(or for ?y in objects(table) : body)`, resolved.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Each {
     /// How the instances combine.
@@ -100,6 +101,25 @@ pub enum Generator {
         /// How many locations; [`crate::model::DEFAULT_LOCATIONS`] when not written.
         count: u32,
     },
+    /// `objects(CLASS)` / `objects()`: every perceived object of a class
+    /// (`None`: of any class), except those already bound to an object
+    /// variable where the generator stands (the candidate itself, the
+    /// feature's parameters, enclosing generators' objects), so that a
+    /// relation never relates an object to itself. The set grows while the
+    /// search runs: the engine adds one instance of the body for each new
+    /// object it perceives.
+    Objects {
+        /// The class the objects must have; `None` for `objects()` or
+        /// `objects(object)`.
+        class: Option<String>,
+    },
+}
+
+impl Generator {
+    /// Whether the generated variable is an object (else a location).
+    pub fn yields_objects(&self) -> bool {
+        matches!(self, Generator::Objects { .. })
+    }
 }
 
 /// A named query, `find(class(?var)):(body)`.
