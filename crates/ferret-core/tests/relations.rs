@@ -251,3 +251,30 @@ fn a_relation_prior_given_the_supports_shape() {
     e.perceive([shape]).unwrap();
     assert!(close(p(&e, "cup-1"), 0.8 * 0.5), "{}", p(&e, "cup-1"));
 }
+
+/// Under Bayes a relation misread once leaves the cup's `objects` `or`
+/// undecided with nothing to check (never false: another table may come);
+/// with no sector left it is recovered like a rejected candidate, and the
+/// relation read again, instead of the search failing.
+#[test]
+fn a_cup_whose_only_table_was_misread_is_recovered() {
+    let extra = "sensor look-at-support { tpr: 0.98, fpr: 0.02 };";
+    let mut e = engine_for(extra, "kitchen-cup", CheckMode::Bayes);
+    let cup: Percept = ObjectPercept::new("cup-1", "cup")
+        .with("shape", "cup")
+        .into();
+    let table: Percept = ObjectPercept::new("table-1", "table")
+        .with("room", "kitchen")
+        .into();
+    let on: Percept = Observation::new("on", &["cup-1", "table-1"], Observed::bool(false)).into();
+    e.perceive([cup, table, on]).unwrap();
+    // P(on | one "false" reading) = 0.5·0.02 / (0.5·0.02 + 0.5·0.98) = 0.02,
+    // below the reject threshold 0.03, above the recovery floor 0.01.
+    let s = &snapshot(&e)[0];
+    assert_eq!(s.truth, Truth::Undecided);
+    assert!(!s.checkable, "{s:?}");
+    let Decision::Check(c) = e.next_decision() else {
+        panic!("recovered, not failed")
+    };
+    assert_eq!(c.leaf, "on(cup-1, table-1)");
+}

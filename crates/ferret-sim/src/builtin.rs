@@ -6,9 +6,14 @@ use crate::scenario::Scenario;
 const BUILTINS: &[(&str, &str)] = &[
     ("gas-bottles", include_str!("../scenarios/gas-bottles.toml")),
     ("ethanol", include_str!("../scenarios/ethanol.toml")),
+    (
+        "kitchen-tea-cup",
+        include_str!("../scenarios/kitchen-tea-cup.toml"),
+    ),
 ];
 
-/// The names of the embedded scenarios: `gas-bottles`, `ethanol`.
+/// The names of the embedded scenarios: `gas-bottles`, `ethanol` (the
+/// paper's) and `kitchen-tea-cup` (relations between objects).
 pub fn builtin_names() -> Vec<&'static str> {
     BUILTINS.iter().map(|(n, _)| *n).collect()
 }

@@ -25,6 +25,8 @@ pub enum Part {
     Engine,
     /// The sensing rule of this feature.
     Sensing(String),
+    /// Relation number `i` (0-based, in declaration order).
+    Relation(usize),
 }
 
 /// A validation problem: where, what kind, and why.

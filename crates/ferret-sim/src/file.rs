@@ -20,7 +20,9 @@ use crate::scenario::Scenario;
 use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
 use crate::source::{MAX_FILE_BYTES, Source, read_text};
-use crate::spec::{Area, Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+use crate::spec::{
+    Area, Exploration, ObjectSpec, RelationSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing,
+};
 
 #[derive(Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
@@ -38,6 +40,8 @@ struct ScenarioFile {
     sector: Vec<SectorFile>,
     #[serde(default)]
     object: Vec<ObjectFile>,
+    #[serde(default)]
+    relation: Vec<RelationFile>,
     #[serde(default)]
     sensors: SensorsFile,
     #[serde(default)]
@@ -111,6 +115,14 @@ impl ObjectFile {
     }
 }
 
+/// `[[relation]] name = "on", args = ["cup-1", "table-1"]`.
+#[derive(Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct RelationFile {
+    name: Spanned<String>,
+    args: Spanned<Vec<String>>,
+}
+
 #[derive(Deserialize, Default)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct SensorsFile {
@@ -177,6 +189,8 @@ struct SensingFile {
     sensor: String,
     property: Option<String>,
     value: Option<String>,
+    relation: Option<String>,
+    symmetric: Option<bool>,
 }
 
 /// Loads a scenario from TOML `text`. `file` names it in errors, and a
@@ -260,6 +274,11 @@ fn convert(src: &Source<'_>, f: ScenarioFile) -> Result<Scenario, ScenarioError>
             .object
             .iter()
             .map(|o| object(src, o))
+            .collect::<Result<_, _>>()?,
+        relations: f
+            .relation
+            .iter()
+            .map(|r| relation(src, r))
             .collect::<Result<_, _>>()?,
         robot: RobotSpec {
             start: vec2(src, "start", &f.robot.start)?,
@@ -357,6 +376,25 @@ fn object(src: &Source<'_>, o: &ObjectFile) -> Result<ObjectSpec, ScenarioError>
     })
 }
 
+fn relation(src: &Source<'_>, r: &RelationFile) -> Result<RelationSpec, ScenarioError> {
+    match r.args.get_ref().as_slice() {
+        [of, to] => Ok(RelationSpec {
+            name: r.name.get_ref().clone(),
+            of: of.clone(),
+            to: to.clone(),
+        }),
+        other => Err(src.err(
+            Some(r.args.span()),
+            Kind::Invalid,
+            format!(
+                "relation `{}` relates two objects, given {} ids: write `args = [\"OBJECT\", \"OTHER\"]`",
+                r.name.get_ref(),
+                other.len()
+            ),
+        )),
+    }
+}
+
 /// Maps a validation problem to the line of the field it is about.
 fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
     let span = match &e.part {
@@ -408,6 +446,10 @@ fn locate(src: &Source<'_>, f: &ScenarioFile, e: Invalid) -> ScenarioError {
             .or_else(|| f.sensors.profile.as_ref().map(|p| p.span())),
         Part::Engine => None,
         Part::Sensing(feature) => f.sensing.get(feature).map(|s| s.span()),
+        Part::Relation(i) => f.relation.get(*i).map(|r| match e.kind {
+            Kind::Invalid if e.message.contains("object") => r.args.span(),
+            _ => r.name.span(),
+        }),
     };
     src.err(span, e.kind, e.message)
 }
@@ -467,6 +509,10 @@ fn sensing(
             "camera" => Sensing::Camera { property: property() },
             "nose" => Sensing::Nose { property: property() },
             "mark" => Sensing::Mark,
+            "relation" => Sensing::Relation {
+                relation: r.relation.clone().unwrap_or_else(|| feature.clone()),
+                symmetric: r.symmetric.unwrap_or(false),
+            },
             "camera-equals" => match (&r.property, &r.value) {
                 (Some(p), Some(v)) => Sensing::CameraEquals {
                     property: p.clone(),
@@ -474,7 +520,7 @@ fn sensing(
                 },
                 _ => return Err(src.err(Some(rule.span()), Kind::Invalid, format!("sensing of `{feature}`: `camera-equals` needs `property` and `value`"))),
             },
-            other => return Err(src.err(Some(rule.span()), Kind::Invalid, format!("sensing of `{feature}`: unknown sensor `{other}` (sensors: camera, nose, mark, camera-equals)"))),
+            other => return Err(src.err(Some(rule.span()), Kind::Invalid, format!("sensing of `{feature}`: unknown sensor `{other}` (sensors: camera, nose, mark, camera-equals, relation)"))),
         };
         out.insert(feature.clone(), sensing);
     }

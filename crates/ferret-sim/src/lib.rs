@@ -52,6 +52,7 @@ mod names;
 mod perceive;
 mod placement;
 mod primitives;
+mod relations;
 mod scenario;
 mod sensor;
 mod settings;
@@ -80,11 +81,14 @@ pub use generate::{
 pub use perceive::Sighting;
 pub use placement::MAX_OBJECTS;
 pub use primitives::PRIMITIVES;
+pub use relations::MAX_RELATIONS;
 pub use scenario::Scenario;
 pub use sensor::{CameraModel, NoseModel, PROFILES, TrueSensor};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use source::MAX_FILE_BYTES;
-pub use spec::{Area, Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+pub use spec::{
+    Area, Exploration, ObjectSpec, RelationSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing,
+};
 pub use validate::MAX_SENSOR_RANGE;
 pub use world::World;

@@ -9,6 +9,7 @@ use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
 use crate::event::{SimEvent, xy};
+use crate::relations::holds;
 use crate::scenario::Scenario;
 use crate::sight::{angle_between, mark_faces, segment_hits_disc};
 use crate::spec::{ObjectSpec, Sensing};
@@ -319,6 +320,18 @@ impl<'s> Senses<'s> {
                 (Some(bool_value(truth != flip)), "seen".into())
             }
             Sensing::Mark => self.sense_mark(at, k),
+            Sensing::Relation {
+                relation,
+                symmetric,
+            } => {
+                if !self.in_view(at, k, View::Around) {
+                    return (None, "not in sight".into());
+                }
+                let to = check.args.get(1).map(String::as_str).unwrap_or_default();
+                let truth = holds(&s.relations, relation, *symmetric, &o.id, to);
+                let flip = self.chance(s.sensors.camera.misclassify);
+                (Some(bool_value(truth != flip)), "seen".into())
+            }
             Sensing::Nose { property } => {
                 let nose = &s.sensors.nose;
                 if at.pos.distance(o.at) > nose.reach + o.radius {

@@ -17,7 +17,9 @@ use crate::error::{Invalid, Part, ScenarioErrorKind};
 use crate::map::{Grid, Nav};
 use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
-use crate::spec::{Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+use crate::spec::{
+    Exploration, ObjectSpec, RelationSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing,
+};
 use crate::truth::Truth;
 
 /// A ready-to-run, validated scenario. Build one with [`crate::load`]
@@ -33,6 +35,7 @@ pub struct Scenario {
     pub(crate) map: Grid,
     pub(crate) sectors: Vec<SectorSpec>,
     pub(crate) objects: Vec<ObjectSpec>,
+    pub(crate) relations: Vec<RelationSpec>,
     pub(crate) robot: RobotSpec,
     pub(crate) sensors: TrueSensor,
     pub(crate) sensing: BTreeMap<String, Sensing>,
@@ -77,6 +80,7 @@ impl Scenario {
             map,
             sectors,
             objects,
+            relations,
             robot,
             sensors,
             sensing,
@@ -90,6 +94,7 @@ impl Scenario {
             map,
             sectors,
             objects,
+            relations,
             robot,
             sensors,
             sensing,
@@ -153,6 +158,11 @@ impl Scenario {
     /// The object called `id`.
     pub fn object(&self, id: &str) -> Option<&ObjectSpec> {
         self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// The relations between objects that hold; every other does not.
+    pub fn relations(&self) -> &[RelationSpec] {
+        &self.relations
     }
 
     /// The robot.
@@ -270,6 +280,8 @@ impl Scenario {
             domain: &self.domain,
             query: &self.query,
             sensing: &self.sensing,
+            objects: &self.objects,
+            relations: &self.relations,
         }
     }
 

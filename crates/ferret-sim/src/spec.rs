@@ -30,6 +30,9 @@ pub struct ScenarioParts {
     pub sectors: Vec<SectorSpec>,
     /// The objects, with ground truth.
     pub objects: Vec<ObjectSpec>,
+    /// The relations between objects that hold (objects on furniture, in
+    /// containers, next to each other); every other relation does not.
+    pub relations: Vec<RelationSpec>,
     /// The robot.
     pub robot: RobotSpec,
     /// The simulator's true sensor models (the engine knows nothing of them).
@@ -123,6 +126,19 @@ pub struct ObjectSpec {
     pub mark: Option<f32>,
 }
 
+/// A relation that holds between two objects, e.g. `on(cup-1, table-1)`:
+/// ground truth, as an object's properties are.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct RelationSpec {
+    /// The relation's name, e.g. `on`: read by the features whose sensing
+    /// rule is [`Sensing::Relation`] with this name.
+    pub name: String,
+    /// The object the relation is about, e.g. the cup.
+    pub of: String,
+    /// The object it relates it to, e.g. the table.
+    pub to: String,
+}
+
 /// The robot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobotSpec {
@@ -161,15 +177,37 @@ pub enum Sensing {
         /// The value that makes the feature hold.
         value: String,
     },
+    /// A relation between the feature's first two arguments (objects), read
+    /// by the camera with the first one in sight: true iff the scenario
+    /// lists it ([`RelationSpec`]), misread as the camera misclassifies.
+    Relation {
+        /// The relation's name in the scenario's `[[relation]]` list.
+        relation: String,
+        /// Whether it holds both ways (`next-to`): listed once for a pair.
+        symmetric: bool,
+    },
 }
 
 impl Sensing {
-    /// The default rule for a simple feature of the paper domain:
+    /// The default rule for a one-object simple feature of the paper domain:
     /// `shape` → camera, `observed-mark` → the mark detector, `smell` and
     /// `content` → the nose, `empty` → the camera telling whether `content`
     /// is `none`; any other feature → the camera reading the property of
     /// the same name.
     pub fn default_for(feature: &str) -> Sensing {
+        Sensing::default_with(feature, false)
+    }
+
+    /// The default rule for a simple feature whose second parameter is an
+    /// object (`relates`): the relation of the same name; otherwise
+    /// [`Sensing::default_for`].
+    pub fn default_with(feature: &str, relates: bool) -> Sensing {
+        if relates {
+            return Sensing::Relation {
+                relation: feature.to_owned(),
+                symmetric: false,
+            };
+        }
         match feature {
             "observed-mark" => Sensing::Mark,
             "smell" | "content" => Sensing::Nose {

@@ -18,7 +18,11 @@ use crate::spec::{ObjectSpec, ScenarioParts, Sensing};
 pub(crate) fn fill_sensing(domain: &Domain, sensing: &mut BTreeMap<String, Sensing>) {
     for f in domain.features() {
         if matches!(f.kind(), FeatureKind::Simple(_)) && !sensing.contains_key(f.name()) {
-            sensing.insert(f.name().to_owned(), Sensing::default_for(f.name()));
+            let relates = f.params().get(1).is_some_and(|p| p.ty() != "location");
+            sensing.insert(
+                f.name().to_owned(),
+                Sensing::default_with(f.name(), relates),
+            );
         }
     }
 }
@@ -82,6 +86,7 @@ pub(crate) fn check(p: &ScenarioParts) -> Result<(), Invalid> {
     }
     check_robot(p)?;
     check_objects(p)?;
+    crate::relations::check_relations(p)?;
     check_values(p)?;
     for (i, s) in p.sectors.iter().enumerate() {
         if let Some(why) = name_problem(&s.name) {
@@ -185,6 +190,16 @@ fn check_sensing(p: &ScenarioParts) -> Result<(), Invalid> {
                 ),
                 Sensing::CameraEquals { .. } if !s.boolean() => {
                     Some("`camera-equals` answers true or false: it needs a boolean feature")
+                }
+                Sensing::Relation { .. } if !s.boolean() => {
+                    Some("`relation` answers true or false: it needs a boolean feature")
+                }
+                Sensing::Relation { .. }
+                    if f.params().get(1).is_none_or(|q| q.ty() == "location") =>
+                {
+                    Some(
+                        "`relation` relates two objects: the feature's second parameter must be an object",
+                    )
                 }
                 _ => None,
             };

@@ -134,6 +134,7 @@ fn scenario_parts_with_bad_primitive_arguments_are_refused() {
         map: s.map().clone(),
         sectors: s.sectors().to_vec(),
         objects: s.objects().to_vec(),
+        relations: s.relations().to_vec(),
         robot: s.robot().clone(),
         sensors: s.sensors().clone(),
         sensing: Default::default(),

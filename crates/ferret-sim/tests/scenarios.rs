@@ -23,7 +23,10 @@ fn run(name: &str, seed: u64) -> EpisodeReport {
 
 #[test]
 fn builtins_are_listed_and_load() {
-    assert_eq!(builtin_names(), ["gas-bottles", "ethanol"]);
+    assert_eq!(
+        builtin_names(),
+        ["gas-bottles", "ethanol", "kitchen-tea-cup"]
+    );
     for n in builtin_names() {
         assert!(builtin(n).is_some(), "{n}");
     }

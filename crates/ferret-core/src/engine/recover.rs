@@ -1,5 +1,6 @@
 //! Recovery under [`crate::CheckMode::Bayes`]: a candidate rejected by
-//! imperfect readings is set aside, not forgotten. When nothing is
+//! imperfect readings (or, through a generator over objects, left with
+//! nothing to check by them) is set aside, not forgotten. When nothing is
 //! checkable and no sector is left, the best of them (by its recovery
 //! score, at least [`crate::EngineConfig::recover_floor`]) has its
 //! rejected leaves re-opened for more readings, before the search fails.
@@ -43,7 +44,7 @@ impl Engine {
         }
         let scores = self.recovery_scores();
         let mut order: Vec<(u32, f64)> = (0..self.candidates.len() as u32)
-            .filter(|&c| self.candidates[c as usize].tree.root().truth == Truth::False)
+            .filter(|&c| set_aside(&self.candidates[c as usize].tree))
             .map(|c| (c, scores[c as usize]))
             .filter(|&(_, p)| p >= self.config.recover_floor)
             .collect();
@@ -142,4 +143,15 @@ impl Engine {
             })
             .collect()
     }
+}
+
+/// Whether a candidate was set aside: rejected, or, through a generator
+/// over objects, left undecided with nothing to check (an `objects` `or`
+/// whose instances were all rejected is never false, since another object
+/// may still come, but its rejected leaves may be read again as a rejected
+/// candidate's are).
+fn set_aside(tree: &crate::tree::Tree) -> bool {
+    let root = tree.root();
+    root.truth == Truth::False
+        || (root.truth == Truth::Undecided && root.open == 0 && !tree.watches.is_empty())
 }

@@ -128,9 +128,16 @@ const OTHERS: &[&str] = &[
     "travel",
 ];
 
-/// The generated workloads run only when named: series 2 and homes, whose
-/// figures are measured on 2000 episodes each, apart from the default run.
-const NAMED_ONLY: &[&str] = &["gen2", "gen2-noise", "houses", "houses-noise"];
+/// The workloads run only when named: series 2 and homes, whose figures
+/// are measured on 2000 episodes each, apart from the default run, and the
+/// built-in scenario of relations between objects (not one of the paper's).
+const NAMED_ONLY: &[&str] = &[
+    "gen2",
+    "gen2-noise",
+    "houses",
+    "houses-noise",
+    "kitchen-tea-cup",
+];
 
 /// The workloads of a run that names none, in report order: the built-in
 /// scenarios, `gen` (generated, perfect sensors), `gen-noise` (generated,
@@ -139,6 +146,7 @@ const NAMED_ONLY: &[&str] = &["gen2", "gen2-noise", "houses", "houses-noise"];
 /// (OR of ANDs with travel).
 pub fn default_workload_names() -> Vec<&'static str> {
     let mut v = ferret_sim::builtin_names();
+    v.retain(|n| !NAMED_ONLY.contains(n));
     v.extend_from_slice(OTHERS);
     v
 }
@@ -146,7 +154,7 @@ pub fn default_workload_names() -> Vec<&'static str> {
 /// Every workload name, in report order: [`default_workload_names`], then
 /// `gen2` and `gen2-noise` (series 2 generated, perfect sensors and
 /// paper-noise), `houses` and `houses-noise` (generated homes, either
-/// series, perfect sensors and paper-noise).
+/// series, perfect sensors and paper-noise), `kitchen-tea-cup` (relations).
 pub fn workload_names() -> Vec<&'static str> {
     let mut v = default_workload_names();
     v.extend_from_slice(NAMED_ONLY);

@@ -18,7 +18,7 @@ use crate::map::{Cell, Grid};
 use crate::scenario::Scenario;
 use crate::sensor::TrueSensor;
 use crate::settings::EngineSettings;
-use crate::spec::{ObjectSpec, RobotSpec, ScenarioParts, SectorSpec};
+use crate::spec::{ObjectSpec, RelationSpec, RobotSpec, ScenarioParts, SectorSpec};
 
 /// The bundled paper domain, parsed once.
 fn paper_domain() -> Option<Arc<Domain>> {
@@ -181,6 +181,7 @@ pub(super) struct Drawn {
     pub map: Grid,
     pub sectors: Vec<SectorSpec>,
     pub objects: Vec<ObjectSpec>,
+    pub relations: Vec<RelationSpec>,
     pub start: Vec2,
 }
 
@@ -200,6 +201,7 @@ pub(super) fn finish(
         map: drawn.map,
         sectors: drawn.sectors,
         objects: drawn.objects,
+        relations: drawn.relations,
         robot: RobotSpec {
             start: drawn.start,
             heading: rng.random_range(0.0..std::f32::consts::TAU),

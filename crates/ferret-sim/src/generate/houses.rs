@@ -209,6 +209,7 @@ fn attempt_layout(
         map,
         sectors,
         objects,
+        relations: Vec::new(),
         start,
     };
     Some(common::finish(drawn, &config.sensors, &config.engine, rng))

@@ -170,6 +170,7 @@ fn attempt_layout(
         ),
         query,
         objects: series1_objects(&objects, candidates, rng),
+        relations: Vec::new(),
         map,
         sectors,
         start,

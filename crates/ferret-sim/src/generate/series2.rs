@@ -218,6 +218,7 @@ fn attempt_layout(
         ),
         query,
         objects: draw.place(&objects, rng),
+        relations: Vec::new(),
         map,
         sectors,
         start,

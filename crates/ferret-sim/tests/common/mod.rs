@@ -14,6 +14,7 @@ pub fn parts_of(s: &Scenario) -> ScenarioParts {
         map: s.map().clone(),
         sectors: s.sectors().to_vec(),
         objects: s.objects().to_vec(),
+        relations: s.relations().to_vec(),
         robot: s.robot().clone(),
         sensors: s.sensors().clone(),
         sensing: s.sensing().clone(),
