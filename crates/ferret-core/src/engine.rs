@@ -32,6 +32,7 @@ mod recover;
 mod select;
 mod validate;
 mod verify;
+mod watchers;
 
 use candidate::Candidate;
 pub use candidate::CandidateSummary;
@@ -126,7 +127,7 @@ pub struct Engine {
     /// What changed since the last `Decided` event.
     changed: marks::Changed,
     /// The candidates whose trees go through each class of objects.
-    watchers: grow::Watchers,
+    watchers: watchers::Watchers,
 }
 
 impl Engine {

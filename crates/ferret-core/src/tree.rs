@@ -11,12 +11,10 @@ use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Quer
 
 use crate::belief::{ArgKey, BeliefState, FactKey, LeafRef};
 use crate::config::EngineConfig;
-use crate::truth::{Truth, junction_truth};
+use crate::truth::{Truth, growing_junction_truth, junction_truth};
 
 mod grow;
 mod reopen;
-
-pub(crate) use grow::Watch;
 
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
@@ -67,6 +65,24 @@ pub(crate) struct Tree {
     /// The `objects(CLASS)` generators of the tree, each with what it needs
     /// to add the instance of a newly perceived object ([`Tree::grow`]).
     pub watches: Vec<Watch>,
+}
+
+/// An `objects(CLASS)` generator of a tree: its junction node and what an
+/// instance for a new object is built from (`tree/grow.rs` builds it).
+#[derive(Clone, Debug)]
+pub(crate) struct Watch {
+    /// The generator's junction node.
+    pub node: u32,
+    /// The class gone through; `None` for every class.
+    pub class: Option<String>,
+    /// The objects bound where the generator stands, which it leaves out.
+    bound: Vec<u32>,
+    /// The bindings where the generator stands.
+    env: Vec<(String, Bound)>,
+    /// The generated variable.
+    var: String,
+    /// The body, instantiated once per object.
+    body: Expr,
 }
 
 /// A variable binding during instantiation.
@@ -192,7 +208,7 @@ impl Tree {
                 let kids = children.iter().map(|&c| &self.nodes[c as usize]);
                 let truth = junction_truth(*j, kids.clone().map(|k| k.truth));
                 let truth = if self.nodes[n as usize].grows {
-                    grow::open_world(*j, truth)
+                    growing_junction_truth(*j, truth)
                 } else {
                     truth
                 };

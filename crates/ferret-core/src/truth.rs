@@ -112,3 +112,14 @@ pub fn junction_truth(junction: Junction, children: impl IntoIterator<Item = Tru
         Some(first) => evaluate_truth(junction, first, iter),
     }
 }
+
+/// The truth of a junction that may still grow (a generator over objects,
+/// `for ?y in objects(CLASS)`) whose children so far give `truth`: an
+/// object perceived later may still make the OR hold or the AND fail, so
+/// neither is decided by the children so far.
+pub(crate) fn growing_junction_truth(junction: Junction, truth: Truth) -> Truth {
+    match (junction, truth) {
+        (Junction::Or, Truth::False) | (Junction::And, Truth::True) => Truth::Undecided,
+        (_, t) => t,
+    }
+}

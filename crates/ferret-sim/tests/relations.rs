@@ -264,3 +264,18 @@ fn a_relation_rule_on_a_feature_that_relates_nothing_is_refused() {
         "{e}"
     );
 }
+
+/// Every registered strategy runs the relational scenario to the right
+/// cup with perfect sensors (the residual formula and the views see the
+/// growing trees as they are).
+#[test]
+fn every_strategy_finds_the_cup_on_the_kitchen_table() {
+    let s = builtin(NAME).unwrap();
+    for name in ferret_core::strategy::NAMES {
+        for seed in 0..5 {
+            let strategy = ferret_core::strategy::by_name(name).unwrap();
+            let r = ferret_sim::run_episode_with(&s, seed, &EpisodeOptions::default(), strategy);
+            assert!(r.success(), "{name} seed {seed}: {:?}", r.outcome);
+        }
+    }
+}

@@ -1,50 +1,21 @@
 //! Generators over perceived objects (`for ?y in objects(CLASS)`): a tree
 //! instantiates the body once per object of the class perceived so far and
-//! keeps a [`Watch`], so that a newly perceived object adds its own
+//! keeps a [`super::Watch`], so that a newly perceived object adds its own
 //! instance to every tree that goes through its class ([`Tree::grow`]),
 //! evaluating only the new nodes and their ancestors: the paper's
 //! reactivity, kept for relations.
 
 use ferret_lang::Domain;
-use ferret_lang::model::{Each, Expr, Junction};
+use ferret_lang::model::Each;
 
-use super::{Bound, Builder, Tree};
+use super::{Bound, Builder, Tree, Watch};
 use crate::belief::{ArgKey, BeliefState};
 use crate::config::EngineConfig;
-use crate::truth::Truth;
-
-/// An `objects(CLASS)` generator of a tree: its junction node and what an
-/// instance for a new object is built from.
-#[derive(Clone, Debug)]
-pub(crate) struct Watch {
-    /// The generator's junction node.
-    pub node: u32,
-    /// The class gone through; `None` for every class.
-    pub class: Option<String>,
-    /// The objects bound where the generator stands, which it leaves out.
-    bound: Vec<u32>,
-    /// The bindings where the generator stands.
-    env: Vec<(String, Bound)>,
-    /// The generated variable.
-    var: String,
-    /// The body, instantiated once per object.
-    body: Expr,
-}
 
 impl Watch {
     /// Whether a new instance is due for perceived object `object` of class `class`.
     fn takes(&self, object: u32, class: &str) -> bool {
         self.class.as_deref().is_none_or(|c| c == class) && !self.bound.contains(&object)
-    }
-}
-
-/// The truth of a growing junction whose instances so far give `truth`:
-/// an object perceived later may still make the `or` hold or the `and`
-/// fail, so neither is decided by the instances so far.
-pub(super) fn open_world(j: Junction, truth: Truth) -> Truth {
-    match (j, truth) {
-        (Junction::Or, Truth::False) | (Junction::And, Truth::True) => Truth::Undecided,
-        (_, t) => t,
     }
 }
 
