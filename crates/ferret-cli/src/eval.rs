@@ -23,7 +23,8 @@ pub struct Args {
     command: Option<Sub>,
     /// Workloads, comma-separated [default: gas-bottles, ethanol, gen,
     /// gen-noise, gen-noise-harsh, depth2, depth3, travel]; also, when
-    /// named: gen2, gen2-noise (series 2), houses, houses-noise (homes).
+    /// named: gen2, gen2-noise (series 2), houses, houses-noise (homes),
+    /// kitchen-tea-cup, relations, relations-noise (relations between objects).
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
     /// A scenario file, or a directory of `.toml` scenario files, each file

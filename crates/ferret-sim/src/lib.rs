@@ -75,8 +75,9 @@ pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
 pub use floor::MAX_AREA_RECTANGLES;
 pub use generate::{
-    Generator, GeneratorConfig, HouseConfig, generate, generate_house, generate2, try_generate,
-    try_generate_house, try_generate2,
+    Generator, GeneratorConfig, HouseConfig, RelationsConfig, generate, generate_house,
+    generate_relations, generate2, try_generate, try_generate_house, try_generate_relations,
+    try_generate2,
 };
 pub use perceive::Sighting;
 pub use placement::MAX_OBJECTS;

@@ -3,7 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use ferret_sim::{Generator, GeneratorConfig, HouseConfig, PROFILES, Scenario, TrueSensor};
+use ferret_sim::{
+    Generator, GeneratorConfig, HouseConfig, PROFILES, RelationsConfig, Scenario, TrueSensor,
+};
 
 use super::error::{HarnessError, HarnessErrorKind};
 
@@ -88,6 +90,9 @@ impl Workload {
                     Generator::Series1(_) => "generated scenarios (paper protocol, series 1",
                     Generator::Series2(_) => "generated scenarios (paper protocol, series 2",
                     Generator::Houses(_) => "generated homes (2-6 rooms, either series",
+                    Generator::Relations(_) => {
+                        "generated kitchens (the cup on a kitchen table that contains tea"
+                    }
                 };
                 let sensors = PROFILES
                     .iter()
@@ -137,6 +142,8 @@ const NAMED_ONLY: &[&str] = &[
     "houses",
     "houses-noise",
     "kitchen-tea-cup",
+    "relations",
+    "relations-noise",
 ];
 
 /// The workloads of a run that names none, in report order: the built-in
@@ -154,7 +161,9 @@ pub fn default_workload_names() -> Vec<&'static str> {
 /// Every workload name, in report order: [`default_workload_names`], then
 /// `gen2` and `gen2-noise` (series 2 generated, perfect sensors and
 /// paper-noise), `houses` and `houses-noise` (generated homes, either
-/// series, perfect sensors and paper-noise), `kitchen-tea-cup` (relations).
+/// series, perfect sensors and paper-noise), `kitchen-tea-cup` (relations
+/// between objects), `relations` and `relations-noise` (the relational
+/// series generated, perfect sensors and paper-noise).
 pub fn workload_names() -> Vec<&'static str> {
     let mut v = default_workload_names();
     v.extend_from_slice(NAMED_ONLY);
@@ -187,6 +196,8 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
         "gen2-noise" => generated(Generator::Series2(GeneratorConfig::paper_noise())),
         "houses" => generated(Generator::Houses(HouseConfig::default())),
         "houses-noise" => generated(Generator::Houses(HouseConfig::paper_noise())),
+        "relations" => generated(Generator::Relations(RelationsConfig::default())),
+        "relations-noise" => generated(Generator::Relations(RelationsConfig::paper_noise())),
         "depth2" => family(Shape::OrOfAnds, false),
         "depth3" => family(Shape::Depth3, false),
         "travel" => family(Shape::OrOfAnds, true),

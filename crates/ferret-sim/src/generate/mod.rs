@@ -2,7 +2,8 @@
 //! first series: a marked gas bottle, `gen`), [`series2`] (the second: a
 //! cup or garbage can smelling of ethanol, `gen2`) and [`houses`]
 //! (procedural homes of 2–6 rooms with occluding furniture, either
-//! series, `houses`). Each is deterministic: the same config and seed give
+//! series, `houses`) and [`relations`] (the cup on a table in the kitchen
+//! that contains tea, `relations`). Each is deterministic: the same config and seed give
 //! the same scenario, and every scenario it returns passed
 //! [`Scenario::new`]. [`Generator`] names one of them with its config, for
 //! the evaluation workloads:
@@ -23,10 +24,12 @@ mod common;
 pub mod houses;
 mod open;
 mod plan;
+pub mod relations;
 pub mod series1;
 pub mod series2;
 
 pub use houses::{HouseConfig, generate_house, try_generate_house};
+pub use relations::{RelationsConfig, generate_relations, try_generate_relations};
 pub use series1::{GeneratorConfig, generate, try_generate};
 pub use series2::{generate2, try_generate2};
 
@@ -44,6 +47,8 @@ pub enum Generator {
     Series2(GeneratorConfig),
     /// Homes, either series ([`try_generate_house`]).
     Houses(HouseConfig),
+    /// The relational series ([`try_generate_relations`]).
+    Relations(RelationsConfig),
 }
 
 impl Generator {
@@ -53,6 +58,7 @@ impl Generator {
             Generator::Series1(c) => try_generate(c, seed),
             Generator::Series2(c) => try_generate2(c, seed),
             Generator::Houses(c) => try_generate_house(c, seed),
+            Generator::Relations(c) => try_generate_relations(c, seed),
         }
     }
 
@@ -70,6 +76,7 @@ impl Generator {
         match self {
             Generator::Series1(c) | Generator::Series2(c) => &c.sensors,
             Generator::Houses(c) => &c.sensors,
+            Generator::Relations(c) => &c.sensors,
         }
     }
 }
