@@ -49,8 +49,17 @@ fn wilson_interval_table() {
     assert_eq!(wilson(0, 0, Z95), (0.0, 1.0));
 }
 
-/// The generated workloads run only when named.
-const NAMED_ONLY: &[&str] = &["gen2", "gen2-noise", "houses", "houses-noise"];
+/// The workloads run only when named: generated series 2 and homes, and
+/// the relational scenario and series.
+const NAMED_ONLY: &[&str] = &[
+    "gen2",
+    "gen2-noise",
+    "houses",
+    "houses-noise",
+    "kitchen-tea-cup",
+    "relations",
+    "relations-noise",
+];
 
 #[test]
 fn every_workload_and_strategy_is_known() {
