@@ -21,6 +21,7 @@ use crate::truth::Truth;
 pub(crate) mod builder;
 mod candidate;
 mod explore;
+mod grow;
 mod index;
 mod marks;
 mod monitor;
@@ -31,6 +32,7 @@ mod recover;
 mod select;
 mod validate;
 mod verify;
+mod watchers;
 
 use candidate::Candidate;
 pub use candidate::CandidateSummary;
@@ -124,6 +126,8 @@ pub struct Engine {
     trace: Vec<TraceEvent>,
     /// What changed since the last `Decided` event.
     changed: marks::Changed,
+    /// The candidates whose trees go through each class of objects.
+    watchers: watchers::Watchers,
 }
 
 impl Engine {

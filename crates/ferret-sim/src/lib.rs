@@ -52,6 +52,7 @@ mod names;
 mod perceive;
 mod placement;
 mod primitives;
+mod relations;
 mod scenario;
 mod sensor;
 mod settings;
@@ -74,17 +75,21 @@ pub use event::{LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
 pub use floor::MAX_AREA_RECTANGLES;
 pub use generate::{
-    Generator, GeneratorConfig, HouseConfig, generate, generate_house, generate2, try_generate,
-    try_generate_house, try_generate2,
+    Generator, GeneratorConfig, HouseConfig, RelationsConfig, generate, generate_house,
+    generate_relations, generate2, try_generate, try_generate_house, try_generate_relations,
+    try_generate2,
 };
 pub use perceive::Sighting;
 pub use placement::MAX_OBJECTS;
 pub use primitives::PRIMITIVES;
+pub use relations::MAX_RELATIONS;
 pub use scenario::Scenario;
 pub use sensor::{CameraModel, NoseModel, PROFILES, TrueSensor};
 pub use settings::EngineSettings;
 pub use sight::{angle_between, mark_faces, segment_hits_disc};
 pub use source::MAX_FILE_BYTES;
-pub use spec::{Area, Exploration, ObjectSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing};
+pub use spec::{
+    Area, Exploration, ObjectSpec, RelationSpec, RobotSpec, ScenarioParts, SectorSpec, Sensing,
+};
 pub use validate::MAX_SENSOR_RANGE;
 pub use world::World;
