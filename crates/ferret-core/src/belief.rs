@@ -63,8 +63,12 @@ pub(crate) struct Fact {
     pub belief: Option<(u32, f64)>,
     /// Leaves whose truth this fact decides.
     pub leaves: Vec<LeafRef>,
-    /// Leaves whose prior is conditioned on this fact.
+    /// Leaves whose prior is conditioned on this fact, directly or through
+    /// a chain of conditional priors.
     pub dependents: Vec<LeafRef>,
+    /// The fact this one's prior is conditioned on (its parent in the
+    /// domain's network of priors), once [`BeliefState::link`] has run.
+    pub parent: Option<u32>,
 }
 
 /// A perceived object.
@@ -163,6 +167,7 @@ impl BeliefState {
             belief: None,
             leaves: Vec::new(),
             dependents: Vec::new(),
+            parent: None,
         });
         self.fact_index.insert(key, i);
         i
@@ -283,28 +288,63 @@ impl BeliefState {
         count
     }
 
-    /// The prior probability that fact `fact` takes value `wanted`,
-    /// conditioned on what is known of the object: `given` is the fact a
-    /// conditional prior of that value depends on (see [`BeliefState::given_fact`]),
-    /// weighed by its current posterior.
-    pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
+    /// The prior probability that fact `fact` takes value `wanted`, its own
+    /// readings aside: its conditional prior weighed by what is known of the
+    /// fact it is conditioned on (that fact's posterior, through the whole
+    /// chain of conditioning facts).
+    pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32) -> f64 {
+        match self.facts[fact as usize].parent {
+            None => self.cpt(domain, fact, wanted, None),
+            Some(_) => self
+                .priors(domain, fact)
+                .get(wanted as usize)
+                .copied()
+                .unwrap_or(0.0),
+        }
+    }
+
+    /// P(fact `fact` takes value `value` | its parent takes value `on`): the
+    /// domain's (conditional) prior, or the graded belief that replaces it.
+    /// `on` is `None` for a fact without a linked parent; a conditional
+    /// prior is then marginalised over the conditioning feature's priors.
+    pub fn cpt(&self, domain: &Domain, fact: u32, value: u32, on: Option<u32>) -> f64 {
         let f = &self.facts[fact as usize];
         let feature = simple(domain, f.key.feature);
         if let Some((v, p)) = f.belief {
-            return spread(p, v == wanted, feature.values().len());
+            return spread(p, v == value, feature.values().len());
         }
-        match &feature.priors()[wanted as usize] {
+        match &feature.priors()[value as usize] {
             ValuePrior::Fixed(p) => *p,
-            ValuePrior::Given(g) => {
-                let on = given.filter(|&on| self.facts[on as usize].key.feature == g.on());
-                let weights = match on {
-                    Some(on) => self.distribution(domain, on),
-                    // Marginalise over the conditioning feature's own
-                    // (unconditional, checked by ferret-lang) priors.
-                    None => unconditional(domain, g.on()),
-                };
-                weights.iter().zip(g.cases()).map(|(w, c)| w * c).sum()
+            ValuePrior::Given(g) => match on {
+                Some(u) => g.cases().get(u as usize).copied().unwrap_or(0.0),
+                None => unconditional(domain, g.on())
+                    .iter()
+                    .zip(g.cases())
+                    .map(|(w, c)| w * c)
+                    .sum(),
+            },
+        }
+    }
+
+    /// The prior of each value of `fact` (see [`BeliefState::prior`]).
+    fn priors(&self, domain: &Domain, fact: u32) -> Vec<f64> {
+        let f = &self.facts[fact as usize];
+        let n = simple(domain, f.key.feature).values().len() as u32;
+        match f.parent.filter(|_| f.belief.is_none()) {
+            Some(on) => {
+                // Forward filtering along the chain: exact for the fact's
+                // own and its ancestors' readings.
+                let d = self.distribution(domain, on);
+                (0..n)
+                    .map(|v| {
+                        d.iter()
+                            .enumerate()
+                            .map(|(u, w)| w * self.cpt(domain, fact, v, Some(u as u32)))
+                            .sum()
+                    })
+                    .collect()
             }
+            None => (0..n).map(|v| self.cpt(domain, fact, v, None)).collect(),
         }
     }
 
@@ -316,42 +356,65 @@ impl BeliefState {
             .map_or(0, |e| e.readings.len())
     }
 
-    /// P(fact `fact` takes value `wanted` | its readings): the prior of
-    /// [`BeliefState::prior`] updated by Bayes' rule; the prior itself before any
-    /// reading.
-    pub fn posterior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
+    /// P(fact `fact` takes value `wanted` | its readings and its ancestors'):
+    /// the prior of [`BeliefState::prior`] updated by Bayes' rule; the prior
+    /// itself before any reading.
+    pub fn posterior(&self, domain: &Domain, fact: u32, wanted: u32) -> f64 {
         let Some(e) = &self.facts[fact as usize].evidence else {
-            return self.prior(domain, fact, wanted, given);
+            return self.prior(domain, fact, wanted);
         };
-        let priors: Vec<f64> = (0..e.lik.len() as u32)
-            .map(|v| self.prior(domain, fact, v, given))
-            .collect();
-        evidence::posterior(&priors, &e.lik, wanted)
+        evidence::posterior(&self.priors(domain, fact), &e.lik, wanted)
     }
 
-    /// The posterior distribution over the values of a fact whose feature
-    /// has unconditional priors (a conditioning feature, as ferret-lang
-    /// checks).
-    fn distribution(&self, domain: &Domain, fact: u32) -> Vec<f64> {
-        let f = &self.facts[fact as usize];
-        let n = simple(domain, f.key.feature).values().len();
-        let priors = match f.belief {
-            Some((v, p)) => (0..n).map(|k| spread(p, k as u32 == v, n)).collect(),
-            None => unconditional(domain, f.key.feature),
-        };
-        match &f.evidence {
+    /// The posterior distribution over the values of `fact`.
+    pub fn distribution(&self, domain: &Domain, fact: u32) -> Vec<f64> {
+        let priors = self.priors(domain, fact);
+        match &self.facts[fact as usize].evidence {
             Some(e) => evidence::distribution(&priors, &e.lik),
             None => priors,
         }
     }
 
-    /// The fact a conditional prior of value `wanted` of fact `fact` depends
-    /// on, interned; `None` when that prior is unconditional.
-    pub fn given_fact(&mut self, domain: &Domain, fact: u32, wanted: u32) -> Option<u32> {
+    /// The likelihood of `fact`'s readings under value `value` (1 before
+    /// any reading).
+    pub fn likelihood(&self, fact: u32, value: u32) -> f64 {
+        self.facts[fact as usize]
+            .evidence
+            .as_ref()
+            .map_or(1.0, |e| e.lik.get(value as usize).copied().unwrap_or(0.0))
+    }
+
+    /// Interns the chain of facts `fact`'s prior is conditioned on and
+    /// links each to its parent; returns the ancestors, nearest first. The
+    /// checker refuses cyclic conditioning; the walk stops at a fact seen
+    /// before all the same, so it ends whatever it is given.
+    pub fn link(&mut self, domain: &Domain, fact: u32) -> Vec<u32> {
+        let mut chain = Vec::new();
+        let mut at = fact;
+        while let Some(on) = self.parent_of(domain, at) {
+            self.facts[at as usize].parent = Some(on);
+            if on == fact || chain.contains(&on) {
+                self.facts[at as usize].parent = None;
+                break;
+            }
+            chain.push(on);
+            at = on;
+        }
+        chain
+    }
+
+    /// The fact the conditional priors of `fact` depend on, interned;
+    /// `None` when its priors are unconditional. (The checker makes every
+    /// conditional prior of one feature depend on the same fact.)
+    fn parent_of(&mut self, domain: &Domain, fact: u32) -> Option<u32> {
         let key = &self.facts[fact as usize].key;
-        let ValuePrior::Given(g) = &simple(domain, key.feature).priors()[wanted as usize] else {
-            return None;
-        };
+        let g = simple(domain, key.feature)
+            .priors()
+            .iter()
+            .find_map(|p| match p {
+                ValuePrior::Given(g) => Some(g),
+                ValuePrior::Fixed(_) => None,
+            })?;
         let args = g
             .on_args()
             .iter()

@@ -10,10 +10,13 @@ use ferret_lang::Domain;
 use ferret_lang::model::{Expr, FeatureId, FeatureKind, Generator, Junction, Query, Term};
 
 use crate::belief::{ArgKey, BeliefState, FactKey, LeafRef};
-use crate::config::EngineConfig;
+use crate::config::{CheckMode, EngineConfig};
 use crate::truth::{Truth, junction_truth};
 
+mod joint;
 mod reopen;
+
+pub(crate) use joint::Plan;
 
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
@@ -42,13 +45,9 @@ pub(crate) struct Node {
 /// What a node is.
 #[derive(Clone, Debug)]
 pub(crate) enum NodeKind {
-    /// A simple feature instance that must take value `wanted`; `given` is
-    /// the fact its prior is conditioned on, if it is.
-    Leaf {
-        fact: u32,
-        wanted: u32,
-        given: Option<u32>,
-    },
+    /// A simple feature instance that must take value `wanted` (its prior
+    /// may be conditioned on other facts: see [`crate::belief::Fact::parent`]).
+    Leaf { fact: u32, wanted: u32 },
     /// An `and` / `or` of the children (node indices).
     Junction(Junction, Vec<u32>),
 }
@@ -57,6 +56,10 @@ pub(crate) enum NodeKind {
 #[derive(Clone, Debug)]
 pub(crate) struct Tree {
     pub nodes: Vec<Node>,
+    /// How the root's probability is computed: Eq. (2) with independent
+    /// leaves, or exactly over the facts its leaves share (under
+    /// [`crate::CheckMode::Bayes`] only; see [`joint`]).
+    pub plan: Plan,
 }
 
 /// A variable binding during instantiation.
@@ -109,7 +112,13 @@ impl Tree {
         };
         let children = top.iter().map(|e| b.expr(e, &env, root)).collect();
         b.nodes[root as usize].kind = NodeKind::Junction(Junction::And, children);
-        let mut tree = Tree { nodes: b.nodes };
+        let mut tree = Tree {
+            nodes: b.nodes,
+            plan: Plan::Independent,
+        };
+        if config.check_mode == CheckMode::Bayes {
+            tree.plan = Plan::of(&tree, domain, belief);
+        }
         // Parents precede children, so the reverse order evaluates bottom-up.
         let mut evaluations = 0;
         for n in (0..tree.nodes.len()).rev() {
@@ -140,11 +149,7 @@ impl Tree {
     /// Evaluates node `n` from its fact or its children.
     fn eval(&mut self, domain: &Domain, config: &EngineConfig, belief: &BeliefState, n: u32) {
         let (truth, p, open) = match &self.nodes[n as usize].kind {
-            NodeKind::Leaf {
-                fact,
-                wanted,
-                given,
-            } => {
+            NodeKind::Leaf { fact, wanted } => {
                 let readings = belief.readings(*fact);
                 let open = u32::from(
                     belief.facts[*fact as usize].tries < config.max_undecided
@@ -155,14 +160,14 @@ impl Tree {
                         .reopened
                         .is_some_and(|r| readings <= r);
                 if readings == 0 {
-                    let p = belief.prior(domain, *fact, *wanted, *given);
+                    let p = belief.prior(domain, *fact, *wanted);
                     (Truth::Undecided, p, open)
                 } else if held {
-                    let q = belief.posterior(domain, *fact, *wanted, *given);
+                    let q = belief.posterior(domain, *fact, *wanted);
                     (Truth::Undecided, q, open)
                 } else {
                     // Decided at a threshold; perfect readings give exactly 1 or 0.
-                    let q = belief.posterior(domain, *fact, *wanted, *given);
+                    let q = belief.posterior(domain, *fact, *wanted);
                     if q >= config.accept {
                         (Truth::True, 1.0, 0)
                     } else if q <= config.reject {
@@ -189,6 +194,14 @@ impl Tree {
                     0
                 } else {
                     kids.map(|k| k.open).sum()
+                };
+                // The root of a tree whose leaves share facts: exactly,
+                // over the joint of those facts.
+                let p = match (&self.plan, n) {
+                    (Plan::Joint(joint), 0) => {
+                        joint.probability(self, domain, belief, true).unwrap_or(p)
+                    }
+                    _ => p,
                 };
                 (truth, p, open)
             }
@@ -239,20 +252,24 @@ impl Tree {
     }
 
     /// P(the candidate is a complete match) with every leaf at its
-    /// posterior, decided or not (Eq. 2 with independent leaves): how sure
-    /// an answer is, as opposed to the node probabilities, which take a
-    /// decided leaf as certain.
+    /// posterior, decided or not (Eq. 2 with independent leaves, exact over
+    /// the shared facts under [`Plan::Joint`]): how sure an answer is, as
+    /// opposed to the node probabilities, which take a decided leaf as
+    /// certain.
     pub fn match_probability(&self, domain: &Domain, belief: &BeliefState) -> f64 {
-        self.probability(0, domain, belief)
+        let eq2 = || self.probability(0, domain, belief);
+        match &self.plan {
+            Plan::Joint(joint) => joint
+                .probability(self, domain, belief, false)
+                .unwrap_or_else(eq2),
+            _ => eq2(),
+        }
     }
 
-    fn probability(&self, n: u32, domain: &Domain, belief: &BeliefState) -> f64 {
+    /// Eq. (2) at node `n` with every leaf at its posterior.
+    pub(crate) fn probability(&self, n: u32, domain: &Domain, belief: &BeliefState) -> f64 {
         match &self.nodes[n as usize].kind {
-            NodeKind::Leaf {
-                fact,
-                wanted,
-                given,
-            } => belief.posterior(domain, *fact, *wanted, *given),
+            NodeKind::Leaf { fact, wanted } => belief.posterior(domain, *fact, *wanted),
             NodeKind::Junction(Junction::And, c) => c
                 .iter()
                 .map(|&k| self.probability(k, domain, belief))
@@ -392,14 +409,14 @@ impl Builder<'_> {
             node: n,
         };
         self.belief.facts[fact as usize].leaves.push(at);
-        let given = self.belief.given_fact(self.domain, fact, wanted as u32);
-        if let Some(on) = given {
+        // A reading of any fact up the chain of conditioning facts changes
+        // this leaf's prior.
+        for on in self.belief.link(self.domain, fact) {
             self.belief.facts[on as usize].dependents.push(at);
         }
         self.nodes[n as usize].kind = NodeKind::Leaf {
             fact,
             wanted: wanted as u32,
-            given,
         };
     }
 

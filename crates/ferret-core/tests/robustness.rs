@@ -6,8 +6,8 @@ mod common;
 use common::{close, engine, engine_with, p_of};
 use ferret_core::strategy::{Choice, Pick, Ties};
 use ferret_core::{
-    Decision, Engine, EngineConfig, EngineErrorKind, ObjectPercept, Observation, Observed, Percept,
-    Strategy, TraceEvent, Vec2,
+    CheckMode, Decision, Engine, EngineConfig, EngineErrorKind, ObjectPercept, Observation,
+    Observed, Percept, Strategy, TraceEvent, Vec2,
 };
 use ferret_lang::Domain;
 
@@ -317,28 +317,53 @@ fn perceived_lists_each_decided_candidate_once() {
 
 /// A graded belief replaces a prior; the smell prior conditioned on an
 /// unknown shape is the average of its cases weighted by the shape prior.
+/// Under the paper's checks the two leaves are combined by Eq. (2) as if
+/// independent; under Bayes (issue 13) exactly, over the shape they share.
 #[test]
 fn beliefs_and_marginal_conditional_priors() {
-    let mut e = engine("ethanol-container", 0);
-    e.perceive([ObjectPercept::new("c", "x").into()]).unwrap();
-    // container: 1 - (1 - 1/4)^2 = 7/16; smell: (0.7 + 0.3 + 0.05 + 0.05) / 4.
-    let p_smell = (0.7 + 0.3 + 0.05 + 0.05) / 4.0;
-    assert!(
-        close(p_of(&e, "c"), 7.0 / 16.0 * p_smell),
-        "{}",
-        p_of(&e, "c")
-    );
-    let belief = Percept::Belief {
-        feature: "shape".into(),
-        args: vec!["c".into()],
-        value: "cup".into(),
-        p: 0.9,
-    };
-    e.perceive([belief]).unwrap();
-    // shape = cup 0.9, the 3 others 0.1 / 3 each; Eq. (2) over the two leaves.
+    // Table: check mode -> (P before the belief, P after it), by hand.
+    // Perfect, before: container 1 - (1 - 1/4)^2 = 7/16, smell (.7 + .3 + .05 + .05) / 4.
+    // Perfect, after: shape = cup .9, the 3 others .1 / 3 each; Eq. (2) over the two leaves.
     let container = 1.0 - (1.0 - 0.1 / 3.0) * (1.0 - 0.9);
     let smell = 0.9 * 0.7 + 0.1 / 3.0 * (0.3 + 0.05 + 0.05);
-    assert!(close(p_of(&e, "c"), container * smell), "{}", p_of(&e, "c"));
+    // Bayes: P(cup)·.7 + P(garbage-can)·.3, the other shapes not containers.
+    let cases = [
+        (
+            CheckMode::Perfect,
+            7.0 / 16.0 * (0.7 + 0.3 + 0.05 + 0.05) / 4.0,
+            container * smell,
+        ),
+        (
+            CheckMode::Bayes,
+            0.25 * 0.7 + 0.25 * 0.3,
+            0.9 * 0.7 + 0.1 / 3.0 * 0.3,
+        ),
+    ];
+    for (check_mode, before, after) in cases {
+        let config = EngineConfig {
+            check_mode,
+            ..EngineConfig::default()
+        };
+        let mut e = engine_with("ethanol-container", 0, config);
+        e.perceive([ObjectPercept::new("c", "x").into()]).unwrap();
+        assert!(
+            close(p_of(&e, "c"), before),
+            "{check_mode:?}: {}",
+            p_of(&e, "c")
+        );
+        let belief = Percept::Belief {
+            feature: "shape".into(),
+            args: vec!["c".into()],
+            value: "cup".into(),
+            p: 0.9,
+        };
+        e.perceive([belief]).unwrap();
+        assert!(
+            close(p_of(&e, "c"), after),
+            "{check_mode:?}: {}",
+            p_of(&e, "c")
+        );
+    }
 }
 
 /// A strategy that answers out of range cannot make the engine panic.

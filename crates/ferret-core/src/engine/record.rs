@@ -30,9 +30,7 @@ impl Engine {
             n = nd.parent;
         }
         let posterior = match c.tree.nodes[node as usize].kind {
-            NodeKind::Leaf { wanted, given, .. } => {
-                self.belief.posterior(&self.domain, fact, wanted, given)
-            }
+            NodeKind::Leaf { wanted, .. } => self.belief.posterior(&self.domain, fact, wanted),
             NodeKind::Junction(..) => c.tree.nodes[node as usize].p,
         };
         let event = TraceEvent::Checked {

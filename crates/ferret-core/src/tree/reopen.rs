@@ -21,17 +21,12 @@ impl Tree {
         config: &EngineConfig,
         belief: &BeliefState,
     ) -> bool {
-        let NodeKind::Leaf {
-            fact,
-            wanted,
-            given,
-        } = self.nodes[n as usize].kind
-        else {
+        let NodeKind::Leaf { fact, wanted } = self.nodes[n as usize].kind else {
             return false;
         };
         let f = &belief.facts[fact as usize];
         let soft = f.evidence.as_ref().is_some_and(|e| e.soft);
-        let q = belief.posterior(domain, fact, wanted, given);
+        let q = belief.posterior(domain, fact, wanted);
         soft && q > 0.0
             && q < 1.0
             && f.tries < config.max_undecided
@@ -98,15 +93,10 @@ impl Tree {
             if !self.readable_again(n, domain, config, belief) {
                 continue;
             }
-            let NodeKind::Leaf {
-                fact,
-                wanted,
-                given,
-            } = self.nodes[n as usize].kind
-            else {
+            let NodeKind::Leaf { fact, wanted } = self.nodes[n as usize].kind else {
                 continue;
             };
-            let q = belief.posterior(domain, fact, wanted, given);
+            let q = belief.posterior(domain, fact, wanted);
             let readings = belief.readings(fact);
             let better = best.is_none_or(|(p, r, _)| q < p || (q == p && readings < r));
             if better {

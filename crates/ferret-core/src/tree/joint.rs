@@ -1,0 +1,262 @@
+//! Exact P(candidate) when a tree's leaves are not independent (issue 13):
+//! enumeration over the joint assignments of the facts they share.
+//!
+//! Two leaves are dependent when the facts they read, with the chains of
+//! facts their priors are conditioned on, meet: the same fact in two leaves
+//! (`<shape(?x) = cup>` and `<shape(?x) = garbage-can>`, which exclude each
+//! other), or two facts conditioned on a common one. The facts of every
+//! such leaf and of its chain (an ancestral set of the domain's network of
+//! priors) are enumerated jointly; given an assignment of them the other
+//! leaves are independent, so Eq. (2) over the tree, with the enumerated
+//! leaves at 0 or 1, is exact, and the sum of it weighed by the assignment's
+//! posterior is P(candidate). Readings enter through each fact's likelihood:
+//! the posterior is over the joint, not per leaf.
+//!
+//! Limits: at most [`MAX_JOINT_STATES`] joint assignments; a tree over more
+//! falls back to Eq. (2) with independent leaves ([`Plan::TooLarge`]).
+//! Readings of facts outside the tree that are conditioned on a fact of it
+//! (a descendant in the network, read for another candidate) are not used.
+
+use ferret_lang::Domain;
+use ferret_lang::model::Junction;
+
+use super::{NodeKind, Tree};
+use crate::belief::{BeliefState, simple};
+use crate::truth::Truth;
+
+/// The most joint assignments one tree's shared facts are enumerated
+/// over; beyond it P(candidate) is Eq. (2) with independent leaves.
+pub(crate) const MAX_JOINT_STATES: u64 = 1 << 16;
+
+/// How a tree's root probability is computed.
+#[derive(Clone, Debug)]
+pub(crate) enum Plan {
+    /// No two leaves share a fact (directly or up their chains of
+    /// conditioning facts): Eq. (2) is exact. Always so under
+    /// [`crate::CheckMode::Perfect`], which keeps the paper's Eq. (2).
+    Independent,
+    /// Enumerate the shared facts.
+    Joint(Joint),
+    /// Shared facts with more than [`MAX_JOINT_STATES`] joint
+    /// assignments: Eq. (2), an approximation.
+    TooLarge,
+}
+
+/// The facts of one tree enumerated jointly.
+#[derive(Clone, Debug)]
+pub(crate) struct Joint {
+    /// The facts, every parent before its children.
+    facts: Vec<u32>,
+    /// For each, the position of its parent in `facts`, if it has one.
+    parents: Vec<Option<usize>>,
+    /// For each, how many values it takes.
+    sizes: Vec<u32>,
+    /// For each node, the position in `facts` of the fact of a leaf that is
+    /// enumerated.
+    slot: Vec<Option<usize>>,
+    /// For each node, whether an enumerated leaf lies at or below it.
+    touches: Vec<bool>,
+}
+
+impl Plan {
+    /// The plan for `tree`, from the facts its leaves read and their
+    /// chains of conditioning facts (linked at instantiation).
+    pub fn of(tree: &Tree, domain: &Domain, belief: &BeliefState) -> Plan {
+        let chain = |fact: u32| {
+            let mut out = vec![fact];
+            let mut at = fact;
+            while let Some(on) = belief.facts[at as usize].parent {
+                if out.contains(&on) {
+                    break;
+                }
+                out.push(on);
+                at = on;
+            }
+            out
+        };
+        let leaves: Vec<(usize, Vec<u32>)> = tree
+            .nodes
+            .iter()
+            .enumerate()
+            .filter_map(|(n, node)| match node.kind {
+                NodeKind::Leaf { fact, .. } => Some((n, chain(fact))),
+                NodeKind::Junction(..) => None,
+            })
+            .collect();
+        let mut uses: std::collections::BTreeMap<u32, u32> = Default::default();
+        for (_, c) in &leaves {
+            for &f in c {
+                *uses.entry(f).or_default() += 1;
+            }
+        }
+        let shared = |c: &[u32]| c.iter().any(|f| uses[f] > 1);
+        // Enumerated: every chain of a leaf that meets another, each fact
+        // once, deepest ancestors first (an ancestor is shallower).
+        let mut facts: Vec<(usize, u32)> = Vec::new();
+        for (_, c) in leaves.iter().filter(|(_, c)| shared(c)) {
+            for (k, &f) in c.iter().enumerate() {
+                if !facts.iter().any(|&(_, g)| g == f) {
+                    facts.push((c.len() - k, f));
+                }
+            }
+        }
+        if facts.is_empty() {
+            return Plan::Independent;
+        }
+        facts.sort_by_key(|&(depth, f)| (depth, f));
+        let facts: Vec<u32> = facts.into_iter().map(|(_, f)| f).collect();
+        let sizes: Vec<u32> = facts
+            .iter()
+            .map(|&f| {
+                simple(domain, belief.facts[f as usize].key.feature)
+                    .values()
+                    .len() as u32
+            })
+            .collect();
+        let states = sizes
+            .iter()
+            .try_fold(1u64, |acc, &s| acc.checked_mul(u64::from(s)));
+        match states {
+            Some(s) if s <= MAX_JOINT_STATES => {}
+            _ => return Plan::TooLarge,
+        }
+        let position = |f: u32| facts.iter().position(|&g| g == f);
+        let parents = facts
+            .iter()
+            .map(|&f| belief.facts[f as usize].parent.and_then(position))
+            .collect();
+        let mut slot = vec![None; tree.nodes.len()];
+        let mut touches = vec![false; tree.nodes.len()];
+        for (n, c) in &leaves {
+            if shared(c) {
+                slot[*n] = position(c[0]);
+                // Parents precede children: mark the path to the root.
+                let mut at = *n as u32;
+                while at != super::NO_PARENT && !touches[at as usize] {
+                    touches[at as usize] = true;
+                    at = tree.nodes[at as usize].parent;
+                }
+            }
+        }
+        Plan::Joint(Joint {
+            facts,
+            parents,
+            sizes,
+            slot,
+            touches,
+        })
+    }
+}
+
+impl Joint {
+    /// P(the tree holds | every reading), summed over the joint
+    /// assignments of the enumerated facts. With `decided`, leaves decided
+    /// at a threshold are taken as certain, as Eq. (2) takes them: the
+    /// assignments are conditioned on them, and the other leaves stand at
+    /// their node probabilities; without, every leaf is at its posterior
+    /// ([`Tree::match_probability`]). `None` when no assignment is possible
+    /// (decisions contradicting the model), for the caller to fall back on.
+    pub fn probability(
+        &self,
+        tree: &Tree,
+        domain: &Domain,
+        belief: &BeliefState,
+        decided: bool,
+    ) -> Option<f64> {
+        // The parts with no enumerated leaf (children of a node with one),
+        // at their probability, computed once.
+        let fixed: Vec<f64> = (0..tree.nodes.len())
+            .map(|n| {
+                let parent = tree.nodes[n].parent;
+                let needed = !self.touches[n]
+                    && (parent == super::NO_PARENT || self.touches[parent as usize]);
+                match (needed, decided) {
+                    (false, _) => 0.0,
+                    (true, true) => tree.nodes[n].p,
+                    (true, false) => tree.probability(n as u32, domain, belief),
+                }
+            })
+            .collect();
+        // The decisions the assignments must agree with.
+        let required: Vec<(usize, u32, bool)> = if decided {
+            tree.nodes
+                .iter()
+                .enumerate()
+                .filter_map(|(n, node)| match (&node.kind, self.slot[n], node.truth) {
+                    (NodeKind::Leaf { wanted, .. }, Some(s), t) if t.is_decided() => {
+                        Some((s, *wanted, t == Truth::True))
+                    }
+                    _ => None,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut assign = vec![0u32; self.facts.len()];
+        let (mut total, mut holds) = (0.0, 0.0);
+        loop {
+            if required
+                .iter()
+                .all(|&(s, v, want)| (assign[s] == v) == want)
+            {
+                let w = self.weight(&assign, domain, belief);
+                if w > 0.0 {
+                    total += w;
+                    holds += w * self.value(tree, 0, &assign, &fixed);
+                }
+            }
+            // The next assignment (an odometer over the facts' values).
+            let mut k = 0;
+            while k < assign.len() {
+                assign[k] += 1;
+                if assign[k] < self.sizes[k] {
+                    break;
+                }
+                assign[k] = 0;
+                k += 1;
+            }
+            if k == assign.len() {
+                break;
+            }
+        }
+        (total > 0.0 && total.is_finite()).then(|| (holds / total).clamp(0.0, 1.0))
+    }
+
+    /// The unnormalised posterior of one joint assignment: each fact's
+    /// prior given its parent's value, times its readings' likelihood.
+    fn weight(&self, assign: &[u32], domain: &Domain, belief: &BeliefState) -> f64 {
+        let mut w = 1.0;
+        for (k, &f) in self.facts.iter().enumerate() {
+            let on = self.parents[k].map(|p| assign[p]);
+            w *= belief.cpt(domain, f, assign[k], on) * belief.likelihood(f, assign[k]);
+            if w == 0.0 {
+                break;
+            }
+        }
+        w
+    }
+
+    /// P(node `n` holds | the assignment): an enumerated leaf holds or not,
+    /// the rest is Eq. (2) over independent parts.
+    fn value(&self, tree: &Tree, n: u32, assign: &[u32], fixed: &[f64]) -> f64 {
+        if !self.touches[n as usize] {
+            return fixed[n as usize];
+        }
+        match &tree.nodes[n as usize].kind {
+            NodeKind::Leaf { wanted, .. } => match self.slot[n as usize] {
+                Some(s) => f64::from(u8::from(assign[s] == *wanted)),
+                None => fixed[n as usize],
+            },
+            NodeKind::Junction(Junction::And, c) => c
+                .iter()
+                .map(|&k| self.value(tree, k, assign, fixed))
+                .product(),
+            NodeKind::Junction(Junction::Or, c) => {
+                1.0 - c
+                    .iter()
+                    .map(|&k| 1.0 - self.value(tree, k, assign, fixed))
+                    .product::<f64>()
+            }
+        }
+    }
+}

@@ -1,0 +1,108 @@
+//! Exact P(candidate) under dependent leaves (issue 13): shared facts and
+//! chains of conditional priors, against Eq. (2) under the paper's checks.
+
+mod common;
+
+use common::p_of;
+use ferret_core::{CheckMode, Engine, EngineConfig, ObjectPercept, Observation, Observed};
+use ferret_lang::Domain;
+
+fn engine(src: &str, query: &str, config: EngineConfig) -> Engine {
+    let d = Domain::parse(src).unwrap_or_else(|e| panic!("domain checks: {e:#?}"));
+    let q = d.query(query).expect("query").clone();
+    Engine::builder(d, q).seed(1).config(config).build()
+}
+
+fn mode(check_mode: CheckMode) -> EngineConfig {
+    EngineConfig {
+        check_mode,
+        ..EngineConfig::default()
+    }
+}
+
+const SHAPES: &str = r#"
+shape-of(?o : object){ robot-actions: (look-at(?o)) }
+smell-of(?o : object){ robot-actions: (smell(?o)) }
+feature shape(?x : object) : {gas-bottle, box, cup, garbage-can} by shape-of(?x);
+feature smell(?x : object) : {ethanol, garbage, none} by smell-of(?x);
+prior smell(?x) = ethanol given shape(?x) { cup: 0.6, garbage-can: 0.2, otherwise: 0.05 };
+feature container(?x : object) := (or <shape(?x) = garbage-can>, <shape(?x) = cup>);
+sensor shape-of { tpr: 0.9, fpr: 0.03 };
+query either = find(object(?x)):(or <shape(?x) = cup>, <shape(?x) = garbage-can>).
+query twice = find(object(?x)):(and <shape(?x) = cup>, <shape(?x) = cup>).
+query both = find(object(?x)):(and <shape(?x) = cup>, <shape(?x) = box>).
+query ethanol-container = find(object(?x)):(and <container(?x)>, <smell(?x) = ethanol>).
+"#;
+
+/// Table: (query, Eq. (2) under Perfect, exact under Bayes), each derived
+/// by hand from a uniform shape prior (1/4 each) and the smell table.
+#[test]
+fn shared_facts_are_exact_under_bayes_and_eq2_under_perfect() {
+    let cases = [
+        // 1 - (3/4)^2 = 7/16; the two values exclude each other: 1/4 + 1/4.
+        ("either", 7.0 / 16.0, 0.5),
+        // (1/4)^2; the same event twice: 1/4.
+        ("twice", 1.0 / 16.0, 0.25),
+        // (1/4)^2; two values at once: impossible.
+        ("both", 1.0 / 16.0, 0.0),
+        // Eq. 2: P(container) = 7/16 times P(ethanol) = .25·(.6 + .2 + .05 + .05) = .225;
+        // exact: .25·.6 + .25·.2 = .2.
+        ("ethanol-container", 7.0 / 16.0 * 0.225, 0.2),
+    ];
+    for (query, perfect, bayes) in cases {
+        for (check_mode, want) in [(CheckMode::Perfect, perfect), (CheckMode::Bayes, bayes)] {
+            let mut e = engine(SHAPES, query, mode(check_mode));
+            e.perceive([ObjectPercept::new("a", "thing").into()])
+                .unwrap();
+            let got = p_of(&e, "a");
+            assert!(
+                (got - want).abs() < 1e-12,
+                "{query} under {check_mode:?}: {got}, want {want}"
+            );
+        }
+    }
+}
+
+/// A noisy reading enters the joint once: after reading `cup` with a .9 /
+/// .03 sensor, P(shape = v) ∝ (1/4)·lik(v), lik = .9 for cup, .03 for the
+/// three others; `either` is P(cup) + P(garbage-can) = (.9 + .03) / .99.
+#[test]
+fn a_reading_updates_the_joint_not_each_leaf() {
+    let mut e = engine(SHAPES, "either", mode(CheckMode::Bayes));
+    e.perceive([
+        ObjectPercept::new("a", "thing").into(),
+        Observation::new("shape", &["a"], Observed::from("cup")).into(),
+    ])
+    .unwrap();
+    let want = (0.9 + 0.03) / (0.9 + 3.0 * 0.03);
+    let got = p_of(&e, "a");
+    assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+}
+
+/// Past the enumeration cap (2^16 joint assignments) P(candidate) is Eq. (2)
+/// again, as docs/language.md states: 17 boolean facts each read by two
+/// leaves make 2^17 assignments. Each fact has prior 1/2, so exact is
+/// (1/2)^n and Eq. (2) (1/4)^n; 16 facts (2^16 assignments) are still exact.
+#[test]
+fn past_the_cap_the_leaves_are_taken_as_independent() {
+    for (n, want) in [(16, 0.5f64.powi(16)), (17, 0.25f64.powi(17))] {
+        let mut src = String::from("t(?o : object){ robot-actions: (look-at(?o)) }\n");
+        let mut leaves = Vec::new();
+        for k in 0..n {
+            src.push_str(&format!("feature f{k}(?x : object) by t(?x);\n"));
+            leaves.push(format!("<f{k}(?x)>, <f{k}(?x)>"));
+        }
+        src.push_str(&format!(
+            "query q = find(object(?x)):(and {}).\n",
+            leaves.join(", ")
+        ));
+        let mut e = engine(&src, "q", mode(CheckMode::Bayes));
+        e.perceive([ObjectPercept::new("a", "thing").into()])
+            .unwrap();
+        let got = p_of(&e, "a");
+        assert!(
+            (got / want - 1.0).abs() < 1e-9,
+            "{n} facts: {got} vs {want}"
+        );
+    }
+}
