@@ -14,7 +14,7 @@ use ferret_lang::model::{FeatureId, FeatureKind, SimpleFeature, ValuePrior};
 use glam::Vec2;
 
 use crate::config::EngineConfig;
-use crate::evidence::{self, Evidence};
+use crate::evidence::Evidence;
 
 /// An argument of a fact, resolved to the world model.
 ///
@@ -66,9 +66,10 @@ pub(crate) struct Fact {
     /// Leaves whose prior is conditioned on this fact, directly or through
     /// a chain of conditional priors.
     pub dependents: Vec<LeafRef>,
-    /// The fact this one's prior is conditioned on (its parent in the
-    /// domain's network of priors), once [`BeliefState::link`] has run.
-    pub parent: Option<u32>,
+    /// The facts this one's prior is conditioned on (its parents in the
+    /// domain's network of priors, [`crate::network`]), in the order of its
+    /// conditional prior, once [`BeliefState::link`] has run.
+    pub parents: Vec<u32>,
 }
 
 /// A perceived object.
@@ -167,7 +168,7 @@ impl BeliefState {
             belief: None,
             leaves: Vec::new(),
             dependents: Vec::new(),
-            parent: None,
+            parents: Vec::new(),
         });
         self.fact_index.insert(key, i);
         i
@@ -288,26 +289,12 @@ impl BeliefState {
         count
     }
 
-    /// The prior probability that fact `fact` takes value `wanted`, its own
-    /// readings aside: its conditional prior weighed by what is known of the
-    /// fact it is conditioned on (that fact's posterior, through the whole
-    /// chain of conditioning facts).
-    pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32) -> f64 {
-        match self.facts[fact as usize].parent {
-            None => self.cpt(domain, fact, wanted, None),
-            Some(_) => self
-                .priors(domain, fact)
-                .get(wanted as usize)
-                .copied()
-                .unwrap_or(0.0),
-        }
-    }
-
-    /// P(fact `fact` takes value `value` | its parent takes value `on`): the
-    /// domain's (conditional) prior, or the graded belief that replaces it.
-    /// `on` is `None` for a fact without a linked parent; a conditional
-    /// prior is then marginalised over the conditioning feature's priors.
-    pub fn cpt(&self, domain: &Domain, fact: u32, value: u32, on: Option<u32>) -> f64 {
+    /// P(fact `fact` takes value `value` | its parents take values `on`):
+    /// the domain's (conditional) prior, or the graded belief that replaces
+    /// it. `on` is `None` for a fact without linked parents; a conditional
+    /// prior is then marginalised over its conditioning features' priors,
+    /// taken as independent.
+    pub fn cpt(&self, domain: &Domain, fact: u32, value: u32, on: Option<&[u32]>) -> f64 {
         let f = &self.facts[fact as usize];
         let feature = simple(domain, f.key.feature);
         if let Some((v, p)) = f.belief {
@@ -315,36 +302,39 @@ impl BeliefState {
         }
         match &feature.priors()[value as usize] {
             ValuePrior::Fixed(p) => *p,
-            ValuePrior::Given(g) => match on {
-                Some(u) => g.cases().get(u as usize).copied().unwrap_or(0.0),
-                None => unconditional(domain, g.on())
+            ValuePrior::Given(g) => {
+                let sizes: Vec<u32> = g
+                    .on()
                     .iter()
-                    .zip(g.cases())
-                    .map(|(w, c)| w * c)
-                    .sum(),
-            },
-        }
-    }
-
-    /// The prior of each value of `fact` (see [`BeliefState::prior`]).
-    fn priors(&self, domain: &Domain, fact: u32) -> Vec<f64> {
-        let f = &self.facts[fact as usize];
-        let n = simple(domain, f.key.feature).values().len() as u32;
-        match f.parent.filter(|_| f.belief.is_none()) {
-            Some(on) => {
-                // Forward filtering along the chain: exact for the fact's
-                // own and its ancestors' readings.
-                let d = self.distribution(domain, on);
-                (0..n)
-                    .map(|v| {
-                        d.iter()
-                            .enumerate()
-                            .map(|(u, w)| w * self.cpt(domain, fact, v, Some(u as u32)))
-                            .sum()
-                    })
-                    .collect()
+                    .map(|c| simple(domain, c.feature()).values().len() as u32)
+                    .collect();
+                match on {
+                    Some(values) => g.case(values, &sizes),
+                    None => {
+                        let weights: Vec<Vec<f64>> = g
+                            .on()
+                            .iter()
+                            .map(|c| unconditional(domain, c.feature()))
+                            .collect();
+                        let mut total = 0.0;
+                        let mut values = vec![0u32; sizes.len()];
+                        for (i, &p) in g.cases().iter().enumerate() {
+                            let mut rest = i;
+                            for k in (0..sizes.len()).rev() {
+                                values[k] = (rest % sizes[k].max(1) as usize) as u32;
+                                rest /= sizes[k].max(1) as usize;
+                            }
+                            let w: f64 = values
+                                .iter()
+                                .zip(&weights)
+                                .map(|(&v, ws)| ws.get(v as usize).copied().unwrap_or(0.0))
+                                .product();
+                            total += w * p;
+                        }
+                        total
+                    }
+                }
             }
-            None => (0..n).map(|v| self.cpt(domain, fact, v, None)).collect(),
         }
     }
 
@@ -356,25 +346,6 @@ impl BeliefState {
             .map_or(0, |e| e.readings.len())
     }
 
-    /// P(fact `fact` takes value `wanted` | its readings and its ancestors'):
-    /// the prior of [`BeliefState::prior`] updated by Bayes' rule; the prior
-    /// itself before any reading.
-    pub fn posterior(&self, domain: &Domain, fact: u32, wanted: u32) -> f64 {
-        let Some(e) = &self.facts[fact as usize].evidence else {
-            return self.prior(domain, fact, wanted);
-        };
-        evidence::posterior(&self.priors(domain, fact), &e.lik, wanted)
-    }
-
-    /// The posterior distribution over the values of `fact`.
-    pub fn distribution(&self, domain: &Domain, fact: u32) -> Vec<f64> {
-        let priors = self.priors(domain, fact);
-        match &self.facts[fact as usize].evidence {
-            Some(e) => evidence::distribution(&priors, &e.lik),
-            None => priors,
-        }
-    }
-
     /// The likelihood of `fact`'s readings under value `value` (1 before
     /// any reading).
     pub fn likelihood(&self, fact: u32, value: u32) -> f64 {
@@ -384,46 +355,56 @@ impl BeliefState {
             .map_or(1.0, |e| e.lik.get(value as usize).copied().unwrap_or(0.0))
     }
 
-    /// Interns the chain of facts `fact`'s prior is conditioned on and
-    /// links each to its parent; returns the ancestors, nearest first. The
-    /// checker refuses cyclic conditioning; the walk stops at a fact seen
-    /// before all the same, so it ends whatever it is given.
+    /// Interns the facts `fact`'s prior is conditioned on, directly or
+    /// not, and links each fact to its parents; returns those ancestors.
+    /// The checker refuses cyclic conditioning; a fact met again is not
+    /// walked twice, so the walk ends whatever it is given.
     pub fn link(&mut self, domain: &Domain, fact: u32) -> Vec<u32> {
-        let mut chain = Vec::new();
-        let mut at = fact;
-        while let Some(on) = self.parent_of(domain, at) {
-            self.facts[at as usize].parent = Some(on);
-            if on == fact || chain.contains(&on) {
-                self.facts[at as usize].parent = None;
-                break;
+        let mut ancestors: Vec<u32> = Vec::new();
+        let mut todo = vec![fact];
+        while let Some(at) = todo.pop() {
+            let parents = self.parents_of(domain, at);
+            for &p in &parents {
+                if p != fact && !ancestors.contains(&p) {
+                    ancestors.push(p);
+                    todo.push(p);
+                }
             }
-            chain.push(on);
-            at = on;
+            // A parent that is the fact itself (a cycle the checker would
+            // have refused) is dropped, so evaluation always ends.
+            self.facts[at as usize].parents = parents.into_iter().filter(|&p| p != fact).collect();
         }
-        chain
+        ancestors
     }
 
-    /// The fact the conditional priors of `fact` depend on, interned;
-    /// `None` when its priors are unconditional. (The checker makes every
-    /// conditional prior of one feature depend on the same fact.)
-    fn parent_of(&mut self, domain: &Domain, fact: u32) -> Option<u32> {
+    /// The facts the conditional priors of `fact` depend on, interned, in
+    /// order; none when its priors are unconditional. (The checker makes
+    /// every conditional prior of one feature name the same facts.)
+    fn parents_of(&mut self, domain: &Domain, fact: u32) -> Vec<u32> {
         let key = &self.facts[fact as usize].key;
-        let g = simple(domain, key.feature)
+        let Some(g) = simple(domain, key.feature)
             .priors()
             .iter()
             .find_map(|p| match p {
                 ValuePrior::Given(g) => Some(g),
                 ValuePrior::Fixed(_) => None,
-            })?;
-        let args = g
-            .on_args()
+            })
+        else {
+            return Vec::new();
+        };
+        let keys: Vec<FactKey> = g
+            .on()
             .iter()
-            .filter_map(|&i| key.args.get(i).cloned())
+            .map(|c| FactKey {
+                feature: c.feature(),
+                args: c
+                    .args()
+                    .iter()
+                    .filter_map(|&i| key.args.get(i).cloned())
+                    .collect(),
+            })
             .collect();
-        Some(self.intern(FactKey {
-            feature: g.on(),
-            args,
-        }))
+        keys.into_iter().map(|k| self.intern(k)).collect()
     }
 }
 

@@ -60,6 +60,7 @@ mod decision;
 mod engine;
 mod error;
 mod evidence;
+mod network;
 mod odds;
 mod percept;
 pub mod strategy;

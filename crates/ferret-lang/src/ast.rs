@@ -251,6 +251,7 @@ pub struct Atom {
 
 /// `prior FEATURE(?vars) [= VALUE] : P;` or
 /// `prior FEATURE(?vars) [= VALUE] given OTHER(?vars) { v1: p1, ..., otherwise: p };`
+/// or, on several facts, `... given A(?vars), B(?vars) { (a1, b1): p1, ..., otherwise: p };`
 #[derive(Clone, Debug, PartialEq)]
 pub struct PriorDecl {
     /// The simple feature whose value the prior is about.
@@ -293,22 +294,31 @@ pub struct WherePriorDecl {
 pub enum PriorBody {
     /// `: 0.5`
     Fixed(Number),
-    /// `given shape(?x) { cup: 0.8, garbage-can: 0.3, otherwise: 0.1 }`
+    /// `given shape(?x) { cup: 0.8, garbage-can: 0.3, otherwise: 0.1 }` or
+    /// `given shape(?x), content(?x) { (cup, tea): 0.6, otherwise: 0.05 }`
     Given {
-        /// The feature of the same object the prior is conditioned on.
-        on: Name,
-        /// Its arguments, all variables of the prior.
-        on_args: Vec<Var>,
-        /// One probability per value of `on`.
+        /// The facts the prior is conditioned on, at least one.
+        on: Vec<Condition>,
+        /// One probability per joint value of `on`.
         cases: Vec<PriorCase>,
     },
 }
 
-/// `cup: 0.8` or `otherwise: 0.1` in a conditional prior.
+/// `shape(?x)` after `given`: one conditioning fact.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    /// The simple feature conditioned on.
+    pub feature: Name,
+    /// Its arguments, all variables of the prior.
+    pub args: Vec<Var>,
+}
+
+/// `cup: 0.8`, `(cup, tea): 0.6` or `otherwise: 0.1` in a conditional prior.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PriorCase {
-    /// The value of the conditioning feature; `None` for `otherwise`.
-    pub value: Option<Name>,
+    /// The value of each conditioning fact, in order (one value is written
+    /// bare, several in parentheses); `None` for `otherwise`.
+    pub values: Option<Vec<Name>>,
     /// The probability in that case.
     pub p: Number,
     /// The whole case.

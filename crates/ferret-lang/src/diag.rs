@@ -49,6 +49,10 @@ pub enum DiagnosticKind {
     UncoveredCase,
     /// A complex feature is defined in terms of itself, directly or not.
     RecursiveFeature,
+    /// Conditional priors condition a feature on itself through others
+    /// (the message spells the cycle out): the priors would not be a
+    /// network the engine can evaluate.
+    PriorCycle,
     /// A name is declared twice.
     Duplicate,
     /// A declaration is well formed but cannot be used as written
@@ -80,6 +84,7 @@ impl DiagnosticKind {
             DiagnosticKind::ProbabilityOutOfRange => "probability-out-of-range",
             DiagnosticKind::UncoveredCase => "uncovered-case",
             DiagnosticKind::RecursiveFeature => "recursive-feature",
+            DiagnosticKind::PriorCycle => "prior-cycle",
             DiagnosticKind::Duplicate => "duplicate",
             DiagnosticKind::Invalid => "invalid",
             DiagnosticKind::Unused => "unused",

@@ -60,7 +60,7 @@ pub use check::check;
 pub use diag::{Diagnostic, DiagnosticKind, Severity};
 pub use limits::{
     MAX_ACTION_COST, MAX_DIAGNOSTICS, MAX_IDENTIFIER_BYTES, MAX_LOCATIONS, MAX_NESTING,
-    MAX_SOURCE_BYTES, MAX_TREE_NODES, MAX_VALUES, MAX_WHERE_PRIORS,
+    MAX_PRIOR_CASES, MAX_SOURCE_BYTES, MAX_TREE_NODES, MAX_VALUES, MAX_WHERE_PRIORS,
 };
 pub use model::Domain;
 pub use parse::{parse, parse_query};

@@ -36,6 +36,12 @@ pub const MAX_ACTION_COST: f64 = 1e12;
 /// exploration, and a house has tens of rooms, not thousands.
 pub const MAX_WHERE_PRIORS: usize = 1_000;
 
+/// The most cases one conditional prior's table may have: the product of
+/// the value counts of the facts it is conditioned on. The checker fills
+/// the whole table, so conditioning on several large features at once is
+/// refused instead of allocating without bound.
+pub const MAX_PRIOR_CASES: usize = 100_000;
+
 /// The most values a simple feature may declare.
 pub const MAX_VALUES: usize = 10_000;
 

@@ -378,42 +378,89 @@ impl SimpleFeature {
 /// without any prior: 1/2 each). When the declared conditional priors of a
 /// feature are all conditioned on the same feature, the share is computed
 /// case by case (a [`ValuePrior::Given`]), so that every case sums to 1;
-/// otherwise it is what the unconditional ones leave. For a boolean feature
+/// otherwise it is what the unconditional ones leave. Every conditional
+/// prior of one feature names the same conditioning facts. For a boolean feature
 /// the `false` entry is always the complement of the `true` entry.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ValuePrior {
     /// An unconditional probability.
     Fixed(f64),
-    /// A probability conditioned on another simple feature of the same object.
+    /// A probability conditioned on other simple features (one or several).
     Given(GivenPrior),
 }
 
-/// `given shape(?x) { cup: 0.8, otherwise: 0.1 }`, resolved.
+/// `given shape(?x) { cup: 0.8, otherwise: 0.1 }` or
+/// `given shape(?x), content(?x) { (cup, tea): 0.6, otherwise: 0.05 }`, resolved.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GivenPrior {
-    /// The conditioning simple feature. Its own priors are unconditional.
-    pub(crate) on: FeatureId,
-    /// Its arguments: indices into the conditioned feature's parameters.
-    pub(crate) on_args: Vec<usize>,
-    /// The probability for each value of `on`, index for index with that
-    /// feature's values (`otherwise` already spread over the missing ones).
+    /// The conditioning facts, in the order written: simple features of
+    /// the same object(s), themselves possibly conditioned (a chain), never
+    /// back on the conditioned feature (the checker refuses cycles).
+    pub(crate) on: Vec<Condition>,
+    /// The probability for each joint value of the conditioning facts
+    /// (`otherwise` already spread over the missing ones), row-major: the
+    /// last conditioning fact's value varies fastest (see [`GivenPrior::case`]).
     pub(crate) cases: Vec<f64>,
 }
 
-impl GivenPrior {
+/// One conditioning fact of a [`GivenPrior`]: `shape(?x)`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Condition {
     /// The conditioning simple feature.
-    pub fn on(&self) -> FeatureId {
-        self.on
+    pub(crate) feature: FeatureId,
+    /// Its arguments: indices into the conditioned feature's parameters.
+    pub(crate) args: Vec<usize>,
+}
+
+impl Condition {
+    /// The conditioning simple feature.
+    pub fn feature(&self) -> FeatureId {
+        self.feature
     }
 
     /// Its arguments: indices into the conditioned feature's parameters.
-    pub fn on_args(&self) -> &[usize] {
-        &self.on_args
+    pub fn args(&self) -> &[usize] {
+        &self.args
+    }
+}
+
+impl GivenPrior {
+    /// The conditioning facts, in the order written.
+    pub fn on(&self) -> &[Condition] {
+        &self.on
     }
 
-    /// The probability for each value of [`GivenPrior::on`], index for index.
+    /// The probability for each joint value of [`GivenPrior::on`],
+    /// row-major (index with [`GivenPrior::case`]).
     pub fn cases(&self) -> &[f64] {
         &self.cases
+    }
+
+    /// The probability when the conditioning facts take the values (value
+    /// indices) `values`, one per fact in order; 0 for a tuple of the wrong
+    /// length or out of range. `sizes` are the facts' value counts.
+    ///
+    /// ```
+    /// let d = ferret_lang::Domain::parse("t(?o : object){ robot-actions: (look(?o)) }
+    ///     feature a(?x : object) : {p, q} by t(?x);
+    ///     feature b(?x : object) : {r, s, u} by t(?x);
+    ///     feature c(?x : object) by t(?x);
+    ///     prior c(?x) given a(?x), b(?x) { (q, s): 0.9, otherwise: 0.1 };").unwrap();
+    /// let c = d.feature(d.feature_id("c").unwrap());
+    /// let ferret_lang::model::FeatureKind::Simple(c) = c.kind() else { unreachable!() };
+    /// let ferret_lang::model::ValuePrior::Given(g) = &c.priors()[0] else { unreachable!() };
+    /// assert_eq!(g.case(&[1, 1], &[2, 3]), 0.9);
+    /// assert_eq!(g.case(&[1, 2], &[2, 3]), 0.1);
+    /// ```
+    pub fn case(&self, values: &[u32], sizes: &[u32]) -> f64 {
+        if values.len() != sizes.len() || values.iter().zip(sizes).any(|(v, n)| v >= n) {
+            return 0.0;
+        }
+        let index = values
+            .iter()
+            .zip(sizes)
+            .fold(0usize, |acc, (&v, &n)| acc * n as usize + v as usize);
+        self.cases.get(index).copied().unwrap_or(0.0)
     }
 }
 

@@ -304,21 +304,33 @@ fn write_expr(out: &mut String, e: &Expr) {
     }
 }
 
-/// ` : P` or ` given F(?vars) { v: p, ... }`: the right-hand side of a prior.
+/// ` : P` or ` given F(?vars), ... { v: p, (v1, v2): p, ... }`: the right-hand side of a prior.
 fn write_prior_body(out: &mut String, body: &PriorBody) {
     match body {
         PriorBody::Fixed(n) => {
             let _ = write!(out, " : {}", n.value);
         }
-        PriorBody::Given { on, on_args, cases } => {
-            let _ = write!(out, " given {}", on.text);
-            write_vars(out, on_args);
+        PriorBody::Given { on, cases } => {
+            out.push_str(" given ");
+            for (i, c) in on.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                out.push_str(&c.feature.text);
+                write_vars(out, &c.args);
+            }
             out.push_str(" { ");
             for (i, c) in cases.iter().enumerate() {
                 if i > 0 {
                     out.push_str(", ");
                 }
-                let label = c.value.as_ref().map_or("otherwise", |v| v.text.as_str());
+                let values: Vec<&str> =
+                    c.values.iter().flatten().map(|v| v.text.as_str()).collect();
+                let label = match values.as_slice() {
+                    [] => "otherwise".to_owned(),
+                    [one] if on.len() == 1 => (*one).to_owned(),
+                    many => format!("({})", many.join(", ")),
+                };
                 let _ = write!(out, "{label}: {}", c.p.value);
             }
             out.push_str(" }");

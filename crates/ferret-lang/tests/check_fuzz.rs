@@ -171,17 +171,20 @@ fn assert_invariants(d: &Domain) {
                     match p {
                         ValuePrior::Fixed(p) => assert!((0.0..=1.0).contains(p), "{p}"),
                         ValuePrior::Given(g) => {
-                            let FeatureKind::Simple(on) = &d.feature(g.on()).kind() else {
-                                panic!("conditioning feature is complex")
-                            };
-                            assert_eq!(g.cases().len(), on.values().len());
+                            // Every conditioning fact is simple, its
+                            // arguments are the feature's, and the table
+                            // has one case per joint value.
+                            let mut cases = 1;
+                            for c in g.on() {
+                                let FeatureKind::Simple(on) = &d.feature(c.feature()).kind() else {
+                                    panic!("conditioning feature is complex")
+                                };
+                                cases *= on.values().len();
+                                assert!(c.args().iter().all(|&i| i < f.params().len()));
+                            }
+                            assert!(!g.on().is_empty());
+                            assert_eq!(g.cases().len(), cases);
                             assert!(g.cases().iter().all(|p| (0.0..=1.0).contains(p)));
-                            assert!(
-                                on.priors()
-                                    .iter()
-                                    .all(|p| matches!(p, ValuePrior::Fixed(_)))
-                            );
-                            assert!(g.on_args().iter().all(|&i| i < f.params().len()));
                         }
                     }
                 }

@@ -96,8 +96,8 @@ fn conditional_prior_fills_otherwise() {
     let ValuePrior::Given(g0) = &s.priors()[0] else {
         panic!("{:?}", s.priors()[0])
     };
-    assert_eq!(g0.on(), shape);
-    assert_eq!(g0.on_args(), [0]);
+    assert_eq!(g0.on()[0].feature(), shape);
+    assert_eq!(g0.on()[0].args(), [0]);
     assert_eq!(g0.cases(), [0.8, 0.05, 0.3, 0.05]);
     // `garbage` has no prior: it gets what `ethanol` leaves, case by case.
     let ValuePrior::Given(g) = &s.priors()[1] else {
@@ -145,7 +145,7 @@ fn conditional_prior_arguments_are_parameter_indices() {
     let ValuePrior::Given(g) = &simple(&d, "visible").priors()[0] else {
         panic!()
     };
-    assert_eq!(g.on_args(), [0]);
+    assert_eq!(g.on()[0].args(), [0]);
     let d = domain(
         "seen(?o : object, ?l : location){ robot-actions: (move-to(?l);look-at(?o)) }\n\
          feature visible(?l : location, ?x : object) by seen(?x, ?l);\n\
@@ -154,7 +154,7 @@ fn conditional_prior_arguments_are_parameter_indices() {
     let ValuePrior::Given(g) = &simple(&d, "visible").priors()[0] else {
         panic!()
     };
-    assert_eq!(g.on_args(), [1]);
+    assert_eq!(g.on()[0].args(), [1]);
 }
 
 #[test]

@@ -222,14 +222,61 @@ const CASES: &[Case] = &[
     err(
         "prior smell(?x) = ethanol given container(?x) { true: 0.8, otherwise: 0.1 };",
         K::Invalid,
-        "conditioning feature `container` must be a simple feature with unconditional priors, but it is complex",
+        "conditioning feature `container` must be a simple feature, but it is complex",
         "container",
     ),
+    // Several conditioning facts: one value of each per case.
     err(
-        "prior marked(?x) given shape(?x) { cup: 0.5, otherwise: 0.1 };\n\
-         prior smell(?x) = ethanol given marked(?x) { true: 0.5, false: 0.1 };",
+        "prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, true): 0.8, cup: 0.5, otherwise: 0.1 };",
+        K::WrongArity,
+        "this case gives 1 value, but the prior is conditioned on 2 features",
+        "cup: 0.5",
+    ),
+    err(
+        "prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, true): 0.8, (box, false): 0.1 };",
+        K::UncoveredCase,
+        "conditional prior of `smell` given `shape`, `marked` does not cover `(cup, false)`, `(box, true)`, `(garbage-can, true)`, `(garbage-can, false)`; add a case or `otherwise`",
+        "shape",
+    ),
+    err(
+        "prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, maybe): 0.8, otherwise: 0.1 };",
+        K::UnknownValue,
+        "unknown value `maybe` for feature `marked`",
+        "maybe",
+    ),
+    err(
+        "prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, true): 0.8, (cup, true): 0.7, otherwise: 0.1 };",
+        K::Duplicate,
+        "case `(cup, true)` is given twice",
+        "(cup, true): 0.7",
+    ),
+    err(
+        "prior smell(?x) = ethanol given shape(?x), shape(?x) { otherwise: 0.1 };",
+        K::Duplicate,
+        "the prior is conditioned on `shape` twice",
+        "shape",
+    ),
+    err(
+        "prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, true): 0.8, otherwise: 0.1 };\n\
+         prior smell(?x) = none given shape(?x) { cup: 0.1, otherwise: 0.5 };",
         K::Invalid,
-        "conditioning feature `marked` must be a simple feature with unconditional priors, but its prior is conditional",
+        "priors of `smell` are conditioned on different features, `shape`, `marked` and `shape`",
+        "smell",
+    ),
+    // Cycles of conditioning (a chain without one is fine).
+    err(
+        "prior marked(?x) given smell(?x) { ethanol: 0.5, otherwise: 0.1 };\n\
+         prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, true): 0.8, otherwise: 0.1 };",
+        K::PriorCycle,
+        "the prior of `smell` is conditioned on itself: smell -> marked -> smell",
+        "marked",
+    ),
+    err(
+        "prior shape(?x) = cup given marked(?x) { true: 0.5, false: 0.2 };\n\
+         prior marked(?x) given smell(?x) { ethanol: 0.5, otherwise: 0.1 };\n\
+         prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.1 };",
+        K::PriorCycle,
+        "the prior of `shape` is conditioned on itself: shape -> marked -> smell -> shape",
         "marked",
     ),
     err(
@@ -562,6 +609,7 @@ fn every_diagnostic_kind_of_the_checker_has_a_case() {
         K::ProbabilityOutOfRange,
         K::UncoveredCase,
         K::RecursiveFeature,
+        K::PriorCycle,
         K::Duplicate,
         K::Invalid,
         K::Unused,

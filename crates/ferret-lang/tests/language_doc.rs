@@ -130,6 +130,7 @@ fn the_check_table_names_every_code() {
         "probability-out-of-range",
         "uncovered-case",
         "recursive-feature",
+        "prior-cycle",
         "duplicate",
         "invalid",
         "unused",

@@ -128,8 +128,8 @@ fn smell_of_ethanol_is_conditioned_on_shape_cups_first() {
     let ValuePrior::Given(g) = &smell.priors()[i] else {
         panic!("ethanol prior is conditional: {:?}", smell.priors()[i])
     };
-    assert_eq!(g.on(), shape_id);
-    assert_eq!(g.on_args(), vec![0]);
+    assert_eq!(g.on()[0].feature(), shape_id);
+    assert_eq!(g.on()[0].args(), vec![0]);
     assert_eq!(g.cases().len(), shape.values().len());
     let cup = g.cases()[shape.value_index("cup").unwrap()];
     let can = g.cases()[shape.value_index("garbage-can").unwrap()];

@@ -346,10 +346,10 @@ fn spans_of_features_priors_and_costs_are_exact() {
     let PriorBody::Given { on, cases, .. } = &p.body else {
         panic!()
     };
-    assert_eq!(slice(on.span), "shape");
+    assert_eq!(slice(on[0].feature.span), "shape");
     assert_eq!(slice(cases[0].span), "cup: 0.8");
     assert_eq!(slice(cases[1].span), "otherwise: 0.05");
-    assert_eq!(cases[1].value, None);
+    assert_eq!(cases[1].values, None);
     assert_eq!(slice(cases[1].p.span), "0.05");
 
     let Item::Cost(c) = &file.items[2] else {

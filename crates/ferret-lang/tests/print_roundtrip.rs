@@ -307,12 +307,20 @@ fn any_where_body() -> impl Strategy<Value = PriorBody> {
             any_name(),
             prop::collection::vec(any_var(), 1..3),
             prop::collection::vec(
-                (prop::option::of(case_value()), any_number())
-                    .prop_map(move |(value, p)| PriorCase { value, p, span: d }),
+                (prop::option::of(case_value()), any_number()).prop_map(move |(value, p)| {
+                    PriorCase {
+                        values: value.map(|v| vec![v]),
+                        p,
+                        span: d,
+                    }
+                }),
                 1..4
             )
         )
-            .prop_map(|(on, on_args, cases)| PriorBody::Given { on, on_args, cases }),
+            .prop_map(|(feature, args, cases)| PriorBody::Given {
+                on: vec![Condition { feature, args }],
+                cases
+            }),
     ]
 }
 
@@ -376,20 +384,29 @@ fn any_item() -> impl Strategy<Value = Item> {
             any_name(),
             prop::collection::vec(any_var(), 0..3),
             prop::option::of(any_name()),
-            any_name(),
-            prop::collection::vec(any_var(), 1..3),
+            // One or several conditioning facts; a case names one value
+            // or a tuple of them (the parser takes any tuple, the checker
+            // matches it against the facts).
             prop::collection::vec(
-                (prop::option::of(case_value()), any_number())
-                    .prop_map(move |(value, p)| { PriorCase { value, p, span: d } }),
+                (any_name(), prop::collection::vec(any_var(), 1..3))
+                    .prop_map(|(feature, args)| Condition { feature, args }),
+                1..4
+            ),
+            prop::collection::vec(
+                (
+                    prop::option::of(prop::collection::vec(case_value(), 1..4)),
+                    any_number()
+                )
+                    .prop_map(move |(values, p)| { PriorCase { values, p, span: d } }),
                 1..4
             )
         )
-            .prop_map(move |(feature, args, value, on, on_args, cases)| {
+            .prop_map(move |(feature, args, value, on, cases)| {
                 Item::Prior(PriorDecl {
                     feature,
                     args,
                     value,
-                    body: PriorBody::Given { on, on_args, cases },
+                    body: PriorBody::Given { on, cases },
                     span: d,
                 })
             }),
@@ -514,16 +531,21 @@ fn check_spans(src: &str, file: &File) {
     };
     let prior_body = |body: &PriorBody| match body {
         PriorBody::Fixed(n) => number(n),
-        PriorBody::Given { on, on_args, cases } => {
-            name(on);
-            on_args.iter().for_each(var);
+        PriorBody::Given { on, cases } => {
+            for c in on {
+                name(&c.feature);
+                c.args.iter().for_each(var);
+            }
             for c in cases {
-                c.value.iter().for_each(name);
+                c.values.iter().flatten().for_each(name);
                 number(&c.p);
                 let text = at(c.span);
-                assert!(
-                    text.starts_with(c.value.as_ref().map_or("otherwise", |v| v.text.as_str()))
-                );
+                let first = match &c.values {
+                    None => "otherwise",
+                    Some(vs) if text.starts_with('(') || vs.is_empty() => "(",
+                    Some(vs) => vs[0].text.as_str(),
+                };
+                assert!(text.starts_with(first), "{text}");
                 assert_eq!(c.span.end, c.p.span.end);
             }
         }

@@ -5,15 +5,16 @@
 //! facts their priors are conditioned on, meet: the same fact in two leaves
 //! (`<shape(?x) = cup>` and `<shape(?x) = garbage-can>`, which exclude each
 //! other), or two facts conditioned on a common one. The facts of every
-//! such leaf and of its chain (an ancestral set of the domain's network of
-//! priors) are enumerated jointly; given an assignment of them the other
+//! such leaf and their ancestors (an ancestral set of the domain's network
+//! of priors, [`crate::network`]) are enumerated jointly; given an assignment of them the other
 //! leaves are independent, so Eq. (2) over the tree, with the enumerated
 //! leaves at 0 or 1, is exact, and the sum of it weighed by the assignment's
 //! posterior is P(candidate). Readings enter through each fact's likelihood:
 //! the posterior is over the joint, not per leaf.
 //!
-//! Limits: at most [`MAX_JOINT_STATES`] joint assignments; a tree over more
-//! falls back to Eq. (2) with independent leaves ([`Plan::TooLarge`]).
+//! Limits: at most [`crate::network::MAX_JOINT_STATES`] joint assignments;
+//! a tree over more falls back to Eq. (2) with independent leaves
+//! ([`Plan::TooLarge`]).
 //! Readings of facts outside the tree that are conditioned on a fact of it
 //! (a descendant in the network, read for another candidate) are not used.
 
@@ -21,38 +22,31 @@ use ferret_lang::Domain;
 use ferret_lang::model::Junction;
 
 use super::{NodeKind, Tree};
-use crate::belief::{BeliefState, simple};
+use crate::belief::BeliefState;
+use crate::network::Family;
 use crate::truth::Truth;
-
-/// The most joint assignments one tree's shared facts are enumerated
-/// over; beyond it P(candidate) is Eq. (2) with independent leaves.
-pub(crate) const MAX_JOINT_STATES: u64 = 1 << 16;
 
 /// How a tree's root probability is computed.
 #[derive(Clone, Debug)]
 pub(crate) enum Plan {
-    /// No two leaves share a fact (directly or up their chains of
+    /// No two leaves share a fact (directly or up their networks of
     /// conditioning facts): Eq. (2) is exact. Always so under
     /// [`crate::CheckMode::Perfect`], which keeps the paper's Eq. (2).
     Independent,
     /// Enumerate the shared facts.
     Joint(Joint),
-    /// Shared facts with more than [`MAX_JOINT_STATES`] joint
-    /// assignments: Eq. (2), an approximation.
+    /// Shared facts with more than [`crate::network::MAX_JOINT_STATES`]
+    /// joint assignments: Eq. (2), an approximation.
     TooLarge,
 }
 
 /// The facts of one tree enumerated jointly.
 #[derive(Clone, Debug)]
 pub(crate) struct Joint {
-    /// The facts, every parent before its children.
-    facts: Vec<u32>,
-    /// For each, the position of its parent in `facts`, if it has one.
-    parents: Vec<Option<usize>>,
-    /// For each, how many values it takes.
-    sizes: Vec<u32>,
-    /// For each node, the position in `facts` of the fact of a leaf that is
-    /// enumerated.
+    /// The facts and their parents.
+    family: Family,
+    /// For each node, the position in the family of the fact of a leaf
+    /// that is enumerated.
     slot: Vec<Option<usize>>,
     /// For each node, whether an enumerated leaf lies at or below it.
     touches: Vec<bool>,
@@ -60,77 +54,44 @@ pub(crate) struct Joint {
 
 impl Plan {
     /// The plan for `tree`, from the facts its leaves read and their
-    /// chains of conditioning facts (linked at instantiation).
+    /// ancestors (linked at instantiation).
     pub fn of(tree: &Tree, domain: &Domain, belief: &BeliefState) -> Plan {
-        let chain = |fact: u32| {
-            let mut out = vec![fact];
-            let mut at = fact;
-            while let Some(on) = belief.facts[at as usize].parent {
-                if out.contains(&on) {
-                    break;
-                }
-                out.push(on);
-                at = on;
-            }
-            out
-        };
-        let leaves: Vec<(usize, Vec<u32>)> = tree
+        let leaves: Vec<(usize, u32, Vec<u32>)> = tree
             .nodes
             .iter()
             .enumerate()
             .filter_map(|(n, node)| match node.kind {
-                NodeKind::Leaf { fact, .. } => Some((n, chain(fact))),
+                NodeKind::Leaf { fact, .. } => {
+                    let family = Family::closure(domain, belief, &[fact]);
+                    Some((n, fact, family.facts))
+                }
                 NodeKind::Junction(..) => None,
             })
             .collect();
         let mut uses: std::collections::BTreeMap<u32, u32> = Default::default();
-        for (_, c) in &leaves {
+        for (_, _, c) in &leaves {
             for &f in c {
                 *uses.entry(f).or_default() += 1;
             }
         }
         let shared = |c: &[u32]| c.iter().any(|f| uses[f] > 1);
-        // Enumerated: every chain of a leaf that meets another, each fact
-        // once, deepest ancestors first (an ancestor is shallower).
-        let mut facts: Vec<(usize, u32)> = Vec::new();
-        for (_, c) in leaves.iter().filter(|(_, c)| shared(c)) {
-            for (k, &f) in c.iter().enumerate() {
-                if !facts.iter().any(|&(_, g)| g == f) {
-                    facts.push((c.len() - k, f));
-                }
-            }
-        }
-        if facts.is_empty() {
+        let roots: Vec<u32> = leaves
+            .iter()
+            .filter(|(_, _, c)| shared(c))
+            .map(|&(_, f, _)| f)
+            .collect();
+        if roots.is_empty() {
             return Plan::Independent;
         }
-        facts.sort_by_key(|&(depth, f)| (depth, f));
-        let facts: Vec<u32> = facts.into_iter().map(|(_, f)| f).collect();
-        let sizes: Vec<u32> = facts
-            .iter()
-            .map(|&f| {
-                simple(domain, belief.facts[f as usize].key.feature)
-                    .values()
-                    .len() as u32
-            })
-            .collect();
-        let states = sizes
-            .iter()
-            .try_fold(1u64, |acc, &s| acc.checked_mul(u64::from(s)));
-        match states {
-            Some(s) if s <= MAX_JOINT_STATES => {}
-            _ => return Plan::TooLarge,
+        let family = Family::closure(domain, belief, &roots);
+        if family.states().is_none() {
+            return Plan::TooLarge;
         }
-        let position = |f: u32| facts.iter().position(|&g| g == f);
-        let parents = facts
-            .iter()
-            .map(|&f| belief.facts[f as usize].parent.and_then(position))
-            .collect();
         let mut slot = vec![None; tree.nodes.len()];
         let mut touches = vec![false; tree.nodes.len()];
-        for (n, c) in &leaves {
+        for (n, fact, c) in &leaves {
             if shared(c) {
-                slot[*n] = position(c[0]);
-                // Parents precede children: mark the path to the root.
+                slot[*n] = family.position(*fact);
                 let mut at = *n as u32;
                 while at != super::NO_PARENT && !touches[at as usize] {
                     touches[at as usize] = true;
@@ -139,9 +100,7 @@ impl Plan {
             }
         }
         Plan::Joint(Joint {
-            facts,
-            parents,
-            sizes,
+            family,
             slot,
             touches,
         })
@@ -192,48 +151,17 @@ impl Joint {
         } else {
             Vec::new()
         };
-        let mut assign = vec![0u32; self.facts.len()];
         let (mut total, mut holds) = (0.0, 0.0);
-        loop {
+        self.family.for_each(domain, belief, |assign, w| {
             if required
                 .iter()
                 .all(|&(s, v, want)| (assign[s] == v) == want)
             {
-                let w = self.weight(&assign, domain, belief);
-                if w > 0.0 {
-                    total += w;
-                    holds += w * self.value(tree, 0, &assign, &fixed);
-                }
+                total += w;
+                holds += w * self.value(tree, 0, assign, &fixed);
             }
-            // The next assignment (an odometer over the facts' values).
-            let mut k = 0;
-            while k < assign.len() {
-                assign[k] += 1;
-                if assign[k] < self.sizes[k] {
-                    break;
-                }
-                assign[k] = 0;
-                k += 1;
-            }
-            if k == assign.len() {
-                break;
-            }
-        }
+        });
         (total > 0.0 && total.is_finite()).then(|| (holds / total).clamp(0.0, 1.0))
-    }
-
-    /// The unnormalised posterior of one joint assignment: each fact's
-    /// prior given its parent's value, times its readings' likelihood.
-    fn weight(&self, assign: &[u32], domain: &Domain, belief: &BeliefState) -> f64 {
-        let mut w = 1.0;
-        for (k, &f) in self.facts.iter().enumerate() {
-            let on = self.parents[k].map(|p| assign[p]);
-            w *= belief.cpt(domain, f, assign[k], on) * belief.likelihood(f, assign[k]);
-            if w == 0.0 {
-                break;
-            }
-        }
-        w
     }
 
     /// P(node `n` holds | the assignment): an enumerated leaf holds or not,

@@ -11,8 +11,7 @@ use crate::model::{FeatureId, GivenPrior, ValuePrior};
 
 fn complement(g: &GivenPrior) -> GivenPrior {
     GivenPrior {
-        on: g.on,
-        on_args: g.on_args.clone(),
+        on: g.on.clone(),
         cases: g.cases.iter().map(|p| 1.0 - p).collect(),
     }
 }
@@ -80,25 +79,32 @@ pub(super) fn fill(
     let mut groups: Vec<(&GivenPrior, Vec<&Entry>)> = Vec::new();
     for e in entries {
         if let Some(Body::Given(g)) = &e.body {
-            match groups
-                .iter_mut()
-                .find(|(h, _)| h.on == g.on && h.on_args == g.on_args)
-            {
+            match groups.iter_mut().find(|(h, _)| h.on == g.on) {
                 Some((_, es)) => es.push(e),
                 None => groups.push((g, vec![e])),
             }
         }
     }
-    // One feature's values must be conditioned on one and the same fact:
+    // One feature's values must be conditioned on the same facts:
     // otherwise no case table makes them a distribution (and the engine
-    // weighs one conditioning fact per feature).
+    // weighs one set of conditioning facts per feature).
     if let [(first, first_es), (_, es), ..] = groups.as_slice() {
-        let name = |id: FeatureId| sigs.get(id.0 as usize).map_or("?", |s| s.name.as_str());
+        let names = |g: &GivenPrior| {
+            g.on.iter()
+                .map(|c| {
+                    sigs.get(c.feature.0 as usize)
+                        .map_or("?", |s| s.name.as_str())
+                })
+                .collect::<Vec<_>>()
+                .join("`, `")
+        };
+        let name = |g: &GivenPrior| names(g);
         let g = match &es[0].body {
             Some(Body::Given(g)) => g,
             _ => first,
         };
-        let same_feature = g.on == first.on;
+        let features = |g: &GivenPrior| g.on.iter().map(|c| c.feature).collect::<Vec<FeatureId>>();
+        let same_feature = features(g) == features(first);
         diags.push(
             Diagnostic::error(
                 K::Invalid,
@@ -107,14 +113,14 @@ pub(super) fn fill(
                     format!(
                         "priors of `{}` are conditioned on `{}` of different arguments",
                         sig.name,
-                        name(g.on)
+                        name(g)
                     )
                 } else {
                     format!(
                         "priors of `{}` are conditioned on different features, `{}` and `{}`",
                         sig.name,
-                        name(first.on),
-                        name(g.on)
+                        name(first),
+                        name(g)
                     )
                 },
             )
@@ -141,11 +147,7 @@ pub(super) fn fill(
             if sum > 1.0 + SUM_TOLERANCE {
                 ok = false;
                 let last = es.last().map(|e| e.decl.feature.span).unwrap_or_default();
-                let on = &sigs[g.on.0 as usize];
-                let case_value = simple_values(on)
-                    .and_then(|(vs, _)| vs.get(case))
-                    .map(String::as_str)
-                    .unwrap_or("?");
+                let (on, case_value) = case_of(sigs, g, case);
                 diags.push(
                     Diagnostic::error(
                         K::ProbabilityOutOfRange,
@@ -154,7 +156,7 @@ pub(super) fn fill(
                             "priors of `{}` sum to {} when `{}` is `{}`, more than 1",
                             sig.name,
                             prob(sum),
-                            on.name,
+                            on,
                             case_value
                         ),
                     )
@@ -181,8 +183,7 @@ pub(super) fn fill(
     // so that every case is a distribution.
     let filler = match groups.as_slice() {
         [(g, es)] => ValuePrior::Given(GivenPrior {
-            on: g.on,
-            on_args: g.on_args.clone(),
+            on: g.on.clone(),
             cases: (0..g.cases.len())
                 .map(|case| {
                     let given: f64 = es
@@ -203,4 +204,35 @@ pub(super) fn fill(
             .map(|p| p.unwrap_or_else(|| filler.clone()))
             .collect(),
     )
+}
+
+/// The conditioning features of `g` and the values of its case `case`, as
+/// a message shows them: `shape` and `cup`, or `(shape, content)` and
+/// `(cup, tea)`.
+fn case_of(sigs: &[Sig], g: &GivenPrior, mut case: usize) -> (String, String) {
+    let mut names = Vec::with_capacity(g.on.len());
+    let mut values = vec![String::new(); g.on.len()];
+    for c in &g.on {
+        names.push(
+            sigs.get(c.feature.0 as usize)
+                .map_or("?", |s| s.name.as_str()),
+        );
+    }
+    for (k, c) in g.on.iter().enumerate().rev() {
+        let vs = sigs
+            .get(c.feature.0 as usize)
+            .and_then(simple_values)
+            .map_or(&[][..], |(vs, _)| vs);
+        let n = vs.len().max(1);
+        values[k] = vs.get(case % n).cloned().unwrap_or_else(|| "?".into());
+        case /= n;
+    }
+    if g.on.len() == 1 {
+        (names[0].to_owned(), values.remove(0))
+    } else {
+        (
+            format!("({})", names.join(", ")),
+            format!("({})", values.join(", ")),
+        )
+    }
 }

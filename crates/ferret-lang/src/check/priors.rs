@@ -2,50 +2,17 @@
 
 use std::collections::HashMap;
 
-use super::expr::unbound;
 use super::sig::Sig;
-use super::util::{count, list, suggest};
-use crate::ast::{self, Span};
+use super::util::{count, list};
+use crate::ast;
 use crate::diag::{Diagnostic, DiagnosticKind as K};
-use crate::model::{FeatureId, GivenPrior, TRUE, ValuePrior};
+use crate::model::{TRUE, ValuePrior};
 
+use super::prior_body::check_body;
+use super::prior_cycles::prior_cycles;
 use super::prior_entry::{Body, Entry, simple_values};
 use super::prior_fill::fill;
-
-pub(super) fn check_p(n: &ast::Number, diags: &mut Vec<Diagnostic>) -> bool {
-    if (0.0..=1.0).contains(&n.value) {
-        true
-    } else {
-        diags.push(
-            Diagnostic::error(
-                K::ProbabilityOutOfRange,
-                n.span,
-                format!("probability {} is outside [0, 1]", n.value),
-            )
-            .with_help("a probability is a number from 0 to 1, such as 0.25"),
-        );
-        false
-    }
-}
-
-pub(super) fn unknown_feature(name: &ast::Name, sigs: &[Sig]) -> Diagnostic {
-    let mut d = Diagnostic::error(
-        K::UnknownFeature,
-        name.span,
-        format!("unknown feature `{}`", name.text),
-    );
-    if let Some(help) = suggest(&name.text, sigs.iter().map(|s| s.name.as_str()), "feature") {
-        d = d.with_help(help);
-    }
-    d
-}
-
-pub(super) fn with_decl(d: Diagnostic, sig: &Sig) -> Diagnostic {
-    match sig.decl {
-        Some(span) => d.with_label(span, "declared here"),
-        None => d,
-    }
-}
+use super::prior_report::{unknown_feature, with_decl};
 
 /// Checks every prior and returns, for each feature, its filled priors
 /// (`Some` for each simple feature whose priors have no error).
@@ -108,34 +75,10 @@ pub(super) fn resolve(
         }
     }
 
-    // The conditioning feature's own priors must be unconditional.
-    let mut conditional: HashMap<usize, &Entry> = HashMap::new();
-    for e in &entries {
-        if matches!(e.body, Some(Body::Given(_))) {
-            conditional.entry(e.feature).or_insert(e);
-        }
-    }
-    for e in &entries {
-        let (Some(Body::Given(g)), ast::PriorBody::Given { on, .. }) = (&e.body, &e.decl.body)
-        else {
-            continue;
-        };
-        let on_id = g.on.0 as usize;
-        if let Some(cond) = conditional.get(&on_id) {
-            failed[e.feature] = true;
-            diags.push(
-                Diagnostic::error(
-                    K::Invalid,
-                    on.span,
-                    format!(
-                        "conditioning feature `{}` must be a simple feature with unconditional priors, but its prior is conditional",
-                        on.text
-                    ),
-                )
-                .with_label(cond.decl.span, "conditional prior declared here")
-                .with_help("condition on a feature whose priors are plain numbers"),
-            );
-        }
+    // Conditional priors form a network: no feature may be conditioned on
+    // itself through others.
+    for fid in prior_cycles(&entries, sigs, diags) {
+        failed[fid] = true;
     }
 
     let mut by_feature: Vec<Vec<&Entry>> = vec![Vec::new(); sigs.len()];
@@ -274,16 +217,20 @@ fn entry<'a>(
     };
     let body = check_body(decl, sigs, by_name, diags);
     let body = match body {
-        Some(Body::Given(g)) if g.on.0 as usize == fid => {
+        Some(Body::Given(g)) if g.on.iter().any(|c| c.feature.0 as usize == fid) => {
             let ast::PriorBody::Given { on, .. } = &decl.body else {
                 unreachable!("a Given body comes from a Given prior")
             };
+            let at = on
+                .iter()
+                .find(|c| c.feature.text == sig.name)
+                .map_or(decl.feature.span, |c| c.feature.span);
             diags.push(Diagnostic::error(
                 K::Invalid,
-                on.span,
+                at,
                 format!(
                     "the prior of `{}` cannot be conditioned on `{}` itself",
-                    sig.name, on.text
+                    sig.name, sig.name
                 ),
             ));
             None
@@ -297,163 +244,4 @@ fn entry<'a>(
         negated,
         body: if ok { body } else { None },
     })
-}
-
-/// Checks the right-hand side of a prior.
-pub(super) fn check_body(
-    decl: &ast::PriorDecl,
-    sigs: &[Sig],
-    by_name: &HashMap<String, usize>,
-    diags: &mut Vec<Diagnostic>,
-) -> Option<Body> {
-    let (on, on_args, cases) = match &decl.body {
-        ast::PriorBody::Fixed(n) => return check_p(n, diags).then_some(Body::Fixed(n.value)),
-        ast::PriorBody::Given { on, on_args, cases } => (on, on_args, cases),
-    };
-    let mut ok = true;
-    // Arguments must be among the prior's own arguments.
-    let bound: Vec<String> = decl.args.iter().map(|v| v.name.clone()).collect();
-    let mut arg_ix = Vec::with_capacity(on_args.len());
-    for v in on_args {
-        match bound.iter().position(|b| *b == v.name) {
-            Some(i) => arg_ix.push(i),
-            None => {
-                ok = false;
-                diags.push(unbound(v, &bound));
-            }
-        }
-    }
-    let mut probs_ok = true;
-    for c in cases {
-        probs_ok &= check_p(&c.p, diags);
-    }
-    let Some(&on_id) = by_name.get(&on.text) else {
-        diags.push(unknown_feature(on, sigs));
-        return None;
-    };
-    let sig = &sigs[on_id];
-    let Some((values, _)) = simple_values(sig) else {
-        diags.push(with_decl(
-            Diagnostic::error(
-                K::Invalid,
-                on.span,
-                format!(
-                    "conditioning feature `{}` must be a simple feature with unconditional priors, but it is complex",
-                    on.text
-                ),
-            ),
-            sig,
-        ));
-        return None;
-    };
-    if on_args.len() != sig.params.len() {
-        ok = false;
-        diags.push(with_decl(
-            Diagnostic::error(
-                K::WrongArity,
-                on.span,
-                format!(
-                    "feature `{}` takes {}, given {}",
-                    sig.name,
-                    count(sig.params.len(), "argument"),
-                    on_args.len()
-                ),
-            ),
-            sig,
-        ));
-    }
-    let mut table: Vec<Option<f64>> = vec![None; values.len()];
-    let mut otherwise: Option<&ast::PriorCase> = None;
-    // Why maps: a scan of the values (or of the cases seen) for each case is
-    // quadratic in the number of values, up to MAX_VALUES.
-    let index: HashMap<&str, usize> = values
-        .iter()
-        .enumerate()
-        .map(|(i, v)| (v.as_str(), i))
-        .collect();
-    let mut seen: Vec<Option<Span>> = vec![None; values.len()];
-    for c in cases {
-        match &c.value {
-            None => {
-                if let Some(first) = otherwise {
-                    ok = false;
-                    diags.push(
-                        Diagnostic::error(K::Duplicate, c.span, "`otherwise` is given twice")
-                            .with_label(first.span, "first given here"),
-                    );
-                } else {
-                    otherwise = Some(c);
-                }
-            }
-            Some(v) => match index.get(v.text.as_str()).copied() {
-                None => {
-                    ok = false;
-                    diags.push(with_decl(
-                        Diagnostic::error(
-                            K::UnknownValue,
-                            v.span,
-                            format!("unknown value `{}` for feature `{}`", v.text, sig.name),
-                        )
-                        .with_help(format!(
-                            "`{}` takes one of: {}",
-                            sig.name,
-                            list(values)
-                        )),
-                        sig,
-                    ));
-                }
-                Some(i) => {
-                    if let Some(first) = &seen[i] {
-                        ok = false;
-                        diags.push(
-                            Diagnostic::error(
-                                K::Duplicate,
-                                v.span,
-                                format!("case `{}` is given twice", v.text),
-                            )
-                            .with_label(*first, "first given here"),
-                        );
-                    } else {
-                        seen[i] = Some(v.span);
-                        table[i] = Some(c.p.value);
-                    }
-                }
-            },
-        }
-    }
-    let missing: Vec<String> = values
-        .iter()
-        .zip(&table)
-        .filter(|(_, p)| p.is_none())
-        .map(|(v, _)| format!("`{v}`"))
-        .collect();
-    if otherwise.is_none() && !missing.is_empty() {
-        ok = false;
-        diags.push(
-            Diagnostic::error(
-                K::UncoveredCase,
-                on.span,
-                format!(
-                    "conditional prior of `{}` given `{}` does not cover {}; add a case or `otherwise`",
-                    decl.feature.text,
-                    on.text,
-                    missing.join(", ")
-                ),
-            )
-            .with_help(format!(
-                "`{}` takes one of: {}; give a case for each, or end with `otherwise: P`",
-                on.text,
-                list(values)
-            )),
-        );
-    }
-    if !(ok && probs_ok) {
-        return None;
-    }
-    let fallback = otherwise.map(|c| c.p.value).unwrap_or(0.0);
-    Some(Body::Given(GivenPrior {
-        on: FeatureId(on_id as u32),
-        on_args: arg_ix,
-        cases: table.into_iter().map(|p| p.unwrap_or(fallback)).collect(),
-    }))
 }

@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use super::priors::check_p;
+use super::prior_report::check_p;
 use super::util::{SUM_TOLERANCE, declared_twice, prob, suggest};
 use crate::ast::{self, Span};
 use crate::diag::{Diagnostic, DiagnosticKind as K};

@@ -4,8 +4,9 @@
 
 use std::collections::HashMap;
 
+use super::prior_body::check_body;
 use super::prior_entry::{Body, simple_values};
-use super::priors::{check_body, with_decl};
+use super::prior_report::with_decl;
 use super::sig::Sig;
 use super::util::{SUM_TOLERANCE, declared_twice, prob};
 use crate::ast::{self, IN_SECTOR, Span};
@@ -74,7 +75,10 @@ pub(super) fn resolve(
         let Some(w) = one(decl, sigs, by_name, filled, diags) else {
             continue;
         };
-        if let (Some(on), ast::PriorBody::Given { on: name, .. }) = (w.on, &decl.body) {
+        if let (Some(on), ast::PriorBody::Given { on: conds, .. }) = (w.on, &decl.body) {
+            let Some(name) = conds.first().map(|c| &c.feature) else {
+                continue;
+            };
             match on_first {
                 Some((first, first_name)) if first != on => {
                     diags.push(
@@ -136,7 +140,22 @@ fn one(
             let ast::PriorBody::Given { on, .. } = &decl.body else {
                 unreachable!("a Given body comes from a Given prior")
             };
-            let sig = &sigs[g.on().0 as usize];
+            let on = &on[0].feature;
+            let [condition] = g.on() else {
+                diags.push(
+                    Diagnostic::error(
+                        K::Invalid,
+                        on.span,
+                        format!(
+                            "a where-prior is conditioned on one feature, but this one names {}",
+                            g.on().len()
+                        ),
+                    )
+                    .with_help("condition on one feature of the object, such as `shape(?x)`"),
+                );
+                return None;
+            };
+            let sig = &sigs[condition.feature().0 as usize];
             let boolean = simple_values(sig).is_some_and(|(_, b)| b);
             if sig.params.len() != 1 || boolean {
                 diags.push(with_decl(
@@ -154,7 +173,7 @@ fn one(
                 ));
                 return None;
             }
-            let priors = filled.get(g.on().0 as usize)?.as_ref()?;
+            let priors = filled.get(condition.feature().0 as usize)?.as_ref()?;
             let mut marginal = 0.0;
             for (p, case) in priors.iter().zip(g.cases()) {
                 let ValuePrior::Fixed(p) = p else {
@@ -172,7 +191,7 @@ fn one(
             }
             Some(WherePrior {
                 sector,
-                on: Some(g.on()),
+                on: Some(condition.feature()),
                 cases: g.cases().to_vec(),
                 marginal,
             })

@@ -4,8 +4,9 @@ use super::lexer::{Tok, Token};
 use super::{Failed, PResult, Parser, expr_span};
 use crate::ast::IN_SECTOR;
 use crate::ast::{
-    CostDecl, DomainDecl, FeatureBody, FeatureDecl, Item, Name, Param, PriorBody, PriorCase,
-    PriorDecl, Query, QueryDecl, Span, TargetDecl, TargetKind, TemplateDecl, Var, WherePriorDecl,
+    Condition, CostDecl, DomainDecl, FeatureBody, FeatureDecl, Item, Name, Param, PriorBody,
+    PriorCase, PriorDecl, Query, QueryDecl, Span, TargetDecl, TargetKind, TemplateDecl, Var,
+    WherePriorDecl,
 };
 use crate::diag::{Diagnostic, DiagnosticKind};
 
@@ -274,15 +275,30 @@ impl Parser<'_> {
         })
     }
 
-    /// `given FEATURE(?vars) { v: p, ..., otherwise: p }`, at `given`.
+    /// `given F(?vars), ... { v: p, ..., otherwise: p }`, at `given`; with
+    /// several facts a case names one value of each: `(v1, v2): p`.
     fn given(&mut self) -> PResult<PriorBody> {
         self.bump();
-        let on = self.name("the feature the prior is conditioned on", " after `given`")?;
-        let (on_args, _) = self.var_args(&on.text, false)?;
+        let mut on = Vec::new();
+        loop {
+            let what = if on.is_empty() {
+                " after `given`"
+            } else {
+                " after `,`"
+            };
+            let feature = self.name("the feature the prior is conditioned on", what)?;
+            let (args, _) = self.var_args(&feature.text, false)?;
+            on.push(Condition { feature, args });
+            if self.peek().tok != Tok::Comma {
+                break;
+            }
+            self.bump();
+        }
+        let shown_on: Vec<&str> = on.iter().map(|c| c.feature.text.as_str()).collect();
         let open = self.expect(
             Tok::LBrace,
             "`{`",
-            &format!(" after `given {}(...)`", on.text),
+            &format!(" after `given {}(...)`", shown_on.join("(...), ")),
         )?;
         let mut cases = Vec::new();
         loop {
@@ -290,17 +306,33 @@ impl Parser<'_> {
                 self.bump();
                 break;
             }
-            let label = self.name("a value or `otherwise`", " in the cases of the prior")?;
-            let shown = label.text.clone();
+            let (values, shown, start) = if self.peek().tok == Tok::LParen {
+                let lp = self.bump();
+                let mut values = Vec::new();
+                loop {
+                    values.push(self.name("a value", " in a case's values")?);
+                    let pair = (Tok::Comma, Tok::RParen);
+                    if self
+                        .sep_or_close(pair, "`,` or `)`", " in a case's values", Some(lp.span))?
+                        .is_some()
+                    {
+                        break;
+                    }
+                }
+                let shown: Vec<&str> = values.iter().map(|v| v.text.as_str()).collect();
+                let shown = format!("({})", shown.join(", "));
+                (Some(values), shown, lp.span.start)
+            } else {
+                let label = self.name("a value or `otherwise`", " in the cases of the prior")?;
+                let shown = label.text.clone();
+                let start = label.span.start;
+                let values = (label.text != "otherwise").then(|| vec![label]);
+                (values, shown, start)
+            };
             self.expect(Tok::Colon, "`:`", &format!(" after `{shown}`"))?;
             let p = self.number("a probability", &format!(" after `{shown}:`"))?;
-            let span = Span::new(label.span.start, p.span.end);
-            let value = if label.text == "otherwise" {
-                None
-            } else {
-                Some(label)
-            };
-            cases.push(PriorCase { value, p, span });
+            let span = Span::new(start, p.span.end);
+            cases.push(PriorCase { values, p, span });
             let ctx = format!(" after the case `{shown}`");
             let pair = (Tok::Comma, Tok::RBrace);
             if self
@@ -310,7 +342,7 @@ impl Parser<'_> {
                 break;
             }
         }
-        Ok(PriorBody::Given { on, on_args, cases })
+        Ok(PriorBody::Given { on, cases })
     }
 
     /// Whether the next tokens start a where-prior: `prior in-sector`.
