@@ -106,3 +106,57 @@ fn past_the_cap_the_leaves_are_taken_as_independent() {
         );
     }
 }
+
+/// A chain and a prior on two facts: `content` is conditioned on `shape`,
+/// and `smell` on both. Uniform shapes; `coffee` takes what `tea` and
+/// `ethanol` leave for each shape (.8, .8, .2, .4).
+const CHAIN: &str = r#"
+shape-of(?o : object){ robot-actions: (look-at(?o)) }
+look-into(?o : object){ robot-actions: (look-at(?o)) }
+smell-of(?o : object){ robot-actions: (smell(?o)) }
+feature shape(?x : object) : {gas-bottle, box, cup, garbage-can} by shape-of(?x);
+feature content(?x : object) : {tea, coffee, ethanol} by look-into(?x);
+feature smell(?x : object) : {ethanol, none} by smell-of(?x);
+prior content(?x) = tea given shape(?x) { cup: 0.7, otherwise: 0.1 };
+prior content(?x) = ethanol given shape(?x) { garbage-can: 0.5, otherwise: 0.1 };
+prior smell(?x) = ethanol given content(?x), shape(?x) {
+    (ethanol, garbage-can): 0.9, (ethanol, cup): 0.8, otherwise: 0.1
+};
+sensor look-into { tpr: 0.9, fpr: 0.05 };
+query sniff = find(object(?x)):(<smell(?x) = ethanol>).
+query cup-sniff = find(object(?x)):(and <shape(?x) = cup>, <smell(?x) = ethanol>).
+"#;
+
+/// Table: (query, reading of `content`, check mode, P), by hand.
+/// P(smell = ethanol | shape) = .1, .1, .17, .5 (e.g. a cup: .7·.1 + .2·.1 +
+/// .1·.8), so `sniff` is .87 / 4 under either mode (one leaf: exact either
+/// way). `cup-sniff` is .25·.17 exactly, and .25·.2175 by Eq. (2). Reading
+/// `ethanol` with a .9 / .05 sensor weighs each (shape, content) by
+/// P(content | shape)·lik: Σ w = .88, Σ w·P(ethanol) = .511. A perfect
+/// reading makes P(shape | ethanol) = (.1, .1, .1, .5) / .8, so
+/// .125·.1·2 + .125·.8 + .625·.9 = .6875.
+#[test]
+fn chains_and_several_conditioning_facts_are_exact() {
+    let cases = [
+        ("sniff", None, CheckMode::Bayes, 0.87 / 4.0),
+        ("sniff", None, CheckMode::Perfect, 0.87 / 4.0),
+        ("cup-sniff", None, CheckMode::Bayes, 0.25 * 0.17),
+        ("cup-sniff", None, CheckMode::Perfect, 0.25 * 0.2175),
+        ("sniff", Some("ethanol"), CheckMode::Bayes, 0.511 / 0.88),
+        ("sniff", Some("ethanol"), CheckMode::Perfect, 0.6875),
+    ];
+    for (query, reading, check_mode, want) in cases {
+        let mut e = engine(CHAIN, query, mode(check_mode));
+        e.perceive([ObjectPercept::new("a", "thing").into()])
+            .unwrap();
+        if let Some(v) = reading {
+            e.perceive([Observation::new("content", &["a"], Observed::from(v)).into()])
+                .unwrap();
+        }
+        let got = p_of(&e, "a");
+        assert!(
+            (got - want).abs() < 1e-12,
+            "{query} {reading:?} {check_mode:?}: {got}, want {want}"
+        );
+    }
+}

@@ -113,6 +113,63 @@ fn conditional_prior_fills_otherwise() {
     );
 }
 
+/// Several conditioning facts: the table is row-major over the tuples
+/// (the last fact fastest), `otherwise` fills the tuples not listed, and
+/// the values without a prior share what is left tuple by tuple. A chain
+/// (`marked` conditioned on `shape`, itself conditioning `smell`) is fine.
+#[test]
+fn conditional_prior_on_several_facts_fills_a_table() {
+    let d = domain(
+        "feature smell(?x : object) : {ethanol, garbage, none} by look(?x);\n\
+         prior marked(?x) given shape(?x) { cup: 0.9, otherwise: 0.2 };\n\
+         prior smell(?x) = ethanol given shape(?x), marked(?x) { (cup, true): 0.8, (bottle, false): 0.4, otherwise: 0.1 };",
+    );
+    let s = simple(&d, "smell");
+    let ValuePrior::Given(g) = &s.priors()[0] else {
+        panic!("{:?}", s.priors()[0])
+    };
+    let on: Vec<_> = g.on().iter().map(|c| c.feature()).collect();
+    assert_eq!(
+        on,
+        [
+            d.feature_id("shape").unwrap(),
+            d.feature_id("marked").unwrap()
+        ]
+    );
+    // Tuples in order: (cup, true), (cup, false), (box, true), ..., (bottle, false).
+    let want = [0.8, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.4];
+    assert_eq!(g.cases(), want);
+    assert_eq!(g.case(&[3, 1], &[4, 2]), 0.4);
+    // `garbage` and `none` share the rest of each tuple.
+    for v in [1, 2] {
+        let ValuePrior::Given(rest) = &s.priors()[v] else {
+            panic!("{:?}", s.priors()[v])
+        };
+        assert_eq!(rest.on(), g.on());
+        for (a, b) in rest.cases().iter().zip(want) {
+            assert!(close(*a, (1.0 - b) / 2.0), "{rest:?}");
+        }
+    }
+}
+
+/// Cases of several values per tuple: the per-tuple sum is checked.
+#[test]
+fn several_conditional_priors_on_tuples_sum_to_at_most_one() {
+    let src = format!(
+        "{BASE}feature smell(?x : object) : {{ethanol, garbage, none}} by look(?x);\n\
+         prior smell(?x) = ethanol given shape(?x), marked(?x) {{ (cup, true): 0.8, otherwise: 0.1 }};\n\
+         prior smell(?x) = garbage given shape(?x), marked(?x) {{ (cup, true): 0.3, otherwise: 0.1 }};"
+    );
+    let diags = Domain::parse(&src).unwrap_err();
+    let messages: Vec<&str> = diags.iter().map(|d| d.message.as_str()).collect();
+    assert!(
+        messages.contains(
+            &"priors of `smell` sum to 1.1 when `(shape, marked)` is `(cup, true)`, more than 1"
+        ),
+        "{messages:#?}"
+    );
+}
+
 #[test]
 fn conditional_prior_on_boolean_complements_false() {
     let d = domain("prior marked(?x) given shape(?x) { cup: 0.8, box: 0.6, otherwise: 0.1 };");

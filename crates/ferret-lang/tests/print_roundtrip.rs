@@ -18,6 +18,7 @@ feature contains(?x : object) = ?v := (and <empty(?x) = false>, <content(?x) = ?
 feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(?x, ?l)>));
 prior observed-mark(?x, ?l) : 0.50;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05, };
+prior smell(?x) = garbage given shape(?x),content( ?x ) { (garbage-can,tea): 0.7, ( cup ): 0.1, otherwise: 0 };
 prior in-sector( ?x,kitchen ) given shape(?x) {cup:0.6, otherwise:0.2};
 cost approach = 4;
 target   unique ;
@@ -33,6 +34,7 @@ feature contains(?x : object) = ?v := (and <empty(?x) = false>, <content(?x) = ?
 feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(?x, ?l)>));
 prior observed-mark(?x, ?l) : 0.5;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05 };
+prior smell(?x) = garbage given shape(?x), content(?x) { (garbage-can, tea): 0.7, (cup): 0.1, otherwise: 0 };
 prior in-sector(?x, kitchen) given shape(?x) { cup: 0.6, otherwise: 0.2 };
 cost approach = 4;
 target unique;
