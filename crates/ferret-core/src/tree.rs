@@ -16,7 +16,7 @@ use crate::truth::{Truth, junction_truth};
 mod joint;
 mod reopen;
 
-pub(crate) use joint::Plan;
+pub(crate) use joint::Inference;
 
 /// Marks the root's missing parent.
 pub(crate) const NO_PARENT: u32 = u32::MAX;
@@ -59,7 +59,7 @@ pub(crate) struct Tree {
     /// How the root's probability is computed: Eq. (2) with independent
     /// leaves, or exactly over the facts its leaves share (under
     /// [`crate::CheckMode::Bayes`] only; see [`joint`]).
-    pub plan: Plan,
+    pub inference: Inference,
 }
 
 /// A variable binding during instantiation.
@@ -114,10 +114,10 @@ impl Tree {
         b.nodes[root as usize].kind = NodeKind::Junction(Junction::And, children);
         let mut tree = Tree {
             nodes: b.nodes,
-            plan: Plan::Independent,
+            inference: Inference::Independent,
         };
         if config.check_mode == CheckMode::Bayes {
-            tree.plan = Plan::of(&tree, domain, belief);
+            tree.inference = Inference::of(&tree, domain, belief);
         }
         // Parents precede children, so the reverse order evaluates bottom-up.
         let mut evaluations = 0;
@@ -197,8 +197,8 @@ impl Tree {
                 };
                 // The root of a tree whose leaves share facts: exactly,
                 // over the joint of those facts.
-                let p = match (&self.plan, n) {
-                    (Plan::Joint(joint), 0) => {
+                let p = match (&self.inference, n) {
+                    (Inference::Joint(joint), 0) => {
                         joint.probability(self, domain, belief, true).unwrap_or(p)
                     }
                     _ => p,
@@ -253,13 +253,13 @@ impl Tree {
 
     /// P(the candidate is a complete match) with every leaf at its
     /// posterior, decided or not (Eq. 2 with independent leaves, exact over
-    /// the shared facts under [`Plan::Joint`]): how sure an answer is, as
+    /// the shared facts under [`Inference::Joint`]): how sure an answer is, as
     /// opposed to the node probabilities, which take a decided leaf as
     /// certain.
     pub fn match_probability(&self, domain: &Domain, belief: &BeliefState) -> f64 {
         let eq2 = || self.probability(0, domain, belief);
-        match &self.plan {
-            Plan::Joint(joint) => joint
+        match &self.inference {
+            Inference::Joint(joint) => joint
                 .probability(self, domain, belief, false)
                 .unwrap_or_else(eq2),
             _ => eq2(),

@@ -14,7 +14,7 @@
 //!
 //! Limits: at most [`crate::network::MAX_JOINT_STATES`] joint assignments;
 //! a tree over more falls back to Eq. (2) with independent leaves
-//! ([`Plan::TooLarge`]).
+//! ([`Inference::TooLarge`]).
 //! Readings of facts outside the tree that are conditioned on a fact of it
 //! (a descendant in the network, read for another candidate) are not used.
 
@@ -28,7 +28,7 @@ use crate::truth::Truth;
 
 /// How a tree's root probability is computed.
 #[derive(Clone, Debug)]
-pub(crate) enum Plan {
+pub(crate) enum Inference {
     /// No two leaves share a fact (directly or up their networks of
     /// conditioning facts): Eq. (2) is exact. Always so under
     /// [`crate::CheckMode::Perfect`], which keeps the paper's Eq. (2).
@@ -52,10 +52,10 @@ pub(crate) struct Joint {
     touches: Vec<bool>,
 }
 
-impl Plan {
-    /// The plan for `tree`, from the facts its leaves read and their
+impl Inference {
+    /// How to evaluate `tree`, from the facts its leaves read and their
     /// ancestors (linked at instantiation).
-    pub fn of(tree: &Tree, domain: &Domain, belief: &BeliefState) -> Plan {
+    pub fn of(tree: &Tree, domain: &Domain, belief: &BeliefState) -> Inference {
         let leaves: Vec<(usize, u32, Vec<u32>)> = tree
             .nodes
             .iter()
@@ -81,11 +81,11 @@ impl Plan {
             .map(|&(_, f, _)| f)
             .collect();
         if roots.is_empty() {
-            return Plan::Independent;
+            return Inference::Independent;
         }
         let family = Family::closure(domain, belief, &roots);
         if family.states().is_none() {
-            return Plan::TooLarge;
+            return Inference::TooLarge;
         }
         let mut slot = vec![None; tree.nodes.len()];
         let mut touches = vec![false; tree.nodes.len()];
@@ -99,7 +99,7 @@ impl Plan {
                 }
             }
         }
-        Plan::Joint(Joint {
+        Inference::Joint(Joint {
             family,
             slot,
             touches,
