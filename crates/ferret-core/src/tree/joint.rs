@@ -33,8 +33,10 @@ pub(crate) enum Inference {
     /// conditioning facts): Eq. (2) is exact. Always so under
     /// [`crate::CheckMode::Perfect`], which keeps the paper's Eq. (2).
     Independent,
-    /// Enumerate the shared facts.
-    Joint(Joint),
+    /// Enumerate the shared facts. (Boxed: a candidate without sharing
+    /// keeps a small tree, which the strategies' scans over all
+    /// candidates feel.)
+    Joint(Box<Joint>),
     /// Shared facts with more than [`crate::network::MAX_JOINT_STATES`]
     /// joint assignments: Eq. (2), an approximation.
     TooLarge,
@@ -99,11 +101,11 @@ impl Inference {
                 }
             }
         }
-        Inference::Joint(Joint {
+        Inference::Joint(Box::new(Joint {
             family,
             slot,
             touches,
-        })
+        }))
     }
 }
 
