@@ -14,7 +14,7 @@ use ferret_lang::model::{FeatureId, FeatureKind, SimpleFeature, ValuePrior};
 use glam::Vec2;
 
 use crate::config::EngineConfig;
-use crate::evidence::{self, Evidence};
+use crate::evidence::Evidence;
 
 /// An argument of a fact, resolved to the world model.
 ///
@@ -63,8 +63,13 @@ pub(crate) struct Fact {
     pub belief: Option<(u32, f64)>,
     /// Leaves whose truth this fact decides.
     pub leaves: Vec<LeafRef>,
-    /// Leaves whose prior is conditioned on this fact.
+    /// Leaves whose prior is conditioned on this fact, directly or through
+    /// a chain of conditional priors.
     pub dependents: Vec<LeafRef>,
+    /// The facts this one's prior is conditioned on (its parents in the
+    /// domain's network of priors, [`crate::network`]), in the order of its
+    /// conditional prior, once [`BeliefState::link`] has run.
+    pub parents: Vec<u32>,
 }
 
 /// A perceived object.
@@ -163,6 +168,7 @@ impl BeliefState {
             belief: None,
             leaves: Vec::new(),
             dependents: Vec::new(),
+            parents: Vec::new(),
         });
         self.fact_index.insert(key, i);
         i
@@ -283,27 +289,51 @@ impl BeliefState {
         count
     }
 
-    /// The prior probability that fact `fact` takes value `wanted`,
-    /// conditioned on what is known of the object: `given` is the fact a
-    /// conditional prior of that value depends on (see [`BeliefState::given_fact`]),
-    /// weighed by its current posterior.
-    pub fn prior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
+    /// P(fact `fact` takes value `value` | its parents take values `on`):
+    /// the domain's (conditional) prior, or the graded belief that replaces
+    /// it. `on` is `None` for a fact without linked parents; a conditional
+    /// prior is then marginalised over its conditioning features' priors,
+    /// taken as independent.
+    pub fn cpt(&self, domain: &Domain, fact: u32, value: u32, on: Option<&[u32]>) -> f64 {
         let f = &self.facts[fact as usize];
         let feature = simple(domain, f.key.feature);
         if let Some((v, p)) = f.belief {
-            return spread(p, v == wanted, feature.values().len());
+            return spread(p, v == value, feature.values().len());
         }
-        match &feature.priors()[wanted as usize] {
+        match &feature.priors()[value as usize] {
             ValuePrior::Fixed(p) => *p,
             ValuePrior::Given(g) => {
-                let on = given.filter(|&on| self.facts[on as usize].key.feature == g.on());
-                let weights = match on {
-                    Some(on) => self.distribution(domain, on),
-                    // Marginalise over the conditioning feature's own
-                    // (unconditional, checked by ferret-lang) priors.
-                    None => unconditional(domain, g.on()),
-                };
-                weights.iter().zip(g.cases()).map(|(w, c)| w * c).sum()
+                let sizes: Vec<u32> = g
+                    .on()
+                    .iter()
+                    .map(|c| simple(domain, c.feature()).values().len() as u32)
+                    .collect();
+                match on {
+                    Some(values) => g.case(values, &sizes),
+                    None => {
+                        let weights: Vec<Vec<f64>> = g
+                            .on()
+                            .iter()
+                            .map(|c| unconditional(domain, c.feature()))
+                            .collect();
+                        let mut total = 0.0;
+                        let mut values = vec![0u32; sizes.len()];
+                        for (i, &p) in g.cases().iter().enumerate() {
+                            let mut rest = i;
+                            for k in (0..sizes.len()).rev() {
+                                values[k] = (rest % sizes[k].max(1) as usize) as u32;
+                                rest /= sizes[k].max(1) as usize;
+                            }
+                            let w: f64 = values
+                                .iter()
+                                .zip(&weights)
+                                .map(|(&v, ws)| ws.get(v as usize).copied().unwrap_or(0.0))
+                                .product();
+                            total += w * p;
+                        }
+                        total
+                    }
+                }
             }
         }
     }
@@ -316,51 +346,65 @@ impl BeliefState {
             .map_or(0, |e| e.readings.len())
     }
 
-    /// P(fact `fact` takes value `wanted` | its readings): the prior of
-    /// [`BeliefState::prior`] updated by Bayes' rule; the prior itself before any
-    /// reading.
-    pub fn posterior(&self, domain: &Domain, fact: u32, wanted: u32, given: Option<u32>) -> f64 {
-        let Some(e) = &self.facts[fact as usize].evidence else {
-            return self.prior(domain, fact, wanted, given);
-        };
-        let priors: Vec<f64> = (0..e.lik.len() as u32)
-            .map(|v| self.prior(domain, fact, v, given))
-            .collect();
-        evidence::posterior(&priors, &e.lik, wanted)
+    /// The likelihood of `fact`'s readings under value `value` (1 before
+    /// any reading).
+    pub fn likelihood(&self, fact: u32, value: u32) -> f64 {
+        self.facts[fact as usize]
+            .evidence
+            .as_ref()
+            .map_or(1.0, |e| e.lik.get(value as usize).copied().unwrap_or(0.0))
     }
 
-    /// The posterior distribution over the values of a fact whose feature
-    /// has unconditional priors (a conditioning feature, as ferret-lang
-    /// checks).
-    fn distribution(&self, domain: &Domain, fact: u32) -> Vec<f64> {
-        let f = &self.facts[fact as usize];
-        let n = simple(domain, f.key.feature).values().len();
-        let priors = match f.belief {
-            Some((v, p)) => (0..n).map(|k| spread(p, k as u32 == v, n)).collect(),
-            None => unconditional(domain, f.key.feature),
-        };
-        match &f.evidence {
-            Some(e) => evidence::distribution(&priors, &e.lik),
-            None => priors,
+    /// Interns the facts `fact`'s prior is conditioned on, directly or
+    /// not, and links each fact to its parents; returns those ancestors.
+    /// The checker refuses cyclic conditioning; a fact met again is not
+    /// walked twice, so the walk ends whatever it is given.
+    pub fn link(&mut self, domain: &Domain, fact: u32) -> Vec<u32> {
+        let mut ancestors: Vec<u32> = Vec::new();
+        let mut todo = vec![fact];
+        while let Some(at) = todo.pop() {
+            let parents = self.parents_of(domain, at);
+            for &p in &parents {
+                if p != fact && !ancestors.contains(&p) {
+                    ancestors.push(p);
+                    todo.push(p);
+                }
+            }
+            // A parent that is the fact itself (a cycle the checker would
+            // have refused) is dropped, so evaluation always ends.
+            self.facts[at as usize].parents = parents.into_iter().filter(|&p| p != fact).collect();
         }
+        ancestors
     }
 
-    /// The fact a conditional prior of value `wanted` of fact `fact` depends
-    /// on, interned; `None` when that prior is unconditional.
-    pub fn given_fact(&mut self, domain: &Domain, fact: u32, wanted: u32) -> Option<u32> {
+    /// The facts the conditional priors of `fact` depend on, interned, in
+    /// order; none when its priors are unconditional. (The checker makes
+    /// every conditional prior of one feature name the same facts.)
+    fn parents_of(&mut self, domain: &Domain, fact: u32) -> Vec<u32> {
         let key = &self.facts[fact as usize].key;
-        let ValuePrior::Given(g) = &simple(domain, key.feature).priors()[wanted as usize] else {
-            return None;
-        };
-        let args = g
-            .on_args()
+        let Some(g) = simple(domain, key.feature)
+            .priors()
             .iter()
-            .filter_map(|&i| key.args.get(i).cloned())
+            .find_map(|p| match p {
+                ValuePrior::Given(g) => Some(g),
+                ValuePrior::Fixed(_) => None,
+            })
+        else {
+            return Vec::new();
+        };
+        let keys: Vec<FactKey> = g
+            .on()
+            .iter()
+            .map(|c| FactKey {
+                feature: c.feature(),
+                args: c
+                    .args()
+                    .iter()
+                    .filter_map(|&i| key.args.get(i).cloned())
+                    .collect(),
+            })
             .collect();
-        Some(self.intern(FactKey {
-            feature: g.on(),
-            args,
-        }))
+        keys.into_iter().map(|k| self.intern(k)).collect()
     }
 }
 

@@ -278,3 +278,25 @@ fn a_cup_whose_only_table_was_misread_is_recovered() {
     };
     assert_eq!(c.leaf, "on(cup-1, table-1)");
 }
+
+/// A fact of the candidate in every instance of a generator
+/// (`shape(?x)` inside the `or` over tables) is one fact shared by the grown
+/// branches: under Bayes P is exact over it, re-decided as the tree grows,
+/// under Perfect Eq. (2). By hand, with P(shape = cup) = 1/3 and P(on) = 1/2
+/// per table: exact, P(cup) · (1 − (1/2)^k) = 1/6 then 1/4 for k = 1, 2
+/// tables; Eq. (2), 1 − (1 − 1/6)^k = 1/6 then 11/36.
+#[test]
+fn a_fact_shared_by_grown_branches_is_exact_under_bayes() {
+    let extra = "query cup-on-a-table = find(object(?x)):(or for ?y in objects(table) : (and <on(?x, ?y)>, <shape(?x) = cup>)).";
+    for (mode, one, two) in [
+        (CheckMode::Bayes, 1.0 / 6.0, 1.0 / 4.0),
+        (CheckMode::Perfect, 1.0 / 6.0, 11.0 / 36.0),
+    ] {
+        let mut e = engine_for(extra, "cup-on-a-table", mode);
+        e.perceive([object("cup-1", "cup", 1.0), object("table-1", "table", 5.0)])
+            .unwrap();
+        assert!(close(p(&e, "cup-1"), one), "{mode:?}: {}", p(&e, "cup-1"));
+        e.perceive([object("table-2", "table", 6.0)]).unwrap();
+        assert!(close(p(&e, "cup-1"), two), "{mode:?}: {}", p(&e, "cup-1"));
+    }
+}

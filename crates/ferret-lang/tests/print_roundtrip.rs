@@ -18,6 +18,7 @@ feature contains(?x : object) = ?v := (and <empty(?x) = false>, <content(?x) = ?
 feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(?x, ?l)>));
 prior observed-mark(?x, ?l) : 0.50;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05, };
+prior smell(?x) = garbage given shape(?x),content( ?x ) { (garbage-can,tea): 0.7, ( cup ): 0.1, otherwise: 0 };
 prior in-sector( ?x,kitchen ) given shape(?x) {cup:0.6, otherwise:0.2};
 cost approach = 4;
 target   unique ;
@@ -33,6 +34,7 @@ feature contains(?x : object) = ?v := (and <empty(?x) = false>, <content(?x) = ?
 feature marked(?x : object) := (or for ?l in locations(?x, 3) : (<observed-mark(?x, ?l)>));
 prior observed-mark(?x, ?l) : 0.5;
 prior smell(?x) = ethanol given shape(?x) { cup: 0.8, otherwise: 0.05 };
+prior smell(?x) = garbage given shape(?x), content(?x) { (garbage-can, tea): 0.7, (cup): 0.1, otherwise: 0 };
 prior in-sector(?x, kitchen) given shape(?x) { cup: 0.6, otherwise: 0.2 };
 cost approach = 4;
 target unique;
@@ -307,12 +309,20 @@ fn any_where_body() -> impl Strategy<Value = PriorBody> {
             any_name(),
             prop::collection::vec(any_var(), 1..3),
             prop::collection::vec(
-                (prop::option::of(case_value()), any_number())
-                    .prop_map(move |(value, p)| PriorCase { value, p, span: d }),
+                (prop::option::of(case_value()), any_number()).prop_map(move |(value, p)| {
+                    PriorCase {
+                        values: value.map(|v| vec![v]),
+                        p,
+                        span: d,
+                    }
+                }),
                 1..4
             )
         )
-            .prop_map(|(on, on_args, cases)| PriorBody::Given { on, on_args, cases }),
+            .prop_map(|(feature, args, cases)| PriorBody::Given {
+                on: vec![Condition { feature, args }],
+                cases
+            }),
     ]
 }
 
@@ -376,20 +386,29 @@ fn any_item() -> impl Strategy<Value = Item> {
             any_name(),
             prop::collection::vec(any_var(), 0..3),
             prop::option::of(any_name()),
-            any_name(),
-            prop::collection::vec(any_var(), 1..3),
+            // One or several conditioning facts; a case names one value
+            // or a tuple of them (the parser takes any tuple, the checker
+            // matches it against the facts).
             prop::collection::vec(
-                (prop::option::of(case_value()), any_number())
-                    .prop_map(move |(value, p)| { PriorCase { value, p, span: d } }),
+                (any_name(), prop::collection::vec(any_var(), 1..3))
+                    .prop_map(|(feature, args)| Condition { feature, args }),
+                1..4
+            ),
+            prop::collection::vec(
+                (
+                    prop::option::of(prop::collection::vec(case_value(), 1..4)),
+                    any_number()
+                )
+                    .prop_map(move |(values, p)| { PriorCase { values, p, span: d } }),
                 1..4
             )
         )
-            .prop_map(move |(feature, args, value, on, on_args, cases)| {
+            .prop_map(move |(feature, args, value, on, cases)| {
                 Item::Prior(PriorDecl {
                     feature,
                     args,
                     value,
-                    body: PriorBody::Given { on, on_args, cases },
+                    body: PriorBody::Given { on, cases },
                     span: d,
                 })
             }),
@@ -514,16 +533,21 @@ fn check_spans(src: &str, file: &File) {
     };
     let prior_body = |body: &PriorBody| match body {
         PriorBody::Fixed(n) => number(n),
-        PriorBody::Given { on, on_args, cases } => {
-            name(on);
-            on_args.iter().for_each(var);
+        PriorBody::Given { on, cases } => {
+            for c in on {
+                name(&c.feature);
+                c.args.iter().for_each(var);
+            }
             for c in cases {
-                c.value.iter().for_each(name);
+                c.values.iter().flatten().for_each(name);
                 number(&c.p);
                 let text = at(c.span);
-                assert!(
-                    text.starts_with(c.value.as_ref().map_or("otherwise", |v| v.text.as_str()))
-                );
+                let first = match &c.values {
+                    None => "otherwise",
+                    Some(vs) if text.starts_with('(') || vs.is_empty() => "(",
+                    Some(vs) => vs[0].text.as_str(),
+                };
+                assert!(text.starts_with(first), "{text}");
                 assert_eq!(c.span.end, c.p.span.end);
             }
         }

@@ -185,9 +185,10 @@ fn relations_take_priors_unconditional_and_given_the_support() {
     let ValuePrior::Given(t) = &on.priors()[0] else {
         panic!("{:?}", on.priors())
     };
-    assert_eq!(t.on(), d.feature_id("shape").unwrap());
+    assert_eq!(t.on().len(), 1, "one conditioning fact");
+    assert_eq!(t.on()[0].feature(), d.feature_id("shape").unwrap());
     // Conditioned on the second object, the support.
-    assert_eq!(t.on_args(), [1]);
+    assert_eq!(t.on()[0].args(), [1]);
     // shape's values: cup, table, shelf.
     assert_eq!(t.cases(), [0.01, 0.3, 0.2]);
     let ValuePrior::Given(f) = &on.priors()[1] else {

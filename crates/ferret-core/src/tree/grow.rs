@@ -10,7 +10,7 @@ use ferret_lang::model::Each;
 
 use super::{Bound, Builder, Tree, Watch};
 use crate::belief::{ArgKey, BeliefState};
-use crate::config::EngineConfig;
+use crate::config::{CheckMode, EngineConfig};
 
 impl Watch {
     /// Whether a new instance is due for perceived object `object` of class `class`.
@@ -112,6 +112,12 @@ impl Tree {
         self.nodes = b.nodes;
         // Generators inside the new instances watch from now on.
         self.watches.extend(b.watches);
+        // The new leaves may share facts with the old ones (a fact of the
+        // candidate in every instance): how the root is computed is decided
+        // again over the grown tree.
+        if config.check_mode == CheckMode::Bayes {
+            self.inference = super::Inference::of(self, domain, belief);
+        }
         let mut evaluations = 0;
         for (first, end, node) in grown {
             // Parents precede children: the reverse order is bottom-up.
