@@ -70,6 +70,11 @@ pub struct EngineConfig {
     /// the search fails only when every candidate left is below it, or has
     /// no reading left. 1 never recovers (issue 9).
     pub recover_floor: f64,
+    /// Under [`CheckMode::Bayes`], P(candidate) exact over the facts its
+    /// leaves share (`tree/joint.rs`); false: Eq. (2) as if every leaf were
+    /// independent, the approximation the exact figures are compared with
+    /// (issue 9's engine had only that). No effect under Perfect.
+    pub exact_probabilities: bool,
 }
 
 /// How the engine weighs a reading of a simple feature.
@@ -120,6 +125,7 @@ impl Default for EngineConfig {
             max_sector_visits: 8,
             accept_answer: 0.998,
             recover_floor: 0.01,
+            exact_probabilities: true,
         }
     }
 }
@@ -137,13 +143,16 @@ impl EngineConfig {
     /// The noise-aware defaults before issue 10's points 2 and 3 (kept
     /// reachable for comparison): a satisfied tree is the answer at once
     /// (`accept_answer` 0), a rejected candidate is never taken up again
-    /// (`recover_floor` 1), and a fact takes at most 6 decided readings
-    /// (`max_readings`; 10 since recovery re-reads what was rejected).
+    /// (`recover_floor` 1), a fact takes at most 6 decided readings
+    /// (`max_readings`; 10 since recovery re-reads what was rejected), and
+    /// leaves are taken as independent (`exact_probabilities` false; exact
+    /// since issue 13).
     pub fn issue9() -> EngineConfig {
         EngineConfig {
             accept_answer: 0.0,
             max_readings: 6,
             recover_floor: 1.0,
+            exact_probabilities: false,
             ..EngineConfig::default()
         }
     }

@@ -146,7 +146,7 @@ impl Tree {
             watches: b.watches,
             inference: Inference::Independent,
         };
-        if config.check_mode == CheckMode::Bayes {
+        if config.check_mode == CheckMode::Bayes && config.exact_probabilities {
             tree.inference = Inference::of(&tree, domain, belief);
         }
         // Parents precede children, so the reverse order evaluates bottom-up.

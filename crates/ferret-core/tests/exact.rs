@@ -50,14 +50,25 @@ fn shared_facts_are_exact_under_bayes_and_eq2_under_perfect() {
         ("ethanol-container", 7.0 / 16.0 * 0.225, 0.2),
     ];
     for (query, perfect, bayes) in cases {
-        for (check_mode, want) in [(CheckMode::Perfect, perfect), (CheckMode::Bayes, bayes)] {
-            let mut e = engine(SHAPES, query, mode(check_mode));
+        // `exact_probabilities` off: Bayes takes the leaves as independent,
+        // which without readings is Eq. (2), the Perfect figure.
+        let independent = EngineConfig {
+            exact_probabilities: false,
+            ..mode(CheckMode::Bayes)
+        };
+        for (config, want) in [
+            (mode(CheckMode::Perfect), perfect),
+            (mode(CheckMode::Bayes), bayes),
+            (independent, perfect),
+        ] {
+            let (check_mode, exact) = (config.check_mode, config.exact_probabilities);
+            let mut e = engine(SHAPES, query, config);
             e.perceive([ObjectPercept::new("a", "thing").into()])
                 .unwrap();
             let got = p_of(&e, "a");
             assert!(
                 (got - want).abs() < 1e-12,
-                "{query} under {check_mode:?}: {got}, want {want}"
+                "{query} under {check_mode:?} (exact {exact}): {got}, want {want}"
             );
         }
     }

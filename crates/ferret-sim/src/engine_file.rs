@@ -36,6 +36,7 @@ pub(crate) struct EngineFile {
     max_sector_visits: Option<Spanned<i64>>,
     accept_answer: Option<Spanned<f64>>,
     recover_floor: Option<Spanned<f64>>,
+    exact_probabilities: Option<Spanned<bool>>,
 }
 
 impl EngineFile {
@@ -57,6 +58,7 @@ impl EngineFile {
             "max-sector-visits" => span(&self.max_sector_visits),
             "accept-answer" => span(&self.accept_answer),
             "recover-floor" => span(&self.recover_floor),
+            "exact-probabilities" => span(&self.exact_probabilities),
             _ => None,
         }
     }
@@ -113,6 +115,7 @@ pub(crate) fn engine(
     set(&e.explore_coverage, &mut c.explore_coverage);
     set(&e.accept_answer, &mut c.accept_answer);
     set(&e.recover_floor, &mut c.recover_floor);
+    set(&e.exact_probabilities, &mut c.exact_probabilities);
     if let Some(v) = &e.checks {
         c.check_mode = match v.get_ref().as_str() {
             "perfect" => CheckMode::Perfect,

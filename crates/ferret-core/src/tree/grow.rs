@@ -115,7 +115,7 @@ impl Tree {
         // The new leaves may share facts with the old ones (a fact of the
         // candidate in every instance): how the root is computed is decided
         // again over the grown tree.
-        if config.check_mode == CheckMode::Bayes {
+        if config.check_mode == CheckMode::Bayes && config.exact_probabilities {
             self.inference = super::Inference::of(self, domain, belief);
         }
         let mut evaluations = 0;
