@@ -14,6 +14,11 @@
 //! beside the trace-off one: the default trace lists only the candidates
 //! that changed, so it must stay within 2x.
 //!
+//! `decision/relations` times it at 1 000 cups whose query goes through
+//! `objects(table)` with 100 tables perceived (issue 13: under 100 µs):
+//! each cup's tree has one branch per table, and a table's facts are
+//! shared by every cup.
+//!
 //! `CARGO_TARGET_DIR=target-c cargo bench -p ferret-core --bench engine -- --warm-up-time 1 --measurement-time 2`
 
 use std::hint::black_box;
@@ -169,5 +174,66 @@ fn ingestion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, decision_latency, default_config, ingestion);
+const RELATIONS: &str = r#"
+t0(?o : object){ robot-actions: (a0(?o)) }
+on-of(?o : object, ?s : object){ robot-actions: (a1(?o, ?s)) }
+room-of(?s : object){ robot-actions: (a2(?s)) }
+feature x0(?x : object) by t0(?x);
+feature on(?x : object, ?y : object) by on-of(?x, ?y);
+feature in-kitchen(?y : object) by room-of(?y);
+prior x0(?x) : 0.5;
+prior on(?x, ?y) : 0.05;
+prior in-kitchen(?y) : 0.3;
+cost a0 = 1;
+cost a1 = 2;
+cost a2 = 1;
+query q = find(cup(?x)):(and <x0(?x)>,
+    (or for ?y in objects(table) : (and <on(?x, ?y)>, <in-kitchen(?y)>))).
+"#;
+
+/// 1 000 cups (distinct P(x0), as in `percepts`) and 100 tables.
+fn relations(c: &mut Criterion) {
+    let d = Domain::parse(RELATIONS).expect("the relations bench domain checks");
+    let mut group = c.benchmark_group("decision/relations");
+    group.sample_size(10);
+    let (cups, tables) = (1_000, 100);
+    for strategy in ["paper", "ratio"] {
+        let config = EngineConfig {
+            record_trace: false,
+            max_undecided: u32::MAX,
+            ..EngineConfig::default()
+        };
+        let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
+            .config(config)
+            .boxed_strategy(strategy::by_name(strategy).unwrap())
+            .build();
+        let mut ps: Vec<Percept> = (0..tables)
+            .map(|t| ObjectPercept::new(format!("table-{t}"), "table").into())
+            .collect();
+        for i in 0..cups {
+            let id = format!("cup-{i}");
+            ps.push(ObjectPercept::new(id.clone(), "cup").into());
+            ps.push(Percept::Belief {
+                feature: "x0".into(),
+                args: vec![id],
+                value: "true".into(),
+                p: 0.05 + 0.9 * (i as f64 + 0.5) / cups as f64,
+            });
+        }
+        e.perceive(ps).unwrap();
+        cycle(&mut e);
+        group.bench_with_input(BenchmarkId::new(strategy, cups), &cups, |b, _| {
+            b.iter(|| cycle(&mut e))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    decision_latency,
+    default_config,
+    ingestion,
+    relations
+);
 criterion_main!(benches);

@@ -30,7 +30,10 @@ fn outcomes(records: &[EpisodeRecord]) -> Vec<(u64, String, Option<u32>)> {
 /// `EngineConfig::issue9()` gives (a second way to the same settings).
 #[test]
 fn overrides_give_the_settings_they_name() {
-    let records = harness::run(&config("accept-answer = 0\nrecover-floor = 1\n")).expect("runs");
+    let records = harness::run(&config(
+        "accept-answer = 0\nrecover-floor = 1\nexact-probabilities = false\n",
+    ))
+    .expect("runs");
     assert_eq!(records.len(), 40);
     for r in &records {
         let scenario = generate(&ferret_sim::GeneratorConfig::paper_noise(), r.seed);
@@ -74,6 +77,7 @@ fn bad_overrides_are_refused_before_any_work() {
         (&["checks=bayes"][..], "--checks"),
         (&["target=unique"][..], "--target"),
         (&["accept-answer="][..], "not a number"),
+        (&["exact-probabilities=yes"][..], "not a number, `true` or `false`"),
     ] {
         let pairs: Vec<String> = pairs.iter().map(|p| p.to_string()).collect();
         let e = harness::engine_assignments(&pairs).expect_err(says);
@@ -85,6 +89,14 @@ fn bad_overrides_are_refused_before_any_work() {
             .expect("pairs"),
         "accept-answer = 0.5\nreject = 0.01\n"
     );
+    // A switch, read by the scenario's [engine] parser.
+    assert_eq!(
+        harness::engine_assignments(&["exact-probabilities=false".into()]).expect("a switch"),
+        "exact-probabilities = false\n"
+    );
+    config("exact-probabilities = false\n")
+        .check()
+        .expect("exact-probabilities is a setting");
 }
 
 /// Point exploration chosen by the sweep is the scenario's point mode.

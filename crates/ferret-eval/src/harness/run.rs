@@ -378,8 +378,9 @@ pub fn engine_assignments(pairs: &[String]) -> Result<String, HarnessError> {
             && value
                 .bytes()
                 .all(|b| b.is_ascii_digit() || b"+-.eE_".contains(&b));
-        if !number {
-            return bad(pair, format!("`{value}` is not a number"));
+        // A switch (`exact-probabilities`) takes a TOML boolean.
+        if !number && !["true", "false"].contains(&value) {
+            return bad(pair, format!("`{value}` is not a number, `true` or `false`"));
         }
         if seen.contains(&key) {
             return bad(pair, format!("`{key}` is given twice"));
