@@ -21,11 +21,26 @@ pub const EXACT_ROUTE_TESTS: usize = 16;
 /// The most tests the bound enumerates assignments of (2^N of them).
 pub const MAX_BOUND_TESTS: usize = 30;
 
+/// The most used tests the bound handles on an instance with shared
+/// tests, where a certificate is found by trying every subset of tests
+/// for every assignment (4^N checks): the per-node recursion would count
+/// a shared test once per leaf.
+pub const MAX_SHARED_BOUND_TESTS: usize = 10;
+
 /// The clairvoyant lower bound on the expected cost of any policy.
 pub fn lower_bound(inst: &Instance) -> Result<f64, SolveError> {
     let used: Vec<usize> = (0..inst.tests().len())
         .filter(|i| inst.used >> i & 1 == 1)
         .collect();
+    if inst.shared && used.len() > MAX_SHARED_BOUND_TESTS {
+        return Err(SolveError::new(
+            SolveErrorKind::TooLarge,
+            format!(
+                "the lower bound of an instance with shared tests tries every set of tests for every assignment (4^N): {} used tests, at most {MAX_SHARED_BOUND_TESTS} fit (MAX_SHARED_BOUND_TESTS)",
+                used.len()
+            ),
+        ));
+    }
     if used.len() > MAX_BOUND_TESTS {
         return Err(SolveError::new(
             SolveErrorKind::TooLarge,
@@ -64,6 +79,9 @@ pub fn certificate_cost(inst: &Instance, x: u64) -> f64 {
 }
 
 fn cheapest_certificate(inst: &Instance, x: u64, routes: &Routes) -> f64 {
+    if inst.shared {
+        return by_subsets(inst, x, routes);
+    }
     let root = inst.root();
     let val = eval(inst, root, x);
     let Some(routes) = routes.table.as_ref().map(|_| routes) else {
@@ -77,6 +95,38 @@ fn cheapest_certificate(inst: &Instance, x: u64, routes: &Routes) -> f64 {
     };
     search.go(&mut vec![(root, val)], 0.0, 0);
     search.best
+}
+
+/// The cheapest certificate by trying every set S of used tests: S
+/// decides Φ under x when Φ is the same with every test outside S set to
+/// 0 and to 1 (the formula is monotone), and costs its tests once each
+/// plus the route over its located tests.
+fn by_subsets(inst: &Instance, x: u64, routes: &Routes) -> f64 {
+    let used = inst.used;
+    let root = inst.root();
+    let mut best = f64::INFINITY;
+    let mut s = used;
+    loop {
+        let low = x & s;
+        if eval(inst, root, low) == eval(inst, root, low | (used & !s)) {
+            let (mut cost, mut located, mut radial) = (0.0, 0u64, 0.0f64);
+            for i in crate::dp::tests_of(s) {
+                cost += inst.test(i).cost();
+                if let Some(b) = routes.bit.get(i.index()).copied().flatten() {
+                    located |= 1 << b;
+                    radial = radial.max(routes.radial[i.index()]);
+                }
+            }
+            if inst.has_travel() {
+                cost += routes.route(located, radial);
+            }
+            best = best.min(cost);
+        }
+        if s == 0 {
+            return best;
+        }
+        s = (s - 1) & used;
+    }
 }
 
 /// The value of a node under a full assignment.

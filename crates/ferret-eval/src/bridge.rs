@@ -102,7 +102,16 @@ fn num(x: f64) -> String {
 
 impl<'a> Bridge<'a> {
     /// Encodes `inst` (see the module docs).
+    ///
+    /// Refuses an instance with shared tests ([`SolveErrorKind::Unsupported`]):
+    /// the encoding gives each test one owner candidate.
     pub fn new(inst: &'a Instance) -> Result<Bridge<'a>, SolveError> {
+        if inst.has_shared_tests() {
+            return Err(SolveError::new(
+                SolveErrorKind::Unsupported,
+                "the engine bridge encodes each test as a feature of one candidate; this instance has shared tests (a test in several leaves), so the engine strategies are not run on it",
+            ));
+        }
         let n = inst.tests().len();
         let mut owner = vec![None; n];
         for (j, c) in inst.candidates().iter().enumerate() {

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use crate::error::{SolveError, SolveErrorKind};
 use crate::instance::{Instance, TestId};
-use crate::state::{State, resolve};
+use crate::state::{State, step};
 
 /// The most states the exact programme may have to visit, 2^22: an
 /// instance whose bound 2^N × positions (N used tests; positions: the
@@ -32,12 +32,35 @@ fn size(inst: &Instance) -> (u32, u64) {
 }
 
 /// The bound 2^N × positions on the states the programme visits
-/// ([`MAX_SOLVE_STATES`]), saturating.
+/// ([`MAX_SOLVE_STATES`]), saturating; 3^N × positions on an instance with
+/// shared tests, whose states are σ itself ([`State::key`]).
 pub fn state_bound(inst: &Instance) -> u64 {
     let (used, positions) = size(inst);
-    1u64.checked_shl(used)
+    let base: u64 = if inst.shared { 3 } else { 2 };
+    base.checked_pow(used)
         .and_then(|s| s.checked_mul(positions))
         .unwrap_or(u64::MAX)
+}
+
+/// The tests still relevant at key `(key, pos)`, or `None` when the search
+/// is over there.
+pub(crate) fn open_tests(inst: &Instance, key: u64, pos: u32) -> Option<u64> {
+    if !inst.shared {
+        return (key != inst.full()).then_some(!key & inst.used);
+    }
+    let s = State::from_key(inst, key, pos);
+    (!s.is_terminal()).then(|| s.relevant_mask())
+}
+
+/// The tests of a mask, in declaration order.
+pub(crate) fn tests_of(mut rest: u64) -> impl Iterator<Item = TestId> {
+    std::iter::from_fn(move || {
+        (rest != 0).then(|| {
+            let i = rest.trailing_zeros();
+            rest &= rest - 1;
+            TestId(i)
+        })
+    })
 }
 
 /// What [`MAX_SOLVE_STATES`] fits, in words.
@@ -62,10 +85,18 @@ pub(crate) fn check_size(inst: &Instance) -> Result<(), SolveError> {
         return Ok(());
     }
     let (used, positions) = size(inst);
+    let (base, shared) = if inst.shared {
+        (
+            3,
+            " (shared tests: a state is σ itself, 3^N of them; 13 used tests without travel)",
+        )
+    } else {
+        (2, "")
+    };
     Err(SolveError::new(
         SolveErrorKind::TooLarge,
         format!(
-            "{used} used tests and {positions} robot position(s): up to 2^{used} x {positions} states, more than the exact optimum solves in seconds; it solves {}",
+            "{used} used tests and {positions} robot position(s): up to {base}^{used} x {positions} states{shared}, more than the exact optimum solves in seconds; it solves {}",
             what_fits()
         ),
     ))
@@ -114,11 +145,13 @@ impl Memo {
             .filter(|_| n < usize::BITS - 1)
             .and_then(|s| s.checked_mul(positions));
         match cells {
-            Some(c) if dense && c.saturating_mul(8) <= opts.memory_bytes => Memo::Dense {
-                values: vec![f64::NAN; c],
-                positions,
-                filled: 0,
-            },
+            Some(c) if dense && !inst.shared && c.saturating_mul(8) <= opts.memory_bytes => {
+                Memo::Dense {
+                    values: vec![f64::NAN; c],
+                    positions,
+                    filled: 0,
+                }
+            }
             _ => Memo::Sparse {
                 map: HashMap::new(),
                 cap: opts.memory_bytes / SPARSE_ENTRY_BYTES,
@@ -242,24 +275,13 @@ impl<'a> Optimum<'a> {
     pub fn best_test(&mut self, state: &State<'_>) -> Result<Option<TestId>, SolveError> {
         let (r, pos) = state.key();
         let mut best: Option<(f64, TestId)> = None;
-        for f in self.relevant(r) {
+        for f in tests_of(open_tests(self.inst, r, pos).unwrap_or(0)) {
             let q = self.q(r, pos, f)?;
             if best.is_none_or(|(b, _)| q < b) {
                 best = Some((q, f));
             }
         }
         Ok(best.map(|(_, f)| f))
-    }
-
-    fn relevant(&self, r: u64) -> impl Iterator<Item = TestId> + use<> {
-        let mut rest = !r & self.inst.used;
-        std::iter::from_fn(move || {
-            (rest != 0).then(|| {
-                let i = rest.trailing_zeros();
-                rest &= rest - 1;
-                TestId(i)
-            })
-        })
     }
 
     /// The expected cost of performing `f` next, then acting optimally.
@@ -271,23 +293,23 @@ impl<'a> Optimum<'a> {
         let mut q = inst.dist[pos as usize * n + f.index()] + t.cost();
         let p = t.p();
         if p > 0.0 {
-            q += p * self.v(resolve(inst, r, f, true), next)?;
+            q += p * self.v(step(inst, r, f, true), next)?;
         }
         if p < 1.0 {
-            q += (1.0 - p) * self.v(resolve(inst, r, f, false), next)?;
+            q += (1.0 - p) * self.v(step(inst, r, f, false), next)?;
         }
         Ok(q)
     }
 
     fn v(&mut self, r: u64, pos: u32) -> Result<f64, SolveError> {
-        if r == self.inst.full() {
-            return Ok(0.0);
-        }
         if let Some(v) = self.memo.get((r, pos)) {
             return Ok(v);
         }
+        let Some(open) = open_tests(self.inst, r, pos) else {
+            return Ok(0.0);
+        };
         let mut best = f64::INFINITY;
-        for f in self.relevant(r) {
+        for f in tests_of(open) {
             best = best.min(self.q(r, pos, f)?);
         }
         self.memo.insert((r, pos), best, self.inst)?;

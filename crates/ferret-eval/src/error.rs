@@ -23,9 +23,6 @@ pub enum InstanceErrorKind {
     DuplicateCandidate,
     /// A feature names a test that `tests` does not declare.
     UnknownTest,
-    /// A test appears twice in the candidates' features (instances are
-    /// read-once: each test appears at most once).
-    TestUsedTwice,
     /// An `and` or an `or` with no children.
     EmptyJunction,
     /// `candidates` is empty.
@@ -52,7 +49,6 @@ impl fmt::Display for InstanceErrorKind {
             InstanceErrorKind::DuplicateTest => "duplicate test",
             InstanceErrorKind::DuplicateCandidate => "duplicate candidate",
             InstanceErrorKind::UnknownTest => "unknown test",
-            InstanceErrorKind::TestUsedTwice => "test used twice",
             InstanceErrorKind::EmptyJunction => "empty and/or",
             InstanceErrorKind::NoCandidates => "no candidates",
             InstanceErrorKind::TooManyTests => "too many tests",
@@ -122,6 +118,9 @@ pub enum SolveErrorKind {
     /// A policy chose a test that is already known or can no longer
     /// matter (its value cannot change the outcome).
     InvalidChoice,
+    /// The computation does not apply to this instance (the engine bridge
+    /// on an instance with shared tests).
+    Unsupported,
 }
 
 impl fmt::Display for SolveErrorKind {
@@ -129,6 +128,7 @@ impl fmt::Display for SolveErrorKind {
         f.write_str(match self {
             SolveErrorKind::TooLarge => "instance too large",
             SolveErrorKind::InvalidChoice => "invalid policy choice",
+            SolveErrorKind::Unsupported => "unsupported",
         })
     }
 }

@@ -4,7 +4,7 @@
 use crate::dp::{Memo, SolveOptions};
 use crate::error::{SolveError, SolveErrorKind};
 use crate::instance::{Instance, TestId};
-use crate::state::{State, resolve};
+use crate::state::{State, step};
 
 /// The exact expected cost of a policy, and how many states it reached.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,8 +18,9 @@ pub struct Evaluation {
 
 /// The exact expected cost of `policy` from the initial state.
 ///
-/// Memoised on the canonical state (resolved mask, position): the policy
-/// is called once per canonical state, with the canonical [`State`], so
+/// Memoised on [`State::key`] (the canonical state, or σ itself on an
+/// instance with shared tests): the policy is called once per key, with
+/// the [`State`] of that key, so
 /// it must be deterministic and depend only on what the canonical state
 /// shows (the residual formula, the position). Every policy of
 /// [`crate::policy`] does. Otherwise use [`evaluate_tree`].
@@ -61,23 +62,23 @@ struct Memoised<'a, 'p> {
 impl Memoised<'_, '_> {
     fn v(&mut self, r: u64, pos: u32) -> Result<f64, SolveError> {
         let inst = self.inst;
-        if r == inst.full() {
-            return Ok(0.0);
-        }
         if let Some(v) = self.memo.get((r, pos)) {
             return Ok(v);
         }
-        let state = State::from_canonical(inst, r, pos);
+        let state = State::from_key(inst, r, pos);
+        if state.is_terminal() {
+            return Ok(0.0);
+        }
         let f = (self.policy)(&state);
         check_choice(&state, f)?;
         let t = inst.test(f);
         let next = inst.moves_to[f.index()].unwrap_or(pos);
         let mut q = state.step_cost(f);
         if t.p() > 0.0 {
-            q += t.p() * self.v(resolve(inst, r, f, true), next)?;
+            q += t.p() * self.v(step(inst, r, f, true), next)?;
         }
         if t.p() < 1.0 {
-            q += (1.0 - t.p()) * self.v(resolve(inst, r, f, false), next)?;
+            q += (1.0 - t.p()) * self.v(step(inst, r, f, false), next)?;
         }
         self.memo.insert((r, pos), q, inst)?;
         Ok(q)

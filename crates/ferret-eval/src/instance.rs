@@ -121,8 +121,10 @@ impl Candidate {
 }
 
 /// A validated instance: independent, perfect Bernoulli tests; candidates
-/// whose feature trees are read-once AND/OR formulas over them; and, when
-/// `start` is given, the plane in which the robot travels.
+/// whose feature trees are AND/OR formulas over them (a test may appear in
+/// several leaves, of one candidate or of several: a *shared* test, one
+/// fact that informs every leaf naming it); and, when `start` is given,
+/// the plane in which the robot travels.
 ///
 /// Nested junctions of the same type are flattened (`and(and(a, b), c)` is
 /// `and(a, b, c)`) and junctions with one child are replaced by it; order
@@ -133,7 +135,10 @@ pub struct Instance {
     tests: Vec<Test>,
     candidates: Vec<Candidate>,
     nodes: Vec<Node>,
-    leaf: Vec<Option<NodeId>>,
+    leaves: Vec<Vec<NodeId>>,
+    /// Whether some test has more than one leaf (a *shared* test): the
+    /// solver then memoises on σ itself, not on the resolved mask.
+    pub(crate) shared: bool,
     /// Mask of the tests some candidate uses.
     pub(crate) used: u64,
     /// Positions of the robot: 0 is `start`, then each located test in
@@ -227,7 +232,6 @@ impl Instance {
         if wire_candidates.is_empty() {
             return Err(InstanceError::new(K::NoCandidates, "`candidates` is empty"));
         }
-        let mut user: Vec<Option<String>> = vec![None; tests.len()];
         let mut names = HashMap::new();
         let mut norms = Vec::with_capacity(wire_candidates.len());
         for CandidateJson { name, feature } in wire_candidates {
@@ -243,10 +247,22 @@ impl Instance {
                     format!("candidate `{name}` is declared twice"),
                 ));
             }
-            let norm = normalise(&feature, &name, &index, &mut user, 0)?;
+            let norm = normalise(&feature, &name, &index, 0)?;
             norms.push((name, norm));
         }
-        Ok(Instance::build(start, tests, norms))
+        let inst = Instance::build(start, tests, norms);
+        if inst.shared && inst.tests.len() > crate::state::MAX_SHARED_KEY_TESTS {
+            return Err(InstanceError::at(
+                K::TooManyTests,
+                "tests",
+                format!(
+                    "{} tests declared and some test appears in several leaves; an instance with shared tests holds at most {} (its search states are keyed by σ in 64 bits)",
+                    inst.tests.len(),
+                    crate::state::MAX_SHARED_KEY_TESTS,
+                ),
+            ));
+        }
+        Ok(inst)
     }
 
     fn build(start: Option<Point>, tests: Vec<Test>, norms: Vec<(String, Norm)>) -> Instance {
@@ -257,10 +273,10 @@ impl Instance {
             children: vec![],
             mask: 0,
         }];
-        let mut leaf = vec![None; n];
+        let mut leaves = vec![vec![]; n];
         let mut candidates = Vec::with_capacity(norms.len());
         for (name, norm) in &norms {
-            let root = push(&mut nodes, &mut leaf, norm, NodeId(0));
+            let root = push(&mut nodes, &mut leaves, norm, NodeId(0));
             nodes[0].children.push(root);
             candidates.push(Candidate {
                 name: name.clone(),
@@ -304,7 +320,8 @@ impl Instance {
             tests,
             candidates,
             nodes,
-            leaf,
+            shared: leaves.iter().any(|l| l.len() > 1),
+            leaves,
             used,
             positions,
             moves_to,
@@ -401,10 +418,21 @@ impl Instance {
     pub fn root(&self) -> NodeId {
         NodeId(0)
     }
-    /// The leaf of a test (`None` when no candidate uses it: such a test
-    /// is never worth performing).
+    /// The first leaf of a test in declaration order (`None` when no
+    /// candidate uses it: such a test is never worth performing). A shared
+    /// test has more: [`Instance::leaves`].
     pub fn leaf(&self, test: TestId) -> Option<NodeId> {
-        self.leaf[test.index()]
+        self.leaves[test.index()].first().copied()
+    }
+    /// Every leaf of a test, in declaration order (empty when unused).
+    pub fn leaves(&self, test: TestId) -> &[NodeId] {
+        &self.leaves[test.index()]
+    }
+    /// Whether some test appears in more than one leaf. Such an instance
+    /// is not read-once: Eq. (2) is no longer exact on it, the solver
+    /// memoises on σ (at most 3^N states) and the engine bridge refuses it.
+    pub fn has_shared_tests(&self) -> bool {
+        self.shared
     }
     /// Whether travel is counted (`start` is given).
     pub fn has_travel(&self) -> bool {
@@ -433,7 +461,6 @@ fn normalise(
     f: &FeatureJson,
     candidate: &str,
     index: &HashMap<String, usize>,
-    user: &mut [Option<String>],
     depth: usize,
 ) -> Result<Norm, InstanceError> {
     let (children, is_and) = match f {
@@ -446,20 +473,6 @@ fn normalise(
                     ),
                 )
             })?;
-            if let Some(first) = &user[i] {
-                let where_ = if first == candidate {
-                    "twice in its own feature".to_string()
-                } else {
-                    format!("and so does candidate `{first}`")
-                };
-                return Err(InstanceError::new(
-                    K::TestUsedTwice,
-                    format!(
-                        "candidate `{candidate}` uses test `{name}` {where_}; each test may appear once"
-                    ),
-                ));
-            }
-            user[i] = Some(candidate.to_string());
             return Ok(Norm::Leaf(i));
         }
         FeatureJson::And(c) => (c, true),
@@ -475,7 +488,7 @@ fn normalise(
     }
     let mut flat = Vec::with_capacity(children.len());
     for c in children {
-        match normalise(c, candidate, index, user, depth + 1)? {
+        match normalise(c, candidate, index, depth + 1)? {
             Norm::And(g) if is_and => flat.extend(g),
             Norm::Or(g) if !is_and => flat.extend(g),
             other => flat.push(other),
@@ -490,7 +503,7 @@ fn normalise(
     })
 }
 
-fn push(nodes: &mut Vec<Node>, leaf: &mut [Option<NodeId>], norm: &Norm, parent: NodeId) -> NodeId {
+fn push(nodes: &mut Vec<Node>, leaves: &mut [Vec<NodeId>], norm: &Norm, parent: NodeId) -> NodeId {
     let id = NodeId(nodes.len() as u32);
     let (kind, kids) = match norm {
         Norm::Leaf(i) => (NodeKind::Test(TestId(*i as u32)), &[][..]),
@@ -505,11 +518,11 @@ fn push(nodes: &mut Vec<Node>, leaf: &mut [Option<NodeId>], norm: &Norm, parent:
     });
     let mut mask = 0;
     if let Norm::Leaf(i) = norm {
-        leaf[*i] = Some(id);
+        leaves[*i].push(id);
         mask = 1u64 << i;
     }
     for k in kids {
-        let c = push(nodes, leaf, k, id);
+        let c = push(nodes, leaves, k, id);
         mask |= nodes[c.index()].mask;
         nodes[id.index()].children.push(c);
     }

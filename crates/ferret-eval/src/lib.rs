@@ -2,7 +2,8 @@
 //!
 //! The principal type is [`Instance`]: independent, perfect Bernoulli
 //! tests (probability, cost, optionally a place in the plane) and
-//! candidates whose features are read-once AND/OR trees over them, read
+//! candidates whose features are AND/OR trees over them (a test may be
+//! shared by several leaves), read
 //! from JSON (`docs/instances.md`) and validated. The search ends when a
 //! candidate is verified (its tree is 1) or all are eliminated. Around it:
 //!
@@ -51,7 +52,9 @@ pub mod rollout;
 mod state;
 pub mod wire;
 
-pub use bound::{EXACT_ROUTE_TESTS, MAX_BOUND_TESTS, certificate_cost, lower_bound};
+pub use bound::{
+    EXACT_ROUTE_TESTS, MAX_BOUND_TESTS, MAX_SHARED_BOUND_TESTS, certificate_cost, lower_bound,
+};
 pub use bridge::{Bridge, engine_cost, engine_cost_with, engine_stopping};
 pub use dp::{MAX_SOLVE_STATES, Optimum, SolveOptions, state_bound};
 pub use error::{InstanceError, InstanceErrorKind, SolveError, SolveErrorKind};

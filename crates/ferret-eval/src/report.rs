@@ -217,7 +217,7 @@ pub fn solve_with(inst: &Instance, opts: SolveOptions) -> Result<SolveReport, So
             Ok((name.to_string(), c))
         })
         .collect::<Result<_, SolveError>>()?;
-    let engine = inst.tests().len() <= ENGINE_MAX_TESTS;
+    let engine = inst.tests().len() <= ENGINE_MAX_TESTS && !inst.has_shared_tests();
     let strategies = if engine {
         STRATEGIES
             .iter()

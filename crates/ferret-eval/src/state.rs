@@ -91,9 +91,13 @@ impl<'a> State<'a> {
             };
         }
         let mut resolved = inst.full() & !inst.used;
-        for (node, t) in nodes.iter().zip(&truth) {
-            if *t != Truth::Undecided {
-                resolved |= node.mask;
+        if inst.shared {
+            resolved |= inst.used & !live_tests(inst, &truth);
+        } else {
+            for (node, t) in nodes.iter().zip(&truth) {
+                if *t != Truth::Undecided {
+                    resolved |= node.mask;
+                }
             }
         }
         if truth[0] != Truth::Undecided {
@@ -130,9 +134,33 @@ impl<'a> State<'a> {
         State::from_canonical(self.inst, self.resolved, self.pos)
     }
 
-    /// The memoisation key: (resolved mask, position index).
+    /// The memoisation key: (resolved mask, position index) on a
+    /// read-once instance; on one with shared tests, σ itself packed as
+    /// `known | value << 32` (the resolved mask is not enough there: in
+    /// K1 = and(x, or(a, b)), K2 = and(y, a, b), x=1 y=0 and x=0 y=1
+    /// resolve the same tests but leave `or(a, b)` and `and(a, b)`).
     pub fn key(&self) -> (u64, u32) {
-        (self.resolved, self.pos)
+        if self.inst.shared {
+            (pack(self.known, self.value), self.pos)
+        } else {
+            (self.resolved, self.pos)
+        }
+    }
+
+    /// The state of a key ([`State::key`]): the canonical state on a
+    /// read-once instance, σ itself on one with shared tests.
+    pub(crate) fn from_key(inst: &'a Instance, key: u64, pos: u32) -> State<'a> {
+        if inst.shared {
+            let (known, value) = unpack(key);
+            State::from_raw(inst, known, value, pos)
+        } else {
+            State::from_canonical(inst, key, pos)
+        }
+    }
+
+    /// The tests still relevant, as a mask.
+    pub(crate) fn relevant_mask(&self) -> u64 {
+        self.inst.full() & !self.resolved
     }
 
     /// The state after performing `test` and seeing `outcome` (σ[test ←
@@ -214,7 +242,9 @@ impl<'a> State<'a> {
     }
 
     /// The probability that a node comes out 1 given σ, by Eqs. (1)–(2)
-    /// of the paper (exact here: the tests are independent and read-once).
+    /// of the paper: exact on a read-once instance (independent tests);
+    /// with shared tests it treats each leaf as independent, the paper's
+    /// approximation (the policies that use it stay valid policies).
     pub fn probability(&self, node: NodeId) -> f64 {
         match self.truth(node) {
             Truth::True => return 1.0,
@@ -251,6 +281,49 @@ fn junction(
         all &= t == neutral;
     }
     if all { neutral } else { Truth::Undecided }
+}
+
+/// The most tests an instance with shared tests may have for its states
+/// to be keyed ([`State::key`] packs σ into 64 bits).
+pub(crate) const MAX_SHARED_KEY_TESTS: usize = 32;
+
+fn pack(known: u64, value: u64) -> u64 {
+    known | value << MAX_SHARED_KEY_TESTS
+}
+
+fn unpack(key: u64) -> (u64, u64) {
+    let low = (1u64 << MAX_SHARED_KEY_TESTS) - 1;
+    (key & low, key >> MAX_SHARED_KEY_TESTS)
+}
+
+/// The tests with a *live* leaf: unknown, and no node from the leaf up to
+/// the root decided. With shared tests a test is relevant exactly when
+/// one of its leaves is live (another leaf may sit under a decided node).
+fn live_tests(inst: &Instance, truth: &[Truth]) -> u64 {
+    let nodes = inst.nodes();
+    let mut live = vec![false; nodes.len()];
+    let mut tests = 0;
+    for (i, node) in nodes.iter().enumerate() {
+        let above = node.parent.is_none_or(|p| live[p.index()]);
+        live[i] = above && truth[i] == Truth::Undecided;
+        if let (true, NodeKind::Test(t)) = (live[i], node.kind) {
+            tests |= 1u64 << t.index();
+        }
+    }
+    tests
+}
+
+/// The key after test `test` comes out `outcome` from key `key` at a
+/// state whose successor position is handled by the caller: the resolved
+/// mask's incremental update ([`resolve`]) on a read-once instance, σ
+/// with the test set on one with shared tests.
+pub(crate) fn step(inst: &Instance, key: u64, test: TestId, outcome: bool) -> u64 {
+    if !inst.shared {
+        return resolve(inst, key, test, outcome);
+    }
+    let (known, value) = unpack(key);
+    let bit = 1u64 << test.index();
+    pack(known | bit, if outcome { value | bit } else { value })
 }
 
 /// The resolved mask after test `test` comes out `outcome` in the

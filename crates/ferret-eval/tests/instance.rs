@@ -113,7 +113,6 @@ fn invalid_instances_are_refused_with_their_kind() {
             "test",
         ),
         (cand(r#"{"test": "c"}"#), K::UnknownTest, "`c`"),
-        (cand(r#"{"and": [{"test": "a"}, {"test": "a"}]}"#), K::TestUsedTwice, "`a`"),
         (cand(r#"{"or": []}"#), K::EmptyJunction, "`or`"),
         (cand(r#"{"and": [{"test": "a"}, {"and": []}]}"#), K::EmptyJunction, "`and`"),
         (format!(r#"{{{tests}, "candidates": []}}"#), K::NoCandidates, "empty"),
@@ -122,13 +121,6 @@ fn invalid_instances_are_refused_with_their_kind() {
                 r#"{{{tests}, "candidates": [{{"name": "K", "feature": {{"test": "a"}}}}, {{"name": "K", "feature": {{"test": "b"}}}}]}}"#
             ),
             K::DuplicateCandidate,
-            "`K`",
-        ),
-        (
-            format!(
-                r#"{{{tests}, "candidates": [{{"name": "K", "feature": {{"test": "a"}}}}, {{"name": "L", "feature": {{"test": "a"}}}}]}}"#
-            ),
-            K::TestUsedTwice,
             "`K`",
         ),
     ];
@@ -249,5 +241,65 @@ fn probabilities_and_costs_load_as_the_nearest_double_and_round_trip_exactly() {
             expected.to_bits(),
             "p = {p} after a round trip"
         );
+    }
+}
+
+/// A test may appear in several leaves, of one candidate or of several
+/// (a shared test); every leaf is kept, in declaration order.
+#[test]
+fn shared_tests_are_accepted_with_every_leaf() {
+    let cases = [
+        (
+            r#"[{"name": "K", "feature": {"and": [{"test": "a"}, {"or": [{"test": "a"}, {"test": "b"}]}]}}]"#,
+            2,
+            1,
+        ),
+        (
+            r#"[{"name": "K", "feature": {"test": "a"}}, {"name": "L", "feature": {"and": [{"test": "a"}, {"test": "b"}]}}]"#,
+            2,
+            1,
+        ),
+        (
+            r#"[{"name": "K", "feature": {"test": "a"}}, {"name": "L", "feature": {"test": "b"}}]"#,
+            1,
+            1,
+        ),
+    ];
+    for (cands, a_leaves, b_leaves) in cases {
+        let json = format!(
+            r#"{{"tests": {{"a": {{"p": 0.5, "cost": 1}}, "b": {{"p": 0.5, "cost": 1}}}}, "candidates": {cands}}}"#
+        );
+        let i = Instance::from_json(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
+        let (a, b) = (i.test_id("a").unwrap(), i.test_id("b").unwrap());
+        assert_eq!(i.leaves(a).len(), a_leaves, "{json}");
+        assert_eq!(i.leaves(b).len(), b_leaves, "{json}");
+        assert_eq!(i.leaf(a), i.leaves(a).first().copied(), "{json}");
+        assert_eq!(i.has_shared_tests(), a_leaves > 1, "{json}");
+        // Round trip keeps both leaves.
+        assert_eq!(Instance::from_json(&i.to_json()).unwrap(), i, "{json}");
+    }
+}
+
+/// An instance with shared tests holds at most 32 tests (its states are
+/// keyed by σ in 64 bits); a read-once one keeps the limit of 64.
+#[test]
+fn shared_tests_limit_the_instance_to_32_tests() {
+    for (n, shared, ok) in [(32, true, true), (33, true, false), (33, false, true)] {
+        let tests: Vec<String> = (0..n)
+            .map(|i| format!(r#""t{i}": {{"p": 0.5, "cost": 1}}"#))
+            .collect();
+        let second = if shared { "t0" } else { "t1" };
+        let json = format!(
+            r#"{{"tests": {{{}}}, "candidates": [{{"name": "K", "feature": {{"test": "t0"}}}}, {{"name": "L", "feature": {{"test": "{second}"}}}}]}}"#,
+            tests.join(", ")
+        );
+        match Instance::from_json(&json) {
+            Ok(_) => assert!(ok, "{n} {shared}"),
+            Err(e) => {
+                assert!(!ok, "{n} {shared}: {e}");
+                assert_eq!(e.kind(), K::TooManyTests);
+                assert!(e.to_string().contains("at most 32"), "{e}");
+            }
+        }
     }
 }
