@@ -127,7 +127,8 @@ pub struct SolveReport {
     /// else the reference policies of [`REFERENCE_STRATEGIES`].
     pub strategies: Vec<(String, f64)>,
     /// Whether `strategies` are the engine's (the instance has at most
-    /// [`ENGINE_MAX_TESTS`] tests).
+    /// [`ENGINE_MAX_TESTS`] tests and no shared tests, which the bridge
+    /// refuses).
     pub engine: bool,
     /// Each reference policy's exact expected cost, in
     /// [`REFERENCE_STRATEGIES`] order: the cross-check.

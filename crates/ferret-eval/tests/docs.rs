@@ -29,7 +29,7 @@ fn json_blocks() -> Vec<String> {
 #[test]
 fn every_json_block_parses() {
     let blocks = json_blocks();
-    assert_eq!(blocks.len(), 4);
+    assert_eq!(blocks.len(), 5);
     for b in &blocks {
         Instance::from_json(b).unwrap_or_else(|e| panic!("{e}\n{b}"));
     }
@@ -43,9 +43,13 @@ fn quoted_figures_hold() {
         .map(|b| solve(&Instance::from_json(b).unwrap()).unwrap())
         .collect();
     assert!(close(r[0].opt, 2.86), "{}", r[0].opt);
-    assert!(close(r[1].opt, 3.5) && close(r[1].strategy("paper").unwrap(), 4.15));
-    assert!(close(r[2].opt, 3.898) && close(r[2].strategy("paper").unwrap(), 7.358));
-    assert!(close(r[2].lower_bound, 3.046));
-    assert!(close(r[3].opt, 6.776) && close(r[3].strategy("static-ratio").unwrap(), 8.288));
-    assert!(close(r[3].lower_bound, 6.172));
+    assert!(close(r[2].opt, 3.5) && close(r[2].strategy("paper").unwrap(), 4.15));
+    assert!(close(r[3].opt, 3.898) && close(r[3].strategy("paper").unwrap(), 7.358));
+    assert!(close(r[3].lower_bound, 3.046));
+    assert!(close(r[4].opt, 6.776) && close(r[4].strategy("static-ratio").unwrap(), 8.288));
+    assert!(close(r[4].lower_bound, 6.172));
+    // Shared tests: K1 = x0, K2 = and(x0, x1).
+    assert!(close(r[1].opt, 2.0) && close(r[1].lower_bound, 2.0));
+    assert!(close(r[1].strategy("nearest").unwrap(), 3.0));
+    assert!(close(r[1].strategy("paper").unwrap(), 2.0) && !r[1].engine);
 }

@@ -423,3 +423,57 @@ fn outcomes_resolving_the_same_tests_differently_are_distinct_states() {
     let inst = Instance::from_json(&b.json()).unwrap();
     assert!((Optimum::solve(&inst).unwrap().cost() - 1.125).abs() < TOL);
 }
+
+/// An OR of `n` candidates over tests t0.., the first test also in the
+/// last candidate (so shared).
+fn shared_or(n: usize) -> Instance {
+    let tests: Vec<String> = (0..n)
+        .map(|i| format!(r#""t{i}": {{"p": 0.5, "cost": 1}}"#))
+        .collect();
+    let mut cands: Vec<String> = (0..n)
+        .map(|i| format!(r#"{{"name": "K{i}", "feature": {{"test": "t{i}"}}}}"#))
+        .collect();
+    cands.push(r#"{"name": "L", "feature": {"test": "t0"}}"#.to_string());
+    let json = format!(
+        r#"{{"tests": {{{}}}, "candidates": [{}]}}"#,
+        tests.join(", "),
+        cands.join(", ")
+    );
+    Instance::from_json(&json).unwrap()
+}
+
+/// States are σ on a shared instance: the bound is 3^N, so 13 used tests
+/// fit MAX_SOLVE_STATES = 2^22 (3^13 = 1 594 323) and 14 do not
+/// (3^14 = 4 782 969), refused before any work with the reason.
+#[test]
+fn the_state_bound_of_a_shared_instance_is_three_to_the_n() {
+    use ferret_eval::{SolveErrorKind, state_bound};
+    assert_eq!(state_bound(&shared_or(13)), 1_594_323);
+    assert_eq!(state_bound(&shared_or(14)), 4_782_969);
+    let e = Optimum::solve(&shared_or(14)).err().expect("refused");
+    assert_eq!(e.kind(), SolveErrorKind::TooLarge);
+    assert!(e.to_string().contains("3^14"), "{e}");
+    // An OR of 3 independent fair tests of cost 1: 1 + .5 + .25.
+    let opt = Optimum::solve(&shared_or(3)).unwrap().cost();
+    assert!((opt - 1.75).abs() < TOL, "{opt}");
+}
+
+/// The engine bridge refuses shared tests by name; `solve` then reports
+/// the reference policies with `engine` false.
+#[test]
+fn the_engine_bridge_refuses_shared_tests_and_solve_falls_back() {
+    use ferret_eval::{Bridge, SolveErrorKind, solve};
+    let inst = shared_or(3);
+    let e = Bridge::new(&inst).err().expect("refused");
+    assert_eq!(e.kind(), SolveErrorKind::Unsupported);
+    assert!(e.to_string().contains("shared tests"), "{e}");
+    let r = solve(&inst).unwrap();
+    assert!(!r.engine);
+    assert_eq!(
+        r.strategy("ratio"),
+        r.reference
+            .iter()
+            .find(|(n, _)| n == "ratio")
+            .map(|(_, c)| *c)
+    );
+}
