@@ -251,14 +251,14 @@ impl Instance {
             norms.push((name, norm));
         }
         let inst = Instance::build(start, tests, norms);
-        if inst.shared && inst.tests.len() > crate::state::MAX_SHARED_KEY_TESTS {
+        if inst.shared && inst.tests.len() > crate::limits::MAX_SHARED_KEY_TESTS {
             return Err(InstanceError::at(
                 K::TooManyTests,
                 "tests",
                 format!(
                     "{} tests declared and some test appears in several leaves; an instance with shared tests holds at most {} (its search states are keyed by σ in 64 bits)",
                     inst.tests.len(),
-                    crate::state::MAX_SHARED_KEY_TESTS,
+                    crate::limits::MAX_SHARED_KEY_TESTS,
                 ),
             ));
         }

@@ -169,3 +169,7 @@ pub(crate) fn check_depth(depth: usize, candidate: &str) -> Result<(), InstanceE
     }
     Ok(())
 }
+
+/// The most tests an instance with shared tests may have for its states
+/// to be keyed (`State::key` packs σ, known and values, into 64 bits).
+pub(crate) const MAX_SHARED_KEY_TESTS: usize = 32;

@@ -18,6 +18,7 @@
 //! is still open.)
 
 use crate::instance::{Instance, NodeId, NodeKind, TestId};
+use crate::limits::MAX_SHARED_KEY_TESTS;
 use crate::wire::Point;
 
 /// The value of one test in σ.
@@ -282,10 +283,6 @@ fn junction(
     }
     if all { neutral } else { Truth::Undecided }
 }
-
-/// The most tests an instance with shared tests may have for its states
-/// to be keyed ([`State::key`] packs σ into 64 bits).
-pub(crate) const MAX_SHARED_KEY_TESTS: usize = 32;
 
 fn pack(known: u64, value: u64) -> u64 {
     known | value << MAX_SHARED_KEY_TESTS
