@@ -30,6 +30,9 @@ pub enum InstanceErrorKind {
     /// More tests than the solver represents ([`crate::Instance::MAX_TESTS`]),
     /// or none where some are needed (a generated family of 0 tests).
     TooManyTests,
+    /// More leaves than [`crate::MAX_LEAVES`] (only shared tests allow
+    /// more leaves than tests).
+    TooManyLeaves,
     /// A feature nested deeper than [`crate::MAX_FEATURE_DEPTH`].
     TooDeep,
     /// A text or file longer than [`crate::MAX_JSON_BYTES`].
@@ -52,6 +55,7 @@ impl fmt::Display for InstanceErrorKind {
             InstanceErrorKind::EmptyJunction => "empty and/or",
             InstanceErrorKind::NoCandidates => "no candidates",
             InstanceErrorKind::TooManyTests => "too many tests",
+            InstanceErrorKind::TooManyLeaves => "too many leaves",
             InstanceErrorKind::TooDeep => "nested too deep",
             InstanceErrorKind::TooLarge => "instance too large",
             InstanceErrorKind::Read => "cannot read",

@@ -251,6 +251,17 @@ impl Instance {
             norms.push((name, norm));
         }
         let inst = Instance::build(start, tests, norms);
+        let leaves: usize = inst.leaves.iter().map(Vec::len).sum();
+        if leaves > crate::limits::MAX_LEAVES {
+            return Err(InstanceError::at(
+                K::TooManyLeaves,
+                "candidates",
+                format!(
+                    "the features have {leaves} leaves in all; at most {} (MAX_LEAVES): every search state evaluates each leaf",
+                    crate::limits::MAX_LEAVES,
+                ),
+            ));
+        }
         if inst.shared && inst.tests.len() > crate::limits::MAX_SHARED_KEY_TESTS {
             return Err(InstanceError::at(
                 K::TooManyTests,

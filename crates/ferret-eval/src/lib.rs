@@ -60,7 +60,7 @@ pub use dp::{MAX_SOLVE_STATES, Optimum, SolveOptions, state_bound};
 pub use error::{InstanceError, InstanceErrorKind, SolveError, SolveErrorKind};
 pub use eval::{Evaluation, Stopping, evaluate, evaluate_stopping, evaluate_tree, evaluate_with};
 pub use instance::{Candidate, Instance, Node, NodeId, NodeKind, Test, TestId};
-pub use limits::{MAX_COORDINATE, MAX_COST, MAX_FEATURE_DEPTH, MAX_JSON_BYTES};
+pub use limits::{MAX_COORDINATE, MAX_COST, MAX_FEATURE_DEPTH, MAX_JSON_BYTES, MAX_LEAVES};
 pub use planner::{Planner, PlannerConfig, PlannerHandle, PlannerStats};
 pub use report::{
     ENGINE_MAX_TESTS, ENGINE_STRATEGIES, REFERENCE_STRATEGIES, engine_strategy, reference_cost,

@@ -173,3 +173,9 @@ pub(crate) fn check_depth(depth: usize, candidate: &str) -> Result<(), InstanceE
 /// The most tests an instance with shared tests may have for its states
 /// to be keyed (`State::key` packs σ, known and values, into 64 bits).
 pub(crate) const MAX_SHARED_KEY_TESTS: usize = 32;
+
+/// The most leaves the candidates' features may have in all. A read-once
+/// instance has at most [`crate::Instance::MAX_TESTS`]; shared tests allow
+/// more, and every search state evaluates each leaf, so this keeps the
+/// work per state small (the text limit alone would allow ~10^5 leaves).
+pub const MAX_LEAVES: usize = 256;

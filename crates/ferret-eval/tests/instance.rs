@@ -303,3 +303,24 @@ fn shared_tests_limit_the_instance_to_32_tests() {
         }
     }
 }
+
+/// Shared tests allow more leaves than tests; the features may have at
+/// most MAX_LEAVES = 256 leaves in all (256 accepted, 257 refused).
+#[test]
+fn the_leaves_of_all_features_are_bounded() {
+    assert_eq!(ferret_eval::MAX_LEAVES, 256);
+    for (leaves, ok) in [(256, true), (257, false)] {
+        let kids = vec![r#"{"test": "a"}"#; leaves].join(", ");
+        let json = format!(
+            r#"{{"tests": {{"a": {{"p": 0.5, "cost": 1}}}}, "candidates": [{{"name": "K", "feature": {{"or": [{kids}]}}}}]}}"#
+        );
+        match Instance::from_json(&json) {
+            Ok(i) => assert!(ok && i.leaves(i.test_id("a").unwrap()).len() == leaves),
+            Err(e) => {
+                assert!(!ok, "{leaves}: {e}");
+                assert_eq!(e.kind(), K::TooManyLeaves);
+                assert!(e.to_string().contains("257 leaves"), "{e}");
+            }
+        }
+    }
+}
