@@ -62,6 +62,9 @@ struct Memoised<'a, 'p> {
 impl Memoised<'_, '_> {
     fn v(&mut self, r: u64, pos: u32) -> Result<f64, SolveError> {
         let inst = self.inst;
+        if !inst.has_shared_tests() && r == inst.full() {
+            return Ok(0.0);
+        }
         if let Some(v) = self.memo.get((r, pos)) {
             return Ok(v);
         }
