@@ -77,7 +77,10 @@ fn bad_overrides_are_refused_before_any_work() {
         (&["checks=bayes"][..], "--checks"),
         (&["target=unique"][..], "--target"),
         (&["accept-answer="][..], "not a number"),
-        (&["exact-probabilities=yes"][..], "not a number, `true` or `false`"),
+        (
+            &["exact-probabilities=yes"][..],
+            "not a number, `true` or `false`",
+        ),
     ] {
         let pairs: Vec<String> = pairs.iter().map(|p| p.to_string()).collect();
         let e = harness::engine_assignments(&pairs).expect_err(says);

@@ -380,7 +380,10 @@ pub fn engine_assignments(pairs: &[String]) -> Result<String, HarnessError> {
                 .all(|b| b.is_ascii_digit() || b"+-.eE_".contains(&b));
         // A switch (`exact-probabilities`) takes a TOML boolean.
         if !number && !["true", "false"].contains(&value) {
-            return bad(pair, format!("`{value}` is not a number, `true` or `false`"));
+            return bad(
+                pair,
+                format!("`{value}` is not a number, `true` or `false`"),
+            );
         }
         if seen.contains(&key) {
             return bad(pair, format!("`{key}` is given twice"));
