@@ -64,9 +64,10 @@ pub(crate) struct Tree {
     /// The `objects(CLASS)` generators of the tree, each with what it needs
     /// to add the instance of a newly perceived object ([`Tree::grow`]).
     pub watches: Vec<Watch>,
-    /// How the root's probability is computed: Eq. (2) with independent
-    /// leaves, or exactly over the facts its leaves share (under
-    /// [`crate::CheckMode::Bayes`] only; see [`joint`]).
+    /// How the node probabilities are computed: Eq. (2) with independent
+    /// leaves, or exactly over the facts its leaves share, for the root and
+    /// every node above a shared leaf (under [`crate::CheckMode::Bayes`]
+    /// only; see [`joint`]).
     pub inference: Inference,
 }
 
@@ -230,14 +231,6 @@ impl Tree {
                 } else {
                     kids.map(|k| k.open).sum()
                 };
-                // The root of a tree whose leaves share facts: exactly,
-                // over the joint of those facts.
-                let p = match (&self.inference, n) {
-                    (Inference::Joint(joint), 0) => {
-                        joint.probability(self, domain, belief, true).unwrap_or(p)
-                    }
-                    _ => p,
-                };
                 (truth, p, open)
             }
         };
@@ -245,6 +238,19 @@ impl Tree {
         node.truth = truth;
         node.p = p;
         node.open = open;
+        // The root of a tree whose leaves share facts: it and every node
+        // above a shared leaf, exactly, over the joint of those facts
+        // (evaluation ends at the root, so every node is current here).
+        if n == 0
+            && let Inference::Joint(joint) = &self.inference
+            && let Some(marginals) = joint.marginals(self, domain, belief, true)
+        {
+            for (k, (node, m)) in self.nodes.iter_mut().zip(marginals).enumerate() {
+                if node.truth == Truth::Undecided && joint.touches(k) {
+                    node.p = m;
+                }
+            }
+        }
     }
 
     /// Whether the candidate has an open leaf and every open leaf has at

@@ -171,3 +171,69 @@ fn chains_and_several_conditioning_facts_are_exact() {
         );
     }
 }
+
+/// What a strategy reads below the root (issue 13, point 3): the feature
+/// `container` of `ethanol-container` and the residual formula's nodes and
+/// mega-test. By hand, from the uniform shape prior and the smell table:
+/// under Bayes P(container) = 1/4 + 1/4 = 1/2 and the root .2 (above);
+/// under Perfect Eq. (2): 7/16 and 7/16 · .225.
+#[test]
+fn features_and_the_residual_formula_read_the_exact_probabilities() {
+    use std::sync::{Arc, Mutex};
+
+    use ferret_core::strategy::{CandidateView, Formula, Pick, Strategy, Ties};
+
+    /// Records (P(container), formula root P, its OR's P, the root's
+    /// mega-test P) at the choice of a candidate.
+    struct Reader(Arc<Mutex<Vec<f64>>>);
+    impl Strategy for Reader {
+        fn score(&mut self, _: &ferret_core::strategy::Choice<'_, '_>) -> f64 {
+            0.0
+        }
+        fn best_candidate(&mut self, cs: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
+            let container = cs[0]
+                .root()
+                .open_children()
+                .into_iter()
+                .find(|f| f.label().starts_with("container"))
+                .expect("container is a feature");
+            let f = Formula::from_candidates(cs);
+            let root = f.candidates()[0].root;
+            let or = f.children(root)[0];
+            let mega = f.mega_test(root, &|_| 1.0);
+            *self.0.lock().unwrap() = vec![
+                container.probability(),
+                f.node(root).p,
+                f.node(or).p,
+                mega.p,
+            ];
+            ties.best(&[0.0])
+        }
+    }
+
+    let eq2 = 7.0 / 16.0;
+    for (check_mode, want) in [
+        (CheckMode::Bayes, [0.5, 0.2, 0.5, 0.2]),
+        (CheckMode::Perfect, [eq2, eq2 * 0.225, eq2, eq2 * 0.225]),
+    ] {
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let d = Domain::parse(SHAPES).unwrap();
+        let q = d.query("ethanol-container").unwrap().clone();
+        let mut e = Engine::builder(d, q)
+            .seed(1)
+            .config(mode(check_mode))
+            .strategy(Reader(seen.clone()))
+            .build();
+        e.perceive([ObjectPercept::new("a", "thing").into()])
+            .unwrap();
+        e.next_decision();
+        let got = seen.lock().unwrap().clone();
+        assert_eq!(got.len(), 4, "{check_mode:?}: the strategy was asked");
+        for (k, (g, w)) in got.iter().zip(want).enumerate() {
+            assert!(
+                (g - w).abs() < 1e-12,
+                "{check_mode:?} item {k}: {g}, want {w}"
+            );
+        }
+    }
+}

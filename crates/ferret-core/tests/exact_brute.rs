@@ -9,6 +9,9 @@
 mod common;
 
 use common::p_of;
+use std::sync::{Arc, Mutex};
+
+use ferret_core::strategy::{Choice, FeatureView, Strategy as Criterion};
 use ferret_core::{CheckMode, Engine, EngineConfig, ObjectPercept, Observation, Observed};
 use ferret_lang::Domain;
 use proptest::prelude::*;
@@ -298,7 +301,7 @@ proptest! {
             ..EngineConfig::default()
         };
         let qq = d.query("q").unwrap().clone();
-        let mut e = Engine::builder(d, qq).seed(0).config(config).build();
+        let mut e = Engine::builder(d, qq).seed(0).config(config.clone()).build();
         e.perceive([ObjectPercept::new("a", "thing").into()]).unwrap();
         for &(i, v) in &readings {
             let name = format!("f{i}");
@@ -308,5 +311,69 @@ proptest! {
         let want = brute_force(&fs, &q, &readings);
         let got = p_of(&e, "a");
         prop_assert!((got - want).abs() < 1e-9, "{src}\nreadings {readings:?}: engine {got}, brute force {want}");
+        // Every feature and sub-feature, as a strategy reads it.
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let (d, qq) = (e.domain().clone(), e.query().clone());
+        let mut e = Engine::builder(d, qq)
+            .seed(0)
+            .config(config)
+            .strategy(Recorder(seen.clone()))
+            .build();
+        e.perceive([ObjectPercept::new("a", "thing").into()]).unwrap();
+        for &(i, v) in &readings {
+            let name = format!("f{i}");
+            let obs = Observation::new(&name, &["a"], Observed::from(value(i, v)));
+            e.perceive([obs.into()]).unwrap();
+        }
+        e.next_decision();
+        let seen = seen.lock().unwrap().clone();
+        // The root's features are the query's top-level items.
+        let top = match &q {
+            Q::And(items) => items.clone(),
+            other => vec![other.clone()],
+        };
+        let mut want = Vec::new();
+        for item in &top {
+            expected(&fs, item, &readings, &mut want);
+        }
+        prop_assert_eq!(seen.len(), want.len(), "{}", src);
+        for (k, (got, want)) in seen.iter().zip(&want).enumerate() {
+            prop_assert!((got - want).abs() < 1e-9, "{src}\nreadings {readings:?}: node {k} (preorder under the root): engine {got}, brute force {want}");
+        }
+    }
+}
+
+/// P(sub-query | readings) by brute force for `q` and every node under
+/// it, in preorder.
+fn expected(fs: &[Feature], q: &Q, readings: &[(usize, usize)], out: &mut Vec<f64>) {
+    out.push(brute_force(fs, q, readings));
+    if let Q::And(items) | Q::Or(items) = q {
+        for item in items {
+            expected(fs, item, readings, out);
+        }
+    }
+}
+
+/// A strategy that records, at the choice of a candidate, the probability
+/// of every node under the candidate's root, in preorder.
+struct Recorder(Arc<Mutex<Vec<f64>>>);
+
+fn preorder(f: &FeatureView<'_>, out: &mut Vec<f64>) {
+    out.push(f.probability());
+    for child in f.open_children() {
+        preorder(&child, out);
+    }
+}
+
+impl Criterion for Recorder {
+    fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
+        if let Choice::Candidate(c) = choice {
+            let mut out = Vec::new();
+            for feature in c.root().open_children() {
+                preorder(&feature, &mut out);
+            }
+            *self.0.lock().unwrap() = out;
+        }
+        0.0
     }
 }

@@ -25,7 +25,13 @@
 //! cost, [`super::FeatureView::cost`]), its site (where checking it takes
 //! the robot, [`super::FeatureView::site`]; may be `None`) and a
 //! [`LeafHandle`] naming the engine's leaf. Junction probabilities are
-//! recomputed from the kept children (AND: Π P_i; OR: 1 − Π (1 − P_i)).
+//! recomputed from the kept children (AND: Π P_i; OR: 1 − Π (1 − P_i)),
+//! except above a leaf whose fact other leaves of the candidate share
+//! (issue 13, under [`crate::CheckMode::Bayes`]): there a junction that
+//! kept every undecided child takes the engine's exact probability
+//! ([`FormulaNode::exact`]), and the formula is no longer read-once: two
+//! leaves may read one fact, and checking one decides both. The
+//! strategies' expected costs still take children as independent.
 //!
 //! Nodes are stored in one arena in preorder, candidate after candidate;
 //! [`NodeId`]s index it and are valid for this snapshot only. A
@@ -36,7 +42,7 @@ use ferret_lang::model::Junction;
 use glam::Vec2;
 
 use super::view::{CandidateView, LeafHandle, travel};
-use crate::tree::NodeKind;
+use crate::tree::{Inference, NodeKind};
 
 /// Index of a node in one [`Formula`]'s arena.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -73,6 +79,12 @@ pub struct FormulaNode<'a> {
     pub kind: FormulaKind<'a>,
     /// P(node holds), from its leaves' priors.
     pub p: f64,
+    /// Whether `p` is the engine's exact probability over facts its leaves
+    /// share (issue 13) rather than Eq. (2) over its children: a junction
+    /// above a shared leaf whose every undecided child is kept. Its
+    /// mega-test then takes this `p`, and only the expected cost assumes
+    /// independent children.
+    pub exact: bool,
     /// The parent node; `None` at a candidate's root.
     pub parent: Option<NodeId>,
     /// The position of its candidate in [`Formula::candidates`].
@@ -129,10 +141,12 @@ pub fn ratio_key(cost: f64, q: f64) -> f64 {
     }
 }
 
-/// A subtree of the engine's tree, collapsed and flattened.
+/// A subtree of the engine's tree, collapsed and flattened. A junction
+/// names its (topmost) engine node when no undecided child was left out on
+/// the way, so that it holds exactly when that node does.
 enum Shape {
     Leaf(u32),
-    Junction(Junction, Vec<Shape>),
+    Junction(Junction, Vec<Shape>, Option<u32>),
 }
 
 impl<'a> Formula<'a> {
@@ -278,9 +292,14 @@ impl<'a> Formula<'a> {
                 self.reduce(*child, cost, Some(o));
             }
         }
+        let node = self.node(id);
         MegaTest {
             cost: c,
-            p: if is_and { reach } else { 1.0 - reach },
+            p: match (node.exact, is_and) {
+                (true, _) => node.p,
+                (false, true) => reach,
+                (false, false) => 1.0 - reach,
+            },
             first: megas[0].0.first,
         }
     }
@@ -323,14 +342,22 @@ impl<'a> Formula<'a> {
                         site: c.ctx.belief.fact_site(fact),
                     }),
                     p: node.p,
+                    exact: false,
                     parent,
                     candidate,
                 });
             }
-            Shape::Junction(j, kids) => {
+            Shape::Junction(j, kids, whole) => {
+                // The engine's P of a node above a shared leaf is exact
+                // over the shared facts (Π of the children is not).
+                let exact = whole.filter(|&n| match &c.tree.inference {
+                    Inference::Joint(joint) => joint.touches(n as usize),
+                    _ => false,
+                });
                 self.nodes.push(FormulaNode {
                     kind: FormulaKind::Junction(*j, Vec::new()),
                     p: 1.0,
+                    exact: exact.is_some(),
                     parent,
                     candidate,
                 });
@@ -339,9 +366,10 @@ impl<'a> Formula<'a> {
                     .map(|k| self.emit(c, k, Some(id), candidate))
                     .collect();
                 let ps = ids.iter().map(|&i| self.nodes[i.0 as usize].p);
-                let p = match j {
-                    Junction::And => ps.product(),
-                    Junction::Or => 1.0 - ps.map(|p| 1.0 - p).product::<f64>(),
+                let p = match (exact, j) {
+                    (Some(n), _) => c.tree.nodes[n as usize].p,
+                    (None, Junction::And) => ps.product(),
+                    (None, Junction::Or) => 1.0 - ps.map(|p| 1.0 - p).product::<f64>(),
                 };
                 let node = &mut self.nodes[id.0 as usize];
                 node.p = p;
@@ -358,19 +386,27 @@ fn shape(c: &CandidateView<'_>, n: u32) -> Shape {
         NodeKind::Leaf { .. } => Shape::Leaf(n),
         NodeKind::Junction(j, children) => {
             let mut kids = Vec::new();
+            // Left out: an undecided child changes what the junction
+            // means; a decided one is already folded into it.
+            let mut complete = true;
             for &k in children {
-                if c.tree.nodes[k as usize].open == 0 {
+                let child = &c.tree.nodes[k as usize];
+                if child.open == 0 {
+                    complete &= child.truth.is_decided();
                     continue;
                 }
                 match shape(c, k) {
-                    Shape::Junction(kj, inner) if kj == *j => kids.extend(inner),
+                    Shape::Junction(kj, inner, e) if kj == *j => {
+                        complete &= e.is_some();
+                        kids.extend(inner);
+                    }
                     s => kids.push(s),
                 }
             }
             if kids.len() == 1 {
                 kids.pop().unwrap_or(Shape::Leaf(n))
             } else {
-                Shape::Junction(*j, kids)
+                Shape::Junction(*j, kids, complete.then_some(n))
             }
         }
     }

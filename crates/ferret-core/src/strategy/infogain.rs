@@ -13,7 +13,9 @@ use super::steer::{LeafChoice, LeafPick};
 /// bits, IG(f) = H(Φ) − P_f·H(Φ | f = 1) − (1 − P_f)·H(Φ | f = 0), and
 /// c_f = travel from the robot to f's site (0 if either is unknown) +
 /// declared cost. P(Φ | f = v) = 1 − (1 − P_k | f = v)·Π_{j≠k}(1 − P_j) for f
-/// in candidate k, with P_k | f = v recomputed up f's ancestors.
+/// in candidate k, with P_k | f = v recomputed up f's ancestors (the
+/// siblings taken as independent: an approximation where they share f's
+/// fact, issue 13).
 ///
 /// Degenerate cases: IG is clamped at 0 (rounding); c_f = 0 scores +∞ when
 /// IG > 0 and 0 otherwise. Ties: [`Ties::best`] over the leaves in

@@ -171,7 +171,11 @@ impl<'a> FeatureView<'a> {
         &self.tree.nodes[self.node as usize].label
     }
 
-    /// P(f), Eq. (2) for a complex feature, the prior for a simple one.
+    /// P(f): for a simple feature its prior (posterior once read); for a
+    /// complex one Eq. (2), or under [`crate::CheckMode::Bayes`], when its
+    /// leaves share facts with each other or with the rest of the
+    /// candidate, the exact probability over the joint of those facts (the
+    /// same enumeration as the candidate's P).
     pub fn probability(&self) -> f64 {
         self.tree.nodes[self.node as usize].p
     }

@@ -10,7 +10,11 @@
 //! leaves are independent, so Eq. (2) over the tree, with the enumerated
 //! leaves at 0 or 1, is exact, and the sum of it weighed by the assignment's
 //! posterior is P(candidate). Readings enter through each fact's likelihood:
-//! the posterior is over the joint, not per leaf.
+//! the posterior is over the joint, not per leaf. The same sums give every
+//! node above an enumerated leaf its exact probability (a feature, a
+//! sub-feature, the leaf itself when a decision elsewhere excludes its
+//! value), which the strategies read below the root; nodes with no
+//! enumerated leaf keep Eq. (2), exact for them.
 //!
 //! Limits: at most [`crate::network::MAX_JOINT_STATES`] joint assignments;
 //! a tree over more falls back to Eq. (2) with independent leaves
@@ -110,6 +114,11 @@ impl Inference {
 }
 
 impl Joint {
+    /// Whether node `n` is at or above an enumerated leaf.
+    pub fn touches(&self, n: usize) -> bool {
+        self.touches[n]
+    }
+
     /// P(the tree holds | every reading), summed over the joint
     /// assignments of the enumerated facts. With `decided`, leaves decided
     /// at a threshold are taken as certain, as Eq. (2) takes them: the
@@ -124,6 +133,22 @@ impl Joint {
         belief: &BeliefState,
         decided: bool,
     ) -> Option<f64> {
+        self.marginals(tree, domain, belief, decided).map(|m| m[0])
+    }
+
+    /// P(node n holds | every reading) for every node at or above an
+    /// enumerated leaf (the root included), as [`Joint::probability`] gives
+    /// the root's, from the same enumeration; the other nodes' entries are
+    /// 0 (their Eq. 2 value is exact: they share no fact). The strategies
+    /// read a feature's probability below the root (the paper's feature
+    /// and sub-feature choices), so these must be exact too.
+    pub fn marginals(
+        &self,
+        tree: &Tree,
+        domain: &Domain,
+        belief: &BeliefState,
+        decided: bool,
+    ) -> Option<Vec<f64>> {
         // The parts with no enumerated leaf (children of a node with one),
         // at their probability, computed once.
         let fixed: Vec<f64> = (0..tree.nodes.len())
@@ -153,40 +178,55 @@ impl Joint {
         } else {
             Vec::new()
         };
-        let (mut total, mut holds) = (0.0, 0.0);
+        let mut total = 0.0;
+        let mut holds = vec![0.0; tree.nodes.len()];
+        let mut values = vec![0.0; tree.nodes.len()];
         self.family.for_each(domain, belief, |assign, w| {
             if required
                 .iter()
                 .all(|&(s, v, want)| (assign[s] == v) == want)
             {
                 total += w;
-                holds += w * self.value(tree, 0, assign, &fixed);
+                self.value(tree, 0, assign, &fixed, &mut values);
+                for (n, h) in holds.iter_mut().enumerate() {
+                    if self.touches[n] {
+                        *h += w * values[n];
+                    }
+                }
             }
         });
-        (total > 0.0 && total.is_finite()).then(|| (holds / total).clamp(0.0, 1.0))
+        (total > 0.0 && total.is_finite()).then(|| {
+            for h in &mut holds {
+                *h = (*h / total).clamp(0.0, 1.0);
+            }
+            holds
+        })
     }
 
     /// P(node `n` holds | the assignment): an enumerated leaf holds or not,
-    /// the rest is Eq. (2) over independent parts.
-    fn value(&self, tree: &Tree, n: u32, assign: &[u32], fixed: &[f64]) -> f64 {
+    /// the rest is Eq. (2) over independent parts. Stores each touched
+    /// node's value in `out`.
+    fn value(&self, tree: &Tree, n: u32, assign: &[u32], fixed: &[f64], out: &mut [f64]) -> f64 {
         if !self.touches[n as usize] {
             return fixed[n as usize];
         }
-        match &tree.nodes[n as usize].kind {
+        let v = match &tree.nodes[n as usize].kind {
             NodeKind::Leaf { wanted, .. } => match self.slot[n as usize] {
                 Some(s) => f64::from(u8::from(assign[s] == *wanted)),
                 None => fixed[n as usize],
             },
             NodeKind::Junction(Junction::And, c) => c
                 .iter()
-                .map(|&k| self.value(tree, k, assign, fixed))
+                .map(|&k| self.value(tree, k, assign, fixed, out))
                 .product(),
             NodeKind::Junction(Junction::Or, c) => {
                 1.0 - c
                     .iter()
-                    .map(|&k| 1.0 - self.value(tree, k, assign, fixed))
+                    .map(|&k| 1.0 - self.value(tree, k, assign, fixed, out))
                     .product::<f64>()
             }
-        }
+        };
+        out[n as usize] = v;
+        v
     }
 }
