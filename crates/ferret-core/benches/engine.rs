@@ -9,6 +9,16 @@
 //! makes the same choice from the same state (the reported candidate is
 //! touched and re-keyed, as after a real check).
 //!
+//! Why that state is steady although the engine is never rebuilt: an
+//! undecided report adds only to counters (the fact's tries, the action and
+//! decision numbers); the places the fact was tried from, which every check
+//! carries (`Check::tried_from`), stay one because the robot never moves
+//! and a place tried again is listed once. Before that was so, the list
+//! grew by one per iteration and `decision/travel` measured how long the
+//! benchmark had run (issue 14: about 225 µs whatever the candidates), so
+//! `cycle` checks that it stays at most one place, and
+//! `tests/steady.rs` holds the check and the work per cycle constant.
+//!
 //! `decision/default-config` times the same cycle at 100 000 candidates
 //! with the default settings (trace on, draining it as a driver would)
 //! beside the trace-off one: the default trace lists only the candidates
@@ -96,6 +106,9 @@ fn engine_with(d: &Domain, strategy: &str, n: usize, travel: bool, config: Engin
 fn cycle(e: &mut Engine) {
     match e.next_decision() {
         Decision::Check(c) => {
+            // Why here: a list that grows makes the figure the iteration
+            // count's (see the module doc); this costs one comparison.
+            assert!(c.tried_from.len() <= 1, "the bench state grows");
             e.report(c.action, [c.answer(Observed::Undecided)]).unwrap();
             black_box(c);
         }
