@@ -30,6 +30,7 @@ mod policy;
 mod record;
 mod recover;
 mod select;
+mod spatial;
 mod validate;
 mod verify;
 mod watchers;

@@ -261,3 +261,94 @@ fn every_strategy_is_seed_deterministic() {
         }
     }
 }
+
+/// Delegates everything, bounds included, and records how many candidates
+/// each `best_candidate` call was given.
+struct Sizes(Box<dyn Strategy>, Arc<std::sync::Mutex<Vec<usize>>>);
+
+impl Strategy for Sizes {
+    fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
+        self.0.score(choice)
+    }
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn best_candidate(&mut self, c: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
+        self.1.lock().unwrap().push(c.len());
+        self.0.best_candidate(c, ties)
+    }
+    fn best_feature(
+        &mut self,
+        c: &CandidateView<'_>,
+        f: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        self.0.best_feature(c, f, ties)
+    }
+    fn best_sub_feature(
+        &mut self,
+        c: &CandidateView<'_>,
+        p: &FeatureView<'_>,
+        s: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        self.0.best_sub_feature(c, p, s, ties)
+    }
+    fn candidate_key(&mut self, c: &CandidateView<'_>) -> Option<f64> {
+        self.0.candidate_key(c)
+    }
+    fn candidate_bound(&mut self, c: &CandidateView<'_>) -> Option<strategy::TravelBound> {
+        self.0.candidate_bound(c)
+    }
+}
+
+/// With travel, `ratio` and `nearest` give bounds: on 1 000 placed objects
+/// (enough for the engine's grid of cells; many at the same spot, so
+/// scores tie) with the robot moving between decisions, the decisions
+/// are the scan's, seed for seed and under both tie rules, and a decision
+/// scores far fewer candidates than there are.
+#[test]
+fn with_bounds_the_decisions_are_the_scans_and_few_are_scored() {
+    let mut x: u64 = 12345;
+    let mut next = move |n: u64| {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (x >> 33) % n
+    };
+    let mut steps = vec![Step::Robot(0, 0)];
+    for _ in 0..1000 {
+        let at = (next(36) as i8 - 18, next(36) as i8 - 18);
+        steps.push(Step::Object(next(3) as usize, Some(at), None));
+    }
+    for _ in 0..40 {
+        if next(3) == 0 {
+            steps.push(Step::Robot(next(36) as i8 - 18, next(36) as i8 - 18));
+        }
+        // Mostly "no" (odd answers), so that the search goes on.
+        let answer = match next(20) {
+            0 => 0,
+            1 => 2,
+            k => (2 * k + 1) as u8,
+        };
+        steps.push(Step::Decide(answer));
+    }
+    for name in ["ratio", "nearest"] {
+        for mode in [TieBreak::First, TieBreak::Random] {
+            for query in ["marked", "marked-gas-bottle"] {
+                let sizes = Arc::new(std::sync::Mutex::new(Vec::new()));
+                let s = || strategy::by_name(name).unwrap();
+                let bounded = Box::new(Sizes(s(), sizes.clone()));
+                let got = decisions(query, bounded, mode, 3, &steps, false);
+                let scanned = decisions(query, Box::new(Scan(s())), mode, 3, &steps, false);
+                assert_eq!(got, scanned, "{name} on {query} ({mode:?})");
+                let sizes = sizes.lock().unwrap();
+                let most = sizes.iter().copied().max().unwrap_or(0);
+                assert!(
+                    !sizes.is_empty() && most < 300,
+                    "{name} on {query}: scored at most {most} of ~1000 per call"
+                );
+            }
+        }
+    }
+}

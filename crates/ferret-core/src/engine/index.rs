@@ -6,8 +6,11 @@
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
 
+use glam::Vec2;
+
 use super::marks::Marks;
-use crate::strategy::Ties;
+use super::spatial::BoundGrid;
+use crate::strategy::{Ties, TravelBound};
 
 /// A key ordered from the highest down (total order on f64).
 #[derive(Clone, Copy, Debug)]
@@ -42,6 +45,8 @@ pub(crate) enum Slot {
     Keyless,
     /// Checkable, with this key.
     Key(f64),
+    /// Checkable, its score depending on travel, at most this bound.
+    Bounded(TravelBound),
 }
 
 /// The index; see the module docs.
@@ -51,6 +56,8 @@ pub(crate) struct CandidateIndex {
     set: BTreeSet<(Desc, u32)>,
     slots: Vec<Slot>,
     keyless: usize,
+    /// The [`Slot::Bounded`] candidates.
+    grid: BoundGrid,
     stale: Marks,
     /// Every key must be recomputed.
     pub rebuild: bool,
@@ -85,6 +92,7 @@ impl CandidateIndex {
             Slot::Key(k) => {
                 self.set.remove(&(Desc(k), c));
             }
+            Slot::Bounded(_) => self.grid.remove(c),
         }
         let slot = match slot {
             // NaN counts as the worst, as in `Ties::best`; −0 is 0.
@@ -98,18 +106,56 @@ impl CandidateIndex {
             Slot::Key(k) => {
                 self.set.insert((Desc(k), c));
             }
+            Slot::Bounded(b) => self.grid.insert(c, b),
         }
         self.slots[i] = slot;
     }
 
     /// Whether every checkable candidate has a key.
     pub fn complete(&self) -> bool {
-        self.keyless == 0
+        self.keyless == 0 && self.grid.len() == 0
+    }
+
+    /// Whether every checkable candidate has a key or a bound, and some a
+    /// bound: a decision scores only those that can be best
+    /// ([`CandidateIndex::reaching`]).
+    pub fn bounded(&self) -> bool {
+        self.keyless == 0 && self.grid.len() > 0
     }
 
     /// How many checkable candidates have a key.
     pub fn len(&self) -> usize {
         self.set.len()
+    }
+
+    /// How many checkable candidates have a key or a bound.
+    pub fn indexed(&self) -> usize {
+        self.set.len() + self.grid.len()
+    }
+
+    /// The best key, if any candidate has one.
+    pub fn best_key(&self) -> Option<f64> {
+        self.set.iter().next().map(|(k, _)| k.0)
+    }
+
+    /// A first guess at the best bounded candidate with the robot at
+    /// `robot` (the highest bound near the best cell).
+    pub fn likely_best(&mut self, robot: Vec2) -> Option<u32> {
+        self.grid.likely_best(robot)
+    }
+
+    /// Every candidate whose key, or bound with the robot at `robot`, is
+    /// at least `cut` (not NaN), in perception order.
+    pub fn reaching(&mut self, robot: Vec2, cut: f64) -> Vec<u32> {
+        let mut out: Vec<u32> = self
+            .set
+            .iter()
+            .take_while(|(k, _)| k.0 >= cut)
+            .map(|&(_, c)| c)
+            .collect();
+        self.grid.reaching(robot, cut, &mut out);
+        out.sort_unstable();
+        out
     }
 
     /// The best candidate, its key and how many tied for it, ties broken

@@ -3,6 +3,8 @@
 
 use std::fmt::Write;
 
+use rand::SeedableRng;
+
 use ferret_lang::model::Term;
 
 use super::Engine;
@@ -47,6 +49,12 @@ impl Engine {
                 };
                 match self.strategy.candidate_key(&view) {
                     Some(k) => Slot::Key(k),
+                    None if self.belief.robot.is_some() => {
+                        match self.strategy.candidate_bound(&view) {
+                            Some(b) => Slot::Bounded(b),
+                            None => Slot::Keyless,
+                        }
+                    }
                     None => Slot::Keyless,
                 }
             } else {
@@ -105,6 +113,38 @@ impl Engine {
                 tied,
             };
             (view_of(c), pick, self.index.len())
+        } else if let Some(robot) = self.belief.robot
+            && self.index.bounded()
+        {
+            // Only the candidates whose bound reaches a score already
+            // found can be best or tie for it: first the score of a
+            // likely best one (ties by order, so that the engine's
+            // generator is not drawn), then the choice among those.
+            let options = self.index.indexed();
+            let mut found = self.index.best_key().unwrap_or(f64::NEG_INFINITY);
+            if let Some(c) = self.index.likely_best(robot) {
+                let mut scratch = rand::rngs::ChaCha8Rng::seed_from_u64(0);
+                let mut by_order = Ties {
+                    rng: &mut scratch,
+                    mode: TieBreak::First,
+                };
+                let score = strategy.best_candidate(&[view_of(c)], &mut by_order).score;
+                found = found.max(score);
+            }
+            // Below the tie tolerance and the bounds' rounding.
+            let cut = found - 1e-9 * found.abs().max(1.0);
+            let cut = if cut.is_nan() { f64::NEG_INFINITY } else { cut };
+            let views: Vec<CandidateView<'_>> = self
+                .index
+                .reaching(robot, cut)
+                .into_iter()
+                .map(view_of)
+                .collect();
+            if views.is_empty() {
+                return None;
+            }
+            let pick = clamp(strategy.best_candidate(&views, &mut ties), views.len());
+            (views[pick.index], pick, options)
         } else {
             let unvisited = self.belief.unexplored(&self.config);
             let views: Vec<CandidateView<'_>> = (0..self.candidates.len() as u32)

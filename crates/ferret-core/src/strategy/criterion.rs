@@ -1,6 +1,7 @@
 //! The [`Strategy`] trait: a selection criterion, what it scores
 //! ([`Choice`]) and how it may end the search ([`Stop`]).
 
+use super::bound::TravelBound;
 use super::ties::{Pick, Ties, best_fresh};
 use super::view::{CandidateView, Context, FeatureView};
 
@@ -125,6 +126,27 @@ pub trait Strategy: Send {
         let _ = candidate;
         None
     }
+
+    /// For a candidate without a key because its score depends on the
+    /// robot's position (travel): an upper bound on that score wherever
+    /// the robot stands, or `None` (the default) to have every decision
+    /// scan all candidates.
+    ///
+    /// **Contract.** For every robot position, the score
+    /// [`Strategy::best_candidate`] compares for this candidate is at most
+    /// [`TravelBound::upper`]; the choice depends only on each candidate's
+    /// own score (the best, ties as in [`Ties::best`] among candidates in
+    /// perception order); and the bound depends only on what a key may
+    /// depend on (never on the robot's position). When every checkable
+    /// candidate has a key or a bound, the engine gives
+    /// [`Strategy::best_candidate`] only the candidates whose bound reaches
+    /// the best score found (which include every candidate tied for the
+    /// best), possibly after asking it once on fewer of them with ties
+    /// broken by order, and does not call [`Strategy::stop`].
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
+        let _ = candidate;
+        None
+    }
 }
 
 impl<S: Strategy + ?Sized> Strategy for Box<S> {
@@ -159,5 +181,8 @@ impl<S: Strategy + ?Sized> Strategy for Box<S> {
     }
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
         (**self).candidate_key(candidate)
+    }
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
+        (**self).candidate_bound(candidate)
     }
 }

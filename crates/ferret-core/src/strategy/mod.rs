@@ -9,7 +9,10 @@
 //! or first-declared). A strategy may override any choice to look at all
 //! options together, may end the search ([`Strategy::stop`]) and may give
 //! the engine a per-candidate key ([`Strategy::candidate_key`]) so that the
-//! best candidate comes from an incremental index instead of a scan.
+//! best candidate comes from an incremental index instead of a scan, or,
+//! when travel makes the score depend on the robot's position, a
+//! [`TravelBound`] ([`Strategy::candidate_bound`]) so that the engine
+//! scores only the candidates that can still be best.
 //!
 //! Strategies that reason about the whole remaining search pick one leaf of
 //! the residual [`Formula`] and let [`Steer`] drive the three choices to it
@@ -30,6 +33,7 @@
 pub use crate::config::TieBreak;
 
 mod blackwell;
+mod bound;
 mod criterion;
 mod formula;
 mod infogain;
@@ -43,6 +47,7 @@ mod utility;
 mod view;
 
 pub use blackwell::Blackwell;
+pub use bound::TravelBound;
 pub use criterion::{Choice, Stop, Strategy};
 pub use formula::{
     Formula, FormulaCandidate, FormulaKind, FormulaNode, Leaf, MegaTest, NodeId, ratio_key,

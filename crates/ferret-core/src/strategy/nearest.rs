@@ -3,7 +3,7 @@
 use super::formula::Formula;
 use super::ratio::fixed_costs;
 use super::steer::{LeafChoice, LeafPick};
-use super::{CandidateView, Choice, Strategy, Ties};
+use super::{CandidateView, Choice, Strategy, Ties, TravelBound};
 
 /// `nearest`: the check that is cheapest to make next: the open leaf
 /// minimising c_f = Euclidean travel from the robot to its site (0 when
@@ -13,7 +13,8 @@ use super::{CandidateView, Choice, Strategy, Ties};
 /// leaf's c_f), so the three default choices descend to that leaf; ties are
 /// broken by [`Ties`] at each level (first perceived / declared under
 /// [`super::TieBreak::First`]). Candidate key: the same score when the
-/// candidate's costs are fixed (robot unknown, or no site).
+/// candidate's costs are fixed (robot unknown, or no site); otherwise a
+/// [`TravelBound`].
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Nearest;
 
@@ -32,6 +33,18 @@ impl Strategy for Nearest {
 
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
         fixed_costs(candidate).then(|| -candidate.root().step_cost())
+    }
+
+    /// With travel: −(the cheapest declared cost + the least travel to any
+    /// open leaf), which the score is at most.
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
+        let leaves = candidate.root().open_leaves();
+        Some(TravelBound::around(
+            candidate.root().cost(),
+            1.0,
+            candidate.at(),
+            leaves.iter().map(|l| l.site()),
+        ))
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::formula::{Formula, ratio_key};
 use super::steer::{LeafChoice, LeafPick};
-use super::{CandidateView, Ties};
+use super::{CandidateView, Ties, TravelBound};
 
 /// `ratio` (use as [`super::Steer`]`::new(Ratio)`): at every decision, the
 /// first check of the depth-first order of the residual [`Formula`] with
@@ -30,7 +30,8 @@ use super::{CandidateView, Ties};
 /// (whose ties are first declared): it is optimal on depth-2 formulas with
 /// fixed costs. Candidate key: its score, when the robot's position is
 /// unknown or none of its leaves has a site (then costs are fixed); else
-/// `None`, and the engine scans.
+/// a [`TravelBound`] ([`travel_bound`]), so that the engine scores only the
+/// candidates that can still be best.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Ratio;
 
@@ -95,4 +96,33 @@ impl LeafChoice for Ratio {
         let formula = Formula::from_candidates(std::slice::from_ref(candidate));
         Some(candidate_score(&formula, 0))
     }
+
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
+        let formula = Formula::from_candidates(std::slice::from_ref(candidate));
+        Some(travel_bound(&formula, candidate.at()))
+    }
+}
+
+/// The [`TravelBound`] of a one-candidate formula: each leaf's step cost is
+/// its declared cost plus at least L, the least travel to any of the
+/// candidate's leaves, so each top-level item's mega-test costs at least
+/// C + L (C its cost without travel: the depth-first order's cost is
+/// monotone in its leaves' costs, and some test is always performed), and
+/// its key (C + L)/P ≥ C/P + L/P. Hence the score, −min over items of the
+/// key, is at most −(min C/P + L · min 1/P). An item that costs nothing
+/// without travel may key 0 (L = 0) and contributes 0 to the base; one
+/// that cannot hold (P = 0) keys ∞ unless free, and adds nothing per metre.
+pub(crate) fn travel_bound(formula: &Formula<'_>, anchor: Option<glam::Vec2>) -> TravelBound {
+    let declared = |l: &super::Leaf<'_>| l.cost;
+    let (mut base, mut per_metre) = (f64::INFINITY, f64::INFINITY);
+    for &item in formula.top_items(0) {
+        let m = formula.mega_test(item, &declared);
+        base = base.min(ratio_key(m.cost, m.p));
+        per_metre = per_metre.min(if m.p > 0.0 { 1.0 / m.p } else { 0.0 });
+    }
+    if !per_metre.is_finite() {
+        per_metre = 0.0;
+    }
+    let sites = formula.leaves().map(|(_, l)| l.site);
+    TravelBound::around(base, per_metre, anchor, sites)
 }

@@ -40,6 +40,7 @@
 //! # let _ = strategy;
 //! ```
 
+use super::bound::TravelBound;
 use super::formula::Formula;
 use super::view::LeafHandle;
 use super::{CandidateView, Choice, Context, FeatureView, Pick, Stop, Strategy, Ties};
@@ -80,6 +81,12 @@ pub trait LeafChoice: Send {
 
     /// See [`Strategy::candidate_key`] (same contract); default `None`.
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
+        let _ = candidate;
+        None
+    }
+    /// See [`Strategy::candidate_bound`] (same contract, for the score of
+    /// the candidate whose leaf the rule picks); default `None`.
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
         let _ = candidate;
         None
     }
@@ -196,6 +203,9 @@ impl<L: LeafChoice> Strategy for Steer<L> {
         self.rule.stop(candidates, ctx)
     }
 
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
+        self.rule.candidate_bound(candidate)
+    }
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
         self.rule.candidate_key(candidate)
     }

@@ -1,0 +1,306 @@
+//! The candidates whose score depends on travel, in a grid of their
+//! anchors, so that a decision scores only those whose
+//! [`TravelBound`] reaches the best score found (issue 14: `ratio` at
+//! 100 000 candidates with travel).
+//!
+//! Each cell keeps the least base, the least cost per metre, the box of
+//! its anchors and the largest reach of its members, which bound every
+//! member's score from above wherever the robot stands; a decision looks
+//! at the members of the cells whose bound reaches the cut only. About
+//! √n cells of √n members each, so a decision at 100 000 candidates looks
+//! at a few hundred cells and the members of those near the robot.
+
+use std::collections::HashMap;
+
+use glam::Vec2;
+
+use crate::strategy::TravelBound;
+
+/// Below this many members one cell holds them all.
+const ONE_CELL: usize = 256;
+
+type CellKey = (i32, i32);
+
+/// What bounds every member of a cell.
+#[derive(Clone, Copy, Debug)]
+struct Summary {
+    base: f64,
+    per_metre: f64,
+    min: Vec2,
+    max: Vec2,
+    reach: f32,
+}
+
+impl Summary {
+    /// At most every member's [`TravelBound::upper`] at `robot`.
+    fn upper(&self, robot: Vec2) -> f64 {
+        // The distance from the robot to the box, at most to any anchor.
+        let nearest = robot.clamp(self.min, self.max);
+        let bound = TravelBound {
+            base: self.base,
+            per_metre: self.per_metre,
+            anchor: nearest,
+            reach: self.reach,
+        };
+        bound.upper(robot)
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+struct Cell {
+    members: Vec<u32>,
+    /// `None` when a member came, left or changed since it was computed.
+    summary: Option<Summary>,
+}
+
+/// The grid; see the module docs.
+#[derive(Clone, Debug)]
+pub(crate) struct BoundGrid {
+    /// The side of a cell; infinite while one cell holds everything.
+    side: f32,
+    cells: HashMap<CellKey, Cell>,
+    /// Per candidate: its cell and place there, and its bound.
+    place: Vec<Option<(CellKey, u32, TravelBound)>>,
+    len: usize,
+    /// How many members the side was chosen for.
+    sized_for: usize,
+}
+
+impl Default for BoundGrid {
+    fn default() -> BoundGrid {
+        BoundGrid {
+            side: f32::INFINITY,
+            cells: HashMap::new(),
+            place: Vec::new(),
+            len: 0,
+            sized_for: 0,
+        }
+    }
+}
+
+/// A bound the grid can order: NaN parts count as the loosest bound.
+fn clean(mut b: TravelBound) -> TravelBound {
+    if b.base.is_nan() {
+        b.base = f64::NEG_INFINITY;
+    }
+    // Infinite per metre is a fair bound, but ∞ · 0 is not a number.
+    if b.per_metre.is_nan() || b.per_metre < 0.0 || b.per_metre.is_infinite() {
+        b.per_metre = 0.0;
+    }
+    if !b.anchor.is_finite() {
+        b.anchor = Vec2::ZERO;
+        b.reach = f32::INFINITY;
+    }
+    if b.reach.is_nan() {
+        b.reach = f32::INFINITY;
+    }
+    b
+}
+
+impl BoundGrid {
+    /// How many candidates it holds.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    fn key(&self, at: Vec2) -> CellKey {
+        if self.side.is_infinite() {
+            return (0, 0);
+        }
+        let k = |x: f32| (x / self.side).floor().clamp(-1e9, 1e9) as i32;
+        (k(at.x), k(at.y))
+    }
+
+    /// Puts candidate `c` in with `bound` (replacing what it had).
+    pub fn insert(&mut self, c: u32, bound: TravelBound) {
+        self.remove(c);
+        let bound = clean(bound);
+        let key = self.key(bound.anchor);
+        let cell = self.cells.entry(key).or_default();
+        cell.members.push(c);
+        cell.summary = None;
+        let i = c as usize;
+        if i >= self.place.len() {
+            self.place.resize(i + 1, None);
+        }
+        self.place[i] = Some((key, cell.members.len() as u32 - 1, bound));
+        self.len += 1;
+    }
+
+    /// Takes candidate `c` out, if it is in.
+    pub fn remove(&mut self, c: u32) {
+        let Some((key, at, _)) = self.place.get_mut(c as usize).and_then(Option::take) else {
+            return;
+        };
+        self.len -= 1;
+        let Some(cell) = self.cells.get_mut(&key) else {
+            return;
+        };
+        cell.members.swap_remove(at as usize);
+        cell.summary = None;
+        if let Some(&moved) = cell.members.get(at as usize)
+            && let Some(p) = &mut self.place[moved as usize]
+        {
+            p.1 = at;
+        }
+        if cell.members.is_empty() {
+            self.cells.remove(&key);
+        }
+    }
+
+    /// Chooses the cell side again when the membership grew or shrank
+    /// much since it was chosen: √n cells of √n members over the anchors'
+    /// box.
+    fn resize(&mut self) {
+        let n = self.len;
+        let fits = if self.sized_for == 0 {
+            n < ONE_CELL
+        } else {
+            n <= 2 * self.sized_for && 4 * n >= self.sized_for
+        };
+        if fits {
+            return;
+        }
+        let members: Vec<(u32, TravelBound)> = self
+            .place
+            .iter()
+            .enumerate()
+            .filter_map(|(c, p)| p.map(|(_, _, b)| (c as u32, b)))
+            .collect();
+        let (mut min, mut max) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for (_, b) in &members {
+            min = min.min(b.anchor);
+            max = max.max(b.anchor);
+        }
+        let extent = (max - min).max(Vec2::ZERO);
+        let root = (n as f32).sqrt().max(1.0);
+        let side = (extent.x * extent.y / root)
+            .sqrt()
+            .max(extent.x.max(extent.y) / root);
+        self.side = if n < ONE_CELL || !side.is_finite() || side <= 0.0 {
+            f32::INFINITY
+        } else {
+            side.max(1e-3)
+        };
+        self.sized_for = n.max(1);
+        self.cells.clear();
+        self.place.iter_mut().for_each(|p| *p = None);
+        self.len = 0;
+        for (c, b) in members {
+            self.insert(c, b);
+        }
+    }
+
+    /// Brings every cell's summary up to date.
+    fn summarise(&mut self) {
+        self.resize();
+        for cell in self.cells.values_mut() {
+            if cell.summary.is_some() {
+                continue;
+            }
+            let mut s = Summary {
+                base: f64::INFINITY,
+                per_metre: f64::INFINITY,
+                min: Vec2::splat(f32::INFINITY),
+                max: Vec2::splat(f32::NEG_INFINITY),
+                reach: 0.0,
+            };
+            for &c in &cell.members {
+                if let Some((_, _, b)) = self.place[c as usize] {
+                    s.base = s.base.min(b.base);
+                    s.per_metre = s.per_metre.min(b.per_metre);
+                    s.min = s.min.min(b.anchor);
+                    s.max = s.max.max(b.anchor);
+                    s.reach = s.reach.max(b.reach);
+                }
+            }
+            cell.summary = Some(s);
+        }
+    }
+
+    /// The member with the highest bound in the cell with the highest
+    /// bound at `robot`: a good first guess at the best candidate.
+    pub fn likely_best(&mut self, robot: Vec2) -> Option<u32> {
+        self.summarise();
+        let upper = |s: &Option<Summary>| s.map_or(f64::INFINITY, |s| s.upper(robot));
+        let cell = self
+            .cells
+            .values()
+            .max_by(|a, b| upper(&a.summary).total_cmp(&upper(&b.summary)))?;
+        cell.members.iter().copied().max_by(|&a, &b| {
+            let up =
+                |c: u32| self.place[c as usize].map_or(f64::INFINITY, |(_, _, b)| b.upper(robot));
+            up(a).total_cmp(&up(b))
+        })
+    }
+
+    /// Every member whose bound at `robot` is at least `cut`, in no order.
+    pub fn reaching(&mut self, robot: Vec2, cut: f64, out: &mut Vec<u32>) {
+        self.summarise();
+        for cell in self.cells.values() {
+            if cell.summary.is_some_and(|s| s.upper(robot) < cut) {
+                continue;
+            }
+            out.extend(
+                cell.members.iter().copied().filter(|&c| {
+                    self.place[c as usize].is_none_or(|(_, _, b)| b.upper(robot) >= cut)
+                }),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Against every member's own bound, on a grid big enough for cells:
+    /// the members reaching a cut are exactly those whose bound does.
+    #[test]
+    fn reaching_finds_exactly_the_members_above_the_cut() {
+        let mut g = BoundGrid::default();
+        let n = 2000u32;
+        let bound = |c: u32| TravelBound {
+            base: f64::from(c % 7),
+            per_metre: 0.5 + f64::from(c % 3),
+            anchor: Vec2::new((c % 50) as f32 * 0.7, (c / 50) as f32 * 1.3),
+            reach: (c % 4) as f32 * 0.3,
+        };
+        for c in 0..n {
+            g.insert(c, bound(c));
+        }
+        // Remove some, move others: the places must follow.
+        for c in (0..n).step_by(5) {
+            g.remove(c);
+        }
+        for c in (1..n).step_by(11) {
+            let mut b = bound(c);
+            b.anchor += Vec2::new(3.0, -2.0);
+            g.insert(c, b);
+        }
+        let live = |c: u32| {
+            (!c.is_multiple_of(5) || c % 11 == 1).then(|| {
+                let mut b = bound(c);
+                if c % 11 == 1 {
+                    b.anchor += Vec2::new(3.0, -2.0);
+                }
+                b
+            })
+        };
+        // Sized at the first look.
+        g.reaching(Vec2::ZERO, 0.0, &mut Vec::new());
+        assert!(g.side.is_finite() && g.cells.len() > 1, "sized into cells");
+        for robot in [Vec2::ZERO, Vec2::new(20.0, 30.0), Vec2::new(-5.0, 60.0)] {
+            for cut in [-3.0, -10.0, -25.0, -60.0] {
+                let mut got = Vec::new();
+                g.reaching(robot, cut, &mut got);
+                got.sort_unstable();
+                let want: Vec<u32> = (0..n)
+                    .filter(|&c| live(c).is_some_and(|b| b.upper(robot) >= cut))
+                    .collect();
+                assert_eq!(got, want, "robot {robot}, cut {cut}");
+            }
+        }
+        assert_eq!(g.len(), (0..n).filter(|&c| live(c).is_some()).count());
+    }
+}
