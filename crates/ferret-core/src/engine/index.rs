@@ -133,27 +133,30 @@ impl CandidateIndex {
         self.set.len() + self.grid.len()
     }
 
-    /// The best key, if any candidate has one.
-    pub fn best_key(&self) -> Option<f64> {
-        self.set.iter().next().map(|(k, _)| k.0)
-    }
-
-    /// A first guess at the best bounded candidate with the robot at
-    /// `robot` (the highest bound near the best cell).
-    pub fn likely_best(&mut self, robot: Vec2) -> Option<u32> {
-        self.grid.likely_best(robot)
-    }
-
-    /// Every candidate whose key, or bound with the robot at `robot`, is
-    /// at least `cut` (not NaN), in perception order.
-    pub fn reaching(&mut self, robot: Vec2, cut: f64) -> Vec<u32> {
-        let mut out: Vec<u32> = self
+    /// Every candidate that can be the best with the robot at `robot`,
+    /// in perception order: those whose key, or bound, reaches `cut(the
+    /// best score found)`, where the scores found are the best key and
+    /// `score` of a likely best bounded candidate
+    /// ([`BoundGrid::reaching`]).
+    pub fn reaching(
+        &mut self,
+        robot: Vec2,
+        score: impl FnOnce(u32) -> f64,
+        cut: impl Fn(f64) -> f64,
+    ) -> Vec<u32> {
+        let floor = self
             .set
             .iter()
-            .take_while(|(k, _)| k.0 >= cut)
-            .map(|&(_, c)| c)
-            .collect();
-        self.grid.reaching(robot, cut, &mut out);
+            .next()
+            .map_or(f64::NEG_INFINITY, |(k, _)| k.0);
+        let mut out = Vec::new();
+        let cut = self.grid.reaching(robot, floor, score, cut, &mut out);
+        out.extend(
+            self.set
+                .iter()
+                .take_while(|(k, _)| k.0 >= cut)
+                .map(|&(_, c)| c),
+        );
         out.sort_unstable();
         out
     }

@@ -3,8 +3,6 @@
 
 use std::fmt::Write;
 
-use rand::SeedableRng;
-
 use ferret_lang::model::Term;
 
 use super::Engine;
@@ -121,22 +119,21 @@ impl Engine {
             // likely best one (ties by order, so that the engine's
             // generator is not drawn), then the choice among those.
             let options = self.index.indexed();
-            let mut found = self.index.best_key().unwrap_or(f64::NEG_INFINITY);
-            if let Some(c) = self.index.likely_best(robot) {
-                let mut scratch = rand::rngs::ChaCha8Rng::seed_from_u64(0);
+            let likely = |c: u32| {
                 let mut by_order = Ties {
-                    rng: &mut scratch,
+                    rng: &mut *ties.rng,
                     mode: TieBreak::First,
                 };
-                let score = strategy.best_candidate(&[view_of(c)], &mut by_order).score;
-                found = found.max(score);
-            }
+                strategy.best_candidate(&[view_of(c)], &mut by_order).score
+            };
             // Below the tie tolerance and the bounds' rounding.
-            let cut = found - 1e-9 * found.abs().max(1.0);
-            let cut = if cut.is_nan() { f64::NEG_INFINITY } else { cut };
+            let cut = |found: f64| {
+                let cut = found - 1e-9 * found.abs().max(1.0);
+                if cut.is_nan() { f64::NEG_INFINITY } else { cut }
+            };
             let views: Vec<CandidateView<'_>> = self
                 .index
-                .reaching(robot, cut)
+                .reaching(robot, likely, cut)
                 .into_iter()
                 .map(view_of)
                 .collect();

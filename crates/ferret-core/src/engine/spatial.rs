@@ -35,14 +35,13 @@ impl Summary {
     /// At most every member's [`TravelBound::upper`] at `robot`.
     fn upper(&self, robot: Vec2) -> f64 {
         // The distance from the robot to the box, at most to any anchor.
-        let nearest = robot.clamp(self.min, self.max);
-        let bound = TravelBound {
+        TravelBound {
             base: self.base,
             per_metre: self.per_metre,
-            anchor: nearest,
+            anchor: robot.clamp(self.min, self.max),
             reach: self.reach,
-        };
-        bound.upper(robot)
+        }
+        .upper(robot)
     }
 }
 
@@ -59,8 +58,8 @@ pub(crate) struct BoundGrid {
     /// The side of a cell; infinite while one cell holds everything.
     side: f32,
     cells: HashMap<CellKey, Cell>,
-    /// Per candidate: its cell and place there, and its bound.
-    place: Vec<Option<(CellKey, u32, TravelBound)>>,
+    /// Per candidate: its cell and its bound.
+    place: Vec<Option<(CellKey, TravelBound)>>,
     len: usize,
     /// How many members the side was chosen for.
     sized_for: usize,
@@ -76,6 +75,15 @@ impl Default for BoundGrid {
             sized_for: 0,
         }
     }
+}
+
+/// Where member `c` goes in its cell: by base (bases are never NaN), then
+/// candidate.
+fn order(place: &[Option<(CellKey, TravelBound)>], c: u32) -> (f64, u32) {
+    (
+        place[c as usize].map_or(f64::NEG_INFINITY, |(_, b)| b.base),
+        c,
+    )
 }
 
 /// A bound the grid can order: NaN parts count as the loosest bound.
@@ -111,38 +119,40 @@ impl BoundGrid {
         (k(at.x), k(at.y))
     }
 
-    /// Puts candidate `c` in with `bound` (replacing what it had).
+    /// Puts candidate `c` in with `bound` (replacing what it had). A
+    /// cell's members stay sorted by base, then candidate.
     pub fn insert(&mut self, c: u32, bound: TravelBound) {
         self.remove(c);
         let bound = clean(bound);
         let key = self.key(bound.anchor);
-        let cell = self.cells.entry(key).or_default();
-        cell.members.push(c);
-        cell.summary = None;
         let i = c as usize;
         if i >= self.place.len() {
             self.place.resize(i + 1, None);
         }
-        self.place[i] = Some((key, cell.members.len() as u32 - 1, bound));
+        self.place[i] = Some((key, bound));
+        let place = &self.place;
+        let cell = self.cells.entry(key).or_default();
+        let at = cell
+            .members
+            .partition_point(|&m| order(place, m) < (bound.base, c));
+        cell.members.insert(at, c);
+        cell.summary = None;
         self.len += 1;
     }
 
     /// Takes candidate `c` out, if it is in.
     pub fn remove(&mut self, c: u32) {
-        let Some((key, at, _)) = self.place.get_mut(c as usize).and_then(Option::take) else {
+        let Some((key, _)) = self.place.get_mut(c as usize).and_then(Option::take) else {
             return;
         };
         self.len -= 1;
         let Some(cell) = self.cells.get_mut(&key) else {
             return;
         };
-        cell.members.swap_remove(at as usize);
-        cell.summary = None;
-        if let Some(&moved) = cell.members.get(at as usize)
-            && let Some(p) = &mut self.place[moved as usize]
-        {
-            p.1 = at;
+        if let Some(at) = cell.members.iter().position(|&m| m == c) {
+            cell.members.remove(at);
         }
+        cell.summary = None;
         if cell.members.is_empty() {
             self.cells.remove(&key);
         }
@@ -165,7 +175,7 @@ impl BoundGrid {
             .place
             .iter()
             .enumerate()
-            .filter_map(|(c, p)| p.map(|(_, _, b)| (c as u32, b)))
+            .filter_map(|(c, p)| p.map(|(_, b)| (c as u32, b)))
             .collect();
         let (mut min, mut max) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         for (_, b) in &members {
@@ -206,7 +216,7 @@ impl BoundGrid {
                 reach: 0.0,
             };
             for &c in &cell.members {
-                if let Some((_, _, b)) = self.place[c as usize] {
+                if let Some((_, b)) = self.place[c as usize] {
                     s.base = s.base.min(b.base);
                     s.per_metre = s.per_metre.min(b.per_metre);
                     s.min = s.min.min(b.anchor);
@@ -218,35 +228,70 @@ impl BoundGrid {
         }
     }
 
-    /// The member with the highest bound in the cell with the highest
-    /// bound at `robot`: a good first guess at the best candidate.
-    pub fn likely_best(&mut self, robot: Vec2) -> Option<u32> {
-        self.summarise();
-        let upper = |s: &Option<Summary>| s.map_or(f64::INFINITY, |s| s.upper(robot));
-        let cell = self
-            .cells
-            .values()
-            .max_by(|a, b| upper(&a.summary).total_cmp(&upper(&b.summary)))?;
-        cell.members.iter().copied().max_by(|&a, &b| {
-            let up =
-                |c: u32| self.place[c as usize].map_or(f64::INFINITY, |(_, _, b)| b.upper(robot));
-            up(a).total_cmp(&up(b))
-        })
+    /// The members of `cell`, best base first, each with its bound with
+    /// no travel (−base) and at `robot`.
+    fn members<'g>(
+        &'g self,
+        cell: &'g Cell,
+        robot: Vec2,
+    ) -> impl Iterator<Item = (u32, f64, f64)> + 'g {
+        cell.members
+            .iter()
+            .filter_map(move |&c| self.place[c as usize].map(|(_, b)| (c, -b.base, b.upper(robot))))
     }
 
-    /// Every member whose bound at `robot` is at least `cut`, in no order.
-    pub fn reaching(&mut self, robot: Vec2, cut: f64, out: &mut Vec<u32>) {
+    /// Every member whose bound at `robot` reaches the cut, in no order,
+    /// appended to `out`; the cut, returned, is `cut(found)` where `found`
+    /// is the better of `floor` (a score already found) and the exact
+    /// `score` of the member with the highest bound in the cell with the
+    /// highest bound.
+    pub fn reaching(
+        &mut self,
+        robot: Vec2,
+        floor: f64,
+        score: impl FnOnce(u32) -> f64,
+        cut: impl Fn(f64) -> f64,
+        out: &mut Vec<u32>,
+    ) -> f64 {
         self.summarise();
-        for cell in self.cells.values() {
-            if cell.summary.is_some_and(|s| s.upper(robot) < cut) {
+        let cells: Vec<(f64, &Cell)> = self
+            .cells
+            .values()
+            .map(|c| (c.summary.map_or(f64::INFINITY, |s| s.upper(robot)), c))
+            .collect();
+        let mut found = floor;
+        let best = cells.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(&(_, cell)) = best {
+            // Bases ascend, so −base (a member's bound with no travel)
+            // descends: past the best bound so far, nothing can beat it.
+            let mut top: Option<(u32, f64)> = None;
+            for (c, no_travel, up) in self.members(cell, robot) {
+                if top.is_some_and(|(_, u)| no_travel < u) {
+                    break;
+                }
+                if top.is_none_or(|(_, u)| up > u) {
+                    top = Some((c, up));
+                }
+            }
+            if let Some((c, _)) = top {
+                found = found.max(score(c));
+            }
+        }
+        let cut = cut(found);
+        for &(upper, cell) in &cells {
+            if upper < cut {
                 continue;
             }
-            out.extend(
-                cell.members.iter().copied().filter(|&c| {
-                    self.place[c as usize].is_none_or(|(_, _, b)| b.upper(robot) >= cut)
-                }),
-            );
+            for (c, no_travel, up) in self.members(cell, robot) {
+                if no_travel < cut {
+                    break;
+                }
+                if up >= cut {
+                    out.push(c);
+                }
+            }
         }
+        cut
     }
 }
 
@@ -288,12 +333,23 @@ mod tests {
             })
         };
         // Sized at the first look.
-        g.reaching(Vec2::ZERO, 0.0, &mut Vec::new());
+        g.reaching(Vec2::ZERO, 0.0, |_| 0.0, |c| c, &mut Vec::new());
         assert!(g.side.is_finite() && g.cells.len() > 1, "sized into cells");
         for robot in [Vec2::ZERO, Vec2::new(20.0, 30.0), Vec2::new(-5.0, 60.0)] {
             for cut in [-3.0, -10.0, -25.0, -60.0] {
                 let mut got = Vec::new();
-                g.reaching(robot, cut, &mut got);
+                let mut seeded = None;
+                g.reaching(
+                    robot,
+                    cut,
+                    |c| {
+                        seeded = Some(c);
+                        f64::NEG_INFINITY
+                    },
+                    |f| f,
+                    &mut got,
+                );
+                assert!(seeded.is_some(), "a member is scored");
                 got.sort_unstable();
                 let want: Vec<u32> = (0..n)
                     .filter(|&c| live(c).is_some_and(|b| b.upper(robot) >= cut))
