@@ -10,7 +10,7 @@
 //! √n cells of √n members each, so a decision at 100 000 candidates looks
 //! at a few hundred cells and the members of those near the robot.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use glam::Vec2;
 
@@ -57,7 +57,7 @@ struct Cell {
 pub(crate) struct BoundGrid {
     /// The side of a cell; infinite while one cell holds everything.
     side: f32,
-    cells: HashMap<CellKey, Cell>,
+    cells: BTreeMap<CellKey, Cell>,
     /// Per candidate: its cell and its bound.
     place: Vec<Option<(CellKey, TravelBound)>>,
     len: usize,
@@ -69,7 +69,7 @@ impl Default for BoundGrid {
     fn default() -> BoundGrid {
         BoundGrid {
             side: f32::INFINITY,
-            cells: HashMap::new(),
+            cells: BTreeMap::new(),
             place: Vec::new(),
             len: 0,
             sized_for: 0,
