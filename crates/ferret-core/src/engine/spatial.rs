@@ -3,12 +3,12 @@
 //! [`TravelBound`] reaches the best score found (issue 14: `ratio` at
 //! 100 000 candidates with travel).
 //!
-//! Each cell keeps the least base, the least cost per metre, the box of
+//! Each bucket keeps the least base, the least cost per metre, the box of
 //! its anchors and the largest reach of its members, which bound every
 //! member's score from above wherever the robot stands; a decision looks
-//! at the members of the cells whose bound reaches the cut only. About
-//! √n cells of √n members each, so a decision at 100 000 candidates looks
-//! at a few hundred cells and the members of those near the robot.
+//! at the members of the buckets whose bound reaches the cut only. About
+//! √n buckets of √n members each, so a decision at 100 000 candidates looks
+//! at a few hundred buckets and the members of those near the robot.
 
 use std::collections::BTreeMap;
 
@@ -16,12 +16,12 @@ use glam::Vec2;
 
 use crate::strategy::TravelBound;
 
-/// Below this many members one cell holds them all.
+/// Below this many members one bucket holds them all.
 const ONE_CELL: usize = 256;
 
-type CellKey = (i32, i32);
+type BucketKey = (i32, i32);
 
-/// What bounds every member of a cell.
+/// What bounds every member of a bucket.
 #[derive(Clone, Copy, Debug)]
 struct Summary {
     base: f64,
@@ -46,7 +46,7 @@ impl Summary {
 }
 
 #[derive(Clone, Debug, Default)]
-struct Cell {
+struct Bucket {
     members: Vec<u32>,
     /// `None` when a member came, left or changed since it was computed.
     summary: Option<Summary>,
@@ -55,11 +55,11 @@ struct Cell {
 /// The grid; see the module docs.
 #[derive(Clone, Debug)]
 pub(crate) struct BoundGrid {
-    /// The side of a cell; infinite while one cell holds everything.
+    /// The side of a bucket; infinite while one bucket holds everything.
     side: f32,
-    cells: BTreeMap<CellKey, Cell>,
-    /// Per candidate: its cell and its bound.
-    place: Vec<Option<(CellKey, TravelBound)>>,
+    buckets: BTreeMap<BucketKey, Bucket>,
+    /// Per candidate: its bucket and its bound.
+    place: Vec<Option<(BucketKey, TravelBound)>>,
     len: usize,
     /// How many members the side was chosen for.
     sized_for: usize,
@@ -69,7 +69,7 @@ impl Default for BoundGrid {
     fn default() -> BoundGrid {
         BoundGrid {
             side: f32::INFINITY,
-            cells: BTreeMap::new(),
+            buckets: BTreeMap::new(),
             place: Vec::new(),
             len: 0,
             sized_for: 0,
@@ -77,9 +77,9 @@ impl Default for BoundGrid {
     }
 }
 
-/// Where member `c` goes in its cell: by base (bases are never NaN), then
+/// Where member `c` goes in its bucket: by base (bases are never NaN), then
 /// candidate.
-fn order(place: &[Option<(CellKey, TravelBound)>], c: u32) -> (f64, u32) {
+fn order(place: &[Option<(BucketKey, TravelBound)>], c: u32) -> (f64, u32) {
     (
         place[c as usize].map_or(f64::NEG_INFINITY, |(_, b)| b.base),
         c,
@@ -111,7 +111,7 @@ impl BoundGrid {
         self.len
     }
 
-    fn key(&self, at: Vec2) -> CellKey {
+    fn key(&self, at: Vec2) -> BucketKey {
         if self.side.is_infinite() {
             return (0, 0);
         }
@@ -120,7 +120,7 @@ impl BoundGrid {
     }
 
     /// Puts candidate `c` in with `bound` (replacing what it had). A
-    /// cell's members stay sorted by base, then candidate.
+    /// bucket's members stay sorted by base, then candidate.
     pub fn insert(&mut self, c: u32, bound: TravelBound) {
         self.remove(c);
         let bound = clean(bound);
@@ -131,12 +131,12 @@ impl BoundGrid {
         }
         self.place[i] = Some((key, bound));
         let place = &self.place;
-        let cell = self.cells.entry(key).or_default();
-        let at = cell
+        let bucket = self.buckets.entry(key).or_default();
+        let at = bucket
             .members
             .partition_point(|&m| order(place, m) < (bound.base, c));
-        cell.members.insert(at, c);
-        cell.summary = None;
+        bucket.members.insert(at, c);
+        bucket.summary = None;
         self.len += 1;
     }
 
@@ -146,20 +146,20 @@ impl BoundGrid {
             return;
         };
         self.len -= 1;
-        let Some(cell) = self.cells.get_mut(&key) else {
+        let Some(bucket) = self.buckets.get_mut(&key) else {
             return;
         };
-        if let Some(at) = cell.members.iter().position(|&m| m == c) {
-            cell.members.remove(at);
+        if let Some(at) = bucket.members.iter().position(|&m| m == c) {
+            bucket.members.remove(at);
         }
-        cell.summary = None;
-        if cell.members.is_empty() {
-            self.cells.remove(&key);
+        bucket.summary = None;
+        if bucket.members.is_empty() {
+            self.buckets.remove(&key);
         }
     }
 
-    /// Chooses the cell side again when the membership grew or shrank
-    /// much since it was chosen: √n cells of √n members over the anchors'
+    /// Chooses the bucket side again when the membership grew or shrank
+    /// much since it was chosen: √n buckets of √n members over the anchors'
     /// box.
     fn resize(&mut self) {
         let n = self.len;
@@ -193,7 +193,7 @@ impl BoundGrid {
             side.max(1e-3)
         };
         self.sized_for = n.max(1);
-        self.cells.clear();
+        self.buckets.clear();
         self.place.iter_mut().for_each(|p| *p = None);
         self.len = 0;
         for (c, b) in members {
@@ -201,11 +201,11 @@ impl BoundGrid {
         }
     }
 
-    /// Brings every cell's summary up to date.
+    /// Brings every bucket's summary up to date.
     fn summarise(&mut self) {
         self.resize();
-        for cell in self.cells.values_mut() {
-            if cell.summary.is_some() {
+        for bucket in self.buckets.values_mut() {
+            if bucket.summary.is_some() {
                 continue;
             }
             let mut s = Summary {
@@ -215,7 +215,7 @@ impl BoundGrid {
                 max: Vec2::splat(f32::NEG_INFINITY),
                 reach: 0.0,
             };
-            for &c in &cell.members {
+            for &c in &bucket.members {
                 if let Some((_, b)) = self.place[c as usize] {
                     s.base = s.base.min(b.base);
                     s.per_metre = s.per_metre.min(b.per_metre);
@@ -224,18 +224,19 @@ impl BoundGrid {
                     s.reach = s.reach.max(b.reach);
                 }
             }
-            cell.summary = Some(s);
+            bucket.summary = Some(s);
         }
     }
 
-    /// The members of `cell`, best base first, each with its bound with
+    /// The members of `bucket`, best base first, each with its bound with
     /// no travel (−base) and at `robot`.
     fn members<'g>(
         &'g self,
-        cell: &'g Cell,
+        bucket: &'g Bucket,
         robot: Vec2,
     ) -> impl Iterator<Item = (u32, f64, f64)> + 'g {
-        cell.members
+        bucket
+            .members
             .iter()
             .filter_map(move |&c| self.place[c as usize].map(|(_, b)| (c, -b.base, b.upper(robot))))
     }
@@ -243,7 +244,7 @@ impl BoundGrid {
     /// Every member whose bound at `robot` reaches the cut, in no order,
     /// appended to `out`; the cut, returned, is `cut(found)` where `found`
     /// is the better of `floor` (a score already found) and the exact
-    /// `score` of the member with the highest bound in the cell with the
+    /// `score` of the member with the highest bound in the bucket with the
     /// highest bound.
     pub fn reaching(
         &mut self,
@@ -254,18 +255,18 @@ impl BoundGrid {
         out: &mut Vec<u32>,
     ) -> f64 {
         self.summarise();
-        let cells: Vec<(f64, &Cell)> = self
-            .cells
+        let buckets: Vec<(f64, &Bucket)> = self
+            .buckets
             .values()
             .map(|c| (c.summary.map_or(f64::INFINITY, |s| s.upper(robot)), c))
             .collect();
         let mut found = floor;
-        let best = cells.iter().max_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some(&(_, cell)) = best {
+        let best = buckets.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(&(_, bucket)) = best {
             // Bases ascend, so −base (a member's bound with no travel)
             // descends: past the best bound so far, nothing can beat it.
             let mut top: Option<(u32, f64)> = None;
-            for (c, no_travel, up) in self.members(cell, robot) {
+            for (c, no_travel, up) in self.members(bucket, robot) {
                 if top.is_some_and(|(_, u)| no_travel < u) {
                     break;
                 }
@@ -278,11 +279,11 @@ impl BoundGrid {
             }
         }
         let cut = cut(found);
-        for &(upper, cell) in &cells {
+        for &(upper, bucket) in &buckets {
             if upper < cut {
                 continue;
             }
-            for (c, no_travel, up) in self.members(cell, robot) {
+            for (c, no_travel, up) in self.members(bucket, robot) {
                 if no_travel < cut {
                     break;
                 }
@@ -299,7 +300,7 @@ impl BoundGrid {
 mod tests {
     use super::*;
 
-    /// Against every member's own bound, on a grid big enough for cells:
+    /// Against every member's own bound, on a grid big enough for buckets:
     /// the members reaching a cut are exactly those whose bound does.
     #[test]
     fn reaching_finds_exactly_the_members_above_the_cut() {
@@ -334,7 +335,10 @@ mod tests {
         };
         // Sized at the first look.
         g.reaching(Vec2::ZERO, 0.0, |_| 0.0, |c| c, &mut Vec::new());
-        assert!(g.side.is_finite() && g.cells.len() > 1, "sized into cells");
+        assert!(
+            g.side.is_finite() && g.buckets.len() > 1,
+            "sized into buckets"
+        );
         for robot in [Vec2::ZERO, Vec2::new(20.0, 30.0), Vec2::new(-5.0, 60.0)] {
             for cut in [-3.0, -10.0, -25.0, -60.0] {
                 let mut got = Vec::new();
