@@ -15,6 +15,7 @@ use glam::Vec2;
 
 use crate::config::EngineConfig;
 use crate::evidence::Evidence;
+use crate::paths::{PathTable, PlaceKey};
 
 /// An argument of a fact, resolved to the world model.
 ///
@@ -145,6 +146,8 @@ pub(crate) struct BeliefState {
     pub fact_index: BTreeMap<FactKey, u32>,
     pub sectors: Vec<Sector>,
     pub robot: Option<Vec2>,
+    /// The travel costs the world last gave, until the robot moves.
+    pub paths: Option<PathTable>,
 }
 
 impl BeliefState {
@@ -260,6 +263,53 @@ impl BeliefState {
                 .find_map(|a| self.arg_position(a))
         };
         located(true).or_else(|| located(false))
+    }
+
+    /// What driving from the robot to where checking `fact` takes it
+    /// costs: the world's path cost from the robot's position when it gave
+    /// one, else the straight line; 0 when the robot's position or the
+    /// place is unknown. The place is [`BeliefState::fact_site`]'s choice,
+    /// the first location argument, else the first object argument, that
+    /// the engine can place, a path cost placing it as well as a position
+    /// (so that a world may give costs to places it gives no positions).
+    pub fn travel(&self, fact: u32) -> f64 {
+        let Some(robot) = self.robot else {
+            return 0.0;
+        };
+        let args = &self.facts[fact as usize].key.args;
+        let leg = |want_location: bool| {
+            args.iter()
+                .filter(|a| matches!(a, ArgKey::Location { .. }) == want_location)
+                .find_map(|a| self.leg(robot, self.arg_place(a), self.arg_position(a)))
+        };
+        leg(true).or_else(|| leg(false)).unwrap_or(0.0)
+    }
+
+    /// What driving from the robot to sector `sector`'s point costs, as
+    /// [`BeliefState::travel`] counts it.
+    pub fn sector_travel(&self, sector: u32) -> f64 {
+        let Some(robot) = self.robot else {
+            return 0.0;
+        };
+        let at = self.sectors[sector as usize].at;
+        self.leg(robot, Some(PlaceKey::Sector(sector)), Some(at))
+            .unwrap_or(0.0)
+    }
+
+    /// The one rule of travel: the world's cost to `place` from `robot`
+    /// if it gave one, else the straight line to `at`; `None` when
+    /// neither is known.
+    fn leg(&self, robot: Vec2, place: Option<PlaceKey>, at: Option<Vec2>) -> Option<f64> {
+        let given = place.and_then(|p| self.paths.as_ref()?.cost(robot, p));
+        given.or_else(|| at.map(|at| f64::from(robot.distance(at))))
+    }
+
+    /// The place a fact argument denotes, if it is one.
+    pub fn arg_place(&self, arg: &ArgKey) -> Option<PlaceKey> {
+        match arg {
+            ArgKey::Name(_) => self.arg_object(arg).map(PlaceKey::Object),
+            &ArgKey::Location { object, index } => Some(PlaceKey::Location { object, index }),
+        }
     }
 
     /// Makes sure object `o` has at least `count` observation locations

@@ -25,6 +25,7 @@ mod grow;
 mod index;
 mod marks;
 mod monitor;
+mod paths;
 mod pending;
 mod policy;
 mod record;

@@ -27,6 +27,9 @@ pub enum EngineErrorKind {
     ProbabilityOutOfRange,
     /// A position that is not finite.
     InvalidPosition,
+    /// A travel cost that is negative, NaN or infinite
+    /// ([`crate::Percept::PathCosts`]).
+    InvalidCost,
     /// A percept is malformed in another way (an empty id, say).
     Invalid,
     /// The query given to the builder does not belong to the domain.
@@ -49,6 +52,7 @@ impl EngineErrorKind {
             EngineErrorKind::UnknownObject => "unknown-object",
             EngineErrorKind::ProbabilityOutOfRange => "probability-out-of-range",
             EngineErrorKind::InvalidPosition => "invalid-position",
+            EngineErrorKind::InvalidCost => "invalid-cost",
             EngineErrorKind::Invalid => "invalid",
             EngineErrorKind::InvalidQuery => "invalid-query",
             EngineErrorKind::InvalidConfig => "invalid-config",
@@ -155,6 +159,7 @@ mod names {
             K::UnknownObject,
             K::ProbabilityOutOfRange,
             K::InvalidPosition,
+            K::InvalidCost,
             K::Invalid,
             K::InvalidQuery,
             K::InvalidConfig,

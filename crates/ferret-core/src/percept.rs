@@ -32,6 +32,13 @@ pub enum Percept {
         /// The fraction of its visible free floor seen, in `[0, 1]`.
         coverage: f64,
     },
+    /// What driving costs from the robot's position to the places the
+    /// engine knows (e.g. path lengths around walls): while the robot's
+    /// last perceived position is [`PathCosts::from`], the strategies and
+    /// exploration count these instead of straight lines. A robot position
+    /// elsewhere makes them stale (straight lines again) until the world
+    /// sends fresh ones; each replaces the previous.
+    PathCosts(PathCosts),
     /// An object was detected (or detected again).
     Object(ObjectPercept),
     /// The result of observing one simple feature of an object.
@@ -48,6 +55,90 @@ pub enum Percept {
         /// P(feature = value), in `[0, 1]`.
         p: f64,
     },
+}
+
+/// Travel costs from one robot position ([`Percept::PathCosts`]).
+///
+/// ```
+/// use ferret_core::{PathCosts, Percept, Vec2};
+///
+/// // From where the robot stands, the wall makes gb-1 (3 m away as the
+/// // crow flies) a 9 m drive; the kitchen is 4 m away.
+/// let costs: Percept = PathCosts::new(Vec2::new(1.0, 2.0))
+///     .object("gb-1", 9.0)
+///     .sector("kitchen", 4.0)
+///     .into();
+/// # let _ = costs;
+/// ```
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct PathCosts {
+    /// The robot's position they were measured from, in metres in the map
+    /// frame: they hold while the robot's last perceived position is this
+    /// one (the same `Vec2`, as the world sent it with `Percept::Robot`).
+    pub from: Vec2,
+    /// The cost of driving from `from` to each place, in the unit of
+    /// straight-line travel (metres), finite and at least 0. A place of
+    /// the engine's without an entry keeps its straight line; naming one
+    /// twice is refused.
+    pub to: Vec<(Place, f64)>,
+}
+
+impl PathCosts {
+    /// No costs yet, measured from `from`.
+    pub fn new(from: Vec2) -> PathCosts {
+        PathCosts {
+            from,
+            to: Vec::new(),
+        }
+    }
+
+    /// Adds the cost of driving to observation location `name` (`gb-1/l2`).
+    pub fn location(mut self, name: impl Into<String>, cost: f64) -> PathCosts {
+        self.to.push((Place::Location(name.into()), cost));
+        self
+    }
+
+    /// Adds the cost of driving to the object `id`.
+    pub fn object(mut self, id: impl Into<String>, cost: f64) -> PathCosts {
+        self.to.push((Place::Object(id.into()), cost));
+        self
+    }
+
+    /// Adds the cost of driving to sector `name`'s point.
+    pub fn sector(mut self, name: impl Into<String>, cost: f64) -> PathCosts {
+        self.to.push((Place::Sector(name.into()), cost));
+        self
+    }
+}
+
+impl From<PathCosts> for Percept {
+    fn from(p: PathCosts) -> Percept {
+        Percept::PathCosts(p)
+    }
+}
+
+/// A place the robot drives to, by the name the engine knows it by.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Place {
+    /// An observation location, `OBJECT/lK` (a perceived object's): where a
+    /// check with that location argument takes the robot.
+    Location(String),
+    /// A perceived object, by id: where a check of the object with no
+    /// location argument (`shape(cup-1)`) takes the robot.
+    Object(String),
+    /// A perceived sector, by name: where exploring it takes the robot.
+    Sector(String),
+}
+
+impl std::fmt::Display for Place {
+    /// `location gb-1/l2`, `object gb-1`, `sector kitchen`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Place::Location(n) => write!(f, "location `{n}`"),
+            Place::Object(n) => write!(f, "object `{n}`"),
+            Place::Sector(n) => write!(f, "sector `{n}`"),
+        }
+    }
 }
 
 /// A detected object.

@@ -24,17 +24,21 @@ impl Engine {
     /// one. With where-priors: the best expected find per metre,
     /// P(s)·(1 − coverage(s)) / (distance + 1 m) (see
     /// [`Engine::sector_probabilities`]); ties go to the nearest, then the
-    /// first. `None` when every sector is done.
+    /// first. `None` when every sector is done. A distance is what driving
+    /// there costs: the world's path cost when it gave one
+    /// ([`crate::Percept::PathCosts`]), else the straight line.
     pub(super) fn next_sector(&self) -> Option<(u32, String)> {
         let sectors = &self.belief.sectors;
-        let distance = |s: &Sector| self.belief.robot.map_or(0.0, |r| s.at.distance(r));
+        // Why f32: the straight line is the f32 distance it always was, so
+        // sector choices without path costs stay bit for bit the same.
+        let distance = |i: usize| self.belief.sector_travel(i as u32) as f32;
         let open = sectors
             .iter()
             .enumerate()
             .filter(|(_, s)| !s.done(&self.config));
         let Some(p) = self.sector_probabilities() else {
             let (i, sector) = match self.belief.robot {
-                Some(_) => open.min_by(|a, b| distance(a.1).total_cmp(&distance(b.1))),
+                Some(_) => open.min_by(|a, b| distance(a.0).total_cmp(&distance(b.0))),
                 None => open.min_by_key(|(i, _)| *i),
             }?;
             let what = sector_state(sector);
@@ -45,20 +49,20 @@ impl Engine {
             return Some((i as u32, reason));
         };
         let score =
-            |i: usize, s: &Sector| p[i] * (1.0 - s.coverage) / f64::from(distance(s) + SCORE_METRE);
+            |i: usize, s: &Sector| p[i] * (1.0 - s.coverage) / f64::from(distance(i) + SCORE_METRE);
         let scored: Vec<(usize, &Sector, f64)> = open.map(|(i, s)| (i, s, score(i, s))).collect();
         // Why min_by on the negated score: the first of equals wins, after
         // the nearest.
         let &(i, sector, best) = scored.iter().min_by(|a, b| {
             b.2.total_cmp(&a.2)
-                .then(distance(a.1).total_cmp(&distance(b.1)))
+                .then(distance(a.0).total_cmp(&distance(b.0)))
         })?;
         let reason = format!(
             "explore {} {}, the likeliest find per metre: P = {:.2}, {:.1} m, {:.0} % seen (score {best:.4}, best of {})",
             sector_state(sector),
             sector.name,
             p[i],
-            distance(sector),
+            distance(i),
             100.0 * sector.coverage,
             scored.len()
         );

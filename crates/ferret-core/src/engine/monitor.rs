@@ -30,6 +30,7 @@ impl Engine {
             let err = |kind, what: String| Err(EngineError::percept(i, kind, what));
             match p {
                 Percept::Robot { at } => finite(i, "the robot's position", *at)?,
+                Percept::PathCosts(paths) => self.validate_paths(i, paths, percepts)?,
                 Percept::Sector { name, at } => {
                     if name.is_empty() {
                         return err(
@@ -213,8 +214,10 @@ impl Engine {
                 Percept::Robot { at } => {
                     // Keys may depend on whether the robot's position is known.
                     self.index.rebuild |= self.belief.robot.is_none();
+                    self.robot_moved(*at);
                     self.belief.robot = Some(*at);
                 }
+                Percept::PathCosts(paths) => self.perceive_paths(paths),
                 Percept::Sector { name, at } => self.perceive_sector(name, *at),
                 Percept::Coverage { sector, coverage } => self.perceive_coverage(sector, *coverage),
                 Percept::Object(o) => {

@@ -61,6 +61,10 @@ pub struct Leaf<'a> {
     pub cost: f64,
     /// Where checking it takes the robot, if known.
     pub site: Option<Vec2>,
+    /// What driving there from the robot costs ([`super::FeatureView::travel`]:
+    /// the world's path cost when it gave one, else the straight line to
+    /// `site`; 0 when either end is unknown).
+    pub travel: f64,
 }
 
 /// What a node is.
@@ -232,10 +236,10 @@ impl<'a> Formula<'a> {
             .map(|(id, _)| id)
     }
 
-    /// The cost of checking `leaf` next: the Euclidean travel from the
-    /// robot to its site (0 when either is unknown) plus its declared cost.
+    /// The cost of checking `leaf` next: the travel from the robot to its
+    /// site ([`Leaf::travel`]) plus its declared cost.
     pub fn step_cost(&self, leaf: &Leaf<'_>) -> f64 {
-        travel(self.robot, leaf.site) + leaf.cost
+        leaf.travel + leaf.cost
     }
 
     /// The mega-test of node `id` with leaf costs `cost` (e.g.
@@ -340,6 +344,7 @@ impl<'a> Formula<'a> {
                         p: node.p,
                         cost: c.ctx.leaf_costs[feature.index()],
                         site: c.ctx.belief.fact_site(fact),
+                        travel: travel(c.ctx.belief, fact),
                     }),
                     p: node.p,
                     exact: false,

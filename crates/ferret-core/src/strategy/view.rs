@@ -296,14 +296,25 @@ impl<'a> FeatureView<'a> {
         })
     }
 
-    /// For a simple feature: its declared cost plus the Euclidean travel
-    /// from the robot to its site (no travel when either is unknown). For a
-    /// complex one: the smallest such cost among its open leaves.
+    /// For a simple feature: its declared cost plus the travel from the
+    /// robot to its site ([`FeatureView::travel`]). For a complex one: the
+    /// smallest such cost among its open leaves.
     pub fn step_cost(&self) -> f64 {
-        self.fold_open_leaves(f64::INFINITY, |acc, view, fact| {
+        self.fold_open_leaves(f64::INFINITY, |acc, _, fact| {
             let feature = self.ctx.belief.facts[fact as usize].key.feature;
-            let travel = travel(self.ctx.robot(), view.site());
+            let travel = travel(self.ctx.belief, fact);
             acc.min(travel + self.ctx.leaf_costs[feature.index()])
+        })
+    }
+
+    /// For a simple feature: what driving from the robot to its site
+    /// costs: the world's path cost from the robot's position when it gave
+    /// one ([`crate::Percept::PathCosts`]), else the straight line; 0 when
+    /// the robot's position or the site is unknown. For a complex one: the
+    /// least among its open leaves.
+    pub fn travel(&self) -> f64 {
+        self.fold_open_leaves(f64::INFINITY, |acc, _, fact| {
+            acc.min(travel(self.ctx.belief, fact))
         })
     }
 
@@ -318,7 +329,9 @@ impl<'a> FeatureView<'a> {
         out
     }
 
-    /// The distance from `from` to the nearest site among its open leaves.
+    /// The straight-line distance from `from` to the nearest site among
+    /// its open leaves (a point of the strategy's choosing, so no path cost
+    /// applies: see [`FeatureView::travel`] for the robot's).
     pub fn nearest(&self, from: Vec2) -> Option<f32> {
         let best = self.fold_open_leaves(f64::INFINITY, |acc, view, _| match view.site() {
             Some(at) => acc.min(f64::from(at.distance(from))),
@@ -351,10 +364,10 @@ impl<'a> FeatureView<'a> {
     }
 }
 
-/// Euclidean distance from `robot` to `site`, 0 when either is unknown.
-pub(crate) fn travel(robot: Option<Vec2>, site: Option<Vec2>) -> f64 {
-    match (robot, site) {
-        (Some(r), Some(s)) => f64::from(r.distance(s)),
-        _ => 0.0,
-    }
+/// The travel the strategies count from the robot to where checking
+/// `fact` takes it: the world's path cost from the robot's position when
+/// it gave one, else the straight line, 0 when either end is unknown
+/// ([`BeliefState::travel`]; every strategy's travel comes from here).
+pub(crate) fn travel(belief: &BeliefState, fact: u32) -> f64 {
+    belief.travel(fact)
 }

@@ -1,0 +1,156 @@
+//! Travel costs from the world ([`Percept::PathCosts`]): validated against
+//! what the engine knows, then held until the robot moves.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use glam::Vec2;
+
+use super::Engine;
+use crate::error::{EngineError, EngineErrorKind};
+use crate::paths::{PathTable, PlaceKey};
+use crate::percept::{PathCosts, Percept, Place};
+
+impl Engine {
+    /// Checks percept `i`, path costs: a finite `from`, every cost finite
+    /// and at least 0, every place one the engine knows or that an earlier
+    /// percept of the batch makes known, none named twice.
+    pub(super) fn validate_paths(
+        &self,
+        i: usize,
+        paths: &PathCosts,
+        batch: &[Percept],
+    ) -> Result<(), EngineError> {
+        let from = paths.from;
+        if !from.is_finite() {
+            return Err(EngineError::percept(
+                i,
+                EngineErrorKind::InvalidPosition,
+                format!(
+                    "path costs from ({}, {}): the position is not finite",
+                    from.x, from.y
+                ),
+            ));
+        }
+        let mut seen = BTreeSet::new();
+        for (k, (place, cost)) in paths.to.iter().enumerate() {
+            let err = |kind, why: String| {
+                Err(EngineError::percept(
+                    i,
+                    kind,
+                    format!("path cost {k} (to {place}): {why}"),
+                ))
+            };
+            if !(cost.is_finite() && *cost >= 0.0) {
+                return err(
+                    EngineErrorKind::InvalidCost,
+                    format!("{cost} is not a cost: a cost is finite and at least 0"),
+                );
+            }
+            if !seen.insert(place) {
+                return err(
+                    EngineErrorKind::Invalid,
+                    "the place is named twice in one percept".into(),
+                );
+            }
+            if let Some((kind, why)) = self.unknown_place(place, &batch[..i]) {
+                return err(kind, why);
+            }
+        }
+        Ok(())
+    }
+
+    /// Why `place` is not one the engine knows (nor `earlier` percepts of
+    /// the batch make known), or `None` when it is.
+    fn unknown_place(
+        &self,
+        place: &Place,
+        earlier: &[Percept],
+    ) -> Option<(EngineErrorKind, String)> {
+        let new_object = |id: &str| {
+            earlier
+                .iter()
+                .any(|p| matches!(p, Percept::Object(o) if o.id == id))
+        };
+        match place {
+            Place::Object(id) => {
+                (!self.belief.by_id.contains_key(id) && !new_object(id)).then(|| {
+                    (
+                        EngineErrorKind::UnknownObject,
+                        format!("object `{id}` was never perceived"),
+                    )
+                })
+            }
+            Place::Location(name) => {
+                let exists = match self.belief.parse_location(name) {
+                    Some((o, k)) => (k as usize) < self.belief.objects[o as usize].viewpoints.len(),
+                    // A location of an object new in this batch: its
+                    // locations are placed when it is perceived, so only the
+                    // name is checked (as for observations).
+                    None => name.rsplit_once("/l").is_some_and(|(o, k)| {
+                        new_object(o) && k.parse::<u32>().is_ok_and(|k| k >= 1)
+                    }),
+                };
+                (!exists).then(|| {
+                    (
+                        EngineErrorKind::UnknownObject,
+                        format!("`{name}` is not an observation location of a perceived object"),
+                    )
+                })
+            }
+            Place::Sector(name) => {
+                let known = self.belief.sectors.iter().any(|s| &s.name == name)
+                    || earlier
+                        .iter()
+                        .any(|p| matches!(p, Percept::Sector { name: n, .. } if n == name));
+                (!known).then(|| {
+                    (
+                        EngineErrorKind::Invalid,
+                        format!("sector `{name}` was never perceived"),
+                    )
+                })
+            }
+        }
+    }
+
+    /// Holds validated path costs, replacing any held before. A location
+    /// that did not come to exist (an object new in the batch placed fewer)
+    /// is dropped, as an observation of it would be.
+    pub(super) fn perceive_paths(&mut self, paths: &PathCosts) {
+        let belief = &self.belief;
+        let costs: BTreeMap<PlaceKey, f64> = paths
+            .to
+            .iter()
+            .filter_map(|(place, cost)| {
+                let key = match place {
+                    Place::Object(id) => PlaceKey::Object(belief.object(id)?),
+                    Place::Location(name) => {
+                        let (object, index) = belief.parse_location(name)?;
+                        let have = belief.objects[object as usize].viewpoints.len() as u32;
+                        (index < have).then_some(PlaceKey::Location { object, index })?
+                    }
+                    Place::Sector(name) => {
+                        let s = belief.sectors.iter().position(|s| &s.name == name)?;
+                        PlaceKey::Sector(s as u32)
+                    }
+                };
+                Some((key, *cost))
+            })
+            .collect();
+        self.belief.paths = Some(PathTable {
+            from: paths.from,
+            costs,
+        });
+        // Why rebuild: a candidate key may count travel to a place without
+        // a position (one only a path cost places), so keys may change.
+        self.index.rebuild = true;
+    }
+
+    /// The robot is perceived at `at`: path costs measured elsewhere are
+    /// stale, and travel falls back to straight lines until fresh ones come.
+    pub(super) fn robot_moved(&mut self, at: Vec2) {
+        if self.belief.paths.as_ref().is_some_and(|t| t.from != at) {
+            self.belief.paths = None;
+            self.index.rebuild = true;
+        }
+    }
+}

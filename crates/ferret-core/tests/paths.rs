@@ -1,0 +1,352 @@
+//! Travel costs from the world (`Percept::PathCosts`, issue 14): where the
+//! world says driving costs more than the straight line (a wall), the
+//! strategies and exploration count what it says, while the robot stays
+//! where the costs were measured; straight lines otherwise. Every expected
+//! choice below is worked out by hand from the step costs (travel + the
+//! declared `approach` 3 + `smell` 5 = 8) and the priors.
+
+mod common;
+
+use common::{domain, engine_with};
+use ferret_core::{
+    Decision, Engine, EngineConfig, EngineErrorKind, ObjectPercept, PathCosts, Percept, TieBreak,
+    Vec2, strategy,
+};
+
+fn config() -> EngineConfig {
+    EngineConfig {
+        tie_break: TieBreak::First,
+        ..EngineConfig::default()
+    }
+}
+
+fn engine(query: &str, strategy: &str) -> Engine {
+    let d = domain();
+    let q = d.query(query).expect("query exists").clone();
+    Engine::builder(d, q)
+        .config(config())
+        .boxed_strategy(strategy::by_name(strategy).expect("a strategy"))
+        .build()
+}
+
+fn robot(x: f32, y: f32) -> Percept {
+    Percept::Robot {
+        at: Vec2::new(x, y),
+    }
+}
+
+/// A garbage can 2 m from the robot, behind a wall that makes it a 30 m
+/// drive, and a cup 20 m away in the open.
+fn wall_scene() -> Vec<Percept> {
+    vec![
+        robot(0.0, 0.0),
+        ObjectPercept::new("gc-near", "garbage-can")
+            .at(Vec2::new(2.0, 0.0))
+            .with("shape", "garbage-can")
+            .into(),
+        ObjectPercept::new("cup-far", "cup")
+            .at(Vec2::new(0.0, 20.0))
+            .with("shape", "cup")
+            .into(),
+    ]
+}
+
+fn wall_costs(from: Vec2) -> Percept {
+    PathCosts::new(from)
+        .object("gc-near", 30.0)
+        .object("cup-far", 20.0)
+        .into()
+}
+
+fn checked(e: &mut Engine) -> String {
+    match e.next_decision() {
+        Decision::Check(c) => c.candidate,
+        other => panic!("expected a check, got {other:?}"),
+    }
+}
+
+/// The wall turns `nearest` and `ratio` to the far cup; without path costs
+/// they take the can, the straight-line choice. `paper` weighs no travel.
+///
+/// P(smell = ethanol): can .3, cup .7. Straight lines: can 2 + 8 = 10,
+/// cup 20 + 8 = 28; with the wall the can costs 30 + 8 = 38.
+/// `nearest`: 10 < 28 (can); 38 > 28 (cup). `ratio` (C/P, one test each):
+/// 10/.3 = 33.3 < 28/.7 = 40 (can); 38/.3 = 126.7 > 40 (cup).
+#[test]
+fn a_wall_turns_the_strategies_to_the_other_object() {
+    let cases = [
+        ("nearest", false, "gc-near"),
+        ("nearest", true, "cup-far"),
+        ("ratio", false, "gc-near"),
+        ("ratio", true, "cup-far"),
+        ("paper", false, "cup-far"),
+        ("paper", true, "cup-far"),
+    ];
+    for (name, walls, want) in cases {
+        let mut e = engine("ethanol-container", name);
+        let mut percepts = wall_scene();
+        if walls {
+            percepts.push(wall_costs(Vec2::ZERO));
+        }
+        e.perceive(percepts).unwrap();
+        assert_eq!(checked(&mut e), want, "{name}, path costs: {walls}");
+    }
+}
+
+/// Path costs hold while the robot stays where they were measured (the
+/// same position perceived again included); a move makes them stale, and
+/// fresh ones from there count again. Costs measured from elsewhere never
+/// count.
+#[test]
+fn path_costs_hold_until_the_robot_moves() {
+    let fresh = |extra: Vec<Percept>| {
+        let mut e = engine("ethanol-container", "nearest");
+        e.perceive(wall_scene()).unwrap();
+        e.perceive(extra).unwrap();
+        checked(&mut e)
+    };
+    let at = Vec2::new(1.0, 0.0);
+    let cases: Vec<(&str, Vec<Percept>, &str)> = vec![
+        ("measured here", vec![wall_costs(Vec2::ZERO)], "cup-far"),
+        (
+            "the same position again",
+            vec![wall_costs(Vec2::ZERO), robot(0.0, 0.0)],
+            "cup-far",
+        ),
+        // From (1, 0) the can is 1 + 8 = 9 m against the cup's 20.02 + 8.
+        (
+            "moved: stale",
+            vec![wall_costs(Vec2::ZERO), robot(1.0, 0.0)],
+            "gc-near",
+        ),
+        (
+            "moved, then fresh",
+            vec![wall_costs(Vec2::ZERO), robot(1.0, 0.0), wall_costs(at)],
+            "cup-far",
+        ),
+        // The robot is at (0, 0): costs measured at (1, 0) are not its.
+        ("measured elsewhere", vec![wall_costs(at)], "gc-near"),
+        // Costs before the robot's own percept in one batch: the robot
+        // arrives where they were measured.
+        (
+            "costs first, then the robot there",
+            vec![wall_costs(at), robot(1.0, 0.0)],
+            "cup-far",
+        ),
+    ];
+    for (why, extra, want) in cases {
+        assert_eq!(fresh(extra), want, "{why}");
+    }
+}
+
+/// A path cost to one observation location of a box: `nearest` goes to
+/// the location cheapest to reach, not the nearest one. Locations 1 m
+/// and 3 m away; the wall makes the first a 5 m drive.
+#[test]
+fn a_path_cost_chooses_between_locations() {
+    let run = |costs: Option<Percept>| {
+        let mut e = engine("marked", "nearest");
+        let mut percepts = vec![
+            robot(0.0, 0.0),
+            ObjectPercept::new("box-1", "box")
+                .at(Vec2::new(0.0, 1.0))
+                .viewpoints(vec![Vec2::new(1.0, 0.0), Vec2::new(0.0, 3.0)])
+                .into(),
+        ];
+        percepts.extend(costs);
+        e.perceive(percepts).unwrap();
+        match e.next_decision() {
+            Decision::Check(c) => c.args[1].clone(),
+            other => panic!("expected a check, got {other:?}"),
+        }
+    };
+    assert_eq!(run(None), "box-1/l1");
+    let costs = PathCosts::new(Vec2::ZERO)
+        .location("box-1/l1", 5.0)
+        .location("box-1/l2", 3.0);
+    assert_eq!(run(Some(costs.into())), "box-1/l2");
+}
+
+/// The nearest sector by path: the near sector (2 m) is a 15 m drive
+/// round a wall, the far one (10 m) 10 m.
+#[test]
+fn exploration_goes_to_the_sector_cheapest_to_reach() {
+    let run = |costs: Option<Percept>| {
+        let mut e = engine_with("marked-gas-bottle", 0, config());
+        let mut percepts = vec![
+            robot(0.0, 0.0),
+            Percept::Sector {
+                name: "near".into(),
+                at: Vec2::new(2.0, 0.0),
+            },
+            Percept::Sector {
+                name: "far".into(),
+                at: Vec2::new(10.0, 0.0),
+            },
+        ];
+        percepts.extend(costs);
+        e.perceive(percepts).unwrap();
+        match e.next_decision() {
+            Decision::Explore(x) => x.sector,
+            other => panic!("expected an exploration, got {other:?}"),
+        }
+    };
+    assert_eq!(run(None), "near");
+    let costs = PathCosts::new(Vec2::ZERO)
+        .sector("near", 15.0)
+        .sector("far", 10.0);
+    assert_eq!(run(Some(costs.into())), "far");
+}
+
+/// A world may give a cost to a place it gives no position: an object
+/// without one costs no travel by straight line (unknown), its path cost
+/// when given. Can at 2 m: 10; the unplaced cup: 0 + 8 = 8 without, then
+/// 5 + 8 = 13 with a path cost.
+#[test]
+fn a_path_cost_places_an_object_without_a_position() {
+    let run = |costs: bool| {
+        let mut e = engine("ethanol-container", "nearest");
+        let mut percepts = vec![
+            robot(0.0, 0.0),
+            ObjectPercept::new("gc-near", "garbage-can")
+                .at(Vec2::new(2.0, 0.0))
+                .with("shape", "garbage-can")
+                .into(),
+            ObjectPercept::new("cup-x", "cup")
+                .with("shape", "cup")
+                .into(),
+        ];
+        if costs {
+            percepts.push(PathCosts::new(Vec2::ZERO).object("cup-x", 5.0).into());
+        }
+        e.perceive(percepts).unwrap();
+        checked(&mut e)
+    };
+    assert_eq!(run(false), "cup-x");
+    assert_eq!(run(true), "gc-near");
+}
+
+/// Candidate keys count path costs: `nearest` keys candidates whose costs
+/// do not move with the robot (none has a position), and new path costs
+/// re-key them all, those no report touched included. Three unplaced
+/// cans, 8 each without travel, so the first is checked (and found
+/// without ethanol); then costs b 1, c 0.5: c (8.5) before b (9), where
+/// stale keys (8 and 8) would give b.
+#[test]
+fn path_costs_re_key_untouched_candidates() {
+    let mut e = engine("ethanol-container", "nearest");
+    let can = |id: &str| -> Percept {
+        ObjectPercept::new(id, "garbage-can")
+            .with("shape", "garbage-can")
+            .into()
+    };
+    e.perceive([robot(0.0, 0.0), can("a"), can("b"), can("c")])
+        .unwrap();
+    let Decision::Check(first) = e.next_decision() else {
+        panic!("expected a check")
+    };
+    assert_eq!(first.candidate, "a");
+    e.report(first.action, [first.answer("none")]).unwrap();
+    e.perceive([PathCosts::new(Vec2::ZERO)
+        .object("b", 1.0)
+        .object("c", 0.5)
+        .into()])
+        .unwrap();
+    assert_eq!(checked(&mut e), "c");
+}
+
+/// Bad path costs are refused whole, naming the entry, and change nothing.
+#[test]
+fn bad_path_costs_are_refused_naming_the_entry() {
+    let o = Vec2::ZERO;
+    let cases: Vec<(Percept, EngineErrorKind, &str)> = vec![
+        (
+            PathCosts::new(o).object("gc-near", -1.0).into(),
+            EngineErrorKind::InvalidCost,
+            "path cost 0 (to object `gc-near`): -1 is not a cost",
+        ),
+        (
+            PathCosts::new(o)
+                .object("gc-near", 1.0)
+                .object("cup-far", f64::NAN)
+                .into(),
+            EngineErrorKind::InvalidCost,
+            "path cost 1 (to object `cup-far`): NaN is not a cost",
+        ),
+        (
+            PathCosts::new(o).object("gc-near", f64::INFINITY).into(),
+            EngineErrorKind::InvalidCost,
+            "inf is not a cost",
+        ),
+        (
+            PathCosts::new(o).object("gb-9", 1.0).into(),
+            EngineErrorKind::UnknownObject,
+            "path cost 0 (to object `gb-9`): object `gb-9` was never perceived",
+        ),
+        (
+            PathCosts::new(o).location("gc-near/l1", 1.0).into(),
+            EngineErrorKind::UnknownObject,
+            "`gc-near/l1` is not an observation location of a perceived object",
+        ),
+        (
+            PathCosts::new(o).sector("attic", 1.0).into(),
+            EngineErrorKind::Invalid,
+            "path cost 0 (to sector `attic`): sector `attic` was never perceived",
+        ),
+        (
+            PathCosts::new(o)
+                .object("cup-far", 1.0)
+                .object("cup-far", 2.0)
+                .into(),
+            EngineErrorKind::Invalid,
+            "path cost 1 (to object `cup-far`): the place is named twice",
+        ),
+        (
+            PathCosts::new(Vec2::new(f32::NAN, 0.0))
+                .object("cup-far", 1.0)
+                .into(),
+            EngineErrorKind::InvalidPosition,
+            "path costs from (NaN, 0)",
+        ),
+    ];
+    for (bad, kind, message) in cases {
+        let mut e = engine("ethanol-container", "nearest");
+        e.perceive(wall_scene()).unwrap();
+        // A good percept first: the batch is refused whole.
+        let err = e
+            .perceive([wall_costs(Vec2::ZERO), bad.clone()])
+            .unwrap_err();
+        assert_eq!(err.kind(), kind, "{bad:?}: {err}");
+        assert_eq!(err.percept_index(), Some(1), "{bad:?}");
+        assert!(err.to_string().contains(message), "{bad:?}: {err}");
+        assert_eq!(checked(&mut e), "gc-near", "{bad:?} changed the engine");
+    }
+}
+
+/// Places made known earlier in the same batch may be given costs: an
+/// object, one of its locations, a sector.
+#[test]
+fn path_costs_may_name_places_perceived_in_the_same_batch() {
+    let mut e = engine("marked", "nearest");
+    e.perceive([
+        robot(0.0, 0.0),
+        Percept::Sector {
+            name: "hall".into(),
+            at: Vec2::new(4.0, 0.0),
+        },
+        ObjectPercept::new("box-1", "box")
+            .at(Vec2::new(0.0, 1.0))
+            .viewpoints(vec![Vec2::new(1.0, 0.0), Vec2::new(0.0, 3.0)])
+            .into(),
+        PathCosts::new(Vec2::ZERO)
+            .object("box-1", 2.0)
+            .location("box-1/l2", 0.5)
+            .sector("hall", 4.0)
+            .into(),
+    ])
+    .unwrap();
+    let Decision::Check(c) = e.next_decision() else {
+        panic!("expected a check")
+    };
+    assert_eq!(c.args[1], "box-1/l2");
+}
