@@ -1,5 +1,5 @@
 //! The engine's step API on the paper domain, driven by an `Arbitrary`
-//! sequence of calls: percepts (robot, sectors, coverage, objects,
+//! sequence of calls: percepts (robot, sectors, coverage, path costs, objects,
 //! observations, beliefs; known names and raw ones, finite and non-finite
 //! numbers), `next_decision`, and reports under the pending action id, a
 //! nearby one or any, with arbitrary answers. Then the search is driven to
@@ -90,6 +90,7 @@ enum P {
     Robot(Pt),
     Sector(Name, Pt),
     Coverage(Name, f64),
+    PathCosts(Pt, Vec<(u8, Name, f64)>),
     Object {
         id: Name,
         class: u8,
@@ -187,6 +188,17 @@ fn percept(p: &P) -> Percept {
             sector: name.text("s", 3),
             coverage: *coverage,
         },
+        P::PathCosts(from, to) => {
+            let mut costs = ferret_core::PathCosts::new(from.vec());
+            for (what, name, cost) in to {
+                costs = match what % 3 {
+                    0 => costs.location(format!("{}/l{}", name.text("o-", 6), what % 8), *cost),
+                    1 => costs.object(name.text("o-", 6), *cost),
+                    _ => costs.sector(name.text("s", 3), *cost),
+                };
+            }
+            costs.into()
+        }
         P::Object {
             id,
             class,

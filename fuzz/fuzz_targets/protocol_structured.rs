@@ -131,6 +131,7 @@ enum P {
     Robot(Num, Num),
     Sector(Name, Option<(Num, Num)>),
     Coverage(Name, Num),
+    Paths((Num, Num), Vec<(u8, Name, Num)>),
     Object {
         id: Name,
         class: u8,
@@ -213,6 +214,18 @@ fn percept(p: &P) -> Value {
         }
         P::Coverage(name, c) => {
             json!({"type": "coverage", "sector": name.text("s", 3), "coverage": c.json()})
+        }
+        P::Paths(from, to) => {
+            let mut p = json!({"type": "paths", "from": point(from)});
+            for (what, name, cost) in to {
+                let (field, place) = match what % 3 {
+                    0 => ("locations", format!("{}/l{}", name.text("o-", 4), what % 8)),
+                    1 => ("objects", name.text("o-", 4)),
+                    _ => ("sectors", name.text("s", 3)),
+                };
+                p[field][place] = cost.json();
+            }
+            p
         }
         P::Object {
             id,

@@ -131,6 +131,25 @@ class Coverage:
     def coverage(self) -> float: ...
 
 @final
+class PathCosts:
+    """What driving costs from `from_` to locations, objects and sectors (metres)."""
+    def __init__(
+        self,
+        from_: Point,
+        locations: Optional[Mapping[str, float]] = None,
+        objects: Optional[Mapping[str, float]] = None,
+        sectors: Optional[Mapping[str, float]] = None,
+    ) -> None: ...
+    @property
+    def from_(self) -> Point: ...
+    @property
+    def locations(self) -> dict[str, float]: ...
+    @property
+    def objects(self) -> dict[str, float]: ...
+    @property
+    def sectors(self) -> dict[str, float]: ...
+
+@final
 class Belief:
     """A graded belief P(feature(args) = value) = p."""
     def __init__(self, feature: str, args: Sequence[str], value: Union[bool, str], p: float) -> None: ...
@@ -143,7 +162,7 @@ class Belief:
     @property
     def p(self) -> float: ...
 
-Percept = Union[ObjectPercept, Sector, RobotPose, Observation, Coverage, Belief]
+Percept = Union[ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Belief]
 
 @final
 class RobotAction:

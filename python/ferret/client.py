@@ -48,6 +48,7 @@ from ._native import (
     InternalError,
     ObjectPercept,
     Observation,
+    PathCosts,
     RobotPose,
     Sector,
 )
@@ -62,7 +63,7 @@ DEFAULT_TIMEOUT = 30.0
 
 # The percept classes a session sends, in the order the in-process
 # engine's TypeError names them.
-_PERCEPTS = (ObjectPercept, Sector, RobotPose, Observation, Coverage, Belief)
+_PERCEPTS = (ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Belief)
 
 
 class ServerError(FerretError):
@@ -359,10 +360,16 @@ def _percept(p: object) -> dict[str, Any]:
         return {"type": "observation", "feature": p.feature, "args": p.args, "value": value}
     if isinstance(p, Coverage):
         return {"type": "coverage", "sector": p.sector, "coverage": p.coverage}
+    if isinstance(p, PathCosts):
+        d = {"type": "paths", "from": list(p.from_)}
+        for field in ("locations", "objects", "sectors"):
+            if getattr(p, field):
+                d[field] = dict(getattr(p, field))
+        return d
     if isinstance(p, Belief):
         return {"type": "belief", "feature": p.feature, "args": p.args, "value": p.value, "p": p.p}
     raise TypeError(
-        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage or Belief, "
+        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts or Belief, "
         f"not {type(p).__name__}"
     )
 

@@ -328,6 +328,7 @@ def test_engine_errors_are_the_in_process_ones(client):
         lambda e: e.report(99),
         lambda e: e.perceive([ferret.Sector("s"), ferret.Observation("no-such", ["x"], True)]),
         lambda e: e.perceive([ferret.Belief("observed-mark", ["o", "o/l1"], True, 1.5)]),
+        lambda e: e.perceive([ferret.PathCosts((0.0, 0.0), objects={"nobody": 1.0})]),
     ]
     for f in bad:
         a, b = raised(lambda: f(here)), raised(lambda: f(served))
@@ -339,6 +340,23 @@ def test_engine_errors_are_the_in_process_ones(client):
     # The session goes on unchanged.
     served.perceive([ferret.ObjectPercept("gb-1", "gas-bottle")])
     assert served.next_decision().kind == "check"
+
+
+def test_path_costs_reach_a_served_engine(client):
+    # A wall makes the can 2 m away a 30 m drive: `nearest` turns to the
+    # cup, served as in process.
+    domain = ferret.paper_domain()
+    here = ferret.Engine(domain, "ethanol-container", strategy="nearest")
+    served = client.open(domain, "ethanol-container", strategy="nearest")
+    percepts = [
+        ferret.RobotPose(0.0, 0.0),
+        ferret.ObjectPercept("gc-near", "garbage-can", at=(2.0, 0.0), properties={"shape": "garbage-can"}),
+        ferret.ObjectPercept("cup-far", "cup", at=(0.0, 20.0), properties={"shape": "cup"}),
+        ferret.PathCosts((0.0, 0.0), objects={"gc-near": 30.0, "cup-far": 20.0}),
+    ]
+    for engine in (here, served):
+        engine.perceive(percepts)
+    assert served.next_decision().candidate == here.next_decision().candidate == "cup-far"
 
 
 def test_config_errors_name_their_setting(client):

@@ -165,3 +165,35 @@ def test_failed_lists_the_candidates_left(example2):
     failed = engine.next_decision()
     assert (failed.kind, failed.reason) == ("failed", "no-candidate")
     assert [(l.object, l.p, l.why) for l in failed.left] == [("gb-1", 0.0, "decisive")]
+
+
+def test_path_costs_turn_nearest_to_the_object_cheapest_to_reach():
+    # ferret-core's tests/paths.rs: a garbage can 2 m away that a wall makes
+    # a 30 m drive, a cup 20 m away in the open; `nearest` weighs travel
+    # plus the same smell check for both, so the wall decides.
+    domain = ferret.paper_domain()
+
+    def first(*extra):
+        engine = ferret.Engine(domain, "ethanol-container", strategy="nearest")
+        engine.perceive(
+            [
+                ferret.RobotPose(0.0, 0.0),
+                ferret.ObjectPercept("gc-near", "garbage-can", at=(2.0, 0.0), properties={"shape": "garbage-can"}),
+                ferret.ObjectPercept("cup-far", "cup", at=(0.0, 20.0), properties={"shape": "cup"}),
+                *extra,
+            ]
+        )
+        return engine.next_decision().candidate
+
+    wall = ferret.PathCosts((0.0, 0.0), objects={"gc-near": 30.0, "cup-far": 20.0})
+    assert (wall.from_, wall.objects, wall.locations) == ((0.0, 0.0), {"gc-near": 30.0, "cup-far": 20.0}, {})
+    assert first() == "gc-near"
+    assert first(wall) == "cup-far"
+    # Measured elsewhere: not the robot's, straight lines again.
+    assert first(ferret.PathCosts((1.0, 0.0), objects={"gc-near": 30.0})) == "gc-near"
+    with pytest.raises(ferret.EngineError) as e:
+        first(ferret.PathCosts((0.0, 0.0), objects={"gc-near": -1.0}))
+    assert e.value.kind == "invalid-cost"
+    with pytest.raises(ferret.EngineError) as e:
+        first(ferret.PathCosts((0.0, 0.0), sectors={"attic": 1.0}))
+    assert e.value.kind == "invalid"

@@ -16,6 +16,18 @@ pub fn percept_json(p: &Percept) -> Value {
         Percept::Coverage { sector, coverage } => {
             json!({"kind": "coverage", "sector": sector, "coverage": coverage})
         }
+        Percept::PathCosts(paths) => json!({
+            "kind": "paths",
+            "from": xy(paths.from),
+            "to": paths.to.iter().map(|(place, cost)| {
+                let (what, name) = match place {
+                    ferret_core::Place::Location(n) => ("location", n),
+                    ferret_core::Place::Object(n) => ("object", n),
+                    ferret_core::Place::Sector(n) => ("sector", n),
+                };
+                json!({what: name, "cost": cost})
+            }).collect::<Vec<_>>(),
+        }),
         Percept::Object(o) => json!({
             "kind": "object",
             "id": o.id,
@@ -70,6 +82,17 @@ mod tests {
                     coverage: 0.5,
                 },
                 json!({"kind": "coverage", "sector": "hall", "coverage": 0.5}),
+            ),
+            (
+                ferret_core::PathCosts::new(Vec2::new(1.0, 2.0))
+                    .location("gb-1/l1", 2.5)
+                    .object("gb-1", 3.0)
+                    .sector("hall", 4.0)
+                    .into(),
+                json!({"kind": "paths", "from": [1.0, 2.0], "to": [
+                    {"location": "gb-1/l1", "cost": 2.5},
+                    {"object": "gb-1", "cost": 3.0},
+                    {"sector": "hall", "cost": 4.0}]}),
             ),
             (
                 ObjectPercept::new("gb-1", "gas-bottle")

@@ -1,8 +1,10 @@
 //! The percept classes a robot bridge reports with (`ObjectPercept`,
-//! `Sector`, `RobotPose`, `Observation`, `Coverage`, `Belief`) and
+//! `Sector`, `RobotPose`, `Observation`, `Coverage`, `PathCosts`, `Belief`) and
 //! `UNDECIDED`; each is converted to a `ferret_core::Percept` at the edge.
 
-use ferret_core::{Observed, Percept, Vec2};
+use std::collections::BTreeMap;
+
+use ferret_core::{Observed, Percept, Place, Vec2};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -201,6 +203,51 @@ impl Coverage {
     }
 }
 
+/// What driving costs from `from_` (the robot's position, metres) to
+/// places the engine knows, e.g. path lengths around walls: observation
+/// locations (`"gb-1/l2"`), objects (by id) and sectors (by name), each a
+/// cost in metres, finite and at least 0. The engine counts them instead of
+/// straight lines while the robot stays at `from_`; a `RobotPose` elsewhere
+/// makes them stale until fresh ones come.
+#[pyclass(module = "ferret", frozen, get_all)]
+#[derive(Clone)]
+pub struct PathCosts {
+    /// The robot's position they were measured from.
+    pub from_: Point,
+    /// Observation location → cost.
+    pub locations: BTreeMap<String, f64>,
+    /// Object id → cost.
+    pub objects: BTreeMap<String, f64>,
+    /// Sector name → cost.
+    pub sectors: BTreeMap<String, f64>,
+}
+
+#[pymethods]
+impl PathCosts {
+    #[new]
+    #[pyo3(signature = (from_, locations=None, objects=None, sectors=None))]
+    fn new(
+        from_: Point,
+        locations: Option<BTreeMap<String, f64>>,
+        objects: Option<BTreeMap<String, f64>>,
+        sectors: Option<BTreeMap<String, f64>>,
+    ) -> PathCosts {
+        PathCosts {
+            from_,
+            locations: locations.unwrap_or_default(),
+            objects: objects.unwrap_or_default(),
+            sectors: sectors.unwrap_or_default(),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "PathCosts({:?}, locations={:?}, objects={:?}, sectors={:?})",
+            self.from_, self.locations, self.objects, self.sectors
+        )
+    }
+}
+
 /// A graded belief about a simple feature (a detector's confidence):
 /// P(feature(args) = value) = p replaces the feature's prior for the object.
 #[pyclass(module = "ferret", frozen, get_all)]
@@ -312,6 +359,21 @@ pub fn percept(obj: &Bound<'_, PyAny>) -> PyResult<Percept> {
             coverage: c.coverage,
         });
     }
+    if let Ok(c) = obj.cast::<PathCosts>() {
+        let c = c.get();
+        let entries = |map: &BTreeMap<String, f64>, place: fn(String) -> Place| {
+            map.iter()
+                .map(move |(n, cost)| (place(n.clone()), *cost))
+                .collect::<Vec<_>>()
+        };
+        let mut to = entries(&c.locations, Place::Location);
+        to.extend(entries(&c.objects, Place::Object));
+        to.extend(entries(&c.sectors, Place::Sector));
+        return Ok(Percept::PathCosts(ferret_core::PathCosts {
+            from: vec2(c.from_),
+            to,
+        }));
+    }
     if let Ok(b) = obj.cast::<Belief>() {
         let b = b.get();
         return Ok(Percept::Belief {
@@ -326,7 +388,7 @@ pub fn percept(obj: &Bound<'_, PyAny>) -> PyResult<Percept> {
         .name()
         .map_or_else(|_| "?".to_owned(), |n| n.to_string());
     Err(PyTypeError::new_err(format!(
-        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage or Belief, not {ty}"
+        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts or Belief, not {ty}"
     )))
 }
 
@@ -337,6 +399,7 @@ fn is_percept(obj: &Bound<'_, PyAny>) -> bool {
         || obj.is_instance_of::<RobotPose>()
         || obj.is_instance_of::<Observation>()
         || obj.is_instance_of::<Coverage>()
+        || obj.is_instance_of::<PathCosts>()
         || obj.is_instance_of::<Belief>()
 }
 

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use ferret_core::{Decision, Observed, Percept, Truth, Vec2};
+use ferret_core::{Decision, Observed, PathCosts, Percept, Place, Truth, Vec2};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -102,6 +102,22 @@ pub enum PerceptWire {
         /// The fraction seen, in `[0, 1]`.
         coverage: f64,
     },
+    /// What driving costs from `from` (the robot's position) to places the
+    /// session knows, e.g. path lengths around walls: counted instead of
+    /// straight lines while the robot stays at `from`.
+    Paths {
+        /// The robot's position they were measured from.
+        from: Point,
+        /// Observation location (`gb-1/l2`) → cost.
+        #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+        locations: BTreeMap<String, f64>,
+        /// Object id → cost.
+        #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+        objects: BTreeMap<String, f64>,
+        /// Sector name → cost.
+        #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+        sectors: BTreeMap<String, f64>,
+    },
     /// A graded belief about a simple feature (a detector's confidence).
     Belief {
         /// The simple feature.
@@ -146,6 +162,21 @@ impl From<PerceptWire> for Percept {
                 value: value.map_or(Observed::Undecided, |v| Observed::Value(v.text())),
             }),
             PerceptWire::Coverage { sector, coverage } => Percept::Coverage { sector, coverage },
+            PerceptWire::Paths {
+                from,
+                locations,
+                objects,
+                sectors,
+            } => {
+                let to = (locations.into_iter().map(|(n, c)| (Place::Location(n), c)))
+                    .chain(objects.into_iter().map(|(n, c)| (Place::Object(n), c)))
+                    .chain(sectors.into_iter().map(|(n, c)| (Place::Sector(n), c)))
+                    .collect();
+                Percept::PathCosts(PathCosts {
+                    from: vec2(from),
+                    to,
+                })
+            }
             PerceptWire::Belief {
                 feature,
                 args,
@@ -195,6 +226,24 @@ impl From<&Percept> for PerceptWire {
                 sector: sector.clone(),
                 coverage: *coverage,
             },
+            Percept::PathCosts(paths) => {
+                let (mut locations, mut objects, mut sectors) =
+                    (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+                for (place, cost) in &paths.to {
+                    let (map, name) = match place {
+                        Place::Location(n) => (&mut locations, n),
+                        Place::Object(n) => (&mut objects, n),
+                        Place::Sector(n) => (&mut sectors, n),
+                    };
+                    map.insert(name.clone(), *cost);
+                }
+                PerceptWire::Paths {
+                    from: point(paths.from),
+                    locations,
+                    objects,
+                    sectors,
+                }
+            }
             Percept::Belief {
                 feature,
                 args,

@@ -350,6 +350,18 @@ fn engine_errors_carry_the_engine_kind_and_change_nothing() {
             json!({"type": "coverage", "sector": "nowhere", "coverage": 0.5}),
             "invalid",
         ),
+        (
+            json!({"type": "paths", "from": [0.0, 0.0], "objects": {"gb-1": -1.0}}),
+            "invalid-cost",
+        ),
+        (
+            json!({"type": "paths", "from": [0.0, 0.0], "locations": {"gb-9/l1": 1.0}}),
+            "unknown-object",
+        ),
+        (
+            json!({"type": "paths", "from": [0.0, 0.0], "sectors": {"attic": 1.0}}),
+            "invalid",
+        ),
     ];
     for (percept, kind) in cases {
         let e = c

@@ -411,6 +411,8 @@ pub fn every_method(client: &mut Client) -> String {
             {"type": "sector", "name": "hall", "at": [5.0, 5.0]},
             {"type": "object", "id": "box-1", "cls": "box", "at": [0.0, 1.0], "viewpoints": around(4)},
             {"type": "object", "id": "gb-1", "cls": "gas-bottle", "viewpoints": around(2)},
+            {"type": "paths", "from": [0.0, 0.0], "locations": {"gb-1/l2": 3.0},
+             "objects": {"box-1": 2.5}, "sectors": {"hall": 9.0}},
         ]}),
     );
     let d = client.ok("next_decision", json!({"session": s}));
