@@ -30,6 +30,7 @@ fuzz_target!(|data: &[u8]| {
     let options = EpisodeOptions {
         record: true,
         max_decisions: Some(30),
+        ..EpisodeOptions::default()
     };
     let report = run_episode(&scenario, data.len() as u64, &options);
     assert!(

@@ -355,6 +355,7 @@ fuzz_target!(|d: Desc| {
     let options = EpisodeOptions {
         record: d.seed % 2 == 0,
         max_decisions: None,
+        ..EpisodeOptions::default()
     };
     let report = run_episode_with(&scenario, d.seed, &options, strategy);
     assert!(

@@ -13,7 +13,14 @@ use ferret_sim::{EpisodeOptions, Outcome, run_episode};
 
 fn in_process(name: &str, seed: u64) -> common::WireOutcome {
     let scenario = named_scenario(name).unwrap();
-    let r = run_episode(&scenario, seed, &EpisodeOptions::fast());
+    // Why no path costs: the client here sends the world's percepts only
+    // (it cannot place the engine's observation locations to give their
+    // path lengths), so the in-process run is given the same.
+    let options = EpisodeOptions {
+        path_costs: false,
+        ..EpisodeOptions::fast()
+    };
+    let r = run_episode(&scenario, seed, &options);
     let end = match &r.outcome {
         Outcome::Found { object, .. } => ("found".to_owned(), object.clone()),
         Outcome::Accepted { object, .. } => ("accepted".to_owned(), object.clone()),

@@ -14,6 +14,11 @@ pub struct EpisodeOptions {
     pub record: bool,
     /// A bound on decisions; `None`: the scenario's `max-decisions`.
     pub max_decisions: Option<u32>,
+    /// Tell the engine what driving costs after every move
+    /// ([`World::path_costs`]: path lengths round walls), so that the
+    /// strategies weigh paths, not straight lines (on by default; off, the
+    /// engine counts straight lines, as before issue 14).
+    pub path_costs: bool,
 }
 
 impl Default for EpisodeOptions {
@@ -21,6 +26,7 @@ impl Default for EpisodeOptions {
         EpisodeOptions {
             record: true,
             max_decisions: None,
+            path_costs: true,
         }
     }
 }
@@ -30,7 +36,7 @@ impl EpisodeOptions {
     pub fn fast() -> EpisodeOptions {
         EpisodeOptions {
             record: false,
-            max_decisions: None,
+            ..EpisodeOptions::default()
         }
     }
 }
@@ -242,6 +248,8 @@ pub fn drive(
     let start = world.start();
     log.sim(world);
     perceive(engine, start);
+    // Start percepts and path costs to places they name: always valid.
+    let _ = tell_paths(engine, world, options);
     log.engine(engine);
     let mut explorations = 0;
     let mut decisions = 0;
@@ -283,6 +291,9 @@ pub fn drive(
         if let Err(e) = engine.report(action, percepts) {
             break Outcome::Refused(e.to_string());
         }
+        if let Err(e) = tell_paths(engine, world, options) {
+            break Outcome::Refused(e.to_string());
+        }
         log.engine(engine);
     };
     let mut r = report(
@@ -296,6 +307,30 @@ pub fn drive(
     );
     r.confidence = confidence;
     r
+}
+
+/// Tells the engine the world's path costs from where the robot stands
+/// (when `options` asks), to the sectors, the objects perceived and their
+/// observation locations as the engine placed them.
+fn tell_paths(
+    engine: &mut Engine,
+    world: &mut World<'_>,
+    options: &EpisodeOptions,
+) -> Result<(), ferret_core::EngineError> {
+    if !options.path_costs {
+        return Ok(());
+    }
+    let scenario = world.scenario();
+    let locations: Vec<(String, Vec2)> = scenario
+        .objects
+        .iter()
+        .zip(world.sightings())
+        .filter(|(_, s)| s.is_some())
+        .flat_map(|(o, _)| engine.viewpoints(&o.id))
+        .filter_map(|(name, at)| Some((name, at?)))
+        .collect();
+    let paths = world.path_costs(&locations);
+    engine.perceive([paths])
 }
 
 fn perceive(engine: &mut Engine, percepts: Vec<Percept>) {

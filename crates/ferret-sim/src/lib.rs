@@ -49,6 +49,7 @@ mod floor;
 pub mod generate;
 pub mod map;
 mod names;
+mod paths;
 mod perceive;
 mod placement;
 mod primitives;

@@ -298,7 +298,7 @@ pub(crate) struct Nav {
 
 /// The cost of a straight step, in thousandths of a cell; path lengths in
 /// metres are measured on the cells' centres.
-const STRAIGHT: u64 = 1000;
+pub(crate) const STRAIGHT: u64 = 1000;
 /// The cost of a diagonal step: 1000 × √2, rounded down (an admissible
 /// heuristic with the same figures).
 const DIAGONAL: u64 = 1414;

@@ -1,12 +1,13 @@
 //! The simulated world: the robot, its camera and nose, executing the robot
 //! actions the engine asks for and reporting what the sensors perceive.
 
-use ferret_core::{ActionArg, Check, Explore, Observation, Percept, RobotAction};
+use ferret_core::{ActionArg, Check, Explore, Observation, PathCosts, Percept, RobotAction};
 use glam::Vec2;
 
 use crate::coverage::Progress;
 use crate::event::{SimEvent, xy};
 use crate::map::PathCache;
+use crate::paths::{Goal, GoalCache, LengthCache, goal_cell, path_lengths};
 use crate::perceive::{Pose, Senses, Sighting, View};
 use crate::scenario::Scenario;
 use crate::sensor::APPROACH_FRACTION;
@@ -33,6 +34,9 @@ pub struct World<'s> {
     events: Vec<SimEvent>,
     /// This episode's A* paths.
     paths: PathCache,
+    /// This episode's path lengths and the cells places are driven to.
+    lengths: LengthCache,
+    goals: GoalCache,
     /// Where the robot looked around, in order (coverage counts these).
     looks: Vec<Vec2>,
     /// Per sector: what coverage exploration has seen and visited.
@@ -57,6 +61,8 @@ impl<'s> World<'s> {
             record,
             events: Vec::new(),
             paths: PathCache::default(),
+            lengths: LengthCache::default(),
+            goals: GoalCache::default(),
             looks: Vec::new(),
             progress: vec![None; scenario.sectors.len()],
         }
@@ -170,6 +176,48 @@ impl<'s> World<'s> {
             (Exploration::Coverage, Some(i)) => self.explore_leg(i, explore),
             _ => self.explore_point(explore),
         }
+    }
+
+    /// What driving from where the robot stands costs, as the engine is
+    /// told after every move ([`Percept::PathCosts`]): the length of the
+    /// shortest path on the grid, in metres, from the robot's cell to the
+    /// cell the robot would drive to for each place: every sector's point
+    /// and each of `locations` (the reachable cell nearest to it, as
+    /// `move-to` goes), every object perceived so far (the cell beside it
+    /// nearest to it, as `approach` goes). A place the robot cannot reach
+    /// is left out (the engine keeps its straight line). The world does not
+    /// place observation locations (the engine does), so the caller names
+    /// them ([`ferret_core::Engine::viewpoints`]).
+    pub fn path_costs(&mut self, locations: &[(String, Vec2)]) -> Percept {
+        let s = self.scenario;
+        let mut places: Vec<(ferret_core::Place, u32)> = Vec::new();
+        let mut goal = |place: ferret_core::Place, at: Vec2, how: Goal, goals: &mut GoalCache| {
+            if let Some(c) = goal_cell(&s.nav, at, s.map.index_of(at), how, goals) {
+                places.push((place, c));
+            }
+        };
+        for sector in &s.sectors {
+            let place = ferret_core::Place::Sector(sector.name.clone());
+            goal(place, sector.at, Goal::Point, &mut self.goals);
+        }
+        for (o, seen) in s.objects.iter().zip(self.senses.sightings()) {
+            if seen.is_some() {
+                let place = ferret_core::Place::Object(o.id.clone());
+                goal(place, o.at, Goal::Beside, &mut self.goals);
+            }
+        }
+        for (name, at) in locations {
+            let place = ferret_core::Place::Location(name.clone());
+            goal(place, *at, Goal::Point, &mut self.goals);
+        }
+        let cells: Vec<u32> = places.iter().map(|(_, c)| *c).collect();
+        let lengths = path_lengths(&s.nav, self.cell, &cells, &mut self.lengths);
+        let to = places
+            .into_iter()
+            .zip(lengths)
+            .filter_map(|((place, _), l)| Some((place, l?)))
+            .collect();
+        Percept::PathCosts(PathCosts { from: self.pos, to })
     }
 
     /// Coverage exploration's progress in sector number `i`: the legs
