@@ -66,6 +66,7 @@ fn or_of_singles(n: usize, travel: bool) -> Instance {
     let any = FeatureJson::Or((0..n).map(|i| FeatureJson::test(format!("x{i}"))).collect());
     Instance::from_wire(InstanceJson {
         start: travel.then_some([0.0, 0.0]),
+        distances: None,
         tests: TestsJson(tests),
         candidates: CandidateJson::numbered(vec![any]),
     })

@@ -180,28 +180,32 @@ struct Routes {
 
 impl Routes {
     fn new(inst: &Instance) -> Routes {
-        let Some(start) = inst.start() else {
+        if !inst.has_travel() {
             return Routes {
                 bit: vec![],
                 table: None,
                 exact: true,
                 radial: vec![],
             };
-        };
-        let mut bit = vec![None; inst.tests().len()];
-        let mut pts = vec![];
-        for (i, t) in inst.tests().iter().enumerate() {
-            if let (Some(a), true) = (t.at(), inst.used >> i & 1 == 1) {
-                bit[i] = Some(pts.len() as u32);
-                pts.push(a);
+        }
+        let n = inst.tests().len();
+        // The least travel between positions (a `distances` matrix's
+        // shortest-path closure): a route over a set of sites never costs
+        // less, whatever else the robot visits, so the bound holds and a
+        // superset's route is no shorter than a subset's.
+        let legs = inst.shortest_legs();
+        let mut bit = vec![None; n];
+        let mut pts: Vec<usize> = vec![];
+        for t in inst.test_ids() {
+            if inst.has_site(t) && inst.used >> t.index() & 1 == 1 {
+                bit[t.index()] = Some(pts.len() as u32);
+                pts.push(t.index());
             }
         }
-        let d = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
-        let radial = inst
-            .tests()
-            .iter()
-            .map(|t| t.at().map_or(0.0, |a| d(start, a)))
-            .collect();
+        let from = |i: usize| inst.moves_to[i].expect("a located test") as usize;
+        let d = |a: usize, j: usize| legs[a * n + j];
+        let start = 0;
+        let radial = (0..n).map(|i| d(start, i)).collect();
         let l = pts.len();
         if l > EXACT_ROUTE_TESTS {
             return Routes {
@@ -226,7 +230,7 @@ impl Routes {
                 } else {
                     (0..l)
                         .filter(|i| rest >> i & 1 == 1)
-                        .map(|i| end[rest * l + i] + d(pts[i], pts[j]))
+                        .map(|i| end[rest * l + i] + d(from(pts[i]), pts[j]))
                         .fold(f64::INFINITY, f64::min)
                 };
                 end[s * l + j] = e;

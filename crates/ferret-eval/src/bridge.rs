@@ -23,6 +23,14 @@
 //!   position) is the site: `FeatureView::site()` is the test's `at`. The
 //!   robot is perceived at σ's position (`Percept::Robot`). Without travel
 //!   there are no sites and no robot position: no strategy sees travel.
+//! - with `distances` instead of coordinates, a test with a site takes the
+//!   same site object, perceived without a position, and the engine is told
+//!   the matrix's row of σ's position as path costs to the sites
+//!   (`Percept::PathCosts`), so its travel is the instance's. The engine
+//!   keys path costs by the robot position they were measured at, so the
+//!   robot is perceived at a stand-in point for each position, `(k, 0)`
+//!   for position `k` (0 the start): a name, never a place, since every
+//!   site has a path cost and nothing else is placed.
 //! - candidate `j` is a complex feature `k{j}(?x)` whose body is the
 //!   candidate's (flattened) tree over the `t{i}(?x[, s{i}])` atoms, and the
 //!   query is `find(cand(?x)):(or <k0(?x)>, <k1(?x)>, ...)` (just
@@ -60,8 +68,8 @@ use ferret_core::strategy::{
     Ties,
 };
 use ferret_core::{
-    CheckMode, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept,
-    Strategy, TieBreak, Vec2,
+    CheckMode, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, PathCosts,
+    Percept, Strategy, TieBreak, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::{Junction, Query};
@@ -122,11 +130,7 @@ impl<'a> Bridge<'a> {
                 }
             }
         }
-        let sited: Vec<bool> = inst
-            .tests()
-            .iter()
-            .map(|t| inst.has_travel() && t.at().is_some())
-            .collect();
+        let sited: Vec<bool> = inst.test_ids().map(|t| inst.has_site(t)).collect();
         let mut text = String::from("domain bridge;\n");
         for (i, t) in inst.tests().iter().enumerate() {
             if owner[i].is_none() {
@@ -203,21 +207,32 @@ impl<'a> Bridge<'a> {
     }
 
     /// The percepts that represent the instance at `state`: the robot (with
-    /// travel), the sites, the candidates, and what σ and the encoding fix.
+    /// travel), the sites, the path costs to them (with `distances`), the
+    /// candidates, and what σ and the encoding fix.
     pub fn percepts(&self, state: &State<'_>) -> Vec<Percept> {
         let inst = self.inst;
         let mut out = Vec::new();
+        // With `distances`, a stand-in point per position (module docs).
+        let stand_in = Vec2::new(state.position_index() as f32, 0.0);
         if let Some(p) = state.point() {
             out.push(Percept::Robot { at: vec2(p) });
+        } else if inst.distances().is_some() {
+            out.push(Percept::Robot { at: stand_in });
         }
+        let mut paths = PathCosts::new(stand_in);
         for (i, t) in inst.tests().iter().enumerate() {
-            if let (true, Some(at)) = (self.sited[i], t.at()) {
-                out.push(
-                    ObjectPercept::new(format!("s{i}"), "site")
-                        .at(vec2(at))
-                        .into(),
-                );
+            if !self.sited[i] {
+                continue;
             }
+            let mut site = ObjectPercept::new(format!("s{i}"), "site");
+            match t.at() {
+                Some(at) => site = site.at(vec2(at)),
+                None => paths = paths.object(format!("s{i}"), state.travel(TestId(i as u32))),
+            }
+            out.push(site.into());
+        }
+        if !paths.to.is_empty() {
+            out.push(paths.into());
         }
         for j in 0..inst.candidates().len() {
             out.push(ObjectPercept::new(format!("c{j}"), "cand").into());
@@ -487,6 +502,7 @@ impl Residual {
         }
         let wire = InstanceJson {
             start,
+            distances: None,
             tests: TestsJson(tests),
             candidates: features,
         };

@@ -22,11 +22,12 @@ use crate::state::{State, step};
 pub const MAX_SOLVE_STATES: u64 = 1 << 22;
 
 /// The used tests N and the positions the programme tracks for them
-/// (1 without travel, else 1 + the used tests with an `at`).
+/// (1 without travel, else 1 + the used tests with a site).
 fn size(inst: &Instance) -> (u32, u64) {
     let used = inst.used.count_ones();
-    let located = (0..inst.tests().len())
-        .filter(|&i| inst.used >> i & 1 == 1 && inst.has_travel() && inst.tests()[i].at().is_some())
+    let located = inst
+        .test_ids()
+        .filter(|&t| inst.used >> t.index() & 1 == 1 && inst.has_site(t))
         .count() as u64;
     (used, 1 + located)
 }

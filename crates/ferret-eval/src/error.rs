@@ -35,6 +35,9 @@ pub enum InstanceErrorKind {
     TooManyLeaves,
     /// A feature nested deeper than [`crate::MAX_FEATURE_DEPTH`].
     TooDeep,
+    /// `distances` is malformed: not square, not 0 on its diagonal, a site
+    /// named twice, or given with coordinates (`start`, `at`).
+    InvalidDistances,
     /// A text or file longer than [`crate::MAX_JSON_BYTES`].
     TooLarge,
     /// The file could not be read (missing, unreadable, not UTF-8).
@@ -57,6 +60,7 @@ impl fmt::Display for InstanceErrorKind {
             InstanceErrorKind::TooManyTests => "too many tests",
             InstanceErrorKind::TooManyLeaves => "too many leaves",
             InstanceErrorKind::TooDeep => "nested too deep",
+            InstanceErrorKind::InvalidDistances => "invalid distances",
             InstanceErrorKind::TooLarge => "instance too large",
             InstanceErrorKind::Read => "cannot read",
         };

@@ -83,6 +83,7 @@ impl Family {
         };
         InstanceJson {
             start: self.travel.then_some([0.0, 0.0]),
+            distances: None,
             tests: TestsJson(tests),
             candidates: CandidateJson::numbered(features),
         }

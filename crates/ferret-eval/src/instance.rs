@@ -8,7 +8,9 @@ use crate::error::{InstanceError, InstanceErrorKind as K};
 use crate::limits::{
     MAX_JSON_BYTES, check_cost, check_depth, check_point, check_probability, check_text, test_field,
 };
-use crate::wire::{CandidateJson, FeatureJson, InstanceJson, Point, TestJson, TestsJson};
+use crate::wire::{
+    CandidateJson, DistancesJson, FeatureJson, InstanceJson, Point, TestJson, TestsJson,
+};
 use ferret_lang::SourceError;
 
 /// A test, by its index in declaration order.
@@ -124,7 +126,8 @@ impl Candidate {
 /// whose feature trees are AND/OR formulas over them (a test may appear in
 /// several leaves, of one candidate or of several: a *shared* test, one
 /// fact that informs every leaf naming it); and, when `start` is given,
-/// the plane in which the robot travels.
+/// the plane in which the robot travels, or, when `distances` is, the
+/// travel costs between the start and the tests' sites.
 ///
 /// Nested junctions of the same type are flattened (`and(and(a, b), c)` is
 /// `and(a, b, c)`) and junctions with one child are replaced by it; order
@@ -132,6 +135,8 @@ impl Candidate {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Instance {
     start: Option<Point>,
+    /// The tests with a site in `distances`, and its matrix, when given.
+    distances: Option<(Vec<TestId>, Vec<Vec<f64>>)>,
     tests: Vec<Test>,
     candidates: Vec<Candidate>,
     nodes: Vec<Node>,
@@ -142,11 +147,13 @@ pub struct Instance {
     /// Mask of the tests some candidate uses.
     pub(crate) used: u64,
     /// Positions of the robot: 0 is `start`, then each located test in
-    /// declaration order. Without `start`, one dummy position.
+    /// declaration order (in `distances.sites` order with a matrix).
+    /// Without travel, one dummy position.
     pub(crate) positions: usize,
     /// The position performing test `i` leaves the robot at (`None`: it stays).
     pub(crate) moves_to: Vec<Option<u32>>,
-    /// `dist[pos * n + i]`: travel from position `pos` to test `i`'s `at`.
+    /// `dist[pos * n + i]`: travel from position `pos` to test `i`'s site
+    /// (0 for a test without one).
     pub(crate) dist: Vec<f64>,
     points: Vec<Point>,
 }
@@ -193,6 +200,7 @@ impl Instance {
     pub fn from_wire(wire: InstanceJson) -> Result<Instance, InstanceError> {
         let InstanceJson {
             start,
+            distances,
             tests: TestsJson(wire_tests),
             candidates: wire_candidates,
         } = wire;
@@ -229,6 +237,10 @@ impl Instance {
             }
             tests.push(Test { name, p, cost, at });
         }
+        let distances = match distances {
+            Some(d) => Some(check_distances(d, start.is_some(), &tests, &index)?),
+            None => None,
+        };
         if wire_candidates.is_empty() {
             return Err(InstanceError::new(K::NoCandidates, "`candidates` is empty"));
         }
@@ -250,7 +262,7 @@ impl Instance {
             let norm = normalise(&feature, &name, &index, 0)?;
             norms.push((name, norm));
         }
-        let inst = Instance::build(start, tests, norms);
+        let inst = Instance::build(start, distances, tests, norms);
         let leaves: usize = inst.leaves.iter().map(Vec::len).sum();
         if leaves > crate::limits::MAX_LEAVES {
             return Err(InstanceError::at(
@@ -276,7 +288,12 @@ impl Instance {
         Ok(inst)
     }
 
-    fn build(start: Option<Point>, tests: Vec<Test>, norms: Vec<(String, Norm)>) -> Instance {
+    fn build(
+        start: Option<Point>,
+        distances: Option<(Vec<TestId>, Vec<Vec<f64>>)>,
+        tests: Vec<Test>,
+        norms: Vec<(String, Norm)>,
+    ) -> Instance {
         let n = tests.len();
         let mut nodes = vec![Node {
             kind: NodeKind::Or,
@@ -300,9 +317,16 @@ impl Instance {
             .fold(0, |m, c| m | nodes[c.index()].mask);
         nodes[0].mask = full_mask(n);
         // Travel: position 0 is start, then each located test.
-        let (positions, moves_to, points) = match start {
-            None => (1, vec![None; n], vec![[0.0, 0.0]]),
-            Some(s) => {
+        let (positions, moves_to, points) = match (start, &distances) {
+            (_, Some((sites, _))) => {
+                let mut moves_to = vec![None; n];
+                for (k, t) in sites.iter().enumerate() {
+                    moves_to[t.index()] = Some(k as u32 + 1);
+                }
+                (sites.len() + 1, moves_to, Vec::new())
+            }
+            (None, None) => (1, vec![None; n], vec![[0.0, 0.0]]),
+            (Some(s), None) => {
                 let mut points = vec![s];
                 let moves_to = tests
                     .iter()
@@ -317,7 +341,13 @@ impl Instance {
             }
         };
         let mut dist = vec![0.0; positions * n];
-        if start.is_some() {
+        if let Some((sites, matrix)) = &distances {
+            for (pos, row) in matrix.iter().enumerate() {
+                for (k, t) in sites.iter().enumerate() {
+                    dist[pos * n + t.index()] = row[k + 1];
+                }
+            }
+        } else if start.is_some() {
             for (pos, from) in points.iter().enumerate() {
                 for (i, t) in tests.iter().enumerate() {
                     if let Some(to) = t.at {
@@ -328,6 +358,7 @@ impl Instance {
         }
         Instance {
             start,
+            distances,
             tests,
             candidates,
             nodes,
@@ -346,6 +377,16 @@ impl Instance {
     pub fn to_wire(&self) -> InstanceJson {
         InstanceJson {
             start: self.start,
+            distances: self
+                .distances
+                .as_ref()
+                .map(|(sites, matrix)| DistancesJson {
+                    sites: sites
+                        .iter()
+                        .map(|t| self.tests[t.index()].name.clone())
+                        .collect(),
+                    matrix: matrix.clone(),
+                }),
             tests: TestsJson(
                 self.tests
                     .iter()
@@ -390,9 +431,22 @@ impl Instance {
         }
     }
 
-    /// Where the robot starts (`None`: travel is not counted).
+    /// Where the robot starts, when the instance gives coordinates.
     pub fn start(&self) -> Option<Point> {
         self.start
+    }
+    /// The travel costs the instance gives instead of coordinates: the
+    /// tests with a site, in the matrix's order after the start, and the
+    /// matrix (see [`DistancesJson`]).
+    pub fn distances(&self) -> Option<(&[TestId], &[Vec<f64>])> {
+        self.distances
+            .as_ref()
+            .map(|(sites, matrix)| (&sites[..], &matrix[..]))
+    }
+    /// Whether performing `test` takes the robot to a site of its own
+    /// (`at` with travel, or a row of `distances`).
+    pub fn has_site(&self, test: TestId) -> bool {
+        self.moves_to[test.index()].is_some()
     }
     /// The tests, in declaration order (index = [`TestId::index`]).
     pub fn tests(&self) -> &[Test] {
@@ -445,23 +499,136 @@ impl Instance {
     pub fn has_shared_tests(&self) -> bool {
         self.shared
     }
-    /// Whether travel is counted (`start` is given).
+    /// Whether travel is counted (`start` or `distances` is given).
     pub fn has_travel(&self) -> bool {
-        self.start.is_some()
+        self.start.is_some() || self.distances.is_some()
     }
     /// The number of distinct robot positions the solver tracks: 1 without
-    /// travel, else 1 (start) + the number of tests with `at`.
+    /// travel, else 1 (start) + the number of tests with a site.
     pub fn positions(&self) -> usize {
         self.positions
     }
-    /// The point of a position index (`[0, 0]` without travel).
-    pub(crate) fn point(&self, pos: usize) -> Point {
-        self.points[pos]
+    /// The point of a position index, when the instance gives coordinates
+    /// (`[0, 0]` without travel).
+    pub(crate) fn point(&self, pos: usize) -> Option<Point> {
+        self.points.get(pos).copied()
+    }
+    /// `legs[pos * n + i]`: the least travel from position `pos` to test
+    /// `i`'s site through any sequence of sites: the given travel on a
+    /// plane (the triangle inequality holds); with `distances`, which need
+    /// not satisfy it, their shortest-path closure (Floyd–Warshall through
+    /// the sites; the robot never goes back to the start), so that a route
+    /// through other sites costs no less.
+    pub(crate) fn shortest_legs(&self) -> std::borrow::Cow<'_, [f64]> {
+        if self.distances.is_none() {
+            return std::borrow::Cow::Borrowed(&self.dist);
+        }
+        let (p, n) = (self.positions, self.tests.len());
+        // d[a][b]: position to position.
+        let mut d = vec![0.0; p * p];
+        for a in 0..p {
+            for (i, to) in self.moves_to.iter().enumerate() {
+                if let Some(b) = to {
+                    d[a * p + *b as usize] = self.dist[a * n + i];
+                }
+            }
+        }
+        for k in 1..p {
+            for a in 0..p {
+                for b in 0..p {
+                    let via = d[a * p + k] + d[k * p + b];
+                    if via < d[a * p + b] {
+                        d[a * p + b] = via;
+                    }
+                }
+            }
+        }
+        let mut legs = self.dist.clone();
+        for a in 0..p {
+            for (i, to) in self.moves_to.iter().enumerate() {
+                if let Some(b) = to {
+                    legs[a * n + i] = d[a * p + *b as usize];
+                }
+            }
+        }
+        std::borrow::Cow::Owned(legs)
     }
     /// The mask of every test.
     pub(crate) fn full(&self) -> u64 {
         full_mask(self.tests.len())
     }
+}
+
+/// Validates `distances`: no coordinates beside it, its sites declared
+/// tests named once, the matrix square over the start and the sites,
+/// every entry a cost, 0 on the diagonal.
+fn check_distances(
+    d: DistancesJson,
+    start: bool,
+    tests: &[Test],
+    index: &HashMap<String, usize>,
+) -> Result<(Vec<TestId>, Vec<Vec<f64>>), InstanceError> {
+    let bad = |field: String, msg: String| Err(InstanceError::at(K::InvalidDistances, &field, msg));
+    if start {
+        return bad(
+            "start".into(),
+            "`distances` replaces coordinates: give `start` and `at`, or `distances`, not both"
+                .into(),
+        );
+    }
+    if let Some(t) = tests.iter().find(|t| t.at.is_some()) {
+        return bad(
+            test_field(&t.name, "at"),
+            "`distances` replaces coordinates: a test's site is a row of `distances.sites`, not an `at`".into(),
+        );
+    }
+    let mut sites = Vec::with_capacity(d.sites.len());
+    for (k, name) in d.sites.iter().enumerate() {
+        let Some(&i) = index.get(name) else {
+            return Err(InstanceError::at(
+                K::UnknownTest,
+                &format!("distances.sites[{k}]"),
+                format!("test `{name}`, which `tests` does not declare"),
+            ));
+        };
+        if sites.contains(&TestId(i as u32)) {
+            return bad(
+                format!("distances.sites[{k}]"),
+                format!("test `{name}` is named twice: a test has one site"),
+            );
+        }
+        sites.push(TestId(i as u32));
+    }
+    let size = sites.len() + 1;
+    if d.matrix.len() != size {
+        return bad(
+            "distances.matrix".into(),
+            format!(
+                "{} rows; a matrix over the start and {} sites has {size} (row and column 0 are the start)",
+                d.matrix.len(),
+                sites.len()
+            ),
+        );
+    }
+    for (a, row) in d.matrix.iter().enumerate() {
+        if row.len() != size {
+            return bad(
+                format!("distances.matrix[{a}]"),
+                format!(
+                    "{} entries; the matrix is square, {size} × {size}",
+                    row.len()
+                ),
+            );
+        }
+        for (b, &c) in row.iter().enumerate() {
+            let field = format!("distances.matrix[{a}][{b}]");
+            check_cost(c, &field)?;
+            if a == b && c != 0.0 {
+                return bad(field, format!("{c}: a site is 0 from itself"));
+            }
+        }
+    }
+    Ok((sites, d.matrix))
 }
 
 pub(crate) fn full_mask(n: usize) -> u64 {

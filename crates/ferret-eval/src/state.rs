@@ -224,15 +224,21 @@ impl<'a> State<'a> {
         Position::At(TestId(t.expect("a position belongs to a test") as u32))
     }
 
-    /// The robot's point (`None` when travel is not counted).
+    /// The robot's point (`None` when travel is not counted, or counted by
+    /// `distances`, which place nothing).
     pub fn point(&self) -> Option<Point> {
-        self.inst
-            .has_travel()
-            .then(|| self.inst.point(self.pos as usize))
+        self.inst.start()?;
+        self.inst.point(self.pos as usize)
+    }
+
+    /// The index of the robot's position: 0 at the start, then one per
+    /// test with a site ([`Instance::positions`]).
+    pub(crate) fn position_index(&self) -> u32 {
+        self.pos
     }
 
     /// The travel from here to where `test` is performed (0 for a test
-    /// without `at`, or without travel).
+    /// without a site, or without travel).
     pub fn travel(&self, test: TestId) -> f64 {
         self.inst.dist[self.pos as usize * self.inst.tests().len() + test.index()]
     }

@@ -18,13 +18,33 @@ pub type Point = [f64; 2];
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InstanceJson {
-    /// Where the robot starts; without it, travel is not counted.
+    /// Where the robot starts; without it (and without `distances`),
+    /// travel is not counted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start: Option<Point>,
+    /// Travel costs between the start and the tests' sites, instead of
+    /// coordinates (`start` and `at`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distances: Option<DistancesJson>,
     /// The tests, in declaration order.
     pub tests: TestsJson,
     /// The candidates, in declaration order.
     pub candidates: Vec<CandidateJson>,
+}
+
+/// Travel costs given as a matrix, e.g. path lengths in a house with walls:
+/// row and column 0 are the start, row and column `k` the site of test
+/// `sites[k - 1]`; `matrix[a][b]` is the cost of driving from a to b.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DistancesJson {
+    /// The tests performed at a site of their own (the others are
+    /// performed from anywhere and do not move the robot), in the matrix's
+    /// order after the start.
+    pub sites: Vec<String>,
+    /// `(sites + 1) × (sites + 1)` costs, each in [0, 10^12], 0 on the
+    /// diagonal; neither symmetry nor the triangle inequality is required.
+    pub matrix: Vec<Vec<f64>>,
 }
 
 /// The `tests` object: name → test, in the order written.

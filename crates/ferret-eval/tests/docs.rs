@@ -29,7 +29,7 @@ fn json_blocks() -> Vec<String> {
 #[test]
 fn every_json_block_parses() {
     let blocks = json_blocks();
-    assert_eq!(blocks.len(), 5);
+    assert_eq!(blocks.len(), 6);
     for b in &blocks {
         Instance::from_json(b).unwrap_or_else(|e| panic!("{e}\n{b}"));
     }
@@ -52,4 +52,9 @@ fn quoted_figures_hold() {
     assert!(close(r[1].opt, 2.0) && close(r[1].lower_bound, 2.0));
     assert!(close(r[1].strategy("nearest").unwrap(), 3.0));
     assert!(close(r[1].strategy("paper").unwrap(), 2.0) && !r[1].engine);
+    // Travel costs instead of coordinates: the wall example.
+    assert!(close(r[5].opt, 8.5) && close(r[5].lower_bound, 8.0));
+    assert!(close(r[5].strategy("nearest").unwrap(), 8.5));
+    assert!(close(r[5].strategy("ratio").unwrap(), 8.5));
+    assert!(close(r[5].strategy("paper").unwrap(), 13.5) && r[5].engine);
 }

@@ -22,6 +22,7 @@ pub fn or(kids: Vec<FeatureJson>) -> FeatureJson {
 pub fn wire(p: &[f64], cost: &[f64], features: Vec<FeatureJson>) -> InstanceJson {
     InstanceJson {
         start: None,
+        distances: None,
         tests: TestsJson(
             p.iter()
                 .zip(cost)
