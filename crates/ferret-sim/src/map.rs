@@ -301,7 +301,7 @@ pub(crate) struct Nav {
 pub(crate) const STRAIGHT: u64 = 1000;
 /// The cost of a diagonal step: 1000 × √2, rounded down (an admissible
 /// heuristic with the same figures).
-const DIAGONAL: u64 = 1414;
+pub(crate) const DIAGONAL: u64 = 1414;
 
 /// The smallest cell size a map may have, metres.
 pub const MIN_CELL: f32 = 0.01;

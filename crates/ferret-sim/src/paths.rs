@@ -15,13 +15,11 @@ use std::collections::{BinaryHeap, HashMap};
 
 use glam::Vec2;
 
-use crate::map::Nav;
+use crate::map::{DIAGONAL, Nav, STRAIGHT};
 
-/// The straight and diagonal steps of a shortest path, and its cost in the
-/// A* metric (thousandths of a cell per straight step).
+/// The straight and diagonal steps of a shortest path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Steps {
-    cost: u64,
     straight: u32,
     diagonal: u32,
 }
@@ -58,65 +56,93 @@ pub(crate) fn path_lengths(
 }
 
 /// Shortest paths from `from` to each of `targets` (`None`: unreachable),
-/// by Dijkstra's search over [`Nav::neighbours`], stopped once every
+/// by Dijkstra's search over [`Nav::neighbours`]' moves, stopped once every
 /// target is settled. Among paths of equal cost the first found is kept:
 /// equal costs in this metric have equal step counts (1000·s + 1414·d
 /// fixes s and d below 500 diagonals), so the length does not depend on
-/// which.
+/// which. Costs fit in `u32`: a path has fewer steps than the map has
+/// cells ([`crate::map::MAX_MAP_CELLS`]), each at most 1414.
 fn dijkstra(nav: &Nav, from: u32, targets: &[u32]) -> Vec<Option<Steps>> {
     let n = nav.blocked.len();
-    let mut best: Vec<Option<Steps>> = vec![None; n];
-    let mut done = vec![false; n];
-    let mut left = targets.iter().filter(|&&t| (t as usize) < n).count();
+    let (w, h) = (nav.width as i64, (n / nav.width.max(1)) as i64);
+    let blocked = &nav.blocked;
+    let free =
+        |x: i64, y: i64| x >= 0 && y >= 0 && x < w && y < h && !blocked[(y * w + x) as usize];
+    let mut cost = vec![u32::MAX; n];
+    let mut diagonals = vec![0u32; n];
     let mut wanted = vec![false; n];
+    let mut left = 0usize;
     for &t in targets {
-        if let Some(w) = wanted.get_mut(t as usize) {
+        if let Some(w) = wanted.get_mut(t as usize)
+            && !*w
+        {
             *w = true;
+            left += 1;
         }
     }
+    // Why one u64 per entry: (cost, cell) packed compare in one step.
     let mut heap = BinaryHeap::new();
     if (from as usize) < n {
-        best[from as usize] = Some(Steps {
-            cost: 0,
-            straight: 0,
-            diagonal: 0,
-        });
-        heap.push(Reverse((0u64, from)));
+        cost[from as usize] = 0;
+        heap.push(Reverse(u64::from(from)));
     }
-    while let Some(Reverse((cost, c))) = heap.pop() {
+    while left > 0
+        && let Some(Reverse(entry)) = heap.pop()
+    {
+        let (c, at) = ((entry & 0xffff_ffff) as u32, (entry >> 32) as u32);
         let i = c as usize;
-        if done[i] {
-            continue;
+        if at > cost[i] {
+            continue; // a stale entry: settled cheaper before
         }
-        done[i] = true;
         if wanted[i] {
             wanted[i] = false;
             left -= 1;
-            if left == 0 {
-                break;
-            }
         }
-        let here = best[i].expect("a cell on the heap has a path");
-        for (next, step) in nav.neighbours(c) {
-            let j = next as usize;
-            let through = cost + step;
-            if done[j] || best[j].is_some_and(|b| b.cost <= through) {
+        // Nav::neighbours' moves, unrolled (the search's inner loop): the
+        // four straight steps into free cells, a diagonal one when it and
+        // both straight cells beside it are free (no corner cutting).
+        let (x, y) = (i as i64 % w, i as i64 / w);
+        let (east, west, north, south) = (
+            free(x + 1, y),
+            free(x - 1, y),
+            free(x, y + 1),
+            free(x, y - 1),
+        );
+        let moves = [
+            (east, 1, 0),
+            (west, -1, 0),
+            (north, 0, 1),
+            (south, 0, -1),
+            (east && north && free(x + 1, y + 1), 1, 1),
+            (east && south && free(x + 1, y - 1), 1, -1),
+            (west && north && free(x - 1, y + 1), -1, 1),
+            (west && south && free(x - 1, y - 1), -1, -1),
+        ];
+        for (open, dx, dy) in moves {
+            if !open {
                 continue;
             }
-            let diagonal = step != crate::map::STRAIGHT;
-            best[j] = Some(Steps {
-                cost: through,
-                straight: here.straight + u32::from(!diagonal),
-                diagonal: here.diagonal + u32::from(diagonal),
-            });
-            heap.push(Reverse((through, next)));
+            let diagonal = dx != 0 && dy != 0;
+            let j = ((y + dy) * w + x + dx) as usize;
+            let step = if diagonal { DIAGONAL } else { STRAIGHT } as u32;
+            let through = at + step;
+            if through < cost[j] {
+                cost[j] = through;
+                diagonals[j] = diagonals[i] + u32::from(diagonal);
+                heap.push(Reverse(u64::from(through) << 32 | j as u64));
+            }
         }
     }
     targets
         .iter()
         .map(|&t| {
             let i = t as usize;
-            (i < n && done[i]).then(|| best[i]).flatten()
+            (i < n && cost[i] != u32::MAX).then(|| {
+                let diagonal = diagonals[i];
+                let straight =
+                    ((u64::from(cost[i]) - u64::from(diagonal) * DIAGONAL) / STRAIGHT) as u32;
+                Steps { straight, diagonal }
+            })
         })
         .collect()
 }
@@ -183,6 +209,9 @@ mod tests {
                     (got - want).abs() < 1e-5,
                     "{from} → {to}: {got} against {want}"
                 );
+                // Alone, the search stops early: the same length.
+                let alone = path_lengths(&nav, from, &[to, to], &mut LengthCache::default());
+                assert_eq!(alone, vec![Some(got), Some(got)], "{from} → {to} alone");
             }
         }
         // By hand, from (0, 0) to (6, 0), 3 m apart: through the wall's gap
