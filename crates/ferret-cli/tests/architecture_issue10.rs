@@ -31,7 +31,8 @@ fn identifiers(text: &str) -> BTreeSet<String> {
 /// Architecture invariant: the engine is geometry-free. Its code names none
 /// of the simulator's geometry: the map, its cells and walls, line of
 /// sight, paths, sector floors, the coverage plan. Coverage reaches it as a
-/// number (`Percept::Coverage`); that it cannot depend on ferret-sim is
+/// number (`Percept::Coverage`), and so do path lengths, by place name
+/// (`Percept::PathCosts`); that it cannot depend on ferret-sim is
 /// `dependencies_run_one_way` in `architecture.rs`.
 #[test]
 fn the_engine_sees_no_map() {
