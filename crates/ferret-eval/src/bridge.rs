@@ -79,7 +79,7 @@ use crate::error::{SolveError, SolveErrorKind};
 use crate::eval::{Evaluation, Stopping, evaluate_stopping, evaluate_with};
 use crate::instance::{Instance, NodeId, NodeKind, TestId};
 use crate::state::{State, TestValue};
-use crate::wire::{CandidateJson, FeatureJson, InstanceJson, TestJson, TestsJson};
+use crate::wire::{CandidateJson, DistancesJson, FeatureJson, InstanceJson, TestJson, TestsJson};
 
 /// A factory of fresh strategies: the bridge builds one engine, and so one
 /// strategy, per state.
@@ -452,12 +452,27 @@ pub struct ResidualLeaf {
 impl Residual {
     /// Reads the residual formula `formula`; `None` when it has more tests
     /// than an [`Instance`] holds.
+    ///
+    /// When the engine counts a path cost the world gave for some leaf
+    /// (its [`ferret_core::strategy::Leaf::travel`] is not the straight
+    /// line from the robot to its site), the instance gives `distances`
+    /// instead of coordinates: from the start, each leaf's travel as the
+    /// engine counts it; between two sites, the straight line when both
+    /// have a position, else 0. The engine knows costs from where the
+    /// robot stands only, so the legs after the first are its fallback.
     pub fn from_formula(formula: &Formula<'_>) -> Option<Residual> {
         let robot = formula.robot();
         let mut tests: Vec<(String, TestJson)> = Vec::new();
         let mut leaves: Vec<ResidualLeaf> = Vec::new();
         let mut names: Vec<Option<usize>> = vec![None; formula.nodes().len()];
         let mut any_site = false;
+        // (travel from the robot, site) of each test, for `distances`.
+        let mut legs: Vec<(f64, Option<Vec2>)> = Vec::new();
+        let straight = |site: Option<Vec2>| match (robot, site) {
+            (Some(r), Some(s)) => f64::from(r.distance(s)),
+            _ => 0.0,
+        };
+        let mut given = false;
         for (id, l) in formula.leaves() {
             let k = formula.node(id).candidate;
             let object = formula.candidates()[k].object;
@@ -469,6 +484,8 @@ impl Residual {
             }
             let at = l.site.map(|s| [s.x as f64, s.y as f64]);
             any_site |= at.is_some() && robot.is_some();
+            given |= l.travel != straight(l.site);
+            legs.push((l.travel, l.site));
             names[id.0 as usize] = Some(tests.len());
             tests.push((
                 format!("{k}:{object}:{label}"),
@@ -494,7 +511,12 @@ impl Residual {
                 feature: read(formula, c.root, &names, &tests),
             })
             .collect();
-        let start = robot.filter(|_| any_site).map(|r| [r.x as f64, r.y as f64]);
+        let mut start = robot.filter(|_| any_site).map(|r| [r.x as f64, r.y as f64]);
+        let mut distances = None;
+        if given {
+            distances = Some(residual_distances(&tests, &legs));
+            start = None;
+        }
         if start.is_none() {
             for (_, t) in &mut tests {
                 t.at = None;
@@ -502,7 +524,7 @@ impl Residual {
         }
         let wire = InstanceJson {
             start,
-            distances: None,
+            distances,
             tests: TestsJson(tests),
             candidates: features,
         };
@@ -525,6 +547,41 @@ impl Residual {
     /// Every test's place, by test index.
     pub fn leaves(&self) -> &[ResidualLeaf] {
         &self.leaves
+    }
+}
+
+/// The `distances` of a residual whose travel came from path costs: a site
+/// for every test with travel or a position; from the start, the travel;
+/// between sites, the straight line when both are placed, else 0 (costs
+/// capped at [`crate::MAX_COST`], as an instance holds them).
+fn residual_distances(tests: &[(String, TestJson)], legs: &[(f64, Option<Vec2>)]) -> DistancesJson {
+    let sited: Vec<usize> = (0..legs.len())
+        .filter(|&i| legs[i].0 > 0.0 || legs[i].1.is_some())
+        .collect();
+    let cap = |c: f64| c.clamp(0.0, crate::MAX_COST);
+    let between = |a: Option<Vec2>, b: Option<Vec2>| match (a, b) {
+        (Some(a), Some(b)) => cap(f64::from(a.distance(b))),
+        _ => 0.0,
+    };
+    let mut matrix = vec![
+        std::iter::once(0.0)
+            .chain(sited.iter().map(|&i| cap(legs[i].0)))
+            .collect::<Vec<f64>>(),
+    ];
+    for &a in &sited {
+        let mut row = vec![0.0];
+        row.extend(sited.iter().map(|&b| {
+            if a == b {
+                0.0
+            } else {
+                between(legs[a].1, legs[b].1)
+            }
+        }));
+        matrix.push(row);
+    }
+    DistancesJson {
+        sites: sited.iter().map(|&i| tests[i].0.clone()).collect(),
+        matrix,
     }
 }
 

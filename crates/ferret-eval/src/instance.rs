@@ -568,7 +568,7 @@ fn check_distances(
     tests: &[Test],
     index: &HashMap<String, usize>,
 ) -> Result<(Vec<TestId>, Vec<Vec<f64>>), InstanceError> {
-    let bad = |field: String, msg: String| Err(InstanceError::at(K::InvalidDistances, &field, msg));
+    let bad = |field: String, msg: String| Err(InstanceError::at(K::InvalidDistances, field, msg));
     if start {
         return bad(
             "start".into(),
@@ -587,7 +587,7 @@ fn check_distances(
         let Some(&i) = index.get(name) else {
             return Err(InstanceError::at(
                 K::UnknownTest,
-                &format!("distances.sites[{k}]"),
+                format!("distances.sites[{k}]"),
                 format!("test `{name}`, which `tests` does not declare"),
             ));
         };

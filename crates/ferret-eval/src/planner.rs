@@ -181,9 +181,12 @@ impl Planner {
         shared.stats.decisions += 1;
         let objects: BTreeSet<String> =
             residual.leaves().iter().map(|l| l.object.clone()).collect();
+        // A plan on path costs knew the legs from where the robot stood
+        // then only: it is made again from where the robot stands now.
         if let Some(t) = shared
             .plan
             .as_ref()
+            .filter(|plan| plan.instance.distances().is_none())
             .and_then(|plan| follow(plan, residual, robot, &objects))
         {
             return t;

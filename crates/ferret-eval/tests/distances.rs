@@ -69,10 +69,10 @@ fn as_matrix(i: &Instance) -> Instance {
     Instance::from_wire(w).expect("valid")
 }
 
-/// The engine strategies whose figures must not depend on how travel is
-/// given. (`rollout` and `planner` plan on the residual formula's sites,
-/// which a matrix does not place: with `distances` they see no travel
-/// beyond the first leg. See docs/instances.md.)
+/// The strategies whose figures must not depend on how travel is given.
+/// (`rollout` and `planner` plan on the engine's residual formula, which
+/// knows the matrix's row from where the robot stands, not the legs after
+/// it, where coordinates place every site: their figures differ.)
 const SAME: [&str; 6] = [
     "paper",
     "paper-ordered",
@@ -192,6 +192,10 @@ fn the_wall_example_by_hand() {
     assert!(close(r.strategy("ratio").unwrap(), 8.5));
     assert!(close(r.strategy("paper").unwrap(), 13.5));
     assert!(r.engine);
+    // `rollout` and `planner` plan on the first legs (10 and 5) and take
+    // x1 first too.
+    assert!(close(r.strategy("rollout").unwrap(), 8.5));
+    assert!(close(r.strategy("planner").unwrap(), 8.5));
 }
 
 /// Without the triangle inequality the bound takes the shortest-path
