@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use common::domain;
 use ferret_core::strategy::{self, CandidateView, Choice, Context, FeatureView, Pick, Stop, Ties};
 use ferret_core::{
-    Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept, Strategy,
-    TieBreak, Vec2,
+    Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, PathCosts, Percept,
+    Place, Strategy, TieBreak, Vec2,
 };
 use proptest::prelude::*;
 
@@ -63,6 +63,11 @@ enum Step {
     Robot(i8, i8),
     /// Decide, and report the check with this answer (0: u; else a value).
     Decide(u8),
+    /// The world's path costs from where the robot stands to every placed
+    /// object and observation location: the straight line times this many
+    /// quarters (below 4 they undercut it, as costs to the cell beside an
+    /// object or in another unit may).
+    Paths(u8),
 }
 
 fn step() -> impl Strategy2<Value = Step> {
@@ -130,6 +135,7 @@ fn decisions(
         .build();
     let mut out = Vec::new();
     let mut objects = 0;
+    let mut placed: Vec<(String, Vec2)> = Vec::new();
     if noisy {
         let sector = |name: &str, x: f32| Percept::Sector {
             name: name.into(),
@@ -144,7 +150,9 @@ fn decisions(
                 objects += 1;
                 let mut o = ObjectPercept::new(format!("o{objects}"), CLASSES[*c]);
                 if let Some((x, y)) = at {
-                    o = o.at(Vec2::new(f32::from(*x), f32::from(*y)));
+                    let at = Vec2::new(f32::from(*x), f32::from(*y));
+                    o = o.at(at);
+                    placed.push((format!("o{objects}"), at));
                 }
                 if let Some(s) = shape {
                     o = o.with("shape", SHAPES[*s]);
@@ -156,6 +164,22 @@ fn decisions(
                     at: Vec2::new(f32::from(*x), f32::from(*y)),
                 }])
                 .unwrap(),
+            Step::Paths(quarters) => {
+                let Some(robot) = e.robot() else { continue };
+                let factor = f64::from(*quarters) / 4.0;
+                let line = |at: Vec2| factor * f64::from(robot.distance(at));
+                let mut to = Vec::new();
+                for (id, at) in &placed {
+                    to.push((Place::Object(id.clone()), line(*at)));
+                    for (name, at) in e.viewpoints(id) {
+                        if let Some(at) = at {
+                            to.push((Place::Location(name), line(at)));
+                        }
+                    }
+                }
+                e.perceive([Percept::PathCosts(PathCosts { from: robot, to })])
+                    .unwrap();
+            }
             Step::Decide(a) => {
                 let decision = e.next_decision();
                 out.push(format!("{decision:?}"));
@@ -309,6 +333,18 @@ impl Strategy for Sizes {
 /// scores far fewer candidates than there are.
 #[test]
 fn with_bounds_the_decisions_are_the_scans_and_few_are_scored() {
+    bounded_decisions_are_the_scans(false);
+}
+
+/// The same with the world's path costs, from a quarter of the straight
+/// line to all of it: costs that undercut the line widen the bounds
+/// (`PathTable::slack`) and the decisions stay the scan's.
+#[test]
+fn with_path_costs_below_the_line_the_bounds_still_decide_as_the_scan() {
+    bounded_decisions_are_the_scans(true);
+}
+
+fn bounded_decisions_are_the_scans(paths: bool) {
     let mut x: u64 = 12345;
     let mut next = move |n: u64| {
         x = x
@@ -324,6 +360,10 @@ fn with_bounds_the_decisions_are_the_scans_and_few_are_scored() {
     for _ in 0..40 {
         if next(3) == 0 {
             steps.push(Step::Robot(next(36) as i8 - 18, next(36) as i8 - 18));
+            if paths {
+                // Costs from a third of the line to the line itself.
+                steps.push(Step::Paths(1 + next(4) as u8));
+            }
         }
         // Mostly "no" (odd answers), so that the search goes on.
         let answer = match next(20) {

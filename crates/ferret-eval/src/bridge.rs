@@ -23,6 +23,14 @@
 //!   position) is the site: `FeatureView::site()` is the test's `at`. The
 //!   robot is perceived at σ's position (`Percept::Robot`). Without travel
 //!   there are no sites and no robot position: no strategy sees travel.
+//! - with `distances` instead of coordinates, a test with a site takes the
+//!   same site object, perceived without a position, and the engine is told
+//!   the matrix's row of σ's position as path costs to the sites
+//!   (`Percept::PathCosts`), so its travel is the instance's. The engine
+//!   keys path costs by the robot position they were measured at, so the
+//!   robot is perceived at a stand-in point for each position, `(k, 0)`
+//!   for position `k` (0 the start): a name, never a place, since every
+//!   site has a path cost and nothing else is placed.
 //! - candidate `j` is a complex feature `k{j}(?x)` whose body is the
 //!   candidate's (flattened) tree over the `t{i}(?x[, s{i}])` atoms, and the
 //!   query is `find(cand(?x)):(or <k0(?x)>, <k1(?x)>, ...)` (just
@@ -60,8 +68,8 @@ use ferret_core::strategy::{
     Ties,
 };
 use ferret_core::{
-    CheckMode, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept,
-    Strategy, TieBreak, Vec2,
+    CheckMode, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, PathCosts,
+    Percept, Strategy, TieBreak, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::{Junction, Query};
@@ -71,7 +79,7 @@ use crate::error::{SolveError, SolveErrorKind};
 use crate::eval::{Evaluation, Stopping, evaluate_stopping, evaluate_with};
 use crate::instance::{Instance, NodeId, NodeKind, TestId};
 use crate::state::{State, TestValue};
-use crate::wire::{CandidateJson, FeatureJson, InstanceJson, TestJson, TestsJson};
+use crate::wire::{CandidateJson, DistancesJson, FeatureJson, InstanceJson, TestJson, TestsJson};
 
 /// A factory of fresh strategies: the bridge builds one engine, and so one
 /// strategy, per state.
@@ -122,11 +130,7 @@ impl<'a> Bridge<'a> {
                 }
             }
         }
-        let sited: Vec<bool> = inst
-            .tests()
-            .iter()
-            .map(|t| inst.has_travel() && t.at().is_some())
-            .collect();
+        let sited: Vec<bool> = inst.test_ids().map(|t| inst.has_site(t)).collect();
         let mut text = String::from("domain bridge;\n");
         for (i, t) in inst.tests().iter().enumerate() {
             if owner[i].is_none() {
@@ -203,21 +207,32 @@ impl<'a> Bridge<'a> {
     }
 
     /// The percepts that represent the instance at `state`: the robot (with
-    /// travel), the sites, the candidates, and what σ and the encoding fix.
+    /// travel), the sites, the path costs to them (with `distances`), the
+    /// candidates, and what σ and the encoding fix.
     pub fn percepts(&self, state: &State<'_>) -> Vec<Percept> {
         let inst = self.inst;
         let mut out = Vec::new();
+        // With `distances`, a stand-in point per position (module docs).
+        let stand_in = Vec2::new(state.position_index() as f32, 0.0);
         if let Some(p) = state.point() {
             out.push(Percept::Robot { at: vec2(p) });
+        } else if inst.distances().is_some() {
+            out.push(Percept::Robot { at: stand_in });
         }
+        let mut paths = PathCosts::new(stand_in);
         for (i, t) in inst.tests().iter().enumerate() {
-            if let (true, Some(at)) = (self.sited[i], t.at()) {
-                out.push(
-                    ObjectPercept::new(format!("s{i}"), "site")
-                        .at(vec2(at))
-                        .into(),
-                );
+            if !self.sited[i] {
+                continue;
             }
+            let mut site = ObjectPercept::new(format!("s{i}"), "site");
+            match t.at() {
+                Some(at) => site = site.at(vec2(at)),
+                None => paths = paths.object(format!("s{i}"), state.travel(TestId(i as u32))),
+            }
+            out.push(site.into());
+        }
+        if !paths.to.is_empty() {
+            out.push(paths.into());
         }
         for j in 0..inst.candidates().len() {
             out.push(ObjectPercept::new(format!("c{j}"), "cand").into());
@@ -437,12 +452,27 @@ pub struct ResidualLeaf {
 impl Residual {
     /// Reads the residual formula `formula`; `None` when it has more tests
     /// than an [`Instance`] holds.
+    ///
+    /// When the engine counts a path cost the world gave for some leaf
+    /// (its [`ferret_core::strategy::Leaf::travel`] is not the straight
+    /// line from the robot to its site), the instance gives `distances`
+    /// instead of coordinates: from the start, each leaf's travel as the
+    /// engine counts it; between two sites, the straight line when both
+    /// have a position, else 0. The engine knows costs from where the
+    /// robot stands only, so the legs after the first are its fallback.
     pub fn from_formula(formula: &Formula<'_>) -> Option<Residual> {
         let robot = formula.robot();
         let mut tests: Vec<(String, TestJson)> = Vec::new();
         let mut leaves: Vec<ResidualLeaf> = Vec::new();
         let mut names: Vec<Option<usize>> = vec![None; formula.nodes().len()];
         let mut any_site = false;
+        // (travel from the robot, site) of each test, for `distances`.
+        let mut legs: Vec<(f64, Option<Vec2>)> = Vec::new();
+        let straight = |site: Option<Vec2>| match (robot, site) {
+            (Some(r), Some(s)) => f64::from(r.distance(s)),
+            _ => 0.0,
+        };
+        let mut given = false;
         for (id, l) in formula.leaves() {
             let k = formula.node(id).candidate;
             let object = formula.candidates()[k].object;
@@ -454,6 +484,8 @@ impl Residual {
             }
             let at = l.site.map(|s| [s.x as f64, s.y as f64]);
             any_site |= at.is_some() && robot.is_some();
+            given |= l.travel != straight(l.site);
+            legs.push((l.travel, l.site));
             names[id.0 as usize] = Some(tests.len());
             tests.push((
                 format!("{k}:{object}:{label}"),
@@ -479,7 +511,12 @@ impl Residual {
                 feature: read(formula, c.root, &names, &tests),
             })
             .collect();
-        let start = robot.filter(|_| any_site).map(|r| [r.x as f64, r.y as f64]);
+        let mut start = robot.filter(|_| any_site).map(|r| [r.x as f64, r.y as f64]);
+        let mut distances = None;
+        if given {
+            distances = Some(residual_distances(&tests, &legs));
+            start = None;
+        }
         if start.is_none() {
             for (_, t) in &mut tests {
                 t.at = None;
@@ -487,6 +524,7 @@ impl Residual {
         }
         let wire = InstanceJson {
             start,
+            distances,
             tests: TestsJson(tests),
             candidates: features,
         };
@@ -509,6 +547,41 @@ impl Residual {
     /// Every test's place, by test index.
     pub fn leaves(&self) -> &[ResidualLeaf] {
         &self.leaves
+    }
+}
+
+/// The `distances` of a residual whose travel came from path costs: a site
+/// for every test with travel or a position; from the start, the travel;
+/// between sites, the straight line when both are placed, else 0 (costs
+/// capped at [`crate::MAX_COST`], as an instance holds them).
+fn residual_distances(tests: &[(String, TestJson)], legs: &[(f64, Option<Vec2>)]) -> DistancesJson {
+    let sited: Vec<usize> = (0..legs.len())
+        .filter(|&i| legs[i].0 > 0.0 || legs[i].1.is_some())
+        .collect();
+    let cap = |c: f64| c.clamp(0.0, crate::MAX_COST);
+    let between = |a: Option<Vec2>, b: Option<Vec2>| match (a, b) {
+        (Some(a), Some(b)) => cap(f64::from(a.distance(b))),
+        _ => 0.0,
+    };
+    let mut matrix = vec![
+        std::iter::once(0.0)
+            .chain(sited.iter().map(|&i| cap(legs[i].0)))
+            .collect::<Vec<f64>>(),
+    ];
+    for &a in &sited {
+        let mut row = vec![0.0];
+        row.extend(sited.iter().map(|&b| {
+            if a == b {
+                0.0
+            } else {
+                between(legs[a].1, legs[b].1)
+            }
+        }));
+        matrix.push(row);
+    }
+    DistancesJson {
+        sites: sited.iter().map(|&i| tests[i].0.clone()).collect(),
+        matrix,
     }
 }
 

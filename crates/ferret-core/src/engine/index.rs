@@ -10,6 +10,7 @@ use glam::Vec2;
 
 use super::marks::Marks;
 use super::spatial::BoundGrid;
+use crate::paths::Undercut;
 use crate::strategy::{Ties, TravelBound};
 
 /// A key ordered from the highest down (total order on f64).
@@ -141,6 +142,7 @@ impl CandidateIndex {
     pub fn reaching(
         &mut self,
         robot: Vec2,
+        undercut: Undercut,
         score: impl FnOnce(u32) -> f64,
         cut: impl Fn(f64) -> f64,
     ) -> Vec<u32> {
@@ -150,7 +152,9 @@ impl CandidateIndex {
             .next()
             .map_or(f64::NEG_INFINITY, |(k, _)| k.0);
         let mut out = Vec::new();
-        let cut = self.grid.reaching(robot, floor, score, cut, &mut out);
+        let cut = self
+            .grid
+            .reaching(robot, undercut, floor, score, cut, &mut out);
         out.extend(
             self.set
                 .iter()

@@ -133,7 +133,7 @@ impl Engine {
             };
             let views: Vec<CandidateView<'_>> = self
                 .index
-                .reaching(robot, likely, cut)
+                .reaching(robot, self.belief.undercut(robot), likely, cut)
                 .into_iter()
                 .map(view_of)
                 .collect();

@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 
 use glam::Vec2;
 
+use crate::paths::Undercut;
 use crate::strategy::TravelBound;
 
 /// Below this many members one bucket holds them all.
@@ -32,16 +33,17 @@ struct Summary {
 }
 
 impl Summary {
-    /// At most every member's [`TravelBound::upper`] at `robot`.
-    fn upper(&self, robot: Vec2) -> f64 {
+    /// At most every member's [`TravelBound::upper`] at `robot`, widened
+    /// by `undercut`.
+    fn upper(&self, robot: Vec2, undercut: Undercut) -> f64 {
         // The distance from the robot to the box, at most to any anchor.
-        TravelBound {
+        let bound = TravelBound {
             base: self.base,
             per_metre: self.per_metre,
             anchor: robot.clamp(self.min, self.max),
             reach: self.reach,
-        }
-        .upper(robot)
+        };
+        undercut.widen(bound).upper(robot)
     }
 }
 
@@ -229,26 +231,28 @@ impl BoundGrid {
     }
 
     /// The members of `bucket`, best base first, each with its bound with
-    /// no travel (−base) and at `robot`.
+    /// no travel (−base) and at `robot`, widened by `undercut`.
     fn members<'g>(
         &'g self,
         bucket: &'g Bucket,
         robot: Vec2,
+        undercut: Undercut,
     ) -> impl Iterator<Item = (u32, f64, f64)> + 'g {
-        bucket
-            .members
-            .iter()
-            .filter_map(move |&c| self.place[c as usize].map(|(_, b)| (c, -b.base, b.upper(robot))))
+        bucket.members.iter().filter_map(move |&c| {
+            self.place[c as usize].map(|(_, b)| (c, -b.base, undercut.widen(b).upper(robot)))
+        })
     }
 
     /// Every member whose bound at `robot` reaches the cut, in no order,
     /// appended to `out`; the cut, returned, is `cut(found)` where `found`
     /// is the better of `floor` (a score already found) and the exact
     /// `score` of the member with the highest bound in the bucket with the
-    /// highest bound.
+    /// highest bound. Every bound is widened by `undercut`: how far the
+    /// travel the strategies count may fall short of straight lines.
     pub fn reaching(
         &mut self,
         robot: Vec2,
+        undercut: Undercut,
         floor: f64,
         score: impl FnOnce(u32) -> f64,
         cut: impl Fn(f64) -> f64,
@@ -258,7 +262,13 @@ impl BoundGrid {
         let buckets: Vec<(f64, &Bucket)> = self
             .buckets
             .values()
-            .map(|c| (c.summary.map_or(f64::INFINITY, |s| s.upper(robot)), c))
+            .map(|c| {
+                (
+                    c.summary
+                        .map_or(f64::INFINITY, |s| s.upper(robot, undercut)),
+                    c,
+                )
+            })
             .collect();
         let mut found = floor;
         let best = buckets.iter().max_by(|a, b| a.0.total_cmp(&b.0));
@@ -266,7 +276,7 @@ impl BoundGrid {
             // Bases ascend, so −base (a member's bound with no travel)
             // descends: past the best bound so far, nothing can beat it.
             let mut top: Option<(u32, f64)> = None;
-            for (c, no_travel, up) in self.members(bucket, robot) {
+            for (c, no_travel, up) in self.members(bucket, robot, undercut) {
                 if top.is_some_and(|(_, u)| no_travel < u) {
                     break;
                 }
@@ -283,7 +293,7 @@ impl BoundGrid {
             if upper < cut {
                 continue;
             }
-            for (c, no_travel, up) in self.members(bucket, robot) {
+            for (c, no_travel, up) in self.members(bucket, robot, undercut) {
                 if no_travel < cut {
                     break;
                 }
@@ -334,17 +344,31 @@ mod tests {
             })
         };
         // Sized at the first look.
-        g.reaching(Vec2::ZERO, 0.0, |_| 0.0, |c| c, &mut Vec::new());
+        g.reaching(
+            Vec2::ZERO,
+            Undercut::NONE,
+            0.0,
+            |_| 0.0,
+            |c| c,
+            &mut Vec::new(),
+        );
         assert!(
             g.side.is_finite() && g.buckets.len() > 1,
             "sized into buckets"
         );
-        for robot in [Vec2::ZERO, Vec2::new(20.0, 30.0), Vec2::new(-5.0, 60.0)] {
+        let cases = [Vec2::ZERO, Vec2::new(20.0, 30.0), Vec2::new(-5.0, 60.0)]
+            .into_iter()
+            .flat_map(|robot| {
+                let undercut = |scale, slack| Undercut { scale, slack };
+                [Undercut::NONE, undercut(1.0, 4.5), undercut(0.25, 2.0)].map(|u| (robot, u))
+            });
+        for (robot, undercut) in cases {
             for cut in [-3.0, -10.0, -25.0, -60.0] {
                 let mut got = Vec::new();
                 let mut seeded = None;
                 g.reaching(
                     robot,
+                    undercut,
                     cut,
                     |c| {
                         seeded = Some(c);
@@ -356,9 +380,17 @@ mod tests {
                 assert!(seeded.is_some(), "a member is scored");
                 got.sort_unstable();
                 let want: Vec<u32> = (0..n)
-                    .filter(|&c| live(c).is_some_and(|b| b.upper(robot) >= cut))
+                    .filter(|&c| {
+                        live(c).is_some_and(|b| {
+                            // The widened bound by hand.
+                            let d = f64::from(robot.distance(b.anchor) - b.reach);
+                            let least = f64::from(undercut.scale) * d - f64::from(undercut.slack);
+                            let travel = b.per_metre * least.max(0.0);
+                            -(b.base + travel) >= cut
+                        })
+                    })
                     .collect();
-                assert_eq!(got, want, "robot {robot}, cut {cut}");
+                assert_eq!(got, want, "robot {robot}, {undercut:?}, cut {cut}");
             }
         }
         assert_eq!(g.len(), (0..n).filter(|&c| live(c).is_some()).count());
