@@ -392,3 +392,87 @@ fn bounded_decisions_are_the_scans(paths: bool) {
         }
     }
 }
+
+/// Delegates everything, bounds included, with a threshold for them, and
+/// records each `best_candidate` call's size and whether it was bounded.
+struct Threshold(
+    Box<dyn Strategy>,
+    usize,
+    Arc<std::sync::Mutex<Vec<(usize, bool)>>>,
+);
+
+impl Strategy for Threshold {
+    fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
+        self.0.score(choice)
+    }
+    fn best_candidate(&mut self, c: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
+        let bounded = c.first().is_some_and(|v| v.context().bounded());
+        self.2.lock().unwrap().push((c.len(), bounded));
+        self.0.best_candidate(c, ties)
+    }
+    fn best_feature(
+        &mut self,
+        c: &CandidateView<'_>,
+        f: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        self.0.best_feature(c, f, ties)
+    }
+    fn best_sub_feature(
+        &mut self,
+        c: &CandidateView<'_>,
+        p: &FeatureView<'_>,
+        s: &[FeatureView<'_>],
+        ties: &mut Ties<'_>,
+    ) -> Pick {
+        self.0.best_sub_feature(c, p, s, ties)
+    }
+    fn candidate_key(&mut self, c: &CandidateView<'_>) -> Option<f64> {
+        self.0.candidate_key(c)
+    }
+    fn candidate_bound(&mut self, c: &CandidateView<'_>) -> Option<strategy::TravelBound> {
+        self.0.candidate_bound(c)
+    }
+    fn bound_from(&self) -> usize {
+        self.1
+    }
+}
+
+/// `bound_from`: below it the engine scans every candidate (the calls see
+/// them all, never bounded); from it on it uses the bounds (few, bounded).
+/// The decisions are the scan's either way.
+#[test]
+fn bounds_are_used_from_the_strategys_threshold_on() {
+    let mut steps = vec![Step::Robot(0, 0)];
+    for k in 0..400i32 {
+        let at = ((k % 37 - 18) as i8, (k / 37 * 3 - 15) as i8);
+        steps.push(Step::Object(0, Some(at), None));
+    }
+    for k in 0..12u8 {
+        steps.push(Step::Decide(2 * k + 1));
+    }
+    let scanned = decisions(
+        "marked",
+        Box::new(Scan(strategy::by_name("ratio").unwrap())),
+        TieBreak::First,
+        5,
+        &steps,
+        false,
+    );
+    for (from, bounded) in [(401, false), (1000, false), (300, true), (10, true)] {
+        let calls = Arc::new(std::sync::Mutex::new(Vec::new()));
+        let s = Threshold(strategy::by_name("ratio").unwrap(), from, calls.clone());
+        let got = decisions("marked", Box::new(s), TieBreak::First, 5, &steps, false);
+        assert_eq!(got, scanned, "bound_from {from}");
+        let calls = calls.lock().unwrap();
+        assert!(!calls.is_empty());
+        for &(size, b) in calls.iter() {
+            assert_eq!(b, bounded, "bound_from {from}: bounded");
+            if bounded {
+                assert!(size < 100, "bound_from {from}: {size} scored");
+            } else {
+                assert!(size >= 390, "bound_from {from}: {size} of 400 seen");
+            }
+        }
+    }
+}

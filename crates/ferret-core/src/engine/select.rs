@@ -30,6 +30,7 @@ impl Engine {
             decision: self.decisions,
             check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
+            bounded: false,
         };
         let unvisited = self.belief.unexplored(&self.config);
         for c in self.index.take_stale(self.candidates.len()) {
@@ -70,6 +71,12 @@ impl Engine {
     /// candidate has a key; otherwise every candidate is scanned.
     pub(super) fn choose_check(&mut self) -> Option<Chosen> {
         self.refresh_index();
+        // The bounds decide only from the strategy's threshold on (a
+        // lookahead scans below it).
+        let bounded = self.belief.robot.is_some()
+            && !self.index.complete()
+            && self.index.bounded()
+            && self.index.indexed() >= self.strategy.bound_from();
         let ctx = Context {
             domain: &self.domain,
             belief: &self.belief,
@@ -77,6 +84,7 @@ impl Engine {
             decision: self.decisions,
             check_mode: self.config.check_mode,
             unique_odds: self.unique_odds(),
+            bounded,
         };
         let mode = self.config.tie_break;
         let traced = self.config.record_trace;
@@ -112,7 +120,7 @@ impl Engine {
             };
             (view_of(c), pick, self.index.len())
         } else if let Some(robot) = self.belief.robot
-            && self.index.bounded()
+            && bounded
         {
             // Only the candidates whose bound reaches a score already
             // found can be best or tie for it: first the score of a

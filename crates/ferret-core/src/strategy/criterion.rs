@@ -147,6 +147,17 @@ pub trait Strategy: Send {
         let _ = candidate;
         None
     }
+
+    /// From how many checkable candidates on the engine uses the bounds of
+    /// [`Strategy::candidate_bound`]; below, every decision scans all the
+    /// candidates. Default 0: whenever every candidate has a key or a
+    /// bound. A strategy whose choice weighs several candidates together
+    /// (a lookahead) breaks the bounds' contract; it may still give bounds
+    /// for its rule at scale, here from this many candidates, and decide
+    /// by that rule when [`Context::bounded`] says so.
+    fn bound_from(&self) -> usize {
+        0
+    }
 }
 
 impl<S: Strategy + ?Sized> Strategy for Box<S> {
@@ -184,5 +195,8 @@ impl<S: Strategy + ?Sized> Strategy for Box<S> {
     }
     fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
         (**self).candidate_bound(candidate)
+    }
+    fn bound_from(&self) -> usize {
+        (**self).bound_from()
     }
 }

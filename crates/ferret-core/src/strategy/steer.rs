@@ -91,6 +91,11 @@ pub trait LeafChoice: Send {
         None
     }
 
+    /// See [`Strategy::bound_from`]; default 0.
+    fn bound_from(&self) -> usize {
+        0
+    }
+
     /// See [`Strategy::stop`]; default: never stop.
     fn stop(&mut self, candidates: &[CandidateView<'_>], ctx: Context<'_>) -> Option<Stop> {
         let _ = (candidates, ctx);
@@ -208,5 +213,8 @@ impl<L: LeafChoice> Strategy for Steer<L> {
     }
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
         self.rule.candidate_key(candidate)
+    }
+    fn bound_from(&self) -> usize {
+        self.rule.bound_from()
     }
 }

@@ -48,6 +48,9 @@ pub struct Context<'a> {
     pub(crate) check_mode: CheckMode,
     /// The sum of all candidates' match odds when the target is unique.
     pub(crate) unique_odds: Option<OddsTally>,
+    /// Whether the candidates were chosen by their bounds (see
+    /// [`Context::bounded`]).
+    pub(crate) bounded: bool,
 }
 
 impl<'a> Context<'a> {
@@ -77,6 +80,16 @@ impl<'a> Context<'a> {
     /// so a strategy may keep what it computed for that decision.
     pub fn decision(&self) -> u32 {
         self.decision
+    }
+
+    /// Whether this decision is made on the candidates the strategy's
+    /// bounds leave ([`super::Strategy::candidate_bound`], from
+    /// [`super::Strategy::bound_from`] checkable candidates on) rather than
+    /// on all of them: a strategy whose choice weighs several candidates
+    /// together must then choose by each candidate's own score, as its
+    /// bounds promise.
+    pub fn bounded(&self) -> bool {
+        self.bounded
     }
 }
 
