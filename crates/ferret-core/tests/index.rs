@@ -187,7 +187,7 @@ proptest! {
         let query = ["marked", "marked-gas-bottle", "ethanol-container"][q];
         let mode = if first { TieBreak::First } else { TieBreak::Random };
         for noisy in [false, true] {
-            for name in ["paper", "paper-ordered", "ratio", "nearest", "blackwell"] {
+            for name in ["paper", "paper-ordered", "ratio", "lookahead", "nearest", "blackwell"] {
                 let s = || strategy::by_name(name).unwrap();
                 let indexed = decisions(query, s(), mode, seed, &steps, noisy);
                 let scanned = decisions(query, Box::new(Scan(s())), mode, seed, &steps, noisy);

@@ -105,11 +105,13 @@ fn ratio_orders_an_and_by_cost_over_one_minus_p_and_an_or_by_cost_over_p() {
     // (strategy, query, true values, expected order)
     let table: &[(&str, &str, bool, &[&str])] = &[
         ("ratio", "and3", true, &["x2", "x1", "x0"]),
+        ("lookahead", "and3", true, &["x2", "x1", "x0"]),
         ("paper-ordered", "and3", true, &["x2", "x1", "x0"]),
         ("paper", "and3", true, &["x0", "x1", "x2"]),
         ("nearest", "and3", true, &["x0", "x1", "x2"]),
         ("infogain", "and3", true, &["x2", "x1", "x0"]),
         ("ratio", "or3", false, &["x0", "x1", "x2"]),
+        ("lookahead", "or3", false, &["x0", "x1", "x2"]),
         ("paper", "or3", false, &["x0", "x1", "x2"]),
     ];
     for &(name, query, value, want) in table {
@@ -136,6 +138,11 @@ fn exact_expected_costs_match_the_issue_vectors() {
         (&k, kq, "paper", 7.358),
         (&w, wq, "ratio", 2.14),
         (&w, wq, "paper", 5.89),
+        // Fixed costs: `lookahead` is `ratio`.
+        (&V3, AND3, "lookahead", 3.5),
+        (&V3, OR3, "lookahead", 1.35),
+        (&k, kq, "lookahead", 3.898),
+        (&w, wq, "lookahead", 2.14),
     ];
     for &(tests, query, name, want) in table {
         let got = expected_cost(tests, query, name);
@@ -189,6 +196,7 @@ fn each_strategy_weighs_travel_as_documented() {
         ("paper-ordered", "a"),
         ("nearest", "b"),
         ("ratio", "b"),
+        ("lookahead", "b"),
         ("infogain", "b"),
         ("utility", "b"),
         ("blackwell", "b"),

@@ -23,6 +23,7 @@
 //! | `paper-ordered` | [`Steer`]`<`[`PaperOrdered`]`>` | the paper's candidate; inside it the depth-first order |
 //! | `nearest` | [`Nearest`] | the cheapest next check, travel included |
 //! | `ratio` | [`Steer`]`<`[`Ratio`]`>` | the depth-first algorithm on the residual formula |
+//! | `lookahead` | [`Steer`]`<`[`Lookahead`]`>` | with travel, two checks ahead over a few, valued by `ratio` re-planned on where the robot may be; else `ratio` |
 //! | `utility` | [`Steer`]`<`[`Utility`]`>` | reward minus cost, with accept and give-up |
 //! | `infogain` | [`Steer`]`<`[`InfoGain`]`>` | entropy reduction of the query's outcome per unit cost |
 //! | `blackwell` | [`Blackwell`] | target probability × detection probability / cost (unique target) |
@@ -33,8 +34,10 @@ mod blackwell;
 mod criterion;
 mod formula;
 mod infogain;
+mod lookahead;
 mod nearest;
 mod paper;
+mod pool;
 mod ratio;
 mod registry;
 mod steer;
@@ -48,6 +51,7 @@ pub use formula::{
     Formula, FormulaCandidate, FormulaKind, FormulaNode, Leaf, MegaTest, NodeId, ratio_key,
 };
 pub use infogain::InfoGain;
+pub use lookahead::Lookahead;
 pub use nearest::Nearest;
 pub use paper::{PaperOrdered, Probability};
 pub use ratio::Ratio;

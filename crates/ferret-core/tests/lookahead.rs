@@ -1,0 +1,141 @@
+//! `lookahead` with travel, on hand-checked states: the cluster `ratio`
+//! misses, the exact expected costs of both by enumeration, ties.
+
+use ferret_core::strategy;
+use ferret_core::{
+    Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept, TieBreak, Vec2,
+};
+use ferret_lang::Domain;
+
+/// One test per object: x0, p = 0.5, cost 1, checked at the object.
+const DOMAIN: &str = "\
+    t0(?o : object){ robot-actions: (a0(?o)) }\n\
+    feature x0(?x : object) by t0(?x);\n\
+    prior x0(?x) : 0.5;\n\
+    cost a0 = 1;\n\
+    query one = find(object(?x)):(<x0(?x)>).";
+
+fn engine(name: &str, tie_break: TieBreak, seed: u64) -> Engine {
+    let d = Domain::parse(DOMAIN).expect("the test domain checks");
+    let q = d.query("one").unwrap().clone();
+    let config = EngineConfig {
+        tie_break,
+        ..EngineConfig::default()
+    };
+    Engine::builder(d, q)
+        .seed(seed)
+        .config(config)
+        .boxed_strategy(strategy::by_name(name).unwrap())
+        .build()
+}
+
+/// Runs the search over `objects` (id, position; the robot starts at the
+/// origin) with each object's x0 given by `holds`, moving the robot to
+/// each check's object: the objects checked, in order, and the cost
+/// (travel + 1 per check).
+fn run(
+    name: &str,
+    objects: &[(&str, Vec2)],
+    holds: &[bool],
+    tie_break: TieBreak,
+    seed: u64,
+) -> (Vec<String>, f64) {
+    let mut e = engine(name, tie_break, seed);
+    let mut percepts = vec![Percept::Robot { at: Vec2::ZERO }];
+    percepts.extend(
+        objects
+            .iter()
+            .map(|(id, at)| ObjectPercept::new(*id, "thing").at(*at).into()),
+    );
+    e.perceive(percepts).unwrap();
+    let (mut robot, mut order, mut cost) = (Vec2::ZERO, Vec::new(), 0.0);
+    loop {
+        match e.next_decision() {
+            Decision::Check(c) => {
+                let i = objects.iter().position(|o| o.0 == c.candidate).unwrap();
+                let at = objects[i].1;
+                cost += f64::from(robot.distance(at)) + 1.0;
+                robot = at;
+                order.push(c.candidate.clone());
+                let seen = Observation::new("x0", &[objects[i].0], Observed::bool(holds[i]));
+                e.report(c.action, [Percept::Robot { at }, seen.into()])
+                    .unwrap();
+            }
+            Decision::Found(_) | Decision::Failed(_) => return (order, cost),
+            other => panic!("{other:?}"),
+        }
+    }
+}
+
+/// The exact expected cost: every assignment of the objects' x0, weighted.
+fn expected_cost(name: &str, objects: &[(&str, Vec2)]) -> f64 {
+    let n = objects.len();
+    (0..1u32 << n)
+        .map(|bits| {
+            let holds: Vec<bool> = (0..n).map(|i| bits >> i & 1 == 1).collect();
+            0.5f64.powi(n as i32) * run(name, objects, &holds, TieBreak::First, 0).1
+        })
+        .sum()
+}
+
+/// `a` and `b` a metre apart, 10 m away; `c` alone, 8 m the other way.
+fn cluster() -> [(&'static str, Vec2); 3] {
+    [
+        ("a", Vec2::new(10.0, 0.0)),
+        ("b", Vec2::new(10.0, 1.0)),
+        ("c", Vec2::new(-8.0, 0.0)),
+    ]
+}
+
+#[test]
+fn lookahead_goes_to_the_cluster_that_ratio_leaves_for_later() {
+    let objects = cluster();
+    // ratio: c first (9 / 0.5 = 18 against a's 11 / 0.5 = 22), then a
+    // (19 / 0.5 from c) and b: 9 + 0.5·(18 + 1) + 0.25·(1 + 1) = 19.
+    // lookahead: a (Q = 11 + 0.5·(b then c: 2 + 0.5·(√325 + 1))), then b,
+    // then c: 11 + 0.5·2 + 0.25·(√325 + 1), the least of the six orders
+    // (a search over three single tests is an order).
+    let none = [false; 3];
+    let (order, _) = run("ratio", &objects, &none, TieBreak::First, 0);
+    assert_eq!(order, ["c", "a", "b"]);
+    let (order, _) = run("lookahead", &objects, &none, TieBreak::First, 0);
+    assert_eq!(order, ["a", "b", "c"]);
+    let ratio = expected_cost("ratio", &objects);
+    let lookahead = expected_cost("lookahead", &objects);
+    let want = 11.0 + 0.5 * 2.0 + 0.25 * (325f64.sqrt() + 1.0);
+    assert!((ratio - 19.0).abs() < 1e-5, "ratio {ratio}");
+    assert!((lookahead - want).abs() < 1e-5, "lookahead {lookahead}");
+    // Brute force over the orders: no order costs less.
+    let d = |i: usize, j: usize| f64::from(objects[i].1.distance(objects[j].1));
+    let from0 = |i: usize| f64::from(objects[i].1.length());
+    let orders = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
+    let best = orders
+        .iter()
+        .map(|o| from0(o[0]) + 1.0 + 0.5 * (d(o[0], o[1]) + 1.0) + 0.25 * (d(o[1], o[2]) + 1.0))
+        .fold(f64::INFINITY, f64::min);
+    assert!((lookahead - best).abs() < 1e-5, "{lookahead} vs {best}");
+}
+
+#[test]
+fn ties_go_to_the_first_perceived_or_to_the_seed() {
+    // a and b mirror each other: every Q ties.
+    let objects = [("a", Vec2::new(5.0, 0.0)), ("b", Vec2::new(-5.0, 0.0))];
+    let first = |seed| run("lookahead", &objects, &[false; 2], TieBreak::First, seed).0;
+    for seed in 0..4 {
+        assert_eq!(first(seed), ["a", "b"]);
+    }
+    let drawn = |seed| run("lookahead", &objects, &[false; 2], TieBreak::Random, seed).0;
+    let mut seen = std::collections::BTreeSet::new();
+    for seed in 0..16 {
+        assert_eq!(drawn(seed), drawn(seed), "seed {seed}");
+        seen.insert(drawn(seed)[0].clone());
+    }
+    assert_eq!(seen.len(), 2, "both sides are drawn: {seen:?}");
+}
