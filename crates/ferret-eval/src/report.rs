@@ -21,11 +21,12 @@ use crate::rollout::Rollout;
 /// (evaluated exactly through [`crate::bridge`]), then `static-ratio`, a
 /// plan computed once that the engine has no counterpart of (reference
 /// policy).
-pub const STRATEGIES: [&str; 8] = [
+pub const STRATEGIES: [&str; 9] = [
     "paper",
     "paper-ordered",
     "nearest",
     "ratio",
+    "lookahead",
     "infogain",
     "rollout",
     "planner",
@@ -35,11 +36,12 @@ pub const STRATEGIES: [&str; 8] = [
 /// The engine strategies of [`STRATEGIES`]. (`utility` is reported apart,
 /// in [`SolveReport::stopping`]: it may accept or give up before the search
 /// is over, so its cost is not comparable with the optimum's.)
-pub const ENGINE_STRATEGIES: [&str; 8] = [
+pub const ENGINE_STRATEGIES: [&str; 9] = [
     "paper",
     "paper-ordered",
     "nearest",
     "ratio",
+    "lookahead",
     "infogain",
     "blackwell",
     "rollout",
@@ -60,13 +62,13 @@ pub const ENGINE_MAX_TESTS: usize = 12;
 /// A factory of fresh engine strategies called `name` (one of
 /// [`ENGINE_STRATEGIES`]), as the bridge builds one engine per state.
 ///
-/// `paper`, `paper-ordered`, `nearest`, `ratio` and `infogain` are the core
-/// strategies ([`ferret_core::strategy::by_name`]); `rollout` is [`Rollout`]
-/// (h = 2) and `planner` is [`Planner`] (default limits; its clones share
-/// the plan).
+/// `paper`, `paper-ordered`, `nearest`, `ratio`, `lookahead` and `infogain`
+/// are the core strategies ([`ferret_core::strategy::by_name`]); `rollout`
+/// is [`Rollout`] (h = 2) and `planner` is [`Planner`] (default limits; its
+/// clones share the plan).
 pub fn engine_strategy(name: &str) -> Option<Box<dyn Fn() -> Box<dyn Strategy>>> {
     Some(match name {
-        "paper" | "paper-ordered" | "nearest" | "ratio" | "infogain" => {
+        "paper" | "paper-ordered" | "nearest" | "ratio" | "lookahead" | "infogain" => {
             let name = name.to_owned();
             Box::new(move || by_name(&name).expect("a core strategy"))
         }
