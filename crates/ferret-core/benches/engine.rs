@@ -108,7 +108,7 @@ fn decision_latency(c: &mut Criterion) {
     for (travel, label) in [(false, "fixed-costs"), (true, "travel")] {
         let mut group = c.benchmark_group(format!("decision/{label}"));
         group.sample_size(10);
-        for strategy in ["paper", "ratio"] {
+        for strategy in ["paper", "ratio", "lookahead"] {
             for n in [10, 100, 1_000, 10_000, 100_000] {
                 let mut e = engine(&d, strategy, n, travel);
                 cycle(&mut e);
