@@ -40,7 +40,8 @@ pub struct Args {
     #[arg(long, default_value = "ferret-out")]
     out: PathBuf,
     /// The selection criterion: `paper` (the paper's probability criterion),
-    /// `ratio` (recommended when costs are known), `blackwell` (for the
+    /// `ratio` (recommended when costs are known), `lookahead` (`ratio`
+    /// looking two checks ahead with travel), `blackwell` (for the
     /// noise-aware engine with a unique target), `paper-ordered`,
     /// `nearest`, `utility`, `infogain`, `rollout` or `planner`.
     #[arg(long, default_value = "paper")]
@@ -93,8 +94,8 @@ impl Default for Args {
 }
 
 /// The strategy called `name`: any the evaluation harness knows that runs
-/// in the engine (paper, paper-ordered, nearest, ratio, utility, infogain,
-/// blackwell, rollout, planner).
+/// in the engine (paper, paper-ordered, nearest, ratio, lookahead, utility,
+/// infogain, blackwell, rollout, planner).
 pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
     match ferret_eval::harness::engine_strategy(name) {
         Some(s) => Ok((s.make)()),

@@ -7,8 +7,8 @@ use pyo3::prelude::*;
 
 use crate::errors::config_error;
 
-/// The strategy called `name` (paper, ratio, blackwell, paper-ordered,
-/// nearest, utility, infogain, rollout, planner).
+/// The strategy called `name` (paper, ratio, lookahead, blackwell,
+/// paper-ordered, nearest, utility, infogain, rollout, planner).
 pub fn strategy(py: Python<'_>, name: &str) -> PyResult<Box<dyn Strategy>> {
     match ferret_eval::harness::engine_strategy(name) {
         Some(s) => Ok((s.make)()),

@@ -69,8 +69,8 @@ pub struct Lookahead {
 
 impl Default for Lookahead {
     /// 8 candidates, 3 leaves each, 4 nearest checks, 3 looked at two deep,
-    /// 2 followed: at 8 and 12 tests, within 0.1 % of the optimum on
-    /// average (docs/strategies.md).
+    /// 2 followed: on the travel family of `ferret eval` (8 and 12 tests),
+    /// within 0.1 % of the optimum on average and 5 % at worst.
     fn default() -> Lookahead {
         Lookahead {
             candidates: 8,
