@@ -69,8 +69,11 @@ pub struct Lookahead {
 
 impl Default for Lookahead {
     /// 8 candidates, 3 leaves each, 4 nearest checks, 3 looked at two deep,
-    /// 2 followed: on the travel family of `ferret eval` (8 and 12 tests),
-    /// within 0.1 % of the optimum on average and 5 % at worst.
+    /// 2 followed. On the travel family of `ferret eval` (exact cost /
+    /// optimum, 2000 instances; docs/performance.md): 8 tests, mean 1.00044
+    /// and worst 1.047 on seeds 0–1999, 1.00052 and 1.069 on the never-tuned
+    /// seeds 100000–101999; 12 tests, 1.00089 and 1.042, then 1.00117 and
+    /// 1.063.
     fn default() -> Lookahead {
         Lookahead {
             candidates: 8,
