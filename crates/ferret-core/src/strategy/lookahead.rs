@@ -1,10 +1,8 @@
 //! `lookahead`: a two-step lookahead over a few checks, valued by `ratio`
 //! re-planned on where the robot may be: the best rule with travel.
 
-use glam::Vec2;
-
 use super::formula::{Formula, NodeId};
-use super::pool::{Given, Pool};
+use super::pool::{Given, Place, Pool};
 use super::ratio::{Ratio, candidate_score};
 use super::steer::{LeafChoice, LeafPick};
 use super::{CandidateView, Ties};
@@ -21,22 +19,20 @@ use super::{CandidateView, Ties};
 /// Q₁(f) = c(robot → f) + p_f V(f holds) + (1 − p_f) V(f fails),
 ///
 /// with V the expected cost of the rest of the search from f's site (the
-/// robot is there after checking f), over the pool below: `ratio` run on
-/// the *distribution* of the robot's position. At each junction the next
-/// child is `ratio`'s, its leaf costs the expected travel from where the
-/// robot may be plus the declared cost; a leaf charges each place its mass
-/// × (travel from there + cost) and moves the mass to its site, split
-/// p / 1 − p between holding and failing. That is the exact expected cost
-/// of a real policy, measuring each check from where the previous one
-/// left the robot, which `ratio`'s mega-test (every check from here)
-/// ignores. Then, for the [`Lookahead::deep`] checks of least Q₁, one step
-/// deeper:
+/// robot is there after checking f), over the pool below, by `ratio`
+/// played on where the robot may be: the next candidate is `ratio`'s from
+/// the most probable place, then its leaves are checked in `ratio`'s order
+/// from each place, each check measured from where the previous one left
+/// the robot, which `ratio`'s mega-test (every check from here) ignores.
+/// That is the exact expected cost of a real policy, cached per candidate
+/// and place for the decision. Then, for the [`Lookahead::deep`] checks of
+/// least Q₁, one step deeper:
 ///
 /// Q₂(f) = c(robot → f) + Σ_o P(o) min_g Q₁(g | f = o, from f's site),
 ///
-/// g among the [`Lookahead::follow`] best of the first step still open,
-/// the first leaves of `ratio`'s best item from f's site, and the check
-/// nearest to it. The choice is the least Q₂; its score is −Q₂.
+/// g among the [`Lookahead::follow`] best of the first step still open
+/// and `ratio`'s choice from f's site. The choice is the least Q₂; its
+/// score is −Q₂.
 ///
 /// The first checks looked at are the first [`Lookahead::leaves`] of the
 /// depth-first order of the [`Lookahead::candidates`] best candidates by
@@ -68,17 +64,17 @@ pub struct Lookahead {
 }
 
 impl Default for Lookahead {
-    /// 8 candidates, 3 leaves each, 4 nearest checks, 3 looked at two deep,
+    /// 5 candidates, 3 leaves each, 3 nearest checks, 3 looked at two deep,
     /// 2 followed. On the travel family of `ferret eval` (exact cost /
-    /// optimum, 2000 instances; docs/performance.md): 8 tests, mean 1.00044
-    /// and worst 1.047 on seeds 0–1999, 1.00052 and 1.069 on the never-tuned
-    /// seeds 100000–101999; 12 tests, 1.00089 and 1.042, then 1.00117 and
-    /// 1.063.
+    /// optimum, 2000 instances; docs/performance.md): 8 tests, mean 1.00050
+    /// and worst 1.047 on seeds 0–1999, 1.00060 and 1.069 on the never-tuned
+    /// seeds 100000–101999; 12 tests, 1.00086 and 1.042, then 1.00121 and
+    /// 1.064.
     fn default() -> Lookahead {
         Lookahead {
-            candidates: 8,
+            candidates: 5,
             leaves: 3,
-            nearest: 4,
+            nearest: 3,
             deep: 3,
             follow: 2,
         }
@@ -104,67 +100,70 @@ fn smallest(keys: &[f64], n: usize) -> Vec<usize> {
     idx
 }
 
-/// One step of the lookahead: check `leaf` from `from` under `given`.
-struct Step<'p> {
-    pool: &'p Pool,
+/// The `n` leaves of least step cost (ties: the first declared), in
+/// ascending step cost, without sorting them all.
+fn nearest(formula: &Formula<'_>, n: usize) -> Vec<NodeId> {
+    let mut best: Vec<(f64, NodeId)> = Vec::with_capacity(n + 1);
+    for (id, l) in formula.leaves() {
+        let c = formula.step_cost(l);
+        if best.len() == n && best.last().is_none_or(|w| c >= w.0) {
+            continue;
+        }
+        let at = best.partition_point(|e| e.0 <= c);
+        best.insert(at, (c, id));
+        best.truncate(n);
+    }
+    best.into_iter().map(|e| e.1).collect()
 }
 
-impl Step<'_> {
-    /// Where the robot is after checking `leaf` from `from`.
-    fn after(&self, leaf: u32, from: Vec2) -> Vec2 {
-        self.pool.leaf(leaf).site.unwrap_or(from)
+/// Q₁: check `leaf` from place `from` under `given`, then the pool's
+/// value from where it leaves the robot.
+fn q1(pool: &mut Pool, leaf: u32, from: Place, given: Given) -> f64 {
+    let p = pool.leaf(leaf).p;
+    let to = pool.after(leaf, from);
+    let mut q = pool.step(leaf, from);
+    if p > 0.0 {
+        q += p * pool.value(to, given.with(leaf, true));
     }
-
-    /// Travel from `from` + declared cost of `leaf`.
-    fn cost(&self, leaf: u32, from: Vec2) -> f64 {
-        let l = self.pool.leaf(leaf);
-        l.site.map_or(0.0, |s| f64::from(from.distance(s))) + l.cost
+    if p < 1.0 {
+        q += (1.0 - p) * pool.value(to, given.with(leaf, false));
     }
-
-    /// Q₁: `leaf`, then the pool's value from its site.
-    fn q1(&self, leaf: u32, from: Vec2, given: Given) -> f64 {
-        let p = self.pool.leaf(leaf).p;
-        let to = self.after(leaf, from);
-        let mut q = self.cost(leaf, from);
-        if p > 0.0 {
-            q += p * self.pool.value(to, given.with(leaf, true));
-        }
-        if p < 1.0 {
-            q += (1.0 - p) * self.pool.value(to, given.with(leaf, false));
-        }
-        q
-    }
+    q
 }
 
 impl Lookahead {
-    /// The second checks after `f` = `holds`, from `to`: the `follow` best
-    /// of `ranked` still open, the first leaves of `ratio`'s best item and
-    /// the nearest open check.
-    fn seconds(&self, pool: &Pool, ranked: &[u32], f: u32, to: Vec2, given: Given) -> Vec<u32> {
+    /// The second checks after `f` = `holds`, from place `to`: the `follow`
+    /// best of `ranked` still open and `ratio`'s choice from there.
+    fn seconds(
+        &self,
+        pool: &mut Pool,
+        ranked: &[u32],
+        f: u32,
+        to: Place,
+        given: Given,
+    ) -> Vec<u32> {
         let mut out: Vec<u32> = ranked
             .iter()
             .copied()
             .filter(|&g| g != f && pool.relevant(g, given))
             .take(self.follow)
             .collect();
-        let best_item = pool
-            .items()
-            .iter()
-            .copied()
-            .filter(|&i| pool.truth(i, given).is_none())
-            .map(|i| (pool.key(i, to, given), i))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best_item: Option<(f64, u32)> = None;
+        for i in 0..pool.items().len() {
+            let item = pool.items()[i];
+            if pool.truth(item, given).is_some() {
+                continue;
+            }
+            let k = pool.key(i, to, given);
+            if best_item.is_none_or(|b| k < b.0) {
+                best_item = Some((k, item));
+            }
+        }
         let mut firsts = Vec::new();
         if let Some((_, item)) = best_item {
-            pool.first_leaves(item, to, given, self.leaves, &mut firsts);
+            pool.first_leaves(item, to, given, 1, &mut firsts);
         }
-        let step = Step { pool };
-        let nearest = pool
-            .leaves()
-            .filter(|&g| pool.relevant(g, given))
-            .map(|g| (step.cost(g, to), g))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        for g in firsts.into_iter().chain(nearest.map(|e| e.1)) {
+        for g in firsts {
             if !out.contains(&g) {
                 out.push(g);
             }
@@ -193,14 +192,8 @@ impl LeafChoice for Lookahead {
             let order = formula.order(formula.candidates()[k].root, &cost);
             firsts.extend(order.into_iter().take(self.leaves));
         }
-        let leaves: Vec<(NodeId, f64)> = formula
-            .leaves()
-            .map(|(id, l)| (id, formula.step_cost(l)))
-            .collect();
-        let near_costs: Vec<f64> = leaves.iter().map(|e| e.1).collect();
         let mut members = best.clone();
-        for i in smallest(&near_costs, self.nearest) {
-            let id = leaves[i].0;
+        for id in nearest(formula, self.nearest) {
             firsts.push(id);
             let k = formula.node(id).candidate;
             if !members.contains(&k) {
@@ -209,15 +202,13 @@ impl LeafChoice for Lookahead {
         }
         firsts.sort_unstable();
         firsts.dedup();
-        let pool = Pool::new(formula, &members);
-        let at: Vec<u32> = firsts
-            .iter()
-            .map(|&id| {
-                pool.leaf_node(id)
-                    .expect("a first check's candidate is pooled")
-            })
-            .collect();
-        let step = Step { pool: &pool };
+        let mut pool = Pool::new(formula, &members, robot);
+        // A candidate past the pool's size is left out with its leaves.
+        firsts.retain(|&id| pool.leaf_node(id).is_some());
+        let at: Vec<u32> = firsts.iter().filter_map(|&id| pool.leaf_node(id)).collect();
+        if at.is_empty() {
+            return Ratio.choose_leaf(formula, ties);
+        }
         let pick = |i: usize, score: f64, tied: usize| LeafPick {
             leaf: formula
                 .leaf(firsts[i])
@@ -230,40 +221,34 @@ impl LeafChoice for Lookahead {
             return pick(0, 0.0, 1);
         }
         // One step deep for all, ranked by (Q₁, declaration order).
-        let q1: Vec<f64> = at
+        let q1s: Vec<f64> = at
             .iter()
-            .map(|&f| step.q1(f, robot, Given::default()))
+            .map(|&f| q1(&mut pool, f, 0, Given::default()))
             .collect();
-        let ranked_idx = smallest(&q1, at.len());
+        let ranked_idx = smallest(&q1s, at.len());
         let ranked: Vec<u32> = ranked_idx.iter().map(|&i| at[i]).collect();
         // Two steps deep for the best few, in declaration order.
         let mut deep: Vec<usize> = ranked_idx.iter().copied().take(self.deep.max(1)).collect();
         deep.sort_unstable();
-        let scores: Vec<f64> = deep
-            .iter()
-            .map(|&i| {
-                let f = at[i];
-                let p = pool.leaf(f).p;
-                let to = step.after(f, robot);
-                let mut q = step.cost(f, robot);
-                for (holds, w) in [(true, p), (false, 1.0 - p)] {
-                    if w <= 0.0 {
-                        continue;
-                    }
-                    let given = Given::default().with(f, holds);
-                    if pool.over(given) {
-                        continue;
-                    }
-                    let rest = self
-                        .seconds(&pool, &ranked, f, to, given)
-                        .into_iter()
-                        .map(|g| step.q1(g, to, given))
-                        .fold(f64::INFINITY, f64::min);
-                    q += w * rest;
+        let mut scores = Vec::with_capacity(deep.len());
+        for &i in &deep {
+            let f = at[i];
+            let p = pool.leaf(f).p;
+            let to = pool.after(f, 0);
+            let mut q = pool.step(f, 0);
+            for (holds, w) in [(true, p), (false, 1.0 - p)] {
+                let given = Given::default().with(f, holds);
+                if w <= 0.0 || pool.over(given) {
+                    continue;
                 }
-                -q
-            })
-            .collect();
+                let mut rest = f64::INFINITY;
+                for g in self.seconds(&mut pool, &ranked, f, to, given) {
+                    rest = rest.min(q1(&mut pool, g, to, given));
+                }
+                q += w * rest;
+            }
+            scores.push(-q);
+        }
         let choice = ties.best(&scores);
         pick(deep[choice.index], choice.score, choice.tied)
     }

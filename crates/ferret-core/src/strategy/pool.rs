@@ -1,33 +1,37 @@
 //! The lookahead's pool: a few candidates of the residual [`Formula`],
 //! copied small, and the expected cost of finishing the search over them
-//! by `ratio` re-planned on where the robot may be.
+//! by `ratio`, following the robot from site to site.
 //!
 //! # The value
 //!
-//! [`Pool::value`] estimates the expected cost of the rest of the search
-//! from a point, with some leaves already decided ([`Given`]), by
-//! simulating `ratio` *on the distribution of the robot's position* instead
-//! of branching on every outcome:
+//! [`Pool::value`] is the exact expected cost of one policy from a place,
+//! with some leaves already decided ([`Given`]): `ratio` played on where
+//! the robot may be, without branching on every outcome.
 //!
-//! - the robot's whereabouts are a few places with probability mass (at
-//!   the start, one place with mass 1);
-//! - at each junction (Φ's top-level OR first) the next child is the one
-//!   of best [`ratio_key`] with leaf costs = declared cost + *expected*
-//!   travel from the whereabouts (the child's mega-test, as `ratio` would
-//!   re-plan it), and it is run on them: a leaf costs, for each place,
-//!   its mass × (travel from there + declared cost), and sends its mass
-//!   on to its site, split p / 1 − p between "holds" and "fails";
-//! - an AND goes on with the mass that held, an OR with the mass that
-//!   failed; the search is over for the mass that verified a candidate.
+//! - The robot's *whereabouts* are a few places with probability mass (at
+//!   the start, one place with mass 1). A place is where the robot is now
+//!   or a leaf's site.
+//! - The next candidate (Φ's top-level item) is the one of best
+//!   [`ratio_key`] from the most probable place, its leaf costs the travel
+//!   from there plus the declared cost: `ratio`'s choice, made once for all
+//!   the places.
+//! - It is then run from each place: its leaves in `ratio`'s order,
+//!   re-planned at each junction from where the robot may be inside it; a
+//!   leaf charges each place its mass × (travel from there + declared
+//!   cost) and moves the mass to its site, split p / 1 − p between holding
+//!   and failing. The mass that verifies the candidate ends the search;
+//!   the rest, at the places where the candidate failed, goes on to the
+//!   next candidate.
 //!
-//! With fixed costs this is the expected cost of the depth-first order;
-//! with travel it is the exact expected cost of a real policy (re-planning
-//! from the mean travel rather than from the actual place), so it is
-//! never below the optimum, and it sees what `ratio`'s mega-test ignores:
-//! that after a check the robot is at its site, and the next check is
-//! measured from there. A place is a leaf's site, so the whereabouts hold
-//! at most one place per leaf run plus the start. Children are taken as
-//! independent (Eq. 2), as `ratio`'s expected costs take them.
+//! So each check is measured from where the previous one left the robot,
+//! which `ratio`'s mega-test (every check from here) ignores, and the
+//! value, a real policy's cost, is never below the optimum. Children are
+//! taken as independent (Eq. 2), as `ratio`'s expected costs take them.
+//!
+//! What one candidate costs from one place depends only on the two and on
+//! the leaves decided in it, so it is computed once per decision
+//! ([`Pool`] caches it by candidate variant and place): a value is then a
+//! few look-ups per candidate.
 //!
 //! Leaves outside the pool are left out. The pool's total probability of
 //! failing, Π (1 − P_k), is a martingale under the outcomes of its own
@@ -39,9 +43,79 @@ use glam::Vec2;
 use super::formula::{Formula, FormulaKind, NodeId, ratio_key};
 use ferret_lang::model::Junction;
 
+/// A place the robot may be at: 0 is where it is now, then one per sited
+/// leaf of the pool.
+pub(crate) type Place = u32;
+
 /// Where the robot may be: places with their probability mass (not
-/// normalised).
-type Whereabouts = Vec<(Vec2, f64)>;
+/// normalised). A few places inline (the usual case: where one candidate
+/// fails), more on the heap.
+#[derive(Clone, Debug)]
+enum Whereabouts {
+    Few(usize, [(Place, f64); FEW]),
+    Many(Vec<(Place, f64)>),
+}
+
+/// How many places [`Whereabouts`] holds inline.
+const FEW: usize = 6;
+
+impl Default for Whereabouts {
+    fn default() -> Whereabouts {
+        Whereabouts::Few(0, [(0, 0.0); FEW])
+    }
+}
+
+impl Whereabouts {
+    fn of(places: &[(Place, f64)]) -> Whereabouts {
+        let mut w = Whereabouts::default();
+        for &(p, m) in places {
+            w.add(p, m);
+        }
+        w
+    }
+
+    fn as_slice(&self) -> &[(Place, f64)] {
+        match self {
+            Whereabouts::Few(n, at) => &at[..*n],
+            Whereabouts::Many(v) => v,
+        }
+    }
+
+    fn clear(&mut self) {
+        match self {
+            Whereabouts::Few(n, _) => *n = 0,
+            Whereabouts::Many(v) => v.clear(),
+        }
+    }
+
+    /// Adds mass `m` at place `p`.
+    fn add(&mut self, p: Place, m: f64) {
+        let at = match self {
+            Whereabouts::Few(n, at) => &mut at[..*n],
+            Whereabouts::Many(v) => v.as_mut_slice(),
+        };
+        if let Some(e) = at.iter_mut().find(|e| e.0 == p) {
+            e.1 += m;
+            return;
+        }
+        match self {
+            Whereabouts::Few(n, at) if *n < FEW => {
+                at[*n] = (p, m);
+                *n += 1;
+            }
+            Whereabouts::Few(_, at) => {
+                let mut v = at.to_vec();
+                v.push((p, m));
+                *self = Whereabouts::Many(v);
+            }
+            Whereabouts::Many(v) => v.push((p, m)),
+        }
+    }
+
+    fn mass(&self) -> f64 {
+        mass(self.as_slice())
+    }
+}
 
 /// No parent: a top-level item.
 const TOP: u32 = u32::MAX;
@@ -53,8 +127,8 @@ pub(crate) struct PoolLeaf {
     pub p: f64,
     /// Its declared cost.
     pub cost: f64,
-    /// Its site, if known.
-    pub site: Option<Vec2>,
+    /// Its site's place, if it has a site.
+    pub place: Option<Place>,
     /// The formula's node.
     pub id: NodeId,
 }
@@ -79,6 +153,10 @@ impl Given {
         debug_assert!(self.n < 2, "the lookahead decides at most two leaves");
         self.at[self.n] = (leaf, holds);
         self.n += 1;
+        // Sorted, so that equal hypotheses compare equal.
+        if self.n == 2 && self.at[1].0 < self.at[0].0 {
+            self.at.swap(0, 1);
+        }
         self
     }
 
@@ -90,8 +168,31 @@ impl Given {
     }
 }
 
-/// A few candidates of a formula, copied into a small arena; see the
-/// module docs.
+/// A top-level item with some of its leaves decided.
+#[derive(Clone, Copy, Debug)]
+struct Variant {
+    item: usize,
+    given: Given,
+    /// The item's truth under `given`.
+    truth: Option<bool>,
+}
+
+/// Not computed yet, in [`Pool`]'s `runs`.
+const NO_RUN: u32 = u32::MAX;
+
+/// The most top-level items a pool holds; the candidates past it are left
+/// out.
+pub(crate) const MAX_ITEMS: usize = 64;
+
+/// A decided item, in an [`Effect`].
+const DEAD: u32 = u32::MAX;
+
+/// What a hypothesis does to the pool: up to two (item, its variant or
+/// [`DEAD`]), by item.
+type Effect = [(u32, u32); 2];
+
+/// A few candidates of a formula, copied into a small arena, with the
+/// cache of the value; see the module docs.
 #[derive(Clone, Debug)]
 pub(crate) struct Pool {
     kinds: Vec<Kind>,
@@ -100,49 +201,124 @@ pub(crate) struct Pool {
     /// Φ's top-level items (a candidate's root, or its children when the
     /// root is an OR), in the order of the candidates given.
     items: Vec<u32>,
+    /// The position in `items` of each node's item.
+    item_of: Vec<u32>,
     /// The pool node of each leaf copied, by formula node (sorted).
     leaf_of: Vec<(NodeId, u32)>,
+    places: Vec<Vec2>,
+    /// The items unconditioned (variant `i` is item `i`), then the
+    /// conditioned variants met so far.
+    variants: Vec<Variant>,
+    /// By variant, the next conditioned variant of its item (0: none; the
+    /// item's first is `next[item]`).
+    next: Vec<u32>,
+    /// By variant and place (`v · places + p`): `ratio`'s key of the
+    /// variant from the place (NaN: not computed yet).
+    keys: Vec<f64>,
+    /// By variant and place: where in `run_store` its run is ([`NO_RUN`]).
+    runs: Vec<u32>,
+    /// Runs: the expected cost from a place (mass 1), and where it fails.
+    run_store: Vec<(f64, Whereabouts)>,
+    /// By place, the items unconditioned in ascending (key, position).
+    orders: Vec<Option<Vec<u32>>>,
+    /// Scratch space of [`Pool::value`], kept to save allocations.
+    scratch: Scratch,
 }
 
-/// The travel from `from` to `site` (0 without a site).
-fn travel(from: Vec2, site: Option<Vec2>) -> f64 {
-    site.map_or(0.0, |s| f64::from(from.distance(s)))
+/// The buffers one value works in.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    w: Vec<(Place, f64)>,
+    next: Vec<(Place, f64)>,
 }
 
-fn mass(w: &Whereabouts) -> f64 {
+fn mass(w: &[(Place, f64)]) -> f64 {
     w.iter().map(|e| e.1).sum()
 }
 
 impl Pool {
     /// The pool of `formula`'s candidates `candidates` (positions in
-    /// [`Formula::candidates`]).
-    pub fn new(formula: &Formula<'_>, candidates: &[usize]) -> Pool {
+    /// [`Formula::candidates`]), the robot at `robot`.
+    pub fn new(formula: &Formula<'_>, candidates: &[usize], robot: Vec2) -> Pool {
         let mut pool = Pool {
             kinds: Vec::new(),
             parents: Vec::new(),
             kids: Vec::new(),
             items: Vec::new(),
+            item_of: Vec::new(),
             leaf_of: Vec::new(),
+            places: vec![robot],
+            variants: Vec::new(),
+            next: Vec::new(),
+            keys: Vec::new(),
+            runs: Vec::new(),
+            run_store: Vec::new(),
+            orders: Vec::new(),
+            scratch: Scratch::default(),
         };
+        // Why: growing the arena one push at a time costs more than copying.
+        let size = |k: usize| {
+            let end = formula
+                .candidates()
+                .get(k + 1)
+                .map_or(formula.nodes().len(), |c| c.root.0 as usize);
+            end - formula.candidates()[k].root.0 as usize
+        };
+        let nodes: usize = candidates.iter().map(|&k| size(k)).sum();
+        pool.kinds.reserve(nodes);
+        pool.parents.reserve(nodes);
+        pool.item_of.reserve(nodes);
+        pool.kids.reserve(nodes);
+        pool.leaf_of.reserve(nodes);
+        pool.places.reserve(nodes);
         for &k in candidates {
+            // Why: value works on a bit set of the items.
+            if pool.items.len() + formula.top_items(k).len() > MAX_ITEMS {
+                continue;
+            }
             for &item in formula.top_items(k) {
-                let id = pool.copy(formula, item, TOP);
+                let at = pool.items.len() as u32;
+                let id = pool.copy(formula, item, TOP, at);
                 pool.items.push(id);
             }
         }
         pool.leaf_of.sort_unstable();
+        // Why: growing these one push at a time cost more than the values.
+        let guess = pool.places.len() * (pool.items.len() + 4 * pool.leaf_of.len());
+        pool.keys.reserve(guess);
+        pool.runs.reserve(guess);
+        pool.run_store
+            .reserve(4 * pool.items.len() + pool.leaf_of.len());
+        pool.variants
+            .reserve(pool.items.len() + 4 * pool.leaf_of.len());
+        pool.next.reserve(pool.items.len() + 4 * pool.leaf_of.len());
+        pool.orders = vec![None; pool.places.len()];
+        for item in 0..pool.items.len() {
+            pool.push_variant(item, Given::default());
+        }
         pool
     }
 
-    fn copy(&mut self, formula: &Formula<'_>, id: NodeId, parent: u32) -> u32 {
+    fn copy(&mut self, formula: &Formula<'_>, id: NodeId, parent: u32, item: u32) -> u32 {
         let me = self.kinds.len() as u32;
         self.parents.push(parent);
+        self.item_of.push(item);
         match &formula.node(id).kind {
             FormulaKind::Leaf(l) => {
+                // One place per position: leaves at one site share it.
+                let place = l
+                    .site
+                    .map(|s| match self.places.iter().position(|&q| q == s) {
+                        Some(i) => i as Place,
+                        None => {
+                            self.places.push(s);
+                            (self.places.len() - 1) as Place
+                        }
+                    });
                 self.kinds.push(Kind::Leaf(PoolLeaf {
                     p: l.p,
                     cost: l.cost,
-                    site: l.site,
+                    place,
                     id,
                 }));
                 self.leaf_of.push((id, me));
@@ -151,7 +327,7 @@ impl Pool {
                 self.kinds.push(Kind::Junction(*j == Junction::And, 0, 0));
                 let ids: Vec<u32> = children
                     .iter()
-                    .map(|&c| self.copy(formula, c, me))
+                    .map(|&c| self.copy(formula, c, me, item))
                     .collect();
                 let start = self.kids.len() as u32;
                 self.kids.extend(ids);
@@ -178,14 +354,27 @@ impl Pool {
         }
     }
 
-    /// Every leaf of the pool, as pool nodes.
-    pub fn leaves(&self) -> impl Iterator<Item = u32> + '_ {
-        self.leaf_of.iter().map(|e| e.1)
-    }
-
-    /// Φ's top-level items in the pool.
+    /// Φ's top-level items in the pool, as pool nodes.
     pub fn items(&self) -> &[u32] {
         &self.items
+    }
+
+    /// The travel from place `from` to `leaf`'s site (0 without one).
+    fn travel(&self, from: Place, leaf: &PoolLeaf) -> f64 {
+        leaf.place.map_or(0.0, |p| {
+            f64::from(self.places[from as usize].distance(self.places[p as usize]))
+        })
+    }
+
+    /// The cost of checking `leaf` from place `from`: travel + declared cost.
+    pub fn step(&self, leaf: u32, from: Place) -> f64 {
+        let l = self.leaf(leaf);
+        self.travel(from, l) + l.cost
+    }
+
+    /// Where the robot is after checking `leaf` from place `from`.
+    pub fn after(&self, leaf: u32, from: Place) -> Place {
+        self.leaf(leaf).place.unwrap_or(from)
     }
 
     fn children(&self, n: u32) -> &[u32] {
@@ -217,6 +406,14 @@ impl Pool {
     /// Whether leaf `n` may still change the outcome under `given`: it and
     /// every node above it are undecided.
     pub fn relevant(&self, n: u32, given: Given) -> bool {
+        // Why: an item without a decided leaf is undecided, and so is every
+        // node of it.
+        if !given.at[..given.n]
+            .iter()
+            .any(|&(l, _)| self.item_of[l as usize] == self.item_of[n as usize])
+        {
+            return true;
+        }
         let mut at = n;
         loop {
             if self.truth(at, given).is_some() {
@@ -232,39 +429,55 @@ impl Pool {
     /// Whether the search over the pool is over under `given`: an item
     /// holds, or every item fails.
     pub fn over(&self, given: Given) -> bool {
-        let mut all_fail = true;
-        for &i in &self.items {
-            match self.truth(i, given) {
+        // Only an item with a decided leaf can be decided.
+        let mut failed = 0;
+        for (k, &(l, _)) in given.at[..given.n].iter().enumerate() {
+            let i = self.item_of[l as usize];
+            if given.at[..k]
+                .iter()
+                .any(|&(e, _)| self.item_of[e as usize] == i)
+            {
+                continue;
+            }
+            match self.truth(self.items[i as usize], given) {
                 Some(true) => return true,
-                Some(false) => {}
-                None => all_fail = false,
+                Some(false) => failed += 1,
+                None => {}
             }
         }
-        all_fail
+        failed == self.items.len()
     }
 
     /// The mega-test (C, P) of node `n` with leaf costs = declared cost +
     /// expected travel from `from` (total mass `m` > 0), a decided leaf
     /// free: `ratio`'s plan of `n` from there.
-    fn mega(&self, n: u32, from: &Whereabouts, m: f64, given: Given) -> (f64, f64) {
+    fn mega(&self, n: u32, from: &[(Place, f64)], m: f64, given: Given) -> (f64, f64) {
         match self.kinds[n as usize] {
             Kind::Leaf(l) => match given.get(n) {
                 Some(v) => (0.0, if v { 1.0 } else { 0.0 }),
                 None => {
-                    let t: f64 = from.iter().map(|&(x, w)| w * travel(x, l.site)).sum();
+                    let t: f64 = from.iter().map(|&(x, w)| w * self.travel(x, &l)).sum();
                     (t / m + l.cost, l.p)
                 }
             },
             Kind::Junction(is_and, ..) => {
-                let mut m2: Vec<(f64, f64)> = self
-                    .children(n)
-                    .iter()
-                    .map(|&c| self.mega(c, from, m, given))
-                    .collect();
-                let key = |e: &(f64, f64)| ratio_key(e.0, if is_and { 1.0 - e.1 } else { e.1 });
-                m2.sort_by(|a, b| key(a).total_cmp(&key(b)));
+                let kids = self.children(n);
+                // (key, C, P) of each child; on the stack for small junctions.
+                let mut small = [(0.0, 0.0, 0.0); 8];
+                let mut large = Vec::new();
+                let m2: &mut [(f64, f64, f64)] = if kids.len() <= small.len() {
+                    &mut small[..kids.len()]
+                } else {
+                    large.resize(kids.len(), (0.0, 0.0, 0.0));
+                    &mut large
+                };
+                for (e, &c) in m2.iter_mut().zip(kids) {
+                    let (mc, mp) = self.mega(c, from, m, given);
+                    *e = (ratio_key(mc, if is_and { 1.0 - mp } else { mp }), mc, mp);
+                }
+                m2.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let (mut c, mut reach) = (0.0, 1.0);
-                for (mc, mp) in m2 {
+                for &(_, mc, mp) in m2.iter() {
                     c += reach * mc;
                     reach *= if is_and { mp } else { 1.0 - mp };
                 }
@@ -273,114 +486,385 @@ impl Pool {
         }
     }
 
-    /// Runs node `n` on whereabouts `w`: its expected cost and the
-    /// whereabouts of the mass for which it holds and fails.
-    fn run(&self, n: u32, w: Whereabouts, given: Given) -> (f64, Whereabouts, Whereabouts) {
+    /// Runs node `n` on whereabouts `w`: its expected cost; the mass for
+    /// which it holds is added to `held`, the rest to `failed`, at the
+    /// places the robot is then.
+    fn run(
+        &self,
+        n: u32,
+        w: &[(Place, f64)],
+        given: Given,
+        held: &mut Whereabouts,
+        failed: &mut Whereabouts,
+    ) -> f64 {
         match self.kinds[n as usize] {
-            Kind::Leaf(l) => match given.get(n) {
-                Some(true) => (0.0, w, Vec::new()),
-                Some(false) => (0.0, Vec::new(), w),
-                None => {
-                    let m = mass(&w);
-                    let c = w.iter().map(|&(x, q)| q * travel(x, l.site)).sum::<f64>() + m * l.cost;
-                    match l.site {
-                        Some(s) => (c, vec![(s, m * l.p)], vec![(s, m * (1.0 - l.p))]),
-                        None => {
-                            let held = w.iter().map(|&(x, q)| (x, q * l.p)).collect();
-                            let failed = w.iter().map(|&(x, q)| (x, q * (1.0 - l.p))).collect();
-                            (c, held, failed)
+            Kind::Leaf(l) => {
+                let (p, cost) = match given.get(n) {
+                    Some(v) => (if v { 1.0 } else { 0.0 }, None),
+                    None => (l.p, Some(l.cost)),
+                };
+                let mut c = 0.0;
+                for &(x, q) in w {
+                    let to = match cost {
+                        Some(cost) => {
+                            c += q * (self.travel(x, &l) + cost);
+                            l.place.unwrap_or(x)
                         }
+                        None => x,
+                    };
+                    if p > 0.0 {
+                        held.add(to, q * p);
+                    }
+                    if p < 1.0 {
+                        failed.add(to, q * (1.0 - p));
                     }
                 }
-            },
-            Kind::Junction(is_and, ..) => self.replan(is_and, self.children(n), w, given),
+                c
+            }
+            Kind::Junction(is_and, ..) if self.plain(n, given) => {
+                self.run_plain(n, is_and, w, held, failed)
+            }
+            Kind::Junction(is_and, ..) => {
+                let kids = self.children(n);
+                let mut small = [false; 16];
+                let mut large = Vec::new();
+                let done: &mut [bool] = if kids.len() <= small.len() {
+                    &mut small[..kids.len()]
+                } else {
+                    large.resize(kids.len(), false);
+                    &mut large
+                };
+                let mut on = Whereabouts::of(w);
+                let (mut h, mut f) = (Whereabouts::default(), Whereabouts::default());
+                let mut cost = 0.0;
+                for _ in 0..kids.len() {
+                    let m = on.mass();
+                    if m <= 0.0 {
+                        break;
+                    }
+                    // The first of the best keys: declaration order breaks ties.
+                    let mut best: Option<(f64, usize)> = None;
+                    for (i, &c) in kids.iter().enumerate() {
+                        if done[i] {
+                            continue;
+                        }
+                        let (mc, mp) = self.mega(c, on.as_slice(), m, given);
+                        let k = ratio_key(mc, if is_and { 1.0 - mp } else { mp });
+                        if best.is_none_or(|b| k < b.0) {
+                            best = Some((k, i));
+                        }
+                    }
+                    let i = best.expect("a child is left").1;
+                    done[i] = true;
+                    h.clear();
+                    f.clear();
+                    cost += self.run(kids[i], on.as_slice(), given, &mut h, &mut f);
+                    // An AND goes on with what held, an OR with what failed.
+                    let (go_on, done, out) = if is_and {
+                        (&mut h, &f, &mut *failed)
+                    } else {
+                        (&mut f, &h, &mut *held)
+                    };
+                    for &(p, q) in done.as_slice() {
+                        out.add(p, q);
+                    }
+                    std::mem::swap(&mut on, go_on);
+                }
+                let rest = if is_and { held } else { failed };
+                for &(p, q) in on.as_slice() {
+                    rest.add(p, q);
+                }
+                cost
+            }
         }
     }
 
-    /// Runs the junction of `children` (AND when `is_and`) on `w`, choosing
-    /// each next child by `ratio` from where the robot may be then.
-    fn replan(
+    /// Whether junction `n` is a few sited leaves, none decided: then
+    /// [`Pool::run_plain`] runs it.
+    fn plain(&self, n: u32, given: Given) -> bool {
+        let kids = self.children(n);
+        kids.len() <= 16
+            && kids.iter().all(|&c| match &self.kinds[c as usize] {
+                Kind::Leaf(l) => l.place.is_some() && given.get(c).is_none(),
+                Kind::Junction(..) => false,
+            })
+    }
+
+    /// [`Pool::run`] of a junction of sited, undecided leaves: after the
+    /// first one the robot is at one place, the last leaf's site.
+    fn run_plain(
         &self,
+        n: u32,
         is_and: bool,
-        children: &[u32],
-        w: Whereabouts,
-        given: Given,
-    ) -> (f64, Whereabouts, Whereabouts) {
-        let mut left: Vec<u32> = children.to_vec();
-        let mut on = w;
-        let mut out = Whereabouts::new();
-        let mut cost = 0.0;
-        while !left.is_empty() {
-            let m = mass(&on);
+        w: &[(Place, f64)],
+        held: &mut Whereabouts,
+        failed: &mut Whereabouts,
+    ) -> f64 {
+        let kids = self.children(n);
+        let mut done = [false; 16];
+        let m0 = mass(w);
+        let (mut m, mut at, mut cost) = (m0, None, 0.0);
+        for _ in 0..kids.len() {
             if m <= 0.0 {
                 break;
             }
-            // The first of the best keys: declaration order breaks ties.
-            let mut best = (f64::INFINITY, 0);
-            for (i, &c) in left.iter().enumerate() {
-                let (mc, mp) = self.mega(c, &on, m, given);
-                let k = ratio_key(mc, if is_and { 1.0 - mp } else { mp });
-                if i == 0 || k < best.0 {
-                    best = (k, i);
+            let mut best: Option<(f64, usize, f64)> = None;
+            for (i, &c) in kids.iter().enumerate() {
+                if done[i] {
+                    continue;
+                }
+                let l = self.leaf(c);
+                // The expected travel: from the start, or from the last site.
+                let t = match at {
+                    None => w.iter().map(|&(x, q)| q * self.travel(x, l)).sum::<f64>() / m0,
+                    Some(p) => self.travel(p, l),
+                };
+                let k = ratio_key(t + l.cost, if is_and { 1.0 - l.p } else { l.p });
+                if best.is_none_or(|b| k < b.0) {
+                    best = Some((k, i, t));
                 }
             }
-            let next = left.remove(best.1);
-            let (c, held, failed) = self.run(next, on, given);
-            cost += c;
+            let (_, i, t) = best.expect("a leaf is left");
+            done[i] = true;
+            let l = self.leaf(kids[i]);
+            let site = l.place.expect("plain leaves have sites");
+            cost += m * (t + l.cost);
             if is_and {
-                out.extend(failed);
-                on = held;
+                failed.add(site, m * (1.0 - l.p));
+                m *= l.p;
             } else {
-                out.extend(held);
-                on = failed;
+                held.add(site, m * l.p);
+                m *= 1.0 - l.p;
+            }
+            at = Some(site);
+        }
+        if m > 0.0 {
+            let site = at.expect("a junction has a child");
+            if is_and {
+                held.add(site, m);
+            } else {
+                failed.add(site, m);
             }
         }
-        if is_and {
-            (cost, on, out)
-        } else {
-            (cost, out, on)
-        }
+        cost
     }
 
-    /// The expected cost of finishing the search over the pool from
-    /// `from` under `given` (see the module docs); 0 when it is over.
-    pub fn value(&self, from: Vec2, given: Given) -> f64 {
-        if self.over(given) {
-            return 0.0;
+    /// The variant of item `item` under `given` (its leaves' part of it).
+    fn variant(&mut self, item: usize, given: Given) -> usize {
+        let mut own = Given::default();
+        for &(leaf, v) in &given.at[..given.n] {
+            if self.item_of[leaf as usize] as usize == item {
+                own = own.with(leaf, v);
+            }
         }
-        self.replan(false, &self.items, vec![(from, 1.0)], given).0
+        if own.n == 0 {
+            return item;
+        }
+        // The item's conditioned variants are chained from `next[item]`.
+        let mut at = item;
+        while self.next[at] != 0 {
+            at = self.next[at] as usize;
+            if self.variants[at].given == own {
+                return at;
+            }
+        }
+        let v = self.push_variant(item, own);
+        self.next[at] = v as u32;
+        v
+    }
+
+    fn push_variant(&mut self, item: usize, given: Given) -> usize {
+        let truth = self.truth(self.items[item], given);
+        self.variants.push(Variant { item, given, truth });
+        self.next.push(0);
+        let n = self.places.len();
+        self.keys.extend(std::iter::repeat_n(f64::NAN, n));
+        self.runs.extend(std::iter::repeat_n(NO_RUN, n));
+        self.variants.len() - 1
+    }
+
+    /// `ratio`'s key of variant `v` from place `p`.
+    fn key_at(&mut self, v: usize, p: Place) -> f64 {
+        let at = v * self.places.len() + p as usize;
+        let k = self.keys[at];
+        if !k.is_nan() {
+            return k;
+        }
+        let Variant { item, given, .. } = self.variants[v];
+        let (c, q) = self.mega(self.items[item], &[(p, 1.0)], 1.0, given);
+        let k = ratio_key(c, q);
+        self.keys[at] = k;
+        k
+    }
+
+    /// Runs variant `v` from place `p` (mass 1), once.
+    fn run_at(&mut self, v: usize, p: Place) -> &(f64, Whereabouts) {
+        let at = v * self.places.len() + p as usize;
+        if self.runs[at] == NO_RUN {
+            let Variant { item, given, .. } = self.variants[v];
+            let (mut held, mut failed) = (Whereabouts::default(), Whereabouts::default());
+            let c = self.run(self.items[item], &[(p, 1.0)], given, &mut held, &mut failed);
+            self.runs[at] = self.run_store.len() as u32;
+            self.run_store.push((c, failed));
+        }
+        &self.run_store[self.runs[at] as usize]
+    }
+
+    /// `ratio`'s key of item `item` (a position in [`Pool::items`]) from
+    /// place `p` under `given`.
+    pub fn key(&mut self, item: usize, p: Place, given: Given) -> f64 {
+        let v = self.variant(item, given);
+        self.key_at(v, p)
+    }
+
+    /// The unconditioned items from place `p`, in ascending (key,
+    /// position).
+    fn order_at(&mut self, p: Place) -> &[u32] {
+        if self.orders[p as usize].is_none() {
+            let keys: Vec<f64> = (0..self.items.len()).map(|i| self.key_at(i, p)).collect();
+            let mut order: Vec<u32> = (0..self.items.len() as u32).collect();
+            order.sort_by(|&a, &b| {
+                keys[a as usize]
+                    .total_cmp(&keys[b as usize])
+                    .then(a.cmp(&b))
+            });
+            self.orders[p as usize] = Some(order);
+        }
+        self.orders[p as usize].as_deref().expect("just sorted")
+    }
+
+    /// The expected cost of finishing the search over the pool from place
+    /// `from` under `given` (see the module docs); 0 when it is over.
+    pub fn value(&mut self, from: Place, given: Given) -> f64 {
+        // The items with a decided leaf: decided, or a variant of their own.
+        let mut effect: Effect = [(DEAD, DEAD); 2];
+        let mut n = 0;
+        for &(leaf, _) in &given.at[..given.n] {
+            let i = self.item_of[leaf as usize];
+            if effect[..n].iter().any(|e| e.0 == i) {
+                continue;
+            }
+            let v = self.variant(i as usize, given);
+            effect[n] = match self.variants[v].truth {
+                Some(true) => return 0.0,
+                Some(false) => (i, DEAD),
+                None => (i, v as u32),
+            };
+            n += 1;
+        }
+        let mut sc = std::mem::take(&mut self.scratch);
+        let cost = self.value_in(from, &effect[..n], &mut sc);
+        self.scratch = sc;
+        cost
+    }
+
+    fn value_in(&mut self, from: Place, effect: &[(u32, u32)], sc: &mut Scratch) -> f64 {
+        // Untaken items are read off `orders`; the special ones (a variant
+        // of their own) are compared apart.
+        let mut untaken: u64 = if self.items.len() == 64 {
+            u64::MAX
+        } else {
+            (1u64 << self.items.len()) - 1
+        };
+        let mut special = [(0usize, 0usize); 2];
+        let mut specials = 0;
+        for &(i, v) in effect {
+            untaken &= !(1u64 << i);
+            if v != DEAD {
+                special[specials] = (i as usize, v as usize);
+                specials += 1;
+            }
+        }
+        sc.w.clear();
+        sc.w.push((from, 1.0));
+        let mut cost = 0.0;
+        while (untaken != 0 || specials > 0) && mass(&sc.w) > 0.0 {
+            // The most probable place (the first of equal masses).
+            let anchor =
+                sc.w.iter()
+                    .fold(
+                        (0, f64::NEG_INFINITY),
+                        |b, &(p, m)| if m > b.1 { (p, m) } else { b },
+                    )
+                    .0;
+            // The least (key, position): the first untaken item in the
+            // place's order, against each special variant.
+            let mut best: Option<(f64, usize, usize)> = None;
+            if untaken != 0 {
+                let first = self
+                    .order_at(anchor)
+                    .iter()
+                    .find(|&&i| untaken & (1u64 << i) != 0)
+                    .map(|&i| i as usize);
+                if let Some(i) = first {
+                    best = Some((self.key_at(i, anchor), i, i));
+                }
+            }
+            for &(i, v) in &special[..specials] {
+                let k = self.key_at(v, anchor);
+                if best.is_none_or(|b| k < b.0 || (k == b.0 && i < b.1)) {
+                    best = Some((k, i, v));
+                }
+            }
+            let (_, i, v) = best.expect("an item is left");
+            match special[..specials].iter().position(|e| e.0 == i) {
+                Some(s) => {
+                    special[s] = special[specials - 1];
+                    specials -= 1;
+                }
+                None => untaken &= !(1u64 << i),
+            }
+            sc.next.clear();
+            for &(p, m) in &sc.w {
+                let (c, failed) = self.run_at(v, p);
+                cost += m * c;
+                for &(q, u) in failed.as_slice() {
+                    match sc.next.iter_mut().find(|e| e.0 == q) {
+                        Some(e) => e.1 += m * u,
+                        None => sc.next.push((q, m * u)),
+                    }
+                }
+            }
+            std::mem::swap(&mut sc.w, &mut sc.next);
+        }
+        cost
     }
 
     /// The first `limit` relevant leaves under `given` of `ratio`'s order of
-    /// node `n` from `from` (costs: travel from there + declared cost).
-    pub fn first_leaves(&self, n: u32, from: Vec2, given: Given, limit: usize, out: &mut Vec<u32>) {
+    /// node `n` from place `from`.
+    pub fn first_leaves(
+        &self,
+        n: u32,
+        from: Place,
+        given: Given,
+        limit: usize,
+        out: &mut Vec<u32>,
+    ) {
         if out.len() >= limit || self.truth(n, given).is_some() {
             return;
         }
         match self.kinds[n as usize] {
             Kind::Leaf(_) => out.push(n),
             Kind::Junction(is_and, ..) => {
-                let here = vec![(from, 1.0)];
-                let mut order: Vec<(f64, u32)> = self
-                    .children(n)
-                    .iter()
-                    .map(|&c| {
-                        let (mc, mp) = self.mega(c, &here, 1.0, given);
-                        (ratio_key(mc, if is_and { 1.0 - mp } else { mp }), c)
-                    })
-                    .collect();
+                let kids = self.children(n);
+                let mut small = [(0.0, 0); 8];
+                let mut large = Vec::new();
+                let order: &mut [(f64, u32)] = if kids.len() <= small.len() {
+                    &mut small[..kids.len()]
+                } else {
+                    large.resize(kids.len(), (0.0, 0));
+                    &mut large
+                };
+                for (e, &c) in order.iter_mut().zip(kids) {
+                    let (mc, mp) = self.mega(c, &[(from, 1.0)], 1.0, given);
+                    *e = (ratio_key(mc, if is_and { 1.0 - mp } else { mp }), c);
+                }
                 order.sort_by(|a, b| a.0.total_cmp(&b.0));
-                for (_, c) in order {
+                for &(_, c) in order.iter() {
                     self.first_leaves(c, from, given, limit, out);
                 }
             }
         }
-    }
-
-    /// `ratio`'s key of node `n` from `from` under `given` (C/P).
-    pub fn key(&self, n: u32, from: Vec2, given: Given) -> f64 {
-        let (c, p) = self.mega(n, &vec![(from, 1.0)], 1.0, given);
-        ratio_key(c, p)
     }
 }
 
@@ -420,7 +904,8 @@ mod tests {
             "probe"
         }
         fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
-            let pool = Pool::new(formula, &[0]);
+            let robot = formula.robot().unwrap();
+            let mut pool = Pool::new(formula, &[0], robot);
             let node = |label: &str| {
                 let (id, _) = formula
                     .leaves()
@@ -430,12 +915,11 @@ mod tests {
             };
             let (f0, f1, g) = (node("f0"), node("f1"), node("g"));
             let none = Given::default();
-            let robot = formula.robot().unwrap();
             let mut reads = self.0.lock().unwrap();
-            reads.push(("root".into(), pool.value(robot, none)));
-            reads.push(("f0=0".into(), pool.value(robot, none.with(f0, false))));
-            reads.push(("f0=1".into(), pool.value(robot, none.with(f0, true))));
-            reads.push(("g=1".into(), pool.value(robot, none.with(g, true))));
+            reads.push(("root".into(), pool.value(0, none)));
+            reads.push(("f0=0".into(), pool.value(0, none.with(f0, false))));
+            reads.push(("f0=1".into(), pool.value(0, none.with(f0, true))));
+            reads.push(("g=1".into(), pool.value(0, none.with(g, true))));
             let f1_open = |given: Given| if pool.relevant(f1, given) { 1.0 } else { 0.0 };
             reads.push(("f1 open | f0=0".into(), f1_open(none.with(f0, false))));
             reads.push(("f1 open | f0=1".into(), f1_open(none.with(f0, true))));
