@@ -476,3 +476,31 @@ fn bounds_are_used_from_the_strategys_threshold_on() {
         }
     }
 }
+
+/// At scale (400 placed candidates, above its `bound_from` of 128)
+/// `lookahead` takes `ratio`'s bounds and `ratio`'s choice among the
+/// candidates they leave: its decisions are `ratio`'s, under both tie
+/// rules, and the scan's.
+#[test]
+fn lookahead_at_scale_decides_as_ratio() {
+    let mut steps = vec![Step::Robot(0, 0)];
+    for k in 0..400i32 {
+        let at = ((k % 37 - 18) as i8, (k / 37 * 3 - 15) as i8);
+        steps.push(Step::Object((k % 3) as usize, Some(at), None));
+    }
+    for k in 0..16u8 {
+        if k % 5 == 4 {
+            steps.push(Step::Robot(k as i8 - 8, 3));
+        }
+        steps.push(Step::Decide(2 * k + 1));
+    }
+    for mode in [TieBreak::First, TieBreak::Random] {
+        for query in ["marked", "marked-gas-bottle"] {
+            let run = |name: &str| {
+                let s = strategy::by_name(name).unwrap();
+                decisions(query, s, mode, 9, &steps, false)
+            };
+            assert_eq!(run("lookahead"), run("ratio"), "{query} ({mode:?})");
+        }
+    }
+}

@@ -128,6 +128,8 @@ pub struct MegaTest {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Formula<'a> {
     robot: Option<Vec2>,
+    /// Whether the engine gave only the candidates its bounds left.
+    bounded: bool,
     nodes: Vec<FormulaNode<'a>>,
     candidates: Vec<FormulaCandidate<'a>>,
 }
@@ -160,6 +162,7 @@ impl<'a> Formula<'a> {
     pub fn from_candidates(candidates: &[CandidateView<'a>]) -> Formula<'a> {
         let mut f = Formula {
             robot: candidates.first().and_then(|c| c.ctx.robot()),
+            bounded: candidates.first().is_some_and(|c| c.ctx.bounded()),
             nodes: Vec::new(),
             candidates: Vec::with_capacity(candidates.len()),
         };
@@ -184,6 +187,12 @@ impl<'a> Formula<'a> {
     /// The robot's position, if known.
     pub fn robot(&self) -> Option<Vec2> {
         self.robot
+    }
+
+    /// Whether the candidates are those the strategy's bounds left
+    /// ([`super::Context::bounded`]), not all of them.
+    pub fn bounded(&self) -> bool {
+        self.bounded
     }
 
     /// The disjuncts of Φ, in the order of the views given.

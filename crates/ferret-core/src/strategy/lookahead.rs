@@ -5,7 +5,7 @@ use super::formula::{Formula, NodeId};
 use super::pool::{Given, Place, Pool};
 use super::ratio::{Ratio, candidate_score};
 use super::steer::{LeafChoice, LeafPick};
-use super::{CandidateView, Ties};
+use super::{CandidateView, Ties, TravelBound};
 
 /// `lookahead` (use as [`super::Steer`]`::new(Lookahead::default())`):
 /// with travel, the check of least expected cost two checks ahead; with
@@ -44,6 +44,9 @@ use super::{CandidateView, Ties};
 /// - Fixed costs (the robot's position unknown, or no leaf with a site):
 ///   [`Ratio`]'s choice and candidate keys, which are optimal on depth-2
 ///   formulas; so the engine's index serves it as it serves `ratio`.
+/// - At scale (from [`Lookahead::bound_from`] checkable candidates on):
+///   `ratio`'s travel bounds, and `ratio`'s choice among the candidates
+///   they leave, so that a decision among 100 000 stays in microseconds.
 /// - Ties: the checks looked at two deep are ranked by (Q₁, declaration
 ///   order); the final choice is [`Ties::best`] on −Q₂ in declaration
 ///   order (first declared under [`super::TieBreak::First`]).
@@ -61,11 +64,15 @@ pub struct Lookahead {
     pub deep: usize,
     /// How many of the first step's best checks are second checks.
     pub follow: usize,
+    /// From how many checkable candidates on the engine prunes by
+    /// `ratio`'s travel bounds and the choice is `ratio`'s
+    /// ([`super::Strategy::bound_from`]).
+    pub bound_from: usize,
 }
 
 impl Default for Lookahead {
     /// 5 candidates, 3 leaves each, 3 nearest checks, 3 looked at two deep,
-    /// 2 followed. On the travel family of `ferret eval` (exact cost /
+    /// 2 followed, `ratio` at scale from 128 candidates. On the travel family of `ferret eval` (exact cost /
     /// optimum, 2000 instances; docs/performance.md): 8 tests, mean 1.00050
     /// and worst 1.047 on seeds 0–1999, 1.00060 and 1.069 on the never-tuned
     /// seeds 100000–101999; 12 tests, 1.00086 and 1.042, then 1.00121 and
@@ -77,6 +84,7 @@ impl Default for Lookahead {
             nearest: 3,
             deep: 3,
             follow: 2,
+            bound_from: 128,
         }
     }
 }
@@ -179,7 +187,9 @@ impl LeafChoice for Lookahead {
 
     fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
         let robot = match formula.robot() {
-            Some(r) if !fixed_costs(formula) => r,
+            // At scale the engine gives the candidates ratio's bounds
+            // leave (`bound_from`): ratio's choice among them.
+            Some(r) if !fixed_costs(formula) && !formula.bounded() => r,
             _ => return Ratio.choose_leaf(formula, ties),
         };
         // The first checks: the best candidates' first leaves, the nearest.
@@ -255,5 +265,14 @@ impl LeafChoice for Lookahead {
 
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
         Ratio.candidate_key(candidate)
+    }
+
+    /// `ratio`'s: they hold for the choice at scale.
+    fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
+        Ratio.candidate_bound(candidate)
+    }
+
+    fn bound_from(&self) -> usize {
+        self.bound_from
     }
 }
