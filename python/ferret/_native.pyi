@@ -287,7 +287,7 @@ class Engine:
         query: str,
         *,
         seed: int = 0,
-        strategy: str = "paper",
+        strategy: Optional[str] = None,
         checks: str = "bayes",
         target: Optional[str] = None,
         max_undecided: Optional[int] = None,
@@ -305,6 +305,8 @@ class Engine:
     def viewpoints(self, id: str) -> list[tuple[str, Optional[Point]]]: ...
     @property
     def strategy(self) -> str: ...
+    @property
+    def default_why(self) -> Optional[str]: ...
     @property
     def observations(self) -> int: ...
     @property
@@ -346,7 +348,7 @@ def run(
     scenario: str,
     *,
     seed: int = 0,
-    strategy: str = "paper",
+    strategy: Optional[str] = None,
     checks: Optional[str] = None,
     target: Optional[str] = None,
 ) -> SimResult: ...

@@ -303,7 +303,7 @@ class Client:
         query: str,
         *,
         seed: int = 0,
-        strategy: str = "paper",
+        strategy: Optional[str] = None,
         checks: str = "bayes",
         target: Optional[str] = None,
         max_undecided: Optional[int] = None,
@@ -334,7 +334,13 @@ class Client:
         if log:
             params["log"] = True
         opened = self.call("open", params)
-        return Session(self, opened["session"], opened["query"], opened["strategy"])
+        return Session(
+            self,
+            opened["session"],
+            opened["query"],
+            opened["strategy"],
+            opened.get("default_why"),
+        )
 
 
 def _percept(p: object) -> dict[str, Any]:
@@ -406,16 +412,24 @@ class Session:
     """One served search, with the interface of ``ferret.Engine``:
     ``perceive``, ``next_decision``, ``report``, ``pending``,
     ``candidates``, ``trace``, ``trace_json_lines``, ``strategy``,
-    ``observations``, ``evaluations``; plus ``close`` (also on leaving a
+    ``default_why``, ``observations``, ``evaluations``; plus ``close`` (also on leaving a
     ``with`` block) and ``explain``. Made by ``Client.open``.
     """
 
-    def __init__(self, client: Client, handle: str, query: str, strategy: str) -> None:
+    def __init__(
+        self,
+        client: Client,
+        handle: str,
+        query: str,
+        strategy: str,
+        default_why: Optional[str] = None,
+    ) -> None:
         """Private: ``Client.open`` makes sessions."""
         self._client = client
         self._handle = handle
         self._query = query
         self._strategy = strategy
+        self._default_why = default_why
         # The kind of each action this session was asked to do, so that a
         # report's `null` reads as UNDECIDED after a check, None after an
         # exploration (as Engine.report returns them).
@@ -515,6 +529,11 @@ class Session:
     def strategy(self) -> str:
         """The selection criterion's name."""
         return self._strategy
+
+    @property
+    def default_why(self) -> Optional[str]:
+        """Why the strategy is the engine's default (None when one was named)."""
+        return self._default_why
 
     @property
     def observations(self) -> int:

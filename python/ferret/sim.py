@@ -1,6 +1,6 @@
 """ferret.sim: one episode of ferret's bundled simulator.
 
-``run(scenario, *, seed=0, strategy="paper", checks=None, target=None)``
+``run(scenario, *, seed=0, strategy=None, checks=None, target=None)``
 takes a built-in name (``builtin_scenarios()``), a generated scenario
 ``WORKLOAD:SEED`` (``gen:3``, ``gen-noise:15``, ``gen-noise-harsh:15``) or a
 scenario TOML path, runs it without the GIL, and returns a ``SimResult``

@@ -77,7 +77,8 @@ def look_for(marked_from):
 
 def engine_of(domain, percepts):
     def make():
-        e = ferret.Engine(domain, "marked", seed=3, checks="perfect")
+        # The paper's rule, which these tests' seeds were chosen for.
+        e = ferret.Engine(domain, "marked", seed=3, strategy="paper", checks="perfect")
         e.perceive(percepts)
         return e
 

@@ -384,7 +384,12 @@ def test_max_undecided_is_read_as_the_engine_key(client):
     for n in (0, 10**9):
         e = raised(lambda: client.open(domain, "marked", max_undecided=n))
         assert (type(e), e.setting, e.code) == (ferret.ConfigError, "engine", -32006)
-    assert client.open(domain, "marked", max_undecided=100000).strategy == "paper"
+    opened = client.open(domain, "marked", max_undecided=100000)
+    # No strategy named: the engine's default, as in-process.
+    assert opened.strategy == ferret.Engine(domain, "marked").strategy == "lookahead"
+    assert opened.default_why == ferret.Engine(domain, "marked").default_why
+    assert opened.default_why.startswith("the best measured criterion")
+    assert client.open(domain, "marked", strategy="ratio").default_why is None
 
 
 @pytest.mark.parametrize(

@@ -83,6 +83,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         diagnostics.len()
     )?;
     describe(&file, &domain, out)?;
+    let choice = ferret_core::strategy::default_choice(&domain, &EngineConfig::default());
+    writeln!(
+        out,
+        "\nStrategy: {}, the engine's default (a run without --strategy): {}.",
+        choice.name, choice.why
+    )?;
     for (query, engine) in engines {
         first_step(&file, query, engine, out)?;
     }

@@ -44,8 +44,11 @@ pub struct Args {
     /// looking two checks ahead with travel), `blackwell` (for the
     /// noise-aware engine with a unique target), `paper-ordered`,
     /// `nearest`, `utility`, `infogain`, `rollout` or `planner`.
-    #[arg(long, default_value = "paper")]
-    strategy: String,
+    /// [default: the engine's for the scenario: the best measured one, or
+    /// `paper` where the scenario keeps the paper's rule; the narration
+    /// says which and why].
+    #[arg(long)]
+    strategy: Option<String>,
     /// How the engine weighs a reading: `perfect` (the paper-faithful
     /// engine: every reading is the truth) or `bayes` (the noise-aware
     /// engine: a posterior per feature from the domain's sensor models)
@@ -82,7 +85,7 @@ impl Default for Args {
             scenario: DEFAULT_SCENARIO.to_owned(),
             seed: None,
             out: PathBuf::from("ferret-out"),
-            strategy: "paper".to_owned(),
+            strategy: None,
             checks: None,
             target: None,
             engine: Vec::new(),
@@ -154,7 +157,8 @@ fn configured(scenario: Scenario, args: &Args) -> Result<Scenario> {
 /// Runs the command, narrating to `out`.
 pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
     let scenario = configured(scenario(&args.scenario)?, args)?;
-    let strategy = strategy(&args.strategy)?;
+    let (name, why) = chosen(&scenario, args);
+    let strategy = strategy(&name)?;
     let report = ferret_sim::run_episode_with(
         &scenario,
         episode_seed(args),
@@ -167,7 +171,10 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
         d => writeln!(out, "{}: {}", shown(scenario.name()), shown(d))?,
     }
     writeln!(out, "query: {}", query_text(&scenario))?;
-    writeln!(out, "engine: {}", engine_text(&scenario, &args.strategy))?;
+    writeln!(out, "engine: {}", engine_text(&scenario, &name))?;
+    if let Some(why) = why {
+        writeln!(out, "strategy: {name}, the default: {why}")?;
+    }
     if !args.quiet {
         write!(out, "\n{}", narrate(&report.events))?;
     }
@@ -183,6 +190,19 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Exit> {
         writeln!(out, "wrote {}", crate::shown::shown_path(path))?;
     }
     Ok(Exit::Clean)
+}
+
+/// The strategy the run uses: `--strategy`, else the engine's default for
+/// the scenario's settings, with why.
+fn chosen(scenario: &Scenario, args: &Args) -> (String, Option<String>) {
+    match &args.strategy {
+        Some(name) => (name.clone(), None),
+        None => {
+            let config = &scenario.engine_settings().config;
+            let choice = ferret_core::strategy::default_choice(scenario.domain(), config);
+            (choice.name.to_owned(), Some(choice.why))
+        }
+    }
 }
 
 /// The engine's settings in a line: strategy, checks, target model.
@@ -260,7 +280,7 @@ fn write_mcap(path: &Path, scenario: &Scenario, report: &EpisodeReport, args: &A
         ("scenario", args.scenario.clone()),
         ("scenario-name", scenario.name().to_owned()),
         ("seed", report.seed.to_string()),
-        ("strategy", args.strategy.clone()),
+        ("strategy", chosen(scenario, args).0),
         ("query", scenario.query().name().to_owned()),
         ("outcome", report.outcome.name().to_owned()),
         ("log-time", "decision step k at k seconds".to_owned()),

@@ -13,7 +13,7 @@ use crate::Outcome;
 pub struct Args {
     /// The instance, a JSON file (docs/instances.md).
     instance: PathBuf,
-    /// Print `{"opt": ..., "lower_bound": ..., "strategies": {...}}`.
+    /// Print `{"opt": ..., "lower_bound": ..., "default": NAME, "strategies": {...}}`.
     #[arg(long)]
     json: bool,
 }
@@ -49,9 +49,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         ratio(report.lower_bound, report.opt)
     )?;
     for (strategy, cost) in &report.strategies {
+        let default = if *strategy == report.default {
+            "  (the default)"
+        } else {
+            ""
+        };
         writeln!(
             out,
-            "  {strategy:<14} {cost:>12.6} {:>10.4}",
+            "  {strategy:<14} {cost:>12.6} {:>10.4}{default}",
             ratio(*cost, report.opt)
         )?;
     }

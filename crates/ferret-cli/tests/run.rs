@@ -203,7 +203,12 @@ fn generated_scenarios_run_by_seed() {
     let out = stdout(&o);
     assert!(out.starts_with("generated-15"), "{out}");
     assert!(
-        out.contains("engine: paper strategy, Bayes checks (accept at P >= 0.99, reject at P <= 0.03), independent candidates"),
+        out.contains("engine: lookahead strategy, Bayes checks (accept at P >= 0.99, reject at P <= 0.03), independent candidates"),
+        "{out}"
+    );
+    // No --strategy: the default, and why.
+    assert!(
+        out.contains("strategy: lookahead, the default: the best measured criterion"),
         "{out}"
     );
     assert!(out.contains("Result: found"), "{out}");
@@ -379,8 +384,9 @@ fn a_generated_scenario_runs_as_the_evaluation_ran_it() {
             "eval",
             "--workloads",
             workload,
+            // What `ferret run` takes when no --strategy is given.
             "--strategies",
-            "paper",
+            "lookahead",
             "--checks",
             "bayes",
             "--target",

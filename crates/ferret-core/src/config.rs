@@ -75,6 +75,35 @@ pub struct EngineConfig {
     /// independent, the approximation the exact figures are compared with
     /// (issue 9's engine had only that). No effect under Perfect.
     pub exact_probabilities: bool,
+    /// The strategy of an engine built without one
+    /// ([`crate::EngineBuilder::strategy`]): the best measured criterion
+    /// for the search's situation, or the paper's rule
+    /// ([`EngineConfig::paper`]).
+    pub default_strategy: DefaultStrategy,
+}
+
+/// Which strategy an engine built without one uses
+/// ([`crate::strategy::default_strategy`] says which and why).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DefaultStrategy {
+    /// The best measured criterion for the situation (issue 14): with
+    /// travel or fixed costs, perfect or noisy sensors.
+    #[default]
+    Measured,
+    /// The paper's probability criterion ([`crate::Probability`]), as the
+    /// paper-faithful settings and the paper's scenarios keep it.
+    Paper,
+}
+
+impl DefaultStrategy {
+    /// The name of the strategy it stands for, as
+    /// [`crate::strategy::by_name`] knows it.
+    pub fn name(self) -> &'static str {
+        match self {
+            DefaultStrategy::Measured => "lookahead",
+            DefaultStrategy::Paper => "paper",
+        }
+    }
 }
 
 /// How the engine weighs a reading of a simple feature.
@@ -126,16 +155,18 @@ impl Default for EngineConfig {
             accept_answer: 0.998,
             recover_floor: 0.01,
             exact_probabilities: true,
+            default_strategy: DefaultStrategy::Measured,
         }
     }
 }
 
 impl EngineConfig {
-    /// The paper-faithful settings: [`CheckMode::Perfect`], everything else
-    /// default.
+    /// The paper-faithful settings: [`CheckMode::Perfect`] and the paper's
+    /// rule by default ([`DefaultStrategy::Paper`]), everything else default.
     pub fn paper() -> EngineConfig {
         EngineConfig {
             check_mode: CheckMode::Perfect,
+            default_strategy: DefaultStrategy::Paper,
             ..EngineConfig::default()
         }
     }

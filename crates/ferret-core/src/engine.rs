@@ -14,7 +14,7 @@ use crate::decision::{Accepted, ActionId, Decision, Failed, Found};
 use crate::error::EngineError;
 use crate::odds::{OddsTally, match_odds};
 use crate::percept::Percept;
-use crate::strategy::Strategy;
+use crate::strategy::{DefaultChoice, Strategy};
 use crate::trace::TraceEvent;
 use crate::truth::Truth;
 
@@ -94,6 +94,8 @@ pub struct Engine {
     query: Query,
     config: EngineConfig,
     strategy: Box<dyn Strategy>,
+    /// Why the strategy is the one in use, when the builder was given none.
+    default_choice: Option<DefaultChoice>,
     rng: ChaCha8Rng,
     belief: BeliefState,
     candidates: Vec<Candidate>,
@@ -151,6 +153,13 @@ impl Engine {
     /// The strategy's name.
     pub fn strategy_name(&self) -> &str {
         self.strategy.name()
+    }
+
+    /// Which default the engine uses and why, when it was built without a
+    /// strategy ([`crate::EngineBuilder::strategy`]); `None` when the
+    /// caller chose one.
+    pub fn default_choice(&self) -> Option<&DefaultChoice> {
+        self.default_choice.as_ref()
     }
 
     /// The events recorded so far (empty when tracing is off).

@@ -70,7 +70,7 @@ mod tree;
 mod truth;
 
 pub use config::ConfigProblem;
-pub use config::{CheckMode, EngineConfig};
+pub use config::{CheckMode, DefaultStrategy, EngineConfig};
 pub use decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, FailedKind, Found,
     LeftCandidate, LeftWhy, RobotAction,

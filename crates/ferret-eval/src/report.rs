@@ -142,11 +142,15 @@ pub struct SolveReport {
     /// perform, and the probability that they stop (accept or give up)
     /// before the formula is decided.
     pub stopping: Vec<(String, f64, f64)>,
+    /// The name of the engine's default strategy
+    /// ([`ferret_core::DefaultStrategy::Measured`]): what a user who names
+    /// none gets; its cost is among `strategies` when [`SolveReport::engine`].
+    pub default: String,
 }
 
 impl SolveReport {
-    /// The report as JSON: `{"opt": ..., "lower_bound": ...,
-    /// "strategies": {"paper": ..., ...}, "states": ..., "engine": true,
+    /// The report as JSON: `{"opt": ..., "lower_bound": ..., "default":
+    /// "lookahead", "strategies": {"paper": ..., ...}, "states": ..., "engine": true,
     /// "reference": {"paper": ..., ...}}`, strategies in [`STRATEGIES`]
     /// order, reference policies in [`REFERENCE_STRATEGIES`] order.
     pub fn to_json(&self) -> String {
@@ -191,9 +195,10 @@ impl Serialize for SolveReport {
             .iter()
             .map(|(n, _, p)| (n.clone(), *p))
             .collect();
-        let mut m = serializer.serialize_map(Some(7))?;
+        let mut m = serializer.serialize_map(Some(8))?;
         m.serialize_entry("opt", &self.opt)?;
         m.serialize_entry("lower_bound", &self.lower_bound)?;
+        m.serialize_entry("default", &self.default)?;
         m.serialize_entry("strategies", &Ordered(&all))?;
         m.serialize_entry("stopped", &Ordered(&stopped))?;
         m.serialize_entry("states", &self.states)?;
@@ -247,5 +252,6 @@ pub fn solve_with(inst: &Instance, opts: SolveOptions) -> Result<SolveReport, So
         reference,
         states: optimum.states(),
         stopping,
+        default: ferret_core::DefaultStrategy::Measured.name().to_owned(),
     })
 }

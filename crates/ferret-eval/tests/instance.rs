@@ -193,7 +193,10 @@ fn report_json_is_ordered_and_complete() {
     assert!(close(v["opt"].as_f64().unwrap(), r.opt));
     assert!(close(v["lower_bound"].as_f64().unwrap(), r.lower_bound));
     assert_eq!(v["states"].as_u64().unwrap() as usize, r.states);
-    let mut last = 0;
+    // The engine's default is named, and priced among the strategies.
+    assert_eq!(v["default"], "lookahead");
+    assert!(v["strategies"]["lookahead"].as_f64().is_some(), "{json}");
+    let mut last = json.find("\"strategies\"").unwrap();
     for name in ferret_eval::STRATEGIES {
         assert!(
             close(
@@ -202,7 +205,7 @@ fn report_json_is_ordered_and_complete() {
             ),
             "{name}"
         );
-        let at = json.find(&format!("\"{name}\"")).unwrap();
+        let at = json.find(&format!("\"{name}\":")).unwrap();
         assert!(at > last, "{name} out of order in {json}");
         last = at;
     }

@@ -69,7 +69,8 @@ impl Candidate {
 /// >>> engine.report(d, [d.answer(True)])
 /// True
 ///
-/// `strategy` names the selection criterion (`paper`, `ratio`, ...),
+/// `strategy` names the selection criterion (`paper`, `ratio`, ...; None:
+/// the engine's default, the best measured one, `default_why` says why),
 /// `checks` how a reading is weighed (`perfect`: the truth; `bayes`: evidence
 /// under the domain's sensor models), `target` the target model
 /// (`independent`, `unique`, or None: the domain's). `max_undecided` bounds
@@ -86,14 +87,14 @@ pub struct Engine {
 #[pymethods]
 impl Engine {
     #[new]
-    #[pyo3(signature = (domain, query, *, seed=0, strategy="paper", checks="bayes", target=None, max_undecided=None, record_trace=true))]
+    #[pyo3(signature = (domain, query, *, seed=0, strategy=None, checks="bayes", target=None, max_undecided=None, record_trace=true))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         domain: &Domain,
         query: &str,
         seed: u64,
-        strategy: &str,
+        strategy: Option<&str>,
         checks: &str,
         target: Option<&str>,
         max_undecided: Option<u32>,
@@ -118,13 +119,16 @@ impl Engine {
             record_trace,
             ..defaults
         };
-        let strategy = names::strategy(py, strategy)?;
+        let strategy = strategy.map(|s| names::strategy(py, s)).transpose()?;
         let built = unwinding(|| {
-            ferret_core::Engine::builder(domain.inner.clone(), q.clone())
+            let builder = ferret_core::Engine::builder(domain.inner.clone(), q.clone())
                 .seed(seed)
-                .config(config)
-                .boxed_strategy(strategy)
-                .try_build()
+                .config(config);
+            match strategy {
+                Some(s) => builder.boxed_strategy(s),
+                None => builder,
+            }
+            .try_build()
         })
         .map_err(|m| internal("Engine()", &m))?;
         let engine = built.map_err(|e| engine_error(py, &e))?;
@@ -265,6 +269,13 @@ impl Engine {
     fn strategy(&self) -> PyResult<String> {
         let e = self.lock().map_err(|m| internal("strategy", &m))?;
         Ok(e.strategy_name().to_owned())
+    }
+
+    /// Why the strategy is the engine's default (None when one was named).
+    #[getter]
+    fn default_why(&self) -> PyResult<Option<String>> {
+        let e = self.lock().map_err(|m| internal("default_why", &m))?;
+        Ok(e.default_choice().map(|c| c.why.clone()))
     }
 
     /// Checks reported so far.

@@ -64,15 +64,16 @@ impl SimResult {
 /// `scenario` is a built-in name (`gas-bottles`, `ethanol`, ...), a
 /// generated scenario `WORKLOAD:SEED` (`gen:3`, `gen-noise:15`,
 /// `gen-noise-harsh:15`) or a scenario TOML path. `checks` and `target`
-/// override the scenario's engine settings (None keeps them). Runs without
+/// override the scenario's engine settings (None keeps them); `strategy`
+/// None takes the engine's default for the scenario. Runs without
 /// the GIL.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, seed=0, strategy="paper", checks=None, target=None))]
+#[pyo3(signature = (scenario, *, seed=0, strategy=None, checks=None, target=None))]
 pub fn run(
     py: Python<'_>,
     scenario: &str,
     seed: u64,
-    strategy: &str,
+    strategy: Option<&str>,
     checks: Option<&str>,
     target: Option<&str>,
 ) -> PyResult<SimResult> {
@@ -94,7 +95,11 @@ pub fn run(
             )
         })?;
     }
-    let strategy = names::strategy(py, strategy)?;
+    // None: the engine's default for the scenario's settings (the paper's
+    // rule where the scenario keeps it).
+    let config = &s.engine_settings().config;
+    let name = strategy.unwrap_or(ferret_core::strategy::default_choice(s.domain(), config).name);
+    let strategy = names::strategy(py, name)?;
     let report = detached(py, "sim.run", || {
         ferret_sim::run_episode_with(&s, seed, &EpisodeOptions::default(), strategy)
     })?;

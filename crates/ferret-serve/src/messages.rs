@@ -99,7 +99,9 @@ pub struct OpenParams {
     /// The seed of the engine's tie-breaks.
     #[serde(default)]
     pub seed: u64,
-    /// A ferret strategy name (`paper`, `ratio`, ...).
+    /// A ferret strategy name (`paper`, `ratio`, ...); `null` or left out:
+    /// the engine's default, the best measured one (`default_why` in the
+    /// result says which and why).
     #[serde(default)]
     pub strategy: Option<String>,
     /// `bayes` (default) or `perfect`.
@@ -130,6 +132,9 @@ pub struct OpenResult {
     pub query: String,
     /// The strategy's name.
     pub strategy: String,
+    /// Why the strategy is the engine's default, when `open` named none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub default_why: Option<String>,
 }
 
 /// The params of `next_decision`, `candidates`, `explain` and `close`.

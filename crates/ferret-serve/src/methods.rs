@@ -242,6 +242,7 @@ fn open(server: &Server, table: &mut SessionTable, p: OpenParams) -> Result<Valu
                 session: id.clone(),
                 query: p.query.clone(),
                 strategy: s.engine.strategy_name().to_owned(),
+                default_why: s.engine.default_choice().map(|c| c.why.clone()),
             };
             table.insert(id, s);
             to_value(result)

@@ -182,19 +182,21 @@ impl Session {
                 ),
             ));
         };
-        let strategy_name = params.strategy.as_deref().unwrap_or("paper");
-        let Some(strategy) = ferret_eval::harness::engine_strategy(strategy_name) else {
-            let known: Vec<&str> = ferret_eval::harness::strategy_names()
-                .into_iter()
-                .filter(|n| ferret_eval::harness::engine_strategy(n).is_some())
-                .collect();
-            return Err(config_error(
-                "strategy",
-                format!(
-                    "unknown strategy `{strategy_name}`; known: {}",
-                    known.join(", ")
-                ),
-            ));
+        let strategy = match params.strategy.as_deref() {
+            None => None,
+            Some(name) => match ferret_eval::harness::engine_strategy(name) {
+                Some(s) => Some((s.make)()),
+                None => {
+                    let known: Vec<&str> = ferret_eval::harness::strategy_names()
+                        .into_iter()
+                        .filter(|n| ferret_eval::harness::engine_strategy(n).is_some())
+                        .collect();
+                    return Err(config_error(
+                        "strategy",
+                        format!("unknown strategy `{name}`; known: {}", known.join(", ")),
+                    ));
+                }
+            },
         };
         let check_mode =
             ferret_eval::harness::parse_checks(params.checks.as_deref().unwrap_or("bayes"))
@@ -214,15 +216,16 @@ impl Session {
         };
         let config = engine_settings(base, &params.engine)?;
         let target_model = config.target.unwrap_or(domain.target());
-        let engine = Engine::builder(domain, query)
+        let mut builder = Engine::builder(domain, query)
             .seed(params.seed)
-            .config(config)
-            .boxed_strategy((strategy.make)())
-            .try_build()
-            .map_err(|e| {
-                config_error("engine", format!("the engine refuses the settings: {e}"))
-                    .with("engine_kind", e.kind().name())
-            })?;
+            .config(config);
+        if let Some(strategy) = strategy {
+            builder = builder.boxed_strategy(strategy);
+        }
+        let engine = builder.try_build().map_err(|e| {
+            config_error("engine", format!("the engine refuses the settings: {e}"))
+                .with("engine_kind", e.kind().name())
+        })?;
         let info = OpenInfo {
             session: cx.id,
             domain_text: text.to_string(),

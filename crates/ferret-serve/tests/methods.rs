@@ -40,7 +40,14 @@ fn a_session_goes_through_every_method() {
         json!({"domain": {"text": EXAMPLE_2}, "query": "marked", "seed": 42}),
     );
     assert_eq!(open["query"], "marked");
-    assert_eq!(open["strategy"], "paper");
+    // No strategy named: the engine's default, and why.
+    assert_eq!(open["strategy"], "lookahead");
+    assert!(
+        open["default_why"]
+            .as_str()
+            .is_some_and(|w| w.starts_with("the best measured criterion")),
+        "{open}"
+    );
     let s = open["session"].as_str().unwrap().to_owned();
     assert_eq!(c.ok("status", json!({}))["sessions"], 1);
 

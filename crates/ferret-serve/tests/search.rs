@@ -49,6 +49,8 @@ fn a_search_over_tcp_ends_as_the_same_search_in_process() {
             target: c.target,
             record_trace: c.record_trace,
             trace_all_candidates: c.trace_all_candidates,
+            // Both runs name the paper's rule.
+            default_strategy: c.default_strategy,
             ..EngineConfig::default()
         };
         assert_eq!(c, &expected, "{name} has other engine settings");

@@ -4,7 +4,7 @@
 
 use std::ops::Range;
 
-use ferret_core::CheckMode;
+use ferret_core::{CheckMode, DefaultStrategy};
 use ferret_lang::model::TargetModel;
 use serde::Deserialize;
 use toml::Spanned;
@@ -37,6 +37,7 @@ pub(crate) struct EngineFile {
     accept_answer: Option<Spanned<f64>>,
     recover_floor: Option<Spanned<f64>>,
     exact_probabilities: Option<Spanned<bool>>,
+    default_strategy: Option<Spanned<String>>,
 }
 
 impl EngineFile {
@@ -59,6 +60,7 @@ impl EngineFile {
             "accept-answer" => span(&self.accept_answer),
             "recover-floor" => span(&self.recover_floor),
             "exact-probabilities" => span(&self.exact_probabilities),
+            "default-strategy" => span(&self.default_strategy),
             _ => None,
         }
     }
@@ -125,6 +127,21 @@ pub(crate) fn engine(
                     Some(v.span()),
                     Kind::Invalid,
                     format!("unknown checks = `{other}` (checks: perfect, bayes)"),
+                ));
+            }
+        };
+    }
+    if let Some(v) = &e.default_strategy {
+        c.default_strategy = match v.get_ref().as_str() {
+            "measured" => DefaultStrategy::Measured,
+            "paper" => DefaultStrategy::Paper,
+            other => {
+                return Err(src.err(
+                    Some(v.span()),
+                    Kind::Invalid,
+                    format!(
+                        "unknown default-strategy = `{other}` (default strategies: measured, paper)"
+                    ),
                 ));
             }
         };

@@ -13,7 +13,7 @@ use crate::belief::BeliefState;
 use crate::config::EngineConfig;
 use crate::error::EngineError;
 use crate::odds::OddsTally;
-use crate::strategy::{Probability, Strategy};
+use crate::strategy::{self, Strategy};
 
 /// Builds an [`Engine`]; see [`Engine::builder`].
 pub struct EngineBuilder {
@@ -21,7 +21,8 @@ pub struct EngineBuilder {
     query: Query,
     seed: u64,
     config: EngineConfig,
-    strategy: Box<dyn Strategy>,
+    /// `None`: the default ([`crate::strategy::default_strategy`]).
+    strategy: Option<Box<dyn Strategy>>,
 }
 
 impl EngineBuilder {
@@ -31,15 +32,18 @@ impl EngineBuilder {
         self
     }
 
-    /// The selection criterion. Default: [`Probability`], the paper's.
+    /// The selection criterion. Default: the best measured one for the
+    /// search's situation, or the paper's rule under
+    /// [`EngineConfig::paper`] ([`crate::strategy::default_choice`] says
+    /// which and why; [`Engine::default_choice`] tells it afterwards).
     pub fn strategy(mut self, strategy: impl Strategy + 'static) -> EngineBuilder {
-        self.strategy = Box::new(strategy);
+        self.strategy = Some(Box::new(strategy));
         self
     }
 
     /// A boxed selection criterion.
     pub fn boxed_strategy(mut self, strategy: Box<dyn Strategy>) -> EngineBuilder {
-        self.strategy = strategy;
+        self.strategy = Some(strategy);
         self
     }
 
@@ -87,11 +91,19 @@ impl EngineBuilder {
             ..BeliefState::default()
         };
         let target = self.config.target.unwrap_or(self.domain.target());
+        let (strategy, default_choice) = match self.strategy {
+            Some(s) => (s, None),
+            None => (
+                strategy::default_strategy(&self.domain, &self.config),
+                Some(strategy::default_choice(&self.domain, &self.config)),
+            ),
+        };
         Ok(Engine {
             domain: self.domain,
             query: self.query,
             config: self.config,
-            strategy: self.strategy,
+            strategy,
+            default_choice,
             rng: ChaCha8Rng::seed_from_u64(self.seed),
             belief,
             candidates: Vec::new(),
@@ -126,7 +138,7 @@ impl Engine {
             query,
             seed: 0,
             config: EngineConfig::default(),
-            strategy: Box::new(Probability),
+            strategy: None,
         }
     }
 }

@@ -36,6 +36,7 @@ pub use crate::config::TieBreak;
 mod blackwell;
 mod bound;
 mod criterion;
+mod default;
 mod formula;
 mod infogain;
 mod lookahead;
@@ -52,6 +53,7 @@ mod view;
 pub use blackwell::Blackwell;
 pub use bound::TravelBound;
 pub use criterion::{Choice, Stop, Strategy};
+pub use default::{DefaultChoice, default_choice, default_strategy};
 pub use formula::{
     Formula, FormulaCandidate, FormulaKind, FormulaNode, Leaf, MegaTest, NodeId, ratio_key,
 };

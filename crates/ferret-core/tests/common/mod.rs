@@ -41,10 +41,16 @@ pub fn engine(query: &str, seed: u64) -> Engine {
     engine_with(query, seed, EngineConfig::default())
 }
 
+/// An engine with the paper's rule (`Probability`), which these tests
+/// were written for, whatever the default strategy.
 pub fn engine_with(query: &str, seed: u64, config: EngineConfig) -> Engine {
     let d = domain();
     let q = d.query(query).expect("query exists").clone();
-    Engine::builder(d, q).seed(seed).config(config).build()
+    Engine::builder(d, q)
+        .seed(seed)
+        .config(config)
+        .strategy(ferret_core::Probability)
+        .build()
 }
 
 /// Drives `engine` until the search ends, answering each check with the

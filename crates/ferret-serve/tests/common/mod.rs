@@ -270,6 +270,8 @@ pub fn open_params(scenario: &Scenario, seed: u64) -> Value {
         "domain": {"bundled": "paper"},
         "query": scenario.query().name(),
         "seed": seed,
+        // As `run_episode` in-process: the paper's rule.
+        "strategy": "paper",
         "checks": ferret_eval::harness::checks_name(c.check_mode),
         "target": c.target.map(|t| match t {
             ferret_lang::model::TargetModel::Independent => "independent",
