@@ -385,10 +385,15 @@ def test_max_undecided_is_read_as_the_engine_key(client):
         e = raised(lambda: client.open(domain, "marked", max_undecided=n))
         assert (type(e), e.setting, e.code) == (ferret.ConfigError, "engine", -32006)
     opened = client.open(domain, "marked", max_undecided=100000)
-    # No strategy named: the engine's default, as in-process.
-    assert opened.strategy == ferret.Engine(domain, "marked").strategy == "lookahead"
+    # No strategy named: the engine's default, as in-process (the paper
+    # domain declares noisy sensors and readings are weighed by them:
+    # ratio; with perfect checks, lookahead).
+    assert opened.strategy == ferret.Engine(domain, "marked").strategy == "ratio"
     assert opened.default_why == ferret.Engine(domain, "marked").default_why
-    assert opened.default_why.startswith("the best measured criterion")
+    assert opened.default_why.startswith("the best measured criterion with noisy sensors")
+    perfect = client.open(domain, "marked", checks="perfect")
+    assert perfect.strategy == ferret.Engine(domain, "marked", checks="perfect").strategy
+    assert perfect.strategy == "lookahead"
     assert client.open(domain, "marked", strategy="ratio").default_why is None
 
 

@@ -203,12 +203,14 @@ fn generated_scenarios_run_by_seed() {
     let out = stdout(&o);
     assert!(out.starts_with("generated-15"), "{out}");
     assert!(
-        out.contains("engine: lookahead strategy, Bayes checks (accept at P >= 0.99, reject at P <= 0.03), independent candidates"),
+        out.contains("engine: ratio strategy, Bayes checks (accept at P >= 0.99, reject at P <= 0.03), independent candidates"),
         "{out}"
     );
-    // No --strategy: the default, and why.
+    // No --strategy: the default for noisy sensors weighed as noisy, and why.
     assert!(
-        out.contains("strategy: lookahead, the default: the best measured criterion"),
+        out.contains(
+            "strategy: ratio, the default: the best measured criterion with noisy sensors"
+        ),
         "{out}"
     );
     assert!(out.contains("Result: found"), "{out}");
@@ -384,9 +386,10 @@ fn a_generated_scenario_runs_as_the_evaluation_ran_it() {
             "eval",
             "--workloads",
             workload,
-            // What `ferret run` takes when no --strategy is given.
+            // What `ferret run` takes when no --strategy is given (noisy
+            // sensors weighed as noisy: ratio).
             "--strategies",
-            "lookahead",
+            "ratio",
             "--checks",
             "bayes",
             "--target",

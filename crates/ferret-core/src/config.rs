@@ -86,24 +86,13 @@ pub struct EngineConfig {
 /// ([`crate::strategy::default_strategy`] says which and why).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum DefaultStrategy {
-    /// The best measured criterion for the situation (issue 14): with
-    /// travel or fixed costs, perfect or noisy sensors.
+    /// The best measured criterion for the situation (issue 14): `ratio`
+    /// when readings are weighed as noisy, `lookahead` otherwise.
     #[default]
     Measured,
     /// The paper's probability criterion ([`crate::Probability`]), as the
     /// paper-faithful settings and the paper's scenarios keep it.
     Paper,
-}
-
-impl DefaultStrategy {
-    /// The name of the strategy it stands for, as
-    /// [`crate::strategy::by_name`] knows it.
-    pub fn name(self) -> &'static str {
-        match self {
-            DefaultStrategy::Measured => "lookahead",
-            DefaultStrategy::Paper => "paper",
-        }
-    }
 }
 
 /// How the engine weighs a reading of a simple feature.

@@ -142,8 +142,8 @@ pub struct SolveReport {
     /// perform, and the probability that they stop (accept or give up)
     /// before the formula is decided.
     pub stopping: Vec<(String, f64, f64)>,
-    /// The name of the engine's default strategy
-    /// ([`ferret_core::DefaultStrategy::Measured`]): what a user who names
+    /// The name of the engine's default strategy for perfect tests
+    /// ([`ferret_core::strategy::measured_default`]): what a user who names
     /// none gets; its cost is among `strategies` when [`SolveReport::engine`].
     pub default: String,
 }
@@ -252,6 +252,7 @@ pub fn solve_with(inst: &Instance, opts: SolveOptions) -> Result<SolveReport, So
         reference,
         states: optimum.states(),
         stopping,
-        default: ferret_core::DefaultStrategy::Measured.name().to_owned(),
+        // An instance's tests are perfect checks.
+        default: ferret_core::strategy::measured_default(false).to_owned(),
     })
 }

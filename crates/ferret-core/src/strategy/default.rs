@@ -2,12 +2,16 @@
 //! criterion for the search's situation (issue 14), or the paper's rule
 //! where the settings ask for the paper.
 //!
-//! Why one rule serves every measured situation: `lookahead` decides as
-//! `ratio` when costs are fixed (no robot position, so no travel), where
-//! `ratio` is optimal on every depth-2 instance and within 0.06 % of the
-//! optimum at depth 3, and looks two checks ahead when travel counts, where
-//! `ratio` alone is up to 23 % above the optimum. The figures behind each
-//! sentence of [`DefaultChoice::why`] are in docs/performance.md.
+//! Why these two: with perfect checks (or a domain whose sensors are all
+//! perfect) `lookahead` is the best measured rule: `ratio` itself with
+//! fixed costs, within 0.06 % of the optimum on the travel family where
+//! `ratio` is 2 % above it, and it drives less than `ratio` in the houses.
+//! When readings are weighed as noisy (`CheckMode::Bayes` with imperfect
+//! sensor models) `ratio` is: `lookahead` values a check as if it decided
+//! its fact, once and independently of the others, and takes 0.4–0.9 more
+//! observations per episode for the same cost (series 2, the houses), with
+//! a few more wrong answers. The figures are in docs/performance.md, "The
+//! default strategy".
 
 use ferret_lang::Domain;
 
@@ -34,34 +38,40 @@ fn noisy(domain: &Domain, config: &EngineConfig) -> bool {
             .any(|t| t.sensor().is_some_and(|m| !m.is_perfect()))
 }
 
+/// The name of the measured default: `ratio` when readings are weighed as
+/// noisy, `lookahead` otherwise (an abstract instance's tests are perfect).
+pub fn measured_default(noisy: bool) -> &'static str {
+    if noisy { "ratio" } else { "lookahead" }
+}
+
 /// The default for `domain` under `config`: its name and why it is chosen.
 pub fn default_choice(domain: &Domain, config: &EngineConfig) -> DefaultChoice {
     match config.default_strategy {
         DefaultStrategy::Paper => DefaultChoice {
-            name: DefaultStrategy::Paper.name(),
+            name: "paper",
             why: "the paper's rule, kept by the paper-faithful settings \
                   (EngineConfig::paper, the paper's scenarios)"
                 .to_owned(),
         },
-        DefaultStrategy::Measured => {
-            let sensors = if noisy(domain, config) {
-                "; with the domain's noisy sensors it needs fewer \
-                 observations than the paper's rule on series 2 and the \
-                 houses at the same success"
-            } else {
-                ""
-            };
-            DefaultChoice {
-                name: DefaultStrategy::Measured.name(),
-                why: format!(
-                    "the best measured criterion: with travel (once the \
-                     robot's position is known) it looks two checks ahead \
-                     and stays within 0.1 % of the optimum on average; \
-                     with fixed costs it decides as ratio, optimal at \
-                     depth 2{sensors}"
-                ),
-            }
-        }
+        DefaultStrategy::Measured if noisy(domain, config) => DefaultChoice {
+            name: measured_default(true),
+            why: "the best measured criterion with noisy sensors: the \
+                  domain declares imperfect sensor models and readings are \
+                  weighed by them, where ratio takes the fewest observations \
+                  for the same cost (lookahead, best with perfect checks, \
+                  takes 0.4 to 0.9 more per episode on series 2 and the \
+                  houses)"
+                .to_owned(),
+        },
+        DefaultStrategy::Measured => DefaultChoice {
+            name: measured_default(false),
+            why: "the best measured criterion with perfect checks: with \
+                  travel (once the robot's position is known) it looks two \
+                  checks ahead, within 0.1 % of the optimum on average where \
+                  ratio is 2 % above it; with fixed costs it decides as \
+                  ratio, optimal at depth 2"
+                .to_owned(),
+        },
     }
 }
 
@@ -76,7 +86,8 @@ mod tests {
     use super::*;
 
     /// The paper-faithful settings keep the paper's rule; the defaults
-    /// take the measured one; the noise sentence follows the sensors.
+    /// take the measured one: `ratio` with noisy sensors weighed as noisy,
+    /// `lookahead` otherwise.
     #[test]
     fn the_default_follows_the_settings_and_the_sensors() {
         let perfect = Domain::parse(
@@ -98,25 +109,22 @@ mod tests {
         );
         let measured = default_choice(&perfect, &EngineConfig::default());
         assert_eq!(measured.name, "lookahead");
-        assert_eq!(
-            default_strategy(&noisy, &EngineConfig::default()).name(),
-            "lookahead"
-        );
-        assert!(!measured.why.contains("noisy"), "{}", measured.why);
+        assert!(measured.why.contains("perfect checks"), "{}", measured.why);
+        // Noisy sensors weighed as such: ratio.
+        let with_noise = default_choice(&noisy, &EngineConfig::default());
+        assert_eq!(with_noise.name, "ratio");
         assert!(
-            default_choice(&noisy, &EngineConfig::default())
-                .why
-                .contains("noisy")
+            with_noise.why.contains("noisy sensors"),
+            "{}",
+            with_noise.why
         );
+        let strategy = default_strategy(&noisy, &EngineConfig::default());
+        assert_eq!(strategy.name(), "ratio");
         // Perfect checks ignore the sensor models.
         let perfect_checks = EngineConfig {
             check_mode: CheckMode::Perfect,
             ..EngineConfig::default()
         };
-        assert!(
-            !default_choice(&noisy, &perfect_checks)
-                .why
-                .contains("noisy")
-        );
+        assert_eq!(default_choice(&noisy, &perfect_checks).name, "lookahead");
     }
 }

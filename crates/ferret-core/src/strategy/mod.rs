@@ -53,7 +53,7 @@ mod view;
 pub use blackwell::Blackwell;
 pub use bound::TravelBound;
 pub use criterion::{Choice, Stop, Strategy};
-pub use default::{DefaultChoice, default_choice, default_strategy};
+pub use default::{DefaultChoice, default_choice, default_strategy, measured_default};
 pub use formula::{
     Formula, FormulaCandidate, FormulaKind, FormulaNode, Leaf, MegaTest, NodeId, ratio_key,
 };
