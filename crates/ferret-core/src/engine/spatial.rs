@@ -7,8 +7,13 @@
 //! its anchors and the largest reach of its members, which bound every
 //! member's score from above wherever the robot stands; a decision looks
 //! at the members of the buckets whose bound reaches the cut only. About
-//! √n buckets of √n members each, so a decision at 100 000 candidates looks
-//! at a few hundred buckets and the members of those near the robot.
+//! [`MEMBERS`] members per bucket. A decision visits the buckets in rings
+//! around the robot's and stops at the first ring that no member can
+//! reach from the robot (the grid's least base and cost per metre and
+//! largest reach, at the ring's least distance), so at 100 000 candidates
+//! it looks at the few buckets near the robot; where the rings would
+//! cover more keys than there are buckets (a sparse grid, a robot far
+//! away) it looks at every bucket instead.
 
 use std::collections::BTreeMap;
 
@@ -19,6 +24,14 @@ use crate::strategy::TravelBound;
 
 /// Below this many members one bucket holds them all.
 const ONE_CELL: usize = 256;
+
+/// About how many members a bucket holds once there are several.
+const MEMBERS: usize = 64;
+
+/// Bucket keys stay this far inside i32, so that ring arithmetic on them
+/// cannot overflow, and a key at the limit (an anchor beyond 10⁹ sides)
+/// sends the decision to the look at every bucket.
+const KEY_LIMIT: i32 = 1 << 30;
 
 type BucketKey = (i32, i32);
 
@@ -33,6 +46,27 @@ struct Summary {
 }
 
 impl Summary {
+    /// The summary of `members` (their places in `place`).
+    fn of(members: &[u32], place: &[Option<(BucketKey, TravelBound)>]) -> Summary {
+        let mut s = Summary {
+            base: f64::INFINITY,
+            per_metre: f64::INFINITY,
+            min: Vec2::splat(f32::INFINITY),
+            max: Vec2::splat(f32::NEG_INFINITY),
+            reach: 0.0,
+        };
+        for &c in members {
+            if let Some((_, b)) = place[c as usize] {
+                s.base = s.base.min(b.base);
+                s.per_metre = s.per_metre.min(b.per_metre);
+                s.min = s.min.min(b.anchor);
+                s.max = s.max.max(b.anchor);
+                s.reach = s.reach.max(b.reach);
+            }
+        }
+        s
+    }
+
     /// At most every member's [`TravelBound::upper`] at `robot`, widened
     /// by `undercut`.
     fn upper(&self, robot: Vec2, undercut: Undercut) -> f64 {
@@ -65,6 +99,16 @@ pub(crate) struct BoundGrid {
     len: usize,
     /// How many members the side was chosen for.
     sized_for: usize,
+    /// At most every member's base and cost per metre, at least every
+    /// member's reach, and the box of the bucket keys, since the last
+    /// resize (not tightened when members leave: still bounds).
+    least_base: f64,
+    least_per_metre: f64,
+    most_reach: f32,
+    keys_min: BucketKey,
+    keys_max: BucketKey,
+    /// How many buckets the last decision looked at (for the tests).
+    looked_at: usize,
 }
 
 impl Default for BoundGrid {
@@ -75,6 +119,12 @@ impl Default for BoundGrid {
             place: Vec::new(),
             len: 0,
             sized_for: 0,
+            least_base: f64::INFINITY,
+            least_per_metre: f64::INFINITY,
+            most_reach: 0.0,
+            keys_min: (i32::MAX, i32::MAX),
+            keys_max: (i32::MIN, i32::MIN),
+            looked_at: 0,
         }
     }
 }
@@ -117,7 +167,8 @@ impl BoundGrid {
         if self.side.is_infinite() {
             return (0, 0);
         }
-        let k = |x: f32| (x / self.side).floor().clamp(-1e9, 1e9) as i32;
+        let limit = KEY_LIMIT as f32;
+        let k = |x: f32| (x / self.side).floor().clamp(-limit, limit) as i32;
         (k(at.x), k(at.y))
     }
 
@@ -132,6 +183,11 @@ impl BoundGrid {
             self.place.resize(i + 1, None);
         }
         self.place[i] = Some((key, bound));
+        self.least_base = self.least_base.min(bound.base);
+        self.least_per_metre = self.least_per_metre.min(bound.per_metre);
+        self.most_reach = self.most_reach.max(bound.reach);
+        self.keys_min = (self.keys_min.0.min(key.0), self.keys_min.1.min(key.1));
+        self.keys_max = (self.keys_max.0.max(key.0), self.keys_max.1.max(key.1));
         let place = &self.place;
         let bucket = self.buckets.entry(key).or_default();
         let at = bucket
@@ -161,7 +217,7 @@ impl BoundGrid {
     }
 
     /// Chooses the bucket side again when the membership grew or shrank
-    /// much since it was chosen: √n buckets of √n members over the anchors'
+    /// much since it was chosen: n / [`MEMBERS`] buckets over the anchors'
     /// box.
     fn resize(&mut self) {
         let n = self.len;
@@ -185,10 +241,10 @@ impl BoundGrid {
             max = max.max(b.anchor);
         }
         let extent = (max - min).max(Vec2::ZERO);
-        let root = (n as f32).sqrt().max(1.0);
-        let side = (extent.x * extent.y / root)
+        let count = (n / MEMBERS).max(1) as f32;
+        let side = (extent.x * extent.y / count)
             .sqrt()
-            .max(extent.x.max(extent.y) / root);
+            .max(extent.x.max(extent.y) / count);
         self.side = if n < ONE_CELL || !side.is_finite() || side <= 0.0 {
             f32::INFINITY
         } else {
@@ -198,35 +254,14 @@ impl BoundGrid {
         self.buckets.clear();
         self.place.iter_mut().for_each(|p| *p = None);
         self.len = 0;
+        let fresh = BoundGrid::default();
+        self.least_base = fresh.least_base;
+        self.least_per_metre = fresh.least_per_metre;
+        self.most_reach = fresh.most_reach;
+        self.keys_min = fresh.keys_min;
+        self.keys_max = fresh.keys_max;
         for (c, b) in members {
             self.insert(c, b);
-        }
-    }
-
-    /// Brings every bucket's summary up to date.
-    fn summarise(&mut self) {
-        self.resize();
-        for bucket in self.buckets.values_mut() {
-            if bucket.summary.is_some() {
-                continue;
-            }
-            let mut s = Summary {
-                base: f64::INFINITY,
-                per_metre: f64::INFINITY,
-                min: Vec2::splat(f32::INFINITY),
-                max: Vec2::splat(f32::NEG_INFINITY),
-                reach: 0.0,
-            };
-            for &c in &bucket.members {
-                if let Some((_, b)) = self.place[c as usize] {
-                    s.base = s.base.min(b.base);
-                    s.per_metre = s.per_metre.min(b.per_metre);
-                    s.min = s.min.min(b.anchor);
-                    s.max = s.max.max(b.anchor);
-                    s.reach = s.reach.max(b.reach);
-                }
-            }
-            bucket.summary = Some(s);
         }
     }
 
@@ -241,6 +276,32 @@ impl BoundGrid {
         bucket.members.iter().filter_map(move |&c| {
             self.place[c as usize].map(|(_, b)| (c, -b.base, undercut.widen(b).upper(robot)))
         })
+    }
+
+    /// The bound of the bucket at `key` at `robot` (its summary brought up
+    /// to date), or `None` when there is no such bucket.
+    fn visit(&mut self, key: BucketKey, robot: Vec2, undercut: Undercut) -> Option<f64> {
+        let bucket = self.buckets.get_mut(&key)?;
+        let place = &self.place;
+        let summary = *bucket
+            .summary
+            .get_or_insert_with(|| Summary::of(&bucket.members, place));
+        Some(summary.upper(robot, undercut))
+    }
+
+    /// At least the bound of every member of a bucket at Chebyshev
+    /// distance `ring` or more from the robot's bucket. Such a bucket's
+    /// anchors are at least `ring − 1` sides from the robot; one side less
+    /// for the rounding of keys.
+    fn ring_bound(&self, ring: i64, robot: Vec2, undercut: Undercut) -> f64 {
+        let least = (ring - 2).max(0) as f32 * self.side;
+        let bound = TravelBound {
+            base: self.least_base,
+            per_metre: self.least_per_metre,
+            anchor: robot + Vec2::new(least, 0.0),
+            reach: self.most_reach,
+        };
+        undercut.widen(bound).upper(robot)
     }
 
     /// Every member whose bound at `robot` reaches the cut, in no order,
@@ -258,21 +319,99 @@ impl BoundGrid {
         cut: impl Fn(f64) -> f64,
         out: &mut Vec<u32>,
     ) -> f64 {
-        self.summarise();
-        let buckets: Vec<(f64, &Bucket)> = self
-            .buckets
-            .values()
-            .map(|c| {
-                (
-                    c.summary
-                        .map_or(f64::INFINITY, |s| s.upper(robot, undercut)),
-                    c,
-                )
-            })
-            .collect();
+        self.resize();
+        let mut visited: Vec<(f64, BucketKey)> = Vec::with_capacity(64);
+        let limit = i64::from(KEY_LIMIT) - 1;
+        let here = self.key(robot);
+        let inside = |k: BucketKey| i64::from(k.0).abs() < limit && i64::from(k.1).abs() < limit;
+        let ringed = self.side.is_finite()
+            && !self.buckets.is_empty()
+            && inside(here)
+            && inside(self.keys_min)
+            && inside(self.keys_max)
+            && robot.is_finite();
+        // The rings that can hold buckets: from the box of keys' nearest
+        // to its farthest Chebyshev distance from the robot's key.
+        let (h, lo, hi) = (
+            (i64::from(here.0), i64::from(here.1)),
+            (i64::from(self.keys_min.0), i64::from(self.keys_min.1)),
+            (i64::from(self.keys_max.0), i64::from(self.keys_max.1)),
+        );
+        let gap = |p: i64, a: i64, b: i64| (a - p).max(p - b).max(0);
+        let first = gap(h.0, lo.0, hi.0).max(gap(h.1, lo.1, hi.1));
+        let last = (h.0 - lo.0)
+            .abs()
+            .max((hi.0 - h.0).abs())
+            .max((h.1 - lo.1).abs().max((hi.1 - h.1).abs()));
+        let mut ring = first;
+        let mut keys_seen: u64 = 0;
+        let budget = self.buckets.len() as u64;
+        // Visits ring `ring`, the part of it inside the box of keys; false
+        // when the rings cost more than a look at every bucket would.
+        let mut visit_ring =
+            |grid: &mut BoundGrid, ring: i64, visited: &mut Vec<(f64, BucketKey)>| {
+                let (x0, x1) = ((h.0 - ring).max(lo.0), (h.0 + ring).min(hi.0));
+                let (y0, y1) = ((h.1 - ring + 1).max(lo.1), (h.1 + ring - 1).min(hi.1));
+                let mut at = |x: i64, y: i64, visited: &mut Vec<(f64, BucketKey)>| {
+                    keys_seen += 1;
+                    let key = (x as i32, y as i32);
+                    if let Some(b) = grid.visit(key, robot, undercut) {
+                        visited.push((b, key));
+                    }
+                };
+                // The ring's two rows (one at ring 0), then its two columns
+                // between them.
+                let rows = [h.1 - ring, h.1 + ring];
+                let rows = &rows[..if ring == 0 { 1 } else { 2 }];
+                for &y in rows {
+                    if (lo.1..=hi.1).contains(&y) {
+                        for x in x0..=x1 {
+                            at(x, y, visited);
+                        }
+                    }
+                }
+                if ring > 0 {
+                    for x in [h.0 - ring, h.0 + ring] {
+                        if (lo.0..=hi.0).contains(&x) {
+                            for y in y0..=y1 {
+                                at(x, y, visited);
+                            }
+                        }
+                    }
+                }
+                keys_seen <= budget
+            };
+        let best_of = |visited: &[(f64, BucketKey)]| {
+            visited.iter().copied().max_by(|a, b| a.0.total_cmp(&b.0))
+        };
+        let mut all = !ringed;
+        if ringed {
+            // The seed: rings until no bucket beyond can beat the best seen.
+            while ring <= last {
+                if best_of(&visited)
+                    .is_some_and(|(b, _)| b >= self.ring_bound(ring, robot, undercut))
+                {
+                    break;
+                }
+                if !visit_ring(self, ring, &mut visited) {
+                    all = true;
+                    break;
+                }
+                ring += 1;
+            }
+        }
+        if all {
+            visited.clear();
+            let keys: Vec<BucketKey> = self.buckets.keys().copied().collect();
+            for key in keys {
+                if let Some(b) = self.visit(key, robot, undercut) {
+                    visited.push((b, key));
+                }
+            }
+        }
         let mut found = floor;
-        let best = buckets.iter().max_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some(&(_, bucket)) = best {
+        if let Some((_, key)) = best_of(&visited) {
+            let bucket = &self.buckets[&key];
             // Bases ascend, so −base (a member's bound with no travel)
             // descends: past the best bound so far, nothing can beat it.
             let mut top: Option<(u32, f64)> = None;
@@ -289,10 +428,28 @@ impl BoundGrid {
             }
         }
         let cut = cut(found);
-        for &(upper, bucket) in &buckets {
+        if !all {
+            // Then the rings that members reaching the cut may be in.
+            while ring <= last && self.ring_bound(ring, robot, undercut) >= cut {
+                if !visit_ring(self, ring, &mut visited) {
+                    visited.clear();
+                    let keys: Vec<BucketKey> = self.buckets.keys().copied().collect();
+                    for key in keys {
+                        if let Some(b) = self.visit(key, robot, undercut) {
+                            visited.push((b, key));
+                        }
+                    }
+                    break;
+                }
+                ring += 1;
+            }
+        }
+        self.looked_at = visited.len();
+        for &(upper, key) in &visited {
             if upper < cut {
                 continue;
             }
+            let bucket = &self.buckets[&key];
             for (c, no_travel, up) in self.members(bucket, robot, undercut) {
                 if no_travel < cut {
                     break;
@@ -356,12 +513,19 @@ mod tests {
             g.side.is_finite() && g.buckets.len() > 1,
             "sized into buckets"
         );
-        let cases = [Vec2::ZERO, Vec2::new(20.0, 30.0), Vec2::new(-5.0, 60.0)]
-            .into_iter()
-            .flat_map(|robot| {
-                let undercut = |scale, slack| Undercut { scale, slack };
-                [Undercut::NONE, undercut(1.0, 4.5), undercut(0.25, 2.0)].map(|u| (robot, u))
-            });
+        // Inside the box, at its edge, and far outside it (the rings from
+        // afar cost more than a look at every bucket).
+        let robots = [
+            Vec2::ZERO,
+            Vec2::new(20.0, 30.0),
+            Vec2::new(-5.0, 60.0),
+            Vec2::new(34.0, 51.0),
+            Vec2::new(900.0, -700.0),
+        ];
+        let cases = robots.into_iter().flat_map(|robot| {
+            let undercut = |scale, slack| Undercut { scale, slack };
+            [Undercut::NONE, undercut(1.0, 4.5), undercut(0.25, 2.0)].map(|u| (robot, u))
+        });
         for (robot, undercut) in cases {
             for cut in [-3.0, -10.0, -25.0, -60.0] {
                 let mut got = Vec::new();
@@ -394,5 +558,48 @@ mod tests {
             }
         }
         assert_eq!(g.len(), (0..n).filter(|&c| live(c).is_some()).count());
+    }
+
+    /// 40 000 members on a 200 m square, one base: from inside, the rings
+    /// look at a few of the 625 buckets and find exactly the members a
+    /// brute force finds; from far away every bucket is looked at.
+    #[test]
+    fn the_rings_look_near_the_robot_only() {
+        let mut g = BoundGrid::default();
+        let n = 40_000u32;
+        let bound = |c: u32| TravelBound {
+            base: 1.0,
+            per_metre: 1.0,
+            anchor: Vec2::new((c % 200) as f32, (c / 200) as f32),
+            reach: 0.5,
+        };
+        for c in 0..n {
+            g.insert(c, bound(c));
+        }
+        for (robot, cut, near) in [
+            (Vec2::new(100.3, 100.6), -4.0, true),
+            (Vec2::new(3.0, 190.0), -9.0, true),
+            (Vec2::new(5000.0, 5000.0), -7000.0, false),
+        ] {
+            let mut got = Vec::new();
+            g.reaching(
+                robot,
+                Undercut::NONE,
+                cut,
+                |_| f64::NEG_INFINITY,
+                |f| f,
+                &mut got,
+            );
+            got.sort_unstable();
+            let want: Vec<u32> = (0..n).filter(|&c| bound(c).upper(robot) >= cut).collect();
+            assert!(!want.is_empty());
+            assert_eq!(got, want, "robot {robot}");
+            let buckets = g.buckets.len();
+            if near {
+                assert!(g.looked_at * 10 < buckets, "{} of {buckets}", g.looked_at);
+            } else {
+                assert_eq!(g.looked_at, buckets);
+            }
+        }
     }
 }
