@@ -8,7 +8,7 @@
 //! `ratio` is 2 % above it, and it drives less than `ratio` in the houses.
 //! When readings are weighed as noisy (`CheckMode::Bayes` with imperfect
 //! sensor models) `ratio` is: `lookahead` values a check as if it decided
-//! its fact, once and independently of the others, and takes 0.4–0.9 more
+//! its fact, once and independently of the others, and takes 0.3–1.0 more
 //! observations per episode for the same cost (series 2, the houses), with
 //! a few more wrong answers. The figures are in docs/performance.md, "The
 //! default strategy".
@@ -59,7 +59,7 @@ pub fn default_choice(domain: &Domain, config: &EngineConfig) -> DefaultChoice {
                   domain declares imperfect sensor models and readings are \
                   weighed by them, where ratio takes the fewest observations \
                   for the same cost (lookahead, best with perfect checks, \
-                  takes 0.4 to 0.9 more per episode on series 2 and the \
+                  takes 0.3 to 1.0 more per episode on series 2 and the \
                   houses)"
                 .to_owned(),
         },
