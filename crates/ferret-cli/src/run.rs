@@ -103,10 +103,7 @@ pub fn strategy(name: &str) -> Result<Box<dyn Strategy>> {
     match ferret_eval::harness::engine_strategy(name) {
         Some(s) => Ok((s.make)()),
         None => {
-            let known: Vec<&str> = ferret_eval::harness::strategy_names()
-                .into_iter()
-                .filter(|n| ferret_eval::harness::engine_strategy(n).is_some())
-                .collect();
+            let known = ferret_eval::harness::engine_strategy_names();
             bail!("unknown strategy `{name}`; known: {}", known.join(", "))
         }
     }

@@ -286,46 +286,6 @@ fn every_strategy_is_seed_deterministic() {
     }
 }
 
-/// Delegates everything, bounds included, and records how many candidates
-/// each `best_candidate` call was given.
-struct Sizes(Box<dyn Strategy>, Arc<std::sync::Mutex<Vec<usize>>>);
-
-impl Strategy for Sizes {
-    fn score(&mut self, choice: &Choice<'_, '_>) -> f64 {
-        self.0.score(choice)
-    }
-    fn name(&self) -> &str {
-        self.0.name()
-    }
-    fn best_candidate(&mut self, c: &[CandidateView<'_>], ties: &mut Ties<'_>) -> Pick {
-        self.1.lock().unwrap().push(c.len());
-        self.0.best_candidate(c, ties)
-    }
-    fn best_feature(
-        &mut self,
-        c: &CandidateView<'_>,
-        f: &[FeatureView<'_>],
-        ties: &mut Ties<'_>,
-    ) -> Pick {
-        self.0.best_feature(c, f, ties)
-    }
-    fn best_sub_feature(
-        &mut self,
-        c: &CandidateView<'_>,
-        p: &FeatureView<'_>,
-        s: &[FeatureView<'_>],
-        ties: &mut Ties<'_>,
-    ) -> Pick {
-        self.0.best_sub_feature(c, p, s, ties)
-    }
-    fn candidate_key(&mut self, c: &CandidateView<'_>) -> Option<f64> {
-        self.0.candidate_key(c)
-    }
-    fn candidate_bound(&mut self, c: &CandidateView<'_>) -> Option<strategy::TravelBound> {
-        self.0.candidate_bound(c)
-    }
-}
-
 /// With travel, `ratio` and `nearest` give bounds: on 1 000 placed objects
 /// (enough for the engine's grid of cells; many at the same spot, so
 /// scores tie) with the robot moving between decisions, the decisions
@@ -378,12 +338,12 @@ fn bounded_decisions_are_the_scans(paths: bool) {
             for query in ["marked", "marked-gas-bottle"] {
                 let sizes = Arc::new(std::sync::Mutex::new(Vec::new()));
                 let s = || strategy::by_name(name).unwrap();
-                let bounded = Box::new(Sizes(s(), sizes.clone()));
+                let bounded = Box::new(Threshold(s(), None, sizes.clone()));
                 let got = decisions(query, bounded, mode, 3, &steps, false);
                 let scanned = decisions(query, Box::new(Scan(s())), mode, 3, &steps, false);
                 assert_eq!(got, scanned, "{name} on {query} ({mode:?})");
                 let sizes = sizes.lock().unwrap();
-                let most = sizes.iter().copied().max().unwrap_or(0);
+                let most = sizes.iter().map(|&(n, _)| n).max().unwrap_or(0);
                 assert!(
                     !sizes.is_empty() && most < 300,
                     "{name} on {query}: scored at most {most} of ~1000 per call"
@@ -393,11 +353,12 @@ fn bounded_decisions_are_the_scans(paths: bool) {
     }
 }
 
-/// Delegates everything, bounds included, with a threshold for them, and
-/// records each `best_candidate` call's size and whether it was bounded.
+/// Delegates everything, bounds included, with its own threshold for them
+/// (`None`: the strategy's), and records each `best_candidate` call's size
+/// and whether it was bounded.
 struct Threshold(
     Box<dyn Strategy>,
-    usize,
+    Option<usize>,
     Arc<std::sync::Mutex<Vec<(usize, bool)>>>,
 );
 
@@ -434,7 +395,7 @@ impl Strategy for Threshold {
         self.0.candidate_bound(c)
     }
     fn bound_from(&self) -> usize {
-        self.1
+        self.1.unwrap_or_else(|| self.0.bound_from())
     }
 }
 
@@ -461,7 +422,11 @@ fn bounds_are_used_from_the_strategys_threshold_on() {
     );
     for (from, bounded) in [(401, false), (1000, false), (300, true), (10, true)] {
         let calls = Arc::new(std::sync::Mutex::new(Vec::new()));
-        let s = Threshold(strategy::by_name("ratio").unwrap(), from, calls.clone());
+        let s = Threshold(
+            strategy::by_name("ratio").unwrap(),
+            Some(from),
+            calls.clone(),
+        );
         let got = decisions("marked", Box::new(s), TieBreak::First, 5, &steps, false);
         assert_eq!(got, scanned, "bound_from {from}");
         let calls = calls.lock().unwrap();

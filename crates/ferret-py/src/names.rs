@@ -13,10 +13,7 @@ pub fn strategy(py: Python<'_>, name: &str) -> PyResult<Box<dyn Strategy>> {
     match ferret_eval::harness::engine_strategy(name) {
         Some(s) => Ok((s.make)()),
         None => {
-            let known: Vec<&str> = ferret_eval::harness::strategy_names()
-                .into_iter()
-                .filter(|n| ferret_eval::harness::engine_strategy(n).is_some())
-                .collect();
+            let known = ferret_eval::harness::engine_strategy_names();
             Err(config_error(
                 py,
                 "strategy",

@@ -187,10 +187,7 @@ impl Session {
             Some(name) => match ferret_eval::harness::engine_strategy(name) {
                 Some(s) => Some((s.make)()),
                 None => {
-                    let known: Vec<&str> = ferret_eval::harness::strategy_names()
-                        .into_iter()
-                        .filter(|n| ferret_eval::harness::engine_strategy(n).is_some())
-                        .collect();
+                    let known = ferret_eval::harness::engine_strategy_names();
                     return Err(config_error(
                         "strategy",
                         format!("unknown strategy `{name}`; known: {}", known.join(", ")),

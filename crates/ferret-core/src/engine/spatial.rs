@@ -289,6 +289,19 @@ impl BoundGrid {
         Some(summary.upper(robot, undercut))
     }
 
+    /// Every bucket's bound at `robot`, in `visited` (replacing what it
+    /// held): the look at every bucket.
+    fn visit_all(&mut self, robot: Vec2, undercut: Undercut, visited: &mut Vec<(f64, BucketKey)>) {
+        visited.clear();
+        let place = &self.place;
+        for (&key, bucket) in &mut self.buckets {
+            let summary = *bucket
+                .summary
+                .get_or_insert_with(|| Summary::of(&bucket.members, place));
+            visited.push((summary.upper(robot, undercut), key));
+        }
+    }
+
     /// At least the bound of every member of a bucket at Chebyshev
     /// distance `ring` or more from the robot's bucket. Such a bucket's
     /// anchors are at least `ring − 1` sides from the robot; one side less
@@ -401,13 +414,7 @@ impl BoundGrid {
             }
         }
         if all {
-            visited.clear();
-            let keys: Vec<BucketKey> = self.buckets.keys().copied().collect();
-            for key in keys {
-                if let Some(b) = self.visit(key, robot, undercut) {
-                    visited.push((b, key));
-                }
-            }
+            self.visit_all(robot, undercut, &mut visited);
         }
         let mut found = floor;
         if let Some((_, key)) = best_of(&visited) {
@@ -432,13 +439,7 @@ impl BoundGrid {
             // Then the rings that members reaching the cut may be in.
             while ring <= last && self.ring_bound(ring, robot, undercut) >= cut {
                 if !visit_ring(self, ring, &mut visited) {
-                    visited.clear();
-                    let keys: Vec<BucketKey> = self.buckets.keys().copied().collect();
-                    for key in keys {
-                        if let Some(b) = self.visit(key, robot, undercut) {
-                            visited.push((b, key));
-                        }
-                    }
+                    self.visit_all(robot, undercut, &mut visited);
                     break;
                 }
                 ring += 1;

@@ -72,7 +72,7 @@ pub use output::{
 pub use record::{EpisodeRecord, from_json_lines, sort_records, to_json_lines};
 pub use registry::{
     EngineStrategy, METHOD_BRIDGE, METHOD_ENGINE, METHOD_REFERENCE, StrategyInfo, by_name,
-    engine_strategy, strategies, strategy_names,
+    engine_strategy, engine_strategy_names, strategies, strategy_names,
 };
 pub use run::{
     Config, EngineAxis, MAX_EPISODES, MAX_THREADS, Shard, draw_instance, engine_assignments,

@@ -61,6 +61,15 @@ pub fn strategy_names() -> Vec<&'static str> {
         .collect()
 }
 
+/// The names [`engine_strategy`] knows, in [`strategy_names`] order: what
+/// an error for an unknown strategy lists.
+pub fn engine_strategy_names() -> Vec<&'static str> {
+    strategy_names()
+        .into_iter()
+        .filter(|n| engine_strategy(n).is_some())
+        .collect()
+}
+
 /// The strategy called `name`, or `None`.
 pub fn by_name(name: &str) -> Option<StrategyInfo> {
     let &name = strategy_names().iter().find(|&&n| n == name)?;
