@@ -106,6 +106,8 @@ fn sim(out: &mut String, e: &SimEvent) {
             shown(value.as_deref().unwrap_or("undetermined")),
             shown(why)
         ),
+        // The labels are for `ferret calibrate`, not for the narration.
+        SimEvent::Truth { .. } => Ok(()),
     };
 }
 
@@ -244,6 +246,8 @@ fn engine(out: &mut String, e: &TraceEvent) {
         TraceEvent::Explored { sector, .. } => {
             writeln!(out, "  sector {} explored", shown(sector))
         }
+        // The observation's line says what was read.
+        TraceEvent::Read { .. } => Ok(()),
     };
 }
 

@@ -48,7 +48,7 @@ fn every_run_form_writes_a_log() {
                 v["event"].as_str().expect("an event").to_owned()
             })
             .collect();
-        let engine = ["perceived", "decided", "checked", "explored"];
+        let engine = ["perceived", "decided", "checked", "explored", "read"];
         let count = |t: &str| topics(&bytes).iter().filter(|x| *x == t).count();
         let engine_events = events
             .iter()

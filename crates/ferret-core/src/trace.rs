@@ -83,9 +83,40 @@ pub enum TraceEvent {
         /// exploration, 1 when none was reported.
         coverage: f64,
     },
+    /// A reading was taken in: a check's observation, or a property that
+    /// came with a perceived object (read in passing). One per reading,
+    /// whether or not it changed anything, so that the sensor models can
+    /// be estimated from logged runs (`ferret calibrate`).
+    Read {
+        /// Decisions made so far.
+        step: u32,
+        /// The observation-action template whose sensor took it.
+        template: String,
+        /// The fact read, e.g. `observed-mark(gb-1, gb-1/l2)`.
+        fact: String,
+        /// The value read; `None` for undecided (u).
+        value: Option<String>,
+        /// Metres from the robot to the object the fact is about, when
+        /// both are known (the distance the sensor model's bands use).
+        distance: Option<f64>,
+        /// Whether it came with a perceived object rather than as an
+        /// observation.
+        passing: bool,
+    },
 }
 
 impl TraceEvent {
+    /// Decisions made before the event.
+    pub fn step(&self) -> u32 {
+        match self {
+            TraceEvent::Perceived { step, .. }
+            | TraceEvent::Decided { step, .. }
+            | TraceEvent::Checked { step, .. }
+            | TraceEvent::Explored { step, .. }
+            | TraceEvent::Read { step, .. } => *step,
+        }
+    }
+
     /// The event as one line of JSON (no trailing newline).
     pub fn to_json_line(&self) -> String {
         // Serialising plain data with string keys cannot fail.

@@ -150,12 +150,7 @@ impl<W: Write + Seek> SessionLog<W> {
     }
 
     fn record_inner(&mut self, event: &TraceEvent) -> Result<(), LogError> {
-        let step = match event {
-            TraceEvent::Perceived { step, .. }
-            | TraceEvent::Decided { step, .. }
-            | TraceEvent::Checked { step, .. }
-            | TraceEvent::Explored { step, .. } => *step,
-        };
+        let step = event.step();
         self.traced = true;
         self.advance(step)?;
         let t = self.clock.tick();
@@ -207,7 +202,7 @@ impl<W: Write + Seek> SessionLog<W> {
                 self.observation = *observation;
                 self.candidate_p(candidate, *p, *truth)?;
             }
-            TraceEvent::Explored { .. } => {}
+            TraceEvent::Explored { .. } | TraceEvent::Read { .. } => {}
         }
         Ok(())
     }

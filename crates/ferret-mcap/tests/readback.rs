@@ -212,7 +212,7 @@ fn candidate_values_equal_the_trace() {
                 TraceEvent::Checked {
                     step, candidate, p, ..
                 } => want.push((candidate.clone(), *p, u64::from(*step))),
-                TraceEvent::Explored { .. } => {}
+                TraceEvent::Explored { .. } | TraceEvent::Read { .. } => {}
             }
         }
         assert_eq!(got, want, "{name}");

@@ -296,6 +296,7 @@ pub fn drive(
         }
         log.engine(engine);
     };
+    log.truth(world);
     let mut r = report(
         engine,
         world,
@@ -357,6 +358,13 @@ impl Log {
         if self.record {
             self.events
                 .extend(engine.take_trace().into_iter().map(LogEvent::Engine));
+        }
+    }
+
+    /// The labels, last: the truth of every fact sensed.
+    fn truth(&mut self, world: &World<'_>) {
+        if self.record {
+            self.events.push(LogEvent::Sim(world.truth_event()));
         }
     }
 

@@ -86,6 +86,25 @@ pub enum SimEvent {
         /// Why, in words (e.g. `mark faces away`, `occluded`, `out of reach`).
         why: String,
     },
+    /// The ground truth of the facts sensed in the episode, written once at
+    /// its end: the labels of a labelled run (`ferret calibrate`).
+    Truth {
+        /// Each fact sensed, with the value a perfect sensor would have
+        /// read where the robot stood. A fact whose readings sensed
+        /// different truths (a mark read from both sides of its window)
+        /// is left out.
+        facts: Vec<FactTruth>,
+    },
+}
+
+/// The truth of one fact.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FactTruth {
+    /// The fact, as the engine's `read` records name it:
+    /// `observed-mark(gb-1, gb-1/l2)`.
+    pub fact: String,
+    /// Its true value.
+    pub value: String,
 }
 
 /// One entry of an episode's log: an engine event or a simulator event, in

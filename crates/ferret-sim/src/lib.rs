@@ -72,7 +72,7 @@ pub use episode::{
     run_episode_with,
 };
 pub use error::{Invalid, Part, ScenarioError, ScenarioErrorKind};
-pub use event::{LogEvent, SimEvent};
+pub use event::{FactTruth, LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
 pub use floor::MAX_AREA_RECTANGLES;
 pub use generate::{

@@ -2,6 +2,8 @@
 //! where the robot stands, with the episode's sensor noise and a cache of
 //! line of sight through walls.
 
+use std::collections::BTreeMap;
+
 use ferret_core::{Check, ObjectPercept, Observed, Percept};
 use ferret_lang::model::FeatureKind;
 use glam::Vec2;
@@ -76,6 +78,11 @@ pub(crate) struct Senses<'s> {
     undetectable: Vec<bool>,
     /// Line of sight through walls from cell centre to object: 0 unknown, 1 clear, 2 blocked.
     los: Vec<u8>,
+    /// When recording: the truth of each fact sensed, by its name as the
+    /// engine writes it (`feature(arg, ...)`); `None` when two readings of
+    /// it sensed different truths (a mark seen from two poses, one each
+    /// side of its window), so that no reading is labelled wrongly.
+    truths: BTreeMap<String, Option<String>>,
 }
 
 impl<'s> Senses<'s> {
@@ -97,7 +104,34 @@ impl<'s> Senses<'s> {
             first_seen: vec![None; scenario.objects.len()],
             undetectable,
             los: vec![0; scenario.map.len() * scenario.objects.len()],
+            truths: BTreeMap::new(),
         }
+    }
+
+    /// The truth of every fact sensed so far whose readings all sensed the
+    /// same truth, by fact name (recorded only when logging).
+    pub(crate) fn truths(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.truths
+            .iter()
+            .filter_map(|(f, t)| Some((f.as_str(), t.as_deref()?)))
+    }
+
+    fn note_truth(&mut self, feature: &str, args: &[String], truth: Option<String>) {
+        if !self.record {
+            return;
+        }
+        let Some(truth) = truth else {
+            return;
+        };
+        let fact = format!("{feature}({})", args.join(", "));
+        self.truths
+            .entry(fact)
+            .and_modify(|t| {
+                if t.as_ref() != Some(&truth) {
+                    *t = None;
+                }
+            })
+            .or_insert(Some(truth));
     }
 
     /// When each object (in scenario order) was first perceived, if it was.
@@ -171,6 +205,8 @@ impl<'s> Senses<'s> {
             }
             if let Some(v) = self.camera_value(o, feature, property) {
                 percept.properties.push((feature.clone(), v));
+                let truth = o.properties.get(property).cloned();
+                self.note_truth(feature, std::slice::from_ref(&o.id), truth);
             }
         }
         percept
@@ -268,14 +304,15 @@ impl<'s> Senses<'s> {
     pub(crate) fn read(&mut self, at: Pose, check: &Check, events: &mut Vec<SimEvent>) -> Observed {
         let s = self.scenario;
         let id = check.args.first().map(String::as_str).unwrap_or_default();
-        let (value, why) = match (
+        let (value, why, truth) = match (
             s.sensing.get(&check.simple_feature),
             s.objects.iter().position(|o| o.id == id),
         ) {
             (Some(rule), Some(k)) => self.sense(at, rule, check, k),
-            (None, _) => (None, "no sensing rule".to_owned()),
-            (_, None) => (None, "no such object".to_owned()),
+            (None, _) => (None, "no sensing rule".to_owned(), None),
+            (_, None) => (None, "no such object".to_owned(), None),
         };
+        self.note_truth(&check.simple_feature, &check.args, truth);
         if self.record {
             events.push(SimEvent::Reading {
                 action: check.action.0,
@@ -288,20 +325,18 @@ impl<'s> Senses<'s> {
         value.map_or(Observed::Undecided, Observed::Value)
     }
 
-    fn sense(
-        &mut self,
-        at: Pose,
-        rule: &Sensing,
-        check: &Check,
-        k: usize,
-    ) -> (Option<String>, String) {
+    /// The reading of `check` by `rule` from `at`: the value (`None`:
+    /// undecided), why, and the truth of what the sensor was pointed at
+    /// (the value a perfect sensor would have read from there).
+    fn sense(&mut self, at: Pose, rule: &Sensing, check: &Check, k: usize) -> Sensed {
         let s = self.scenario;
         let o = &s.objects[k];
         let feature = check.simple_feature.as_str();
         match rule {
             Sensing::Camera { property } => {
+                let truth = o.properties.get(property).cloned();
                 if !self.in_view(at, k, View::Around) {
-                    return (None, "not in sight".into());
+                    return (None, "not in sight".into(), truth);
                 }
                 let v = self.camera_value(o, feature, property);
                 let why = if v.is_some() {
@@ -309,36 +344,45 @@ impl<'s> Senses<'s> {
                 } else {
                     "value unknown to the domain"
                 };
-                (v, why.into())
+                (v, why.into(), truth)
             }
             Sensing::CameraEquals { property, value } => {
-                if !self.in_view(at, k, View::Around) {
-                    return (None, "not in sight".into());
-                }
                 let truth = o.properties.get(property).is_some_and(|p| p == value);
+                if !self.in_view(at, k, View::Around) {
+                    return (None, "not in sight".into(), Some(bool_value(truth)));
+                }
                 let flip = self.chance(s.sensors.camera.misclassify);
-                (Some(bool_value(truth != flip)), "seen".into())
+                (
+                    Some(bool_value(truth != flip)),
+                    "seen".into(),
+                    Some(bool_value(truth)),
+                )
             }
             Sensing::Mark => self.sense_mark(at, k),
             Sensing::Relation {
                 relation,
                 symmetric,
             } => {
-                if !self.in_view(at, k, View::Around) {
-                    return (None, "not in sight".into());
-                }
                 let to = check.args.get(1).map(String::as_str).unwrap_or_default();
                 let truth = holds(&s.relations, relation, *symmetric, &o.id, to);
+                if !self.in_view(at, k, View::Around) {
+                    return (None, "not in sight".into(), Some(bool_value(truth)));
+                }
                 let flip = self.chance(s.sensors.camera.misclassify);
-                (Some(bool_value(truth != flip)), "seen".into())
+                (
+                    Some(bool_value(truth != flip)),
+                    "seen".into(),
+                    Some(bool_value(truth)),
+                )
             }
             Sensing::Nose { property } => {
+                let truth = o.properties.get(property).cloned();
                 let nose = &s.sensors.nose;
                 if at.pos.distance(o.at) > nose.reach + o.radius {
-                    return (None, "out of reach".into());
+                    return (None, "out of reach".into(), truth);
                 }
                 if self.chance(nose.undecided) {
-                    return (None, "undetermined reading".into());
+                    return (None, "undetermined reading".into(), truth);
                 }
                 let wrong = 1.0 - nose.accuracy;
                 let v = self.noisy_value(o, feature, property, wrong);
@@ -347,23 +391,25 @@ impl<'s> Senses<'s> {
                 } else {
                     "smell unknown to the domain"
                 };
-                (v, why.into())
+                (v, why.into(), truth)
             }
         }
     }
 
     /// The mark detector: u when the object is out of sight; otherwise the
     /// mark is seen when the marked side faces the robot (within the
-    /// angular window), unless missed, or by a false positive.
-    fn sense_mark(&mut self, at: Pose, k: usize) -> (Option<String>, String) {
+    /// angular window), unless missed, or by a false positive. The truth
+    /// is whether the mark faces the robot.
+    fn sense_mark(&mut self, at: Pose, k: usize) -> Sensed {
         let o = &self.scenario.objects[k];
         let cam = &self.scenario.sensors.camera;
-        if !self.in_view(at, k, View::Around) {
-            return (None, "occluded or out of range".into());
-        }
         let facing = o
             .mark
             .is_some_and(|m| mark_faces(o.at, m, at.pos, cam.mark_window));
+        let truth = Some(bool_value(facing));
+        if !self.in_view(at, k, View::Around) {
+            return (None, "occluded or out of range".into(), truth);
+        }
         let (miss, fp) = (cam.mark_miss, cam.mark_false_positive);
         if facing {
             let seen = !self.chance(miss);
@@ -372,7 +418,7 @@ impl<'s> Senses<'s> {
             } else {
                 "mark in view but missed"
             };
-            (Some(bool_value(seen)), why.into())
+            (Some(bool_value(seen)), why.into(), truth)
         } else {
             let seen = self.chance(fp);
             let why = match (seen, o.mark.is_some()) {
@@ -380,10 +426,13 @@ impl<'s> Senses<'s> {
                 (false, true) => "mark faces away",
                 (false, false) => "no mark",
             };
-            (Some(bool_value(seen)), why.into())
+            (Some(bool_value(seen)), why.into(), truth)
         }
     }
 }
+
+/// A reading: the value (`None`: undecided), why, and the truth sensed.
+type Sensed = (Option<String>, String, Option<String>);
 
 fn bool_value(b: bool) -> String {
     if b { "true" } else { "false" }.to_owned()

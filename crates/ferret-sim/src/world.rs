@@ -5,7 +5,7 @@ use ferret_core::{ActionArg, Check, Explore, Observation, PathCosts, Percept, Ro
 use glam::Vec2;
 
 use crate::coverage::Progress;
-use crate::event::{SimEvent, xy};
+use crate::event::{FactTruth, SimEvent, xy};
 use crate::map::PathCache;
 use crate::paths::{Goal, GoalCache, LengthCache, goal_cell, path_lengths};
 use crate::perceive::{Pose, Senses, Sighting, View};
@@ -107,6 +107,21 @@ impl<'s> World<'s> {
     /// checks were reported before it, for [`Sighting`]s.
     pub fn set_step(&mut self, decisions: u32, observations: u32) {
         self.senses.set_step(decisions, observations);
+    }
+
+    /// The ground truth of the facts sensed so far (when recording): the
+    /// episode's labels, as [`SimEvent::Truth`].
+    pub fn truth_event(&self) -> SimEvent {
+        SimEvent::Truth {
+            facts: self
+                .senses
+                .truths()
+                .map(|(fact, value)| FactTruth {
+                    fact: fact.to_owned(),
+                    value: value.to_owned(),
+                })
+                .collect(),
+        }
     }
 
     /// Takes the simulator events recorded so far.

@@ -43,7 +43,11 @@ fn gas_bottles_reproduces_figure_3_story() {
     for seed in 0..30 {
         let r = run("gas-bottles", seed);
         assert_eq!(r.outcome, found("gb-3"), "seed {seed}");
-        let first = r.trace().next().expect("a first event");
+        // The start's readings (shapes seen in passing) come first.
+        let first = r
+            .trace()
+            .find(|e| !matches!(e, TraceEvent::Read { .. }))
+            .expect("a first event");
         let TraceEvent::Perceived { new_candidates, .. } = first else {
             panic!("first engine event is the start's perception: {first:?}")
         };

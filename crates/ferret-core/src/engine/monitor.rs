@@ -227,10 +227,11 @@ impl Engine {
                     self.perceive_object(o, &mut touched);
                 }
                 Percept::Observation(obs) => {
-                    if let (Observed::Value(v), Some(fact)) =
-                        (&obs.value, self.fact(&obs.feature, &obs.args))
-                    {
-                        self.observe(fact, v, &mut touched);
+                    if let Some(fact) = self.fact(&obs.feature, &obs.args) {
+                        match &obs.value {
+                            Observed::Value(v) => self.observe(fact, v, false, &mut touched),
+                            Observed::Undecided => self.record_read(fact, None, false),
+                        }
                     }
                 }
                 Percept::Belief {
@@ -340,7 +341,7 @@ impl Engine {
         };
         for (feature, value) in &o.properties {
             if let Some(fact) = self.fact(feature, std::slice::from_ref(&o.id)) {
-                self.observe(fact, value, touched);
+                self.observe(fact, value, true, touched);
             }
         }
         let obj = &self.belief.objects[idx as usize];
@@ -419,14 +420,16 @@ impl Engine {
     /// decides the fact and later ones are ignored; under [`CheckMode::Bayes`]
     /// it is evidence weighed by the template's sensor model at the
     /// distance from the robot to the object.
-    fn observe(&mut self, fact: u32, value: &str, touched: &mut Touched) {
-        let key = &self.belief.facts[fact as usize].key;
-        let s = simple(&self.domain, key.feature);
-        let Some(v) = s.value_index(value) else {
+    /// `passing`: the value came with a perceived object.
+    fn observe(&mut self, fact: u32, value: &str, passing: bool, touched: &mut Touched) {
+        let feature = self.belief.facts[fact as usize].key.feature;
+        let Some(v) = simple(&self.domain, feature).value_index(value) else {
             return;
         };
+        self.record_read(fact, Some(value), passing);
+        let s = simple(&self.domain, feature);
         let at = self.belief.robot;
-        let object = key.args.first().and_then(|a| self.belief.arg_position(a));
+        let distance = self.reading_distance(fact);
         let model = match self.config.check_mode {
             CheckMode::Perfect => ReadingModel {
                 rates: Rates::PERFECT,
@@ -435,7 +438,6 @@ impl Engine {
                 same_place: 0.0,
             },
             CheckMode::Bayes => {
-                let distance = at.zip(object).map(|(r, o)| f64::from(r.distance(o)));
                 ReadingModel {
                     rates: self.domain.sensor(s.template()).at(distance),
                     true_index: s
@@ -453,6 +455,38 @@ impl Engine {
         if evidence.add(&model, v as u32, at) {
             self.refresh_fact(fact, touched);
         }
+    }
+
+    /// Metres from the robot to the object `fact` is about (its first
+    /// argument), when both are known: the distance of a reading taken now.
+    fn reading_distance(&self, fact: u32) -> Option<f64> {
+        let key = &self.belief.facts[fact as usize].key;
+        let object = key.args.first().and_then(|a| self.belief.arg_position(a));
+        self.belief
+            .robot
+            .zip(object)
+            .map(|(r, o)| f64::from(r.distance(o)))
+    }
+
+    /// Notes a reading of `fact` (`None`: undecided) in the trace, whatever
+    /// the engine makes of it.
+    fn record_read(&mut self, fact: u32, value: Option<&str>, passing: bool) {
+        if !self.config.record_trace {
+            return;
+        }
+        let key = &self.belief.facts[fact as usize].key;
+        let s = simple(&self.domain, key.feature);
+        let template = self.domain.template(s.template()).name().to_owned();
+        let args: Vec<String> = key.args.iter().map(|a| self.belief.arg_name(a)).collect();
+        let feature = self.domain.feature(key.feature).name();
+        self.trace.push(TraceEvent::Read {
+            step: self.decisions,
+            template,
+            fact: format!("{feature}({})", args.join(", ")),
+            value: value.map(str::to_owned),
+            distance: self.reading_distance(fact),
+            passing,
+        });
     }
 
     /// Re-evaluates every leaf reading `fact` or conditioned on it, noting
