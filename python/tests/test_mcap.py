@@ -27,7 +27,7 @@ CHANNELS = {
     "/engine/records": ("json", "ferret.TraceEvent", "jsonschema"),
     "/percepts": ("json", "ferret.Percepts", "jsonschema"),
 }
-ENGINE_EVENTS = {"perceived", "decided", "checked", "explored"}
+ENGINE_EVENTS = {"perceived", "decided", "checked", "explored", "read"}
 RUNS = [("gas-bottles", 2), ("gen-noise:15", 15), ("houses-noise:4", 4)]
 
 

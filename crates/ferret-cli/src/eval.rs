@@ -77,6 +77,11 @@ pub struct Args {
     /// before coverage) [default: each scenario's].
     #[arg(long, value_parser = ["coverage", "point"])]
     exploration: Option<String>,
+    /// Also write every simulator episode's log (engine trace, simulator
+    /// events, the labels last) to DIR/WORKLOAD/CHECKS-STRATEGY-SEED.jsonl,
+    /// the runs `ferret calibrate` reads (slower: every episode is traced)
+    #[arg(long, value_name = "DIR")]
+    logs: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -179,6 +184,7 @@ fn config_of(args: &Args) -> Result<Config, harness::HarnessError> {
         "point" => Exploration::Point,
         _ => Exploration::Coverage,
     });
+    config.logs = args.logs.clone();
     config.check()?;
     Ok(config)
 }

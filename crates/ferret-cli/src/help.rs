@@ -48,6 +48,19 @@ pub const EXAMPLES: &[(&[&str], &[Example])] = &[
         ],
     ),
     (
+        &["calibrate"],
+        &[
+            ex(
+                "ferret calibrate runs/ --out sensors.fer",
+                "estimate the bundled domain's sensor models from a directory of logs",
+            ),
+            ex(
+                "ferret calibrate --domain my.fer --unlabelled --patch my-calibrated.fer runs/",
+                "without labels, writing the domain with the estimates in place",
+            ),
+        ],
+    ),
+    (
         &["explain"],
         &[
             ex("ferret explain", "explain the bundled paper domain"),

@@ -3,6 +3,7 @@
 //! Subcommands live in their own modules; this file parses the command line
 //! and is the only place that turns outcomes into exit codes.
 
+mod calibrate;
 mod check;
 mod eval;
 mod explain;
@@ -55,6 +56,10 @@ enum Command {
     /// on the same seeds over simulator scenarios and abstract instance
     /// families; summary, CSV, JSON, plots.
     Eval(eval::Args),
+    /// Estimate the domain's sensor models from logged runs: by counting
+    /// where the logs hold the truth, by expectation-maximisation where
+    /// not; write them as `sensor` items or patch the domain.
+    Calibrate(calibrate::Args),
     /// Serve the search as JSON-RPC 2.0, one message per line, over stdio
     /// or TCP (docs/protocol.md); SIGTERM / SIGINT stop it gracefully.
     Serve(serve::Args),
@@ -69,6 +74,7 @@ fn main() -> ExitCode {
         Some(Command::Run(args)) => run::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Solve(args)) => solve::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Eval(args)) => eval::run(&args, &mut std::io::stdout().lock()),
+        Some(Command::Calibrate(args)) => calibrate::run(&args, &mut std::io::stdout().lock()),
         Some(Command::Serve(args)) => serve::run(&args),
         // The main job: the paper's first experiment, simulated.
         None => run::run(&run::Args::default(), &mut std::io::stdout().lock()),

@@ -23,7 +23,7 @@ mod where_prior;
 
 pub use expr::{Atom, Each, Expr, Generator, Junction, Query};
 pub use ids::{FeatureId, TemplateId, Term};
-pub use sensor::{Band, Bound, Rates, SensorModel};
+pub use sensor::{Band, Bound, Rates, SensorModel, Slot};
 pub use where_prior::WherePrior;
 
 /// The value every boolean feature takes when it holds.

@@ -65,7 +65,7 @@ const RECORD_SCHEMA: &str = r#"{
   "description": "One record of the engine's trace, as in trace.jsonl",
   "type": "object",
   "properties": {
-    "event": {"type": "string", "enum": ["perceived", "decided", "checked", "explored"]},
+    "event": {"type": "string", "enum": ["perceived", "decided", "checked", "explored", "read"]},
     "step": {"type": "integer"}
   },
   "required": ["event", "step"]

@@ -203,6 +203,37 @@ impl Scenario {
         Ok(s.fresh_plans())
     }
 
+    /// The same world searched with another domain, such as the scenario's
+    /// own with calibrated sensor models (`ferret calibrate --patch`): the
+    /// engine believes the new domain's models, the world keeps its true
+    /// sensors. The query is the one of the same name in `domain`; the
+    /// whole scenario is validated again, as by [`Scenario::new`].
+    pub fn with_domain(&self, domain: Arc<Domain>) -> Result<Scenario, Invalid> {
+        let name = self.query.name();
+        let Some(query) = domain.query(name).cloned() else {
+            return Err(Invalid {
+                part: Part::Whole,
+                kind: ScenarioErrorKind::Domain,
+                message: format!("the domain has no query `{name}`, the scenario's"),
+            });
+        };
+        let parts = ScenarioParts {
+            name: self.name.clone(),
+            description: self.description.clone(),
+            domain,
+            query,
+            map: self.map.clone(),
+            sectors: self.sectors.clone(),
+            objects: self.objects.clone(),
+            relations: self.relations.clone(),
+            robot: self.robot.clone(),
+            sensors: self.sensors.clone(),
+            sensing: self.sensing.clone(),
+            engine: self.engine.clone(),
+        };
+        Ok(Scenario::new(parts)?.with_exploration(self.exploration))
+    }
+
     /// The same scenario with other engine settings.
     pub fn with_engine(&self, engine: EngineSettings) -> Result<Scenario, Invalid> {
         crate::validate::check_engine(&engine)?;

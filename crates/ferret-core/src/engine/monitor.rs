@@ -437,17 +437,15 @@ impl Engine {
                 correlation: 0.0,
                 same_place: 0.0,
             },
-            CheckMode::Bayes => {
-                ReadingModel {
-                    rates: self.domain.sensor(s.template()).at(distance),
-                    true_index: s
-                        .boolean()
-                        .then(|| s.value_index(TRUE).map(|t| t as u32))
-                        .flatten(),
-                    correlation: self.config.repeat_correlation,
-                    same_place: self.config.same_place,
-                }
-            }
+            CheckMode::Bayes => ReadingModel {
+                rates: self.domain.sensor(s.template()).at(distance),
+                true_index: s
+                    .boolean()
+                    .then(|| s.value_index(TRUE).map(|t| t as u32))
+                    .flatten(),
+                correlation: self.config.repeat_correlation,
+                same_place: self.config.same_place,
+            },
         };
         let n = s.values().len();
         let f = &mut self.belief.facts[fact as usize];

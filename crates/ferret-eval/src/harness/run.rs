@@ -109,6 +109,11 @@ pub struct Config {
     pub engine: String,
     /// How the simulator explores a sector; `None` keeps each scenario's.
     pub exploration: Option<Exploration>,
+    /// Write each simulator episode's log (the engine's trace and the
+    /// simulator's events, labels last, as `ferret run`'s trace.jsonl) to
+    /// `DIR/WORKLOAD/CHECKS-STRATEGY-SEED.jsonl`: the runs `ferret
+    /// calibrate` reads. `None`: no log (and no trace recorded).
+    pub logs: Option<PathBuf>,
 }
 
 impl Default for Config {
@@ -137,6 +142,7 @@ impl Default for Config {
             threads: None,
             engine: String::new(),
             exploration: None,
+            logs: None,
         }
     }
 }
@@ -291,6 +297,7 @@ pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
         target: config.target,
         overrides: config.engine.clone(),
         exploration: config.exploration,
+        logs: config.logs.clone(),
     };
     // The units, numbered workload-major; a shard keeps index % n == i.
     let units: Vec<(usize, u64)> = (0..workloads.len())
@@ -405,6 +412,8 @@ pub struct EngineAxis {
     pub overrides: String,
     /// The exploration mode; `None` keeps the scenario's ([`Config::exploration`]).
     pub exploration: Option<Exploration>,
+    /// Where episode logs go ([`Config::logs`]).
+    pub logs: Option<PathBuf>,
 }
 
 impl EngineAxis {
@@ -483,7 +492,10 @@ fn scenario_unit(
     strategies: &[StrategyInfo],
     engine: &EngineAxis,
 ) -> Result<Vec<EpisodeRecord>, HarnessError> {
-    let options = EpisodeOptions::fast();
+    let options = EpisodeOptions {
+        record: engine.logs.is_some(),
+        ..EpisodeOptions::fast()
+    };
     let mut out = vec![];
     for &checks in &engine.checks {
         let scenario = configured(workload, scenario, checks, engine)?;
@@ -494,6 +506,9 @@ fn scenario_unit(
             let t = Instant::now();
             let report = run_episode_with(&scenario, seed, &options, (strategy.make)());
             let wall_us = t.elapsed().as_secs_f64() * 1e6;
+            if let Some(dir) = &engine.logs {
+                write_log(dir, workload, checks, s.name, seed, &report)?;
+            }
             let mut r = scenario_record(workload, s.name, checks, &report, wall_us);
             r.target = target_name(
                 scenario
@@ -509,6 +524,39 @@ fn scenario_unit(
         }
     }
     Ok(out)
+}
+
+/// Writes an episode's log under `dir` (see [`Config::logs`]).
+fn write_log(
+    dir: &std::path::Path,
+    workload: &Workload,
+    checks: CheckMode,
+    strategy: &str,
+    seed: u64,
+    report: &ferret_sim::EpisodeReport,
+) -> Result<(), HarnessError> {
+    // A workload named by a scenario file's path must not make folders.
+    let folder: String = workload
+        .name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let dir = dir.join(folder);
+    let path = dir.join(format!("{}-{strategy}-{seed}.jsonl", checks_name(checks)));
+    std::fs::create_dir_all(&dir)
+        .and_then(|()| std::fs::write(&path, report.to_json_lines()))
+        .map_err(|e| {
+            HarnessError::new(
+                HarnessErrorKind::Output,
+                format!("cannot write {}: {e}", path.display()),
+            )
+        })
 }
 
 /// A target model's name in records.

@@ -236,21 +236,48 @@ impl SensorModel {
     /// assert_eq!(s.at(None).tpr, 0.6);
     /// ```
     pub fn at(&self, distance: Option<f64>) -> Rates {
+        self.rates(self.slot(distance))
+    }
+
+    /// Which of the model's rates apply at `distance`, as [`SensorModel::at`]
+    /// chooses them: so that a reading can be attributed to the band it
+    /// was weighed by (`ferret calibrate`).
+    pub fn slot(&self, distance: Option<f64>) -> Slot {
         if let Some(d) = distance.filter(|d| !d.is_nan()) {
             let d = d.max(0.0);
-            if let Some(b) = self.bands.iter().find(|b| b.contains(d)) {
-                return b.rates;
+            if let Some(i) = self.bands.iter().position(|b| b.contains(d)) {
+                return Slot::Band(i);
             }
         }
-        if let Some(r) = self.otherwise {
-            return r;
+        if self.otherwise.is_some() {
+            return Slot::Otherwise;
         }
-        let mut least: Option<Rates> = None;
-        for b in &self.bands {
-            if least.is_none_or(|l| b.rates.informativeness() < l.informativeness()) {
-                least = Some(b.rates);
+        let mut least: Option<(usize, f64)> = None;
+        for (i, b) in self.bands.iter().enumerate() {
+            let info = b.rates.informativeness();
+            if least.is_none_or(|(_, l)| info < l) {
+                least = Some((i, info));
             }
         }
-        least.unwrap_or(Rates::PERFECT)
+        least.map_or(Slot::Otherwise, |(i, _)| Slot::Band(i))
     }
+
+    /// The rates of `slot` (perfect for a slot the model does not have).
+    pub fn rates(&self, slot: Slot) -> Rates {
+        match slot {
+            Slot::Band(i) => self.bands.get(i).map(|b| b.rates),
+            Slot::Otherwise => self.otherwise,
+        }
+        .unwrap_or(Rates::PERFECT)
+    }
+}
+
+/// One of a sensor model's sets of rates: a band (its index in
+/// [`SensorModel::bands`]) or the `otherwise` rates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Slot {
+    /// The band of this index.
+    Band(usize),
+    /// The `otherwise` rates (all of a model with fixed rates).
+    Otherwise,
 }

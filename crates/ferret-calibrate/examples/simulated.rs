@@ -1,0 +1,180 @@
+//! Calibration measured on simulated runs (docs/calibrate.md): worlds of a
+//! generated series whose true sensors differ from what the domain
+//! declares; sensor models estimated from labelled and from unlabelled
+//! runs, set against the simulator's true rates; then the search on
+//! held-out worlds with the declared and with the calibrated models.
+//!
+//! ```text
+//! cargo run --release -p ferret-calibrate --example simulated -- \
+//!     [series] [labelled runs] [unlabelled runs] [search episodes] [first seed]
+//! ```
+//!
+//! series: `gen` (series 1), `gen2` (series 2) or `houses`; defaults
+//! `gen 200 1000 2000 600000`. Calibration runs use seeds from the first
+//! seed, the unlabelled ones the next, the search the ones after.
+
+use std::sync::Arc;
+
+use ferret_calibrate::{Calibration, EmOptions, Episode, Method, episodes};
+use ferret_lang::Domain;
+use ferret_lang::model::Slot;
+use ferret_sim::{
+    EpisodeOptions, Generator, GeneratorConfig, HouseConfig, Outcome, Scenario, TrueSensor, World,
+    drive,
+};
+use rayon::prelude::*;
+
+/// The issue's mismatch: the camera misses 30 % of the marks in view (the
+/// domain believes 15 %) and imagines one on 1 % of looks (0.2 %).
+fn sensors() -> TrueSensor {
+    let mut s = TrueSensor::paper_noise();
+    s.camera.mark_miss = 0.30;
+    s.camera.mark_false_positive = 0.01;
+    s
+}
+
+fn generator(series: &str) -> Generator {
+    let sensors = sensors();
+    match series {
+        "gen2" => Generator::Series2(GeneratorConfig {
+            sensors,
+            ..GeneratorConfig::paper_noise()
+        }),
+        "houses" => Generator::Houses(HouseConfig {
+            sensors,
+            ..HouseConfig::paper_noise()
+        }),
+        _ => Generator::Series1(GeneratorConfig {
+            sensors,
+            ..GeneratorConfig::paper_noise()
+        }),
+    }
+}
+
+/// One episode with the default engine (its measured default strategy).
+fn episode(s: &Scenario, seed: u64, record: bool) -> ferret_sim::EpisodeReport {
+    let mut engine = s.engine_builder(seed, record).build();
+    let mut world = World::new(s, seed, record);
+    let options = EpisodeOptions {
+        record,
+        ..EpisodeOptions::default()
+    };
+    drive(&mut engine, &mut world, seed, &options)
+}
+
+fn logs(g: &Generator, seeds: std::ops::Range<u64>) -> Vec<Episode> {
+    seeds
+        .into_par_iter()
+        .flat_map_iter(|seed| {
+            let s = g.generate(seed);
+            let log = episode(&s, seed, true).to_json_lines();
+            episodes(&format!("seed {seed}"), &log).expect("the simulator's log reads")
+        })
+        .collect()
+}
+
+fn search(g: &Generator, domain: Option<&Arc<Domain>>, seeds: std::ops::Range<u64>) {
+    let n = (seeds.end - seeds.start) as f64;
+    let runs: Vec<(u8, u32)> = seeds
+        .into_par_iter()
+        .map(|seed| {
+            let mut s = g.generate(seed);
+            if let Some(d) = domain {
+                s = s
+                    .with_domain(d.clone())
+                    .expect("the calibrated domain fits the world");
+            }
+            let r = episode(&s, seed, false);
+            let kind = match r.outcome {
+                Outcome::Found { correct: true, .. } | Outcome::Accepted { correct: true, .. } => 0,
+                Outcome::Found { .. } | Outcome::Accepted { .. } => 1,
+                _ => 2,
+            };
+            (kind, r.observations)
+        })
+        .collect();
+    let count = |k: u8| runs.iter().filter(|r| r.0 == k).count() as f64;
+    let observations: f64 = runs.iter().map(|r| f64::from(r.1)).sum();
+    println!(
+        "  found {:.2} %, wrong {:.2} %, failed {:.2} %, observations {:.2}",
+        100.0 * count(0) / n,
+        100.0 * count(1) / n,
+        100.0 * count(2) / n,
+        observations / n
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let arg = |i: usize, default: u64| args.get(i).and_then(|a| a.parse().ok()).unwrap_or(default);
+    let series = args.first().map(String::as_str).unwrap_or("gen");
+    let (labelled, unlabelled, searches, first) =
+        (arg(1, 200), arg(2, 1000), arg(3, 2000), arg(4, 600_000));
+    let g = generator(series);
+    let domain = g.generate(first).domain().clone();
+    let values = |f: &str| {
+        domain
+            .feature_id(f)
+            .map(|id| match domain.feature(id).kind() {
+                ferret_lang::model::FeatureKind::Simple(s) => s.values().len() as f64,
+                _ => 2.0,
+            })
+            .unwrap_or(2.0)
+    };
+    let cam = sensors().camera;
+    let nose = sensors().nose;
+    let truth = [
+        (
+            "look-for-mark",
+            1.0 - cam.mark_miss,
+            cam.mark_false_positive,
+        ),
+        (
+            "shape-of",
+            1.0 - cam.misclassify,
+            cam.misclassify / (values("shape") - 1.0),
+        ),
+        (
+            "smell-of",
+            nose.accuracy,
+            (1.0 - nose.accuracy) / (values("smell") - 1.0),
+        ),
+    ];
+    let compare = |c: &Calibration| {
+        print!("{}", c.report());
+        for (t, tpr, fpr) in truth {
+            if let Some(e) = c.estimate(t, Slot::Otherwise) {
+                println!(
+                    "  {t}: tpr {:.4} (true {tpr:.4}, off {:+.4}, in interval: {}), fpr {:.5} (true {fpr:.5}, off {:+.5}, in interval: {})",
+                    e.tpr.value,
+                    e.tpr.value - tpr,
+                    e.tpr.contains(tpr),
+                    e.fpr.value,
+                    e.fpr.value - fpr,
+                    e.fpr.contains(fpr)
+                );
+            }
+        }
+    };
+    println!("series {series}: {labelled} labelled runs from seed {first}");
+    let l = logs(&g, first..first + labelled);
+    let lc = Calibration::new(&domain, &l, Method::Labelled).expect("labelled calibration");
+    compare(&lc);
+    let u0 = first + labelled;
+    println!("{unlabelled} unlabelled runs from seed {u0}");
+    let u = logs(&g, u0..u0 + unlabelled);
+    let uc = Calibration::new(&domain, &u, Method::Unlabelled(EmOptions::default()))
+        .expect("unlabelled calibration");
+    compare(&uc);
+    let e0 = u0 + unlabelled;
+    let patched = |c: &Calibration| {
+        let text = c.patch(&domain, ferret_sim::PAPER_DOMAIN).expect("a patch");
+        Arc::new(Domain::parse(&text).expect("the patch checks"))
+    };
+    println!("search on {searches} worlds from seed {e0}, declared models:");
+    search(&g, None, e0..e0 + searches);
+    println!("calibrated from the {labelled} labelled runs:");
+    search(&g, Some(&patched(&lc)), e0..e0 + searches);
+    println!("calibrated from the {unlabelled} unlabelled runs:");
+    search(&g, Some(&patched(&uc)), e0..e0 + searches);
+}
