@@ -126,3 +126,80 @@ fn unlabelled_rates_are_found_where_the_model_holds() {
         c.report()
     );
 }
+
+/// A model by distance band is calibrated band by band: readings near and
+/// far drawn with different rates come back in their bands, and the patch
+/// keeps the bands, with a band nobody read left as declared.
+#[test]
+fn bands_are_calibrated_apart_and_patched_in_place() {
+    let source = "
+        smell-of(?obj : object){ robot-actions: (approach(?obj);smell(?obj)) }
+        feature smell(?x : object) : {ethanol, garbage, none} by smell-of(?x);
+        sensor smell-of {
+          when distance <= 0.6 { tpr: 0.9, fpr: 0.05, undecided: 0.1 },
+          when 0.6 < distance <= 1.5 { tpr: 0.7, fpr: 0.1, undecided: 0.2 },
+          otherwise { tpr: 0.5, fpr: 0.2, undecided: 0.4 }
+        };
+    ";
+    let domain = Domain::parse(source).unwrap();
+    let values = ["ethanol", "garbage", "none"];
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut ep = Episode::default();
+    // Near: right 80 % of the time; at 1 m: right 60 %; never beyond 1.5 m.
+    for (distance, right) in [(0.3, 0.8), (1.0, 0.6)] {
+        for f in 0..400 {
+            let truth = f % 3;
+            let read = if rng.random::<f64>() < right {
+                truth
+            } else {
+                (truth + 1 + rng.random_range(0..2)) % 3
+            };
+            let fact = format!("smell(o{f}-{distance})");
+            ep.truths.insert(fact.clone(), values[truth].into());
+            ep.readings.push(Reading {
+                template: "smell-of".into(),
+                fact,
+                value: Some(values[read].into()),
+                distance: Some(distance),
+                at: String::new(),
+            });
+        }
+    }
+    let c = Calibration::new(&domain, &[ep], Method::Labelled).unwrap();
+    let near = c.estimate("smell-of", Slot::Band(0)).unwrap();
+    let mid = c.estimate("smell-of", Slot::Band(1)).unwrap();
+    assert!(c.estimate("smell-of", Slot::Otherwise).is_none());
+    assert_eq!(
+        (near.band.as_str(), mid.band.as_str()),
+        ("distance <= 0.6", "0.6 < distance <= 1.5")
+    );
+    assert!(
+        (near.tpr.value - 0.8).abs() < 0.05 && (mid.tpr.value - 0.6).abs() < 0.06,
+        "{}",
+        c.report()
+    );
+    // A wrong value is one of two: fpr = (1 - right) / 2.
+    assert!(
+        (near.fpr.value - 0.1).abs() < 0.03 && (mid.fpr.value - 0.2).abs() < 0.04,
+        "{}",
+        c.report()
+    );
+    let patched = c.patch(&domain, source).unwrap();
+    let d = Domain::parse(&patched).unwrap();
+    let s = d.sensor(d.template_id("smell-of").unwrap());
+    assert_eq!(s.bands().len(), 2, "{patched}");
+    assert!(
+        (s.at(Some(0.3)).tpr - near.tpr.value).abs() < 1e-6,
+        "{patched}"
+    );
+    assert!(
+        (s.at(Some(1.0)).tpr - mid.tpr.value).abs() < 1e-4,
+        "{patched}"
+    );
+    assert_eq!(
+        s.at(Some(3.0)).tpr,
+        0.5,
+        "the band nobody read is as declared: {patched}"
+    );
+    assert!(patched.contains("// no reading: as declared"), "{patched}");
+}

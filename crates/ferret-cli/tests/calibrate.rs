@@ -1,0 +1,137 @@
+//! `ferret calibrate` end to end: logs written by `ferret eval --logs`
+//! calibrate the domain, the patch checks, and bad input is refused with
+//! its place named, never a panic.
+
+mod common;
+
+use common::{assert_exit, ferret, out_dir, scratch, stderr, stdout};
+
+/// `ferret eval --logs` on 30 noisy generated worlds, then `ferret
+/// calibrate` on the logs: labelled (the simulator writes the truth),
+/// the fragment and the patched domain written, the patch a valid domain
+/// whose mark detector is the estimate printed.
+#[test]
+fn eval_logs_calibrate_the_domain() {
+    let dir = out_dir("calibrate-logs");
+    let logs = dir.join("logs");
+    let o = ferret(&[
+        "eval",
+        "--workloads",
+        "gen-noise",
+        "--strategies",
+        "ratio",
+        "--checks",
+        "bayes",
+        "--episodes",
+        "30",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+        "--logs",
+        logs.to_str().unwrap(),
+    ]);
+    assert_exit(&o, 0, "eval --logs");
+    let files: Vec<_> = std::fs::read_dir(logs.join("gen-noise")).unwrap().collect();
+    assert_eq!(files.len(), 30, "one log per episode");
+    let (fragment, patch) = (dir.join("sensors.fer"), dir.join("calibrated.fer"));
+    let o = ferret(&[
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--out",
+        fragment.to_str().unwrap(),
+        "--patch",
+        patch.to_str().unwrap(),
+    ]);
+    assert_exit(&o, 0, "calibrate");
+    let report = stdout(&o);
+    assert!(
+        report.contains("labelled calibration: 30 episodes"),
+        "{report}"
+    );
+    assert!(report.contains("look-for-mark otherwise:"), "{report}");
+    let fragment = std::fs::read_to_string(&fragment).unwrap();
+    assert!(fragment.contains("sensor look-for-mark {"), "{fragment}");
+    let o = ferret(&["check", patch.to_str().unwrap()]);
+    assert_exit(&o, 0, "the patched domain checks");
+    // Unlabelled, as JSON: the same templates.
+    let o = ferret(&[
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--unlabelled",
+        "--bootstrap",
+        "5",
+        "--json",
+    ]);
+    assert_exit(&o, 0, "calibrate --unlabelled");
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    assert_eq!(v["method"], "unlabelled");
+    assert_eq!(v["episodes"], 30);
+}
+
+/// Bad input: the error names the file (and line) and why; exit 2.
+#[test]
+fn bad_logs_are_refused_with_their_place() {
+    let read = |template: &str, fact: &str, value: &str| {
+        format!(
+            r#"{{"event":"read","step":0,"template":"{template}","fact":"{fact}","value":{value},"distance":1.0,"passing":false}}"#
+        )
+    };
+    let table: Vec<(&str, String, &str)> = vec![
+        (
+            "cal-not-json.jsonl",
+            "{oops".into(),
+            "cal-not-json.jsonl:1: not a JSON record",
+        ),
+        (
+            "cal-unknown-template.jsonl",
+            read("peek", "observed-mark(a, a/l1)", "\"true\""),
+            "cal-unknown-template.jsonl:1: the domain has no template `peek`",
+        ),
+        (
+            "cal-wrong-template.jsonl",
+            read("shape-of", "observed-mark(a, a/l1)", "\"true\""),
+            "`observed-mark` is read by `look-for-mark`, not by `shape-of`",
+        ),
+        (
+            "cal-bad-value.jsonl",
+            format!("\n{}", read("shape-of", "shape(a)", "\"teapot\"")),
+            "cal-bad-value.jsonl:2: `teapot` is not a value of `shape`",
+        ),
+        (
+            "cal-no-reading.jsonl",
+            r#"{"event":"decided","step":1}"#.into(),
+            "no reading in the logs",
+        ),
+    ];
+    for (name, text, want) in table {
+        let path = scratch(name, &text);
+        let o = ferret(&["calibrate", &path]);
+        assert_exit(&o, 2, name);
+        assert!(stderr(&o).contains(want), "{name}: {}", stderr(&o));
+    }
+    let o = ferret(&["calibrate", "no/such/dir"]);
+    assert_exit(&o, 2, "a missing log");
+    assert!(
+        stderr(&o).contains("cannot read no/such/dir"),
+        "{}",
+        stderr(&o)
+    );
+    let empty = out_dir("calibrate-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = ferret(&["calibrate", empty.to_str().unwrap()]);
+    assert_exit(&o, 2, "an empty directory");
+    assert!(stderr(&o).contains("no `.jsonl` log in"), "{}", stderr(&o));
+    // Labels ask for counting; one labelled fact of a never-read sensor is
+    // still a calibration (of what was read).
+    let unlabelled_only = scratch(
+        "cal-unlabelled.jsonl",
+        &read("look-for-mark", "observed-mark(a, a/l1)", "\"true\""),
+    );
+    let o = ferret(&["calibrate", &unlabelled_only, "--bootstrap", "0"]);
+    assert_exit(&o, 0, "a log without labels is calibrated unlabelled");
+    assert!(
+        stdout(&o).contains("unlabelled calibration: 1 episodes"),
+        "{}",
+        stdout(&o)
+    );
+}
