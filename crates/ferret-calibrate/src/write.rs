@@ -39,6 +39,15 @@ fn band(b: &Band) -> String {
     }
 }
 
+/// `n thing` or `n things`.
+fn count(n: usize, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
+    }
+}
+
 /// A probability with at most six decimals, trailing zeros dropped.
 fn number(x: f64) -> String {
     let s = format!("{:.6}", x.clamp(0.0, 1.0));
@@ -127,8 +136,10 @@ impl Calibration {
     /// source: give them in place of the domain's own.
     pub fn fragment(&self, domain: &Domain) -> String {
         let mut out = format!(
-            "// Calibrated by `ferret calibrate` ({}, {} episodes, {} readings).\n",
-            self.method, self.episodes, self.readings
+            "// Calibrated by `ferret calibrate` ({}, {}, {}).\n",
+            self.method,
+            count(self.episodes, "episode"),
+            count(self.readings, "reading")
         );
         for t in self.templates(domain) {
             out.push_str(&self.item(domain, t));
@@ -175,8 +186,9 @@ impl Calibration {
                 out.push('\n');
             }
             out.push_str(&format!(
-                "\n// Calibrated by `ferret calibrate` ({}, {} episodes).\n{appended}",
-                self.method, self.episodes
+                "\n// Calibrated by `ferret calibrate` ({}, {}).\n{appended}",
+                self.method,
+                count(self.episodes, "episode")
             ));
         }
         Domain::parse(&out).map_err(|d| {
@@ -191,8 +203,10 @@ impl Calibration {
     /// A table of the estimates against the declared rates, in words.
     pub fn report(&self) -> String {
         let mut out = format!(
-            "{} calibration: {} episodes, {} readings",
-            self.method, self.episodes, self.readings
+            "{} calibration: {}, {}",
+            self.method,
+            count(self.episodes, "episode"),
+            count(self.readings, "reading")
         );
         if self.method == "labelled" {
             let _ = write!(out, " ({} of labelled facts)", self.labelled_readings);

@@ -24,8 +24,9 @@ fn root() -> PathBuf {
 }
 
 /// Every library crate of the workspace (the binary crate is ferret-cli).
-const LIBRARIES: [&str; 8] = [
+const LIBRARIES: [&str; 9] = [
     "ferret-lang",
+    "ferret-calibrate",
     "ferret-core",
     "ferret-sim",
     "ferret-eval",
@@ -525,6 +526,15 @@ fn dependencies_run_one_way() {
             "ferret-core depends on {above}"
         );
     }
+    // Calibration reads logs and writes domain text: of ferret's crates it
+    // needs only the language, whoever wrote the logs.
+    let calibrate = dependencies("ferret-calibrate");
+    assert!(
+        calibrate
+            .iter()
+            .all(|d| !d.starts_with("ferret-") || d == "ferret-lang"),
+        "ferret-calibrate: {calibrate:?}"
+    );
     let plot = dependencies("ferret-plot");
     assert!(
         plot.iter().all(|d| !d.starts_with("ferret-")),

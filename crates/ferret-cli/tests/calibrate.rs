@@ -130,7 +130,7 @@ fn bad_logs_are_refused_with_their_place() {
     let o = ferret(&["calibrate", &unlabelled_only, "--bootstrap", "0"]);
     assert_exit(&o, 0, "a log without labels is calibrated unlabelled");
     assert!(
-        stdout(&o).contains("unlabelled calibration: 1 episodes"),
+        stdout(&o).contains("unlabelled calibration: 1 episode,"),
         "{}",
         stdout(&o)
     );
