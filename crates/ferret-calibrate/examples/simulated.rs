@@ -10,7 +10,8 @@
 //! ```
 //!
 //! series: `gen` (series 1), `gen2` (series 2) or `houses`; defaults
-//! `gen 200 1000 2000 600000`. Calibration runs use seeds from the first
+//! `gen 200 1000 2000 600000`; a sixth argument `matched` runs the true
+//! sensors as declared (the `paper-noise` profile) instead. Calibration runs use seeds from the first
 //! seed, the unlabelled ones the next, the search the ones after.
 
 use std::sync::Arc;
@@ -28,6 +29,9 @@ use rayon::prelude::*;
 /// domain believes 15 %) and imagines one on 1 % of looks (0.2 %).
 fn sensors() -> TrueSensor {
     let mut s = TrueSensor::paper_noise();
+    if std::env::args().nth(6).as_deref() == Some("matched") {
+        return s;
+    }
     s.camera.mark_miss = 0.30;
     s.camera.mark_false_positive = 0.01;
     s
@@ -73,7 +77,7 @@ fn logs(g: &Generator, seeds: std::ops::Range<u64>) -> Vec<Episode> {
         .collect()
 }
 
-fn search(g: &Generator, domain: Option<&Arc<Domain>>, seeds: std::ops::Range<u64>) {
+fn search(g: &Generator, domain: Option<&Arc<Domain>>, adapt: f64, seeds: std::ops::Range<u64>) {
     let n = (seeds.end - seeds.start) as f64;
     let runs: Vec<(u8, u32)> = seeds
         .into_par_iter()
@@ -83,6 +87,11 @@ fn search(g: &Generator, domain: Option<&Arc<Domain>>, seeds: std::ops::Range<u6
                 s = s
                     .with_domain(d.clone())
                     .expect("the calibrated domain fits the world");
+            }
+            if adapt > 0.0 {
+                let mut e = s.engine_settings().clone();
+                e.config.adapt_sensors = adapt;
+                s = s.with_engine(e).expect("adaptation is a valid setting");
             }
             let r = episode(&s, seed, false);
             let kind = match r.outcome {
@@ -172,9 +181,13 @@ fn main() {
         Arc::new(Domain::parse(&text).expect("the patch checks"))
     };
     println!("search on {searches} worlds from seed {e0}, declared models:");
-    search(&g, None, e0..e0 + searches);
+    search(&g, None, 0.0, e0..e0 + searches);
+    for strength in [5.0, 20.0] {
+        println!("declared models, adapting within each search (adapt-sensors = {strength}):");
+        search(&g, None, strength, e0..e0 + searches);
+    }
     println!("calibrated from the {labelled} labelled runs:");
-    search(&g, Some(&patched(&lc)), e0..e0 + searches);
+    search(&g, Some(&patched(&lc)), 0.0, e0..e0 + searches);
     println!("calibrated from the {unlabelled} unlabelled runs:");
-    search(&g, Some(&patched(&uc)), e0..e0 + searches);
+    search(&g, Some(&patched(&uc)), 0.0, e0..e0 + searches);
 }

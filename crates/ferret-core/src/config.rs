@@ -42,6 +42,12 @@ pub struct EngineConfig {
     /// Readings of one fact taken within this many metres of each other
     /// count as taken from the same place.
     pub same_place: f32,
+    /// Under [`CheckMode::Bayes`], sensor adaptation within the search
+    /// (docs/noise.md, "Adapting within a search"): 0 (the default) weighs
+    /// every reading by the declared rates; above 0 each template's rates
+    /// are Beta posteriors, the declared rates worth this many readings,
+    /// updated by the readings of facts that other readings settled.
+    pub adapt_sensors: f64,
     /// Independent candidates or a unique target; `None` takes the domain's
     /// (`target unique;`), whose default is the paper's independent candidates.
     pub target: Option<TargetModel>,
@@ -137,6 +143,7 @@ impl Default for EngineConfig {
             max_readings: 10,
             repeat_correlation: 0.2,
             same_place: 0.5,
+            adapt_sensors: 0.0,
             target: None,
             explore_below: 0.1,
             explore_coverage: 0.95,
@@ -204,7 +211,7 @@ impl EngineConfig {
     /// a driver that reads them from a file can name the field itself.
     pub fn problem(&self) -> Option<ConfigProblem> {
         let c = self;
-        let problems: [(&'static str, bool, String); 12] = [
+        let problems: [(&'static str, bool, String); 13] = [
             (
                 "viewpoint_radius",
                 c.viewpoint_radius.is_finite() && c.viewpoint_radius > 0.0,
@@ -248,6 +255,14 @@ impl EngineConfig {
                 "same_place",
                 c.same_place.is_finite() && c.same_place >= 0.0,
                 format!("{} must be a non-negative number of metres", c.same_place),
+            ),
+            (
+                "adapt_sensors",
+                c.adapt_sensors.is_finite() && (0.0..=1e6).contains(&c.adapt_sensors),
+                format!(
+                    "{} is outside [0, 1000000]: the declared rates' weight in readings (0: no adaptation)",
+                    c.adapt_sensors
+                ),
             ),
             (
                 "explore_below",

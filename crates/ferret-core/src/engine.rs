@@ -18,6 +18,7 @@ use crate::strategy::{DefaultChoice, Strategy};
 use crate::trace::TraceEvent;
 use crate::truth::Truth;
 
+mod adapt;
 pub(crate) mod builder;
 mod candidate;
 mod explore;
@@ -132,6 +133,8 @@ pub struct Engine {
     changed: marks::Changed,
     /// The candidates whose trees go through each class of objects.
     watchers: watchers::Watchers,
+    /// What the search learnt of its sensors (`EngineConfig::adapt_sensors`).
+    adaptation: adapt::Adaptation,
 }
 
 impl Engine {

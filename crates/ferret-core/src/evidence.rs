@@ -149,7 +149,6 @@ pub(crate) fn posterior(priors: &[f64], lik: &[f64], wanted: u32) -> f64 {
 }
 
 /// The posterior distribution over all values.
-#[cfg(test)]
 pub(crate) fn distribution(priors: &[f64], lik: &[f64]) -> Vec<f64> {
     (0..priors.len() as u32)
         .map(|v| posterior(priors, lik, v))

@@ -62,6 +62,8 @@ fn bad_overrides_are_refused_before_any_work() {
         ("checks = \"perfect\"\n", "--checks"),
         ("target = \"unique\"\n", "--target"),
         ("max-readings = -1\n", "max-readings"),
+        ("adapt-sensors = -1\n", "adapt-sensors"),
+        ("adapt-sensors = 1e7\n", "adapt-sensors"),
     ];
     for (engine, named) in table {
         let e = config(engine).check().expect_err(engine);

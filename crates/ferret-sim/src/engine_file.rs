@@ -30,6 +30,7 @@ pub(crate) struct EngineFile {
     max_readings: Option<Spanned<i64>>,
     repeat_correlation: Option<Spanned<f64>>,
     same_place: Option<Spanned<f32>>,
+    adapt_sensors: Option<Spanned<f64>>,
     target: Option<Spanned<String>>,
     explore_below: Option<Spanned<f64>>,
     explore_coverage: Option<Spanned<f64>>,
@@ -53,6 +54,7 @@ impl EngineFile {
             "max-readings" => span(&self.max_readings),
             "repeat-correlation" => span(&self.repeat_correlation),
             "same-place" => span(&self.same_place),
+            "adapt-sensors" => span(&self.adapt_sensors),
             "target" => span(&self.target),
             "explore-below" => span(&self.explore_below),
             "explore-coverage" => span(&self.explore_coverage),
@@ -113,6 +115,7 @@ pub(crate) fn engine(
     set(&e.reject, &mut c.reject);
     set(&e.repeat_correlation, &mut c.repeat_correlation);
     set(&e.same_place, &mut c.same_place);
+    set(&e.adapt_sensors, &mut c.adapt_sensors);
     set(&e.explore_below, &mut c.explore_below);
     set(&e.explore_coverage, &mut c.explore_coverage);
     set(&e.accept_answer, &mut c.accept_answer);

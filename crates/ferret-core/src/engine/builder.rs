@@ -125,6 +125,7 @@ impl EngineBuilder {
             evaluations: 0,
             trace: Vec::new(),
             changed: Default::default(),
+            adaptation: Default::default(),
             watchers: Default::default(),
         })
     }

@@ -4,10 +4,11 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use ferret_lang::model::{FeatureKind, Rates, TRUE};
+use ferret_lang::model::{FeatureKind, Rates, TRUE, TemplateId};
 use glam::Vec2;
 
 use super::Engine;
+use super::adapt;
 use super::candidate::Candidate;
 use crate::belief::{FactKey, LOCATION, LeafRef, Object, Sector, Viewpoint, simple};
 use crate::config::CheckMode;
@@ -438,7 +439,7 @@ impl Engine {
                 same_place: 0.0,
             },
             CheckMode::Bayes => ReadingModel {
-                rates: self.domain.sensor(s.template()).at(distance),
+                rates: self.reading_rates(s.template(), distance),
                 true_index: s
                     .boolean()
                     .then(|| s.value_index(TRUE).map(|t| t as u32))
@@ -452,7 +453,56 @@ impl Engine {
         let evidence = f.evidence.get_or_insert_with(|| Box::new(Evidence::new(n)));
         if evidence.add(&model, v as u32, at) {
             self.refresh_fact(fact, touched);
+            if self.config.check_mode == CheckMode::Bayes && self.config.adapt_sensors > 0.0 {
+                self.adapt(fact, model);
+            }
         }
+    }
+
+    /// The rates a reading of `template` at `distance` is weighed by: the
+    /// declared ones, or what the search learnt of them.
+    fn reading_rates(&self, template: TemplateId, distance: Option<f64>) -> Rates {
+        let model = self.domain.sensor(template);
+        let declared = model.at(distance);
+        if self.config.adapt_sensors > 0.0 {
+            let key = (template, model.slot(distance));
+            self.adaptation
+                .rates(key, declared, self.config.adapt_sensors)
+        } else {
+            declared
+        }
+    }
+
+    /// Counts what `fact`'s readings say of its sensor, once other readings
+    /// settled it (`engine/adapt.rs`); `model` as its latest reading was
+    /// taken, its rates aside.
+    fn adapt(&mut self, fact: u32, model: ReadingModel) {
+        let Some(e) = &self.belief.facts[fact as usize].evidence else {
+            return;
+        };
+        let key = &self.belief.facts[fact as usize].key;
+        let template = simple(&self.domain, key.feature).template();
+        let object = key.args.first().and_then(|a| self.belief.arg_position(a));
+        let seen: Vec<adapt::Seen> = e
+            .readings
+            .iter()
+            .map(|r| {
+                let distance = r.at.zip(object).map(|(a, o)| f64::from(a.distance(o)));
+                adapt::Seen {
+                    value: r.value,
+                    key: (template, self.domain.sensor(template).slot(distance)),
+                    model: ReadingModel {
+                        rates: self.reading_rates(template, distance),
+                        correlation: 0.0,
+                        ..model
+                    },
+                }
+            })
+            .collect();
+        let priors = self.belief.priors(&self.domain, fact);
+        let (accept, reject) = (self.config.accept, self.config.reject);
+        self.adaptation
+            .settle(fact, &priors, &seen, model.true_index, accept, reject);
     }
 
     /// Metres from the robot to the object `fact` is about (its first
