@@ -16,7 +16,7 @@ secs=${1:-420}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(domain scenario instance scenario_structured engine_steps protocol protocol_structured)
+    targets=(domain scenario instance scenario_structured engine_steps protocol protocol_structured calibrate_log)
 fi
 python3 seeds.py >/dev/null
 mkdir -p logs

@@ -4,7 +4,7 @@
 The seeds are the repository's own inputs, read where they live (never
 copied by hand): the domain files, the fenced examples of the docs and the
 README (```fer and ```fer-error for `domain`, ```toml for `scenario`,
-```json for `instance`), the scenario files the simulator bundles, and
+```json for `instance`, ```jsonl for `calibrate_log`), the scenario files the simulator bundles, and
 the requests of docs/protocol.md (its `→` lines) for `protocol`: each
 alone, and all of them as one conversation.
 The structure-aware targets (scenario_structured, engine_steps) start
@@ -26,7 +26,13 @@ FUZZ = pathlib.Path(__file__).resolve().parent
 ROOT = FUZZ.parent
 REQUEST = re.compile(r"^→ (.*)$", re.M)
 FENCE = re.compile(r"^```([a-z-]+)\n(.*?)^```", re.M | re.S)
-TARGETS = {"fer": "domain", "fer-error": "domain", "toml": "scenario", "json": "instance"}
+TARGETS = {
+    "fer": "domain",
+    "fer-error": "domain",
+    "toml": "scenario",
+    "json": "instance",
+    "jsonl": "calibrate_log",
+}
 
 
 def seeds():
@@ -53,6 +59,8 @@ TOKENS = {
     "instance": re.compile(r'"[a-z]+"'),
     # Keys and string values of the requests.
     "protocol": re.compile(r'"[a-z_-]+"'),
+    # Keys and event names of the logs.
+    "calibrate_log": re.compile(r'"[a-z_-]+"'),
 }
 
 

@@ -61,6 +61,8 @@ struct Input {
     query: u8,
     bayes: bool,
     unique: Option<bool>,
+    /// Sensor adaptation's weight of the declared rates (0: off).
+    adapt: u8,
     strategy: u8,
     seed: u64,
     ops: Vec<Op>,
@@ -294,6 +296,7 @@ fuzz_target!(|input: Input| {
                 TargetModel::Independent
             }
         }),
+        adapt_sensors: f64::from(input.adapt),
         ..EngineConfig::default()
     };
     let name = strategy::NAMES[usize::from(input.strategy) % strategy::NAMES.len()];
