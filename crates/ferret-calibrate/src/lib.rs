@@ -44,6 +44,7 @@
 
 #![deny(missing_docs)]
 
+mod band;
 mod count;
 mod data;
 mod em;
@@ -179,7 +180,7 @@ impl Calibration {
             );
             Estimate {
                 template: domain.template(key.template).name().to_owned(),
-                band: write::band_text(domain.sensor(key.template), key.slot),
+                band: band::band_text(domain.sensor(key.template), key.slot),
                 slot: key.slot,
                 declared: [d.tpr, d.fpr, d.undecided],
                 tpr,

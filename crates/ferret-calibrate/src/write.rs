@@ -5,39 +5,11 @@ use std::fmt::Write;
 
 use ferret_lang::Domain;
 use ferret_lang::ast::Item;
-use ferret_lang::model::{Band, FeatureKind, Rates, SensorModel, Slot, TemplateId};
+use ferret_lang::model::{FeatureKind, Rates, Slot, TemplateId};
 
+use crate::band::band_text;
 use crate::error::{CalibrateError, CalibrateErrorKind};
 use crate::{Calibration, Estimate};
-
-/// The band of `slot` as the language writes it (`otherwise` for the
-/// `otherwise` rates, which are every distance of a model without bands).
-pub(crate) fn band_text(model: &SensorModel, slot: Slot) -> String {
-    match slot {
-        Slot::Band(i) => model
-            .bands()
-            .get(i)
-            .map_or_else(|| "otherwise".into(), band),
-        Slot::Otherwise => "otherwise".into(),
-    }
-}
-
-fn band(b: &Band) -> String {
-    let lt = |inclusive: bool| if inclusive { "<=" } else { "<" };
-    let gt = |inclusive: bool| if inclusive { ">=" } else { ">" };
-    match (b.lower(), b.upper()) {
-        (Some(l), Some(u)) => format!(
-            "{} {} distance {} {}",
-            l.metres(),
-            lt(l.inclusive()),
-            lt(u.inclusive()),
-            u.metres()
-        ),
-        (Some(l), None) => format!("distance {} {}", gt(l.inclusive()), l.metres()),
-        (None, Some(u)) => format!("distance {} {}", lt(u.inclusive()), u.metres()),
-        (None, None) => "distance >= 0".into(),
-    }
-}
 
 /// `n thing` or `n things`.
 fn count(n: usize, thing: &str) -> String {
