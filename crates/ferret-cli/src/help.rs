@@ -197,10 +197,10 @@ mod tests {
     fn every_command_has_examples_in_its_help() {
         let mut all = Vec::new();
         commands(&with_examples(Cli::command()), Vec::new(), &mut all);
-        // ferret, check, explain, run, solve, eval, eval merge, serve.
+        // ferret, check, calibrate, explain, run, solve, eval, eval merge, serve.
         assert_eq!(
             all.len(),
-            8,
+            9,
             "{:?}",
             all.iter().map(|c| &c.0).collect::<Vec<_>>()
         );
