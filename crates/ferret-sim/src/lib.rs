@@ -48,6 +48,7 @@ mod file;
 mod floor;
 pub mod generate;
 pub mod map;
+mod mismatch;
 mod names;
 mod paths;
 mod perceive;
@@ -80,6 +81,7 @@ pub use generate::{
     generate_relations, generate2, try_generate, try_generate_house, try_generate_relations,
     try_generate2,
 };
+pub use mismatch::{MAX_MISMATCH, MismatchError};
 pub use perceive::Sighting;
 pub use placement::MAX_OBJECTS;
 pub use primitives::PRIMITIVES;
