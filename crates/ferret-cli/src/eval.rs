@@ -77,6 +77,15 @@ pub struct Args {
     /// before coverage) [default: each scenario's].
     #[arg(long, value_parser = ["coverage", "point"])]
     exploration: Option<String>,
+    /// Mismatch factors, comma-separated, each 0 to 10: every simulator
+    /// episode runs at each factor on the same seed (same world, same
+    /// engine), the true sensors' check error rates (marks missed and
+    /// imagined, misread values, the nose's errors and undecided readings)
+    /// that many times the scenario's own, while the engine believes the
+    /// domain's `sensor` items; object detection is unchanged. Instance
+    /// workloads ignore it [default: 1, the scenarios' own sensors].
+    #[arg(long, value_name = "K,K,...", allow_hyphen_values = true)]
+    mismatch: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -175,6 +184,9 @@ fn config_of(args: &Args) -> Result<Config, harness::HarnessError> {
     config.target = harness::parse_target(&args.target)?;
     config.shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
     config.engine = harness::engine_assignments(&args.engine)?;
+    if let Some(list) = &args.mismatch {
+        config.mismatch = harness::parse_mismatch(list)?;
+    }
     config.exploration = args.exploration.as_deref().map(|m| match m {
         "point" => Exploration::Point,
         _ => Exploration::Coverage,

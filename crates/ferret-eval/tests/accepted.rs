@@ -14,6 +14,7 @@ fn record(seed: u64, outcome: &str, success: bool) -> EpisodeRecord {
         target: "independent".into(),
         method: "engine".into(),
         settings: String::new(),
+        mismatch: 1.0,
         success,
         outcome: outcome.into(),
         confidence: None,

@@ -559,7 +559,7 @@ fn shards_of_different_sweeps_are_refused() {
     // (second shard's sweep, what the refusal says)
     let cases = [
         (unique, "target model"),
-        (bayes_only, "strategies or checks differ"),
+        (bayes_only, "strategies, checks or mismatch factors differ"),
     ];
     let first = shard("a.jsonl", 0, base.clone());
     for (k, (other, why)) in cases.into_iter().enumerate() {

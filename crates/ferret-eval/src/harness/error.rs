@@ -14,6 +14,9 @@ pub enum HarnessErrorKind {
     /// A `--checks` or `--target` value nobody knows, or engine settings a
     /// scenario refuses.
     BadSetting,
+    /// A `--mismatch` list that is empty, holds something other than a
+    /// number from 0 to `ferret_sim::MAX_MISMATCH`, or a factor twice.
+    BadMismatch,
     /// No workload, no strategy or no checks.
     Empty,
     /// A scenario file (`--scenario`) could not be read or is refused.
@@ -42,6 +45,7 @@ impl HarnessErrorKind {
             | HarnessErrorKind::UnknownStrategy
             | HarnessErrorKind::BadShard
             | HarnessErrorKind::BadSetting
+            | HarnessErrorKind::BadMismatch
             | HarnessErrorKind::Empty
             | HarnessErrorKind::Scenario
             | HarnessErrorKind::OutOfRange(_) => true,

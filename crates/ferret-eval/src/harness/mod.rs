@@ -19,6 +19,11 @@
 //!   ([`Config::checks`]), with the target model of [`Config::target`].
 //!   Instance workloads are exact with perfect tests: they run once, as
 //!   `perfect`.
+//! - Mismatch ([`Config::mismatch`], `--mismatch`): each simulator
+//!   episode runs again with the true sensors' check error rates at each
+//!   factor times the scenario's, on the same seed (same world, same
+//!   engine seed); the factor is part of a record's and a row's identity.
+//!   Instance workloads ignore it.
 //! - A scenario episode is one `ferret_sim::drive` of the (workload, seed)
 //!   world with `EpisodeOptions::fast()`; an instance episode is one
 //!   seeded instance: its exact optimum and each strategy's exact
@@ -52,6 +57,7 @@
 mod calibration;
 mod checks;
 mod error;
+mod mismatch;
 mod named;
 mod output;
 mod record;
@@ -65,6 +71,7 @@ pub use calibration::{
 };
 pub use checks::{CHECKS_NAMES, TARGET_NAMES, checks_name, parse_checks, parse_target};
 pub use error::{HarnessError, HarnessErrorKind, Setting};
+pub use mismatch::{NO_MISMATCH, check_mismatch, parse_mismatch};
 pub use named::{NamedScenarioError, generated_names, generated_seed, named_scenario};
 pub use output::{
     MAX_SHARD_BYTES, PNG_SIZE, charts, read_shards, shard_file_name, write_outputs, write_records,

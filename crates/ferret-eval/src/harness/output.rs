@@ -44,7 +44,7 @@ pub fn write_records(path: &Path, records: &[EpisodeRecord]) -> Result<PathBuf, 
 }
 
 /// Reads shard files and merges them: sorted by (workload, seed,
-/// strategy, checks); a record present in two files is an error.
+/// mismatch, strategy, checks); a record present in two files is an error.
 pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError> {
     let mut records = vec![];
     for p in paths {
@@ -78,12 +78,13 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
     sort_records(&mut records);
     let mut seen = BTreeSet::new();
     for r in &records {
-        if !seen.insert((&r.workload, r.seed, &r.strategy, &r.checks)) {
+        let k = super::mismatch::order(r.mismatch);
+        if !seen.insert((&r.workload, r.seed, k, &r.strategy, &r.checks)) {
             return Err(HarnessError::new(
                 HarnessErrorKind::Shard,
                 format!(
-                    "episode ({}, seed {}, {}, {} checks) appears twice: overlapping shards",
-                    r.workload, r.seed, r.strategy, r.checks
+                    "episode ({}, seed {}, mismatch {}, {}, {} checks) appears twice: overlapping shards",
+                    r.workload, r.seed, r.mismatch, r.strategy, r.checks
                 ),
             ));
         }
@@ -93,10 +94,10 @@ pub fn read_shards(paths: &[PathBuf]) -> Result<Vec<EpisodeRecord>, HarnessError
 }
 
 /// The shards come from one sweep: one target model per workload, and the
-/// same (strategy, checks) rows on every seed of a workload, so that every
-/// row of the summary compares the same episodes.
+/// same (mismatch, strategy, checks) rows on every seed of a workload, so
+/// that every row of the summary compares the same episodes.
 fn one_sweep(records: &[EpisodeRecord]) -> Result<(), HarnessError> {
-    type Rows<'a> = BTreeSet<(&'a str, &'a str)>;
+    type Rows<'a> = BTreeSet<(u64, &'a str, &'a str)>;
     let mut target: BTreeMap<&str, (&str, &str)> = BTreeMap::new();
     let mut rows: BTreeMap<(&str, u64), Rows<'_>> = BTreeMap::new();
     let shown = |s: &str| {
@@ -130,9 +131,11 @@ fn one_sweep(records: &[EpisodeRecord]) -> Result<(), HarnessError> {
                 ),
             ));
         }
-        rows.entry((&r.workload, r.seed))
-            .or_default()
-            .insert((&r.strategy, &r.checks));
+        rows.entry((&r.workload, r.seed)).or_default().insert((
+            super::mismatch::order(r.mismatch),
+            &r.strategy,
+            &r.checks,
+        ));
     }
     let mut first: BTreeMap<&str, (u64, &Rows<'_>)> = BTreeMap::new();
     for ((workload, seed), set) in &rows {
@@ -140,14 +143,21 @@ fn one_sweep(records: &[EpisodeRecord]) -> Result<(), HarnessError> {
         if set0 != set {
             let show = |s: &Rows<'_>| {
                 s.iter()
-                    .map(|(st, c)| format!("{st}/{c}"))
+                    .map(|&(k, st, c)| {
+                        let k = f64::from_bits(k);
+                        if super::mismatch::is_unscaled(&k) {
+                            format!("{st}/{c}")
+                        } else {
+                            format!("{st}/{c}/{k}×")
+                        }
+                    })
                     .collect::<Vec<_>>()
                     .join(", ")
             };
             return Err(HarnessError::new(
                 HarnessErrorKind::Shard,
                 format!(
-                    "workload {workload}: seed {seed0} has [{}] but seed {seed} has [{}]: shards of different sweeps (strategies or checks differ)",
+                    "workload {workload}: seed {seed0} has [{}] but seed {seed} has [{}]: shards of different sweeps (strategies, checks or mismatch factors differ)",
                     show(set0),
                     show(set)
                 ),

@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// One strategy, with one kind of checks, on one episode.
+/// One strategy, with one kind of checks, on one episode (at one mismatch
+/// factor).
 ///
 /// Scenario episodes fill every field from `ferret_sim::EpisodeReport`;
 /// instance episodes are exact expectations: `total_cost` is the
@@ -36,6 +37,16 @@ pub struct EpisodeRecord {
     /// JSON line) for a sweep with the scenarios' own.
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub settings: String,
+    /// The mismatch factor (`--mismatch`): the simulator's true sensors had
+    /// this many times the check error rates of the scenario's own
+    /// ([`ferret_sim::TrueSensor::with_errors_scaled`]); 1 (left out of
+    /// the JSON line, and the value of a line without it) for the
+    /// scenario's own sensors and for instances.
+    #[serde(
+        default = "super::mismatch::unscaled",
+        skip_serializing_if = "super::mismatch::is_unscaled"
+    )]
+    pub mismatch: f64,
     /// The right object answered (found, or accepted unverified).
     pub success: bool,
     /// How it ended ([`ferret_sim::Outcome::name`]): `found`, `wrong`,
@@ -97,13 +108,15 @@ impl EpisodeRecord {
         EpisodeRecord::from_json_line(&self.to_json_line()).expect("records read back")
     }
 
-    /// The sort key: (workload, seed, strategy, checks) in report order.
+    /// The sort key: (workload, seed, mismatch, strategy, checks) in
+    /// report order.
     #[allow(clippy::type_complexity)]
-    pub fn key(&self) -> (usize, &str, u64, usize, &str, usize, &str) {
+    pub fn key(&self) -> (usize, &str, u64, u64, usize, &str, usize, &str) {
         (
             super::workload::order(&self.workload),
             &self.workload,
             self.seed,
+            super::mismatch::order(self.mismatch),
             super::registry::order(&self.strategy),
             &self.strategy,
             super::checks::order(&self.checks),
@@ -112,7 +125,8 @@ impl EpisodeRecord {
     }
 }
 
-/// Sorts records by (workload, seed, strategy, checks), report order.
+/// Sorts records by (workload, seed, mismatch, strategy, checks), report
+/// order.
 pub fn sort_records(records: &mut [EpisodeRecord]) {
     records.sort_by(|a, b| a.key().cmp(&b.key()));
 }

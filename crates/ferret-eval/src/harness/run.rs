@@ -109,13 +109,20 @@ pub struct Config {
     pub engine: String,
     /// How the simulator explores a sector; `None` keeps each scenario's.
     pub exploration: Option<Exploration>,
+    /// Mismatch factors (`--mismatch`): on simulator workloads each episode
+    /// runs at each factor on the same seed, the true sensors' check error
+    /// rates that many times the scenario's own
+    /// ([`ferret_sim::TrueSensor::with_errors_scaled`]); each a number from
+    /// 0 to [`ferret_sim::MAX_MISMATCH`], repeats run once. Instance
+    /// workloads ignore it. Default: `[1]`, the scenarios' own sensors.
+    pub mismatch: Vec<f64>,
 }
 
 impl Default for Config {
     /// The default workloads ([`workload::default_workload_names`]: all
     /// but series 2 and the homes, which run when named), all strategies, both checks (`perfect`, `bayes`),
-    /// the scenarios' target model, 200 episodes from seed 0, no shard, no
-    /// progress bar.
+    /// the scenarios' target model and sensors (mismatch 1), 200 episodes
+    /// from seed 0, no shard, no progress bar.
     fn default() -> Config {
         Config {
             workloads: workload::default_workload_names()
@@ -137,6 +144,7 @@ impl Default for Config {
             threads: None,
             engine: String::new(),
             exploration: None,
+            mismatch: vec![super::mismatch::NO_MISMATCH],
         }
     }
 }
@@ -147,7 +155,9 @@ type Resolved = (Vec<Workload>, Vec<StrategyInfo>, Vec<CheckMode>);
 impl Config {
     /// Refuses, before any work, a setting out of range (0 episodes, 0
     /// threads, a family of 0 tests or more than [`workload::FAMILY_MAX_TESTS`]),
-    /// an unknown workload or strategy, and an empty sweep.
+    /// a mismatch factor outside [0, [`ferret_sim::MAX_MISMATCH`]], an
+    /// unknown workload or strategy, and an empty sweep (no mismatch factor
+    /// is one).
     pub fn check(&self) -> Result<(), HarnessError> {
         self.check_ranges()?;
         self.resolved().map(|_| ())
@@ -178,6 +188,9 @@ impl Config {
             workload::FAMILY_MAX_TESTS as u64,
             "FAMILY_MAX_TESTS: rollout and planner plan at most that many tests",
         )?;
+        for &k in &self.mismatch {
+            super::mismatch::check_mismatch(k)?;
+        }
         if let Some(t) = self.threads {
             range(
                 Setting::Threads,
@@ -228,10 +241,14 @@ impl Config {
                 checks.push(c);
             }
         }
-        if workloads.is_empty() || strategies.is_empty() || checks.is_empty() {
+        if workloads.is_empty()
+            || strategies.is_empty()
+            || checks.is_empty()
+            || self.mismatch.is_empty()
+        {
             return Err(HarnessError::new(
                 HarnessErrorKind::Empty,
-                "nothing to run: no workload, no strategy or no checks",
+                "nothing to run: no workload, no strategy, no checks or no mismatch factor",
             ));
         }
         Ok((workloads, strategies, checks))
@@ -280,8 +297,9 @@ pub fn resolve_strategies(names: &[String]) -> Result<Vec<StrategyInfo>, Harness
 
 /// Runs the sweep: the episodes of `config` (its shard only, when set),
 /// each (workload, seed) with every (strategy, checks) pair that can run
-/// on it. The records come back canonical ([`EpisodeRecord::canonical`])
-/// and sorted by (workload, seed, strategy, checks); apart from the timing
+/// on it, at every mismatch factor. The records come back canonical
+/// ([`EpisodeRecord::canonical`]) and sorted by (workload, seed, mismatch,
+/// strategy, checks); apart from the timing
 /// fields they do not depend on the number of threads.
 pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
     config.check_ranges()?;
@@ -291,6 +309,7 @@ pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
         target: config.target,
         overrides: config.engine.clone(),
         exploration: config.exploration,
+        mismatch: mismatch_factors(&config.mismatch),
     };
     // The units, numbered workload-major; a shard keeps index % n == i.
     let units: Vec<(usize, u64)> = (0..workloads.len())
@@ -330,6 +349,18 @@ pub fn run(config: &Config) -> Result<Vec<EpisodeRecord>, HarnessError> {
         .collect();
     sort_records(&mut records);
     Ok(records)
+}
+
+/// The factors without repeats, -0 as 0, in the order given.
+fn mismatch_factors(ks: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = vec![];
+    for &k in ks {
+        let k = k + 0.0;
+        if !out.contains(&k) {
+            out.push(k);
+        }
+    }
+    out
 }
 
 fn progress_bar(enabled: bool, len: u64) -> ProgressBar {
@@ -405,6 +436,10 @@ pub struct EngineAxis {
     pub overrides: String,
     /// The exploration mode; `None` keeps the scenario's ([`Config::exploration`]).
     pub exploration: Option<Exploration>,
+    /// The mismatch factors ([`Config::mismatch`]): each runs every
+    /// (checks, strategy) pair on the same seed with the true sensors'
+    /// check error rates scaled; an empty list runs none.
+    pub mismatch: Vec<f64>,
 }
 
 impl EngineAxis {
@@ -423,7 +458,8 @@ impl EngineAxis {
 }
 
 /// One (workload, seed) with every (strategy, checks) pair that can run on
-/// it (instances: every strategy, once, as `perfect`).
+/// it, at each mismatch factor (instances: every strategy, once, as
+/// `perfect`, whatever the factors).
 pub fn run_unit(
     workload: &Workload,
     seed: u64,
@@ -483,32 +519,72 @@ fn scenario_unit(
     strategies: &[StrategyInfo],
     engine: &EngineAxis,
 ) -> Result<Vec<EpisodeRecord>, HarnessError> {
-    let options = EpisodeOptions::fast();
     let mut out = vec![];
-    for &checks in &engine.checks {
-        let scenario = configured(workload, scenario, checks, engine)?;
-        for s in strategies {
-            let Some(strategy) = registry::engine_strategy(s.name) else {
-                continue;
-            };
-            let t = Instant::now();
-            let report = run_episode_with(&scenario, seed, &options, (strategy.make)());
-            let wall_us = t.elapsed().as_secs_f64() * 1e6;
-            let mut r = scenario_record(workload, s.name, checks, &report, wall_us);
-            r.target = target_name(
-                scenario
-                    .engine_settings()
-                    .config
-                    .target
-                    .unwrap_or(scenario.domain().target()),
-            )
-            .to_owned();
-            r.settings = engine.settings();
-            planner_fields(&mut r, strategy.planner.as_ref());
-            out.push(r);
+    for &k in &engine.mismatch {
+        let scaled = mismatched(workload, scenario, k)?;
+        for &checks in &engine.checks {
+            let scenario = configured(workload, &scaled, checks, engine)?;
+            for s in strategies {
+                out.extend(strategy_run(workload, &scenario, seed, s, engine, k));
+            }
         }
     }
     Ok(out)
+}
+
+/// `scenario` with its true sensors' check error rates `k` times its own
+/// (the scenario itself at 1).
+pub(crate) fn mismatched(
+    workload: &Workload,
+    scenario: &Scenario,
+    k: f64,
+) -> Result<Scenario, HarnessError> {
+    if k == super::mismatch::NO_MISMATCH {
+        return Ok(scenario.clone());
+    }
+    let refused = |why: String| {
+        HarnessError::new(
+            HarnessErrorKind::BadMismatch,
+            format!("{}: --mismatch {k}: {why}", workload.name),
+        )
+    };
+    let sensors = scenario
+        .sensors()
+        .with_errors_scaled(k)
+        .map_err(|e| refused(e.to_string()))?;
+    scenario
+        .with_sensors(sensors)
+        .map_err(|e| refused(format!("the scaled sensors are refused: {}", e.message)))
+}
+
+/// One strategy on one configured scenario and seed at factor `k`; `None`
+/// for a strategy the engine does not run.
+fn strategy_run(
+    workload: &Workload,
+    scenario: &Scenario,
+    seed: u64,
+    s: &StrategyInfo,
+    engine: &EngineAxis,
+    k: f64,
+) -> Option<EpisodeRecord> {
+    let strategy = registry::engine_strategy(s.name)?;
+    let checks = scenario.engine_settings().config.check_mode;
+    let t = Instant::now();
+    let report = run_episode_with(scenario, seed, &EpisodeOptions::fast(), (strategy.make)());
+    let wall_us = t.elapsed().as_secs_f64() * 1e6;
+    let mut r = scenario_record(workload, s.name, checks, &report, wall_us);
+    r.target = target_name(
+        scenario
+            .engine_settings()
+            .config
+            .target
+            .unwrap_or(scenario.domain().target()),
+    )
+    .to_owned();
+    r.settings = engine.settings();
+    r.mismatch = k;
+    planner_fields(&mut r, strategy.planner.as_ref());
+    Some(r)
 }
 
 /// A target model's name in records.
@@ -544,6 +620,7 @@ fn scenario_record(
         target: target_name(TargetModel::Independent).to_owned(),
         method: METHOD_ENGINE.to_owned(),
         settings: String::new(),
+        mismatch: super::mismatch::NO_MISMATCH,
         success: report.success(),
         outcome: outcome.to_owned(),
         confidence: report.confidence,
@@ -612,6 +689,7 @@ fn instance_unit(
             target: target_name(TargetModel::Independent).to_owned(),
             method: method.to_owned(),
             settings: String::new(),
+            mismatch: super::mismatch::NO_MISMATCH,
             success: true,
             outcome: "exact".to_owned(),
             confidence: None,

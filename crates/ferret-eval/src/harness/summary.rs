@@ -1,4 +1,4 @@
-//! The summary per (workload, strategy, checks): success with its Wilson
+//! The summary per (workload, mismatch, strategy, checks): success with its Wilson
 //! interval, means, observations against the paper-faithful engine,
 //! cost / optimum, timing.
 
@@ -32,7 +32,7 @@ pub fn wilson(successes: u64, n: u64, z: f64) -> (f64, f64) {
     )
 }
 
-/// One (workload, strategy, checks) row.
+/// One (workload, mismatch, strategy, checks) row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// The workload.
@@ -43,6 +43,14 @@ pub struct Row {
     pub strategy: String,
     /// How the engine weighed readings: `perfect` or `bayes`.
     pub checks: String,
+    /// The mismatch factor: the true sensors' check error rates over the
+    /// scenario's own ([`EpisodeRecord::mismatch`]); 1 (left out of the
+    /// JSON) without `--mismatch`.
+    #[serde(
+        default = "super::mismatch::unscaled",
+        skip_serializing_if = "super::mismatch::is_unscaled"
+    )]
+    pub mismatch: f64,
     /// How its numbers were obtained (`engine`, `reference-policy`, ...).
     pub method: String,
     /// Episodes (scenario runs, or instances).
@@ -89,7 +97,8 @@ pub struct Row {
     /// Mean checks per episode (scenarios).
     pub mean_observations: Option<f64>,
     /// `mean_observations` over that of the paper-faithful row of the same
-    /// workload (strategy `paper`, checks `perfect`; 1 for that row);
+    /// workload and mismatch (strategy `paper`, checks `perfect`; 1 for
+    /// that row);
     /// `None` (empty in CSV, null in JSON) when that row is absent or
     /// either has no observations.
     pub obs_vs_paper: Option<f64>,
@@ -115,8 +124,8 @@ pub struct Row {
     pub planner_time_ms: Option<f64>,
 }
 
-/// The summary of a run: one [`Row`] per (workload, strategy, checks), in
-/// report order.
+/// The summary of a run: one [`Row`] per (workload, mismatch, strategy,
+/// checks), in report order.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// The rows.
@@ -129,6 +138,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "kind",
     "strategy",
     "checks",
+    "mismatch",
     "method",
     "episodes",
     "successes",
@@ -157,11 +167,12 @@ pub const CSV_COLUMNS: &[&str] = &[
     "planner_time_ms",
 ];
 
-/// The report key of a row: (workload, strategy, checks), each with its
-/// position in report order.
-type GroupKey = (usize, String, usize, String, usize, String);
+/// The report key of a row: (workload, mismatch, strategy, checks), each
+/// with its position in report order (the factor's: its bits).
+type GroupKey = (usize, String, u64, usize, String, usize, String);
 
-/// (report key, kind, method, sums) of one (workload, strategy, checks).
+/// (report key, kind, method, sums) of one (workload, mismatch, strategy,
+/// checks).
 type Group = (GroupKey, String, String, Acc);
 
 #[derive(Default)]
@@ -189,17 +200,18 @@ fn mean((sum, n): (f64, u64)) -> Option<f64> {
 
 impl Summary {
     /// Aggregates records (in any order: they are sorted by (workload,
-    /// seed, strategy, checks) first, so the sums do not depend on the
-    /// order records were computed in).
+    /// seed, mismatch, strategy, checks) first, so the sums do not depend
+    /// on the order records were computed in).
     pub fn from_records(records: &[EpisodeRecord]) -> Summary {
         let mut sorted: Vec<EpisodeRecord> = records.to_vec();
         sort_records(&mut sorted);
-        // Group per (workload, strategy, checks), keeping report order.
+        // Group per (workload, mismatch, strategy, checks), in report order.
         let mut groups: Vec<Group> = vec![];
         for r in &sorted {
             let key = (
                 super::workload::order(&r.workload),
                 r.workload.clone(),
+                super::mismatch::order(r.mismatch),
                 super::registry::order(&r.strategy),
                 r.strategy.clone(),
                 super::checks::order(&r.checks),
@@ -249,56 +261,59 @@ impl Summary {
         groups.sort_by(|a, b| a.0.cmp(&b.0));
         let mut rows: Vec<Row> = groups
             .into_iter()
-            .map(|((_, workload, _, strategy, _, checks), kind, method, a)| {
-                let (lo, hi) = wilson(a.successes, a.n, Z95);
-                let failed = a.failed;
-                let (wrong_low, wrong_high) = wilson(a.wrong, a.n, Z95);
-                let (failed_low, failed_high) = wilson(failed, a.n, Z95);
-                let n = a.n as f64;
-                Row {
-                    workload,
-                    kind,
-                    strategy,
-                    checks,
-                    method,
-                    episodes: a.n,
-                    successes: a.successes,
-                    accepted: a.accepted,
-                    success_rate: a.successes as f64 / n,
-                    success_low: lo,
-                    success_high: hi,
-                    wrong: a.wrong,
-                    wrong_rate: a.wrong as f64 / n,
-                    wrong_low,
-                    wrong_high,
-                    failed,
-                    failed_rate: failed as f64 / n,
-                    failed_low,
-                    failed_high,
-                    mean_observations: mean(a.obs),
-                    obs_vs_paper: None,
-                    mean_path_length: mean(a.path),
-                    mean_total_cost: a.cost / n,
-                    cost_ratio: mean(a.ratio),
-                    max_cost_ratio: a.max_ratio,
-                    optimal: (a.ratio.1 > 0).then_some(a.optimal),
-                    decision_us: (a.decisions > 0).then(|| a.wall / a.decisions as f64),
-                    episode_us: a.wall / n,
-                    planner_replans: mean(a.replans),
-                    planner_time_ms: mean(a.plan_time),
-                }
-            })
+            .map(
+                |((_, workload, k, _, strategy, _, checks), kind, method, a)| {
+                    let (lo, hi) = wilson(a.successes, a.n, Z95);
+                    let failed = a.failed;
+                    let (wrong_low, wrong_high) = wilson(a.wrong, a.n, Z95);
+                    let (failed_low, failed_high) = wilson(failed, a.n, Z95);
+                    let n = a.n as f64;
+                    Row {
+                        workload,
+                        kind,
+                        strategy,
+                        checks,
+                        mismatch: f64::from_bits(k),
+                        method,
+                        episodes: a.n,
+                        successes: a.successes,
+                        accepted: a.accepted,
+                        success_rate: a.successes as f64 / n,
+                        success_low: lo,
+                        success_high: hi,
+                        wrong: a.wrong,
+                        wrong_rate: a.wrong as f64 / n,
+                        wrong_low,
+                        wrong_high,
+                        failed,
+                        failed_rate: failed as f64 / n,
+                        failed_low,
+                        failed_high,
+                        mean_observations: mean(a.obs),
+                        obs_vs_paper: None,
+                        mean_path_length: mean(a.path),
+                        mean_total_cost: a.cost / n,
+                        cost_ratio: mean(a.ratio),
+                        max_cost_ratio: a.max_ratio,
+                        optimal: (a.ratio.1 > 0).then_some(a.optimal),
+                        decision_us: (a.decisions > 0).then(|| a.wall / a.decisions as f64),
+                        episode_us: a.wall / n,
+                        planner_replans: mean(a.replans),
+                        planner_time_ms: mean(a.plan_time),
+                    }
+                },
+            )
             .collect();
-        let paper: Vec<(String, Option<f64>)> = rows
+        let paper: Vec<(String, f64, Option<f64>)> = rows
             .iter()
             .filter(|r| r.strategy == PAPER_STRATEGY && r.checks == PAPER_CHECKS)
-            .map(|r| (r.workload.clone(), r.mean_observations))
+            .map(|r| (r.workload.clone(), r.mismatch, r.mean_observations))
             .collect();
         for r in &mut rows {
             let base = paper
                 .iter()
-                .find(|(w, _)| *w == r.workload)
-                .and_then(|(_, obs)| *obs);
+                .find(|(w, k, _)| *w == r.workload && *k == r.mismatch)
+                .and_then(|(_, _, obs)| *obs);
             r.obs_vs_paper = match (r.mean_observations, base) {
                 (Some(obs), Some(base)) if base > 0.0 => Some(obs / base),
                 _ => None,
@@ -332,11 +347,22 @@ impl Summary {
             .find(|r| r.workload == workload && r.strategy == strategy)
     }
 
-    /// The row of (workload, strategy, checks).
+    /// The first row of (workload, strategy, checks) in report order: the
+    /// lowest mismatch factor's ([`Summary::row_at`] names the factor).
     pub fn row_with(&self, workload: &str, strategy: &str, checks: &str) -> Option<&Row> {
         self.rows
             .iter()
             .find(|r| r.workload == workload && r.strategy == strategy && r.checks == checks)
+    }
+
+    /// The row of (workload, strategy, checks) at mismatch factor `k`.
+    pub fn row_at(&self, workload: &str, strategy: &str, checks: &str, k: f64) -> Option<&Row> {
+        self.rows.iter().find(|r| {
+            r.workload == workload
+                && r.strategy == strategy
+                && r.checks == checks
+                && r.mismatch == k
+        })
     }
 
     /// The summary as pretty JSON.
@@ -355,6 +381,7 @@ impl Summary {
                 csv_field(&r.kind),
                 csv_field(&r.strategy),
                 csv_field(&r.checks),
+                format!("{}", r.mismatch),
                 csv_field(&r.method),
                 r.episodes.to_string(),
                 r.successes.to_string(),
@@ -388,7 +415,8 @@ impl Summary {
         s
     }
 
-    /// The summary as an aligned text table.
+    /// The summary as an aligned text table; with a `mismatch` column
+    /// after `checks` when a row's factor is not 1.
     pub fn to_table(&self) -> String {
         let header = [
             "workload",
@@ -417,6 +445,10 @@ impl Summary {
         ];
         let dash = || "–".to_string();
         let opt = |v: Option<f64>, p: usize| v.map_or_else(dash, |v| format!("{v:.p$}"));
+        let mismatch = self
+            .rows
+            .iter()
+            .any(|r| !super::mismatch::is_unscaled(&r.mismatch));
         let mut lines: Vec<Vec<String>> = vec![header.iter().map(|s| s.to_string()).collect()];
         for r in &self.rows {
             lines.push(vec![
@@ -446,7 +478,16 @@ impl Summary {
                 opt(r.planner_time_ms, 3),
             ]);
         }
-        let cols = header.len();
+        // Left-aligned: workload, strategy, checks (and mismatch), method.
+        let mut left = 4;
+        if mismatch {
+            lines[0].insert(3, "mismatch".to_owned());
+            for (l, r) in lines[1..].iter_mut().zip(&self.rows) {
+                l.insert(3, format!("{}×", r.mismatch));
+            }
+            left = 5;
+        }
+        let cols = lines[0].len();
         let width: Vec<usize> = (0..cols)
             .map(|c| {
                 lines
@@ -463,7 +504,7 @@ impl Summary {
                 .enumerate()
                 .map(|(c, v)| {
                     let pad = width[c] - v.chars().count();
-                    if c < 4 {
+                    if c < left {
                         format!("{v}{}", " ".repeat(pad))
                     } else {
                         format!("{}{v}", " ".repeat(pad))
