@@ -35,6 +35,7 @@ const VALUES: &[&str] = &["gas-bottle", "box", "cup", "ethanol", "tea", "none", 
 const CLASSES: &[&str] = &["gas-bottle", "box", "cup", "garbage-can", "thing"];
 const ENGINE_KEYS: &[&str] = &[
     "accept-answer",
+    "sensor-margin",
     "max-undecided",
     "max-readings",
     "explore-below",

@@ -427,3 +427,83 @@ fn run_takes_engine_overrides_and_the_exploration_mode() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("reject"), "{}", stderr(&o));
 }
+
+/// `--mismatch`: a bad list is refused before any work, naming the value
+/// and why; a good one gives a row per factor, the mismatch column and,
+/// at factor 1, the same records as a sweep without it.
+#[test]
+fn mismatch_factors_are_checked_and_give_a_row_each() {
+    let bad: &[(&str, &str)] = &[
+        ("0.5,x", "`x` is not a number"),
+        ("", "--mismatch is empty"),
+        ("-1", "`-1` is outside [0, 10]"),
+        ("11", "`11` is outside [0, 10]"),
+        ("1,2,2", "`2` is given twice"),
+    ];
+    for (list, why) in bad {
+        let o = ferret(&[
+            "eval",
+            "--workloads",
+            "gen-noise",
+            "--mismatch",
+            list,
+            "--quiet",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{list}: {}", stderr(&o));
+        assert!(stderr(&o).contains(why), "{list}: {}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+    }
+    let dir = scratch("eval-mismatch");
+    let common = [
+        "eval",
+        "--workloads",
+        "gen-noise",
+        "--strategies",
+        "paper",
+        "--checks",
+        "bayes",
+        "--episodes",
+        "3",
+        "--quiet",
+    ];
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.join(name).display().to_string();
+        let mut args: Vec<&str> = common.to_vec();
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", &out]);
+        let o = ferret(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        (
+            stdout(&o),
+            std::fs::read_to_string(dir.join(name).join("episodes.jsonl")).unwrap(),
+        )
+    };
+    let (table, both) = run("both", &["--mismatch", "1,2"]);
+    assert!(
+        table.lines().next().unwrap().contains("mismatch"),
+        "{table}"
+    );
+    assert!(table.contains("2×"), "{table}");
+    let (plain_table, plain) = run("plain", &[]);
+    assert!(!plain_table.contains("mismatch"), "{plain_table}");
+    let csv = std::fs::read_to_string(dir.join("both").join("summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2, "{csv}");
+    let strip = |line: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(line).unwrap();
+        v["wall_us"] = 0.into();
+        v
+    };
+    let at_one: Vec<_> = both
+        .lines()
+        .filter(|l| !l.contains("\"mismatch\""))
+        .map(strip)
+        .collect();
+    let plain: Vec<_> = plain.lines().map(strip).collect();
+    assert_eq!(at_one, plain);
+    assert_eq!(
+        both.lines()
+            .filter(|l| l.contains("\"mismatch\":2.0"))
+            .count(),
+        3
+    );
+}

@@ -3,6 +3,10 @@
 
 use ferret_lang::model::TargetModel;
 
+/// The largest [`EngineConfig::sensor_margin`]: past it every declared
+/// error rate of the paper domain is clamped to 1.
+pub const MAX_SENSOR_MARGIN: f64 = 100.0;
+
 /// Settings of an [`crate::Engine`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct EngineConfig {
@@ -75,6 +79,14 @@ pub struct EngineConfig {
     /// independent, the approximation the exact figures are compared with
     /// (issue 9's engine had only that). No effect under Perfect.
     pub exact_probabilities: bool,
+    /// A margin on the declared sensor rates under [`CheckMode::Bayes`]:
+    /// the engine believes every check `m` times as error-prone as its
+    /// template's `sensor` item says, `tpr' = 1 − m·(1 − tpr)`,
+    /// `fpr' = m·fpr` ([`crate::believed_rates`], the one function every
+    /// reading and every strategy takes its rates from); 1 believes the
+    /// declared rates. Perfect templates and [`CheckMode::Perfect`] are
+    /// unaffected.
+    pub sensor_margin: f64,
     /// The strategy of an engine built without one
     /// ([`crate::EngineBuilder::strategy`]): the best measured criterion
     /// for the search's situation, or the paper's rule
@@ -144,6 +156,7 @@ impl Default for EngineConfig {
             accept_answer: 0.998,
             recover_floor: 0.01,
             exact_probabilities: true,
+            sensor_margin: 1.0,
             default_strategy: DefaultStrategy::Measured,
         }
     }
@@ -204,7 +217,7 @@ impl EngineConfig {
     /// a driver that reads them from a file can name the field itself.
     pub fn problem(&self) -> Option<ConfigProblem> {
         let c = self;
-        let problems: [(&'static str, bool, String); 12] = [
+        let problems: [(&'static str, bool, String); 13] = [
             (
                 "viewpoint_radius",
                 c.viewpoint_radius.is_finite() && c.viewpoint_radius > 0.0,
@@ -278,6 +291,14 @@ impl EngineConfig {
                 format!(
                     "{} is outside (0, 1]: a probability above 0 (at 0 every rejected candidate, however unlikely, would be read again)",
                     c.recover_floor
+                ),
+            ),
+            (
+                "sensor_margin",
+                (1.0..=MAX_SENSOR_MARGIN).contains(&c.sensor_margin),
+                format!(
+                    "{} is outside [1, {MAX_SENSOR_MARGIN}]: the declared error rates are multiplied by it (1: as declared; below 1 would believe the sensors better than declared)",
+                    c.sensor_margin
                 ),
             ),
         ];

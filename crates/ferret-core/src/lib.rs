@@ -60,6 +60,7 @@ mod decision;
 mod engine;
 mod error;
 mod evidence;
+mod margin;
 mod network;
 mod odds;
 mod paths;
@@ -69,8 +70,8 @@ pub mod trace;
 mod tree;
 mod truth;
 
-pub use config::ConfigProblem;
 pub use config::{CheckMode, DefaultStrategy, EngineConfig};
+pub use config::{ConfigProblem, MAX_SENSOR_MARGIN};
 pub use decision::{
     Accepted, ActionArg, ActionId, Check, Decision, Explore, Failed, FailedKind, Found,
     LeftCandidate, LeftWhy, RobotAction,
@@ -79,6 +80,7 @@ pub use engine::builder::EngineBuilder;
 pub use engine::{CandidateSummary, Engine};
 pub use error::{EngineError, EngineErrorKind};
 pub use glam::Vec2;
+pub use margin::believed_rates;
 pub use percept::{ObjectPercept, Observation, Observed, PathCosts, Percept, Place};
 pub use strategy::{Nearest, Probability, Steer, Strategy, TieBreak};
 pub use trace::TraceEvent;

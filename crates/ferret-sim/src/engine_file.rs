@@ -37,6 +37,7 @@ pub(crate) struct EngineFile {
     accept_answer: Option<Spanned<f64>>,
     recover_floor: Option<Spanned<f64>>,
     exact_probabilities: Option<Spanned<bool>>,
+    sensor_margin: Option<Spanned<f64>>,
     default_strategy: Option<Spanned<String>>,
 }
 
@@ -60,6 +61,7 @@ impl EngineFile {
             "accept-answer" => span(&self.accept_answer),
             "recover-floor" => span(&self.recover_floor),
             "exact-probabilities" => span(&self.exact_probabilities),
+            "sensor-margin" => span(&self.sensor_margin),
             "default-strategy" => span(&self.default_strategy),
             _ => None,
         }
@@ -118,6 +120,7 @@ pub(crate) fn engine(
     set(&e.accept_answer, &mut c.accept_answer);
     set(&e.recover_floor, &mut c.recover_floor);
     set(&e.exact_probabilities, &mut c.exact_probabilities);
+    set(&e.sensor_margin, &mut c.sensor_margin);
     if let Some(v) = &e.checks {
         c.check_mode = match v.get_ref().as_str() {
             "perfect" => CheckMode::Perfect,

@@ -13,6 +13,7 @@ use crate::belief::{FactKey, LOCATION, LeafRef, Object, Sector, Viewpoint, simpl
 use crate::config::CheckMode;
 use crate::error::{EngineError, EngineErrorKind};
 use crate::evidence::{Evidence, ReadingModel};
+use crate::margin::believed_rates;
 use crate::percept::{ObjectPercept, Observed, Percept};
 use crate::trace::TraceEvent;
 use crate::tree::Tree;
@@ -437,7 +438,10 @@ impl Engine {
             CheckMode::Bayes => {
                 let distance = at.zip(object).map(|(r, o)| f64::from(r.distance(o)));
                 ReadingModel {
-                    rates: self.domain.sensor(s.template()).at(distance),
+                    rates: believed_rates(
+                        self.domain.sensor(s.template()).at(distance),
+                        self.config.sensor_margin,
+                    ),
                     true_index: s
                         .boolean()
                         .then(|| s.value_index(TRUE).map(|t| t as u32))

@@ -29,6 +29,7 @@ impl Engine {
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
             check_mode: self.config.check_mode,
+            sensor_margin: self.config.sensor_margin,
             unique_odds: self.unique_odds(),
             bounded: false,
         };
@@ -83,6 +84,7 @@ impl Engine {
             leaf_costs: &self.leaf_costs,
             decision: self.decisions,
             check_mode: self.config.check_mode,
+            sensor_margin: self.config.sensor_margin,
             unique_odds: self.unique_odds(),
             bounded,
         };

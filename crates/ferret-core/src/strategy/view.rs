@@ -46,6 +46,9 @@ pub struct Context<'a> {
     pub(crate) leaf_costs: &'a [f64],
     pub(crate) decision: u32,
     pub(crate) check_mode: CheckMode,
+    /// [`crate::EngineConfig::sensor_margin`]: the rates a leaf's check is
+    /// believed to have are the declared ones with this margin.
+    pub(crate) sensor_margin: f64,
     /// The sum of all candidates' match odds when the target is unique.
     pub(crate) unique_odds: Option<OddsTally>,
     /// Whether the candidates were chosen by their bounds (see
@@ -257,7 +260,7 @@ impl<'a> FeatureView<'a> {
 
     /// For a simple feature: the rates its check is believed to have, from
     /// the template's sensor model at the distance from the check's site to
-    /// the object ([`Rates::PERFECT`] under [`CheckMode::Perfect`]). For a
+    /// the object, with the engine's margin ([`crate::believed_rates`]) ([`Rates::PERFECT`] under [`CheckMode::Perfect`]). For a
     /// complex one: `None`.
     pub fn rates(&self) -> Option<Rates> {
         let NodeKind::Leaf { fact, .. } = &self.tree.nodes[self.node as usize].kind else {
@@ -274,7 +277,11 @@ impl<'a> FeatureView<'a> {
             .fact_site(*fact)
             .zip(object)
             .map(|(s, o)| f64::from(s.distance(o)));
-        Some(self.ctx.domain.sensor(template).at(distance))
+        let declared = self.ctx.domain.sensor(template).at(distance);
+        Some(crate::margin::believed_rates(
+            declared,
+            self.ctx.sensor_margin,
+        ))
     }
 
     /// For a simple feature: how many of its checks ended undecided (u);
