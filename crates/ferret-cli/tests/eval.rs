@@ -485,7 +485,9 @@ fn mismatch_factors_are_checked_and_give_a_row_each() {
     );
     assert!(table.contains("2×"), "{table}");
     let (plain_table, plain) = run("plain", &[]);
-    assert!(!plain_table.contains("mismatch"), "{plain_table}");
+    // (The output directory's name holds the word: the header only.)
+    let header = plain_table.lines().next().unwrap();
+    assert!(!header.contains("mismatch"), "{plain_table}");
     let csv = std::fs::read_to_string(dir.join("both").join("summary.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 2, "{csv}");
     let strip = |line: &str| {
