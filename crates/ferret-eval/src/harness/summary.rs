@@ -132,13 +132,13 @@ pub struct Summary {
     pub rows: Vec<Row>,
 }
 
-/// The CSV columns, in order.
+/// The CSV columns, in order (`mismatch` last, so that the columns of a
+/// sweep without `--mismatch` keep the places they had before it).
 pub const CSV_COLUMNS: &[&str] = &[
     "workload",
     "kind",
     "strategy",
     "checks",
-    "mismatch",
     "method",
     "episodes",
     "successes",
@@ -165,6 +165,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "episode_us",
     "planner_replans",
     "planner_time_ms",
+    "mismatch",
 ];
 
 /// The report key of a row: (workload, mismatch, strategy, checks), each
@@ -381,7 +382,6 @@ impl Summary {
                 csv_field(&r.kind),
                 csv_field(&r.strategy),
                 csv_field(&r.checks),
-                format!("{}", r.mismatch),
                 csv_field(&r.method),
                 r.episodes.to_string(),
                 r.successes.to_string(),
@@ -408,6 +408,7 @@ impl Summary {
                 format!("{}", r.episode_us),
                 opt(r.planner_replans),
                 opt(r.planner_time_ms),
+                format!("{}", r.mismatch),
             ];
             s.push_str(&fields.join(","));
             s.push('\n');
