@@ -14,6 +14,7 @@ use crate::belief::{FactKey, LOCATION, LeafRef, Object, Sector, Viewpoint, simpl
 use crate::config::CheckMode;
 use crate::error::{EngineError, EngineErrorKind};
 use crate::evidence::{Evidence, ReadingModel};
+use crate::margin::believed_rates;
 use crate::percept::{ObjectPercept, Observed, Percept};
 use crate::trace::TraceEvent;
 use crate::tree::Tree;
@@ -463,7 +464,7 @@ impl Engine {
     /// declared ones, or what the search learnt of them.
     fn reading_rates(&self, template: TemplateId, distance: Option<f64>) -> Rates {
         let model = self.domain.sensor(template);
-        let declared = model.at(distance);
+        let declared = believed_rates(model.at(distance), self.config.sensor_margin);
         if self.config.adapt_sensors > 0.0 {
             let key = (template, model.slot(distance));
             self.adaptation
