@@ -100,12 +100,26 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     Ok(Outcome::Clean)
 }
 
-/// `path`, or the `.jsonl` files under it, in name order.
+/// `path`, or the `.jsonl` files under it, in name order; a directory
+/// reached twice (through a link) is read once, so a link loop ends.
 fn collect(path: &Path, into: &mut Vec<PathBuf>) -> Result<()> {
+    collect_once(path, into, &mut std::collections::BTreeSet::new())
+}
+
+fn collect_once(
+    path: &Path,
+    into: &mut Vec<PathBuf>,
+    seen: &mut std::collections::BTreeSet<PathBuf>,
+) -> Result<()> {
     let meta =
         std::fs::metadata(path).with_context(|| format!("cannot read {}", shown_path(path)))?;
     if !meta.is_dir() {
         into.push(path.to_owned());
+        return Ok(());
+    }
+    let real =
+        std::fs::canonicalize(path).with_context(|| format!("cannot read {}", shown_path(path)))?;
+    if !seen.insert(real) {
         return Ok(());
     }
     let mut entries: Vec<PathBuf> = std::fs::read_dir(path)
@@ -116,7 +130,7 @@ fn collect(path: &Path, into: &mut Vec<PathBuf>) -> Result<()> {
     entries.sort();
     for e in entries {
         if e.is_dir() {
-            collect(&e, into)?;
+            collect_once(&e, into, seen)?;
         } else if e.extension().is_some_and(|x| x == "jsonl") {
             into.push(e);
         }

@@ -135,3 +135,22 @@ fn bad_logs_are_refused_with_their_place() {
         stdout(&o)
     );
 }
+
+/// A directory that links to itself is read once: the search for logs
+/// ends, and the log in it is read once.
+#[cfg(unix)]
+#[test]
+fn a_link_loop_in_the_logs_is_read_once() {
+    let dir = out_dir("calibrate-loop");
+    std::fs::create_dir_all(&dir).unwrap();
+    let read = r#"{"event":"read","step":0,"template":"look-for-mark","fact":"observed-mark(a, a/l1)","value":"true","distance":1.0,"passing":false}"#;
+    std::fs::write(dir.join("run.jsonl"), read).unwrap();
+    std::os::unix::fs::symlink(&dir, dir.join("again")).unwrap();
+    let o = ferret(&["calibrate", dir.to_str().unwrap(), "--bootstrap", "0"]);
+    assert_exit(&o, 0, "a link loop");
+    assert!(
+        stdout(&o).contains("1 episode, 1 reading"),
+        "{}",
+        stdout(&o)
+    );
+}
