@@ -7,9 +7,9 @@ use ferret_lang::Domain;
 use ferret_lang::ast::Item;
 use ferret_lang::model::{FeatureKind, Rates, Slot, TemplateId};
 
+use crate::Calibration;
 use crate::band::band_text;
 use crate::error::{CalibrateError, CalibrateErrorKind};
-use crate::{Calibration, Estimate};
 
 /// `n thing` or `n things`.
 fn count(n: usize, thing: &str) -> String {
@@ -206,14 +206,6 @@ impl Calibration {
             }
         }
         out
-    }
-}
-
-impl Estimate {
-    /// Whether the estimate rests on readings enough to say anything: at
-    /// least one decided reading of each kind.
-    pub fn informed(&self) -> bool {
-        self.tpr.trials > 0.0 && self.fpr.trials > 0.0
     }
 }
 
