@@ -196,6 +196,14 @@ impl BoundGrid {
         bucket.members.insert(at, c);
         bucket.summary = None;
         self.len += 1;
+        // Why here as well as before a decision: until a decision sizes
+        // the grid, one bucket holds everything, and a sorted insert costs
+        // the bucket's length (100 000 candidates perceived at once took a
+        // second before the first decision). Growth only, so the inserts
+        // of a resize do not resize again.
+        if self.len > 2 * self.sized_for && (self.sized_for > 0 || self.len >= ONE_CELL) {
+            self.resize();
+        }
     }
 
     /// Takes candidate `c` out, if it is in.
@@ -468,6 +476,25 @@ impl BoundGrid {
 mod tests {
     use super::*;
 
+    /// Before any decision looks at it, a grid filled with many members
+    /// sizes itself (one bucket of all of them made every insert cost its
+    /// length), and a bucket holds about `MEMBERS`.
+    #[test]
+    fn a_grid_filled_before_any_look_is_sized_as_it_grows() {
+        let mut g = BoundGrid::default();
+        let side = 100u32;
+        for c in 0..side * side {
+            let at = Vec2::new((c % side) as f32, (c / side) as f32);
+            g.insert(c, TravelBound::around(1.0, 1.0, Some(at), [Some(at)]));
+        }
+        assert!(g.side.is_finite(), "sized while filling");
+        let largest = g.buckets.values().map(|b| b.members.len()).max().unwrap();
+        // Sized for n members, a grid holds up to 2n: about 128 a bucket
+        // where anchors spread evenly; twice that for how they fall.
+        assert!(largest <= 2 * 2 * MEMBERS, "largest bucket {largest}");
+        assert_eq!(g.len(), (side * side) as usize);
+    }
+
     /// Against every member's own bound, on a grid big enough for buckets:
     /// the members reaching a cut are exactly those whose bound does.
     #[test]
@@ -501,7 +528,7 @@ mod tests {
                 b
             })
         };
-        // Sized at the first look.
+        // Sized as it filled, and again at a look when it shrank.
         g.reaching(
             Vec2::ZERO,
             Undercut::NONE,
