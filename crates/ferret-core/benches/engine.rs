@@ -123,10 +123,20 @@ fn decision_latency(c: &mut Criterion) {
         group.sample_size(10);
         for strategy in ["paper", "ratio", "lookahead"] {
             for n in [10, 100, 1_000, 10_000, 100_000] {
-                let mut e = engine(&d, strategy, n, travel);
-                cycle(&mut e);
-                group.bench_with_input(BenchmarkId::new(strategy, n), &n, |b, _| {
-                    b.iter(|| cycle(&mut e))
+                // Why built on first use: only a bench that runs builds its
+                // engine, so a filtered run measures one engine on a heap
+                // that the others' did not fragment (at 100 000 candidates
+                // with travel `lookahead` and `ratio` run the same
+                // instructions per cycle, yet measured 18 and 9 µs each
+                // after the other benches' engines).
+                let mut built: Option<Engine> = None;
+                group.bench_with_input(BenchmarkId::new(strategy, n), &n, |b, &n| {
+                    let e = built.get_or_insert_with(|| {
+                        let mut e = engine(&d, strategy, n, travel);
+                        cycle(&mut e);
+                        e
+                    });
+                    b.iter(|| cycle(e))
                 });
             }
         }
