@@ -24,6 +24,9 @@
 //! beside the trace-off one: the default trace lists only the candidates
 //! that changed, so it must stay within 2x.
 //!
+//! `perceive/first-decision` times the first decision after a batch of
+//! objects with travel: every candidate keyed and placed in the grid.
+//!
 //! `decision/relations` times it at 1 000 cups whose query goes through
 //! `objects(table)` with 100 tables perceived (issue 13: under 100 µs):
 //! each cup's tree has one branch per table, and a table's facts are
@@ -188,6 +191,34 @@ fn ingestion(c: &mut Criterion) {
                 },
                 |(mut e, batch)| {
                     e.perceive(batch).unwrap();
+                    e
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    // The first decision after a batch: every candidate keyed and put in
+    // the bound grid (travel), which until issue 14's fix filled one
+    // sorted bucket at a quadratic cost.
+    for n in [10_000, 100_000] {
+        let batch = percepts(n, true);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::new("first-decision", n), &n, |b, _| {
+            b.iter_batched(
+                || {
+                    let config = EngineConfig {
+                        record_trace: false,
+                        ..EngineConfig::default()
+                    };
+                    let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
+                        .config(config)
+                        .boxed_strategy(strategy::by_name("ratio").unwrap())
+                        .build();
+                    e.perceive(batch.clone()).unwrap();
+                    e
+                },
+                |mut e| {
+                    black_box(e.next_decision());
                     e
                 },
                 BatchSize::LargeInput,
