@@ -2,7 +2,7 @@
 //! reading that other readings contradicted makes the sensor trusted less
 //! for what follows; without such a contradiction nothing changes.
 
-mod common;
+use crate::common;
 
 use common::p_of;
 use ferret_core::{Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept};

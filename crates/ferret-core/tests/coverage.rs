@@ -3,7 +3,7 @@
 //! to `explore_coverage`, explored `max_sector_visits` times, or when an
 //! exploration saw nothing new; a partly covered one may be explored again.
 
-mod common;
+use crate::common;
 
 use common::{engine, engine_with};
 use ferret_core::{

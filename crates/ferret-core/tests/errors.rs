@@ -1,6 +1,6 @@
 //! Bad input gets a typed error and leaves the engine's state unchanged.
 
-mod common;
+use crate::common;
 
 use common::engine;
 use ferret_core::{

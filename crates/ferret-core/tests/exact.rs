@@ -1,7 +1,7 @@
 //! Exact P(candidate) under dependent leaves (issue 13): shared facts and
 //! chains of conditional priors, against Eq. (2) under the paper's checks.
 
-mod common;
+use crate::common;
 
 use common::p_of;
 use ferret_core::{CheckMode, Engine, EngineConfig, ObjectPercept, Observation, Observed};

@@ -6,7 +6,7 @@
 //! prior tables and the sensors' likelihoods are the ones the test wrote
 //! into the domain's source.
 
-mod common;
+use crate::common;
 
 use common::p_of;
 use std::sync::{Arc, Mutex};

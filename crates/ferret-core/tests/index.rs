@@ -2,7 +2,7 @@
 //! every candidate: random percepts and reports, one engine with the
 //! strategy's keys, one forced to scan (the keys hidden), the same seed.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU32, Ordering};

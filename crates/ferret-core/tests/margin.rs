@@ -2,7 +2,7 @@
 //! error-prone as declared, in the Bayes update and in what strategies
 //! read; perfect checks (the paper) are untouched.
 
-mod common;
+use crate::common;
 
 use common::p_of;
 use ferret_core::{

@@ -2,7 +2,7 @@
 //! retries from another location, the repeated-look model, and the unique
 //! target with Blackwell's renormalisation.
 
-mod common;
+use crate::common;
 
 use common::{close, p_of};
 use ferret_core::{

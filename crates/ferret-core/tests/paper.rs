@@ -1,6 +1,6 @@
 //! Tests that reproduce the paper, named after what they reproduce.
 
-mod common;
+use crate::common;
 
 use common::{close, drive, engine, p_of, snapshot};
 use ferret_core::{Decision, ObjectPercept, Observation, Observed, Percept, TraceEvent, Vec2};

@@ -5,7 +5,7 @@
 //! choice below is worked out by hand from the step costs (travel + the
 //! declared `approach` 3 + `smell` 5 = 8) and the priors.
 
-mod common;
+use crate::common;
 
 use common::{domain, engine_with};
 use ferret_core::{

@@ -3,7 +3,7 @@
 //! in node evaluations), relation facts shared by every candidate, and
 //! checks of relations naming both objects.
 
-mod common;
+use crate::common;
 
 use common::{close, snapshot};
 use ferret_core::{

@@ -1,7 +1,7 @@
 //! Edge cases of the engine's contract: queries that do not fit the domain,
 //! argument resolution, viewpoints, terminal decisions, hopeless candidates.
 
-mod common;
+use crate::common;
 
 use common::{close, engine, engine_with, p_of};
 use ferret_core::strategy::{Choice, Pick, Ties};

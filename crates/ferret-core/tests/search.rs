@@ -1,7 +1,7 @@
 //! The search loop: exploration, failure, retries of undecided checks,
 //! termination under arbitrary answers, determinism, strategies.
 
-mod common;
+use crate::common;
 
 use common::{drive, engine, engine_with};
 use ferret_core::{

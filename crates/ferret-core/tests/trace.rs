@@ -2,7 +2,7 @@
 //! record changed; carried forward it gives the full list that
 //! `trace_all_candidates` records, decision for decision.
 
-mod common;
+use crate::common;
 
 use common::{domain, drive};
 use ferret_core::trace::CandidateRecord;

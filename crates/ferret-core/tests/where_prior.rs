@@ -2,7 +2,7 @@
 //! P(s)·(1 − coverage(s)) / (distance + 1 m), best first. Every expected
 //! sector below is worked by hand in the comments.
 
-mod common;
+use crate::common;
 
 use ferret_core::{Decision, Engine, Percept, TraceEvent, Vec2};
 use ferret_lang::Domain;

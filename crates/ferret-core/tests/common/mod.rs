@@ -1,5 +1,4 @@
 //! Shared fixtures: a small domain in the paper's terms and a scripted world.
-#![allow(dead_code)]
 
 use ferret_core::{Check, Decision, Engine, EngineConfig, Percept, Truth};
 use ferret_lang::Domain;
