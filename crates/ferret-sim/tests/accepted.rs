@@ -6,7 +6,7 @@ use ferret_core::strategy::{CandidateView, Choice, Context, Stop};
 use ferret_core::{Probability, Strategy};
 use ferret_sim::{EpisodeOptions, Outcome, load, run_episode_with};
 
-mod common;
+use crate::common;
 use common::ROOM;
 
 /// Accepts the first checkable candidate at the first decision.

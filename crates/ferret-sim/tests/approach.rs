@@ -3,7 +3,7 @@
 
 use ferret_sim::{EpisodeOptions, Outcome, ScenarioErrorKind as K, SimEvent, load, run_episode};
 
-mod common;
+use crate::common;
 use common::BIG_CELLS;
 
 #[test]

@@ -10,7 +10,7 @@ use ferret_sim::{
 };
 use glam::Vec2;
 
-mod common;
+use crate::common;
 
 fn occluded() -> Scenario {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/occluded.toml");

@@ -3,7 +3,7 @@
 
 use ferret_sim::{EpisodeOptions, Scenario, load, run_episode};
 
-mod common;
+use crate::common;
 use common::BLOCKED_VIEWPOINTS;
 
 fn scenario() -> Scenario {

@@ -3,7 +3,7 @@
 use ferret_sim::{ScenarioErrorKind as K, builtin_source, load};
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 use common::ROOM as BASE;
 
 #[test]

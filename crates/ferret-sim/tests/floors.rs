@@ -3,7 +3,7 @@
 
 use ferret_sim::{Exploration, ScenarioErrorKind as K, load};
 
-mod common;
+use crate::common;
 use common::ROOM;
 
 /// Cell index of column `x`, row `y` (from the bottom) on a map `w` wide.

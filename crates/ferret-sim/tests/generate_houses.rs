@@ -2,7 +2,7 @@
 //! scenario whose objects can be seen and reached, the same seed gives the
 //! same home, and over many seeds the drawn counts fall in range.
 
-mod generate_support;
+use crate::generate_support;
 
 use ferret_sim::map::{Cell, Grid};
 use ferret_sim::{

@@ -2,7 +2,7 @@
 //! scenarios of the paper's second series, the ethanol in exactly one
 //! candidate drawn by the shape prior, some candidates hidden at first.
 
-mod generate_support;
+use crate::generate_support;
 
 use ferret_core::EngineConfig;
 use ferret_sim::{

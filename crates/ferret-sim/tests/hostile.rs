@@ -7,7 +7,7 @@ use ferret_sim::{
     MAX_FILE_BYTES, MAX_OBJECTS, Part, Scenario, ScenarioErrorKind as K, builtin, load, load_file,
 };
 
-mod common;
+use crate::common;
 use common::{ROOM, parts_of};
 
 /// `ROOM` with `from` replaced by `to` (which must occur).

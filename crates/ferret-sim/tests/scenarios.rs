@@ -6,7 +6,7 @@ use ferret_sim::{
     EpisodeOptions, EpisodeReport, Outcome, SimEvent, builtin, builtin_names, load, run_episode,
 };
 
-mod common;
+use crate::common;
 use common::TWO_ROOMS;
 
 fn found(object: &str) -> Outcome {

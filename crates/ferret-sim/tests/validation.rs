@@ -10,7 +10,7 @@ use ferret_sim::{
     ScenarioErrorKind as K, builtin, run_episode,
 };
 
-mod common;
+use crate::common;
 use common::{ROOM, parts_of};
 
 #[test]

@@ -1,6 +1,4 @@
-//! Scenario fixtures shared by the simulator's tests (each test binary
-//! takes what it needs).
-#![allow(dead_code)]
+//! Scenario fixtures shared by the simulator's tests.
 
 use ferret_sim::{Scenario, ScenarioParts};
 

@@ -1,6 +1,5 @@
 //! What the generator tests check scenarios with, written apart from the
 //! generators (a second statement of what "seen" means).
-#![allow(dead_code)]
 
 use ferret_sim::{Scenario, segment_hits_disc};
 use glam::Vec2;
