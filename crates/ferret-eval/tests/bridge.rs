@@ -1,7 +1,7 @@
 //! The instance→engine bridge: engine strategies evaluated exactly, and
 //! cross-checked against the reference policies on abstract states.
 
-mod common;
+use crate::common;
 
 use common::{and, close, inst, or, t};
 use ferret_core::{Nearest, Probability, Strategy};

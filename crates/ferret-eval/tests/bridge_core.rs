@@ -1,8 +1,6 @@
 //! The core strategies (`ferret_core::strategy::by_name`) evaluated exactly
 //! through the bridge, against the reference policies on abstract states.
 
-mod common;
-
 use ferret_core::strategy::by_name;
 use ferret_eval::bridge::engine_cost;
 use ferret_eval::generate::{Family, Shape};

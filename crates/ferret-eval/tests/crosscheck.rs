@@ -2,7 +2,7 @@
 //! against the optimum at depth 2, and memoised evaluation against
 //! walking the decision tree. Seeded `ChaCha8Rng` loops.
 
-mod common;
+use crate::common;
 
 use common::{brute_force, close};
 use ferret_eval::generate::{Family, Shape};

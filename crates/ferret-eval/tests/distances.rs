@@ -5,7 +5,7 @@
 //! agrees with the reference policies; bad matrices are refused naming
 //! the field.
 
-mod common;
+use crate::common;
 
 use common::{and, close, or, t};
 use ferret_core::strategy::by_name;

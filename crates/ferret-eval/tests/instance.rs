@@ -1,7 +1,7 @@
 //! Parsing and validation of instances: the example, declaration
 //! order, flattening, round trips, and one case per error kind.
 
-mod common;
+use crate::common;
 
 use common::{and, close, inst, or, t, wire};
 use ferret_eval::{

@@ -2,7 +2,7 @@
 //! the field and the limit named, and an instance past what the exact
 //! optimum solves is refused before any work.
 
-mod common;
+use crate::common;
 
 use common::{or, t, wire};
 use ferret_eval::generate::{Family, Shape};

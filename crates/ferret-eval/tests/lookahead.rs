@@ -2,7 +2,7 @@
 //! fixed costs, never below the optimum, and closer to it than `ratio`
 //! with travel.
 
-mod common;
+use crate::common;
 
 use ferret_core::strategy::by_name;
 use ferret_eval::generate::{Family, Shape};

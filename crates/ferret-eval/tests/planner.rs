@@ -1,7 +1,7 @@
 //! The `planner` and `rollout` engine strategies, evaluated exactly
 //! through the bridge.
 
-mod common;
+use crate::common;
 
 use common::{and, close, inst, t};
 use ferret_core::{Decision, Percept};

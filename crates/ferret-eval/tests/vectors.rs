@@ -1,6 +1,6 @@
 //! The issue's test vectors (issue 4, §2), tolerance 1e-9.
 
-mod common;
+use crate::common;
 
 use common::{and, close, inst, or, t};
 use ferret_eval::{Instance, Optimum, evaluate, lower_bound, policy, solve};

@@ -1,6 +1,5 @@
 //! Shared helpers: a small DSL for formulas over tests `x0, x1, ...`, and
 //! a brute-force solver independent of the crate's canonical form.
-#![allow(dead_code)]
 
 use ferret_eval::Instance;
 use ferret_eval::generate::{Family, Shape};

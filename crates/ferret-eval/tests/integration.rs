@@ -1,0 +1,29 @@
+//! The crate's integration tests, as one test binary: each `tests/*.rs`
+//! file is a module of this crate root (`autotests = false` and one
+//! `[[test]]` target in Cargo.toml). Why one binary: every test binary
+//! links all of the crate's dependencies, and CI, on 2 cores, links one
+//! binary per crate instead of one per file. A new test file is a `mod`
+//! line below.
+
+// Helpers shared by the files below, declared once.
+mod common;
+
+mod accepted;
+mod bridge;
+mod bridge_core;
+mod crosscheck;
+mod distances;
+mod docs;
+mod engine_overrides;
+mod generated_workloads;
+mod harness;
+mod instance;
+mod limits;
+mod lookahead;
+mod mismatch;
+mod named;
+mod planner;
+mod planner_large;
+mod shared;
+mod stopping;
+mod vectors;
