@@ -2,7 +2,7 @@
 //! before the fault on another connection (the witness) still works, and a
 //! new connection can still open one.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -1,7 +1,7 @@
 //! Every method's happy path over TCP, with values worked out by hand from
 //! the paper's Example 2 (P(c) = 1 - 0.5^k for k observation locations).
 
-mod common;
+use crate::common;
 
 use common::{EXAMPLE_2, TestServer, around};
 use ferret_serve::{Limits, Server};

@@ -3,7 +3,7 @@
 //! not cut with `…`; `status` and `auth` aside, whose uptime and token
 //! vary).
 
-mod common;
+use crate::common;
 
 use common::TestServer;
 use ferret_serve::{Limits, Server};

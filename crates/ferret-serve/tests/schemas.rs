@@ -2,7 +2,7 @@
 //! real traffic (requests a client sent, responses a test server gave)
 //! validates against them.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

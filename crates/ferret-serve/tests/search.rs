@@ -3,7 +3,7 @@
 //! in-process (`ferret_sim::run_episode`, a second method) must end the
 //! same way after the same number of decisions and checks.
 
-mod common;
+use crate::common;
 
 use common::{TestServer, episode};
 use ferret_core::EngineConfig;

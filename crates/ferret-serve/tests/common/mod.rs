@@ -2,6 +2,8 @@
 //! line-by-line client that keeps every request and response it saw (for
 //! the schema tests), and a simulated robot that runs a ferret-sim world
 //! with the decisions that come over the wire.
+// The load generator (examples/load.rs) includes this file too, by `#[path]`,
+// and uses only part of it.
 #![allow(dead_code)]
 
 use std::io::{BufRead, BufReader, Write};
