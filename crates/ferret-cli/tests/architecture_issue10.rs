@@ -9,7 +9,7 @@
 use std::collections::BTreeSet;
 use std::fs;
 
-mod common;
+use crate::common;
 use common::{root, rs_files};
 
 use ferret_core::{

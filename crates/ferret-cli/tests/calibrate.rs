@@ -2,7 +2,7 @@
 //! calibrate the domain, the patch checks, and bad input is refused with
 //! its place named, never a panic.
 
-mod common;
+use crate::common;
 
 use common::{assert_exit, ferret, out_dir, scratch, stderr, stdout};
 

@@ -1,6 +1,6 @@
 //! The `ferret` binary, end to end: exit codes and output.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 use std::process::Command;

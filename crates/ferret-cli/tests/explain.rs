@@ -1,7 +1,7 @@
 //! `ferret explain` on domains the engine refuses: a clear error and exit 1,
 //! never a panic, whether the refusal comes from the checker or the engine.
 
-mod common;
+use crate::common;
 
 use common::{assert_exit, ferret, scratch, stdout};
 

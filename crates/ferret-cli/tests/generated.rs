@@ -1,7 +1,7 @@
 //! `ferret run` and `ferret eval` on the generators of series 2 and of
 //! homes: `gen2-noise:15`, `houses:7`, `--workloads houses-noise`.
 
-mod common;
+use crate::common;
 
 use common::{assert_exit, ferret, out_dir, stderr, stdout};
 

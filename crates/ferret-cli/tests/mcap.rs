@@ -2,7 +2,7 @@
 //! engine records are the trace.jsonl's engine events; an unwritable FILE is
 //! an error naming it.
 
-mod common;
+use crate::common;
 
 use common::{assert_exit, ferret, out_dir, stderr};
 

@@ -1,6 +1,6 @@
 //! `ferret run`: the narrated demo and the files it writes.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Output;

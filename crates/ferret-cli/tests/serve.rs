@@ -1,7 +1,7 @@
 //! `ferret serve`, end to end: over stdio until the input ends, over TCP
 //! until SIGTERM (exit 0 both), and refused beyond loopback without a token.
 
-mod common;
+use crate::common;
 
 use std::io::{BufRead, BufReader, Write};
 use std::net::TcpStream;

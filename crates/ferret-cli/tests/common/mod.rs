@@ -1,9 +1,6 @@
 //! What the end-to-end tests of the `ferret` binary share: running it from
 //! the workspace root, its output as text, scratch files and directories.
 
-// Each test crate uses a different part of this module.
-#![allow(dead_code)]
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
