@@ -599,3 +599,46 @@ fn no_test_reads_the_clock() {
     }
     assert!(read > 50, "only {read} test files read");
 }
+
+/// Each crate's integration tests are one binary (`autotests = false` and
+/// one `[[test]]` target, `tests/integration.rs`, in its Cargo.toml): a file
+/// under `tests/` that the root does not declare as a module would never be
+/// compiled or run, so every one must be declared.
+#[test]
+fn every_test_file_is_a_module_of_its_crates_test_binary() {
+    let mut crates = 0;
+    for krate in LIBRARIES.iter().chain(&["ferret-cli"]) {
+        let base = root().join("crates").join(krate);
+        let Ok(entries) = fs::read_dir(base.join("tests")) else {
+            continue;
+        };
+        let manifest = fs::read_to_string(base.join("Cargo.toml")).expect("the manifest");
+        assert!(
+            manifest.lines().any(|l| l.trim() == "autotests = false")
+                && manifest.contains("path = \"tests/integration.rs\""),
+            "{krate}: its tests are not the one binary tests/integration.rs"
+        );
+        let crate_root =
+            fs::read_to_string(base.join("tests/integration.rs")).expect("tests/integration.rs");
+        let declared: BTreeSet<&str> = crate_root
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("mod ")?.strip_suffix(';'))
+            .collect();
+        for entry in entries {
+            let path = entry.expect("a directory entry").path();
+            let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+            let module = if path.is_dir() {
+                path.join("mod.rs").exists()
+            } else {
+                path.extension().is_some_and(|e| e == "rs") && name != "integration"
+            };
+            assert!(
+                !module || declared.contains(name.as_str()),
+                "{krate}: tests/integration.rs does not declare `mod {name};`, so {} never runs",
+                path.display()
+            );
+        }
+        crates += 1;
+    }
+    assert!(crates >= 9, "only {crates} crates with integration tests");
+}
