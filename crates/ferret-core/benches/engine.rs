@@ -83,12 +83,26 @@ fn percepts(n: usize, travel: bool) -> Vec<Percept> {
     out
 }
 
-fn engine(d: &Domain, strategy: &str, n: usize, travel: bool) -> Engine {
-    let config = EngineConfig {
+/// The default settings with the trace off.
+fn trace_off() -> EngineConfig {
+    EngineConfig {
         record_trace: false,
         ..EngineConfig::default()
-    };
-    engine_with(d, strategy, n, travel, config)
+    }
+}
+
+/// An engine for query `q` that has perceived nothing yet, with `strategy`
+/// (the default's when `None`).
+fn fresh(d: &Domain, strategy: Option<&str>, config: EngineConfig) -> Engine {
+    let b = Engine::builder(d.clone(), d.query("q").unwrap().clone()).config(config);
+    match strategy {
+        Some(s) => b.boxed_strategy(strategy::by_name(s).unwrap()).build(),
+        None => b.build(),
+    }
+}
+
+fn engine(d: &Domain, strategy: &str, n: usize, travel: bool) -> Engine {
+    engine_with(d, strategy, n, travel, trace_off())
 }
 
 /// The bench engine with `config`, whatever its `max_undecided`.
@@ -97,10 +111,7 @@ fn engine_with(d: &Domain, strategy: &str, n: usize, travel: bool, config: Engin
         max_undecided: u32::MAX,
         ..config
     };
-    let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
-        .config(config)
-        .boxed_strategy(strategy::by_name(strategy).unwrap())
-        .build();
+    let mut e = fresh(d, Some(strategy), config);
     e.perceive(percepts(n, travel)).unwrap();
     e
 }
@@ -179,16 +190,7 @@ fn ingestion(c: &mut Criterion) {
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::new("objects", n), &n, |b, _| {
             b.iter_batched(
-                || {
-                    let config = EngineConfig {
-                        record_trace: false,
-                        ..EngineConfig::default()
-                    };
-                    let e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
-                        .config(config)
-                        .build();
-                    (e, batch.clone())
-                },
+                || (fresh(&d, None, trace_off()), batch.clone()),
                 |(mut e, batch)| {
                     e.perceive(batch).unwrap();
                     e
@@ -206,14 +208,7 @@ fn ingestion(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("first-decision", n), &n, |b, _| {
             b.iter_batched(
                 || {
-                    let config = EngineConfig {
-                        record_trace: false,
-                        ..EngineConfig::default()
-                    };
-                    let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
-                        .config(config)
-                        .boxed_strategy(strategy::by_name("ratio").unwrap())
-                        .build();
+                    let mut e = fresh(&d, Some("ratio"), trace_off());
                     e.perceive(batch.clone()).unwrap();
                     e
                 },
@@ -253,14 +248,10 @@ fn relations(c: &mut Criterion) {
     let (cups, tables) = (1_000, 100);
     for strategy in ["paper", "ratio"] {
         let config = EngineConfig {
-            record_trace: false,
             max_undecided: u32::MAX,
-            ..EngineConfig::default()
+            ..trace_off()
         };
-        let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
-            .config(config)
-            .boxed_strategy(strategy::by_name(strategy).unwrap())
-            .build();
+        let mut e = fresh(&d, Some(strategy), config);
         let mut ps: Vec<Percept> = (0..tables)
             .map(|t| ObjectPercept::new(format!("table-{t}"), "table").into())
             .collect();
