@@ -44,8 +44,12 @@ use glam::Vec2;
 use super::view::{CandidateView, LeafHandle, travel};
 use crate::tree::{Inference, NodeKind};
 
+/// Junctions with at most this many children are reduced without a heap
+/// buffer ([`Formula::mega_test`]).
+const INLINE_CHILDREN: usize = 16;
+
 /// Index of a node in one [`Formula`]'s arena.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct NodeId(pub u32);
 
 /// A simple feature instance still to check.
@@ -114,7 +118,7 @@ pub struct FormulaCandidate<'a> {
 /// A subtree reduced to one test (Greiner et al. 2006): `cost` is the
 /// expected cost of deciding it in depth-first order, `p` the probability
 /// that it holds, `first` the first leaf of that order.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MegaTest {
     /// E\[C\] of the depth-first order.
     pub cost: f64,
@@ -149,10 +153,63 @@ pub fn ratio_key(cost: f64, q: f64) -> f64 {
 
 /// A subtree of the engine's tree, collapsed and flattened. A junction
 /// names its (topmost) engine node when no undecided child was left out on
-/// the way, so that it holds exactly when that node does.
+/// the way, so that it holds exactly when that node does. Its children are
+/// a range of [`Shapes::kids`].
+#[derive(Clone, Copy)]
 enum Shape {
     Leaf(u32),
-    Junction(Junction, Vec<Shape>, Option<u32>),
+    Junction(Junction, (u32, u32), Option<u32>),
+}
+
+/// The arena the shapes of one formula are made in. Why an arena: a
+/// vector per junction was the largest cost of a relational decision
+/// (issue 13: a cup's tree has a branch per table).
+#[derive(Default)]
+struct Shapes {
+    /// Every junction's children, each junction's a contiguous range.
+    kids: Vec<Shape>,
+    /// The children of the junctions being shaped, innermost last.
+    stack: Vec<Shape>,
+}
+
+impl Shapes {
+    /// The children of junction shape `s`.
+    fn kids(&self, (from, to): (u32, u32)) -> &[Shape] {
+        &self.kids[from as usize..to as usize]
+    }
+
+    /// The open part of node `n` (which must be open), collapsed and
+    /// flattened.
+    fn shape(&mut self, c: &CandidateView<'_>, n: u32) -> Shape {
+        let NodeKind::Junction(j, children) = &c.tree.nodes[n as usize].kind else {
+            return Shape::Leaf(n);
+        };
+        let base = self.stack.len();
+        // Left out: an undecided child changes what the junction means; a
+        // decided one is already folded into it.
+        let mut complete = true;
+        for &k in children {
+            let child = &c.tree.nodes[k as usize];
+            if child.open == 0 {
+                complete &= child.truth.is_decided();
+                continue;
+            }
+            match self.shape(c, k) {
+                Shape::Junction(kj, (from, to), e) if kj == *j => {
+                    complete &= e.is_some();
+                    self.stack
+                        .extend_from_slice(&self.kids[from as usize..to as usize]);
+                }
+                s => self.stack.push(s),
+            }
+        }
+        if self.stack.len() - base == 1 {
+            return self.stack.pop().unwrap_or(Shape::Leaf(n));
+        }
+        let from = self.kids.len() as u32;
+        self.kids.extend(self.stack.drain(base..));
+        Shape::Junction(*j, (from, self.kids.len() as u32), complete.then_some(n))
+    }
 }
 
 impl<'a> Formula<'a> {
@@ -163,16 +220,19 @@ impl<'a> Formula<'a> {
         let mut f = Formula {
             robot: candidates.first().and_then(|c| c.ctx.robot()),
             bounded: candidates.first().is_some_and(|c| c.ctx.bounded()),
-            nodes: Vec::new(),
+            // The open nodes are at most the trees' nodes: one allocation.
+            nodes: Vec::with_capacity(candidates.iter().map(|c| c.tree.nodes.len()).sum()),
             candidates: Vec::with_capacity(candidates.len()),
         };
+        let mut shapes = Shapes::default();
         for (view, c) in candidates.iter().enumerate() {
             if c.tree.root().open == 0 {
                 continue;
             }
-            let shape = shape(c, 0);
+            shapes.kids.clear();
+            let shape = shapes.shape(c, 0);
             let k = f.candidates.len();
-            let root = f.emit(c, &shape, None, k);
+            let root = f.emit(c, &shapes, shape, None, k);
             f.candidates.push(FormulaCandidate {
                 view,
                 index: c.index,
@@ -290,18 +350,29 @@ impl<'a> Formula<'a> {
         };
         let is_and = j == Junction::And;
         let key = |m: &MegaTest| ratio_key(m.cost, if is_and { 1.0 - m.p } else { m.p });
-        let mut megas: Vec<(MegaTest, NodeId)> = children
-            .iter()
-            .map(|&c| (self.reduce(c, cost, None), c))
-            .collect();
+        // Why on the stack when small: a decision reduces every junction
+        // of a candidate once or twice, and a heap buffer per junction was
+        // a third of a relational decision's instructions (issue 13).
+        let blank = (MegaTest::default(), NodeId(0));
+        let mut inline = [blank; INLINE_CHILDREN];
+        let mut heap = Vec::new();
+        let megas: &mut [(MegaTest, NodeId)] = if children.len() <= INLINE_CHILDREN {
+            &mut inline[..children.len()]
+        } else {
+            heap.resize(children.len(), blank);
+            &mut heap
+        };
+        for (slot, &c) in megas.iter_mut().zip(children) {
+            *slot = (self.reduce(c, cost, None), c);
+        }
         megas.sort_by(|a, b| key(&a.0).total_cmp(&key(&b.0)));
         let (mut c, mut reach) = (0.0, 1.0);
-        for (m, _) in &megas {
+        for (m, _) in megas.iter() {
             c += reach * m.cost;
             reach *= if is_and { m.p } else { 1.0 - m.p };
         }
         if let Some(o) = order {
-            for (_, child) in &megas {
+            for (_, child) in megas.iter() {
                 self.reduce(*child, cost, Some(o));
             }
         }
@@ -331,14 +402,15 @@ impl<'a> Formula<'a> {
     fn emit(
         &mut self,
         c: &CandidateView<'a>,
-        shape: &Shape,
+        shapes: &Shapes,
+        shape: Shape,
         parent: Option<NodeId>,
         candidate: usize,
     ) -> NodeId {
         let id = NodeId(self.nodes.len() as u32);
         match shape {
             Shape::Leaf(n) => {
-                let node = &c.tree.nodes[*n as usize];
+                let node = &c.tree.nodes[n as usize];
                 let NodeKind::Leaf { fact, .. } = node.kind else {
                     unreachable!("shapes of leaves are made from leaves")
                 };
@@ -347,7 +419,7 @@ impl<'a> Formula<'a> {
                     kind: FormulaKind::Leaf(Leaf {
                         handle: LeafHandle {
                             candidate: c.index,
-                            node: *n,
+                            node: n,
                         },
                         label: &node.label,
                         p: node.p,
@@ -369,15 +441,16 @@ impl<'a> Formula<'a> {
                     _ => false,
                 });
                 self.nodes.push(FormulaNode {
-                    kind: FormulaKind::Junction(*j, Vec::new()),
+                    kind: FormulaKind::Junction(j, Vec::new()),
                     p: 1.0,
                     exact: exact.is_some(),
                     parent,
                     candidate,
                 });
-                let ids: Vec<NodeId> = kids
+                let ids: Vec<NodeId> = shapes
+                    .kids(kids)
                     .iter()
-                    .map(|k| self.emit(c, k, Some(id), candidate))
+                    .map(|&k| self.emit(c, shapes, k, Some(id), candidate))
                     .collect();
                 let ps = ids.iter().map(|&i| self.nodes[i.0 as usize].p);
                 let p = match (exact, j) {
@@ -387,42 +460,10 @@ impl<'a> Formula<'a> {
                 };
                 let node = &mut self.nodes[id.0 as usize];
                 node.p = p;
-                node.kind = FormulaKind::Junction(*j, ids);
+                node.kind = FormulaKind::Junction(j, ids);
             }
         }
         id
-    }
-}
-
-/// The open part of node `n` (which must be open), collapsed and flattened.
-fn shape(c: &CandidateView<'_>, n: u32) -> Shape {
-    match &c.tree.nodes[n as usize].kind {
-        NodeKind::Leaf { .. } => Shape::Leaf(n),
-        NodeKind::Junction(j, children) => {
-            let mut kids = Vec::new();
-            // Left out: an undecided child changes what the junction
-            // means; a decided one is already folded into it.
-            let mut complete = true;
-            for &k in children {
-                let child = &c.tree.nodes[k as usize];
-                if child.open == 0 {
-                    complete &= child.truth.is_decided();
-                    continue;
-                }
-                match shape(c, k) {
-                    Shape::Junction(kj, inner, e) if kj == *j => {
-                        complete &= e.is_some();
-                        kids.extend(inner);
-                    }
-                    s => kids.push(s),
-                }
-            }
-            if kids.len() == 1 {
-                kids.pop().unwrap_or(Shape::Leaf(n))
-            } else {
-                Shape::Junction(*j, kids, complete.then_some(n))
-            }
-        }
     }
 }
 

@@ -36,29 +36,37 @@ use super::{CandidateView, Ties, TravelBound};
 pub struct Ratio;
 
 /// −min over candidate `k`'s top-level items of ratio_key(C, P), with step
-/// costs, and the first leaf of its order.
+/// costs.
 pub(crate) fn candidate_score(formula: &Formula<'_>, k: usize) -> f64 {
-    let cost = |l: &super::Leaf<'_>| formula.step_cost(l);
-    let best = formula
-        .top_items(k)
-        .iter()
-        .map(|&item| {
-            let m = formula.mega_test(item, &cost);
-            ratio_key(m.cost, m.p)
-        })
-        .fold(f64::INFINITY, f64::min);
-    // + 0.0 turns −0 into 0, so free candidates tie with each other.
-    -best + 0.0
+    score_and_first(formula, k).0
 }
 
 /// The first leaf of candidate `k`'s depth-first order, with step costs.
 pub(crate) fn first_leaf(formula: &Formula<'_>, k: usize) -> super::LeafHandle {
-    let root = formula.candidates()[k].root;
-    let m = formula.mega_test(root, &|l| formula.step_cost(l));
-    formula
-        .leaf(m.first)
+    score_and_first(formula, k).1
+}
+
+/// [`candidate_score`] and [`first_leaf`] in one pass. Why they agree with
+/// reducing the root: an OR root sorts its children (the top-level items)
+/// stably by the same key, so its first leaf is that of the first item of
+/// least key, the one kept here; any other root is the only item.
+pub(crate) fn score_and_first(formula: &Formula<'_>, k: usize) -> (f64, super::LeafHandle) {
+    let cost = |l: &super::Leaf<'_>| formula.step_cost(l);
+    let mut best: Option<(f64, super::formula::NodeId)> = None;
+    for &item in formula.top_items(k) {
+        let m = formula.mega_test(item, &cost);
+        let key = ratio_key(m.cost, m.p);
+        if best.is_none_or(|(b, _)| key.total_cmp(&b).is_lt()) {
+            best = Some((key, m.first));
+        }
+    }
+    let (key, first) = best.expect("a candidate has a top-level item");
+    let leaf = formula
+        .leaf(first)
         .map(|l| l.handle)
-        .expect("a mega-test starts with a leaf")
+        .expect("a mega-test starts with a leaf");
+    // + 0.0 turns −0 into 0, so free candidates tie with each other.
+    (-key + 0.0, leaf)
 }
 
 /// Whether `candidate`'s costs are fixed: the robot's position is unknown
@@ -78,23 +86,41 @@ impl LeafChoice for Ratio {
     }
 
     fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
-        let scores: Vec<f64> = (0..formula.candidates().len())
-            .map(|k| candidate_score(formula, k))
-            .collect();
+        let (scores, firsts): (Vec<f64>, Vec<_>) = (0..formula.candidates().len())
+            .map(|k| score_and_first(formula, k))
+            .unzip();
         let pick = ties.best(&scores);
         LeafPick {
-            leaf: first_leaf(formula, pick.index),
+            leaf: firsts[pick.index],
             score: pick.score,
             tied: pick.tied,
         }
     }
 
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
+        self.candidate_key_with_pick(candidate).0
+    }
+
+    /// The key is the score of `choose_leaf` on the candidate alone, so its
+    /// pick comes with it at no cost: one score, no tie, nothing drawn.
+    fn candidate_key_with_pick(
+        &mut self,
+        candidate: &CandidateView<'_>,
+    ) -> (Option<f64>, Option<LeafPick>) {
         if !fixed_costs(candidate) {
-            return None;
+            return (None, None);
         }
         let formula = Formula::from_candidates(std::slice::from_ref(candidate));
-        Some(candidate_score(&formula, 0))
+        if formula.candidates().is_empty() {
+            return (None, None);
+        }
+        let (score, leaf) = score_and_first(&formula, 0);
+        let pick = LeafPick {
+            leaf,
+            score,
+            tied: 1,
+        };
+        (Some(score), Some(pick))
     }
 
     fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {

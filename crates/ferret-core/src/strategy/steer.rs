@@ -16,7 +16,9 @@
 //! When the engine chose the candidate from its index (the rule gave
 //! [`LeafChoice::candidate_key`]s), `best_candidate` was not called: the
 //! first `best_feature` of the decision asks `choose_leaf` on the formula of
-//! that candidate alone. A rule with keys must therefore pick, on a
+//! that candidate alone, unless the rule gave that pick with the
+//! candidate's key in this decision
+//! ([`LeafChoice::candidate_key_with_pick`]). A rule with keys must therefore pick, on a
 //! one-candidate formula, the leaf it would pick on the whole formula in
 //! that candidate. A leaf that is not in the candidate (a rule's bug) falls
 //! back to the first option.
@@ -84,6 +86,18 @@ pub trait LeafChoice: Send {
         let _ = candidate;
         None
     }
+    /// [`LeafChoice::candidate_key`] with, when the rule has it at no extra
+    /// cost, the pick [`LeafChoice::choose_leaf`] makes on the formula of
+    /// `candidate` alone ([`Steer`] keeps it for the decision, so that the
+    /// candidate the index then chooses is not reduced twice). Default: the
+    /// key, no pick.
+    fn candidate_key_with_pick(
+        &mut self,
+        candidate: &CandidateView<'_>,
+    ) -> (Option<f64>, Option<LeafPick>) {
+        (self.candidate_key(candidate), None)
+    }
+
     /// See [`Strategy::candidate_bound`] (same contract, for the score of
     /// the candidate whose leaf the rule picks); default `None`.
     fn candidate_bound(&mut self, candidate: &CandidateView<'_>) -> Option<TravelBound> {
@@ -110,12 +124,21 @@ pub struct Steer<L> {
     rule: L,
     /// The decision number and the leaf chosen for it.
     chosen: Option<(u32, LeafPick)>,
+    /// The decision number and the pick on the candidate last keyed in it
+    /// ([`LeafChoice::candidate_key_with_pick`]). Why the decision number
+    /// suffices: a candidate whose tree changes is keyed again before the
+    /// next choice, which replaces this.
+    keyed: Option<(u32, LeafPick)>,
 }
 
 impl<L: LeafChoice> Steer<L> {
     /// Wraps `rule`.
     pub fn new(rule: L) -> Steer<L> {
-        Steer { rule, chosen: None }
+        Steer {
+            rule,
+            chosen: None,
+            keyed: None,
+        }
     }
 
     /// The wrapped rule.
@@ -132,9 +155,12 @@ impl<L: LeafChoice> Steer<L> {
     /// the candidate's own formula if none was.
     fn leaf_in(&mut self, candidate: &CandidateView<'_>, ties: &mut Ties<'_>) -> LeafPick {
         let decision = candidate.ctx.decision;
-        match self.chosen {
-            Some((d, pick)) if d == decision && pick.leaf.candidate == candidate.index => pick,
-            _ => {
+        let this = |entry: Option<(u32, LeafPick)>| {
+            entry.filter(|(d, pick)| *d == decision && pick.leaf.candidate == candidate.index)
+        };
+        match this(self.chosen).or(this(self.keyed)) {
+            Some((_, pick)) => pick,
+            None => {
                 let formula = Formula::from_candidates(std::slice::from_ref(candidate));
                 let pick = self.rule.choose_leaf(&formula, ties);
                 self.chosen = Some((decision, pick));
@@ -212,7 +238,19 @@ impl<L: LeafChoice> Strategy for Steer<L> {
         self.rule.candidate_bound(candidate)
     }
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
-        self.rule.candidate_key(candidate)
+        let (key, pick) = self.rule.candidate_key_with_pick(candidate);
+        match pick {
+            Some(pick) => self.keyed = Some((candidate.ctx.decision, pick)),
+            // Keyed again without a pick: an earlier one may be stale.
+            None if self
+                .keyed
+                .is_some_and(|(_, p)| p.leaf.candidate == candidate.index) =>
+            {
+                self.keyed = None;
+            }
+            None => {}
+        }
+        key
     }
     fn bound_from(&self) -> usize {
         self.rule.bound_from()
