@@ -24,7 +24,9 @@ pub struct Args {
     /// Workloads, comma-separated [default: gas-bottles, ethanol, gen,
     /// gen-noise, gen-noise-harsh, depth2, depth3, travel]; also, when
     /// named: gen2, gen2-noise (series 2), houses, houses-noise (homes),
-    /// kitchen-tea-cup, relations, relations-noise (relations between objects).
+    /// kitchen-tea-cup, relations, relations-noise (relations between objects),
+    /// relations-shared, relations-shared-noise (the same, a cup of tea or
+    /// coffee: two leaves of one fact).
     #[arg(long, value_delimiter = ',')]
     workloads: Vec<String>,
     /// A scenario file, or a directory of `.toml` scenario files, each file

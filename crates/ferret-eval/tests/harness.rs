@@ -59,6 +59,8 @@ const NAMED_ONLY: &[&str] = &[
     "kitchen-tea-cup",
     "relations",
     "relations-noise",
+    "relations-shared",
+    "relations-shared-noise",
 ];
 
 #[test]

@@ -77,9 +77,9 @@ pub use event::{FactTruth, LogEvent, SimEvent};
 pub use file::{DEFAULT_RADIUS, DEFAULT_SPEED, load, load_file};
 pub use floor::MAX_AREA_RECTANGLES;
 pub use generate::{
-    Generator, GeneratorConfig, HouseConfig, RelationsConfig, generate, generate_house,
-    generate_relations, generate2, try_generate, try_generate_house, try_generate_relations,
-    try_generate2,
+    Generator, GeneratorConfig, HouseConfig, RelationsConfig, RelationsQuery, generate,
+    generate_house, generate_relations, generate2, try_generate, try_generate_house,
+    try_generate_relations, try_generate2,
 };
 pub use mismatch::{MAX_MISMATCH, MismatchError};
 pub use perceive::Sighting;

@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use ferret_sim::{
-    Generator, GeneratorConfig, HouseConfig, PROFILES, RelationsConfig, Scenario, TrueSensor,
+    Generator, GeneratorConfig, HouseConfig, PROFILES, RelationsConfig, RelationsQuery, Scenario,
+    TrueSensor,
 };
 
 use super::error::{HarnessError, HarnessErrorKind};
@@ -144,6 +145,8 @@ const NAMED_ONLY: &[&str] = &[
     "kitchen-tea-cup",
     "relations",
     "relations-noise",
+    "relations-shared",
+    "relations-shared-noise",
 ];
 
 /// The workloads of a run that names none, in report order: the built-in
@@ -163,7 +166,9 @@ pub fn default_workload_names() -> Vec<&'static str> {
 /// paper-noise), `houses` and `houses-noise` (generated homes, either
 /// series, perfect sensors and paper-noise), `kitchen-tea-cup` (relations
 /// between objects), `relations` and `relations-noise` (the relational
-/// series generated, perfect sensors and paper-noise).
+/// series generated, perfect sensors and paper-noise), `relations-shared`
+/// and `relations-shared-noise` (the same asking for a cup of tea or
+/// coffee: two leaves of one fact).
 pub fn workload_names() -> Vec<&'static str> {
     let mut v = default_workload_names();
     v.extend_from_slice(NAMED_ONLY);
@@ -198,6 +203,12 @@ pub fn workload_with(name: &str, tests: usize) -> Option<Workload> {
         "houses-noise" => generated(Generator::Houses(HouseConfig::paper_noise())),
         "relations" => generated(Generator::Relations(RelationsConfig::default())),
         "relations-noise" => generated(Generator::Relations(RelationsConfig::paper_noise())),
+        "relations-shared" => generated(Generator::Relations(
+            RelationsConfig::default().asking(RelationsQuery::HotDrink),
+        )),
+        "relations-shared-noise" => generated(Generator::Relations(
+            RelationsConfig::paper_noise().asking(RelationsQuery::HotDrink),
+        )),
         "depth2" => family(Shape::OrOfAnds, false),
         "depth3" => family(Shape::Depth3, false),
         "travel" => family(Shape::OrOfAnds, true),

@@ -29,7 +29,7 @@ pub mod series1;
 pub mod series2;
 
 pub use houses::{HouseConfig, generate_house, try_generate_house};
-pub use relations::{RelationsConfig, generate_relations, try_generate_relations};
+pub use relations::{RelationsConfig, RelationsQuery, generate_relations, try_generate_relations};
 pub use series1::{GeneratorConfig, generate, try_generate};
 pub use series2::{generate2, try_generate2};
 

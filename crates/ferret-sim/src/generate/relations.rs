@@ -8,6 +8,11 @@
 //! answers: every other cup of tea stands on a shelf or in the lounge, and
 //! every other cup on a kitchen table holds coffee or water.
 //!
+//! [`RelationsQuery::HotDrink`] asks the same domain's `kitchen-hot-drink`
+//! instead, "the cup of tea or coffee on a table in the kitchen", whose two
+//! content leaves read one fact (issue 13's shared facts): the answer holds
+//! tea or coffee, every other cup on a kitchen table holds water.
+//!
 //! ```
 //! use ferret_sim::generate::relations::{RelationsConfig, generate_relations};
 //!
@@ -18,7 +23,7 @@
 //! ```
 
 use glam::Vec2;
-use rand::RngExt;
+use rand::{RngExt, SeedableRng};
 
 use super::common::{self, Drawn};
 use crate::error::{Invalid, Part, ScenarioErrorKind};
@@ -46,8 +51,35 @@ const PLACES: &[(&str, [f32; 2], [f32; 2])] = &[
 /// Where the robot may start, in the lounge.
 const STARTS: &[[f32; 2]] = &[[8.25, 4.25], [9.25, 3.25], [7.25, 3.25]];
 
-/// The contents a cup may hold; the answer holds the first.
+/// The contents a cup may hold; the answer holds the first (one of the first
+/// two for [`RelationsQuery::HotDrink`], whose other cups on kitchen tables
+/// hold the third).
 const CONTENTS: &[&str] = &["tea", "coffee", "water"];
+
+/// Which query of the base domain the series asks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RelationsQuery {
+    /// `kitchen-tea-cup`: the cup of tea on a table in the kitchen.
+    #[default]
+    TeaCup,
+    /// `kitchen-hot-drink`: the cup of tea or coffee on a table in the
+    /// kitchen; its content leaves share one fact.
+    HotDrink,
+}
+
+impl RelationsQuery {
+    /// The query's name in the base domain.
+    pub fn name(self) -> &'static str {
+        match self {
+            RelationsQuery::TeaCup => "kitchen-tea-cup",
+            RelationsQuery::HotDrink => "kitchen-hot-drink",
+        }
+    }
+
+}
+
+/// Mixed into the seed of the hot drink's own draws.
+const SIDE_STREAM: u64 = 0x686f_742d_6472_696e;
 
 /// How the relational series is generated.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,6 +87,8 @@ pub struct RelationsConfig {
     /// The chance that a piece of furniture other than the answer's table
     /// holds a cup.
     pub cup_chance: f64,
+    /// The query asked.
+    pub query: RelationsQuery,
     /// The true sensor model of the generated scenarios.
     pub sensors: TrueSensor,
     /// Engine settings.
@@ -67,6 +101,7 @@ impl Default for RelationsConfig {
     fn default() -> RelationsConfig {
         RelationsConfig {
             cup_chance: 0.7,
+            query: RelationsQuery::TeaCup,
             sensors: TrueSensor::perfect(),
             engine: EngineSettings::default(),
         }
@@ -80,6 +115,11 @@ impl RelationsConfig {
             sensors: TrueSensor::paper_noise(),
             ..RelationsConfig::default()
         }
+    }
+
+    /// This series asking `query` instead.
+    pub fn asking(self, query: RelationsQuery) -> RelationsConfig {
+        RelationsConfig { query, ..self }
     }
 }
 
@@ -96,6 +136,7 @@ pub fn generate_relations(config: &RelationsConfig, seed: u64) -> Scenario {
 /// The scenario of `seed`, or why the config cannot make one.
 pub fn try_generate_relations(config: &RelationsConfig, seed: u64) -> Result<Scenario, Invalid> {
     let mut rng = common::start(&config.sensors, &config.engine, seed)?;
+    let mut side = rand::rngs::ChaCha8Rng::seed_from_u64(seed ^ SIDE_STREAM);
     if !(0.0..=1.0).contains(&config.cup_chance) {
         return Err(Invalid {
             part: Part::Whole,
@@ -139,11 +180,21 @@ pub fn try_generate_relations(config: &RelationsConfig, seed: u64) -> Result<Sce
         if i != answer && !rng.random_bool(config.cup_chance) {
             continue;
         }
-        // Only the answer is a cup of tea on a kitchen table.
+        // Only the answer is a cup that answers on a kitchen table. The
+        // draws from `rng` are the tea-cup series' whatever the query, so
+        // that both series place the same furniture and cups seed for seed
+        // (paired); the hot drink's own choices come from `side`.
         let content = if i == answer {
-            CONTENTS[0]
+            match config.query {
+                RelationsQuery::TeaCup => CONTENTS[0],
+                RelationsQuery::HotDrink => *common::one_of(&CONTENTS[..2], &mut side),
+            }
         } else if kind == "table" && room == "kitchen" {
-            *common::one_of(&CONTENTS[1..], &mut rng)
+            let drawn = *common::one_of(&CONTENTS[1..], &mut rng);
+            match config.query {
+                RelationsQuery::TeaCup => drawn,
+                RelationsQuery::HotDrink => CONTENTS[2],
+            }
         } else {
             *common::one_of(CONTENTS, &mut rng)
         };
@@ -161,12 +212,21 @@ pub fn try_generate_relations(config: &RelationsConfig, seed: u64) -> Result<Sce
         });
     }
     let start = Vec2::from(*common::one_of(STARTS, &mut rng));
+    let (name, what) = match config.query {
+        RelationsQuery::TeaCup => ("relations", "contains tea"),
+        RelationsQuery::HotDrink => ("relations-shared", "contains tea or coffee"),
+    };
+    let query = base
+        .domain()
+        .query(config.query.name())
+        .expect("the built-in kitchen-tea-cup declares both queries")
+        .clone();
     let drawn = Drawn {
-        name: format!("relations-{seed}"),
+        name: format!("{name}-{seed}"),
         description: format!(
-            "Generated (seed {seed}): find the cup on a table in the kitchen that contains tea among {cups} cups on {tables} tables and {shelves} shelves."
+            "Generated (seed {seed}): find the cup on a table in the kitchen that {what} among {cups} cups on {tables} tables and {shelves} shelves."
         ),
-        query: (base.domain().clone(), base.query().clone()),
+        query: (base.domain().clone(), query),
         map: base.map().clone(),
         sectors: base.sectors().to_vec(),
         objects,
