@@ -62,7 +62,11 @@ fn the_hot_drink_series_has_one_answer_of_either_content() {
         assert_eq!(s.name(), format!("relations-shared-{seed}"));
         let answers: Vec<String> = s.answers().iter().map(|a| a.to_string()).collect();
         assert_eq!(answers.len(), 1, "seed {seed}");
-        assert_eq!(answers, brute_force_answers_of(&s, &["tea", "coffee"]), "seed {seed}");
+        assert_eq!(
+            answers,
+            brute_force_answers_of(&s, &["tea", "coffee"]),
+            "seed {seed}"
+        );
         let answer = s.object(&answers[0]).expect("the answer is an object");
         contents.insert(answer.properties["content"].clone());
     }
@@ -73,7 +77,10 @@ fn the_hot_drink_series_has_one_answer_of_either_content() {
     );
     let s = generate_relations(&config, 0);
     assert_eq!(s.query().name(), "kitchen-hot-drink");
-    let content = s.domain().feature_id("content").expect("the domain has content");
+    let content = s
+        .domain()
+        .feature_id("content")
+        .expect("the domain has content");
     let text = format!("{:?}", s.query().body());
     let atom = format!("feature: {content:?}, args: [Var(\"x\")]");
     assert_eq!(text.matches(&atom).count(), 2, "{text}");
@@ -86,7 +93,10 @@ fn the_hot_drink_series_places_what_the_tea_cup_series_places() {
     let tea = RelationsConfig::default();
     let hot = tea.clone().asking(RelationsQuery::HotDrink);
     for seed in 0..50 {
-        let (a, b) = (generate_relations(&tea, seed), generate_relations(&hot, seed));
+        let (a, b) = (
+            generate_relations(&tea, seed),
+            generate_relations(&hot, seed),
+        );
         let at = |s: &Scenario| -> Vec<(String, String)> {
             s.objects()
                 .iter()

@@ -48,8 +48,18 @@ use crate::tree::{Inference, NodeKind};
 /// buffer ([`Formula::mega_test`]).
 const INLINE_CHILDREN: usize = 16;
 
+/// What fills that buffer before the children's mega-tests do.
+const BLANK: (MegaTest, NodeId) = (
+    MegaTest {
+        cost: 0.0,
+        p: 0.0,
+        first: NodeId(0),
+    },
+    NodeId(0),
+);
+
 /// Index of a node in one [`Formula`]'s arena.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct NodeId(pub u32);
 
 /// A simple feature instance still to check.
@@ -118,7 +128,7 @@ pub struct FormulaCandidate<'a> {
 /// A subtree reduced to one test (Greiner et al. 2006): `cost` is the
 /// expected cost of deciding it in depth-first order, `p` the probability
 /// that it holds, `first` the first leaf of that order.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MegaTest {
     /// E\[C\] of the depth-first order.
     pub cost: f64,
@@ -154,16 +164,16 @@ pub fn ratio_key(cost: f64, q: f64) -> f64 {
 /// A subtree of the engine's tree, collapsed and flattened. A junction
 /// names its (topmost) engine node when no undecided child was left out on
 /// the way, so that it holds exactly when that node does. Its children are
-/// a range of [`Shapes::kids`].
+/// a range of the arena's ([`Shapes::children_of`]).
 #[derive(Clone, Copy)]
 enum Shape {
     Leaf(u32),
     Junction(Junction, (u32, u32), Option<u32>),
 }
 
-/// The arena the shapes of one formula are made in. Why an arena: a
-/// vector per junction was the largest cost of a relational decision
-/// (issue 13: a cup's tree has a branch per table).
+/// The arena the shapes of a formula are made in, one candidate's at a
+/// time. Why an arena: a vector per junction was the largest cost of a
+/// relational decision (issue 13: a cup's tree has a branch per table).
 #[derive(Default)]
 struct Shapes {
     /// Every junction's children, each junction's a contiguous range.
@@ -173,8 +183,8 @@ struct Shapes {
 }
 
 impl Shapes {
-    /// The children of junction shape `s`.
-    fn kids(&self, (from, to): (u32, u32)) -> &[Shape] {
+    /// The children of a junction shape, by its range.
+    fn children_of(&self, (from, to): (u32, u32)) -> &[Shape] {
         &self.kids[from as usize..to as usize]
     }
 
@@ -353,13 +363,12 @@ impl<'a> Formula<'a> {
         // Why on the stack when small: a decision reduces every junction
         // of a candidate once or twice, and a heap buffer per junction was
         // a third of a relational decision's instructions (issue 13).
-        let blank = (MegaTest::default(), NodeId(0));
-        let mut inline = [blank; INLINE_CHILDREN];
+        let mut inline = [BLANK; INLINE_CHILDREN];
         let mut heap = Vec::new();
         let megas: &mut [(MegaTest, NodeId)] = if children.len() <= INLINE_CHILDREN {
             &mut inline[..children.len()]
         } else {
-            heap.resize(children.len(), blank);
+            heap.resize(children.len(), BLANK);
             &mut heap
         };
         for (slot, &c) in megas.iter_mut().zip(children) {
@@ -448,7 +457,7 @@ impl<'a> Formula<'a> {
                     candidate,
                 });
                 let ids: Vec<NodeId> = shapes
-                    .kids(kids)
+                    .children_of(kids)
                     .iter()
                     .map(|&k| self.emit(c, shapes, k, Some(id), candidate))
                     .collect();

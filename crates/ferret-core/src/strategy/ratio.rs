@@ -1,7 +1,7 @@
 //! `ratio`: the depth-first algorithm of Greiner, Hayward, Jankowska and
 //! Molloy (2006) on the residual formula, re-planned at every decision.
 
-use super::formula::{Formula, ratio_key};
+use super::formula::{Formula, NodeId, ratio_key};
 use super::steer::{LeafChoice, LeafPick};
 use super::{CandidateView, Ties, TravelBound};
 
@@ -30,7 +30,7 @@ use super::{CandidateView, Ties, TravelBound};
 /// (whose ties are first declared): it is optimal on depth-2 formulas with
 /// fixed costs. Candidate key: its score, when the robot's position is
 /// unknown or none of its leaves has a site (then costs are fixed); else
-/// a [`TravelBound`] ([`travel_bound`]), so that the engine scores only the
+/// a [`TravelBound`] (`travel_bound`), so that the engine scores only the
 /// candidates that can still be best.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Ratio;
@@ -52,21 +52,24 @@ pub(crate) fn first_leaf(formula: &Formula<'_>, k: usize) -> super::LeafHandle {
 /// least key, the one kept here; any other root is the only item.
 pub(crate) fn score_and_first(formula: &Formula<'_>, k: usize) -> (f64, super::LeafHandle) {
     let cost = |l: &super::Leaf<'_>| formula.step_cost(l);
-    let mut best: Option<(f64, super::formula::NodeId)> = None;
+    // The score as a fold of `f64::min` (which passes over a NaN), the
+    // first item as the root's sort finds it (`total_cmp`, first of least).
+    let mut least = f64::INFINITY;
+    let mut first: Option<(f64, NodeId)> = None;
     for &item in formula.top_items(k) {
         let m = formula.mega_test(item, &cost);
         let key = ratio_key(m.cost, m.p);
-        if best.is_none_or(|(b, _)| key.total_cmp(&b).is_lt()) {
-            best = Some((key, m.first));
+        least = least.min(key);
+        if first.is_none_or(|(b, _)| key.total_cmp(&b).is_lt()) {
+            first = Some((key, m.first));
         }
     }
-    let (key, first) = best.expect("a candidate has a top-level item");
-    let leaf = formula
-        .leaf(first)
+    let leaf = first
+        .and_then(|(_, id)| formula.leaf(id))
         .map(|l| l.handle)
-        .expect("a mega-test starts with a leaf");
+        .expect("a candidate's first item starts with a leaf");
     // + 0.0 turns −0 into 0, so free candidates tie with each other.
-    (-key + 0.0, leaf)
+    (-least + 0.0, leaf)
 }
 
 /// Whether `candidate`'s costs are fixed: the robot's position is unknown

@@ -16,11 +16,11 @@
 //! When the engine chose the candidate from its index (the rule gave
 //! [`LeafChoice::candidate_key`]s), `best_candidate` was not called: the
 //! first `best_feature` of the decision asks `choose_leaf` on the formula of
-//! that candidate alone, unless the rule gave that pick with the
-//! candidate's key in this decision
-//! ([`LeafChoice::candidate_key_with_pick`]). A rule with keys must therefore pick, on a
+//! that candidate alone. A rule with keys must therefore pick, on a
 //! one-candidate formula, the leaf it would pick on the whole formula in
-//! that candidate. A leaf that is not in the candidate (a rule's bug) falls
+//! that candidate. (A rule that gave that very pick with the candidate's
+//! key in this decision, [`LeafChoice::candidate_key_with_pick`], is not
+//! asked again.) A leaf that is not in the candidate (a rule's bug) falls
 //! back to the first option.
 //!
 //! ```
@@ -89,8 +89,11 @@ pub trait LeafChoice: Send {
     /// [`LeafChoice::candidate_key`] with, when the rule has it at no extra
     /// cost, the pick [`LeafChoice::choose_leaf`] makes on the formula of
     /// `candidate` alone ([`Steer`] keeps it for the decision, so that the
-    /// candidate the index then chooses is not reduced twice). Default: the
-    /// key, no pick.
+    /// candidate the index then chooses is not reduced twice). The pick
+    /// must be exactly `choose_leaf`'s there, and `choose_leaf` must not
+    /// draw from its [`Ties`] on one candidate: it is not called, so the
+    /// engine's generator must come out the same. Default: the key, no
+    /// pick.
     fn candidate_key_with_pick(
         &mut self,
         candidate: &CandidateView<'_>,
@@ -126,8 +129,10 @@ pub struct Steer<L> {
     chosen: Option<(u32, LeafPick)>,
     /// The decision number and the pick on the candidate last keyed in it
     /// ([`LeafChoice::candidate_key_with_pick`]). Why the decision number
-    /// suffices: a candidate whose tree changes is keyed again before the
-    /// next choice, which replaces this.
+    /// suffices: the engine keys and then chooses within one choice of a
+    /// check, changing no tree in between, and counts a decision before
+    /// each new choice (recovery, which chooses again under the same
+    /// number, keys its reopened candidate again first).
     keyed: Option<(u32, LeafPick)>,
 }
 

@@ -75,7 +75,6 @@ impl RelationsQuery {
             RelationsQuery::HotDrink => "kitchen-hot-drink",
         }
     }
-
 }
 
 /// Mixed into the seed of the hot drink's own draws.
