@@ -115,7 +115,7 @@ impl Server {
         let max = self.limits.max_sessions;
         self.sessions
             .fetch_update(Ordering::SeqCst, Ordering::SeqCst, |n| {
-                (n < max).then_some(n + 1)
+                (n < max).then(|| n + 1)
             })
             .map_err(|_| self.limits.sessions())?;
         let n = self.next_session.fetch_add(1, Ordering::SeqCst);
@@ -132,7 +132,7 @@ impl Server {
         let max = self.limits.max_connections;
         self.connections
             .fetch_update(Ordering::SeqCst, Ordering::SeqCst, |n| {
-                (n < max).then_some(n + 1)
+                (n < max).then(|| n + 1)
             })
             .map_err(|_| self.limits.connections())?;
         Ok(ConnectionSlot(self.clone()))

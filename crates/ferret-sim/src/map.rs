@@ -190,7 +190,8 @@ impl Grid {
             return None;
         }
         let (x, y) = ((p.x / self.cell) as usize, (p.y / self.cell) as usize);
-        (x < self.width && y < self.height).then_some(y * self.width + x)
+        // Lazily: far off the map, y · width overflows (found by fuzzing).
+        (x < self.width && y < self.height).then(|| y * self.width + x)
     }
 
     /// The centre of cell `i`.
@@ -572,6 +573,22 @@ impl Nav {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Points far off the map are off it, not an overflow (a scenario with
+    /// an object at y = 3·10²⁵ m panicked here under the fuzzer).
+    #[test]
+    fn a_point_far_off_the_map_has_no_cell() {
+        let g = Grid::free(8, 6, 0.5);
+        for p in [
+            Vec2::new(2.25, 3e25),
+            Vec2::new(3e25, 2.25),
+            Vec2::new(f32::MAX, f32::MAX),
+            Vec2::new(4.0, 3.0),
+        ] {
+            assert_eq!(g.index_of(p), None, "{p}");
+        }
+        assert_eq!(g.index_of(Vec2::new(3.9, 2.9)), Some(5 * 8 + 7));
+    }
 
     /// Step costs do not depend on the cell size: a tiny cell neither
     /// rounds them to 0 (any path would do) nor a huge one overflows them.

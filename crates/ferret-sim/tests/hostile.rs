@@ -86,6 +86,14 @@ fn hostile_scenarios_are_refused_at_the_line_of_the_field_with_the_reason() {
             "object `gb-1` of radius 1.2 m covers the robot's start",
         ),
         (
+            // Found by fuzzing: the cell index overflowed before the check.
+            "an object 3·10²⁵ m up",
+            edit("at = [4.5, 2.5]", "at = [4.5, 3e25]"),
+            K::Placement,
+            18,
+            "object `gb-1` at (4.5, 30000000000000000000000000) is off the map (0..7 × 0..4 m)",
+        ),
+        (
             "a field of view of 999°",
             format!("{ROOM}[sensors.camera]\nfov = 999\n"),
             K::OutOfRange,
