@@ -125,25 +125,21 @@ pub trait LeafChoice: Send {
 #[derive(Clone, Debug, Default)]
 pub struct Steer<L> {
     rule: L,
-    /// The decision number and the leaf chosen for it.
-    chosen: Option<(u32, LeafPick)>,
-    /// The decision number and the pick on the candidate last keyed in it
+    /// The decision number and the leaf chosen for it: by `best_candidate`,
+    /// or the pick that came with the key of the candidate last keyed
     /// ([`LeafChoice::candidate_key_with_pick`]). Why the decision number
     /// suffices: the engine keys and then chooses within one choice of a
     /// check, changing no tree in between, and counts a decision before
     /// each new choice (recovery, which chooses again under the same
-    /// number, keys its reopened candidate again first).
-    keyed: Option<(u32, LeafPick)>,
+    /// number, keys its reopened candidate again first, which replaces or
+    /// clears the entry).
+    chosen: Option<(u32, LeafPick)>,
 }
 
 impl<L: LeafChoice> Steer<L> {
     /// Wraps `rule`.
     pub fn new(rule: L) -> Steer<L> {
-        Steer {
-            rule,
-            chosen: None,
-            keyed: None,
-        }
+        Steer { rule, chosen: None }
     }
 
     /// The wrapped rule.
@@ -160,12 +156,9 @@ impl<L: LeafChoice> Steer<L> {
     /// the candidate's own formula if none was.
     fn leaf_in(&mut self, candidate: &CandidateView<'_>, ties: &mut Ties<'_>) -> LeafPick {
         let decision = candidate.ctx.decision;
-        let this = |entry: Option<(u32, LeafPick)>| {
-            entry.filter(|(d, pick)| *d == decision && pick.leaf.candidate == candidate.index)
-        };
-        match this(self.chosen).or(this(self.keyed)) {
-            Some((_, pick)) => pick,
-            None => {
+        match self.chosen {
+            Some((d, pick)) if d == decision && pick.leaf.candidate == candidate.index => pick,
+            _ => {
                 let formula = Formula::from_candidates(std::slice::from_ref(candidate));
                 let pick = self.rule.choose_leaf(&formula, ties);
                 self.chosen = Some((decision, pick));
@@ -245,13 +238,13 @@ impl<L: LeafChoice> Strategy for Steer<L> {
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
         let (key, pick) = self.rule.candidate_key_with_pick(candidate);
         match pick {
-            Some(pick) => self.keyed = Some((candidate.ctx.decision, pick)),
+            Some(pick) => self.chosen = Some((candidate.ctx.decision, pick)),
             // Keyed again without a pick: an earlier one may be stale.
             None if self
-                .keyed
+                .chosen
                 .is_some_and(|(_, p)| p.leaf.candidate == candidate.index) =>
             {
-                self.keyed = None;
+                self.chosen = None;
             }
             None => {}
         }
