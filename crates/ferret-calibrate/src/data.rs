@@ -33,11 +33,19 @@ pub(crate) struct Fact {
     pub readings: Vec<Obs>,
     /// Its true value's index, when labelled.
     pub truth: Option<u32>,
+    /// Its first argument (the object, in the paper's domain), numbered
+    /// within the episode.
+    pub object: u32,
+    /// Its other arguments (the place it is read from, for a feature such
+    /// as `observed-mark(?x, ?l)`), numbered within the object.
+    pub place: u32,
 }
 
 /// A feature read somewhere in the logs.
 #[derive(Clone, Debug)]
 pub(crate) struct FeatureInfo {
+    /// Its name.
+    pub name: String,
     /// The number of values.
     pub values: u32,
     /// For a boolean feature, the index of `true`.
@@ -66,6 +74,7 @@ impl Data {
         for e in episodes {
             let start = data.facts.len();
             let mut facts: BTreeMap<&str, usize> = BTreeMap::new();
+            let mut objects: BTreeMap<&str, (u32, BTreeMap<&str, u32>)> = BTreeMap::new();
             for r in &e.readings {
                 let wrong = |why: String| {
                     CalibrateError::new(CalibrateErrorKind::Domain, format!("{}: {why}", r.at))
@@ -73,11 +82,10 @@ impl Data {
                 let template = domain
                     .template_id(&r.template)
                     .ok_or_else(|| wrong(format!("the domain has no template `{}`", r.template)))?;
-                let name = r
+                let (name, args) = r
                     .fact
                     .split_once('(')
-                    .filter(|_| r.fact.ends_with(')'))
-                    .map(|(f, _)| f)
+                    .and_then(|(f, rest)| Some((f, rest.strip_suffix(')')?)))
                     .ok_or_else(|| {
                         wrong(format!("`{}` is not a fact, `feature(arg, ...)`", r.fact))
                     })?;
@@ -111,11 +119,20 @@ impl Data {
                 let n = features.len();
                 let feature = *features.entry(name.to_owned()).or_insert_with(|| {
                     data.features.push(FeatureInfo {
+                        name: name.to_owned(),
                         values: s.values().len() as u32,
                         true_index: s.boolean().then_some(0),
                     });
                     n
                 });
+                let (first, rest) = args.split_once(',').unwrap_or((args, ""));
+                let n = objects.len() as u32;
+                let (object, places) = objects
+                    .entry(first.trim())
+                    .or_insert_with(|| (n, BTreeMap::new()));
+                let n = places.len() as u32;
+                let place = *places.entry(rest.trim()).or_insert(n);
+                let object = *object;
                 let k = *facts.entry(r.fact.as_str()).or_insert_with(|| {
                     let truth = e.truths.get(&r.fact).and_then(|t| s.value_index(t));
                     if e.truths.contains_key(&r.fact) && truth.is_none() {
@@ -125,6 +142,8 @@ impl Data {
                         feature,
                         readings: Vec::new(),
                         truth: truth.map(|t| t as u32),
+                        object,
+                        place,
                     });
                     data.facts.len() - 1
                 });

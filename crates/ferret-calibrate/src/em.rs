@@ -17,9 +17,10 @@ use rand::{RngExt, SeedableRng};
 
 use crate::data::Data;
 use crate::tally::{LEVEL, Tally};
+use crate::unique::{Groups, Shape};
 
 /// How the expectation-maximisation runs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct EmOptions {
     /// Bootstrap resamples for the intervals (0: none, the intervals are
     /// then those of the expected counts, which are too narrow).
@@ -28,6 +29,12 @@ pub struct EmOptions {
     pub seed: u64,
     /// At most this many iterations per fit.
     pub max_iterations: usize,
+    /// A boolean feature that at most one object per world holds, such as
+    /// `observed-mark` in a world with one marked gas bottle: its facts are
+    /// fitted under the run-level model of `unique.rs` (one holder per run,
+    /// or none; the holder's facts true at a set of its places), the
+    /// others as independent. `None`: every fact independent.
+    pub unique: Option<String>,
 }
 
 impl Default for EmOptions {
@@ -36,6 +43,7 @@ impl Default for EmOptions {
             bootstrap: 200,
             seed: 0,
             max_iterations: 20_000,
+            unique: None,
         }
     }
 }
@@ -52,34 +60,208 @@ pub(crate) struct Params {
 #[derive(Clone, Debug)]
 pub(crate) struct Fit {
     pub params: Vec<Params>,
+    /// The run-level model's frequencies, with `unique`.
+    pub shape: Option<Shape>,
     pub tallies: Vec<Tally>,
     pub iterations: usize,
 }
 
+/// The parameters one EM step maps to the next.
+#[derive(Clone, Debug, PartialEq)]
+struct Theta {
+    params: Vec<Params>,
+    /// Per feature, the frequency of each value.
+    freq: Vec<Vec<f64>>,
+    shape: Option<Shape>,
+}
+
+impl Theta {
+    fn flat(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self.params.iter().flat_map(|p| [p.tpr, p.fpr]).collect();
+        v.extend(self.freq.iter().flatten());
+        if let Some(s) = &self.shape {
+            v.push(s.none);
+            v.extend(&s.sizes);
+        }
+        v
+    }
+
+    /// The parameters at `v` (laid out as [`Theta::flat`]), or `None` if
+    /// one is outside its range.
+    fn at(&self, v: &[f64]) -> Option<Theta> {
+        let inside = |x: f64| x > 1e-12 && x < 1.0 - 1e-12;
+        if !v.iter().all(|&x| inside(x)) {
+            return None;
+        }
+        let mut it = v.iter().copied();
+        let mut take = |n: usize| it.by_ref().take(n).collect::<Vec<f64>>();
+        let params = self
+            .params
+            .iter()
+            .map(|_| {
+                let p = take(2);
+                Params {
+                    tpr: p[0],
+                    fpr: p[1],
+                }
+            })
+            .collect();
+        let normal = |mut x: Vec<f64>| {
+            let total: f64 = x.iter().sum();
+            x.iter_mut().for_each(|q| *q /= total);
+            x
+        };
+        let freq = self.freq.iter().map(|f| normal(take(f.len()))).collect();
+        let shape = self.shape.as_ref().map(|s| Shape {
+            none: take(1)[0],
+            sizes: normal(take(s.sizes.len())),
+        });
+        Some(Theta {
+            params,
+            freq,
+            shape,
+        })
+    }
+
+    fn distance(&self, other: &Theta) -> f64 {
+        self.flat()
+            .iter()
+            .zip(other.flat())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
 /// Fits the rates to `data`'s facts taken `weights[f]` times each (1 for
-/// every fact, or a bootstrap's counts), from `start`.
-fn fit(data: &Data, weights: &[f64], start: &[Params], max_iterations: usize) -> Fit {
-    let mut params = start.to_vec();
-    let mut freq: Vec<Vec<f64>> = data
-        .features
-        .iter()
-        .map(|f| vec![1.0 / f64::from(f.values); f.values as usize])
-        .collect();
-    let mut tallies = vec![Tally::default(); data.keys.len()];
+/// every fact, or a bootstrap's counts), from `start`; the facts of
+/// `unique`'s feature under its run-level model (from `shape`, or from its
+/// own start), the others independent.
+///
+/// Why accelerated: the run-level model's fit creeps (its error shrinks
+/// by about 2 % a step), so two EM steps are extrapolated along their
+/// direction (SQUAREM, Varadhan and Roland 2008) and the fit goes on from
+/// there; an extrapolation that leaves the parameters' ranges is not
+/// taken. The fit still ends at a point that one EM step no longer moves.
+fn fit(
+    data: &Data,
+    weights: &[f64],
+    start: &[Params],
+    unique: Option<(&Groups, Option<&Shape>)>,
+    max_iterations: usize,
+) -> Fit {
+    let (unique, start_shape) = match unique {
+        Some((g, s)) => (Some(g), s),
+        None => (None, None),
+    };
+    let mut theta = Theta {
+        params: start.to_vec(),
+        freq: data
+            .features
+            .iter()
+            .map(|f| vec![1.0 / f64::from(f.values); f.values as usize])
+            .collect(),
+        shape: unique.map(|g| start_shape.cloned().unwrap_or_else(|| g.start())),
+    };
     let mut iterations = 0;
-    let mut post = Vec::new();
-    while iterations < max_iterations {
+    let done = |a: &Theta, b: &Theta| a.distance(b) < 1e-10;
+    let tallies;
+    loop {
+        let (t1, tally1) = step(data, weights, unique, &theta);
         iterations += 1;
-        tallies.iter_mut().for_each(|t| *t = Tally::default());
-        let mut counts: Vec<Vec<f64>> = freq.iter().map(|v| vec![0.0; v.len()]).collect();
-        for (f, &w) in data.facts.iter().zip(weights) {
-            if w == 0.0 {
-                continue;
-            }
-            let info = &data.features[f.feature];
+        if done(&t1, &theta) || iterations >= max_iterations {
+            (theta, tallies) = (t1, tally1);
+            break;
+        }
+        let (t2, tally2) = step(data, weights, unique, &t1);
+        iterations += 1;
+        if done(&t2, &t1) || iterations >= max_iterations {
+            (theta, tallies) = (t2, tally2);
+            break;
+        }
+        let (x0, x1, x2) = (theta.flat(), t1.flat(), t2.flat());
+        let r: Vec<f64> = x1.iter().zip(&x0).map(|(a, b)| a - b).collect();
+        let v: Vec<f64> = x2
+            .iter()
+            .zip(&x1)
+            .zip(&r)
+            .map(|((a, b), r)| a - b - r)
+            .collect();
+        let norm = |x: &[f64]| x.iter().map(|q| q * q).sum::<f64>().sqrt();
+        let alpha = (-norm(&r) / norm(&v)).min(-1.0);
+        let jump: Vec<f64> = x0
+            .iter()
+            .zip(&r)
+            .zip(&v)
+            .map(|((x, r), v)| x - 2.0 * alpha * r + alpha * alpha * v)
+            .collect();
+        theta = if alpha.is_finite() {
+            theta.at(&jump).unwrap_or(t2)
+        } else {
+            t2
+        };
+    }
+    Fit {
+        params: theta.params,
+        shape: theta.shape,
+        tallies,
+        iterations,
+    }
+}
+
+/// One EM step from `theta`: the next parameters, and the expected
+/// tallies they were estimated from.
+fn step(
+    data: &Data,
+    weights: &[f64],
+    unique: Option<&Groups>,
+    theta: &Theta,
+) -> (Theta, Vec<Tally>) {
+    let params = &theta.params;
+    let mut tallies = vec![Tally::default(); data.keys.len()];
+    let mut counts: Vec<Vec<f64>> = theta.freq.iter().map(|v| vec![0.0; v.len()]).collect();
+    let mut held = Vec::new();
+    let mut unique_counts = None;
+    if let (Some(g), Some(sh)) = (unique, &theta.shape) {
+        let yes = data.features[g.feature].true_index.unwrap_or(0);
+        let ratio: Vec<f64> = data
+            .facts
+            .iter()
+            .map(|f| {
+                if f.feature != g.feature {
+                    return 0.0;
+                }
+                f.readings
+                    .iter()
+                    .filter_map(|o| {
+                        let read = o.read?;
+                        let p = params[o.key];
+                        Some(
+                            (likelihood(p, Some(yes), read, yes)
+                                / likelihood(p, Some(yes), read, 1 - yes))
+                            .ln(),
+                        )
+                    })
+                    .sum()
+            })
+            .collect();
+        held = vec![0.0; data.facts.len()];
+        unique_counts = Some(g.expect(sh, &ratio, |f| weights[f], &mut held));
+    }
+    let mut post = Vec::new();
+    for (i, (f, &w)) in data.facts.iter().zip(weights).enumerate() {
+        if w == 0.0 {
+            continue;
+        }
+        let info = &data.features[f.feature];
+        post.clear();
+        if unique.is_some_and(|g| g.feature == f.feature) {
+            // P(truth = v | the run's readings), from the run-level model.
+            let yes = info.true_index.unwrap_or(0) as usize;
+            post.resize(2, 1.0 - held[i]);
+            post[yes] = held[i];
+        } else {
             // E: P(truth = v | the fact's readings).
-            post.clear();
-            post.extend_from_slice(&freq[f.feature]);
+            post.extend_from_slice(&theta.freq[f.feature]);
             for o in &f.readings {
                 let Some(read) = o.read else { continue };
                 let p = params[o.key];
@@ -95,52 +277,42 @@ fn fit(data: &Data, weights: &[f64], start: &[Params], max_iterations: usize) ->
             for (c, q) in counts[f.feature].iter_mut().zip(&post) {
                 *c += w * q;
             }
-            // M's expected counts.
-            for o in &f.readings {
-                let t = &mut tallies[o.key];
-                t.tries += w;
-                let Some(read) = o.read else {
-                    t.undecided += w;
-                    continue;
-                };
-                let mut one = Tally::default();
-                match info.true_index {
-                    Some(yes) => one.boolean(post[yes as usize], read == yes),
-                    None => one.valued(post[read as usize], info.values),
-                }
-                add(t, &one, w);
-            }
         }
-        // M.
-        let mut change: f64 = 0.0;
-        for (p, t) in params.iter_mut().zip(&tallies) {
-            let next = Params {
+        // M's expected counts.
+        for o in &f.readings {
+            let t = &mut tallies[o.key];
+            t.tries += w;
+            let Some(read) = o.read else {
+                t.undecided += w;
+                continue;
+            };
+            let mut one = Tally::default();
+            match info.true_index {
+                Some(yes) => one.boolean(post[yes as usize], read == yes),
+                None => one.valued(post[read as usize], info.values),
+            }
+            add(t, &one, w);
+        }
+    }
+    // M.
+    let next = Theta {
+        params: tallies
+            .iter()
+            .map(|t| Params {
                 tpr: t.tpr().value,
                 fpr: t.fpr().value,
-            };
-            change = change
-                .max((next.tpr - p.tpr).abs())
-                .max((next.fpr - p.fpr).abs());
-            *p = next;
-        }
-        for (fr, c) in freq.iter_mut().zip(&counts) {
-            let n = c.len() as f64;
-            let total: f64 = c.iter().sum::<f64>() + 0.5 * n;
-            for (x, ci) in fr.iter_mut().zip(c) {
-                let next = (ci + 0.5) / total;
-                change = change.max((next - *x).abs());
-                *x = next;
-            }
-        }
-        if change < 1e-10 {
-            break;
-        }
-    }
-    Fit {
-        params,
-        tallies,
-        iterations,
-    }
+            })
+            .collect(),
+        freq: counts
+            .iter()
+            .map(|c| {
+                let total: f64 = c.iter().sum::<f64>() + 0.5 * c.len() as f64;
+                c.iter().map(|ci| (ci + 0.5) / total).collect()
+            })
+            .collect(),
+        shape: unique_counts.map(|c| c.shape()),
+    };
+    (next, tallies)
 }
 
 fn add(into: &mut Tally, one: &Tally, w: f64) {
@@ -173,9 +345,20 @@ pub(crate) struct Unlabelled {
     pub intervals: Option<Vec<[(f64, f64); 2]>>,
 }
 
-pub(crate) fn unlabelled(data: &Data, start: &[Params], options: &EmOptions) -> Unlabelled {
+pub(crate) fn unlabelled(
+    data: &Data,
+    start: &[Params],
+    unique: Option<&Groups>,
+    options: &EmOptions,
+) -> Unlabelled {
     let ones = vec![1.0; data.facts.len()];
-    let fit_all = fit(data, &ones, start, options.max_iterations);
+    let fit_all = fit(
+        data,
+        &ones,
+        start,
+        unique.map(|g| (g, None)),
+        options.max_iterations,
+    );
     if options.bootstrap == 0 {
         return Unlabelled {
             fit: fit_all,
@@ -194,7 +377,13 @@ pub(crate) fn unlabelled(data: &Data, start: &[Params], options: &EmOptions) -> 
                 *w += 1.0;
             }
         }
-        let f = fit(data, &weights, &fit_all.params, options.max_iterations);
+        let f = fit(
+            data,
+            &weights,
+            &fit_all.params,
+            unique.map(|g| (g, fit_all.shape.as_ref())),
+            options.max_iterations,
+        );
         for (k, (p, t)) in f.params.iter().zip(&f.tallies).enumerate() {
             // A key no resampled episode read tells nothing.
             if t.tries > 0.0 {

@@ -51,10 +51,11 @@ mod em;
 mod error;
 mod log;
 mod tally;
+mod unique;
 mod write;
 
 use ferret_lang::Domain;
-use ferret_lang::model::{Rates, Slot};
+use ferret_lang::model::{FeatureKind, Rates, Slot};
 use serde::Serialize;
 
 pub use em::EmOptions;
@@ -69,7 +70,7 @@ pub const MAX_LOG_BYTES: u64 = 1 << 28;
 use data::Data;
 
 /// How the rates are estimated.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Method {
     /// By counting the readings of labelled facts (the others count only
     /// towards the undecided rate).
@@ -215,7 +216,11 @@ impl Calibration {
             }
             Method::Unlabelled(options) => {
                 let start: Vec<em::Params> = declared.iter().map(|r| em::start(*r)).collect();
-                let u = em::unlabelled(&data, &start, &options);
+                let groups = match &options.unique {
+                    None => None,
+                    Some(name) => Some(unique_groups(domain, &data, name)?),
+                };
+                let u = em::unlabelled(&data, &start, groups.as_ref(), &options);
                 let e: Vec<Estimate> = u
                     .fit
                     .tallies
@@ -260,4 +265,27 @@ impl Calibration {
             .iter()
             .find(|e| e.template == template && e.slot == slot)
     }
+}
+
+/// The run-level grouping of `name`'s facts, or why there is none.
+fn unique_groups(
+    domain: &Domain,
+    data: &Data,
+    name: &str,
+) -> Result<unique::Groups, CalibrateError> {
+    let wrong = |why: String| CalibrateError::new(CalibrateErrorKind::Unique, why);
+    let id = domain
+        .feature_id(name)
+        .ok_or_else(|| wrong(format!("the domain has no feature `{name}`")))?;
+    if !matches!(domain.feature(id).kind(), FeatureKind::Simple(_)) {
+        return Err(wrong(format!(
+            "`{name}` is a complex feature: name the simple feature a sensor reads (such as `observed-mark` for `marked`)"
+        )));
+    }
+    let index = data
+        .features
+        .iter()
+        .position(|f| f.name == name)
+        .ok_or_else(|| wrong(format!("`{name}` is never read in the logs")))?;
+    unique::Groups::new(data, index, name)
 }

@@ -8,3 +8,4 @@
 mod docs;
 mod simulated;
 mod synthetic;
+mod unique;

@@ -95,7 +95,8 @@ fn labelled_runs_give_the_simulators_rates() {
 /// and the facts of one object are not independent (at most one side
 /// carries the mark), which the model of independent facts cannot know.
 /// The test holds what is claimed, and that the mark's tpr is below the
-/// truth, as measured, so that a change that mends it is noticed.
+/// truth, as measured, so that a change that mends it is noticed; and that
+/// the run-level model (`EmOptions::unique`) mends it.
 #[test]
 fn unlabelled_runs_give_the_shapes_rates_near_enough() {
     let (logs, domain) = logs(1000, 300);
@@ -123,4 +124,25 @@ fn unlabelled_runs_give_the_shapes_rates_near_enough() {
         );
     }
     assert!(mark.tpr.value < 1.0 - MARK_MISS, "{}", c.report());
+    // With the mark held by one object per world (as the generator makes
+    // them), the same runs give the mark detector's rates within ±0.05.
+    let method = Method::Unlabelled(EmOptions {
+        bootstrap: 0,
+        unique: Some("observed-mark".to_owned()),
+        ..EmOptions::default()
+    });
+    let c = Calibration::new(&domain, &logs, method).expect("a calibration");
+    let mark = c
+        .estimate("look-for-mark", Slot::Otherwise)
+        .expect("marks read");
+    for (what, r, truth) in [
+        ("mark tpr", mark.tpr, 1.0 - MARK_MISS),
+        ("mark fpr", mark.fpr, MARK_FALSE_POSITIVE),
+    ] {
+        assert!(
+            (r.value - truth).abs() <= 0.05,
+            "--unique {what}: {r:?} against {truth}\n{}",
+            c.report()
+        );
+    }
 }

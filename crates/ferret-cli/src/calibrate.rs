@@ -34,6 +34,11 @@ pub struct Args {
     /// The seed of the bootstrap.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Unlabelled: a boolean feature at most one object per world holds
+    /// (`observed-mark` where each world has one marked object), fitted
+    /// per run rather than fact by fact (docs/calibrate.md).
+    #[arg(long, value_name = "FEATURE")]
+    unique: Option<String>,
     /// Write the calibrated `sensor` items to FILE (created or replaced).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -69,12 +74,18 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         episodes.extend(ferret_calibrate::episodes(&shown, &text)?);
     }
     let labelled = !args.unlabelled && episodes.iter().any(|e| !e.truths.is_empty());
+    if labelled && args.unique.is_some() {
+        bail!(
+            "--unique models the truths an unlabelled calibration cannot see; these logs hold labels: add --unlabelled to use it"
+        );
+    }
     let method = if labelled {
         Method::Labelled
     } else {
         Method::Unlabelled(EmOptions {
             bootstrap: args.bootstrap as usize,
             seed: args.seed,
+            unique: args.unique.clone(),
             ..EmOptions::default()
         })
     };

@@ -66,6 +66,43 @@ fn eval_logs_calibrate_the_domain() {
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     assert_eq!(v["method"], "unlabelled");
     assert_eq!(v["episodes"], 30);
+    // One marked object per world: the mark facts fitted per run.
+    let o = ferret(&[
+        "calibrate",
+        logs.to_str().unwrap(),
+        "--unlabelled",
+        "--unique",
+        "observed-mark",
+        "--bootstrap",
+        "5",
+    ]);
+    assert_exit(&o, 0, "calibrate --unlabelled --unique observed-mark");
+    assert!(
+        stdout(&o).contains("look-for-mark otherwise:"),
+        "{}",
+        stdout(&o)
+    );
+    // What --unique cannot take, named.
+    for (extra, want) in [
+        (
+            &["--unique", "observed-mark"][..],
+            "these logs hold labels: add --unlabelled",
+        ),
+        (
+            &["--unlabelled", "--unique", "colour"][..],
+            "the domain has no feature `colour`",
+        ),
+        (
+            &["--unlabelled", "--unique", "shape"][..],
+            "`shape` has 5 values: only a boolean feature",
+        ),
+    ] {
+        let mut args = vec!["calibrate", logs.to_str().unwrap(), "--bootstrap", "0"];
+        args.extend(extra);
+        let o = ferret(&args);
+        assert_exit(&o, 2, &format!("{extra:?}"));
+        assert!(stderr(&o).contains(want), "{extra:?}: {}", stderr(&o));
+    }
 }
 
 /// Bad input: the error names the file (and line) and why; exit 2.

@@ -1,0 +1,257 @@
+//! The run-level model of a feature that at most one object per world
+//! holds (`--unique`), for unlabelled calibration.
+//!
+//! Why: the engine reads an object's facts one after another and stops
+//! once it has found what it looks for, so whether a fact is read again
+//! depends on what the readings of *other* facts showed. Where the facts
+//! are in truth tied together (one marked gas bottle per world, whose mark
+//! faces at least one of its locations), a model of independent facts then
+//! misreads the sensor: on series 1 it reads the mark detector's tpr 0.79
+//! where the labels say 0.85 (docs/calibrate.md). Under the model the world
+//! has, the engine's choices depend only on what was read, and they no
+//! longer bias the fit.
+//!
+//! The model: in each run, with probability `none` no object read holds
+//! the feature; otherwise one of the G objects read does, each equally
+//! likely, and the others hold none of their facts. The holder's facts
+//! are those of a set of its places (its locations, read or not); the
+//! set's size k (1 to L, the most places any object was read from) has a
+//! frequency of its own, and each set of that size is equally likely (the
+//! places of an object are interchangeable).
+
+use crate::data::Data;
+use crate::error::{CalibrateError, CalibrateErrorKind};
+
+/// The most places an object may have: the model sums over every set of
+/// them.
+pub(crate) const MAX_PLACES: u32 = 12;
+
+/// The unique feature's facts, grouped by run and object.
+#[derive(Clone, Debug)]
+pub(crate) struct Groups {
+    /// The feature's index in [`Data::features`].
+    pub feature: usize,
+    /// L: the most places any object was read from.
+    places: u32,
+    /// Per run: its objects, each the facts read of it, as (fact, place).
+    runs: Vec<Vec<Vec<(usize, u32)>>>,
+}
+
+/// The model's own parameters during a fit.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Shape {
+    /// P(no object read holds the feature).
+    pub none: f64,
+    /// P(the holder's set has size k), for k = 1..=L (at index k − 1).
+    pub sizes: Vec<f64>,
+}
+
+/// Expected counts of one E step.
+#[derive(Clone, Debug)]
+pub(crate) struct Counts {
+    none: f64,
+    sizes: Vec<f64>,
+    runs: f64,
+}
+
+impl Groups {
+    /// Groups `data`'s facts of `feature` (index into [`Data::features`]),
+    /// which must be boolean.
+    pub fn new(data: &Data, feature: usize, name: &str) -> Result<Groups, CalibrateError> {
+        if data.features[feature].true_index.is_none() {
+            return Err(CalibrateError::new(
+                CalibrateErrorKind::Unique,
+                format!(
+                    "`{name}` has {} values: only a boolean feature can be held by one object per world",
+                    data.features[feature].values
+                ),
+            ));
+        }
+        let mut places = 0;
+        let mut runs = Vec::with_capacity(data.episodes.len());
+        for e in &data.episodes {
+            let mut objects: Vec<Vec<(usize, u32)>> = Vec::new();
+            let mut index: Vec<Option<usize>> = Vec::new();
+            for f in e.clone() {
+                let fact = &data.facts[f];
+                if fact.feature != feature {
+                    continue;
+                }
+                let o = fact.object as usize;
+                if index.len() <= o {
+                    index.resize(o + 1, None);
+                }
+                let g = *index[o].get_or_insert_with(|| {
+                    objects.push(Vec::new());
+                    objects.len() - 1
+                });
+                objects[g].push((f, 0));
+            }
+            // Places numbered within the object among this feature's facts.
+            for facts in &mut objects {
+                let mut seen: Vec<u32> = Vec::new();
+                for (f, slot) in facts.iter_mut() {
+                    let p = data.facts[*f].place;
+                    *slot = match seen.iter().position(|&q| q == p) {
+                        Some(i) => i as u32,
+                        None => {
+                            seen.push(p);
+                            seen.len() as u32 - 1
+                        }
+                    };
+                }
+                places = places.max(seen.len() as u32);
+            }
+            runs.push(objects);
+        }
+        if places == 0 {
+            return Err(CalibrateError::new(
+                CalibrateErrorKind::Unique,
+                format!("`{name}` is never read in the logs"),
+            ));
+        }
+        if places > MAX_PLACES {
+            return Err(CalibrateError::new(
+                CalibrateErrorKind::Unique,
+                format!(
+                    "an object's `{name}` is read from {places} places: the model sums over every set of them, and takes at most {MAX_PLACES}"
+                ),
+            ));
+        }
+        Ok(Groups {
+            feature,
+            places,
+            runs,
+        })
+    }
+
+    /// The start of a fit: every set size, and no holder, equally likely.
+    pub fn start(&self) -> Shape {
+        Shape {
+            none: 1.0 / f64::from(self.places + 2),
+            sizes: vec![1.0 / f64::from(self.places); self.places as usize],
+        }
+    }
+
+    /// The E step: into `truth[f]`, P(fact f holds | its run's readings)
+    /// for each of the feature's facts, given each fact's log-likelihood
+    /// ratio `ratio[f]` = ln P(its readings | it holds) − ln P(its readings
+    /// | it does not); and the expected counts, runs weighted by `weight`.
+    pub fn expect(
+        &self,
+        shape: &Shape,
+        ratio: &[f64],
+        weight: impl Fn(usize) -> f64,
+        truth: &mut [f64],
+    ) -> Counts {
+        let l = self.places as usize;
+        // Every set but the empty one: a holder that shows the feature at
+        // none of its places reads as no holder, and the model that told
+        // them apart would have a ridge of equal likelihood, along which
+        // the fit crawls.
+        let sets = (1usize << l) - 1;
+        // ln of each set's prior share of the holder's mass.
+        let set_prior: Vec<f64> = (1..=sets)
+            .map(|s| {
+                let k = s.count_ones() as usize;
+                shape.sizes[k - 1].ln() - ln_choose(l, k)
+            })
+            .collect();
+        let mut counts = Counts {
+            none: 0.0,
+            sizes: vec![0.0; l],
+            runs: 0.0,
+        };
+        let mut terms: Vec<f64> = Vec::new();
+        let mut slots: Vec<f64> = vec![0.0; l];
+        for objects in &self.runs {
+            let Some(&(first, _)) = objects.first().and_then(|o| o.first()) else {
+                continue;
+            };
+            let w = weight(first);
+            if w == 0.0 {
+                continue;
+            }
+            let holder = (1.0 - shape.none).ln() - (objects.len() as f64).ln();
+            // terms[g * sets + s]: ln P(object g holds set s, readings) up to
+            // the run's common factor P(readings | nothing holds).
+            terms.clear();
+            for facts in objects {
+                slots.iter_mut().for_each(|x| *x = 0.0);
+                for &(f, slot) in facts {
+                    slots[slot as usize] += ratio[f];
+                }
+                for (s, prior) in (1..=sets).zip(&set_prior) {
+                    let lift: f64 = (0..l).filter(|i| s & (1 << i) != 0).map(|i| slots[i]).sum();
+                    terms.push(holder + prior + lift);
+                }
+            }
+            let none = shape.none.ln();
+            let top = terms.iter().copied().fold(none, f64::max);
+            let z = (none - top).exp() + terms.iter().map(|t| (t - top).exp()).sum::<f64>();
+            let lnz = top + z.ln();
+            if !lnz.is_finite() {
+                continue;
+            }
+            counts.runs += w;
+            counts.none += w * (none - lnz).exp();
+            for (g, facts) in objects.iter().enumerate() {
+                slots.iter_mut().for_each(|x| *x = 0.0);
+                for s in 1..=sets {
+                    let p = (terms[g * sets + s - 1] - lnz).exp();
+                    counts.sizes[s.count_ones() as usize - 1] += w * p;
+                    for (i, x) in slots.iter_mut().enumerate() {
+                        if s & (1 << i) != 0 {
+                            *x += p;
+                        }
+                    }
+                }
+                for &(f, slot) in facts {
+                    truth[f] = slots[slot as usize];
+                }
+            }
+        }
+        counts
+    }
+}
+
+impl Counts {
+    /// The M step: the frequencies, moved off 0 by half a run each.
+    pub fn shape(&self) -> Shape {
+        let n = self.sizes.len() as f64;
+        let held: f64 = self.sizes.iter().sum();
+        Shape {
+            none: (self.none + 0.5) / (self.runs + 1.0),
+            sizes: self
+                .sizes
+                .iter()
+                .map(|c| (c + 0.5) / (held + 0.5 * n))
+                .collect(),
+        }
+    }
+}
+
+/// ln C(n, k).
+fn ln_choose(n: usize, k: usize) -> f64 {
+    (0..k)
+        .map(|i| ((n - i) as f64).ln() - ((i + 1) as f64).ln())
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binomial_coefficients_by_hand() {
+        for (n, k, c) in [
+            (3, 0, 1.0),
+            (3, 1, 3.0),
+            (3, 2, 3.0),
+            (5, 2, 10.0),
+            (12, 6, 924.0),
+        ] {
+            assert!((ln_choose(n, k) - f64::ln(c)).abs() < 1e-12, "C({n}, {k})");
+        }
+    }
+}

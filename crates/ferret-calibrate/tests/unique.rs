@@ -1,0 +1,137 @@
+//! Unlabelled calibration where the facts are tied together and read
+//! adaptively, as a search reads them: in each world one object of several
+//! carries a mark, which faces one or two of its three locations; the
+//! reader goes through the objects' locations and stops once a mark is
+//! seen twice, going round once more if it saw none. Whether a fact is read
+//! again thus depends on what the other facts showed.
+//!
+//! The model of independent facts misreads the sensor here (which is what
+//! the test shows first, so that it can tell the two apart); with the
+//! feature declared held by one object per world (`EmOptions::unique`),
+//! the rates come back within 0.03 and the bootstrap's intervals hold them.
+
+use ferret_calibrate::{CalibrateErrorKind, Calibration, EmOptions, Episode, Method, Reading};
+use ferret_lang::Domain;
+use ferret_lang::model::Slot;
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+const DOMAIN: &str = "
+    look(?obj : object, ?loc : location){ robot-actions: (move-to(?loc);look-at(?obj)) }
+    feature observed-mark(?x : object, ?l : location) by look(?x, ?l);
+    feature marked(?x : object) := (or for ?l in locations(?x) : <observed-mark(?x, ?l)>);
+    feature size(?x : object) : {small, large} by look-size(?x);
+    look-size(?obj : object){ robot-actions: (look-at(?obj)) }
+    feature lit(?x : object) by look-lit(?x);
+    look-lit(?obj : object){ robot-actions: (look-at(?obj)) }
+    sensor look { tpr: 0.85, fpr: 0.002 };
+";
+
+const TPR: f64 = 0.70;
+const FPR: f64 = 0.01;
+
+/// One world: 2–5 objects, one marked, its mark facing the locations
+/// within 80° of a drawn direction (locations 120° apart: one or two of
+/// them); read as a search would.
+fn world(rng: &mut ChaCha8Rng, name: String) -> Episode {
+    let objects = rng.random_range(2..=5usize);
+    let marked = rng.random_range(0..objects);
+    let direction: f64 = rng.random_range(0.0..360.0);
+    let faces = |o: usize, l: usize| {
+        let d = (direction - 120.0 * l as f64).rem_euclid(360.0);
+        o == marked && d.min(360.0 - d) <= 80.0
+    };
+    let mut readings = Vec::new();
+    let mut read = |rng: &mut ChaCha8Rng, o: usize, l: usize| {
+        let p = if faces(o, l) { TPR } else { FPR };
+        let seen = rng.random::<f64>() < p;
+        readings.push(Reading {
+            template: "look".into(),
+            fact: format!("observed-mark(o{o}, o{o}/l{})", l + 1),
+            value: Some(seen.to_string()),
+            distance: Some(1.0),
+            at: String::new(),
+        });
+        seen
+    };
+    'search: for _round in 0..2 {
+        for o in 0..objects {
+            for l in 0..3 {
+                // A mark seen is looked at again, and a third time if the
+                // second look denies it; two sightings end the search.
+                if read(rng, o, l) && (read(rng, o, l) || read(rng, o, l)) {
+                    break 'search;
+                }
+            }
+        }
+    }
+    Episode {
+        name,
+        readings,
+        ..Episode::default()
+    }
+}
+
+fn worlds(seed: u64, n: usize) -> Vec<Episode> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|i| world(&mut rng, format!("world {i}")))
+        .collect()
+}
+
+fn estimate(episodes: &[Episode], unique: Option<&str>, bootstrap: usize) -> (f64, f64, bool) {
+    let domain = Domain::parse(DOMAIN).unwrap();
+    let method = Method::Unlabelled(EmOptions {
+        bootstrap,
+        seed: 5,
+        unique: unique.map(str::to_owned),
+        ..EmOptions::default()
+    });
+    let c = Calibration::new(&domain, episodes, method).unwrap();
+    let e = c.estimate("look", Slot::Otherwise).unwrap();
+    let covered = bootstrap > 0 && e.tpr.contains(TPR) && e.fpr.contains(FPR);
+    (e.tpr.value, e.fpr.value, covered)
+}
+
+#[test]
+fn one_holder_per_world_undoes_the_bias_of_adaptive_reading() {
+    let episodes = worlds(17, 800);
+    let (tpr, _, _) = estimate(&episodes, None, 0);
+    assert!(
+        TPR - tpr > 0.04,
+        "independent facts: tpr {tpr} (the reading biases it low)"
+    );
+    let (tpr, fpr, covered) = estimate(&episodes, Some("observed-mark"), 40);
+    assert!((tpr - TPR).abs() <= 0.03, "tpr {tpr} against {TPR}");
+    assert!((fpr - FPR).abs() <= 0.03, "fpr {fpr} against {FPR}");
+    assert!(covered, "the intervals hold the truth");
+}
+
+/// What `unique` takes, and the error for what it does not.
+#[test]
+fn unique_names_a_boolean_simple_feature_that_was_read() {
+    let mut episodes = worlds(3, 20);
+    episodes[0].readings.push(Reading {
+        template: "look-size".into(),
+        fact: "size(o0)".into(),
+        value: Some("small".into()),
+        distance: None,
+        at: "log:1".into(),
+    });
+    let domain = Domain::parse(DOMAIN).unwrap();
+    for (name, says) in [
+        ("colour", "the domain has no feature `colour`"),
+        ("marked", "`marked` is a complex feature"),
+        ("size", "`size` has 2 values"),
+        ("lit", "`lit` is never read in the logs"),
+    ] {
+        let method = Method::Unlabelled(EmOptions {
+            bootstrap: 0,
+            unique: Some(name.to_owned()),
+            ..EmOptions::default()
+        });
+        let e = Calibration::new(&domain, &episodes, method).unwrap_err();
+        assert_eq!(e.kind, CalibrateErrorKind::Unique, "{name}: {e}");
+        assert!(e.message.contains(says), "{name}: {e}");
+    }
+}
