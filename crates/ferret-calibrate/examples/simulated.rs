@@ -175,19 +175,21 @@ fn main() {
     let uc = Calibration::new(&domain, &u, Method::Unlabelled(EmOptions::default()))
         .expect("unlabelled calibration");
     compare(&uc);
-    // Series 1 (and its homes) holds one marked gas bottle per world.
-    let one_mark = series != "gen2";
-    let uu = one_mark.then(|| {
-        println!("the same runs, `observed-mark` held by one object per world (--unique):");
-        let options = EmOptions {
-            unique: Some("observed-mark".to_owned()),
-            ..EmOptions::default()
-        };
-        let c = Calibration::new(&domain, &u, Method::Unlabelled(options))
-            .expect("unlabelled calibration");
-        compare(&c);
-        c
-    });
+    // Series 1 (and the homes of series 1) holds one marked gas bottle per
+    // world, series 2 one container of ethanol.
+    let unique = if series == "gen2" {
+        "smell=ethanol"
+    } else {
+        "observed-mark"
+    };
+    println!("the same runs, `--unique {unique}`:");
+    let options = EmOptions {
+        unique: Some(unique.to_owned()),
+        ..EmOptions::default()
+    };
+    let uu = Calibration::new(&domain, &u, Method::Unlabelled(options))
+        .expect("unlabelled calibration");
+    compare(&uu);
     let e0 = u0 + unlabelled;
     let patched = |c: &Calibration| {
         let text = c.patch(&domain, ferret_sim::PAPER_DOMAIN).expect("a patch");
@@ -203,8 +205,6 @@ fn main() {
     search(&g, Some(&patched(&lc)), 0.0, e0..e0 + searches);
     println!("calibrated from the {unlabelled} unlabelled runs:");
     search(&g, Some(&patched(&uc)), 0.0, e0..e0 + searches);
-    if let Some(uu) = &uu {
-        println!("calibrated from the {unlabelled} unlabelled runs, `--unique observed-mark`:");
-        search(&g, Some(&patched(uu)), 0.0, e0..e0 + searches);
-    }
+    println!("calibrated from the {unlabelled} unlabelled runs, `--unique {unique}`:");
+    search(&g, Some(&patched(&uu)), 0.0, e0..e0 + searches);
 }

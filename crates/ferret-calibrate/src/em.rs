@@ -15,7 +15,7 @@
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-use crate::data::Data;
+use crate::data::{Data, Fact};
 use crate::tally::{LEVEL, Tally};
 use crate::unique::{Groups, Shape};
 
@@ -29,11 +29,13 @@ pub struct EmOptions {
     pub seed: u64,
     /// At most this many iterations per fit.
     pub max_iterations: usize,
-    /// A boolean feature that at most one object per world holds, such as
-    /// `observed-mark` in a world with one marked gas bottle: its facts are
-    /// fitted under the run-level model of `unique.rs` (one holder per run,
-    /// or none; the holder's facts true at a set of its places), the
-    /// others as independent. `None`: every fact independent.
+    /// A boolean feature at most one object per world holds, such as
+    /// `observed-mark` in worlds with one marked gas bottle, or a value at
+    /// most one object has, `feature=value` (`smell=ethanol`): its facts
+    /// are fitted under the run-level model of `unique.rs` (one holder per
+    /// run, or none; the holder's facts have the value at a set of its
+    /// places, the others' facts another value), the rest as independent
+    /// facts. `None`: every fact independent.
     pub unique: Option<String>,
 }
 
@@ -222,7 +224,7 @@ fn step(
     let mut held = Vec::new();
     let mut unique_counts = None;
     if let (Some(g), Some(sh)) = (unique, &theta.shape) {
-        let yes = data.features[g.feature].true_index.unwrap_or(0);
+        let mut lls = Vec::new();
         let ratio: Vec<f64> = data
             .facts
             .iter()
@@ -230,18 +232,16 @@ fn step(
                 if f.feature != g.feature {
                     return 0.0;
                 }
-                f.readings
-                    .iter()
-                    .filter_map(|o| {
-                        let read = o.read?;
-                        let p = params[o.key];
-                        Some(
-                            (likelihood(p, Some(yes), read, yes)
-                                / likelihood(p, Some(yes), read, 1 - yes))
-                            .ln(),
-                        )
-                    })
-                    .sum()
+                let info = &data.features[f.feature];
+                let (held, other) = split(
+                    g,
+                    f,
+                    params,
+                    info.true_index,
+                    &theta.freq[f.feature],
+                    &mut lls,
+                );
+                held - other
             })
             .collect();
         held = vec![0.0; data.facts.len()];
@@ -254,11 +254,32 @@ fn step(
         }
         let info = &data.features[f.feature];
         post.clear();
-        if unique.is_some_and(|g| g.feature == f.feature) {
-            // P(truth = v | the run's readings), from the run-level model.
-            let yes = info.true_index.unwrap_or(0) as usize;
-            post.resize(2, 1.0 - held[i]);
-            post[yes] = held[i];
+        if let Some(g) = unique.filter(|g| g.feature == f.feature) {
+            // P(truth = v | the run's readings), from the run-level model:
+            // the held value with the run's P, else the others as the
+            // fact's readings weigh them.
+            let mut lls = Vec::new();
+            let (_, other) = split(
+                g,
+                f,
+                params,
+                info.true_index,
+                &theta.freq[f.feature],
+                &mut lls,
+            );
+            let rest = other_values(&theta.freq[f.feature], g.value);
+            post.extend(lls.iter().zip(&rest).map(|(ll, r)| {
+                (1.0 - held[i])
+                    * if *r > 0.0 {
+                        (r.ln() + ll - other).exp()
+                    } else {
+                        0.0
+                    }
+            }));
+            post[g.value as usize] = held[i];
+            for (c, q) in counts[f.feature].iter_mut().zip(&post) {
+                *c += w * q;
+            }
         } else {
             // E: P(truth = v | the fact's readings).
             post.extend_from_slice(&theta.freq[f.feature]);
@@ -313,6 +334,57 @@ fn step(
         shape: unique_counts.map(|c| c.shape()),
     };
     (next, tallies)
+}
+
+/// The frequencies of the values other than `held`, renormalised (0 at
+/// `held`).
+fn other_values(freq: &[f64], held: u32) -> Vec<f64> {
+    let total: f64 = freq
+        .iter()
+        .enumerate()
+        .filter(|&(v, _)| v as u32 != held)
+        .map(|(_, q)| q)
+        .sum();
+    freq.iter()
+        .enumerate()
+        .map(|(v, q)| if v as u32 == held { 0.0 } else { q / total })
+        .collect()
+}
+
+/// For a fact of `g`'s feature: ln P(its readings | the held value) and
+/// ln P(its readings | another value), the other values weighed by their
+/// frequencies `freq`; `lls` gets ln P(its readings | v) for each value v.
+fn split(
+    g: &Groups,
+    f: &Fact,
+    params: &[Params],
+    true_index: Option<u32>,
+    freq: &[f64],
+    lls: &mut Vec<f64>,
+) -> (f64, f64) {
+    lls.clear();
+    lls.extend((0..freq.len() as u32).map(|v| {
+        f.readings
+            .iter()
+            .filter_map(|o| Some(likelihood(params[o.key], true_index, o.read?, v).ln()))
+            .sum::<f64>()
+    }));
+    let rest = other_values(freq, g.value);
+    let top = lls
+        .iter()
+        .zip(&rest)
+        .filter(|(_, r)| **r > 0.0)
+        .map(|(ll, _)| *ll)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let other = top
+        + lls
+            .iter()
+            .zip(&rest)
+            .filter(|(_, r)| **r > 0.0)
+            .map(|(ll, r)| r * (ll - top).exp())
+            .sum::<f64>()
+            .ln();
+    (lls[g.value as usize], other)
 }
 
 fn add(into: &mut Tally, one: &Tally, w: f64) {

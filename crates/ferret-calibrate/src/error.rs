@@ -15,8 +15,9 @@ pub enum CalibrateErrorKind {
     NoReadings,
     /// Labelled calibration was asked for, but no reading has a label.
     NoLabels,
-    /// The feature named to be held by one object per world is not in the
-    /// domain, not boolean, not read, or read from too many places.
+    /// The feature (or value) named to be held by one object per world is
+    /// not in the domain, is complex, is valued with no value named, was
+    /// never read, or is read from too many places.
     Unique,
     /// The domain given to patch is not valid, or would not be once patched.
     Patch,

@@ -267,25 +267,46 @@ impl Calibration {
     }
 }
 
-/// The run-level grouping of `name`'s facts, or why there is none.
+/// The run-level grouping of the facts `unique` names (`feature`, a
+/// boolean one, or `feature=value`), or why there is none.
 fn unique_groups(
     domain: &Domain,
     data: &Data,
-    name: &str,
+    unique: &str,
 ) -> Result<unique::Groups, CalibrateError> {
     let wrong = |why: String| CalibrateError::new(CalibrateErrorKind::Unique, why);
+    let (name, value) = match unique.split_once('=') {
+        Some((n, v)) => (n.trim(), Some(v.trim())),
+        None => (unique.trim(), None),
+    };
     let id = domain
         .feature_id(name)
         .ok_or_else(|| wrong(format!("the domain has no feature `{name}`")))?;
-    if !matches!(domain.feature(id).kind(), FeatureKind::Simple(_)) {
+    let FeatureKind::Simple(simple) = domain.feature(id).kind() else {
         return Err(wrong(format!(
             "`{name}` is a complex feature: name the simple feature a sensor reads (such as `observed-mark` for `marked`)"
         )));
-    }
+    };
+    let value = match value {
+        Some(v) => simple.value_index(v).ok_or_else(|| {
+            wrong(format!(
+                "`{v}` is not a value of `{name}` (values: {})",
+                simple.values().join(", ")
+            ))
+        })? as u32,
+        None if simple.boolean() => 0,
+        None => {
+            return Err(wrong(format!(
+                "`{name}` has {} values: name the one a single object has, as `{name}={}`",
+                simple.values().len(),
+                simple.values()[0]
+            )));
+        }
+    };
     let index = data
         .features
         .iter()
         .position(|f| f.name == name)
         .ok_or_else(|| wrong(format!("`{name}` is never read in the logs")))?;
-    unique::Groups::new(data, index, name)
+    unique::Groups::new(data, index, value, name)
 }

@@ -1,5 +1,6 @@
 //! The run-level model of a feature that at most one object per world
-//! holds (`--unique`), for unlabelled calibration.
+//! holds (`--unique`), or a value at most one object has (`--unique
+//! smell=ethanol`), for unlabelled calibration.
 //!
 //! Why: the engine reads an object's facts one after another and stops
 //! once it has found what it looks for, so whether a fact is read again
@@ -31,6 +32,9 @@ pub(crate) const MAX_PLACES: u32 = 12;
 pub(crate) struct Groups {
     /// The feature's index in [`Data::features`].
     pub feature: usize,
+    /// The value the holder has (`true`, for a boolean feature); the
+    /// others have one of the other values, at frequencies of their own.
+    pub value: u32,
     /// L: the most places any object was read from.
     places: u32,
     /// Per run: its objects, each the facts read of it, as (fact, place).
@@ -56,17 +60,13 @@ pub(crate) struct Counts {
 
 impl Groups {
     /// Groups `data`'s facts of `feature` (index into [`Data::features`]),
-    /// which must be boolean.
-    pub fn new(data: &Data, feature: usize, name: &str) -> Result<Groups, CalibrateError> {
-        if data.features[feature].true_index.is_none() {
-            return Err(CalibrateError::new(
-                CalibrateErrorKind::Unique,
-                format!(
-                    "`{name}` has {} values: only a boolean feature can be held by one object per world",
-                    data.features[feature].values
-                ),
-            ));
-        }
+    /// whose holder has `value`.
+    pub fn new(
+        data: &Data,
+        feature: usize,
+        value: u32,
+        name: &str,
+    ) -> Result<Groups, CalibrateError> {
         let mut places = 0;
         let mut runs = Vec::with_capacity(data.episodes.len());
         for e in &data.episodes {
@@ -120,6 +120,7 @@ impl Groups {
         }
         Ok(Groups {
             feature,
+            value,
             places,
             runs,
         })
@@ -133,10 +134,11 @@ impl Groups {
         }
     }
 
-    /// The E step: into `truth[f]`, P(fact f holds | its run's readings)
-    /// for each of the feature's facts, given each fact's log-likelihood
-    /// ratio `ratio[f]` = ln P(its readings | it holds) − ln P(its readings
-    /// | it does not); and the expected counts, runs weighted by `weight`.
+    /// The E step: into `truth[f]`, P(fact f has the held value | its
+    /// run's readings) for each of the feature's facts, given each fact's
+    /// log-likelihood ratio `ratio[f]` = ln P(its readings | it has it) −
+    /// ln P(its readings | it has another); and the expected counts, runs
+    /// weighted by `weight`.
     pub fn expect(
         &self,
         shape: &Shape,

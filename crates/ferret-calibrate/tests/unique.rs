@@ -107,9 +107,97 @@ fn one_holder_per_world_undoes_the_bias_of_adaptive_reading() {
     assert!(covered, "the intervals hold the truth");
 }
 
+/// A valued feature: one object per world smells of ethanol, the others
+/// of garbage or of nothing; the nose reads the truth with probability
+/// 0.8 and each wrong value with 0.1. The reader smells each object once,
+/// again while it reads ethanol, and stops at two ethanol readings in a
+/// row; having found none it goes round once more.
+#[test]
+fn one_value_held_by_one_object_per_world() {
+    const DOMAIN: &str = "
+        smell-of(?obj : object){ robot-actions: (approach(?obj);smell(?obj)) }
+        feature smell(?x : object) : {ethanol, garbage, none} by smell-of(?x);
+        sensor smell-of { tpr: 0.9, fpr: 0.05 };
+    ";
+    const VALUES: [&str; 3] = ["ethanol", "garbage", "none"];
+    let (tpr, fpr) = (0.8, 0.1);
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let episodes: Vec<Episode> = (0..800)
+        .map(|i| {
+            let objects = rng.random_range(2..=5usize);
+            let target = rng.random_range(0..objects);
+            let truth: Vec<usize> = (0..objects)
+                .map(|o| {
+                    if o == target {
+                        0
+                    } else {
+                        rng.random_range(1..3)
+                    }
+                })
+                .collect();
+            let mut readings = Vec::new();
+            let mut smell = |rng: &mut ChaCha8Rng, o: usize| {
+                let u: f64 = rng.random();
+                let v = if u < tpr {
+                    truth[o]
+                } else {
+                    let wrong: Vec<usize> = (0..3).filter(|&v| v != truth[o]).collect();
+                    wrong[usize::from(u >= tpr + fpr)]
+                };
+                readings.push(Reading {
+                    template: "smell-of".into(),
+                    fact: format!("smell(o{o})"),
+                    value: Some(VALUES[v].into()),
+                    distance: None,
+                    at: String::new(),
+                });
+                v == 0
+            };
+            'search: for _round in 0..2 {
+                for o in 0..objects {
+                    if smell(&mut rng, o) && smell(&mut rng, o) {
+                        break 'search;
+                    }
+                }
+            }
+            Episode {
+                name: format!("world {i}"),
+                readings,
+                ..Episode::default()
+            }
+        })
+        .collect();
+    let domain = Domain::parse(DOMAIN).unwrap();
+    let fit = |unique: Option<&str>| {
+        let method = Method::Unlabelled(EmOptions {
+            bootstrap: 40,
+            seed: 9,
+            unique: unique.map(str::to_owned),
+            ..EmOptions::default()
+        });
+        let c = Calibration::new(&domain, &episodes, method).unwrap();
+        c.estimate("smell-of", Slot::Otherwise).unwrap().clone()
+    };
+    let independent = fit(None);
+    let one = fit(Some("smell=ethanol"));
+    // Independent facts read the nose low, outside its own interval.
+    assert!(
+        !independent.tpr.contains(tpr) && independent.tpr.value < tpr,
+        "independent facts: {:?}",
+        independent.tpr
+    );
+    for (what, r, truth) in [("tpr", one.tpr, tpr), ("fpr", one.fpr, fpr)] {
+        assert!(
+            (r.value - truth).abs() <= 0.03,
+            "{what}: {r:?} against {truth}"
+        );
+        assert!(r.contains(truth), "{what}: {r:?} against {truth}");
+    }
+}
+
 /// What `unique` takes, and the error for what it does not.
 #[test]
-fn unique_names_a_boolean_simple_feature_that_was_read() {
+fn unique_names_a_simple_feature_read_and_its_value() {
     let mut episodes = worlds(3, 20);
     episodes[0].readings.push(Reading {
         template: "look-size".into(),
@@ -122,7 +210,14 @@ fn unique_names_a_boolean_simple_feature_that_was_read() {
     for (name, says) in [
         ("colour", "the domain has no feature `colour`"),
         ("marked", "`marked` is a complex feature"),
-        ("size", "`size` has 2 values"),
+        (
+            "size",
+            "`size` has 2 values: name the one a single object has, as `size=small`",
+        ),
+        (
+            "size=huge",
+            "`huge` is not a value of `size` (values: small, large)",
+        ),
         ("lit", "`lit` is never read in the logs"),
     ] {
         let method = Method::Unlabelled(EmOptions {

@@ -35,9 +35,10 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Unlabelled: a boolean feature at most one object per world holds
-    /// (`observed-mark` where each world has one marked object), fitted
-    /// per run rather than fact by fact (docs/calibrate.md).
-    #[arg(long, value_name = "FEATURE")]
+    /// (`observed-mark` where each world has one marked object), or a
+    /// value at most one object has (`smell=ethanol`), fitted per run
+    /// rather than fact by fact (docs/calibrate.md).
+    #[arg(long, value_name = "FEATURE[=VALUE]")]
     unique: Option<String>,
     /// Write the calibrated `sensor` items to FILE (created or replaced).
     #[arg(long, value_name = "FILE")]

@@ -94,7 +94,7 @@ fn eval_logs_calibrate_the_domain() {
         ),
         (
             &["--unlabelled", "--unique", "shape"][..],
-            "`shape` has 5 values: only a boolean feature",
+            "`shape` has 5 values: name the one a single object has, as `shape=gas-bottle`",
         ),
     ] {
         let mut args = vec!["calibrate", logs.to_str().unwrap(), "--bootstrap", "0"];
