@@ -28,13 +28,13 @@ fuzz_target!(|data: &[u8]| {
             bootstrap: 3,
             seed: 1,
             max_iterations: 200,
-            unique: None,
+            unique: Vec::new(),
         }),
         Method::Unlabelled(EmOptions {
             bootstrap: 2,
             seed: 1,
             max_iterations: 100,
-            unique: Some("observed-mark".to_owned()),
+            unique: vec!["observed-mark".to_owned()],
         }),
     ];
     let mut any = false;

@@ -175,20 +175,21 @@ fn main() {
     let uc = Calibration::new(&domain, &u, Method::Unlabelled(EmOptions::default()))
         .expect("unlabelled calibration");
     compare(&uc);
-    // Series 1 (and the homes of series 1) holds one marked gas bottle per
-    // world, series 2 one container of ethanol.
-    let unique = if series == "gen2" {
-        "smell=ethanol"
-    } else {
-        "observed-mark"
+    // Series 1 holds one marked gas bottle per world, series 2 one
+    // container of ethanol; the homes draw one of the two.
+    let unique: &[&str] = match series {
+        "gen2" => &["smell=ethanol"],
+        "houses" => &["observed-mark", "smell=ethanol"],
+        _ => &["observed-mark"],
     };
+    let unique = unique.join(" --unique ");
     println!("the same runs, `--unique {unique}`:");
     let options = EmOptions {
-        unique: Some(unique.to_owned()),
+        unique: unique.split(" --unique ").map(str::to_owned).collect(),
         ..EmOptions::default()
     };
-    let uu = Calibration::new(&domain, &u, Method::Unlabelled(options))
-        .expect("unlabelled calibration");
+    let uu =
+        Calibration::new(&domain, &u, Method::Unlabelled(options)).expect("unlabelled calibration");
     compare(&uu);
     let e0 = u0 + unlabelled;
     let patched = |c: &Calibration| {

@@ -35,8 +35,10 @@ pub struct EmOptions {
     /// are fitted under the run-level model of `unique.rs` (one holder per
     /// run, or none; the holder's facts have the value at a set of its
     /// places, the others' facts another value), the rest as independent
-    /// facts. `None`: every fact independent.
-    pub unique: Option<String>,
+    /// facts. One entry per feature (in the homes, `observed-mark` for
+    /// the worlds of series 1 and `smell=ethanol` for those of series 2);
+    /// empty: every fact independent.
+    pub unique: Vec<String>,
 }
 
 impl Default for EmOptions {
@@ -45,7 +47,7 @@ impl Default for EmOptions {
             bootstrap: 200,
             seed: 0,
             max_iterations: 20_000,
-            unique: None,
+            unique: Vec::new(),
         }
     }
 }
@@ -62,8 +64,8 @@ pub(crate) struct Params {
 #[derive(Clone, Debug)]
 pub(crate) struct Fit {
     pub params: Vec<Params>,
-    /// The run-level model's frequencies, with `unique`.
-    pub shape: Option<Shape>,
+    /// The run-level models' frequencies, one per `unique` feature.
+    pub shapes: Vec<Shape>,
     pub tallies: Vec<Tally>,
     pub iterations: usize,
 }
@@ -74,14 +76,14 @@ struct Theta {
     params: Vec<Params>,
     /// Per feature, the frequency of each value.
     freq: Vec<Vec<f64>>,
-    shape: Option<Shape>,
+    shapes: Vec<Shape>,
 }
 
 impl Theta {
     fn flat(&self) -> Vec<f64> {
         let mut v: Vec<f64> = self.params.iter().flat_map(|p| [p.tpr, p.fpr]).collect();
         v.extend(self.freq.iter().flatten());
-        if let Some(s) = &self.shape {
+        for s in &self.shapes {
             v.push(s.none);
             v.extend(&s.sizes);
         }
@@ -114,14 +116,18 @@ impl Theta {
             x
         };
         let freq = self.freq.iter().map(|f| normal(take(f.len()))).collect();
-        let shape = self.shape.as_ref().map(|s| Shape {
-            none: take(1)[0],
-            sizes: normal(take(s.sizes.len())),
-        });
+        let shapes = self
+            .shapes
+            .iter()
+            .map(|s| Shape {
+                none: take(1)[0],
+                sizes: normal(take(s.sizes.len())),
+            })
+            .collect();
         Some(Theta {
             params,
             freq,
-            shape,
+            shapes,
         })
     }
 
@@ -136,8 +142,8 @@ impl Theta {
 
 /// Fits the rates to `data`'s facts taken `weights[f]` times each (1 for
 /// every fact, or a bootstrap's counts), from `start`; the facts of
-/// `unique`'s feature under its run-level model (from `shape`, or from its
-/// own start), the others independent.
+/// each `unique` feature under its run-level model (from `shapes`, or from
+/// its own start), the others independent.
 ///
 /// Why accelerated: the run-level model's fit creeps (its error shrinks
 /// by about 2 % a step), so two EM steps are extrapolated along their
@@ -148,13 +154,10 @@ fn fit(
     data: &Data,
     weights: &[f64],
     start: &[Params],
-    unique: Option<(&Groups, Option<&Shape>)>,
+    unique: &[Groups],
+    shapes: Option<&[Shape]>,
     max_iterations: usize,
 ) -> Fit {
-    let (unique, start_shape) = match unique {
-        Some((g, s)) => (Some(g), s),
-        None => (None, None),
-    };
     let mut theta = Theta {
         params: start.to_vec(),
         freq: data
@@ -162,7 +165,10 @@ fn fit(
             .iter()
             .map(|f| vec![1.0 / f64::from(f.values); f.values as usize])
             .collect(),
-        shape: unique.map(|g| start_shape.cloned().unwrap_or_else(|| g.start())),
+        shapes: match shapes {
+            Some(s) => s.to_vec(),
+            None => unique.iter().map(Groups::start).collect(),
+        },
     };
     let mut iterations = 0;
     let done = |a: &Theta, b: &Theta| a.distance(b) < 1e-10;
@@ -204,7 +210,7 @@ fn fit(
     }
     Fit {
         params: theta.params,
-        shape: theta.shape,
+        shapes: theta.shapes,
         tallies,
         iterations,
     }
@@ -212,18 +218,20 @@ fn fit(
 
 /// One EM step from `theta`: the next parameters, and the expected
 /// tallies they were estimated from.
-fn step(
-    data: &Data,
-    weights: &[f64],
-    unique: Option<&Groups>,
-    theta: &Theta,
-) -> (Theta, Vec<Tally>) {
+fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Theta, Vec<Tally>) {
     let params = &theta.params;
     let mut tallies = vec![Tally::default(); data.keys.len()];
     let mut counts: Vec<Vec<f64>> = theta.freq.iter().map(|v| vec![0.0; v.len()]).collect();
-    let mut held = Vec::new();
-    let mut unique_counts = None;
-    if let (Some(g), Some(sh)) = (unique, &theta.shape) {
+    let mut held = vec![
+        0.0;
+        if unique.is_empty() {
+            0
+        } else {
+            data.facts.len()
+        }
+    ];
+    let mut unique_counts = Vec::with_capacity(unique.len());
+    for (g, sh) in unique.iter().zip(&theta.shapes) {
         let mut lls = Vec::new();
         let ratio: Vec<f64> = data
             .facts
@@ -244,8 +252,7 @@ fn step(
                 held - other
             })
             .collect();
-        held = vec![0.0; data.facts.len()];
-        unique_counts = Some(g.expect(sh, &ratio, |f| weights[f], &mut held));
+        unique_counts.push(g.expect(sh, &ratio, |f| weights[f], &mut held));
     }
     let mut post = Vec::new();
     for (i, (f, &w)) in data.facts.iter().zip(weights).enumerate() {
@@ -254,7 +261,7 @@ fn step(
         }
         let info = &data.features[f.feature];
         post.clear();
-        if let Some(g) = unique.filter(|g| g.feature == f.feature) {
+        if let Some(g) = unique.iter().find(|g| g.feature == f.feature) {
             // P(truth = v | the run's readings), from the run-level model:
             // the held value with the run's P, else the others as the
             // fact's readings weigh them.
@@ -331,7 +338,7 @@ fn step(
                 c.iter().map(|ci| (ci + 0.5) / total).collect()
             })
             .collect(),
-        shape: unique_counts.map(|c| c.shape()),
+        shapes: unique_counts.iter().map(|c| c.shape()).collect(),
     };
     (next, tallies)
 }
@@ -420,17 +427,11 @@ pub(crate) struct Unlabelled {
 pub(crate) fn unlabelled(
     data: &Data,
     start: &[Params],
-    unique: Option<&Groups>,
+    unique: &[Groups],
     options: &EmOptions,
 ) -> Unlabelled {
     let ones = vec![1.0; data.facts.len()];
-    let fit_all = fit(
-        data,
-        &ones,
-        start,
-        unique.map(|g| (g, None)),
-        options.max_iterations,
-    );
+    let fit_all = fit(data, &ones, start, unique, None, options.max_iterations);
     if options.bootstrap == 0 {
         return Unlabelled {
             fit: fit_all,
@@ -453,7 +454,8 @@ pub(crate) fn unlabelled(
             data,
             &weights,
             &fit_all.params,
-            unique.map(|g| (g, fit_all.shape.as_ref())),
+            unique,
+            Some(&fit_all.shapes),
             options.max_iterations,
         );
         for (k, (p, t)) in f.params.iter().zip(&f.tallies).enumerate() {

@@ -216,11 +216,18 @@ impl Calibration {
             }
             Method::Unlabelled(options) => {
                 let start: Vec<em::Params> = declared.iter().map(|r| em::start(*r)).collect();
-                let groups = match &options.unique {
-                    None => None,
-                    Some(name) => Some(unique_groups(domain, &data, name)?),
-                };
-                let u = em::unlabelled(&data, &start, groups.as_ref(), &options);
+                let mut groups: Vec<unique::Groups> = Vec::new();
+                for name in &options.unique {
+                    let g = unique_groups(domain, &data, name)?;
+                    if groups.iter().any(|h| h.feature == g.feature) {
+                        return Err(CalibrateError::new(
+                            CalibrateErrorKind::Unique,
+                            format!("`{name}`: its feature is named twice"),
+                        ));
+                    }
+                    groups.push(g);
+                }
+                let u = em::unlabelled(&data, &start, &groups, &options);
                 let e: Vec<Estimate> = u
                     .fit
                     .tallies

@@ -128,7 +128,7 @@ fn unlabelled_runs_give_the_shapes_rates_near_enough() {
     // them), the same runs give the mark detector's rates within ±0.05.
     let method = Method::Unlabelled(EmOptions {
         bootstrap: 0,
-        unique: Some("observed-mark".to_owned()),
+        unique: vec!["observed-mark".to_owned()],
         ..EmOptions::default()
     });
     let c = Calibration::new(&domain, &logs, method).expect("a calibration");

@@ -84,7 +84,7 @@ fn estimate(episodes: &[Episode], unique: Option<&str>, bootstrap: usize) -> (f6
     let method = Method::Unlabelled(EmOptions {
         bootstrap,
         seed: 5,
-        unique: unique.map(str::to_owned),
+        unique: unique.into_iter().map(str::to_owned).collect(),
         ..EmOptions::default()
     });
     let c = Calibration::new(&domain, episodes, method).unwrap();
@@ -172,7 +172,7 @@ fn one_value_held_by_one_object_per_world() {
         let method = Method::Unlabelled(EmOptions {
             bootstrap: 40,
             seed: 9,
-            unique: unique.map(str::to_owned),
+            unique: unique.into_iter().map(str::to_owned).collect(),
             ..EmOptions::default()
         });
         let c = Calibration::new(&domain, &episodes, method).unwrap();
@@ -222,11 +222,18 @@ fn unique_names_a_simple_feature_read_and_its_value() {
     ] {
         let method = Method::Unlabelled(EmOptions {
             bootstrap: 0,
-            unique: Some(name.to_owned()),
+            unique: vec![name.to_owned()],
             ..EmOptions::default()
         });
         let e = Calibration::new(&domain, &episodes, method).unwrap_err();
         assert_eq!(e.kind, CalibrateErrorKind::Unique, "{name}: {e}");
         assert!(e.message.contains(says), "{name}: {e}");
     }
+    let method = Method::Unlabelled(EmOptions {
+        bootstrap: 0,
+        unique: vec!["observed-mark".into(), "observed-mark=false".into()],
+        ..EmOptions::default()
+    });
+    let e = Calibration::new(&domain, &episodes, method).unwrap_err();
+    assert!(e.message.contains("named twice"), "{e}");
 }

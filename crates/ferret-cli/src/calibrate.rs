@@ -37,9 +37,10 @@ pub struct Args {
     /// Unlabelled: a boolean feature at most one object per world holds
     /// (`observed-mark` where each world has one marked object), or a
     /// value at most one object has (`smell=ethanol`), fitted per run
-    /// rather than fact by fact (docs/calibrate.md).
+    /// rather than fact by fact (docs/calibrate.md). Repeat it for
+    /// several features.
     #[arg(long, value_name = "FEATURE[=VALUE]")]
-    unique: Option<String>,
+    unique: Vec<String>,
     /// Write the calibrated `sensor` items to FILE (created or replaced).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -75,7 +76,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         episodes.extend(ferret_calibrate::episodes(&shown, &text)?);
     }
     let labelled = !args.unlabelled && episodes.iter().any(|e| !e.truths.is_empty());
-    if labelled && args.unique.is_some() {
+    if labelled && !args.unique.is_empty() {
         bail!(
             "--unique models the truths an unlabelled calibration cannot see; these logs hold labels: add --unlabelled to use it"
         );
