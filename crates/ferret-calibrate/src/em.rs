@@ -93,8 +93,10 @@ impl Theta {
     /// The parameters at `v` (laid out as [`Theta::flat`]), or `None` if
     /// one is outside its range.
     fn at(&self, v: &[f64]) -> Option<Theta> {
+        // Rates and probabilities strictly inside (0, 1); a frequency
+        // positive (they are renormalised; one of a single value is 1).
         let inside = |x: f64| x > 1e-12 && x < 1.0 - 1e-12;
-        if !v.iter().all(|&x| inside(x)) {
+        if !v.iter().all(|&x| x > 1e-12 && x.is_finite()) {
             return None;
         }
         let mut it = v.iter().copied();
@@ -109,7 +111,10 @@ impl Theta {
                     fpr: p[1],
                 }
             })
-            .collect();
+            .collect::<Vec<Params>>();
+        if !params.iter().all(|p| inside(p.tpr) && inside(p.fpr)) {
+            return None;
+        }
         let normal = |mut x: Vec<f64>| {
             let total: f64 = x.iter().sum();
             x.iter_mut().for_each(|q| *q /= total);
@@ -123,7 +128,10 @@ impl Theta {
                 none: take(1)[0],
                 sizes: normal(take(s.sizes.len())),
             })
-            .collect();
+            .collect::<Vec<Shape>>();
+        if !shapes.iter().all(|s| inside(s.none)) {
+            return None;
+        }
         Some(Theta {
             params,
             freq,
@@ -516,6 +524,93 @@ pub(crate) fn start(declared: ferret_lang::model::Rates) -> Params {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::log::{Episode, Reading};
+
+    /// Worlds of 2–4 objects, one of which smells of ethanol, the others
+    /// of garbage or nothing, each smelled three times (tpr 0.8, 0.1 per
+    /// wrong value).
+    fn noses(seed: u64) -> Data {
+        let domain = ferret_lang::Domain::parse(
+            "smell-of(?obj : object){ robot-actions: (approach(?obj);smell(?obj)) }
+             feature smell(?x : object) : {ethanol, garbage, none} by smell-of(?x);",
+        )
+        .unwrap();
+        let values = ["ethanol", "garbage", "none"];
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let episodes: Vec<Episode> = (0..150)
+            .map(|i| {
+                let n = rng.random_range(2..=4usize);
+                let mut readings = Vec::new();
+                for o in 0..n {
+                    let truth = if o == 0 { 0 } else { rng.random_range(1..3) };
+                    for _ in 0..3 {
+                        let u: f64 = rng.random();
+                        let wrong: Vec<usize> = (0..3).filter(|&v| v != truth).collect();
+                        let v = if u < 0.8 {
+                            truth
+                        } else {
+                            wrong[usize::from(u >= 0.9)]
+                        };
+                        readings.push(Reading {
+                            template: "smell-of".into(),
+                            fact: format!("smell(o{o})"),
+                            value: Some(values[v].into()),
+                            distance: None,
+                            at: String::new(),
+                        });
+                    }
+                }
+                Episode {
+                    name: format!("world {i}"),
+                    readings,
+                    ..Episode::default()
+                }
+            })
+            .collect();
+        Data::resolve(&domain, &episodes).unwrap()
+    }
+
+    /// The accelerated fit ends where plain EM steps end, in fewer steps,
+    /// with and without the run-level model (whose one place makes the
+    /// set sizes a single frequency of 1, which the jump must accept).
+    #[test]
+    fn the_accelerated_fit_ends_where_plain_em_does() {
+        let data = noses(4);
+        let ones = vec![1.0; data.facts.len()];
+        let start = [Params {
+            tpr: 0.9,
+            fpr: 0.05,
+        }];
+        let groups = [Groups::new(&data, 0, 0, "smell").unwrap()];
+        for unique in [&[][..], &groups[..]] {
+            let fast = fit(&data, &ones, &start, unique, None, 20_000);
+            let mut theta = Theta {
+                params: start.to_vec(),
+                freq: vec![vec![1.0 / 3.0; 3]],
+                shapes: unique.iter().map(Groups::start).collect(),
+            };
+            let mut plain = 0;
+            loop {
+                let (next, _) = step(&data, &ones, unique, &theta);
+                plain += 1;
+                let done = next.distance(&theta) < 1e-12;
+                theta = next;
+                if done {
+                    break;
+                }
+            }
+            for (a, b) in fast.params.iter().zip(&theta.params) {
+                assert!((a.tpr - b.tpr).abs() < 1e-8, "{a:?} against {b:?}");
+                assert!((a.fpr - b.fpr).abs() < 1e-8, "{a:?} against {b:?}");
+            }
+            assert!(
+                fast.iterations * 2 < plain,
+                "{} steps accelerated, {plain} plain ({} run-level models)",
+                fast.iterations,
+                unique.len()
+            );
+        }
+    }
 
     #[test]
     fn quantiles_by_hand() {

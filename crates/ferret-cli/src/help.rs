@@ -58,6 +58,10 @@ pub const EXAMPLES: &[(&[&str], &[Example])] = &[
                 "ferret calibrate --domain my.fer --unlabelled --patch my-calibrated.fer runs/",
                 "without labels, writing the domain with the estimates in place",
             ),
+            ex(
+                "ferret calibrate --unlabelled --unique observed-mark runs/",
+                "without labels, from worlds that each hold one marked object",
+            ),
         ],
     ),
     (
