@@ -10,7 +10,9 @@
 //! feature declared held by one object per world (`EmOptions::unique`),
 //! the rates come back within 0.03 and the bootstrap's intervals hold them.
 
-use ferret_calibrate::{CalibrateErrorKind, Calibration, EmOptions, Episode, Method, Reading};
+use ferret_calibrate::{
+    CalibrateErrorKind, Calibration, EmOptions, Episode, LEVEL, Method, Reading,
+};
 use ferret_lang::Domain;
 use ferret_lang::model::Slot;
 use rand::rngs::ChaCha8Rng;
@@ -236,4 +238,66 @@ fn unique_names_a_simple_feature_read_and_its_value() {
     });
     let e = Calibration::new(&domain, &episodes, method).unwrap_err();
     assert!(e.message.contains("named twice"), "{e}");
+    // An object read from 13 places: 2^13 sets a run is too many.
+    let mut many = worlds(3, 1);
+    many[0].readings = (1..=13)
+        .map(|l| Reading {
+            template: "look".into(),
+            fact: format!("observed-mark(o0, o0/l{l})"),
+            value: Some("false".into()),
+            distance: None,
+            at: String::new(),
+        })
+        .collect();
+    let method = Method::Unlabelled(EmOptions {
+        bootstrap: 0,
+        unique: vec!["observed-mark".into()],
+        ..EmOptions::default()
+    });
+    let e = Calibration::new(&domain, &many, method).unwrap_err();
+    assert!(
+        e.message.contains(
+            "read from 13 places: the model sums over every set of them, and takes at most 12"
+        ),
+        "{e}"
+    );
+}
+
+/// How often the bootstrap intervals of the run-level fit hold the truth:
+/// 200 data sets of 400 worlds read as above, 100 resamples each; the
+/// claim is 95 % give or take 5. A measurement of 17 minutes on 2 cores,
+/// run with `cargo test -p ferret-calibrate --release --test integration
+/// -- --ignored coverage`. **It fails** (2026-12-18: tpr covered in 88 %,
+/// fpr in 96.5 %, mean tpr 0.7076): docs/calibrate.md says why.
+#[test]
+#[ignore = "a measurement of minutes"]
+fn coverage_of_the_run_level_intervals() {
+    use rayon::prelude::*;
+    let sets = 200;
+    let hits: Vec<(bool, bool, f64)> = (0..sets)
+        .into_par_iter()
+        .map(|k| {
+            let episodes = worlds(1000 + k, 400);
+            let domain = Domain::parse(DOMAIN).unwrap();
+            let method = Method::Unlabelled(EmOptions {
+                bootstrap: 100,
+                seed: k,
+                unique: vec!["observed-mark".into()],
+                ..EmOptions::default()
+            });
+            let c = Calibration::new(&domain, &episodes, method).unwrap();
+            let e = c.estimate("look", Slot::Otherwise).unwrap();
+            (e.tpr.contains(TPR), e.fpr.contains(FPR), e.tpr.value)
+        })
+        .collect();
+    let rate = |f: &dyn Fn(&(bool, bool, f64)) -> bool| {
+        hits.iter().filter(|h| f(h)).count() as f64 / sets as f64
+    };
+    let (tpr, fpr) = (rate(&|h| h.0), rate(&|h| h.1));
+    let mean = hits.iter().map(|h| h.2).sum::<f64>() / sets as f64;
+    eprintln!("coverage over {sets} data sets: tpr {tpr}, fpr {fpr}; mean tpr {mean:.4}");
+    // 200 trials: the binomial standard deviation of 95 % is 1.5 %.
+    for (what, r) in [("tpr", tpr), ("fpr", fpr)] {
+        assert!((r - LEVEL).abs() <= 0.05, "{what}: covered in {r}");
+    }
 }
