@@ -140,6 +140,9 @@ pub struct Calibration {
     pub labelled_readings: usize,
     /// Expectation-maximisation iterations (unlabelled calibration).
     pub iterations: usize,
+    /// The features (or values) fitted with one holder per world
+    /// ([`EmOptions::unique`]), as given.
+    pub unique: Vec<String>,
     estimates: Vec<Estimate>,
 }
 
@@ -196,6 +199,10 @@ impl Calibration {
                 .flat_map(|f| &f.readings)
                 .filter(|o| o.key == k)
                 .count()
+        };
+        let unique = match &method {
+            Method::Unlabelled(o) => o.unique.clone(),
+            Method::Labelled => Vec::new(),
         };
         let (name, labelled_readings, iterations, mut estimates) = match method {
             Method::Labelled => {
@@ -257,6 +264,7 @@ impl Calibration {
             readings: data.readings(),
             labelled_readings,
             iterations,
+            unique,
             estimates,
         })
     }

@@ -109,7 +109,7 @@ impl Calibration {
     pub fn fragment(&self, domain: &Domain) -> String {
         let mut out = format!(
             "// Calibrated by `ferret calibrate` ({}, {}, {}).\n",
-            self.method,
+            self.method_text(),
             count(self.episodes, "episode"),
             count(self.readings, "reading")
         );
@@ -159,7 +159,7 @@ impl Calibration {
             }
             out.push_str(&format!(
                 "\n// Calibrated by `ferret calibrate` ({}, {}).\n{appended}",
-                self.method,
+                self.method_text(),
                 count(self.episodes, "episode")
             ));
         }
@@ -172,11 +172,29 @@ impl Calibration {
         Ok(out)
     }
 
+    /// The method, with the features fitted one holder per world.
+    fn method_text(&self) -> String {
+        if self.unique.is_empty() {
+            self.method.to_owned()
+        } else {
+            format!(
+                "{}, one holder per world: {}",
+                self.method,
+                self.unique.join(", ")
+            )
+        }
+    }
+
     /// A table of the estimates against the declared rates, in words.
     pub fn report(&self) -> String {
         let mut out = format!(
-            "{} calibration: {}, {}",
+            "{} calibration{}: {}, {}",
             self.method,
+            if self.unique.is_empty() {
+                String::new()
+            } else {
+                format!(" (one holder per world: {})", self.unique.join(", "))
+            },
             count(self.episodes, "episode"),
             count(self.readings, "reading")
         );

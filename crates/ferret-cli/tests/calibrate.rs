@@ -82,6 +82,12 @@ fn eval_logs_calibrate_the_domain() {
         "{}",
         stdout(&o)
     );
+    assert!(
+        stdout(&o)
+            .contains("unlabelled calibration (one holder per world: observed-mark): 30 episodes"),
+        "{}",
+        stdout(&o)
+    );
     // What --unique cannot take, named.
     for (extra, want) in [
         (
