@@ -144,12 +144,18 @@ impl Theta {
             .iter()
             .zip(other.flat())
             .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max)
+            // A NaN is not convergence.
+            .fold(
+                0.0,
+                |m, d| if d.is_nan() { f64::INFINITY } else { m.max(d) },
+            )
     }
 }
 
 /// Fits the rates to `data`'s facts taken `weights[f]` times each (1 for
-/// every fact, or a bootstrap's counts), from `start`; the facts of
+/// every fact, or a bootstrap's counts of episodes: the weights are the
+/// same within an episode, which the run-level model relies on), from
+/// `start`; the facts of
 /// each `unique` feature under its run-level model (from `shapes`, or from
 /// its own start), the others independent.
 ///
@@ -230,7 +236,7 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
     let params = &theta.params;
     let mut tallies = vec![Tally::default(); data.keys.len()];
     let mut counts: Vec<Vec<f64>> = theta.freq.iter().map(|v| vec![0.0; v.len()]).collect();
-    let mut held = vec![
+    let mut p_held = vec![
         0.0;
         if unique.is_empty() {
             0
@@ -260,7 +266,7 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
                 held - other
             })
             .collect();
-        unique_counts.push(g.expect(sh, &ratio, |f| weights[f], &mut held));
+        unique_counts.push(g.expect(sh, &ratio, |f| weights[f], &mut p_held));
     }
     let mut post = Vec::new();
     for (i, (f, &w)) in data.facts.iter().zip(weights).enumerate() {
@@ -270,6 +276,10 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
         let info = &data.features[f.feature];
         post.clear();
         if let Some(g) = unique.iter().find(|g| g.feature == f.feature) {
+            if p_held[i].is_nan() {
+                // Its run's readings fit no holder: left out.
+                continue;
+            }
             // P(truth = v | the run's readings), from the run-level model:
             // the held value with the run's P, else the others as the
             // fact's readings weigh them.
@@ -284,14 +294,14 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
             );
             let rest = other_values(&theta.freq[f.feature], g.value);
             post.extend(lls.iter().zip(&rest).map(|(ll, r)| {
-                (1.0 - held[i])
+                (1.0 - p_held[i])
                     * if *r > 0.0 {
                         (r.ln() + ll - other).exp()
                     } else {
                         0.0
                     }
             }));
-            post[g.value as usize] = held[i];
+            post[g.value as usize] = p_held[i];
             for (c, q) in counts[f.feature].iter_mut().zip(&post) {
                 *c += w * q;
             }
@@ -351,18 +361,18 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
     (next, tallies)
 }
 
-/// The frequencies of the values other than `held`, renormalised (0 at
-/// `held`).
-fn other_values(freq: &[f64], held: u32) -> Vec<f64> {
+/// The frequencies of the values other than `value`, renormalised (0 at
+/// `value`).
+fn other_values(freq: &[f64], value: u32) -> Vec<f64> {
     let total: f64 = freq
         .iter()
         .enumerate()
-        .filter(|&(v, _)| v as u32 != held)
+        .filter(|&(v, _)| v as u32 != value)
         .map(|(_, q)| q)
         .sum();
     freq.iter()
         .enumerate()
-        .map(|(v, q)| if v as u32 == held { 0.0 } else { q / total })
+        .map(|(v, q)| if v as u32 == value { 0.0 } else { q / total })
         .collect()
 }
 

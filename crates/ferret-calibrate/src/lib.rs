@@ -302,6 +302,11 @@ fn unique_groups(
             "`{name}` is a complex feature: name the simple feature a sensor reads (such as `observed-mark` for `marked`)"
         )));
     };
+    if simple.values().len() < 2 {
+        return Err(wrong(format!(
+            "`{name}` has one value: every object has it"
+        )));
+    }
     let value = match value {
         Some(v) => simple.value_index(v).ok_or_else(|| {
             wrong(format!(

@@ -91,6 +91,9 @@ impl Groups {
             for facts in &mut objects {
                 let mut seen: Vec<u32> = Vec::new();
                 for (f, slot) in facts.iter_mut() {
+                    if seen.len() > MAX_PLACES as usize {
+                        break;
+                    }
                     let p = data.facts[*f].place;
                     *slot = match seen.iter().position(|&q| q == p) {
                         Some(i) => i as u32,
@@ -114,7 +117,7 @@ impl Groups {
             return Err(CalibrateError::new(
                 CalibrateErrorKind::Unique,
                 format!(
-                    "an object's `{name}` is read from {places} places: the model sums over every set of them, and takes at most {MAX_PLACES}"
+                    "an object's `{name}` is read from more than {MAX_PLACES} places: the model sums over every set of them, and takes at most {MAX_PLACES}"
                 ),
             ));
         }
@@ -126,7 +129,8 @@ impl Groups {
         })
     }
 
-    /// The start of a fit: every set size, and no holder, equally likely.
+    /// The start of a fit: every set size equally likely, and no holder
+    /// at 1 / (L + 2).
     pub fn start(&self) -> Shape {
         Shape {
             none: 1.0 / f64::from(self.places + 2),
@@ -164,8 +168,21 @@ impl Groups {
             sizes: vec![0.0; l],
             runs: 0.0,
         };
-        let mut terms: Vec<f64> = Vec::new();
+        // lift[s]: the sum of the set's places' ratios, by subset (each set
+        // from the one without its lowest place); two passes over a run's
+        // objects, so that memory stays one object's sets.
+        let mut lift: Vec<f64> = vec![0.0; sets + 1];
         let mut slots: Vec<f64> = vec![0.0; l];
+        let mut at: Vec<f64> = vec![0.0; l];
+        let lifts = |facts: &[(usize, u32)], slots: &mut Vec<f64>, lift: &mut Vec<f64>| {
+            slots.iter_mut().for_each(|x| *x = 0.0);
+            for &(f, slot) in facts {
+                slots[slot as usize] += ratio[f];
+            }
+            for s in 1..=sets {
+                lift[s] = lift[s & (s - 1)] + slots[s.trailing_zeros() as usize];
+            }
+        };
         for objects in &self.runs {
             let Some(&(first, _)) = objects.first().and_then(|o| o.first()) else {
                 continue;
@@ -174,42 +191,48 @@ impl Groups {
             if w == 0.0 {
                 continue;
             }
+            // Term (g, s): ln P(object g holds set s, readings) up to the
+            // run's common factor P(readings | nothing holds).
             let holder = (1.0 - shape.none).ln() - (objects.len() as f64).ln();
-            // terms[g * sets + s]: ln P(object g holds set s, readings) up to
-            // the run's common factor P(readings | nothing holds).
-            terms.clear();
+            let none = shape.none.ln();
+            let (mut top, mut z) = (none, 1.0);
             for facts in objects {
-                slots.iter_mut().for_each(|x| *x = 0.0);
-                for &(f, slot) in facts {
-                    slots[slot as usize] += ratio[f];
-                }
-                for (s, prior) in (1..=sets).zip(&set_prior) {
-                    let lift: f64 = (0..l).filter(|i| s & (1 << i) != 0).map(|i| slots[i]).sum();
-                    terms.push(holder + prior + lift);
+                lifts(facts, &mut slots, &mut lift);
+                for s in 1..=sets {
+                    let t = holder + set_prior[s - 1] + lift[s];
+                    if t > top {
+                        z = z * (top - t).exp() + 1.0;
+                        top = t;
+                    } else {
+                        z += (t - top).exp();
+                    }
                 }
             }
-            let none = shape.none.ln();
-            let top = terms.iter().copied().fold(none, f64::max);
-            let z = (none - top).exp() + terms.iter().map(|t| (t - top).exp()).sum::<f64>();
             let lnz = top + z.ln();
             if !lnz.is_finite() {
+                // Readings no rates can explain: the run's facts are left
+                // out of the tallies (NaN), not taken as not held.
+                for &(f, _) in objects.iter().flatten() {
+                    truth[f] = f64::NAN;
+                }
                 continue;
             }
             counts.runs += w;
             counts.none += w * (none - lnz).exp();
-            for (g, facts) in objects.iter().enumerate() {
-                slots.iter_mut().for_each(|x| *x = 0.0);
+            for facts in objects {
+                lifts(facts, &mut slots, &mut lift);
+                at.iter_mut().for_each(|x| *x = 0.0);
                 for s in 1..=sets {
-                    let p = (terms[g * sets + s - 1] - lnz).exp();
+                    let p = (holder + set_prior[s - 1] + lift[s] - lnz).exp();
                     counts.sizes[s.count_ones() as usize - 1] += w * p;
-                    for (i, x) in slots.iter_mut().enumerate() {
+                    for (i, x) in at.iter_mut().enumerate() {
                         if s & (1 << i) != 0 {
                             *x += p;
                         }
                     }
                 }
                 for &(f, slot) in facts {
-                    truth[f] = slots[slot as usize];
+                    truth[f] = at[slot as usize];
                 }
             }
         }

@@ -257,7 +257,7 @@ fn unique_names_a_simple_feature_read_and_its_value() {
     let e = Calibration::new(&domain, &many, method).unwrap_err();
     assert!(
         e.message.contains(
-            "read from 13 places: the model sums over every set of them, and takes at most 12"
+            "read from more than 12 places: the model sums over every set of them, and takes at most 12"
         ),
         "{e}"
     );
