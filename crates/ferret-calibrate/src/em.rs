@@ -244,28 +244,33 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
             data.facts.len()
         }
     ];
+    // Per fact of a unique feature: its posterior over the values other
+    // than the held one, given that it has another (each sums to 1).
+    let mut others: Vec<Vec<f64>> = vec![Vec::new(); p_held.len()];
     let mut unique_counts = Vec::with_capacity(unique.len());
+    let mut lls = Vec::new();
     for (g, sh) in unique.iter().zip(&theta.shapes) {
-        let mut lls = Vec::new();
-        let ratio: Vec<f64> = data
-            .facts
-            .iter()
-            .map(|f| {
-                if f.feature != g.feature {
-                    return 0.0;
-                }
-                let info = &data.features[f.feature];
-                let (held, other) = split(
-                    g,
-                    f,
-                    params,
-                    info.true_index,
-                    &theta.freq[f.feature],
-                    &mut lls,
-                );
-                held - other
-            })
-            .collect();
+        let info = &data.features[g.feature];
+        let rest = other_values(&theta.freq[g.feature], g.value);
+        let mut ratio = vec![0.0; data.facts.len()];
+        for (i, f) in data.facts.iter().enumerate() {
+            if f.feature != g.feature {
+                continue;
+            }
+            let (held, other) = split(f, params, info.true_index, g.value, &rest, &mut lls);
+            ratio[i] = held - other;
+            others[i] = lls
+                .iter()
+                .zip(&rest)
+                .map(|(ll, r)| {
+                    if *r > 0.0 {
+                        (r.ln() + ll - other).exp()
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+        }
         unique_counts.push(g.expect(sh, &ratio, |f| weights[f], &mut p_held));
     }
     let mut post = Vec::new();
@@ -283,24 +288,7 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
             // P(truth = v | the run's readings), from the run-level model:
             // the held value with the run's P, else the others as the
             // fact's readings weigh them.
-            let mut lls = Vec::new();
-            let (_, other) = split(
-                g,
-                f,
-                params,
-                info.true_index,
-                &theta.freq[f.feature],
-                &mut lls,
-            );
-            let rest = other_values(&theta.freq[f.feature], g.value);
-            post.extend(lls.iter().zip(&rest).map(|(ll, r)| {
-                (1.0 - p_held[i])
-                    * if *r > 0.0 {
-                        (r.ln() + ll - other).exp()
-                    } else {
-                        0.0
-                    }
-            }));
+            post.extend(others[i].iter().map(|q| (1.0 - p_held[i]) * q));
             post[g.value as usize] = p_held[i];
             for (c, q) in counts[f.feature].iter_mut().zip(&post) {
                 *c += w * q;
@@ -376,40 +364,40 @@ fn other_values(freq: &[f64], value: u32) -> Vec<f64> {
         .collect()
 }
 
-/// For a fact of `g`'s feature: ln P(its readings | the held value) and
-/// ln P(its readings | another value), the other values weighed by their
-/// frequencies `freq`; `lls` gets ln P(its readings | v) for each value v.
+/// For a fact of a unique feature: ln P(its readings | the held `value`)
+/// and ln P(its readings | another value), the other values weighed by
+/// `rest` ([`other_values`]); `lls` gets ln P(its readings | v) for each
+/// value v.
 fn split(
-    g: &Groups,
     f: &Fact,
     params: &[Params],
     true_index: Option<u32>,
-    freq: &[f64],
+    value: u32,
+    rest: &[f64],
     lls: &mut Vec<f64>,
 ) -> (f64, f64) {
     lls.clear();
-    lls.extend((0..freq.len() as u32).map(|v| {
+    lls.extend((0..rest.len() as u32).map(|v| {
         f.readings
             .iter()
             .filter_map(|o| Some(likelihood(params[o.key], true_index, o.read?, v).ln()))
             .sum::<f64>()
     }));
-    let rest = other_values(freq, g.value);
     let top = lls
         .iter()
-        .zip(&rest)
+        .zip(rest)
         .filter(|(_, r)| **r > 0.0)
         .map(|(ll, _)| *ll)
         .fold(f64::NEG_INFINITY, f64::max);
     let other = top
         + lls
             .iter()
-            .zip(&rest)
+            .zip(rest)
             .filter(|(_, r)| **r > 0.0)
             .map(|(ll, r)| r * (ll - top).exp())
             .sum::<f64>()
             .ln();
-    (lls[g.value as usize], other)
+    (lls[value as usize], other)
 }
 
 fn add(into: &mut Tally, one: &Tally, w: f64) {
