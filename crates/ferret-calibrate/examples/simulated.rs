@@ -13,6 +13,14 @@
 //! `gen 200 1000 2000 600000`; a sixth argument `matched` runs the true
 //! sensors as declared (the `paper-noise` profile) instead. Calibration runs use seeds from the first
 //! seed, the unlabelled ones the next, the search the ones after.
+//!
+//! ```text
+//! cargo run --release -p ferret-calibrate --example simulated -- \
+//!     coverage [series] [data sets] [runs per set] [first seed]
+//! ```
+//!
+//! measures instead how often the `--unique` fit's intervals hold the true
+//! rates (defaults `gen 100 400 900000`).
 
 use std::sync::Arc;
 
@@ -113,10 +121,80 @@ fn search(g: &Generator, domain: Option<&Arc<Domain>>, adapt: f64, seeds: std::o
     );
 }
 
+/// How often the `--unique` fit's intervals hold the true rates of the
+/// mark detector (series 1) or the nose (series 2): `sets` data sets of
+/// `runs` unlabelled runs each, from seed `first` on, the default 200
+/// resamples each.
+fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
+    let g = generator(series);
+    let domain = g.generate(first).domain().clone();
+    let (template, unique, tpr, fpr) = if series == "gen2" {
+        let nose = sensors().nose;
+        let values = match domain
+            .feature_id("smell")
+            .map(|id| domain.feature(id).kind())
+        {
+            Some(ferret_lang::model::FeatureKind::Simple(s)) => s.values().len() as f64,
+            _ => 2.0,
+        };
+        let wrong = (1.0 - nose.accuracy) / (values - 1.0);
+        ("smell-of", "smell=ethanol", nose.accuracy, wrong)
+    } else {
+        let cam = sensors().camera;
+        let (tpr, fpr) = (1.0 - cam.mark_miss, cam.mark_false_positive);
+        ("look-for-mark", "observed-mark", tpr, fpr)
+    };
+    println!(
+        "coverage, series {series}: {sets} sets of {runs} unlabelled runs from seed {first}, `--unique {unique}`, {template} true tpr {tpr:.4} fpr {fpr:.5}"
+    );
+    let (mut hits, mut sum) = ([0u32; 2], 0.0);
+    for k in 0..sets {
+        let start = first + k * runs;
+        let u = logs(&g, start..start + runs);
+        let options = EmOptions {
+            unique: vec![unique.to_owned()],
+            seed: k,
+            ..EmOptions::default()
+        };
+        let c = Calibration::new(&domain, &u, Method::Unlabelled(options))
+            .expect("unlabelled calibration");
+        let e = c
+            .estimate(template, Slot::Otherwise)
+            .expect("the template is read");
+        let inside = [e.tpr.contains(tpr), e.fpr.contains(fpr)];
+        for (h, i) in hits.iter_mut().zip(inside) {
+            *h += u32::from(i);
+        }
+        sum += e.tpr.value;
+        println!(
+            "  set {k}: tpr {:.4} [{:.4}, {:.4}] {}, fpr {:.5} [{:.5}, {:.5}] {}",
+            e.tpr.value,
+            e.tpr.low,
+            e.tpr.high,
+            inside[0],
+            e.fpr.value,
+            e.fpr.low,
+            e.fpr.high,
+            inside[1]
+        );
+    }
+    let n = sets as f64;
+    println!(
+        "covered: tpr {:.3}, fpr {:.3} of {sets} sets; mean tpr {:.4}",
+        f64::from(hits[0]) / n,
+        f64::from(hits[1]) / n,
+        sum / n
+    );
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let arg = |i: usize, default: u64| args.get(i).and_then(|a| a.parse().ok()).unwrap_or(default);
     let series = args.first().map(String::as_str).unwrap_or("gen");
+    if series == "coverage" {
+        let series = args.get(1).map(String::as_str).unwrap_or("gen");
+        return coverage(series, arg(2, 100), arg(3, 400), arg(4, 900_000));
+    }
     let (labelled, unlabelled, searches, first) =
         (arg(1, 200), arg(2, 1000), arg(3, 2000), arg(4, 600_000));
     let g = generator(series);

@@ -60,6 +60,9 @@ pub(crate) struct Data {
     pub facts: Vec<Fact>,
     /// The facts of each episode, as a range of `facts`.
     pub episodes: Vec<std::ops::Range<usize>>,
+    /// Each episode's candidates, numbered as its facts' objects (a
+    /// candidate never read gets a number no fact has).
+    pub candidates: Vec<Vec<u32>>,
     /// Labels that name a value the feature does not have (left out).
     pub bad_labels: usize,
 }
@@ -150,6 +153,23 @@ impl Data {
                 data.facts[k].readings.push(Obs { key, read });
             }
             data.episodes.push(start..data.facts.len());
+            let read = objects.len() as u32;
+            let mut unread: BTreeMap<&str, u32> = BTreeMap::new();
+            let mut candidates: Vec<u32> = Vec::new();
+            let mut seen = std::collections::BTreeSet::new();
+            for c in &e.candidates {
+                let o = match objects.get(c.trim()) {
+                    Some(&(o, _)) => o,
+                    None => {
+                        let n = read + unread.len() as u32;
+                        *unread.entry(c.trim()).or_insert(n)
+                    }
+                };
+                if seen.insert(o) {
+                    candidates.push(o);
+                }
+            }
+            data.candidates.push(candidates);
         }
         let mut by_index: Vec<(usize, Key)> = keys.into_iter().map(|(k, i)| (i, k)).collect();
         by_index.sort();

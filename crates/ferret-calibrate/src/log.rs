@@ -1,7 +1,9 @@
 //! Logged runs as calibration reads them: the engine's `read` records (one
-//! per reading, with its template, fact, value and distance) and, in a
-//! labelled run, a `truth` record (the true value of facts read). Every
-//! other record is passed over, so a whole `trace.jsonl` of `ferret run`,
+//! per reading, with its template, fact, value and distance), its
+//! `perceived` records (the objects that became candidates, which
+//! `--unique` weighs as possible holders though some were never read) and,
+//! in a labelled run, a `truth` record (the true value of facts read).
+//! Every other record is passed over, so a whole `trace.jsonl` of `ferret run`,
 //! a served session's `trace` records or an episode log of `ferret eval
 //! --logs` can be given as it is.
 
@@ -36,6 +38,11 @@ pub struct Episode {
     pub readings: Vec<Reading>,
     /// The true value of facts, by fact (empty for an unlabelled run).
     pub truths: BTreeMap<String, String>,
+    /// The objects that became candidates, in the order they did (from
+    /// the `new_candidates` of `perceived` records; a name given twice is
+    /// one object): under `--unique`, each is as likely to be the holder
+    /// as an object read.
+    pub candidates: Vec<String>,
 }
 
 /// The episodes of one log's JSON lines, `name` naming the log in errors.
@@ -66,15 +73,16 @@ pub fn episodes(name: &str, text: &str) -> Result<Vec<Episode>, CalibrateError> 
             return Err(bad(&at, "a record without an `event` name".into()));
         };
         match event {
-            "start" if !current.readings.is_empty() || !current.truths.is_empty() => {
+            "start" if !current.is_empty() => {
                 out.push(std::mem::take(&mut current));
             }
             "read" => current.readings.push(reading(&record, at)?),
+            "perceived" => candidates(&record, &at, &mut current.candidates)?,
             "truth" => truths(&record, &at, &mut current.truths)?,
             _ => {}
         }
     }
-    if !current.readings.is_empty() || !current.truths.is_empty() {
+    if !current.is_empty() {
         out.push(current);
     }
     let many = out.len() > 1;
@@ -167,6 +175,34 @@ fn truths(
     Ok(())
 }
 
+/// The objects of a `perceived` record's `new_candidates`, when it has
+/// them (a record without the list is one of another tool's, passed
+/// over); an object named twice is one candidate (`Data::resolve`).
+fn candidates(record: &Value, at: &str, into: &mut Vec<String>) -> Result<(), CalibrateError> {
+    let Some(list) = record.get("new_candidates") else {
+        return Ok(());
+    };
+    let objects = list.as_array().and_then(|l| {
+        l.iter()
+            .map(|c| c.get("object").and_then(Value::as_str))
+            .collect::<Option<Vec<&str>>>()
+    });
+    let Some(objects) = objects else {
+        return Err(bad(
+            at,
+            "a `perceived` record whose `new_candidates` are not [{\"object\": ...}, ...]".into(),
+        ));
+    };
+    into.extend(objects.into_iter().map(str::to_owned));
+    Ok(())
+}
+
+impl Episode {
+    fn is_empty(&self) -> bool {
+        self.readings.is_empty() && self.truths.is_empty() && self.candidates.is_empty()
+    }
+}
+
 fn bad(at: &str, why: String) -> CalibrateError {
     CalibrateError::new(CalibrateErrorKind::Log, format!("{at}: {why}"))
 }
@@ -195,6 +231,14 @@ mod tests {
             ),
             (r#"{"event":"truth"}"#, "without its `facts`"),
             (
+                r#"{"event":"perceived","new_candidates":[{"p":0.5}]}"#,
+                "x:1: a `perceived` record whose `new_candidates` are not",
+            ),
+            (
+                r#"{"event":"perceived","new_candidates":"gb-1"}"#,
+                "whose `new_candidates` are not",
+            ),
+            (
                 r#"{"event":"truth","facts":[{"fact":"f(a)","value":"x"},{"fact":"f(a)","value":"y"}]}"#,
                 "`f(a)` is labelled both `x` and `y`",
             ),
@@ -220,5 +264,15 @@ mod tests {
         assert_eq!(e[1].name, "x (episode 2)");
         assert_eq!(e[1].readings[1].at, "x:7");
         assert_eq!(e[0].readings[0].value, None);
+    }
+
+    #[test]
+    fn candidates_come_from_perceived_records() {
+        let log = r#"{"event":"perceived","step":0,"new_objects":["a","b","c"],"new_candidates":[{"object":"a","p":0.8},{"object":"c","p":0.8}]}
+{"event":"perceived","step":1,"new_objects":[]}
+{"event":"perceived","step":2,"new_candidates":[{"object":"d"},{"object":"a"}]}"#;
+        let e = episodes("x", log).unwrap();
+        assert_eq!(e.len(), 1);
+        assert_eq!(e[0].candidates, ["a", "c", "d", "a"]);
     }
 }

@@ -12,9 +12,13 @@
 //! has, the engine's choices depend only on what was read, and they no
 //! longer bias the fit.
 //!
-//! The model: in each run, with probability `none` no object read holds
-//! the feature; otherwise one of the G objects read does, each equally
-//! likely, and the others hold none of their facts. The holder's facts
+//! The model: in each run, with probability `none` none of the run's G
+//! objects holds the feature; otherwise one of them does, each equally
+//! likely, and the others hold none of their facts. The run's objects are
+//! those read and the candidates never read (the logs' `perceived`
+//! records name them): a search that stops at the holder leaves the
+//! candidates after it unread, and without them the holder's share of a
+//! run would depend on where the search stopped. The holder's facts
 //! are those of a set of its places (its locations, read or not); the
 //! set's size k (1 to L, the most places any object was read from) has a
 //! frequency of its own, and each set of that size is equally likely (the
@@ -37,8 +41,21 @@ pub(crate) struct Groups {
     pub value: u32,
     /// L: the most places any object was read from.
     places: u32,
-    /// Per run: its objects, each the facts read of it, as (fact, place).
-    runs: Vec<Vec<Vec<(usize, u32)>>>,
+    /// The runs that read the feature.
+    runs: Vec<Run>,
+}
+
+/// One run's objects.
+#[derive(Clone, Debug)]
+struct Run {
+    /// The objects read, each the facts read of it, as (fact, place).
+    read: Vec<Vec<(usize, u32)>>,
+    /// Candidates of which the feature was never read: each is as likely
+    /// the holder as a read one, with every set of places as likely as
+    /// its prior says.
+    unread: u32,
+    /// One of its facts, whose weight is the run's.
+    first: usize,
 }
 
 /// The model's own parameters during a fit.
@@ -69,7 +86,7 @@ impl Groups {
     ) -> Result<Groups, CalibrateError> {
         let mut places = 0;
         let mut runs = Vec::with_capacity(data.episodes.len());
-        for e in &data.episodes {
+        for (e, candidates) in data.episodes.iter().zip(&data.candidates) {
             let mut objects: Vec<Vec<(usize, u32)>> = Vec::new();
             let mut index: Vec<Option<usize>> = Vec::new();
             for f in e.clone() {
@@ -105,7 +122,19 @@ impl Groups {
                 }
                 places = places.max(seen.len() as u32);
             }
-            runs.push(objects);
+            // A run that never read the feature tells nothing of it.
+            let Some(&(first, _)) = objects.first().and_then(|o| o.first()) else {
+                continue;
+            };
+            let unread = candidates
+                .iter()
+                .filter(|&&c| index.get(c as usize).copied().flatten().is_none())
+                .count() as u32;
+            runs.push(Run {
+                read: objects,
+                unread,
+                first,
+            });
         }
         if places == 0 {
             return Err(CalibrateError::new(
@@ -183,19 +212,24 @@ impl Groups {
                 lift[s] = lift[s & (s - 1)] + slots[s.trailing_zeros() as usize];
             }
         };
-        for objects in &self.runs {
-            let Some(&(first, _)) = objects.first().and_then(|o| o.first()) else {
-                continue;
-            };
-            let w = weight(first);
+        for run in &self.runs {
+            let (objects, w) = (&run.read, weight(run.first));
             if w == 0.0 {
                 continue;
             }
             // Term (g, s): ln P(object g holds set s, readings) up to the
             // run's common factor P(readings | nothing holds).
-            let holder = (1.0 - shape.none).ln() - (objects.len() as f64).ln();
+            let g = objects.len() as f64 + f64::from(run.unread);
+            let holder = (1.0 - shape.none).ln() - g.ln();
             let none = shape.none.ln();
-            let (mut top, mut z) = (none, 1.0);
+            // The candidates never read: their readings are those of no
+            // holder, so they add their share of the holder's mass as is.
+            let unread = holder + f64::from(run.unread).ln();
+            let (mut top, mut z) = if unread > none {
+                (unread, 1.0 + (none - unread).exp())
+            } else {
+                (none, 1.0 + (unread - none).exp())
+            };
             for facts in objects {
                 lifts(facts, &mut slots, &mut lift);
                 for s in 1..=sets {
@@ -219,6 +253,10 @@ impl Groups {
             }
             counts.runs += w;
             counts.none += w * (none - lnz).exp();
+            let p = (unread - lnz).exp();
+            for (c, f) in counts.sizes.iter_mut().zip(&shape.sizes) {
+                *c += w * p * f;
+            }
             for facts in objects {
                 lifts(facts, &mut slots, &mut lift);
                 at.iter_mut().for_each(|x| *x = 0.0);
@@ -241,12 +279,19 @@ impl Groups {
 }
 
 impl Counts {
-    /// The M step: the frequencies, moved off 0 by half a run each.
+    /// The M step: the set sizes' frequencies moved off 0 by half a run
+    /// each, `none` by a millionth of one.
+    ///
+    /// Why so little for `none`: it is often near 0 (every world has a
+    /// holder, and most searches perceive it), and half a run each way,
+    /// a prior that pulls it towards ½, moved the mark detector's tpr of
+    /// 0.70 to 0.710 on average in data sets of 400 synthetic worlds,
+    /// where the millionth leaves 0.706 (`tests/unique.rs`' worlds).
     pub fn shape(&self) -> Shape {
         let n = self.sizes.len() as f64;
         let held: f64 = self.sizes.iter().sum();
         Shape {
-            none: (self.none + 0.5) / (self.runs + 1.0),
+            none: (self.none + 1e-6) / (self.runs + 2e-6),
             sizes: self
                 .sizes
                 .iter()
@@ -266,6 +311,72 @@ fn ln_choose(n: usize, k: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::log::{Episode, Reading};
+
+    /// One run: object `a` looked at once from one place, read `false`,
+    /// and `b` a candidate never looked at. At none = 0.2 and a ratio of
+    /// ln(0.3 / 0.99) (a tpr of 0.7 and an fpr of 0.01 read `false`), by
+    /// hand: with `b`, P(a's fact holds) = 0.4·r / (0.2 + 0.4·r + 0.4) and
+    /// P(none) = 0.2 / (the same), r = 0.3 / 0.99; without `b`, 0.8·r /
+    /// (0.2 + 0.8·r).
+    #[test]
+    fn a_candidate_never_read_takes_its_share_of_the_holder() {
+        let domain = ferret_lang::Domain::parse(
+            "look(?obj : object, ?loc : location){ robot-actions: (move-to(?loc);look-at(?obj)) }
+             feature observed-mark(?x : object, ?l : location) by look(?x, ?l);",
+        )
+        .unwrap();
+        let r: f64 = 0.3 / 0.99;
+        let shape = Shape {
+            none: 0.2,
+            sizes: vec![1.0],
+        };
+        for (candidates, holds, none) in [
+            (
+                vec!["a", "b"],
+                0.4 * r / (0.6 + 0.4 * r),
+                0.2 / (0.6 + 0.4 * r),
+            ),
+            (vec![], 0.8 * r / (0.2 + 0.8 * r), 0.2 / (0.2 + 0.8 * r)),
+            (
+                vec!["b", "a", "b"],
+                0.4 * r / (0.6 + 0.4 * r),
+                0.2 / (0.6 + 0.4 * r),
+            ),
+        ] {
+            let episode = Episode {
+                readings: vec![Reading {
+                    template: "look".into(),
+                    fact: "observed-mark(a, a/l1)".into(),
+                    value: Some("false".into()),
+                    distance: None,
+                    at: String::new(),
+                }],
+                candidates: candidates.iter().map(|c| c.to_string()).collect(),
+                ..Episode::default()
+            };
+            let data = Data::resolve(&domain, &[episode]).unwrap();
+            let groups = Groups::new(&data, 0, 0, "observed-mark").unwrap();
+            let mut truth = vec![0.0];
+            let counts = groups.expect(&shape, &[r.ln()], |_| 1.0, &mut truth);
+            let what = format!("candidates {candidates:?}");
+            assert!(
+                (truth[0] - holds).abs() < 1e-12,
+                "{what}: {} against {holds}",
+                truth[0]
+            );
+            assert!(
+                (counts.none - none).abs() < 1e-12,
+                "{what}: none {}",
+                counts.none
+            );
+            assert!(
+                (counts.sizes[0] - (1.0 - none)).abs() < 1e-12,
+                "{what}: held"
+            );
+            assert_eq!(counts.runs, 1.0);
+        }
+    }
 
     #[test]
     fn binomial_coefficients_by_hand() {

@@ -70,6 +70,9 @@ fn world(rng: &mut ChaCha8Rng, name: String) -> Episode {
     Episode {
         name,
         readings,
+        // The reader knows every object from the start, as a search that
+        // perceived them all at once.
+        candidates: (0..objects).map(|o| format!("o{o}")).collect(),
         ..Episode::default()
     }
 }
@@ -165,6 +168,7 @@ fn one_value_held_by_one_object_per_world() {
             Episode {
                 name: format!("world {i}"),
                 readings,
+                candidates: (0..objects).map(|o| format!("o{o}")).collect(),
                 ..Episode::default()
             }
         })
@@ -265,10 +269,11 @@ fn unique_names_a_simple_feature_read_and_its_value() {
 
 /// How often the bootstrap intervals of the run-level fit hold the truth:
 /// 200 data sets of 400 worlds read as above, 100 resamples each; the
-/// claim is 95 % give or take 5. A measurement of 17 minutes on 2 cores,
+/// claim is 95 % give or take 5. A measurement of 15 minutes on 2 cores,
 /// run with `cargo test -p ferret-calibrate --release --test integration
-/// -- --ignored coverage`. **It fails** (2026-12-18: tpr covered in 88 %,
-/// fpr in 96.5 %, mean tpr 0.7076): docs/calibrate.md says why.
+/// -- --ignored coverage`. It passes, narrowly (2026-12-18: tpr covered in
+/// 91.5 %, fpr in 95.5 %, mean tpr 0.7037; before the prior on `none`
+/// was thinned, 87.5 %): docs/calibrate.md says what is left.
 #[test]
 #[ignore = "a measurement of minutes"]
 fn coverage_of_the_run_level_intervals() {
