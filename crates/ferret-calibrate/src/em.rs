@@ -489,24 +489,28 @@ pub(crate) fn unlabelled(
     }
 }
 
-/// The `q` quantile of sorted `v` (linear between order statistics); 0..1
-/// for no value.
+/// The `q` quantile of sorted `v`, at position q·(n + 1) among the n
+/// order statistics (linear between them, the ends beyond); 0..1 for no
+/// value.
+///
+/// Why that position (Hyndman and Fan's type 6, not the usual type 7,
+/// q·(n − 1) + 1): the k-th of n draws lies on average at the k / (n + 1)
+/// quantile of their law, so this one is unbiased for the law's quantile,
+/// where type 7 takes a 95 % interval from 100 draws that holds 93 % of
+/// their law on average (the 2.5 % bound at the 3.475th draw, which lies
+/// at 3.4 %); with the fit's small-sample bias, the intervals of
+/// `tests/unique.rs` then held the truth in 91.5 % of its data sets, and
+/// with this one in 93 %.
 fn quantile(v: &[f64], q: f64) -> f64 {
-    match v.len() {
-        0 => {
-            if q < 0.5 {
-                0.0
-            } else {
-                1.0
-            }
-        }
-        n => {
-            let x = q * (n - 1) as f64;
-            let (i, frac) = (x.floor() as usize, x - x.floor());
-            let j = (i + 1).min(n - 1);
-            v[i] + frac * (v[j] - v[i])
-        }
+    let n = v.len();
+    if n == 0 {
+        return if q < 0.5 { 0.0 } else { 1.0 };
     }
+    // 0-based position, kept on the draws.
+    let x = (q * (n + 1) as f64 - 1.0).clamp(0.0, (n - 1) as f64);
+    let (i, frac) = (x.floor() as usize, x - x.floor());
+    let j = (i + 1).min(n - 1);
+    v[i] + frac * (v[j] - v[i])
 }
 
 /// Where the fit starts: the declared rates, moved off 0 and 1 (a perfect

@@ -146,3 +146,36 @@ fn unlabelled_runs_give_the_shapes_rates_near_enough() {
         );
     }
 }
+
+/// The candidates a simulator log names: every object whose mark was
+/// looked at is among them (the engine checks candidates only), and some
+/// searches end with candidates never looked at (what `--unique` counts
+/// as possible holders beside the objects read).
+#[test]
+fn simulator_logs_name_their_candidates() {
+    let (logs, _) = logs(300, 40);
+    let mut unread = 0;
+    for e in &logs {
+        let looked: std::collections::BTreeSet<&str> = e
+            .readings
+            .iter()
+            .filter(|r| r.template == "look-for-mark")
+            .filter_map(|r| r.fact.strip_prefix("observed-mark(")?.split(',').next())
+            .collect();
+        assert!(!e.candidates.is_empty(), "{}: no candidate", e.name);
+        for o in &looked {
+            assert!(
+                e.candidates.iter().any(|c| c == o),
+                "{}: {o} was looked at but is not a candidate ({:?})",
+                e.name,
+                e.candidates
+            );
+        }
+        unread += e
+            .candidates
+            .iter()
+            .filter(|c| !looked.contains(c.as_str()))
+            .count();
+    }
+    assert!(unread > 0, "every candidate of 40 searches was looked at");
+}

@@ -269,11 +269,12 @@ fn unique_names_a_simple_feature_read_and_its_value() {
 
 /// How often the bootstrap intervals of the run-level fit hold the truth:
 /// 200 data sets of 400 worlds read as above, 100 resamples each; the
-/// claim is 95 % give or take 5. A measurement of 15 minutes on 2 cores,
+/// claim is 95 % give or take 5. A measurement of 15–20 minutes on 2 cores,
 /// run with `cargo test -p ferret-calibrate --release --test integration
-/// -- --ignored coverage`. It passes, narrowly (2026-12-18: tpr covered in
-/// 91.5 %, fpr in 95.5 %, mean tpr 0.7037; before the prior on `none`
-/// was thinned, 87.5 %): docs/calibrate.md says what is left.
+/// -- --ignored coverage`. It passes (2026-12-18: tpr covered in 93 %,
+/// fpr in 97.5 %, mean tpr 0.7037; 88 % before the candidates, the prior
+/// on `none` and the quantile rule were mended): docs/calibrate.md says
+/// what is left.
 #[test]
 #[ignore = "a measurement of minutes"]
 fn coverage_of_the_run_level_intervals() {

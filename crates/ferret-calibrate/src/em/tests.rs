@@ -90,13 +90,27 @@ fn the_accelerated_fit_ends_where_plain_em_does() {
     }
 }
 
+/// The draws 1, 2, ..., 5: the q quantile sits at position 6q, kept
+/// between the first and the last (by hand).
 #[test]
 fn quantiles_by_hand() {
     let v = [1.0, 2.0, 3.0, 4.0, 5.0];
-    assert_eq!(quantile(&v, 0.0), 1.0);
-    assert_eq!(quantile(&v, 0.5), 3.0);
-    assert_eq!(quantile(&v, 0.875), 4.5);
-    assert_eq!(quantile(&v, 1.0), 5.0);
+    for (q, want) in [
+        (0.0, 1.0),
+        (0.1, 1.0),
+        (0.25, 1.5),
+        (0.5, 3.0),
+        (0.6, 3.6),
+        (0.875, 5.0),
+        (1.0, 5.0),
+    ] {
+        assert!((quantile(&v, q) - want).abs() < 1e-12, "q = {q}");
+    }
+    // 100 draws 0..99: the 95 % interval from the 2.525th and the
+    // 98.475th (1-based), 1.525 and 97.475.
+    let w: Vec<f64> = (0..100).map(f64::from).collect();
+    assert!((quantile(&w, 0.025) - 1.525).abs() < 1e-9);
+    assert!((quantile(&w, 0.975) - 97.475).abs() < 1e-9);
     assert_eq!((quantile(&[], 0.025), quantile(&[], 0.975)), (0.0, 1.0));
 }
 
