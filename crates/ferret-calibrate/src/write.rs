@@ -203,6 +203,13 @@ impl Calibration {
         } else {
             let _ = write!(out, " ({} iterations)", self.iterations);
         }
+        if self.method == "unlabelled" && self.unique.is_empty() {
+            // The bias is large (−0.08 on series 1) and its interval
+            // confident, and only the user knows the worlds.
+            out.push_str(
+                "\nfacts fitted one by one: where a search stops once it finds what it looks for and each world holds at most one object with a feature (one marked object), this reads that feature's sensor low; --unique FEATURE fits it per run (docs/calibrate.md)",
+            );
+        }
         out.push_str("\nrates: estimate [95 % interval] (declared); * the declared rate is outside the interval\n");
         for e in &self.estimates {
             let _ = writeln!(out, "{} {}: {} readings", e.template, e.band, e.readings);

@@ -88,6 +88,11 @@ fn eval_logs_calibrate_the_domain() {
         "{}",
         stdout(&o)
     );
+    assert!(
+        !stdout(&o).contains("facts fitted one by one"),
+        "{}",
+        stdout(&o)
+    );
     // What --unique cannot take, named.
     for (extra, want) in [
         (
@@ -174,6 +179,12 @@ fn bad_logs_are_refused_with_their_place() {
     assert_exit(&o, 0, "a log without labels is calibrated unlabelled");
     assert!(
         stdout(&o).contains("unlabelled calibration: 1 episode,"),
+        "{}",
+        stdout(&o)
+    );
+    // Without --unique, the report says what it cannot see.
+    assert!(
+        stdout(&o).contains("facts fitted one by one: where a search stops once it finds"),
         "{}",
         stdout(&o)
     );
