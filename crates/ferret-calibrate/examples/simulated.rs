@@ -121,6 +121,17 @@ fn search(g: &Generator, domain: Option<&Arc<Domain>>, adapt: f64, seeds: std::o
     );
 }
 
+/// The number of values of simple feature `f` (2 for any other).
+fn values(domain: &Domain, f: &str) -> f64 {
+    domain
+        .feature_id(f)
+        .map(|id| match domain.feature(id).kind() {
+            ferret_lang::model::FeatureKind::Simple(s) => s.values().len() as f64,
+            _ => 2.0,
+        })
+        .unwrap_or(2.0)
+}
+
 /// How often the `--unique` fit's intervals hold the true rates of the
 /// mark detector (series 1) or the nose (series 2): `sets` data sets of
 /// `runs` unlabelled runs each, from seed `first` on, the default 200
@@ -130,14 +141,7 @@ fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
     let domain = g.generate(first).domain().clone();
     let (template, unique, tpr, fpr) = if series == "gen2" {
         let nose = sensors().nose;
-        let values = match domain
-            .feature_id("smell")
-            .map(|id| domain.feature(id).kind())
-        {
-            Some(ferret_lang::model::FeatureKind::Simple(s)) => s.values().len() as f64,
-            _ => 2.0,
-        };
-        let wrong = (1.0 - nose.accuracy) / (values - 1.0);
+        let wrong = (1.0 - nose.accuracy) / (values(&domain, "smell") - 1.0);
         ("smell-of", "smell=ethanol", nose.accuracy, wrong)
     } else {
         let cam = sensors().camera;
@@ -199,15 +203,7 @@ fn main() {
         (arg(1, 200), arg(2, 1000), arg(3, 2000), arg(4, 600_000));
     let g = generator(series);
     let domain = g.generate(first).domain().clone();
-    let values = |f: &str| {
-        domain
-            .feature_id(f)
-            .map(|id| match domain.feature(id).kind() {
-                ferret_lang::model::FeatureKind::Simple(s) => s.values().len() as f64,
-                _ => 2.0,
-            })
-            .unwrap_or(2.0)
-    };
+    let values = |f: &str| values(&domain, f);
     let cam = sensors().camera;
     let nose = sensors().nose;
     let truth = [
