@@ -24,7 +24,7 @@
 
 use std::sync::Arc;
 
-use ferret_calibrate::{Calibration, EmOptions, Episode, Method, episodes};
+use ferret_calibrate::{Calibration, EmOptions, Episode, Holders, Method, episodes};
 use ferret_lang::Domain;
 use ferret_lang::model::Slot;
 use ferret_sim::{
@@ -156,7 +156,7 @@ fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
         let start = first + k * runs;
         let u = logs(&g, start..start + runs);
         let options = EmOptions {
-            unique: vec![unique.to_owned()],
+            holders: Holders::Given(vec![unique.to_owned()]),
             seed: k,
             ..EmOptions::default()
         };
@@ -246,9 +246,18 @@ fn main() {
     let u0 = first + labelled;
     println!("{unlabelled} unlabelled runs from seed {u0}");
     let u = logs(&g, u0..u0 + unlabelled);
-    let uc = Calibration::new(&domain, &u, Method::Unlabelled(EmOptions::default()))
+    println!("independent facts (`--independent`):");
+    let independent = EmOptions {
+        holders: Holders::Given(Vec::new()),
+        ..EmOptions::default()
+    };
+    let uc = Calibration::new(&domain, &u, Method::Unlabelled(independent))
         .expect("unlabelled calibration");
     compare(&uc);
+    println!("the same runs, one holder per world where the logs favour it (the default):");
+    let uh = Calibration::new(&domain, &u, Method::Unlabelled(EmOptions::default()))
+        .expect("unlabelled calibration");
+    compare(&uh);
     // Series 1 holds one marked gas bottle per world, series 2 one
     // container of ethanol; the homes draw one of the two.
     let unique: &[&str] = match series {
@@ -259,7 +268,7 @@ fn main() {
     let unique = unique.join(" --unique ");
     println!("the same runs, `--unique {unique}`:");
     let options = EmOptions {
-        unique: unique.split(" --unique ").map(str::to_owned).collect(),
+        holders: Holders::Given(unique.split(" --unique ").map(str::to_owned).collect()),
         ..EmOptions::default()
     };
     let uu =
@@ -278,8 +287,19 @@ fn main() {
     }
     println!("calibrated from the {labelled} labelled runs:");
     search(&g, Some(&patched(&lc)), 0.0, e0..e0 + searches);
-    println!("calibrated from the {unlabelled} unlabelled runs:");
+    println!("calibrated from the {unlabelled} unlabelled runs, independent facts:");
     search(&g, Some(&patched(&uc)), 0.0, e0..e0 + searches);
+    if uh.unique == uu.unique {
+        println!(
+            "calibrated from the {unlabelled} unlabelled runs, chosen: the same features as `--unique {unique}`"
+        );
+    } else {
+        println!(
+            "calibrated from the {unlabelled} unlabelled runs, chosen ({}):",
+            uh.unique.join(", ")
+        );
+        search(&g, Some(&patched(&uh)), 0.0, e0..e0 + searches);
+    }
     println!("calibrated from the {unlabelled} unlabelled runs, `--unique {unique}`:");
     search(&g, Some(&patched(&uu)), 0.0, e0..e0 + searches);
 }

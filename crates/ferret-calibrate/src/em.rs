@@ -29,16 +29,26 @@ pub struct EmOptions {
     pub seed: u64,
     /// At most this many iterations per fit.
     pub max_iterations: usize,
-    /// A boolean feature at most one object per world holds, such as
-    /// `observed-mark` in worlds with one marked gas bottle, or a value at
-    /// most one object has, `feature=value` (`smell=ethanol`): its facts
-    /// are fitted under the run-level model of `unique.rs` (one holder per
-    /// run, or none; the holder's facts have the value at a set of its
-    /// places, the others' facts another value), the rest as independent
-    /// facts. One entry per feature (in the homes, `observed-mark` for
-    /// the worlds of series 1 and `smell=ethanol` for those of series 2);
-    /// empty: every fact independent.
-    pub unique: Vec<String>,
+    /// Which features are fitted as held by at most one object per world
+    /// (the run-level model of `unique.rs`), the rest as independent
+    /// facts.
+    pub holders: Holders,
+}
+
+/// Which features an unlabelled fit takes as held by at most one object
+/// per world.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Holders {
+    /// Chosen from the logs, feature by feature, by the likelihood of each
+    /// model (`choose.rs`, [`crate::UniqueTest`]).
+    #[default]
+    Chosen,
+    /// These: a boolean feature at most one object per world holds, such
+    /// as `observed-mark` in worlds with one marked gas bottle, or a value
+    /// at most one object has, `feature=value` (`smell=ethanol`); one
+    /// entry per feature. Empty: every fact independent (the model of
+    /// Dawid and Skene).
+    Given(Vec<String>),
 }
 
 impl Default for EmOptions {
@@ -47,7 +57,7 @@ impl Default for EmOptions {
             bootstrap: 200,
             seed: 0,
             max_iterations: 20_000,
-            unique: Vec::new(),
+            holders: Holders::Chosen,
         }
     }
 }
@@ -68,6 +78,9 @@ pub(crate) struct Fit {
     pub shapes: Vec<Shape>,
     pub tallies: Vec<Tally>,
     pub iterations: usize,
+    /// ln P(the readings) at the fit (of the last step's start, which one
+    /// more step no longer moves).
+    pub log_likelihood: f64,
 }
 
 /// The parameters one EM step maps to the next.
@@ -186,18 +199,18 @@ fn fit(
     };
     let mut iterations = 0;
     let done = |a: &Theta, b: &Theta| a.distance(b) < 1e-10;
-    let tallies;
+    let (tallies, log_likelihood);
     loop {
-        let (t1, tally1) = step(data, weights, unique, &theta);
+        let (t1, tally1, ll1) = step(data, weights, unique, &theta);
         iterations += 1;
         if done(&t1, &theta) || iterations >= max_iterations {
-            (theta, tallies) = (t1, tally1);
+            (theta, tallies, log_likelihood) = (t1, tally1, ll1);
             break;
         }
-        let (t2, tally2) = step(data, weights, unique, &t1);
+        let (t2, tally2, ll2) = step(data, weights, unique, &t1);
         iterations += 1;
         if done(&t2, &t1) || iterations >= max_iterations {
-            (theta, tallies) = (t2, tally2);
+            (theta, tallies, log_likelihood) = (t2, tally2, ll2);
             break;
         }
         let (x0, x1, x2) = (theta.flat(), t1.flat(), t2.flat());
@@ -227,12 +240,19 @@ fn fit(
         shapes: theta.shapes,
         tallies,
         iterations,
+        log_likelihood,
     }
 }
 
-/// One EM step from `theta`: the next parameters, and the expected
-/// tallies they were estimated from.
-fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Theta, Vec<Tally>) {
+/// One EM step from `theta`: the next parameters, the expected tallies
+/// they were estimated from, and the log-likelihood of `theta` (ln P(the
+/// readings), each fact's taken `weights[f]` times).
+fn step(
+    data: &Data,
+    weights: &[f64],
+    unique: &[Groups],
+    theta: &Theta,
+) -> (Theta, Vec<Tally>, f64) {
     let params = &theta.params;
     let mut tallies = vec![Tally::default(); data.keys.len()];
     let mut counts: Vec<Vec<f64>> = theta.freq.iter().map(|v| vec![0.0; v.len()]).collect();
@@ -248,6 +268,8 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
     // than the held one, given that it has another (each sums to 1).
     let mut others: Vec<Vec<f64>> = vec![Vec::new(); p_held.len()];
     let mut unique_counts = Vec::with_capacity(unique.len());
+    // ln P(the readings | theta), weighted.
+    let mut ll = 0.0;
     let mut lls = Vec::new();
     for (g, sh) in unique.iter().zip(&theta.shapes) {
         let info = &data.features[g.feature];
@@ -259,6 +281,9 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
             }
             let (held, other) = split(f, params, info.true_index, g.value, &rest, &mut lls);
             ratio[i] = held - other;
+            if weights[i] > 0.0 {
+                ll += weights[i] * other;
+            }
             others[i] = lls
                 .iter()
                 .zip(&rest)
@@ -271,7 +296,9 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
                 })
                 .collect();
         }
-        unique_counts.push(g.expect(sh, &ratio, |f| weights[f], &mut p_held));
+        let counts = g.expect(sh, &ratio, |f| weights[f], &mut p_held);
+        ll += counts.lift;
+        unique_counts.push(counts);
     }
     let mut post = Vec::new();
     for (i, (f, &w)) in data.facts.iter().zip(weights).enumerate() {
@@ -305,8 +332,10 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
             }
             let total: f64 = post.iter().sum();
             if !(total > 0.0 && total.is_finite()) {
+                ll = f64::NEG_INFINITY;
                 continue;
             }
+            ll += w * total.ln();
             post.iter_mut().for_each(|q| *q /= total);
             for (c, q) in counts[f.feature].iter_mut().zip(&post) {
                 *c += w * q;
@@ -346,7 +375,7 @@ fn step(data: &Data, weights: &[f64], unique: &[Groups], theta: &Theta) -> (Thet
             .collect(),
         shapes: unique_counts.iter().map(|c| c.shape()).collect(),
     };
-    (next, tallies)
+    (next, tallies, ll)
 }
 
 /// The frequencies of the values other than `value`, renormalised (0 at
@@ -420,6 +449,17 @@ fn likelihood(p: Params, true_index: Option<u32>, read: u32, v: u32) -> f64 {
         None if read == v => p.tpr,
         None => p.fpr,
     }
+}
+
+/// The fit on every fact, once, from `start`: no interval.
+pub(crate) fn point(
+    data: &Data,
+    start: &[Params],
+    unique: &[Groups],
+    max_iterations: usize,
+) -> Fit {
+    let ones = vec![1.0; data.facts.len()];
+    fit(data, &ones, start, unique, None, max_iterations)
 }
 
 /// The unlabelled estimate: the fit on every fact from `start` (the

@@ -45,6 +45,7 @@
 #![deny(missing_docs)]
 
 mod band;
+mod choose;
 mod count;
 mod data;
 mod em;
@@ -58,7 +59,8 @@ use ferret_lang::Domain;
 use ferret_lang::model::{FeatureKind, Rates, Slot};
 use serde::Serialize;
 
-pub use em::EmOptions;
+pub use choose::{MARGIN, UniqueTest};
+pub use em::{EmOptions, Holders};
 pub use error::{CalibrateError, CalibrateErrorKind};
 pub use log::{Episode, Reading, episodes};
 pub use tally::{LEVEL, Rate, jeffreys};
@@ -141,8 +143,11 @@ pub struct Calibration {
     /// Expectation-maximisation iterations (unlabelled calibration).
     pub iterations: usize,
     /// The features (or values) fitted with one holder per world
-    /// ([`EmOptions::unique`]), as given.
+    /// ([`EmOptions::holders`]), as given or chosen.
     pub unique: Vec<String>,
+    /// With [`Holders::Chosen`], how each feature read fared against
+    /// independent facts; empty otherwise.
+    pub tests: Vec<UniqueTest>,
     estimates: Vec<Estimate>,
 }
 
@@ -200,10 +205,8 @@ impl Calibration {
                 .filter(|o| o.key == k)
                 .count()
         };
-        let unique = match &method {
-            Method::Unlabelled(o) => o.unique.clone(),
-            Method::Labelled => Vec::new(),
-        };
+        let mut unique = Vec::new();
+        let mut tests = Vec::new();
         let (name, labelled_readings, iterations, mut estimates) = match method {
             Method::Labelled => {
                 let labelled = count::labelled_readings(&data);
@@ -224,15 +227,31 @@ impl Calibration {
             Method::Unlabelled(options) => {
                 let start: Vec<em::Params> = declared.iter().map(|r| em::start(*r)).collect();
                 let mut groups: Vec<unique::Groups> = Vec::new();
-                for name in &options.unique {
-                    let g = unique_groups(domain, &data, name)?;
-                    if groups.iter().any(|h| h.feature == g.feature) {
-                        return Err(CalibrateError::new(
-                            CalibrateErrorKind::Unique,
-                            format!("`{name}`: its feature is named twice"),
-                        ));
+                match &options.holders {
+                    Holders::Given(names) => {
+                        for name in names {
+                            let g = unique_groups(domain, &data, name)?;
+                            if groups.iter().any(|h| h.feature == g.feature) {
+                                return Err(CalibrateError::new(
+                                    CalibrateErrorKind::Unique,
+                                    format!("`{name}`: its feature is named twice"),
+                                ));
+                            }
+                            groups.push(g);
+                            unique.push(name.clone());
+                        }
                     }
-                    groups.push(g);
+                    Holders::Chosen => {
+                        for (test, g) in
+                            choose::choose(domain, &data, &start, options.max_iterations)
+                        {
+                            if let Some(g) = g {
+                                groups.push(g);
+                                unique.push(test.feature.clone());
+                            }
+                            tests.push(test);
+                        }
+                    }
                 }
                 let u = em::unlabelled(&data, &start, &groups, &options);
                 let e: Vec<Estimate> = u
@@ -265,6 +284,7 @@ impl Calibration {
             labelled_readings,
             iterations,
             unique,
+            tests,
             estimates,
         })
     }

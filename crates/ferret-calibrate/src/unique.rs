@@ -73,6 +73,9 @@ pub(crate) struct Counts {
     none: f64,
     sizes: Vec<f64>,
     runs: f64,
+    /// Σ over runs of ln P(the run's readings) − ln P(them | nothing
+    /// holds), weighted: the run-level part of the log-likelihood.
+    pub lift: f64,
 }
 
 impl Groups {
@@ -158,6 +161,18 @@ impl Groups {
         })
     }
 
+    /// The number of free parameters the model has beyond the rates and
+    /// the other values' frequencies (`none` and the L set sizes, which sum
+    /// to 1), less the one of the held value's frequency it replaces.
+    pub fn extra_parameters(&self) -> u32 {
+        self.places - 1
+    }
+
+    /// The runs that read the feature.
+    pub fn runs(&self) -> usize {
+        self.runs.len()
+    }
+
     /// The start of a fit: every set size equally likely, and no holder
     /// at 1 / (L + 2).
     pub fn start(&self) -> Shape {
@@ -196,6 +211,7 @@ impl Groups {
             none: 0.0,
             sizes: vec![0.0; l],
             runs: 0.0,
+            lift: 0.0,
         };
         // lift[s]: the sum of the set's places' ratios, by subset (each set
         // from the one without its lowest place); two passes over a run's
@@ -249,9 +265,11 @@ impl Groups {
                 for &(f, _) in objects.iter().flatten() {
                     truth[f] = f64::NAN;
                 }
+                counts.lift = f64::NEG_INFINITY;
                 continue;
             }
             counts.runs += w;
+            counts.lift += w * lnz;
             counts.none += w * (none - lnz).exp();
             let p = (unread - lnz).exp();
             for (c, f) in counts.sizes.iter_mut().zip(&shape.sizes) {

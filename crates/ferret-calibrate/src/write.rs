@@ -203,11 +203,33 @@ impl Calibration {
         } else {
             let _ = write!(out, " ({} iterations)", self.iterations);
         }
-        if self.method == "unlabelled" && self.unique.is_empty() {
+        if !self.tests.is_empty() {
+            // Why each feature was fitted as it was: the user may know the
+            // worlds better, and --unique overrides the choice.
+            let _ = write!(
+                out,
+                "\none holder per world where the logs' likelihood gains more than its price + {:.1} over independent facts (--unique or --independent choose instead):",
+                crate::MARGIN
+            );
+            for t in &self.tests {
+                let _ = write!(
+                    out,
+                    "\n  {}: {:+.1}, price {:.1}: {}",
+                    t.feature,
+                    t.gain,
+                    t.price,
+                    if t.chosen() {
+                        "one holder per world"
+                    } else {
+                        "independent facts"
+                    }
+                );
+            }
+        } else if self.method == "unlabelled" && self.unique.is_empty() {
             // The bias is large (−0.08 on series 1) and its interval
             // confident, and only the user knows the worlds.
             out.push_str(
-                "\nfacts fitted one by one: where a search stops once it finds what it looks for and each world holds at most one object with a feature (one marked object), this reads that feature's sensor low; --unique FEATURE fits it per run (docs/calibrate.md)",
+                "\nfacts fitted one by one, as asked: where a search stops once it finds what it looks for and each world holds at most one object with a feature (one marked object), this reads that feature's sensor low; --unique FEATURE fits it per run, and without --independent calibrate chooses (docs/calibrate.md)",
             );
         }
         out.push_str("\nrates: estimate [95 % interval] (declared); * the declared rate is outside the interval\n");

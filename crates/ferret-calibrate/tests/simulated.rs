@@ -10,7 +10,7 @@
 //! `misclassify`, as any other value equally, so the rate of each wrong
 //! value is `misclassify / (n − 1)`.
 
-use ferret_calibrate::{Calibration, EmOptions, Episode, Method, episodes};
+use ferret_calibrate::{Calibration, EmOptions, Episode, Holders, Method, episodes};
 use ferret_lang::model::Slot;
 use ferret_sim::{EpisodeOptions, GeneratorConfig, TrueSensor, run_episode, try_generate};
 
@@ -102,6 +102,7 @@ fn unlabelled_runs_give_the_shapes_rates_near_enough() {
     let (logs, domain) = logs(1000, 300);
     let method = Method::Unlabelled(EmOptions {
         bootstrap: 0,
+        holders: Holders::Given(Vec::new()),
         ..EmOptions::default()
     });
     let c = Calibration::new(&domain, &logs, method).expect("a calibration");
@@ -125,25 +126,33 @@ fn unlabelled_runs_give_the_shapes_rates_near_enough() {
     }
     assert!(mark.tpr.value < 1.0 - MARK_MISS, "{}", c.report());
     // With the mark held by one object per world (as the generator makes
-    // them), the same runs give the mark detector's rates within ±0.05.
-    let method = Method::Unlabelled(EmOptions {
+    // them), the same runs give the mark detector's rates within ±0.05;
+    // and by default calibrate finds that model in the logs, and no other.
+    let given = Method::Unlabelled(EmOptions {
         bootstrap: 0,
-        unique: vec!["observed-mark".to_owned()],
+        holders: Holders::Given(vec!["observed-mark".to_owned()]),
         ..EmOptions::default()
     });
-    let c = Calibration::new(&domain, &logs, method).expect("a calibration");
-    let mark = c
-        .estimate("look-for-mark", Slot::Otherwise)
-        .expect("marks read");
-    for (what, r, truth) in [
-        ("mark tpr", mark.tpr, 1.0 - MARK_MISS),
-        ("mark fpr", mark.fpr, MARK_FALSE_POSITIVE),
-    ] {
-        assert!(
-            (r.value - truth).abs() <= 0.05,
-            "--unique {what}: {r:?} against {truth}\n{}",
-            c.report()
-        );
+    let chosen = Method::Unlabelled(EmOptions {
+        bootstrap: 0,
+        ..EmOptions::default()
+    });
+    for method in [given, chosen] {
+        let c = Calibration::new(&domain, &logs, method).expect("a calibration");
+        assert_eq!(c.unique, ["observed-mark"], "{}", c.report());
+        let mark = c
+            .estimate("look-for-mark", Slot::Otherwise)
+            .expect("marks read");
+        for (what, r, truth) in [
+            ("mark tpr", mark.tpr, 1.0 - MARK_MISS),
+            ("mark fpr", mark.fpr, MARK_FALSE_POSITIVE),
+        ] {
+            assert!(
+                (r.value - truth).abs() <= 0.05,
+                "one holder per world, {what}: {r:?} against {truth}\n{}",
+                c.report()
+            );
+        }
     }
 }
 

@@ -105,6 +105,11 @@ fn unlabelled_rates_are_found_where_the_model_holds() {
         ..EmOptions::default()
     });
     let c = Calibration::new(&domain, &data, method).unwrap();
+    // Four of ten objects a world hold the mark: by default calibrate
+    // tests one holder per world, and the logs refute it by far.
+    assert_eq!(c.tests.len(), 1, "{}", c.report());
+    assert!(c.unique.is_empty(), "{}", c.report());
+    assert!(c.tests[0].gain < -100.0, "{}", c.report());
     let e = c.estimate("look", Slot::Otherwise).unwrap();
     for (what, r, truth) in [
         ("tpr", e.tpr, TPR),

@@ -11,7 +11,7 @@
 //! the rates come back within 0.03 and the bootstrap's intervals hold them.
 
 use ferret_calibrate::{
-    CalibrateErrorKind, Calibration, EmOptions, Episode, LEVEL, Method, Reading,
+    CalibrateErrorKind, Calibration, EmOptions, Episode, Holders, LEVEL, Method, Reading,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::Slot;
@@ -89,7 +89,7 @@ fn estimate(episodes: &[Episode], unique: Option<&str>, bootstrap: usize) -> (f6
     let method = Method::Unlabelled(EmOptions {
         bootstrap,
         seed: 5,
-        unique: unique.into_iter().map(str::to_owned).collect(),
+        holders: Holders::Given(unique.into_iter().map(str::to_owned).collect()),
         ..EmOptions::default()
     });
     let c = Calibration::new(&domain, episodes, method).unwrap();
@@ -178,7 +178,7 @@ fn one_value_held_by_one_object_per_world() {
         let method = Method::Unlabelled(EmOptions {
             bootstrap: 40,
             seed: 9,
-            unique: unique.into_iter().map(str::to_owned).collect(),
+            holders: Holders::Given(unique.into_iter().map(str::to_owned).collect()),
             ..EmOptions::default()
         });
         let c = Calibration::new(&domain, &episodes, method).unwrap();
@@ -228,7 +228,7 @@ fn unique_names_a_simple_feature_read_and_its_value() {
     ] {
         let method = Method::Unlabelled(EmOptions {
             bootstrap: 0,
-            unique: vec![name.to_owned()],
+            holders: Holders::Given(vec![name.to_owned()]),
             ..EmOptions::default()
         });
         let e = Calibration::new(&domain, &episodes, method).unwrap_err();
@@ -237,7 +237,7 @@ fn unique_names_a_simple_feature_read_and_its_value() {
     }
     let method = Method::Unlabelled(EmOptions {
         bootstrap: 0,
-        unique: vec!["observed-mark".into(), "observed-mark=false".into()],
+        holders: Holders::Given(vec!["observed-mark".into(), "observed-mark=false".into()]),
         ..EmOptions::default()
     });
     let e = Calibration::new(&domain, &episodes, method).unwrap_err();
@@ -255,7 +255,7 @@ fn unique_names_a_simple_feature_read_and_its_value() {
         .collect();
     let method = Method::Unlabelled(EmOptions {
         bootstrap: 0,
-        unique: vec!["observed-mark".into()],
+        holders: Holders::Given(vec!["observed-mark".into()]),
         ..EmOptions::default()
     });
     let e = Calibration::new(&domain, &many, method).unwrap_err();
@@ -288,7 +288,7 @@ fn coverage_of_the_run_level_intervals() {
             let method = Method::Unlabelled(EmOptions {
                 bootstrap: 100,
                 seed: k,
-                unique: vec!["observed-mark".into()],
+                holders: Holders::Given(vec!["observed-mark".into()]),
                 ..EmOptions::default()
             });
             let c = Calibration::new(&domain, &episodes, method).unwrap();

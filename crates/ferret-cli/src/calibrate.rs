@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use ferret_calibrate::{Calibration, EmOptions, Episode, MAX_LOG_BYTES, Method};
+use ferret_calibrate::{Calibration, EmOptions, Episode, Holders, MAX_LOG_BYTES, Method};
 use ferret_lang::Domain;
 
 use crate::shown::shown_path;
@@ -38,9 +38,14 @@ pub struct Args {
     /// (`observed-mark` where each world has one marked object), or a
     /// value at most one object has (`smell=ethanol`), fitted per run
     /// rather than fact by fact (docs/calibrate.md). Repeat it for
-    /// several features.
-    #[arg(long, value_name = "FEATURE[=VALUE]")]
+    /// several features. [default: chosen from the logs, feature by
+    /// feature]
+    #[arg(long, value_name = "FEATURE[=VALUE]", conflicts_with = "independent")]
     unique: Vec<String>,
+    /// Unlabelled: fit every fact on its own (the model of Dawid and
+    /// Skene), none per run; the choice calibrate made before it chose.
+    #[arg(long)]
+    independent: bool,
     /// Write the calibrated `sensor` items to FILE (created or replaced).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -76,9 +81,14 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         episodes.extend(ferret_calibrate::episodes(&shown, &text)?);
     }
     let labelled = !args.unlabelled && episodes.iter().any(|e| !e.truths.is_empty());
-    if labelled && !args.unique.is_empty() {
+    if labelled && (!args.unique.is_empty() || args.independent) {
         bail!(
-            "--unique models the truths an unlabelled calibration cannot see; these logs hold labels: add --unlabelled to use it"
+            "--{} models the truths an unlabelled calibration cannot see; these logs hold labels: add --unlabelled to use it",
+            if args.independent {
+                "independent"
+            } else {
+                "unique"
+            }
         );
     }
     let method = if labelled {
@@ -87,7 +97,11 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         Method::Unlabelled(EmOptions {
             bootstrap: args.bootstrap as usize,
             seed: args.seed,
-            unique: args.unique.clone(),
+            holders: if args.unique.is_empty() && !args.independent {
+                Holders::Chosen
+            } else {
+                Holders::Given(args.unique.clone())
+            },
             ..EmOptions::default()
         })
     };

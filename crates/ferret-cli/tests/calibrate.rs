@@ -66,6 +66,12 @@ fn eval_logs_calibrate_the_domain() {
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
     assert_eq!(v["method"], "unlabelled");
     assert_eq!(v["episodes"], 30);
+    // By default each feature read is weighed per run and fact by fact.
+    let tests = v["tests"].as_array().expect("the tests, as JSON");
+    assert!(!tests.is_empty(), "{v}");
+    for t in tests {
+        assert!(t["gain"].is_f64() && t["price"].is_f64(), "{t}");
+    }
     // One marked object per world: the mark facts fitted per run.
     let o = ferret(&[
         "calibrate",
@@ -98,6 +104,10 @@ fn eval_logs_calibrate_the_domain() {
         (
             &["--unique", "observed-mark"][..],
             "these logs hold labels: add --unlabelled",
+        ),
+        (
+            &["--independent"][..],
+            "--independent models the truths an unlabelled calibration cannot see; these logs hold labels",
         ),
         (
             &["--unlabelled", "--unique", "colour"][..],
@@ -182,12 +192,39 @@ fn bad_logs_are_refused_with_their_place() {
         "{}",
         stdout(&o)
     );
-    // Without --unique, the report says what it cannot see.
+    // Without --unique, calibrate weighs one holder per world against
+    // independent facts, and one reading cannot favour it.
     assert!(
-        stdout(&o).contains("facts fitted one by one: where a search stops once it finds"),
+        stdout(&o).contains("\n  observed-mark: ") && stdout(&o).contains(": independent facts\n"),
         "{}",
         stdout(&o)
     );
+    // With --independent it does not, and the report says what that
+    // cannot see.
+    let o = ferret(&[
+        "calibrate",
+        &unlabelled_only,
+        "--bootstrap",
+        "0",
+        "--independent",
+    ]);
+    assert_exit(&o, 0, "--independent");
+    assert!(
+        stdout(&o)
+            .contains("facts fitted one by one, as asked: where a search stops once it finds"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(!stdout(&o).contains("observed-mark:"), "{}", stdout(&o));
+    let o = ferret(&[
+        "calibrate",
+        &unlabelled_only,
+        "--independent",
+        "--unique",
+        "observed-mark",
+    ]);
+    assert_exit(&o, 2, "--independent with --unique");
+    assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
 }
 
 /// A directory that links to itself is read once: the search for logs

@@ -69,7 +69,7 @@ fn the_accelerated_fit_ends_where_plain_em_does() {
         };
         let mut plain = 0;
         loop {
-            let (next, _) = step(&data, &ones, unique, &theta);
+            let (next, _, _) = step(&data, &ones, unique, &theta);
             plain += 1;
             let done = next.distance(&theta) < 1e-12;
             theta = next;
@@ -128,4 +128,81 @@ fn the_likelihood_is_the_engines() {
     assert_eq!(likelihood(p, b, 1, 1), 0.998);
     assert_eq!(likelihood(p, None, 2, 2), 0.85);
     assert_eq!(likelihood(p, None, 2, 1), 0.002);
+}
+
+/// ln P(the readings) of one step, by hand: a world where `a` is looked
+/// at once from one place and read `false`, `b` a candidate never looked
+/// at; and one where `c`, the only object, is read `true` twice. tpr 0.7,
+/// fpr 0.01, each value's frequency ½; for the run-level model none 0.2
+/// and a set of one place.
+#[test]
+fn log_likelihoods_by_hand() {
+    let domain = ferret_lang::Domain::parse(
+        "look(?obj : object, ?loc : location){ robot-actions: (move-to(?loc);look-at(?obj)) }
+         feature observed-mark(?x : object, ?l : location) by look(?x, ?l);",
+    )
+    .unwrap();
+    let read = |fact: &str, value: &str| Reading {
+        template: "look".into(),
+        fact: fact.into(),
+        value: Some(value.into()),
+        distance: None,
+        at: String::new(),
+    };
+    let episodes = [
+        Episode {
+            readings: vec![read("observed-mark(a, a/l1)", "false")],
+            candidates: vec!["a".into(), "b".into()],
+            ..Episode::default()
+        },
+        Episode {
+            readings: vec![
+                read("observed-mark(c, c/l1)", "true"),
+                read("observed-mark(c, c/l1)", "true"),
+            ],
+            ..Episode::default()
+        },
+    ];
+    let data = Data::resolve(&domain, &episodes).unwrap();
+    let ones = vec![1.0; data.facts.len()];
+    let params = vec![Params {
+        tpr: 0.7,
+        fpr: 0.01,
+    }];
+    let groups = [Groups::new(
+        &data,
+        0,
+        data.features[0].true_index.unwrap(),
+        "observed-mark",
+    )
+    .unwrap()];
+    let shape = Shape {
+        none: 0.2,
+        sizes: vec![1.0],
+    };
+    for (unique, shapes, want) in [
+        (
+            &[][..],
+            vec![],
+            (0.5f64 * 0.3 + 0.5 * 0.99).ln() + (0.5f64 * 0.49 + 0.5 * 0.0001).ln(),
+        ),
+        (
+            &groups[..],
+            vec![shape],
+            // a holds (0.4), b holds (0.4), none (0.2); c holds (0.8) or none.
+            (0.4f64 * 0.3 + 0.4 * 0.99 + 0.2 * 0.99).ln() + (0.8f64 * 0.49 + 0.2 * 0.0001).ln(),
+        ),
+    ] {
+        let theta = Theta {
+            params: params.clone(),
+            freq: vec![vec![0.5; 2]],
+            shapes,
+        };
+        let (_, _, ll) = step(&data, &ones, unique, &theta);
+        assert!(
+            (ll - want).abs() < 1e-12,
+            "{} run-level models: {ll} against {want}",
+            unique.len()
+        );
+    }
 }

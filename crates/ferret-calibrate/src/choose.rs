@@ -1,0 +1,108 @@
+//! Which features an unlabelled fit takes as held by at most one object
+//! per world (the run-level model of `unique.rs`), chosen from the data
+//! when the user names none.
+//!
+//! Why: under adaptive reading (a search that stops at what it finds),
+//! fitting such a feature's facts one by one reads its sensor low (−0.08
+//! in the mark detector's tpr on series 1, docs/calibrate.md), and only
+//! the worlds know whether it applies. Both models give the readings a
+//! likelihood, and the search's choice of what to read depends only on
+//! what was read, so the two can be weighed against each other on the
+//! logs alone: each simple feature read (each of its values, for one
+//! that is not boolean) is fitted per run, and taken when its
+//! log-likelihood gain over independent facts exceeds the Bayesian
+//! information criterion's price of its extra parameters, ½·k·ln(runs),
+//! by [`MARGIN`]. Where there is more than one holder per world
+//! (independent facts read in the same world), the run-level model
+//! cannot explain the readings and loses by far.
+
+use ferret_lang::Domain;
+use ferret_lang::model::FeatureKind;
+use serde::Serialize;
+
+use crate::data::Data;
+use crate::em::{self, Params};
+use crate::unique::Groups;
+
+/// How much the run-level model's log-likelihood, less its price, must
+/// exceed that of independent facts: ln 20, strong evidence on Kass and
+/// Raftery's scale of Bayes factors.
+///
+/// Why a margin: where the two models explain the readings equally (a
+/// shape read once per object, whose holders the readings cannot tell
+/// apart), the gain is a fraction of a nat either way, and a model taken
+/// on it would be named in the report for nothing (series 1's
+/// `shape=bottle`: +0.5 on 1 000 runs; its mark: +124).
+pub const MARGIN: f64 = 2.995_732_273_553_991;
+
+/// How one feature fared against independent facts.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct UniqueTest {
+    /// The feature, or `feature=value`, whose run-level fit gained most.
+    pub feature: String,
+    /// Its fit's log-likelihood less that of independent facts.
+    pub gain: f64,
+    /// The criterion's price of its extra parameters.
+    pub price: f64,
+}
+
+impl UniqueTest {
+    /// Whether the data favour one holder per world.
+    pub fn chosen(&self) -> bool {
+        self.gain - self.price > MARGIN
+    }
+}
+
+/// Per simple feature read (in `data`'s order), its best run-level fit
+/// against independent facts, and its groups when chosen; features the
+/// model cannot take (read from more places than it sums over, one value)
+/// are left out.
+pub(crate) fn choose(
+    domain: &Domain,
+    data: &Data,
+    start: &[Params],
+    max_iterations: usize,
+) -> Vec<(UniqueTest, Option<Groups>)> {
+    let independent = em::point(data, start, &[], max_iterations).log_likelihood;
+    let mut tests = Vec::new();
+    for (index, info) in data.features.iter().enumerate() {
+        let Some(id) = domain.feature_id(&info.name) else {
+            continue;
+        };
+        let FeatureKind::Simple(simple) = domain.feature(id).kind() else {
+            continue;
+        };
+        let values: Vec<u32> = match info.true_index {
+            Some(yes) => vec![yes],
+            None if info.values >= 2 => (0..info.values).collect(),
+            None => Vec::new(),
+        };
+        let mut best: Option<(UniqueTest, Groups)> = None;
+        for value in values {
+            let Ok(groups) = Groups::new(data, index, value, &info.name) else {
+                continue;
+            };
+            let fit = em::point(data, start, std::slice::from_ref(&groups), max_iterations);
+            let feature = match info.true_index {
+                Some(_) => info.name.clone(),
+                None => format!("{}={}", info.name, simple.values()[value as usize]),
+            };
+            let test = UniqueTest {
+                feature,
+                gain: fit.log_likelihood - independent,
+                price: 0.5 * f64::from(groups.extra_parameters()) * (groups.runs() as f64).ln(),
+            };
+            let better = best
+                .as_ref()
+                .is_none_or(|(b, _)| test.gain - test.price > b.gain - b.price);
+            if better {
+                best = Some((test, groups));
+            }
+        }
+        if let Some((test, groups)) = best {
+            let chosen = test.chosen().then_some(groups);
+            tests.push((test, chosen));
+        }
+    }
+    tests
+}
