@@ -19,8 +19,9 @@
 //!     coverage [series] [data sets] [runs per set] [first seed]
 //! ```
 //!
-//! measures instead how often the `--unique` fit's intervals hold the true
-//! rates (defaults `gen 100 400 900000`).
+//! measures instead how often the default fit's intervals hold the true
+//! rates, and how often it fitted the unique feature per run (defaults
+//! `gen 100 400 900000`).
 
 use std::sync::Arc;
 
@@ -132,10 +133,11 @@ fn values(domain: &Domain, f: &str) -> f64 {
         .unwrap_or(2.0)
 }
 
-/// How often the `--unique` fit's intervals hold the true rates of the
-/// mark detector (series 1) or the nose (series 2): `sets` data sets of
-/// `runs` unlabelled runs each, from seed `first` on, the default 200
-/// resamples each.
+/// How often the default unlabelled fit's intervals hold the true rates
+/// of the mark detector (series 1) or the nose (series 2), and how often
+/// it chose to fit that feature alone per run: `sets` data sets of `runs`
+/// unlabelled runs each, from seed `first` on, the default 200 resamples
+/// each.
 fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
     let g = generator(series);
     let domain = g.generate(first).domain().clone();
@@ -149,14 +151,14 @@ fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
         ("look-for-mark", "observed-mark", tpr, fpr)
     };
     println!(
-        "coverage, series {series}: {sets} sets of {runs} unlabelled runs from seed {first}, `--unique {unique}`, {template} true tpr {tpr:.4} fpr {fpr:.5}"
+        "coverage, series {series}: {sets} sets of {runs} unlabelled runs from seed {first}, the default fit (one holder per world expected for `{unique}`), {template} true tpr {tpr:.4} fpr {fpr:.5}"
     );
-    let (mut hits, mut sum) = ([0u32; 2], 0.0);
+    let (mut hits, mut sum, mut chosen) = ([0u32; 2], 0.0, 0);
     for k in 0..sets {
         let start = first + k * runs;
         let u = logs(&g, start..start + runs);
+        // The default: calibrate chooses the features fitted per run.
         let options = EmOptions {
-            holders: Holders::Given(vec![unique.to_owned()]),
             seed: k,
             ..EmOptions::default()
         };
@@ -166,12 +168,14 @@ fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
             .estimate(template, Slot::Otherwise)
             .expect("the template is read");
         let inside = [e.tpr.contains(tpr), e.fpr.contains(fpr)];
+        chosen += u32::from(c.unique == [unique]);
         for (h, i) in hits.iter_mut().zip(inside) {
             *h += u32::from(i);
         }
         sum += e.tpr.value;
         println!(
-            "  set {k}: tpr {:.4} [{:.4}, {:.4}] {}, fpr {:.5} [{:.5}, {:.5}] {}",
+            "  set {k} ({}): tpr {:.4} [{:.4}, {:.4}] {}, fpr {:.5} [{:.5}, {:.5}] {}",
+            c.unique.join(", "),
             e.tpr.value,
             e.tpr.low,
             e.tpr.high,
@@ -184,7 +188,7 @@ fn coverage(series: &str, sets: u64, runs: u64, first: u64) {
     }
     let n = sets as f64;
     println!(
-        "covered: tpr {:.3}, fpr {:.3} of {sets} sets; mean tpr {:.4}",
+        "covered: tpr {:.3}, fpr {:.3} of {sets} sets; mean tpr {:.4}; `{unique}` alone chosen in {chosen}",
         f64::from(hits[0]) / n,
         f64::from(hits[1]) / n,
         sum / n
