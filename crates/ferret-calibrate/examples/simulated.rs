@@ -293,7 +293,12 @@ fn main() {
     search(&g, Some(&patched(&lc)), 0.0, e0..e0 + searches);
     println!("calibrated from the {unlabelled} unlabelled runs, independent facts:");
     search(&g, Some(&patched(&uc)), 0.0, e0..e0 + searches);
-    if uh.unique == uu.unique {
+    let sorted = |c: &Calibration| {
+        let mut u = c.unique.clone();
+        u.sort();
+        u
+    };
+    if sorted(&uh) == sorted(&uu) {
         println!(
             "calibrated from the {unlabelled} unlabelled runs, chosen: the same features as `--unique {unique}`"
         );
