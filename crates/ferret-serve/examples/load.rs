@@ -8,15 +8,25 @@
 //! p50/p99 round trip per call, errors, lost sessions, and the process's
 //! RSS before and after.
 //!
-//! `cargo run --release -p ferret-serve --example load -- [THREADS] [CALLS] [CHURN] [K]`
-//! (defaults 64, 200000, 10000, 1).
+//! With RATE > 0 the load is paced (open loop): each thread starts its
+//! decisions on a fixed schedule of RATE per second (the threads' phases
+//! spread evenly), as robots that drive and look between calls do, rather
+//! than back to back. Unpaced, every thread always has a call in flight, so
+//! by Little's law a call's round trip is the calls in flight over the
+//! calls per second the 2 cores can make, whatever the server does; paced,
+//! the round trip measures the server at that offered load. A decision
+//! started more than 1 ms behind its schedule counts as late: many late
+//! ones mean the offered load was not carried.
+//!
+//! `cargo run --release -p ferret-serve --example load -- [THREADS] [CALLS] [CHURN] [K] [RATE]`
+//! (defaults 64, 200000, 10000, 1, 0 = unpaced).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use common::{TestServer, WireEpisode};
 use ferret_serve::{Limits, Server};
@@ -44,6 +54,7 @@ fn main() {
     let target = arg(2, 200_000);
     let churn = arg(3, 10_000);
     let per_connection = arg(4, 1).max(1);
+    let rate = arg(5, 0);
     let server = TestServer::start(Server::new(Limits {
         max_connections: 1024,
         ..Limits::default()
@@ -58,14 +69,16 @@ fn main() {
     let calls = Arc::new(AtomicU64::new(0));
     let decisions = Arc::new(AtomicU64::new(0));
     let latencies = Arc::new(Mutex::new(Vec::<u32>::new()));
+    let late = Arc::new(AtomicU64::new(0));
     let started = Instant::now();
     let mut handles = Vec::new();
     for t in 0..threads {
-        let (calls, decisions, latencies, scenarios) = (
+        let (calls, decisions, latencies, scenarios, late) = (
             calls.clone(),
             decisions.clone(),
             latencies.clone(),
             scenarios.clone(),
+            late.clone(),
         );
         let addr = server.addr;
         handles.push(std::thread::spawn(move || {
@@ -91,10 +104,23 @@ fn main() {
                     (seed, WireEpisode::open(&mut client, pick(seed), seed))
                 })
                 .collect();
+            // Paced: decision i of this thread is due at phase + i / rate.
+            let period = (rate > 0).then(|| Duration::from_secs_f64(1.0 / rate as f64));
+            let phase = period.map(|p| p.mul_f64(t as f64 / threads as f64));
+            let mut due = Instant::now() + phase.unwrap_or_default();
             'load: loop {
                 for (seed, e) in running.iter_mut() {
                     if calls.load(Ordering::Relaxed) >= target {
                         break 'load;
+                    }
+                    if let Some(period) = period {
+                        let now = Instant::now();
+                        if now < due {
+                            std::thread::sleep(due - now);
+                        } else if now - due > Duration::from_millis(1) {
+                            late.fetch_add(1, Ordering::Relaxed);
+                        }
+                        due += period;
                     }
                     let before = mine.lock().unwrap().len() as u64;
                     // Each step is one decision (its last one the answer).
@@ -153,6 +179,13 @@ fn main() {
     println!(
         "threads {threads} x {per_connection} sessions each, calls {n}, decisions {d} in {seconds:.2} s"
     );
+    if rate > 0 {
+        println!(
+            "paced: {rate} decisions/s per thread ({} offered), {} started over 1 ms late",
+            rate * threads,
+            late.load(Ordering::Relaxed)
+        );
+    }
     println!(
         "decisions/s {:.0}, calls/s {:.0}",
         d as f64 / seconds,
