@@ -22,7 +22,8 @@
 //! `decision/default-config` times the same cycle at 100 000 candidates
 //! with the default settings (trace on, draining it as a driver would)
 //! beside the trace-off one: the default trace lists only the candidates
-//! that changed, so it must stay within 2x.
+//! that changed, so it must stay within 2x; and with travel and the
+//! default strategy (issue 14's target, ≤ 10 µs).
 //!
 //! `perceive/first-decision` times the first decision after a batch of
 //! objects with travel: every candidate keyed and placed in the grid.
@@ -158,18 +159,27 @@ fn decision_latency(c: &mut Criterion) {
     }
 }
 
-/// The default settings (trace on) beside trace-off, at 100 000 candidates.
+/// The default settings (trace on) beside trace-off, at 100 000 candidates;
+/// and the whole default with travel: the default strategy (issue 14's
+/// "with travel (default config)").
 fn default_config(c: &mut Criterion) {
     let d = domain();
     let n = 100_000;
     let mut group = c.benchmark_group("decision/default-config");
     group.sample_size(10);
-    for (label, record_trace) in [("trace-off", false), ("default", true)] {
+    let runs = [
+        ("trace-off", false, Some("paper"), false),
+        ("default", true, Some("paper"), false),
+        ("travel-default-strategy", true, None, true),
+    ];
+    for (label, record_trace, strategy, travel) in runs {
         let config = EngineConfig {
             record_trace,
+            max_undecided: u32::MAX,
             ..EngineConfig::default()
         };
-        let mut e = engine_with(&d, "paper", n, false, config);
+        let mut e = fresh(&d, strategy, config);
+        e.perceive(percepts(n, travel)).unwrap();
         cycle(&mut e);
         group.bench_with_input(BenchmarkId::new(label, n), &n, |b, _| {
             b.iter(|| {
