@@ -1,11 +1,12 @@
 //! Calibration on arbitrary log text: read it as runs, calibrate the paper
-//! domain from them both ways, write the fragment and patch the domain.
+//! domain from them every way (labelled; unlabelled with the holders
+//! chosen, independent and given), write the fragment and patch the domain.
 //!
 //! Invariants: nothing panics; every rate written is a probability; a
 //! patch that is returned checks.
 #![no_main]
 
-use ferret_calibrate::{Calibration, EmOptions, Method, episodes};
+use ferret_calibrate::{Calibration, EmOptions, Holders, Method, episodes};
 use ferret_fuzz::Tally;
 use ferret_lang::Domain;
 use libfuzzer_sys::fuzz_target;
@@ -24,17 +25,26 @@ fuzz_target!(|data: &[u8]| {
     let domain = Domain::parse(ferret_sim::PAPER_DOMAIN).expect("the paper domain checks");
     let methods = [
         Method::Labelled,
-        Method::Unlabelled(EmOptions {
-            bootstrap: 3,
-            seed: 1,
-            max_iterations: 200,
-            unique: Vec::new(),
-        }),
+        // The default: each feature's holders chosen from the logs.
         Method::Unlabelled(EmOptions {
             bootstrap: 2,
             seed: 1,
             max_iterations: 100,
-            unique: vec!["observed-mark".to_owned()],
+            holders: Holders::Chosen,
+        }),
+        // `--independent`.
+        Method::Unlabelled(EmOptions {
+            bootstrap: 3,
+            seed: 1,
+            max_iterations: 200,
+            holders: Holders::Given(Vec::new()),
+        }),
+        // `--unique observed-mark`.
+        Method::Unlabelled(EmOptions {
+            bootstrap: 2,
+            seed: 1,
+            max_iterations: 100,
+            holders: Holders::Given(vec!["observed-mark".to_owned()]),
         }),
     ];
     let mut any = false;
