@@ -53,18 +53,27 @@ impl UniqueTest {
     }
 }
 
-/// Per simple feature read (in `data`'s order), its best run-level fit
-/// against independent facts, and its groups when chosen; features the
-/// model cannot take (read from more places than it sums over, one value)
-/// are left out.
+/// What [`choose`] found: per simple feature read (in `data`'s order) its
+/// best run-level fit against independent facts, with its groups when
+/// chosen; and the features the model could not be tried on, each with
+/// why (read from more places than it sums over), left independent.
+/// Features of which one value was read are neither: one holder per world
+/// of the only value read is nothing to choose.
+pub(crate) struct Choice {
+    pub tests: Vec<(UniqueTest, Option<Groups>)>,
+    pub untested: Vec<String>,
+}
+
+/// Chooses; see [`Choice`].
 pub(crate) fn choose(
     domain: &Domain,
     data: &Data,
     start: &[Params],
     max_iterations: usize,
-) -> Vec<(UniqueTest, Option<Groups>)> {
+) -> Choice {
     let independent = em::point(data, start, &[], max_iterations).log_likelihood;
     let mut tests = Vec::new();
+    let mut untested = Vec::new();
     for (index, info) in data.features.iter().enumerate() {
         let Some(id) = domain.feature_id(&info.name) else {
             continue;
@@ -78,9 +87,14 @@ pub(crate) fn choose(
             None => Vec::new(),
         };
         let mut best: Option<(UniqueTest, Groups)> = None;
+        let mut refused = None;
         for value in values {
-            let Ok(groups) = Groups::new(data, index, value, &info.name) else {
-                continue;
+            let groups = match Groups::new(data, index, value, &info.name) {
+                Ok(groups) => groups,
+                Err(e) => {
+                    refused = Some(e.message);
+                    continue;
+                }
             };
             let fit = em::point(data, start, std::slice::from_ref(&groups), max_iterations);
             let feature = match info.true_index {
@@ -99,10 +113,14 @@ pub(crate) fn choose(
                 best = Some((test, groups));
             }
         }
-        if let Some((test, groups)) = best {
-            let chosen = test.chosen().then_some(groups);
-            tests.push((test, chosen));
+        match (best, refused) {
+            (Some((test, groups)), _) => {
+                let chosen = test.chosen().then_some(groups);
+                tests.push((test, chosen));
+            }
+            (None, Some(why)) => untested.push(why),
+            (None, None) => {}
         }
     }
-    tests
+    Choice { tests, untested }
 }

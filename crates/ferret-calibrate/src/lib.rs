@@ -148,6 +148,13 @@ pub struct Calibration {
     /// With [`Holders::Chosen`], how each feature read fared against
     /// independent facts; empty otherwise.
     pub tests: Vec<UniqueTest>,
+    /// With [`Holders::Chosen`], the features one holder per world could
+    /// not be tried on, each with why; they are fitted as independent facts.
+    pub untested: Vec<String>,
+    /// Whether the holders were chosen ([`Holders::Chosen`]), so that the
+    /// report does not say that independent facts were asked for.
+    #[serde(skip)]
+    chose: bool,
     estimates: Vec<Estimate>,
 }
 
@@ -207,6 +214,8 @@ impl Calibration {
         };
         let mut unique = Vec::new();
         let mut tests = Vec::new();
+        let mut untested = Vec::new();
+        let mut chose = false;
         let (name, labelled_readings, iterations, mut estimates) = match method {
             Method::Labelled => {
                 let labelled = count::labelled_readings(&data);
@@ -242,15 +251,16 @@ impl Calibration {
                         }
                     }
                     Holders::Chosen => {
-                        for (test, g) in
-                            choose::choose(domain, &data, &start, options.max_iterations)
-                        {
+                        chose = true;
+                        let choice = choose::choose(domain, &data, &start, options.max_iterations);
+                        for (test, g) in choice.tests {
                             if let Some(g) = g {
                                 groups.push(g);
                                 unique.push(test.feature.clone());
                             }
                             tests.push(test);
                         }
+                        untested = choice.untested;
                     }
                 }
                 let u = em::unlabelled(&data, &start, &groups, &options);
@@ -285,6 +295,8 @@ impl Calibration {
             iterations,
             unique,
             tests,
+            untested,
+            chose,
             estimates,
         })
     }

@@ -203,7 +203,7 @@ impl Calibration {
         } else {
             let _ = write!(out, " ({} iterations)", self.iterations);
         }
-        if !self.tests.is_empty() {
+        if self.chose && (!self.tests.is_empty() || !self.untested.is_empty()) {
             // Why each feature was fitted as it was: the user may know the
             // worlds better, and --unique overrides the choice.
             let _ = write!(
@@ -225,7 +225,10 @@ impl Calibration {
                     }
                 );
             }
-        } else if self.method == "unlabelled" && self.unique.is_empty() {
+            for why in &self.untested {
+                let _ = write!(out, "\n  not tried, independent facts: {why}");
+            }
+        } else if !self.chose && self.method == "unlabelled" && self.unique.is_empty() {
             // The bias is large (−0.08 on series 1) and its interval
             // confident, and only the user knows the worlds.
             out.push_str(

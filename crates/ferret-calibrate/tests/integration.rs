@@ -5,6 +5,7 @@
 //! binary per crate instead of one per file. A new test file is a `mod`
 //! line below.
 
+mod chosen;
 mod docs;
 mod simulated;
 mod synthetic;
