@@ -56,9 +56,10 @@ impl UniqueTest {
 /// What [`choose`] found: per simple feature read (in `data`'s order) its
 /// best run-level fit against independent facts, with its groups when
 /// chosen; and the features the model could not be tried on, each with
-/// why (read from more places than it sums over), left independent.
-/// Features of which one value was read are neither: one holder per world
-/// of the only value read is nothing to choose.
+/// why (read from more places than it sums over, or likelihoods that are
+/// not finite), left independent. A valued feature's domain values are
+/// tried one by one, read or not; a feature of fewer than two values has
+/// nothing to choose and is neither.
 pub(crate) struct Choice {
     pub tests: Vec<(UniqueTest, Option<Groups>)>,
     pub untested: Vec<String>,
@@ -101,9 +102,20 @@ pub(crate) fn choose(
                 Some(_) => info.name.clone(),
                 None => format!("{}={}", info.name, simple.values()[value as usize]),
             };
+            let gain = fit.log_likelihood - independent;
+            if !gain.is_finite() {
+                // Why not taken: a likelihood that is not finite is no
+                // evidence either way (a fit that found the readings
+                // impossible), and ∞ would always win.
+                refused = Some(format!(
+                    "`{feature}`: the likelihoods of the two models cannot be compared (one holder per world {:.1}, independent facts {independent:.1})",
+                    fit.log_likelihood
+                ));
+                continue;
+            }
             let test = UniqueTest {
                 feature,
-                gain: fit.log_likelihood - independent,
+                gain,
                 price: 0.5 * f64::from(groups.extra_parameters()) * (groups.runs() as f64).ln(),
             };
             let better = best

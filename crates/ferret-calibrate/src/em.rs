@@ -321,21 +321,27 @@ fn step(
                 *c += w * q;
             }
         } else {
-            // E: P(truth = v | the fact's readings).
-            post.extend_from_slice(&theta.freq[f.feature]);
+            // E: P(truth = v | the fact's readings), summed in logs: a
+            // fact read hundreds of times would underflow a product to 0
+            // (and its log-likelihood to −∞, which the choice of holders
+            // would read as infinite evidence against independent facts).
+            post.extend(theta.freq[f.feature].iter().map(|q| q.ln()));
             for o in &f.readings {
                 let Some(read) = o.read else { continue };
                 let p = params[o.key];
                 for (v, q) in post.iter_mut().enumerate() {
-                    *q *= likelihood(p, info.true_index, read, v as u32);
+                    *q += likelihood(p, info.true_index, read, v as u32).ln();
                 }
             }
-            let total: f64 = post.iter().sum();
-            if !(total > 0.0 && total.is_finite()) {
+            let top = post.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if !top.is_finite() {
+                // No value explains the readings (or a rate is not a number).
                 ll = f64::NEG_INFINITY;
                 continue;
             }
-            ll += w * total.ln();
+            post.iter_mut().for_each(|q| *q = (*q - top).exp());
+            let total: f64 = post.iter().sum();
+            ll += w * (top + total.ln());
             post.iter_mut().for_each(|q| *q /= total);
             for (c, q) in counts[f.feature].iter_mut().zip(&post) {
                 *c += w * q;

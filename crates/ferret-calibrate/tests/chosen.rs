@@ -146,3 +146,62 @@ fn a_single_run_and_no_run() {
     let e = chosen(&[]).expect_err("nothing to calibrate from");
     assert_eq!(e.kind, CalibrateErrorKind::NoReadings, "{e}");
 }
+
+/// Two marked objects in every world, each mark seen three times: one
+/// holder per world is wrong here. With `long`, the first run also reads
+/// one fact 800 times, true and false in turn.
+fn two_marked(long: bool) -> Vec<Episode> {
+    (0..30)
+        .map(|i| {
+            let mut readings: Vec<Reading> = ["o1", "o2"]
+                .iter()
+                .flat_map(|o| {
+                    (0..3).map(move |_| {
+                        reading("look", format!("observed-mark({o}, l1)"), Some("true"))
+                    })
+                })
+                .collect();
+            readings.push(reading(
+                "look",
+                "observed-mark(o3, l1)".into(),
+                Some("false"),
+            ));
+            if long && i == 0 {
+                readings.extend((0..800).map(|k| {
+                    let seen = if k % 2 == 0 { "true" } else { "false" };
+                    reading("look", "observed-mark(o9, l1)".into(), Some(seen))
+                }));
+            }
+            run(i, readings)
+        })
+        .collect()
+}
+
+fn mark_test(c: &Calibration) -> ferret_calibrate::UniqueTest {
+    c.tests
+        .iter()
+        .find(|t| t.feature == "observed-mark")
+        .expect("the mark is tried")
+        .clone()
+}
+
+#[test]
+fn two_holders_per_world_refute_one() {
+    let c = chosen(&two_marked(false)).expect("calibrates");
+    let test = mark_test(&c);
+    assert!(test.gain < 0.0 && !test.chosen(), "{test:?}");
+    assert!(c.unique.is_empty(), "{:?}", c.unique);
+    probabilities(&c);
+}
+
+#[test]
+fn a_fact_read_hundreds_of_times_keeps_the_likelihoods_finite() {
+    // The 800 readings' likelihood as a product is below 1e-300 and once
+    // underflowed to 0: independent facts scored −∞, and one holder per
+    // world won by an infinite margin whatever the rest of the logs said.
+    let c = chosen(&two_marked(true)).expect("calibrates");
+    let test = mark_test(&c);
+    assert!(test.gain.is_finite(), "{test:?}");
+    assert!(c.untested.is_empty(), "{:?}", c.untested);
+    probabilities(&c);
+}
