@@ -32,6 +32,7 @@
 
 pub mod clock;
 mod connection;
+mod domains;
 mod error;
 mod limits;
 pub mod messages;

@@ -235,6 +235,7 @@ fn open(server: &Server, table: &mut SessionTable, p: OpenParams) -> Result<Valu
         logs: server.logs(),
         now_ms: server.now_ms(),
         max_trace_records: server.limits().max_trace_records,
+        domains: server.domains(),
     };
     match Session::open(&p, cx) {
         Ok(s) => {

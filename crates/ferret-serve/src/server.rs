@@ -5,6 +5,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
 use crate::clock::{Clock, SystemClock};
+use crate::domains::DomainCache;
 use crate::limits::Limits;
 use crate::recorder::SessionLogs;
 use crate::rpc::RpcError;
@@ -22,6 +23,7 @@ pub struct Server {
     next_session: AtomicU64,
     logs: Option<Arc<dyn SessionLogs>>,
     shutdown: Arc<AtomicBool>,
+    domains: DomainCache,
 }
 
 impl Server {
@@ -38,6 +40,7 @@ impl Server {
             next_session: AtomicU64::new(1),
             logs: None,
             shutdown: Arc::new(AtomicBool::new(false)),
+            domains: DomainCache::default(),
         }
     }
 
@@ -73,6 +76,11 @@ impl Server {
     /// The recorder factory, if any.
     pub fn logs(&self) -> Option<&dyn SessionLogs> {
         self.logs.as_deref()
+    }
+
+    /// The domains its sessions opened, kept checked.
+    pub(crate) fn domains(&self) -> &DomainCache {
+        &self.domains
     }
 
     /// Now, by the server's clock, in ms.

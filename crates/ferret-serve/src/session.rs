@@ -4,12 +4,13 @@
 //! objects it knows).
 
 use std::collections::HashSet;
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 use ferret_core::{Engine, EngineConfig, EngineError, Percept};
 use ferret_lang::Domain;
 use ferret_sim::EngineSettings;
 
+use crate::domains::{Checked, DomainCache};
 use crate::messages::{DomainSource, OpenParams};
 use crate::recorder::{OpenInfo, SessionLogs, SessionRecorder};
 use crate::records::TraceRecords;
@@ -48,20 +49,14 @@ pub fn engine_error(e: &EngineError) -> RpcError {
         .with("action", e.action().map(|a| a.0))
 }
 
-/// The domain's text and the checked domain.
-fn domain(source: &DomainSource) -> Result<(Arc<str>, Arc<Domain>), RpcError> {
-    // Why cached: the bundled domain is parsed and checked once per
-    // server, not once per session (an `open` stays cheap under load).
-    static PAPER: OnceLock<Arc<Domain>> = OnceLock::new();
-    if matches!(source, DomainSource::Bundled { bundled } if bundled == "paper") {
-        let d = PAPER.get_or_init(|| {
-            Arc::new(Domain::parse(ferret_sim::PAPER_DOMAIN).expect("the bundled domain checks"))
-        });
-        return Ok((ferret_sim::PAPER_DOMAIN.into(), d.clone()));
-    }
-    let text: Arc<str> = match source {
-        DomainSource::Text { text } => text.as_str().into(),
-        DomainSource::Bundled { bundled } if bundled == "paper" => ferret_sim::PAPER_DOMAIN.into(),
+/// The checked domain `source` names, from `cache` or parsed and checked
+/// (and kept there).
+fn domain(source: &DomainSource, cache: &DomainCache) -> Result<Checked, RpcError> {
+    let (text, file) = match source {
+        DomainSource::Text { text } => (text.as_str(), "<domain text>"),
+        DomainSource::Bundled { bundled } if bundled == "paper" => {
+            (ferret_sim::PAPER_DOMAIN, "paper.fer")
+        }
         DomainSource::Bundled { bundled } => {
             return Err(config_error(
                 "domain",
@@ -69,60 +64,68 @@ fn domain(source: &DomainSource) -> Result<(Arc<str>, Arc<Domain>), RpcError> {
             ));
         }
     };
-    let file = match source {
-        DomainSource::Text { .. } => "<domain text>",
-        DomainSource::Bundled { .. } => "paper.fer",
-    };
-    match Domain::parse(&text) {
-        Ok(d) => Ok((text, Arc::new(d))),
-        Err(diags) => {
-            let rendered: String = diags.iter().map(|d| d.render(file, &text)).collect();
-            let list: Vec<serde_json::Value> = diags
-                .iter()
-                .map(|d| {
-                    let (line, column) = ferret_lang::line_col(&text, d.span.start);
-                    serde_json::json!({
-                        "line": line,
-                        "column": column,
-                        "message": d.message,
-                        "severity": match d.severity {
-                            ferret_lang::Severity::Error => "error",
-                            ferret_lang::Severity::Warning => "warning",
-                        },
-                        "code": d.kind.code(),
-                    })
-                })
-                .collect();
-            let first = list
-                .first()
-                .and_then(|d| d["message"].as_str())
-                .unwrap_or("")
-                .to_owned();
-            Err(RpcError::new(
-                ErrorKind::Domain,
-                format!(
-                    "the domain does not check ({} problem(s)); first: {first}",
-                    list.len()
-                ),
-            )
-            .with("diagnostics", list)
-            .with("rendered", rendered.trim_end()))
-        }
-    }
+    cache.get_or_check(text, |text| match Domain::parse(&text) {
+        Ok(d) => Ok(Checked {
+            queries: Arc::new(printed_queries(&text)),
+            domain: Arc::new(d),
+            text,
+        }),
+        Err(diags) => Err(refusal(file, &text, &diags)),
+    })
 }
 
-/// `name = find(...)`, printed from the domain's text.
-fn printed_query(text: &str, name: &str) -> String {
-    let decl = ferret_lang::parse(text).ok().and_then(|file| {
-        file.items.into_iter().find_map(|item| match item {
-            ferret_lang::ast::Item::Query(q) if q.name.text == name => Some(q),
+/// The error for a domain that does not check: its diagnostics, listed
+/// and rendered.
+fn refusal(file: &str, text: &str, diags: &[ferret_lang::Diagnostic]) -> RpcError {
+    let rendered: String = diags.iter().map(|d| d.render(file, text)).collect();
+    let list: Vec<serde_json::Value> = diags
+        .iter()
+        .map(|d| {
+            let (line, column) = ferret_lang::line_col(text, d.span.start);
+            serde_json::json!({
+                "line": line,
+                "column": column,
+                "message": d.message,
+                "severity": match d.severity {
+                    ferret_lang::Severity::Error => "error",
+                    ferret_lang::Severity::Warning => "warning",
+                },
+                "code": d.kind.code(),
+            })
+        })
+        .collect();
+    let first = list
+        .first()
+        .and_then(|d| d["message"].as_str())
+        .unwrap_or("")
+        .to_owned();
+    RpcError::new(
+        ErrorKind::Domain,
+        format!(
+            "the domain does not check ({} problem(s)); first: {first}",
+            list.len()
+        ),
+    )
+    .with("diagnostics", list)
+    .with("rendered", rendered.trim_end())
+}
+
+/// Each query of the domain's text as `name = find(...)`.
+fn printed_queries(text: &str) -> Vec<(String, String)> {
+    let Ok(file) = ferret_lang::parse(text) else {
+        return Vec::new();
+    };
+    file.items
+        .into_iter()
+        .filter_map(|item| match item {
+            ferret_lang::ast::Item::Query(q) => {
+                let name = q.name.text.to_string();
+                let printed = format!("{name} = {}", ferret_lang::print_query(&q.query));
+                Some((name, printed))
+            }
             _ => None,
         })
-    });
-    match decl {
-        Some(q) => format!("{name} = {}", ferret_lang::print_query(&q.query)),
-        None => name.to_owned(),
-    }
+        .collect()
 }
 
 /// The engine settings `engine` gives on top of `base`, read as `ferret
@@ -162,6 +165,8 @@ pub struct OpenContext<'a> {
     pub now_ms: u64,
     /// [`crate::Limits::max_trace_records`].
     pub max_trace_records: usize,
+    /// The server's checked domains.
+    pub domains: &'a DomainCache,
 }
 
 impl Session {
@@ -170,7 +175,8 @@ impl Session {
         if params.log && cx.logs.is_none() {
             return Err(config_error("log", "session logs need --log-dir"));
         }
-        let (text, domain) = domain(&params.domain)?;
+        let checked = domain(&params.domain, cx.domains)?;
+        let domain = checked.domain.clone();
         let Some(query) = domain.query(&params.query).cloned() else {
             let names: Vec<&str> = domain.queries().iter().map(|q| q.name()).collect();
             return Err(config_error(
@@ -225,7 +231,7 @@ impl Session {
         })?;
         let info = OpenInfo {
             session: cx.id,
-            domain_text: text.to_string(),
+            domain_text: checked.text.to_string(),
             query: params.query.clone(),
             strategy: engine.strategy_name().to_owned(),
             seed: params.seed,
@@ -241,7 +247,7 @@ impl Session {
             _ => None,
         };
         Ok(Session {
-            query_text: printed_query(&text, &params.query),
+            query_text: checked.printed(&params.query),
             checks: ferret_eval::harness::checks_name(check_mode),
             target: match target_model {
                 ferret_lang::model::TargetModel::Independent => "independent",
