@@ -16,7 +16,11 @@
 //! calls per second the 2 cores can make, whatever the server does; paced,
 //! the round trip measures the server at that offered load. A decision
 //! started more than 1 ms behind its schedule counts as late: many late
-//! ones mean the offered load was not carried.
+//! ones mean the offered load was not carried. Round trips are timed from
+//! each call's send, so where decisions start late they understate the
+//! wait; paced runs also time each decision from its due time to the
+//! reply that ends it (its two calls and the client's world simulation
+//! between them), which does not.
 //!
 //! `cargo run --release -p ferret-serve --example load -- [THREADS] [CALLS] [CHURN] [K] [RATE]`
 //! (defaults 64, 200000, 10000, 1, 0 = unpaced).
@@ -70,15 +74,21 @@ fn main() {
     let decisions = Arc::new(AtomicU64::new(0));
     let latencies = Arc::new(Mutex::new(Vec::<u32>::new()));
     let late = Arc::new(AtomicU64::new(0));
+    // Paced decisions from their due time to the reply that ends them.
+    let from_due = Arc::new(Mutex::new(Vec::<u32>::new()));
     let started = Instant::now();
+    // One schedule for every thread, begun once they have all had time to
+    // connect and open, so that the phases spread as said.
+    let epoch = started + Duration::from_millis(500);
     let mut handles = Vec::new();
     for t in 0..threads {
-        let (calls, decisions, latencies, scenarios, late) = (
+        let (calls, decisions, latencies, scenarios, late, from_due) = (
             calls.clone(),
             decisions.clone(),
             latencies.clone(),
             scenarios.clone(),
             late.clone(),
+            from_due.clone(),
         );
         let addr = server.addr;
         handles.push(std::thread::spawn(move || {
@@ -107,12 +117,14 @@ fn main() {
             // Paced: decision i of this thread is due at phase + i / rate.
             let period = (rate > 0).then(|| Duration::from_secs_f64(1.0 / rate as f64));
             let phase = period.map(|p| p.mul_f64(t as f64 / threads as f64));
-            let mut due = Instant::now() + phase.unwrap_or_default();
+            let mut due = epoch + phase.unwrap_or_default();
+            let mut waited = Vec::<u32>::new();
             'load: loop {
                 for (seed, e) in running.iter_mut() {
                     if calls.load(Ordering::Relaxed) >= target {
                         break 'load;
                     }
+                    let this_due = due;
                     if let Some(period) = period {
                         let now = Instant::now();
                         if now < due {
@@ -131,6 +143,10 @@ fn main() {
                     }
                     let made = mine.lock().unwrap().len() as u64 - before;
                     calls.fetch_add(made, Ordering::Relaxed);
+                    if period.is_some() {
+                        let us = this_due.elapsed().as_micros().min(u128::from(u32::MAX)) as u32;
+                        waited.push(us);
+                    }
                 }
             }
             // Episodes cut short by the target: their sessions close here.
@@ -140,6 +156,7 @@ fn main() {
                 .lock()
                 .unwrap()
                 .extend(mine.lock().unwrap().iter());
+            from_due.lock().unwrap().extend(waited);
         }));
     }
     let mut errors = 0;
@@ -182,8 +199,20 @@ fn main() {
     if rate > 0 {
         println!(
             "paced: {rate} decisions/s per thread ({} offered), {} started over 1 ms late",
-            rate * threads,
+            rate.saturating_mul(threads),
             late.load(Ordering::Relaxed)
+        );
+        let mut w = from_due.lock().unwrap();
+        w.sort_unstable();
+        let q = |p: f64| {
+            w.get(((w.len() as f64 - 1.0) * p) as usize)
+                .copied()
+                .unwrap_or(0)
+        };
+        println!(
+            "decision from its due time to its last reply (the world's simulation included): p50 {} us, p99 {} us",
+            q(0.5),
+            q(0.99)
         );
     }
     println!(
