@@ -105,7 +105,9 @@ fn a_valued_feature_of_which_one_value_was_read() {
     probabilities(&c);
     // Each of the domain's values is tried, the better one reported, and
     // neither taken: three objects per world read small, which one holder
-    // per world cannot explain.
+    // per world of `small` cannot explain, and no object reads large,
+    // which "nobody holds it" explains as well as independent facts do
+    // (a gain of about 0, under the margin).
     assert_eq!(c.tests.len(), 1, "{:?}", c.tests);
     assert!(c.tests[0].feature.starts_with("size="), "{:?}", c.tests);
     assert!(c.unique.is_empty(), "{:?} {:?}", c.unique, c.tests);
@@ -123,13 +125,13 @@ fn readings_that_all_stayed_undecided() {
             run(i, readings)
         })
         .collect();
-    match chosen(&episodes) {
-        Ok(c) => {
-            probabilities(&c);
-            assert!(c.unique.is_empty(), "{:?}", c.unique);
-        }
-        Err(e) => assert_eq!(e.kind, CalibrateErrorKind::NoReadings, "{e}"),
-    }
+    // The facts resolve, so it calibrates; nothing was read, so the two
+    // models explain the readings alike and the mark is not taken.
+    let c = chosen(&episodes).expect("calibrates");
+    probabilities(&c);
+    assert!(c.unique.is_empty(), "{:?}", c.unique);
+    let test = mark_test(&c);
+    assert!(test.gain.abs() < 1e-6 && !test.chosen(), "{test:?}");
 }
 
 #[test]
@@ -161,11 +163,14 @@ fn two_marked(long: bool) -> Vec<Episode> {
                     })
                 })
                 .collect();
-            readings.push(reading(
-                "look",
-                "observed-mark(o3, l1)".into(),
-                Some("false"),
-            ));
+            // o3 from two places, so that the run-level model has two.
+            for l in ["l1", "l2"] {
+                readings.push(reading(
+                    "look",
+                    format!("observed-mark(o3, {l})"),
+                    Some("false"),
+                ));
+            }
             if long && i == 0 {
                 readings.extend((0..800).map(|k| {
                     let seen = if k % 2 == 0 { "true" } else { "false" };
@@ -190,6 +195,8 @@ fn two_holders_per_world_refute_one() {
     let c = chosen(&two_marked(false)).expect("calibrates");
     let test = mark_test(&c);
     assert!(test.gain < 0.0 && !test.chosen(), "{test:?}");
+    // The price: ½ · (places − 1) · ln(runs that read the feature).
+    assert!((test.price - 0.5 * 30f64.ln()).abs() < 1e-12, "{test:?}");
     assert!(c.unique.is_empty(), "{:?}", c.unique);
     probabilities(&c);
 }

@@ -83,7 +83,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
     let labelled = !args.unlabelled && episodes.iter().any(|e| !e.truths.is_empty());
     if labelled && (!args.unique.is_empty() || args.independent) {
         bail!(
-            "--{} models the truths an unlabelled calibration cannot see; these logs hold labels: add --unlabelled to use it",
+            "--{} chooses how an unlabelled calibration models the truths it cannot see; these logs hold labels, so they are counted: add --unlabelled to use it",
             if args.independent {
                 "independent"
             } else {

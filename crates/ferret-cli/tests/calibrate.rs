@@ -103,11 +103,11 @@ fn eval_logs_calibrate_the_domain() {
     for (extra, want) in [
         (
             &["--unique", "observed-mark"][..],
-            "these logs hold labels: add --unlabelled",
+            "these logs hold labels, so they are counted: add --unlabelled",
         ),
         (
             &["--independent"][..],
-            "--independent models the truths an unlabelled calibration cannot see; these logs hold labels",
+            "--independent chooses how an unlabelled calibration models the truths it cannot see; these logs hold labels",
         ),
         (
             &["--unlabelled", "--unique", "colour"][..],
