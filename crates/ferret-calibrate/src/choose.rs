@@ -35,8 +35,9 @@ use crate::unique::Groups;
 /// `shape=bottle`: +0.5 on 1 000 runs; its mark: +124).
 pub const MARGIN: f64 = 2.995_732_273_553_991;
 
-/// How one feature fared against independent facts.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// How one feature fared against independent facts (serialised with
+/// [`UniqueTest::chosen`] as `chosen`).
+#[derive(Clone, Debug, PartialEq)]
 pub struct UniqueTest {
     /// The feature, or `feature=value`, whose run-level fit gained most.
     pub feature: String,
@@ -53,6 +54,28 @@ impl UniqueTest {
     }
 }
 
+impl Serialize for UniqueTest {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut out = s.serialize_struct("UniqueTest", 4)?;
+        out.serialize_field("feature", &self.feature)?;
+        out.serialize_field("gain", &self.gain)?;
+        out.serialize_field("price", &self.price)?;
+        out.serialize_field("chosen", &self.chosen())?;
+        out.end()
+    }
+}
+
+/// A feature one holder per world could not be tried on, fitted as
+/// independent facts.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Untested {
+    /// The feature (or `feature=value`).
+    pub feature: String,
+    /// Why, in words.
+    pub why: String,
+}
+
 /// What [`choose`] found: per simple feature read (in `data`'s order) its
 /// best run-level fit against independent facts, with its groups when
 /// chosen; and the features the model could not be tried on, each with
@@ -62,7 +85,7 @@ impl UniqueTest {
 /// nothing to choose and is neither.
 pub(crate) struct Choice {
     pub tests: Vec<(UniqueTest, Option<Groups>)>,
-    pub untested: Vec<String>,
+    pub untested: Vec<Untested>,
 }
 
 /// Chooses; see [`Choice`].
@@ -93,7 +116,10 @@ pub(crate) fn choose(
             let groups = match Groups::new(data, index, value, &info.name) {
                 Ok(groups) => groups,
                 Err(e) => {
-                    refused = Some(e.message);
+                    refused = Some(Untested {
+                        feature: info.name.clone(),
+                        why: e.message,
+                    });
                     continue;
                 }
             };
@@ -107,10 +133,13 @@ pub(crate) fn choose(
                 // Why not taken: a likelihood that is not finite is no
                 // evidence either way (a fit that found the readings
                 // impossible), and ∞ would always win.
-                refused = Some(format!(
-                    "`{feature}`: the likelihoods of the two models cannot be compared (one holder per world {:.1}, independent facts {independent:.1})",
-                    fit.log_likelihood
-                ));
+                refused = Some(Untested {
+                    why: format!(
+                        "the likelihoods of the two models cannot be compared (one holder per world {:.1}, independent facts {independent:.1})",
+                        fit.log_likelihood
+                    ),
+                    feature,
+                });
                 continue;
             }
             let test = UniqueTest {

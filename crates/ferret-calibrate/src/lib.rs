@@ -59,7 +59,7 @@ use ferret_lang::Domain;
 use ferret_lang::model::{FeatureKind, Rates, Slot};
 use serde::Serialize;
 
-pub use choose::{MARGIN, UniqueTest};
+pub use choose::{MARGIN, UniqueTest, Untested};
 pub use em::{EmOptions, Holders};
 pub use error::{CalibrateError, CalibrateErrorKind};
 pub use log::{Episode, Reading, episodes};
@@ -150,11 +150,11 @@ pub struct Calibration {
     pub tests: Vec<UniqueTest>,
     /// With [`Holders::Chosen`], the features one holder per world could
     /// not be tried on, each with why; they are fitted as independent facts.
-    pub untested: Vec<String>,
-    /// Whether the holders were chosen ([`Holders::Chosen`]), so that the
-    /// report does not say that independent facts were asked for.
-    #[serde(skip)]
-    chose: bool,
+    pub untested: Vec<Untested>,
+    /// How the holders of an unlabelled fit were set: `chosen` (from the
+    /// logs), `given` (`--unique`) or `independent` (none); `None` for a
+    /// labelled one.
+    pub holders: Option<&'static str>,
     estimates: Vec<Estimate>,
 }
 
@@ -215,7 +215,7 @@ impl Calibration {
         let mut unique = Vec::new();
         let mut tests = Vec::new();
         let mut untested = Vec::new();
-        let mut chose = false;
+        let mut holders = None;
         let (name, labelled_readings, iterations, mut estimates) = match method {
             Method::Labelled => {
                 let labelled = count::labelled_readings(&data);
@@ -238,6 +238,11 @@ impl Calibration {
                 let mut groups: Vec<unique::Groups> = Vec::new();
                 match &options.holders {
                     Holders::Given(names) => {
+                        holders = Some(if names.is_empty() {
+                            "independent"
+                        } else {
+                            "given"
+                        });
                         for name in names {
                             let g = unique_groups(domain, &data, name)?;
                             if groups.iter().any(|h| h.feature == g.feature) {
@@ -251,7 +256,7 @@ impl Calibration {
                         }
                     }
                     Holders::Chosen => {
-                        chose = true;
+                        holders = Some("chosen");
                         let choice = choose::choose(domain, &data, &start, options.max_iterations);
                         for (test, g) in choice.tests {
                             if let Some(g) = g {
@@ -296,7 +301,7 @@ impl Calibration {
             unique,
             tests,
             untested,
-            chose,
+            holders,
             estimates,
         })
     }

@@ -203,7 +203,8 @@ impl Calibration {
         } else {
             let _ = write!(out, " ({} iterations)", self.iterations);
         }
-        if self.chose && (!self.tests.is_empty() || !self.untested.is_empty()) {
+        let chose = self.holders == Some("chosen");
+        if chose && (!self.tests.is_empty() || !self.untested.is_empty()) {
             // Why each feature was fitted as it was: the user may know the
             // worlds better, and --unique overrides the choice.
             let _ = write!(
@@ -225,10 +226,14 @@ impl Calibration {
                     }
                 );
             }
-            for why in &self.untested {
-                let _ = write!(out, "\n  not tried, independent facts: {why}");
+            for u in &self.untested {
+                let _ = write!(
+                    out,
+                    "\n  {}: not tried, independent facts: {}",
+                    u.feature, u.why
+                );
             }
-        } else if !self.chose && self.method == "unlabelled" && self.unique.is_empty() {
+        } else if self.holders == Some("independent") {
             // The bias is large (−0.08 on series 1) and its interval
             // confident, and only the user knows the worlds.
             out.push_str(

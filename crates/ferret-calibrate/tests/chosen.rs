@@ -77,14 +77,15 @@ fn a_feature_read_from_thirteen_places_stays_independent() {
         c.tests
     );
     assert_eq!(c.untested.len(), 1, "{:?}", c.untested);
+    assert_eq!(c.untested[0].feature, "observed-mark");
     assert!(
-        c.untested[0].contains("more than 12 places"),
+        c.untested[0].why.contains("more than 12 places"),
         "{:?}",
         c.untested
     );
     let report = c.report();
     assert!(
-        report.contains("not tried, independent facts: an object's `observed-mark`"),
+        report.contains("observed-mark: not tried, independent facts: an object's `observed-mark`"),
         "{report}"
     );
     assert!(!report.contains("as asked"), "{report}");

@@ -69,8 +69,16 @@ fn eval_logs_calibrate_the_domain() {
     // By default each feature read is weighed per run and fact by fact.
     let tests = v["tests"].as_array().expect("the tests, as JSON");
     assert!(!tests.is_empty(), "{v}");
+    assert_eq!(v["holders"], "chosen");
     for t in tests {
         assert!(t["gain"].is_f64() && t["price"].is_f64(), "{t}");
+        // Taken exactly when the feature is among those fitted per run.
+        let taken = v["unique"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|u| u == &t["feature"]);
+        assert_eq!(t["chosen"], taken, "{t} {v}");
     }
     // One marked object per world: the mark facts fitted per run.
     let o = ferret(&[
