@@ -46,6 +46,14 @@ fn rss_kib() -> u64 {
         .unwrap_or(0)
 }
 
+/// The `p` quantile of `sorted` (0 when empty).
+fn quantile(sorted: &[u32], p: f64) -> u32 {
+    sorted
+        .get(((sorted.len() as f64 - 1.0) * p) as usize)
+        .copied()
+        .unwrap_or(0)
+}
+
 fn arg(i: usize, default: u64) -> u64 {
     std::env::args()
         .nth(i)
@@ -186,11 +194,7 @@ fn main() {
     let rss_end = rss_kib();
     let mut l = latencies.lock().unwrap();
     l.sort_unstable();
-    let q = |p: f64| {
-        l.get(((l.len() as f64 - 1.0) * p) as usize)
-            .copied()
-            .unwrap_or(0)
-    };
+    let q = |p: f64| quantile(&l, p);
     let n = calls.load(Ordering::Relaxed);
     let d = decisions.load(Ordering::Relaxed);
     println!(
@@ -204,11 +208,7 @@ fn main() {
         );
         let mut w = from_due.lock().unwrap();
         w.sort_unstable();
-        let q = |p: f64| {
-            w.get(((w.len() as f64 - 1.0) * p) as usize)
-                .copied()
-                .unwrap_or(0)
-        };
+        let q = |p: f64| quantile(&w, p);
         println!(
             "decision from its due time to its last reply (the world's simulation included): p50 {} us, p99 {} us",
             q(0.5),
