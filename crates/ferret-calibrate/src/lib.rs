@@ -129,6 +129,18 @@ impl Estimate {
     }
 }
 
+/// How an unlabelled fit's holders were set (serialised in lower case).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HolderModel {
+    /// Chosen from the logs ([`Holders::Chosen`]).
+    Chosen,
+    /// Named by the user ([`Holders::Given`], `--unique`).
+    Given,
+    /// None: every fact independent (`--independent`).
+    Independent,
+}
+
 /// A calibration: the estimates, and what they rest on.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Calibration {
@@ -151,10 +163,9 @@ pub struct Calibration {
     /// With [`Holders::Chosen`], the features one holder per world could
     /// not be tried on, each with why; they are fitted as independent facts.
     pub untested: Vec<Untested>,
-    /// How the holders of an unlabelled fit were set: `chosen` (from the
-    /// logs), `given` (`--unique`) or `independent` (none); `None` for a
+    /// How the holders of an unlabelled fit were set; `None` for a
     /// labelled one.
-    pub holders: Option<&'static str>,
+    pub holders: Option<HolderModel>,
     estimates: Vec<Estimate>,
 }
 
@@ -239,9 +250,9 @@ impl Calibration {
                 match &options.holders {
                     Holders::Given(names) => {
                         holders = Some(if names.is_empty() {
-                            "independent"
+                            HolderModel::Independent
                         } else {
-                            "given"
+                            HolderModel::Given
                         });
                         for name in names {
                             let g = unique_groups(domain, &data, name)?;
@@ -256,7 +267,7 @@ impl Calibration {
                         }
                     }
                     Holders::Chosen => {
-                        holders = Some("chosen");
+                        holders = Some(HolderModel::Chosen);
                         let choice = choose::choose(domain, &data, &start, options.max_iterations);
                         for (test, g) in choice.tests {
                             if let Some(g) = g {

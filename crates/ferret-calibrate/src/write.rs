@@ -203,7 +203,7 @@ impl Calibration {
         } else {
             let _ = write!(out, " ({} iterations)", self.iterations);
         }
-        let chose = self.holders == Some("chosen");
+        let chose = self.holders == Some(crate::HolderModel::Chosen);
         if chose && (!self.tests.is_empty() || !self.untested.is_empty()) {
             // Why each feature was fitted as it was: the user may know the
             // worlds better, and --unique overrides the choice.
@@ -233,7 +233,7 @@ impl Calibration {
                     u.feature, u.why
                 );
             }
-        } else if self.holders == Some("independent") {
+        } else if self.holders == Some(crate::HolderModel::Independent) {
             // The bias is large (−0.08 on series 1) and its interval
             // confident, and only the user knows the worlds.
             out.push_str(
