@@ -41,7 +41,8 @@ pub struct Args {
     out: PathBuf,
     /// The selection criterion: `paper` (the paper's probability criterion),
     /// `ratio` (recommended when costs are known), `lookahead` (`ratio`
-    /// looking two checks ahead with travel), `blackwell` (for the
+    /// looking two checks ahead with travel, optimal over the last 10
+    /// leaves), `blackwell` (for the
     /// noise-aware engine with a unique target), `paper-ordered`,
     /// `nearest`, `utility`, `infogain`, `rollout` or `planner`.
     /// [default: the engine's for the scenario: the best measured one, or

@@ -25,6 +25,10 @@
 //! that changed, so it must stay within 2x; and with travel and the
 //! default strategy (issue 14's target, ≤ 10 µs).
 //!
+//! `decision/few-leaves` times `lookahead` with travel at 3, 4 and 5
+//! candidates (6, 8 and 10 open leaves), where it solves the rest of the
+//! search exactly (`Lookahead::exact`), and the same with that off.
+//!
 //! `perceive/first-decision` times the first decision after a batch of
 //! objects with travel: every candidate keyed and placed in the grid.
 //!
@@ -191,6 +195,39 @@ fn default_config(c: &mut Criterion) {
     group.finish();
 }
 
+/// `lookahead` with travel over a few leaves: the exact programme (the
+/// default, up to `Lookahead::exact` leaves) beside the two-step rule.
+fn few_leaves(c: &mut Criterion) {
+    let d = domain();
+    let mut group = c.benchmark_group("decision/few-leaves");
+    group.sample_size(10);
+    let two_step = strategy::Lookahead {
+        exact: 0,
+        ..strategy::Lookahead::default()
+    };
+    for (label, rule) in [
+        ("exact", strategy::Lookahead::default()),
+        ("two-step", two_step),
+    ] {
+        for n in [3, 4, 5] {
+            let config = EngineConfig {
+                max_undecided: u32::MAX,
+                ..trace_off()
+            };
+            let mut e = Engine::builder(d.clone(), d.query("q").unwrap().clone())
+                .config(config)
+                .strategy(strategy::Steer::new(rule))
+                .build();
+            e.perceive(percepts(n, true)).unwrap();
+            cycle(&mut e);
+            group.bench_with_input(BenchmarkId::new(label, 2 * n), &n, |b, _| {
+                b.iter(|| cycle(&mut e))
+            });
+        }
+    }
+    group.finish();
+}
+
 fn ingestion(c: &mut Criterion) {
     let d = domain();
     let mut group = c.benchmark_group("perceive");
@@ -288,6 +325,7 @@ criterion_group!(
     benches,
     decision_latency,
     default_config,
+    few_leaves,
     ingestion,
     relations
 );

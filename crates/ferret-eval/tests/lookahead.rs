@@ -62,3 +62,57 @@ fn with_travel_lookahead_is_near_the_optimum() {
         "lookahead {look}, worst {worst}"
     );
 }
+
+/// Up to [`ferret_core::strategy::Lookahead::exact`] open leaves (10) with
+/// travel, `lookahead` plays the optimal policy: its exact cost through
+/// the engine is ferret-eval's optimum (a second programme, over
+/// ferret-eval's own states), on every shape, from 1 to 10 tests, with
+/// and without sites on every test; and with the exact programme off it
+/// is not, on some of the same instances.
+#[test]
+fn with_travel_and_few_leaves_lookahead_is_the_optimum() {
+    use ferret_core::strategy::{Lookahead, Steer};
+    let two_step = || -> Box<dyn ferret_core::Strategy> {
+        Box::new(Steer::new(Lookahead {
+            exact: 0,
+            ..Lookahead::default()
+        }))
+    };
+    let shapes = [
+        Shape::OrOfAnds,
+        Shape::AndOfOrs,
+        Shape::Depth3,
+        Shape::Random(3),
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(20_261_218);
+    let (mut checked, mut two_step_above) = (0, 0);
+    for shape in shapes {
+        for tests in 1..=10 {
+            let fam = Family {
+                tests,
+                shape,
+                travel: true,
+            };
+            for _ in 0..6 {
+                let i = fam.draw(&mut rng).unwrap();
+                let opt = Optimum::solve(&i).unwrap().cost();
+                let look = cost(&i, "lookahead");
+                // The engine's positions are f32.
+                assert!(
+                    (look - opt).abs() <= 1e-5 * (1.0 + opt),
+                    "{shape:?}, {tests} tests: lookahead {look}, optimum {opt}\n{}",
+                    i.to_json()
+                );
+                checked += 1;
+                if engine_cost(&i, &two_step).unwrap() > opt * (1.0 + 1e-4) {
+                    two_step_above += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 240);
+    assert!(
+        two_step_above > 0,
+        "the two-step rule was optimal everywhere"
+    );
+}

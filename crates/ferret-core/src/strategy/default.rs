@@ -67,9 +67,10 @@ pub fn default_choice(domain: &Domain, config: &EngineConfig) -> DefaultChoice {
             name: measured_default(false),
             why: "the best measured criterion with perfect checks: with \
                   travel (once the robot's position is known) it looks two \
-                  checks ahead, within 0.1 % of the optimum on average where \
-                  ratio is 2 % above it; with fixed costs it decides as \
-                  ratio, optimal at depth 2"
+                  checks ahead and plays the optimal policy over the last \
+                  10 leaves: the optimum on 8-test instances, within 0.1 % \
+                  on average at 12 where ratio is 2 % above it; with fixed \
+                  costs it decides as ratio, optimal at depth 2"
                 .to_owned(),
         },
     }

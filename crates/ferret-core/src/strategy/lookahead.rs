@@ -1,6 +1,8 @@
 //! `lookahead`: a two-step lookahead over a few checks, valued by `ratio`
-//! re-planned on where the robot may be: the best rule with travel.
+//! re-planned on where the robot may be, and the optimal policy once few
+//! leaves are left: the best rule with travel.
 
+use super::exact;
 use super::formula::{Formula, NodeId};
 use super::pool::{Given, Place, Pool};
 use super::ratio::{Ratio, candidate_score};
@@ -41,6 +43,12 @@ use super::{CandidateView, Ties, TravelBound};
 /// of every candidate plus a fixed amount of work on the pool, whatever
 /// the number of candidates.
 ///
+/// - Few leaves (at most [`Lookahead::exact`], with travel, no fact shared
+///   between leaves): the first check of the optimal policy over the rest
+///   of the search, by a dynamic programme over which leaves are still
+///   relevant and where the robot is (2ⁿ × places values; about 37 µs at 8
+///   leaves and 220 µs at 10 in `cargo bench -p ferret-core --bench engine
+///   -- decision/few-leaves`).
 /// - Fixed costs (the robot's position unknown, or no leaf with a site):
 ///   [`Ratio`]'s choice and candidate keys, which are optimal on depth-2
 ///   formulas; so the engine's index serves it as it serves `ratio`.
@@ -68,15 +76,23 @@ pub struct Lookahead {
     /// `ratio`'s travel bounds and the choice is `ratio`'s
     /// ([`super::Strategy::bound_from`]).
     pub bound_from: usize,
+    /// Up to how many open leaves (with travel, no fact shared between
+    /// leaves) the rest of the search is solved exactly instead
+    /// (a dynamic programme over their outcomes and the robot's place,
+    /// at most 10 leaves); 0 never.
+    pub exact: usize,
 }
 
 impl Default for Lookahead {
     /// 5 candidates, 3 leaves each, 3 nearest checks, 3 looked at two deep,
-    /// 2 followed, `ratio` at scale from 128 candidates. On the travel family of `ferret eval` (exact cost /
-    /// optimum, 2000 instances; docs/performance.md): 8 tests, mean 1.00050
-    /// and worst 1.047 on seeds 0–1999, 1.00060 and 1.069 on the never-tuned
-    /// seeds 100000–101999; 12 tests, 1.00086 and 1.042, then 1.00121 and
-    /// 1.064.
+    /// 2 followed, `ratio` at scale from 128 candidates, solved exactly up
+    /// to 10 open leaves. On the travel family of `ferret eval` (exact cost
+    /// / optimum, 2000 instances; docs/performance.md): 8 tests, the
+    /// optimum on every instance of every seed set; 12 tests, mean 1.0004
+    /// to 1.0006 and worst 1.042 to 1.060 on four seed sets. Without the
+    /// exact programme (`exact: 0`, the rule before it): 8 tests, mean
+    /// 1.00050 and worst 1.047 on seeds 0–1999, 1.00060 and 1.069 on seeds
+    /// 100000–101999.
     fn default() -> Lookahead {
         Lookahead {
             candidates: 5,
@@ -85,6 +101,7 @@ impl Default for Lookahead {
             deep: 3,
             follow: 2,
             bound_from: 128,
+            exact: 10,
         }
     }
 }
@@ -192,6 +209,14 @@ impl LeafChoice for Lookahead {
             Some(r) if !fixed_costs(formula) && !formula.bounded() => r,
             _ => return Ratio.choose_leaf(formula, ties),
         };
+        // Few leaves left: the optimal policy's first check.
+        if let Some((id, choice)) = exact::first_check(formula, robot, self.exact, ties) {
+            return LeafPick {
+                leaf: formula.leaf(id).expect("a first check is a leaf").handle,
+                score: choice.score,
+                tied: choice.tied,
+            };
+        }
         // The first checks: the best candidates' first leaves, the nearest.
         let n = formula.candidates().len();
         let keys: Vec<f64> = (0..n).map(|k| -candidate_score(formula, k)).collect();

@@ -26,7 +26,7 @@
 //! | `paper-ordered` | [`Steer`]`<`[`PaperOrdered`]`>` | the paper's candidate; inside it the depth-first order |
 //! | `nearest` | [`Nearest`] | the cheapest next check, travel included |
 //! | `ratio` | [`Steer`]`<`[`Ratio`]`>` | the depth-first algorithm on the residual formula |
-//! | `lookahead` | [`Steer`]`<`[`Lookahead`]`>` | with travel, two checks ahead over a few, valued by `ratio` re-planned on where the robot may be; else `ratio` |
+//! | `lookahead` | [`Steer`]`<`[`Lookahead`]`>` | with travel, two checks ahead over a few, valued by `ratio` re-planned on where the robot may be, and the optimal policy once at most 10 leaves are left; else `ratio` |
 //! | `utility` | [`Steer`]`<`[`Utility`]`>` | reward minus cost, with accept and give-up |
 //! | `infogain` | [`Steer`]`<`[`InfoGain`]`>` | entropy reduction of the query's outcome per unit cost |
 //! | `blackwell` | [`Blackwell`] | target probability × detection probability / cost (unique target) |
@@ -37,6 +37,7 @@ mod blackwell;
 mod bound;
 mod criterion;
 mod default;
+mod exact;
 mod formula;
 mod infogain;
 mod lookahead;

@@ -1,0 +1,191 @@
+//! The optimal policy over a small residual formula with travel: what
+//! `lookahead` plays once few leaves are left.
+//!
+//! With perfect checks the rest of the search is a stochastic shortest
+//! path over the leaves' outcomes and the robot's place, small enough to
+//! solve exactly when few leaves are open:
+//!
+//! V(R, ℓ) = 0 when R is empty or a candidate holds; else
+//! min over f in R of
+//! d(ℓ, f) + c_f + p_f V(R ⊕ f = 1, ℓ_f) + (1 − p_f) V(R ⊕ f = 0, ℓ_f),
+//!
+//! R the open leaves still relevant (no node above them decided), ℓ the
+//! robot's place (where it is now, or a leaf's site; ℓ_f is f's site, or ℓ
+//! for a leaf without one). R is the whole state: a relevant junction's
+//! decided children must have the value that did not decide it (an AND's
+//! hold, an OR's fail), so what is left of the search depends on which
+//! leaves are relevant, not on how the others came out. R ⊕ f = o drops f
+//! and every leaf of the highest node its outcome decides (by deciding a
+//! junction, or by being the junction's last relevant child).
+//! d is what the formula gives from the robot ([`Leaf::travel`]: the
+//! world's path cost when it gave one), and the straight line between
+//! sites, as the lookahead's pool measures it. Leaves are independent
+//! (Eq. 2), as every strategy here takes them; a formula whose leaves
+//! share a fact ([`super::FormulaNode::exact`]) is left to the lookahead.
+//!
+//! The table has 2ⁿ × places entries, filled on demand (the exact optimum
+//! of `ferret-eval` has the same states); n is capped by [`MAX_LEAVES`]
+//! and by the caller's [`super::Lookahead::exact`].
+
+use glam::Vec2;
+
+use super::formula::{Formula, FormulaKind, NodeId};
+use super::ties::{Pick, Ties};
+use ferret_lang::model::Junction;
+
+/// The most open leaves solved exactly, whatever the settings: 2¹⁴ × 15
+/// places is 245 760 values (2 MB).
+pub const MAX_LEAVES: usize = 14;
+
+/// The programme over one formula.
+struct Programme<'f, 'a> {
+    formula: &'f Formula<'a>,
+    /// The formula's leaves, in declaration order.
+    leaves: Vec<NodeId>,
+    /// By formula node: the bit set of the leaves under it.
+    under: Vec<u32>,
+    /// By leaf: the place its check leaves the robot at (`None`: where it was).
+    to: Vec<Option<usize>>,
+    /// `step[place · n + leaf]`: travel from the place plus declared cost.
+    step: Vec<f64>,
+    places: usize,
+    /// `values[R · places + ℓ]`, NaN until computed.
+    values: Vec<f64>,
+}
+
+impl<'f, 'a> Programme<'f, 'a> {
+    fn new(formula: &'f Formula<'a>, robot: Vec2) -> Programme<'f, 'a> {
+        let leaves: Vec<NodeId> = formula.leaves().map(|(id, _)| id).collect();
+        let n = leaves.len();
+        // Children follow their parent in the arena: from the end, each
+        // node's set is complete before its parent takes it.
+        let mut under = vec![0u32; formula.nodes().len()];
+        for (i, id) in leaves.iter().enumerate() {
+            under[id.0 as usize] = 1 << i;
+        }
+        for k in (0..under.len()).rev() {
+            if let Some(parent) = formula.nodes()[k].parent {
+                under[parent.0 as usize] |= under[k];
+            }
+        }
+        // One place per position: where the robot is, then each site.
+        let mut sites: Vec<Vec2> = vec![robot];
+        let to: Vec<Option<usize>> = leaves
+            .iter()
+            .map(|&id| {
+                let site = formula.leaf(id).expect("a leaf").site?;
+                Some(match sites.iter().position(|&s| s == site) {
+                    Some(i) => i,
+                    None => {
+                        sites.push(site);
+                        sites.len() - 1
+                    }
+                })
+            })
+            .collect();
+        let places = sites.len();
+        let mut step = vec![0.0; places * n];
+        for (i, &id) in leaves.iter().enumerate() {
+            let leaf = formula.leaf(id).expect("a leaf");
+            for (from, at) in sites.iter().enumerate() {
+                let travel = match (from, to[i]) {
+                    (_, None) => 0.0,
+                    (0, Some(_)) => leaf.travel,
+                    (_, Some(t)) => f64::from(at.distance(sites[t])),
+                };
+                step[from * n + i] = travel + leaf.cost;
+            }
+        }
+        Programme {
+            formula,
+            values: vec![f64::NAN; (1usize << n) * places],
+            leaves,
+            under,
+            to,
+            step,
+            places,
+        }
+    }
+
+    /// R ⊕ leaf `i` = `holds`: `None` when that verifies a candidate.
+    fn after(&self, r: u32, i: usize, holds: bool) -> Option<u32> {
+        let mut r = r & !(1 << i);
+        let mut node = self.leaves[i];
+        // `node` is decided, with value `holds`: up while that decides the
+        // parent too.
+        loop {
+            let Some(parent) = self.formula.node(node).parent else {
+                return (!holds).then_some(r);
+            };
+            let is_and = match &self.formula.node(parent).kind {
+                FormulaKind::Junction(j, _) => *j == Junction::And,
+                FormulaKind::Leaf(_) => unreachable!("a parent is a junction"),
+            };
+            let decides = is_and != holds;
+            let under = self.under[parent.0 as usize];
+            if !decides && r & under != 0 {
+                return Some(r);
+            }
+            r &= !under;
+            node = parent;
+        }
+    }
+
+    /// The expected cost of checking leaf `i` next from place `at` with
+    /// relevant leaves `r`, then playing optimally.
+    fn q(&mut self, r: u32, at: usize, i: usize) -> f64 {
+        let p = self.formula.leaf(self.leaves[i]).expect("a leaf").p;
+        let to = self.to[i].unwrap_or(at);
+        let mut q = self.step[at * self.leaves.len() + i];
+        for (holds, w) in [(true, p), (false, 1.0 - p)] {
+            if w > 0.0
+                && let Some(next) = self.after(r, i, holds)
+            {
+                q += w * self.value(next, to);
+            }
+        }
+        q
+    }
+
+    /// V(r, at).
+    fn value(&mut self, r: u32, at: usize) -> f64 {
+        if r == 0 {
+            return 0.0;
+        }
+        let k = r as usize * self.places + at;
+        if !self.values[k].is_nan() {
+            return self.values[k];
+        }
+        let mut best = f64::INFINITY;
+        let mut rest = r;
+        while rest != 0 {
+            let i = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            best = best.min(self.q(r, at, i));
+        }
+        self.values[k] = best;
+        best
+    }
+}
+
+/// The first check of the optimal policy over `formula` from `robot` (the
+/// robot at its position, every open leaf's outcome to come), by `ties`
+/// on −(expected cost to the end of the search); `None` when the formula
+/// has more than `max_leaves` leaves (or [`MAX_LEAVES`]), shares a fact
+/// between leaves, or has nothing to check.
+pub fn first_check(
+    formula: &Formula<'_>,
+    robot: Vec2,
+    max_leaves: usize,
+    ties: &mut Ties<'_>,
+) -> Option<(NodeId, Pick)> {
+    let n = formula.leaves().take(MAX_LEAVES + 1).count();
+    if n == 0 || n > max_leaves.min(MAX_LEAVES) || formula.nodes().iter().any(|x| x.exact) {
+        return None;
+    }
+    let mut programme = Programme::new(formula, robot);
+    let all = u32::MAX >> (32 - n);
+    let scores: Vec<f64> = (0..n).map(|i| -programme.q(all, 0, i)).collect();
+    let pick = ties.best(&scores);
+    Some((programme.leaves[pick.index], pick))
+}
