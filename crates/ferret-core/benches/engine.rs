@@ -25,9 +25,9 @@
 //! that changed, so it must stay within 2x; and with travel and the
 //! default strategy (issue 14's target, ≤ 10 µs).
 //!
-//! `decision/few-leaves` times `lookahead` with travel at 3, 4 and 5
-//! candidates (6, 8 and 10 open leaves), where it solves the rest of the
-//! search exactly (`Lookahead::exact`), and the same with that off.
+//! `decision/few-leaves` times `lookahead` with travel at 3 to 6
+//! candidates (6 to 12 open leaves): up to `Lookahead::exact` it solves
+//! the rest of the search exactly, and the same with that off.
 //!
 //! `perceive/first-decision` times the first decision after a batch of
 //! objects with travel: every candidate keyed and placed in the grid.
@@ -209,7 +209,7 @@ fn few_leaves(c: &mut Criterion) {
         ("exact", strategy::Lookahead::default()),
         ("two-step", two_step),
     ] {
-        for n in [3, 4, 5] {
+        for n in [3, 4, 5, 6] {
             let config = EngineConfig {
                 max_undecided: u32::MAX,
                 ..trace_off()

@@ -38,12 +38,16 @@ use ferret_lang::model::Junction;
 pub const MAX_LEAVES: usize = 14;
 
 /// The programme over one formula.
-struct Programme<'f, 'a> {
-    formula: &'f Formula<'a>,
+struct Programme {
     /// The formula's leaves, in declaration order.
     leaves: Vec<NodeId>,
-    /// By formula node: the bit set of the leaves under it.
-    under: Vec<u32>,
+    /// By leaf: P(leaf holds).
+    p: Vec<f64>,
+    /// By leaf, its ancestors from its parent up, each as (the bit set of
+    /// the leaves under it, whether it is an AND): `chain[from..to]` with
+    /// `(from, to) = chain_of[leaf]`.
+    chain: Vec<(u32, bool)>,
+    chain_of: Vec<(usize, usize)>,
     /// By leaf: the place its check leaves the robot at (`None`: where it was).
     to: Vec<Option<usize>>,
     /// `step[place · n + leaf]`: travel from the place plus declared cost.
@@ -53,8 +57,8 @@ struct Programme<'f, 'a> {
     values: Vec<f64>,
 }
 
-impl<'f, 'a> Programme<'f, 'a> {
-    fn new(formula: &'f Formula<'a>, robot: Vec2) -> Programme<'f, 'a> {
+impl Programme {
+    fn new(formula: &Formula<'_>, robot: Vec2) -> Programme {
         let leaves: Vec<NodeId> = formula.leaves().map(|(id, _)| id).collect();
         let n = leaves.len();
         // Children follow their parent in the arena: from the end, each
@@ -83,6 +87,27 @@ impl<'f, 'a> Programme<'f, 'a> {
                 })
             })
             .collect();
+        let mut chain = Vec::new();
+        let chain_of = leaves
+            .iter()
+            .map(|&id| {
+                let from = chain.len();
+                let mut up = formula.node(id).parent;
+                while let Some(a) = up {
+                    let is_and = match &formula.node(a).kind {
+                        FormulaKind::Junction(j, _) => *j == Junction::And,
+                        FormulaKind::Leaf(_) => unreachable!("a parent is a junction"),
+                    };
+                    chain.push((under[a.0 as usize], is_and));
+                    up = formula.node(a).parent;
+                }
+                (from, chain.len())
+            })
+            .collect();
+        let p = leaves
+            .iter()
+            .map(|&id| formula.leaf(id).expect("a leaf").p)
+            .collect();
         let places = sites.len();
         let mut step = vec![0.0; places * n];
         for (i, &id) in leaves.iter().enumerate() {
@@ -97,10 +122,11 @@ impl<'f, 'a> Programme<'f, 'a> {
             }
         }
         Programme {
-            formula,
             values: vec![f64::NAN; (1usize << n) * places],
             leaves,
-            under,
+            p,
+            chain,
+            chain_of,
             to,
             step,
             places,
@@ -110,31 +136,24 @@ impl<'f, 'a> Programme<'f, 'a> {
     /// R ⊕ leaf `i` = `holds`: `None` when that verifies a candidate.
     fn after(&self, r: u32, i: usize, holds: bool) -> Option<u32> {
         let mut r = r & !(1 << i);
-        let mut node = self.leaves[i];
-        // `node` is decided, with value `holds`: up while that decides the
-        // parent too.
-        loop {
-            let Some(parent) = self.formula.node(node).parent else {
-                return (!holds).then_some(r);
-            };
-            let is_and = match &self.formula.node(parent).kind {
-                FormulaKind::Junction(j, _) => *j == Junction::And,
-                FormulaKind::Leaf(_) => unreachable!("a parent is a junction"),
-            };
-            let decides = is_and != holds;
-            let under = self.under[parent.0 as usize];
-            if !decides && r & under != 0 {
+        // The node reached is decided, with value `holds`: up while that
+        // decides its parent too (by its value, or as its last relevant
+        // child).
+        let (from, to) = self.chain_of[i];
+        for &(under, is_and) in &self.chain[from..to] {
+            if is_and == holds && r & under != 0 {
                 return Some(r);
             }
             r &= !under;
-            node = parent;
         }
+        // A candidate's root decided: verified, or out of the search.
+        (!holds).then_some(r)
     }
 
     /// The expected cost of checking leaf `i` next from place `at` with
     /// relevant leaves `r`, then playing optimally.
     fn q(&mut self, r: u32, at: usize, i: usize) -> f64 {
-        let p = self.formula.leaf(self.leaves[i]).expect("a leaf").p;
+        let p = self.p[i];
         let to = self.to[i].unwrap_or(at);
         let mut q = self.step[at * self.leaves.len() + i];
         for (holds, w) in [(true, p), (false, 1.0 - p)] {
