@@ -139,3 +139,103 @@ fn ties_go_to_the_first_perceived_or_to_the_seed() {
     }
     assert_eq!(seen.len(), 2, "both sides are drawn: {seen:?}");
 }
+
+/// Two cups and a table whose `kitchen` fact both cups' trees read, with
+/// the prior of `kitchen` `pk`, the cost of reading it `ck`, the cups'
+/// prior `ps` and the table at (0, `ty`): the first check of `rule`.
+fn relational_first_check(rule: strategy::Lookahead, pk: f64, ck: f64, ps: f64, ty: f32) -> String {
+    let src = format!(
+        "look-s(?o : object){{ robot-actions: (as(?o)) }}
+         look-o(?o : object, ?t : object){{ robot-actions: (ao(?o, ?t)) }}
+         look-k(?t : object){{ robot-actions: (ak(?t)) }}
+         cost as = 1; cost ao = 1; cost ak = {ck};
+         feature cupshape(?x : object) by look-s(?x);
+         feature on(?x : object, ?y : object) by look-o(?x, ?y);
+         feature kitchen(?y : object) by look-k(?y);
+         prior cupshape(?x) : {ps}; prior on(?x, ?y) : 0.8; prior kitchen(?y) : {pk};
+         query q = find(cup(?x)):(and <cupshape(?x)>,
+             (or for ?y in objects(table) : (and <on(?x, ?y)>, <kitchen(?y)>)))."
+    );
+    let d = Domain::parse(&src).unwrap_or_else(|e| panic!("{e:#?}"));
+    let q = d.query("q").unwrap().clone();
+    let config = EngineConfig {
+        check_mode: ferret_core::CheckMode::Perfect,
+        tie_break: TieBreak::First,
+        ..EngineConfig::default()
+    };
+    let mut e = Engine::builder(d, q)
+        .config(config)
+        .strategy(strategy::Steer::new(rule))
+        .build();
+    e.perceive([
+        Percept::Robot { at: Vec2::ZERO },
+        ObjectPercept::new("c1", "cup")
+            .at(Vec2::new(2.0, 0.0))
+            .into(),
+        ObjectPercept::new("c2", "cup")
+            .at(Vec2::new(-2.0, 0.0))
+            .into(),
+        ObjectPercept::new("t", "table")
+            .at(Vec2::new(0.0, ty))
+            .into(),
+    ])
+    .unwrap();
+    match e.next_decision() {
+        Decision::Check(c) => format!("{}: {}", c.candidate, c.leaf),
+        other => panic!("expected a check, got {other:?}"),
+    }
+}
+
+/// A relation's fact read by several candidates (the table's `kitchen`)
+/// is one fact, which the exact programme would count once per leaf: it
+/// is left out there, and `lookahead` decides as its two-step rule, on a
+/// grid of priors, costs and layouts (with the programme let in, the two
+/// differ on some of them).
+#[test]
+fn a_fact_shared_between_candidates_leaves_the_exact_programme_out() {
+    let two_step = strategy::Lookahead {
+        exact: 0,
+        ..strategy::Lookahead::default()
+    };
+    let mut cases = 0;
+    for pk in [0.1, 0.5, 0.9] {
+        for ck in [0.5, 5.0, 10.0] {
+            for ps in [0.3, 0.9] {
+                for ty in [0.0, 3.0, 8.0] {
+                    let exact =
+                        relational_first_check(strategy::Lookahead::default(), pk, ck, ps, ty);
+                    let two = relational_first_check(two_step, pk, ck, ps, ty);
+                    assert_eq!(exact, two, "pk {pk}, ck {ck}, ps {ps}, table at y {ty}");
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 54);
+}
+
+/// Positions at the ends of `f32`: the straight lines between sites are
+/// measured in `f64` (in `f32` the square of one overflows past 1.8e19,
+/// every expected cost became ∞ and the tie went to the first perceived,
+/// the farthest): the near object is checked first.
+#[test]
+fn sites_at_the_ends_of_f32_are_measured_without_overflow() {
+    let mut e = engine("lookahead", TieBreak::First, 1);
+    e.perceive([
+        Percept::Robot { at: Vec2::ZERO },
+        ObjectPercept::new("far-east", "thing")
+            .at(Vec2::new(f32::MAX, 0.0))
+            .into(),
+        ObjectPercept::new("far-west", "thing")
+            .at(Vec2::new(-f32::MAX, 0.0))
+            .into(),
+        ObjectPercept::new("near", "thing")
+            .at(Vec2::new(1.0, 0.0))
+            .into(),
+    ])
+    .unwrap();
+    match e.next_decision() {
+        Decision::Check(c) => assert_eq!(c.candidate, "near"),
+        other => panic!("expected a check, got {other:?}"),
+    }
+}

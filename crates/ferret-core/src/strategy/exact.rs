@@ -20,8 +20,11 @@
 //! d is what the formula gives from the robot ([`Leaf::travel`]: the
 //! world's path cost when it gave one), and the straight line between
 //! sites, as the lookahead's pool measures it. Leaves are independent
-//! (Eq. 2), as every strategy here takes them; a formula whose leaves
-//! share a fact ([`super::FormulaNode::exact`]) is left to the lookahead.
+//! (Eq. 2), as every strategy here takes them. Left to the lookahead: a
+//! formula where two leaves read one fact (in one candidate, or a
+//! relation's fact in several: the programme would count it twice), and
+//! one with a leaf the world gives a path cost to but no position (where
+//! the check leaves the robot is unknown).
 //!
 //! The table has 2ⁿ × places entries, filled on demand (the exact optimum
 //! of `ferret-eval` has the same states); n is capped by [`MAX_LEAVES`]
@@ -34,7 +37,7 @@ use super::ties::{Pick, Ties};
 use ferret_lang::model::Junction;
 
 /// The most open leaves solved exactly, whatever the settings: 2¹⁴ × 15
-/// places is 245 760 values (2 MB).
+/// places is 245 760 values (2 MB; about 8.5 ms).
 pub const MAX_LEAVES: usize = 14;
 
 /// The programme over one formula.
@@ -116,7 +119,8 @@ impl Programme {
                 let travel = match (from, to[i]) {
                     (_, None) => 0.0,
                     (0, Some(_)) => leaf.travel,
-                    (_, Some(t)) => f64::from(at.distance(sites[t])),
+                    // f64: an f32 distance overflows past 1.8e19.
+                    (_, Some(t)) => at.as_dvec2().distance(sites[t].as_dvec2()),
                 };
                 step[from * n + i] = travel + leaf.cost;
             }
@@ -199,7 +203,16 @@ pub fn first_check(
     ties: &mut Ties<'_>,
 ) -> Option<(NodeId, Pick)> {
     let n = formula.leaves().take(MAX_LEAVES + 1).count();
-    if n == 0 || n > max_leaves.min(MAX_LEAVES) || formula.nodes().iter().any(|x| x.exact) {
+    if n == 0 || n > max_leaves.min(MAX_LEAVES) {
+        return None;
+    }
+    let leaves: Vec<&super::Leaf<'_>> = formula.leaves().map(|(_, l)| l).collect();
+    let shared = leaves
+        .iter()
+        .enumerate()
+        .any(|(i, a)| leaves[..i].iter().any(|b| b.fact == a.fact));
+    let unplaced = leaves.iter().any(|l| l.site.is_none() && l.travel > 0.0);
+    if shared || unplaced {
         return None;
     }
     let mut programme = Programme::new(formula, robot);

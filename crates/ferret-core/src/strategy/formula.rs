@@ -67,6 +67,10 @@ pub struct NodeId(pub u32);
 pub struct Leaf<'a> {
     /// The engine leaf it stands for.
     pub handle: LeafHandle,
+    /// The engine's number of the fact it reads: two leaves with the same
+    /// `fact` read it together (the same fact in two leaves of a
+    /// candidate, or a relation's fact in several candidates' trees).
+    pub fact: u32,
     /// Its label, e.g. `observed-mark(gb-1, gb-1/l2)` or `shape(cup-1) = cup`.
     pub label: &'a str,
     /// P(leaf holds): the prior, conditioned as the engine conditions it.
@@ -430,6 +434,7 @@ impl<'a> Formula<'a> {
                             candidate: c.index,
                             node: n,
                         },
+                        fact,
                         label: &node.label,
                         p: node.p,
                         cost: c.ctx.leaf_costs[feature.index()],

@@ -78,8 +78,8 @@ pub struct Lookahead {
     pub bound_from: usize,
     /// Up to how many open leaves (with travel, no fact shared between
     /// leaves) the rest of the search is solved exactly instead
-    /// (a dynamic programme over their outcomes and the robot's place,
-    /// at most 10 leaves); 0 never.
+    /// (a dynamic programme over which leaves are still relevant and the
+    /// robot's place; at most 14 leaves, whatever is set); 0 never.
     pub exact: usize,
 }
 
