@@ -4,8 +4,9 @@
 //!
 //! Why these two: with perfect checks (or a domain whose sensors are all
 //! perfect) `lookahead` is the best measured rule: `ratio` itself with
-//! fixed costs, within 0.06 % of the optimum on the travel family where
-//! `ratio` is 2 % above it, and it drives less than `ratio` in the houses.
+//! fixed costs; on the travel family the optimum at 8 tests (exact over
+//! the last 10 leaves) and within 0.06 % at 12, where `ratio` is 2 %
+//! above it; and it drives less than `ratio` in the houses.
 //! When readings are weighed as noisy (`CheckMode::Bayes` with imperfect
 //! sensor models) `ratio` is: `lookahead` values a check as if it decided
 //! its fact, once and independently of the others, and takes 0.3–1.0 more
