@@ -61,8 +61,9 @@ struct Programme {
 }
 
 impl Programme {
-    fn new(formula: &Formula<'_>, robot: Vec2) -> Programme {
-        let leaves: Vec<NodeId> = formula.leaves().map(|(id, _)| id).collect();
+    /// The programme over `formula`, whose leaves are `leaves` (all of
+    /// them, in declaration order, at most [`MAX_LEAVES`]).
+    fn new(formula: &Formula<'_>, leaves: Vec<NodeId>, robot: Vec2) -> Programme {
         let n = leaves.len();
         // Children follow their parent in the arena: from the end, each
         // node's set is complete before its parent takes it.
@@ -194,28 +195,33 @@ impl Programme {
 /// The first check of the optimal policy over `formula` from `robot` (the
 /// robot at its position, every open leaf's outcome to come), by `ties`
 /// on −(expected cost to the end of the search); `None` when the formula
-/// has more than `max_leaves` leaves (or [`MAX_LEAVES`]), shares a fact
-/// between leaves, or has nothing to check.
+/// has more than `max_leaves` leaves (or [`MAX_LEAVES`]), two leaves read
+/// one fact, a leaf has a path cost but no site, or nothing is left to
+/// check.
 pub fn first_check(
     formula: &Formula<'_>,
     robot: Vec2,
     max_leaves: usize,
     ties: &mut Ties<'_>,
 ) -> Option<(NodeId, Pick)> {
-    let n = formula.leaves().take(MAX_LEAVES + 1).count();
+    // Why `take`: a large formula is refused without walking it all.
+    let leaves: Vec<(NodeId, &super::Leaf<'_>)> = formula.leaves().take(MAX_LEAVES + 1).collect();
+    let n = leaves.len();
     if n == 0 || n > max_leaves.min(MAX_LEAVES) {
         return None;
     }
-    let leaves: Vec<&super::Leaf<'_>> = formula.leaves().map(|(_, l)| l).collect();
     let shared = leaves
         .iter()
         .enumerate()
-        .any(|(i, a)| leaves[..i].iter().any(|b| b.fact == a.fact));
-    let unplaced = leaves.iter().any(|l| l.site.is_none() && l.travel > 0.0);
+        .any(|(i, a)| leaves[..i].iter().any(|b| b.1.fact == a.1.fact));
+    let unplaced = leaves
+        .iter()
+        .any(|(_, l)| l.site.is_none() && l.travel > 0.0);
     if shared || unplaced {
         return None;
     }
-    let mut programme = Programme::new(formula, robot);
+    let ids = leaves.into_iter().map(|(id, _)| id).collect();
+    let mut programme = Programme::new(formula, ids, robot);
     let all = u32::MAX >> (32 - n);
     let scores: Vec<f64> = (0..n).map(|i| -programme.q(all, 0, i)).collect();
     let pick = ties.best(&scores);

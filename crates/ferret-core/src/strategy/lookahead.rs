@@ -46,9 +46,9 @@ use super::{CandidateView, Ties, TravelBound};
 /// - Few leaves (at most [`Lookahead::exact`], with travel, no fact shared
 ///   between leaves): the first check of the optimal policy over the rest
 ///   of the search, by a dynamic programme over which leaves are still
-///   relevant and where the robot is (2ⁿ × places values; about 37 µs at 8
-///   leaves and 220 µs at 10 in `cargo bench -p ferret-core --bench engine
-///   -- decision/few-leaves`).
+///   relevant and where the robot is (2ⁿ × places values; 30 µs at 8
+///   leaves and 182 µs at 10 in `cargo bench -p ferret-core --bench engine
+///   -- decision/few-leaves`, idle).
 /// - Fixed costs (the robot's position unknown, or no leaf with a site):
 ///   [`Ratio`]'s choice and candidate keys, which are optimal on depth-2
 ///   formulas; so the engine's index serves it as it serves `ratio`.
