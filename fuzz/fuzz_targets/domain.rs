@@ -8,7 +8,7 @@
 
 use ferret_core::{Engine, ObjectPercept, Observed, Percept, Vec2};
 use ferret_fuzz::{Tally, drive};
-use ferret_lang::{check, parse, print};
+use ferret_lang::{SourceText, check, parse, print};
 use libfuzzer_sys::fuzz_target;
 
 static TALLY: Tally = Tally::new("domain", "checked and reached the engine");
@@ -18,9 +18,10 @@ fuzz_target!(|data: &[u8]| {
     let ast = match parse(&src) {
         Ok(ast) => ast,
         Err(diags) => {
+            let text = SourceText::new("fuzz.fer", &src);
             for d in &diags {
-                let _ = d.render("fuzz.fer", &src);
-                let _ = d.to_json("fuzz.fer", &src);
+                let _ = text.render(d);
+                let _ = text.to_json(d);
             }
             TALLY.count(false);
             return;
@@ -30,9 +31,10 @@ fuzz_target!(|data: &[u8]| {
     let again = parse(&printed).expect("a printed tree parses");
     assert_eq!(again, ast, "parse(print(ast)) == ast");
     let (domain, diags) = check(&ast);
+    let text = SourceText::new("fuzz.fer", &src);
     for d in &diags {
-        let _ = d.render("fuzz.fer", &src);
-        let _ = d.to_json("fuzz.fer", &src);
+        let _ = text.render(d);
+        let _ = text.to_json(d);
     }
     let (printed_domain, _) = check(&again);
     assert_eq!(

@@ -59,7 +59,8 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         let files: Vec<_> = reports
             .iter()
             .map(|(name, src, ds)| {
-                json!({"file": name, "diagnostics": ds.iter().map(|d| d.to_json(name, src)).collect::<Vec<_>>()})
+                let text = ferret_lang::SourceText::new(name, src);
+                json!({"file": name, "diagnostics": ds.iter().map(|d| text.to_json(d)).collect::<Vec<_>>()})
             })
             .collect();
         let unreadable: Vec<_> = unreadable
@@ -72,8 +73,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         for (name, src, ds) in &reports {
             // The JSON above names the file as given; the text, printable.
             let name = &shown(name).into_owned();
+            let text = ferret_lang::SourceText::new(name, src);
             for d in ds {
-                write!(out, "{}", shown_lines(&d.render(name, src)))?;
+                write!(out, "{}", shown_lines(&text.render(d)))?;
             }
             if ds.is_empty() {
                 writeln!(out, "{name}: ok")?;

@@ -34,8 +34,9 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
         None => (PAPER_DOMAIN_NAME.to_owned(), PAPER_DOMAIN.to_owned()),
     };
     let diagnostics = crate::check::diagnose(&src);
+    let text = ferret_lang::SourceText::new(&name, &src);
     for d in &diagnostics {
-        write!(out, "{}", shown_lines(&d.render(&name, &src)))?;
+        write!(out, "{}", shown_lines(&text.render(d)))?;
     }
     if diagnostics.iter().any(|d| d.severity == Severity::Error) {
         return Ok(Outcome::Rejected);
@@ -65,7 +66,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<Outcome> {
             Err(e) => {
                 refused += 1;
                 let d = refusal(&file, query.name(), &e);
-                write!(out, "{}", shown_lines(&d.render(&name, &src)))?;
+                write!(out, "{}", shown_lines(&text.render(&d)))?;
             }
         }
     }

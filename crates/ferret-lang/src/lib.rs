@@ -65,5 +65,5 @@ pub use limits::{
 pub use model::Domain;
 pub use parse::{parse, parse_query};
 pub use print::{print, print_expr, print_query};
-pub use render::line_col;
+pub use render::{SourceText, line_col};
 pub use source::{SourceError, read_bounded, read_source};

@@ -118,15 +118,16 @@ fn parse_named(py: Python<'_>, text: &str, file: &str) -> PyResult<Domain> {
             text: text.into(),
         }),
         Err(diags) => {
-            let report: String = diags.iter().map(|d| d.render(file, text)).collect();
-            let list = diags.iter().map(|d| diagnostic(text, d)).collect();
+            let source = ferret_lang::SourceText::new(file, text);
+            let report: String = diags.iter().map(|d| source.render(d)).collect();
+            let list = diags.iter().map(|d| diagnostic(&source, d)).collect();
             Err(domain_error(py, report.trim_end().to_owned(), list))
         }
     }
 }
 
-fn diagnostic(text: &str, d: &LangDiagnostic) -> Diagnostic {
-    let (line, column) = ferret_lang::line_col(text, d.span.start);
+fn diagnostic(source: &ferret_lang::SourceText<'_>, d: &LangDiagnostic) -> Diagnostic {
+    let (line, column) = source.line_col(d.span.start);
     Diagnostic {
         line,
         column,

@@ -77,11 +77,12 @@ fn domain(source: &DomainSource, cache: &DomainCache) -> Result<Checked, RpcErro
 /// The error for a domain that does not check: its diagnostics, listed
 /// and rendered.
 fn refusal(file: &str, text: &str, diags: &[ferret_lang::Diagnostic]) -> RpcError {
-    let rendered: String = diags.iter().map(|d| d.render(file, text)).collect();
+    let source = ferret_lang::SourceText::new(file, text);
+    let rendered: String = diags.iter().map(|d| source.render(d)).collect();
     let list: Vec<serde_json::Value> = diags
         .iter()
         .map(|d| {
-            let (line, column) = ferret_lang::line_col(text, d.span.start);
+            let (line, column) = source.line_col(d.span.start);
             serde_json::json!({
                 "line": line,
                 "column": column,
