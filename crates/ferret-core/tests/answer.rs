@@ -229,9 +229,9 @@ fn a_perfect_reading_is_never_reopened() {
 /// .852 = .997653 (the two other locations at .5), so P(complete match) =
 /// .997818 · (1 − .002347 · .25) = .997232: issue 9 answers at once (a
 /// wrong answer). At accept_answer .9975 (the first tuning) the engine
-/// reads the least certain leaf, the mark, again instead of answering (in
-/// the simulator that look perceives the shape in passing too); the mark
-/// seen twice (.999994) leaves P(match) = .997817, and it answers, wrongly.
+/// reads the least certain leaf, the mark, again instead of answering (a
+/// look for a mark reads no shape: the simulator reads properties in
+/// passing only when it first detects an object); the mark seen twice (.999994) leaves P(match) = .997817, and it answers, wrongly.
 /// At the default, .998, that is not enough: the engine reads the shape
 /// itself, the box reads `box`, and after three such readings the
 /// candidate is eliminated: no wrong answer.

@@ -80,8 +80,10 @@ impl Tree {
     /// The leaf to read again before answering: the least certain of those
     /// the answer rests on that may be read again (fewer readings first on
     /// a tie); `None` when none may be. The least certain rather than the
-    /// one whose doubt costs P(match) most: a look that re-reads a mark
-    /// perceives the object, and so its shape, in passing as well.
+    /// one whose doubt costs P(match) most: that one is the shape read in
+    /// passing rather than a mark seen once in an `or` (docs/noise.md,
+    /// "Which leaf to verify"), and verifying the shape alone let imagined
+    /// marks through (0.7 % wrong answers on `gen-noise` against 0).
     pub fn weakest_holding(
         &self,
         domain: &Domain,
