@@ -148,6 +148,9 @@ pub(crate) struct BeliefState {
     pub robot: Option<Vec2>,
     /// The travel costs the world last gave, until the robot moves.
     pub paths: Option<PathTable>,
+    /// The world's costs between places ([`crate::Percept::PlaceCosts`]),
+    /// by (from, to).
+    pub legs: BTreeMap<(PlaceKey, PlaceKey), f64>,
 }
 
 impl BeliefState {
@@ -311,6 +314,44 @@ impl BeliefState {
     fn leg(&self, robot: Vec2, place: Option<PlaceKey>, at: Option<Vec2>) -> Option<f64> {
         let given = place.and_then(|p| self.paths.as_ref()?.cost(robot, p));
         given.or_else(|| at.map(|at| f64::from(robot.distance(at))))
+    }
+
+    /// The place checking `fact` takes the robot to, as
+    /// [`BeliefState::travel`] chooses it (the first location argument, else
+    /// the first object argument, with a position or a path cost from the
+    /// robot); with no such argument, the first place argument (which then
+    /// only a [`crate::Percept::PlaceCosts`] leg can place).
+    pub fn fact_place(&self, fact: u32) -> Option<PlaceKey> {
+        let args = &self.facts[fact as usize].key.args;
+        let placed = |a: &ArgKey| {
+            let place = self.arg_place(a)?;
+            let costed = self
+                .robot
+                .and_then(|r| self.paths.as_ref()?.cost(r, place))
+                .is_some();
+            (costed || self.arg_position(a).is_some()).then_some(place)
+        };
+        let first = |want_location: bool, f: &dyn Fn(&ArgKey) -> Option<PlaceKey>| {
+            args.iter()
+                .filter(|a| matches!(a, ArgKey::Location { .. }) == want_location)
+                .find_map(f)
+        };
+        first(true, &placed)
+            .or_else(|| first(false, &placed))
+            .or_else(|| first(true, &|a| self.arg_place(a)))
+            .or_else(|| first(false, &|a| self.arg_place(a)))
+    }
+
+    /// The world's cost of driving from place `from` to place `to`: the
+    /// leg given, else the leg back; `None` when neither was given.
+    pub fn leg_between(&self, from: PlaceKey, to: PlaceKey) -> Option<f64> {
+        if from == to {
+            return Some(0.0);
+        }
+        self.legs
+            .get(&(from, to))
+            .or_else(|| self.legs.get(&(to, from)))
+            .copied()
     }
 
     /// The place a fact argument denotes, if it is one.
@@ -510,4 +551,29 @@ pub(crate) fn location_name(object: &str, index: u32) -> String {
 fn k_has_sign(name: &str) -> bool {
     name.rsplit_once("/l")
         .is_some_and(|(_, k)| k.starts_with('+') || k.starts_with('0'))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A leg given one way stands for the way back until that is given;
+    /// staying put costs nothing; no leg, no cost.
+    #[test]
+    fn a_leg_given_one_way_stands_for_the_way_back_unless_that_is_given() {
+        let mut b = BeliefState::default();
+        let (a, c) = (PlaceKey::Object(0), PlaceKey::Sector(1));
+        assert_eq!(b.leg_between(a, c), None);
+        b.legs.insert((a, c), 7.0);
+        assert_eq!(
+            (b.leg_between(a, c), b.leg_between(c, a)),
+            (Some(7.0), Some(7.0))
+        );
+        b.legs.insert((c, a), 9.0);
+        assert_eq!(
+            (b.leg_between(a, c), b.leg_between(c, a)),
+            (Some(7.0), Some(9.0))
+        );
+        assert_eq!(b.leg_between(a, a), Some(0.0));
+    }
 }

@@ -81,7 +81,7 @@ pub use engine::{CandidateSummary, Engine};
 pub use error::{EngineError, EngineErrorKind};
 pub use glam::Vec2;
 pub use margin::believed_rates;
-pub use percept::{ObjectPercept, Observation, Observed, PathCosts, Percept, Place};
+pub use percept::{ObjectPercept, Observation, Observed, PathCosts, Percept, Place, PlaceCosts};
 pub use strategy::{Nearest, Probability, Steer, Strategy, TieBreak};
 pub use trace::TraceEvent;
 pub use truth::{Junction, Truth, evaluate_truth, junction_truth};

@@ -39,6 +39,12 @@ pub enum Percept {
     /// elsewhere makes them stale (straight lines again) until the world
     /// sends fresh ones; each replaces the previous.
     PathCosts(PathCosts),
+    /// What driving from one place to another costs, wherever the robot
+    /// is (path lengths round walls, a distance matrix): each leg is held
+    /// until the same leg is given again. The exact tail of `lookahead`
+    /// counts these between the places its checks take the robot to,
+    /// where it would count straight lines.
+    PlaceCosts(PlaceCosts),
     /// An object was detected (or detected again).
     Object(ObjectPercept),
     /// The result of observing one simple feature of an object.
@@ -114,6 +120,46 @@ impl PathCosts {
 impl From<PathCosts> for Percept {
     fn from(p: PathCosts) -> Percept {
         Percept::PathCosts(p)
+    }
+}
+
+/// Travel costs between places ([`Percept::PlaceCosts`]), one per leg.
+///
+/// ```
+/// use ferret_core::{PlaceCosts, Percept, Place};
+///
+/// // Round the wall, from gb-1's second location to gb-2 is 7 m.
+/// let costs: Percept = PlaceCosts::new()
+///     .leg(Place::Location("gb-1/l2".into()), Place::Object("gb-2".into()), 7.0)
+///     .into();
+/// # let _ = costs;
+/// ```
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct PlaceCosts {
+    /// The cost of driving from the first place to the second, in the unit
+    /// of straight-line travel (metres), finite and at least 0. A leg is
+    /// one way: the way back is a leg of its own, and when only one of the
+    /// two is given it stands for both. Naming a leg twice in one percept
+    /// is refused.
+    pub legs: Vec<(Place, Place, f64)>,
+}
+
+impl PlaceCosts {
+    /// No legs yet.
+    pub fn new() -> PlaceCosts {
+        PlaceCosts::default()
+    }
+
+    /// Adds the cost of driving from `from` to `to`.
+    pub fn leg(mut self, from: Place, to: Place, cost: f64) -> PlaceCosts {
+        self.legs.push((from, to, cost));
+        self
+    }
+}
+
+impl From<PlaceCosts> for Percept {
+    fn from(p: PlaceCosts) -> Percept {
+        Percept::PlaceCosts(p)
     }
 }
 

@@ -350,3 +350,59 @@ fn path_costs_may_name_places_perceived_in_the_same_batch() {
     };
     assert_eq!(c.args[1], "box-1/l2");
 }
+
+/// Bad legs between places (`Percept::PlaceCosts`) are refused whole,
+/// naming the leg, and change nothing.
+#[test]
+fn bad_legs_are_refused_naming_the_leg() {
+    use ferret_core::{Place, PlaceCosts};
+    let obj = |id: &str| Place::Object(id.into());
+    let good = PlaceCosts::new().leg(obj("gc-near"), obj("cup-far"), 4.0);
+    let cases: Vec<(PlaceCosts, EngineErrorKind, &str)> = vec![
+        (
+            PlaceCosts::new().leg(obj("gc-near"), obj("cup-far"), -1.0),
+            EngineErrorKind::InvalidCost,
+            "leg 0 (from object `gc-near` to object `cup-far`): -1 is not a cost",
+        ),
+        (
+            good.clone().leg(obj("cup-far"), obj("gc-near"), f64::NAN),
+            EngineErrorKind::InvalidCost,
+            "leg 1 (from object `cup-far` to object `gc-near`): NaN is not a cost",
+        ),
+        (
+            PlaceCosts::new().leg(obj("gc-near"), obj("gb-9"), 1.0),
+            EngineErrorKind::UnknownObject,
+            "leg 0 (from object `gc-near` to object `gb-9`): object `gb-9` was never perceived",
+        ),
+        (
+            PlaceCosts::new().leg(Place::Location("cup-far/l1".into()), obj("gc-near"), 1.0),
+            EngineErrorKind::UnknownObject,
+            "`cup-far/l1` is not an observation location of a perceived object",
+        ),
+        (
+            PlaceCosts::new().leg(obj("gc-near"), Place::Sector("attic".into()), 1.0),
+            EngineErrorKind::Invalid,
+            "sector `attic` was never perceived",
+        ),
+        (
+            good.clone().leg(obj("gc-near"), obj("cup-far"), 5.0),
+            EngineErrorKind::Invalid,
+            "leg 1 (from object `gc-near` to object `cup-far`): the leg is named twice",
+        ),
+    ];
+    for (bad, kind, message) in cases {
+        let mut e = engine("ethanol-container", "lookahead");
+        e.perceive(wall_scene()).unwrap();
+        let before = checked(&mut e);
+        let mut e = engine("ethanol-container", "lookahead");
+        e.perceive(wall_scene()).unwrap();
+        // A good percept first: the batch is refused whole.
+        let err = e
+            .perceive([good.clone().into(), bad.clone().into()])
+            .unwrap_err();
+        assert_eq!(err.kind(), kind, "{bad:?}: {err}");
+        assert_eq!(err.percept_index(), Some(1), "{bad:?}");
+        assert!(err.to_string().contains(message), "{bad:?}: {err}");
+        assert_eq!(checked(&mut e), before, "{bad:?} changed the engine");
+    }
+}

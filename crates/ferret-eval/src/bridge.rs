@@ -30,7 +30,9 @@
 //!   keys path costs by the robot position they were measured at, so the
 //!   robot is perceived at a stand-in point for each position, `(k, 0)`
 //!   for position `k` (0 the start): a name, never a place, since every
-//!   site has a path cost and nothing else is placed.
+//!   site has a path cost and nothing else is placed. The matrix's legs
+//!   between sites are told as well (`Percept::PlaceCosts`), for the
+//!   exact tail of `lookahead`, which plans past the next check.
 //! - candidate `j` is a complex feature `k{j}(?x)` whose body is the
 //!   candidate's (flattened) tree over the `t{i}(?x[, s{i}])` atoms, and the
 //!   query is `find(cand(?x)):(or <k0(?x)>, <k1(?x)>, ...)` (just
@@ -69,7 +71,7 @@ use ferret_core::strategy::{
 };
 use ferret_core::{
     CheckMode, Decision, Engine, EngineConfig, ObjectPercept, Observation, Observed, PathCosts,
-    Percept, Strategy, TieBreak, Vec2,
+    Percept, Place, PlaceCosts, Strategy, TieBreak, Vec2,
 };
 use ferret_lang::Domain;
 use ferret_lang::model::{Junction, Query};
@@ -233,6 +235,25 @@ impl<'a> Bridge<'a> {
         }
         if !paths.to.is_empty() {
             out.push(paths.into());
+        }
+        // With `distances`, the legs between the sites too, so that a
+        // strategy that plans past the next check counts the matrix there.
+        if let Some((sites, matrix)) = inst.distances() {
+            let mut legs = PlaceCosts::new();
+            for (a, ta) in sites.iter().enumerate() {
+                for (b, tb) in sites.iter().enumerate() {
+                    if a != b {
+                        legs = legs.leg(
+                            Place::Object(format!("s{}", ta.index())),
+                            Place::Object(format!("s{}", tb.index())),
+                            matrix[a + 1][b + 1],
+                        );
+                    }
+                }
+            }
+            if !legs.legs.is_empty() {
+                out.push(legs.into());
+            }
         }
         for j in 0..inst.candidates().len() {
             out.push(ObjectPercept::new(format!("c{j}"), "cand").into());

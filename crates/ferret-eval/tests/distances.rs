@@ -366,3 +366,59 @@ fn a_test_without_a_site_adds_no_travel() {
     assert!(close(Optimum::solve(&i).unwrap().cost(), 2.5));
     assert_eq!(i.positions(), 2);
 }
+
+/// With the matrix's legs between sites told (`Percept::PlaceCosts`),
+/// `lookahead`'s exact tail plays the optimum on matrix instances of up to
+/// 10 tests, as it does with coordinates: the matrix of the straight lines
+/// and scrambled ones (asymmetric, no triangle inequality), against
+/// ferret-eval's optimum (a second programme, over its own states). And
+/// `ratio`, which counts only the next leg, is above it on some.
+#[test]
+fn with_a_matrix_and_few_leaves_lookahead_is_the_optimum() {
+    use ferret_eval::generate::{Family, Shape};
+    let shapes = [
+        Shape::OrOfAnds,
+        Shape::AndOfOrs,
+        Shape::Depth3,
+        Shape::Random(3),
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(20_261_219);
+    let (mut checked, mut ratio_above) = (0, 0);
+    for shape in shapes {
+        for tests in 1..=10 {
+            let fam = Family {
+                tests,
+                shape,
+                travel: true,
+            };
+            for scrambled in [false, true] {
+                let mut w = as_matrix(&fam.draw(&mut rng).unwrap()).to_wire();
+                if scrambled {
+                    let d = w.distances.as_mut().unwrap();
+                    for (a, row) in d.matrix.iter_mut().enumerate() {
+                        for (b, x) in row.iter_mut().enumerate() {
+                            if a != b {
+                                *x = rng.random_range(0.0..20.0);
+                            }
+                        }
+                    }
+                }
+                let i = Instance::from_wire(w).unwrap();
+                let opt = Optimum::solve(&i).unwrap().cost();
+                let look = engine_cost(&i, &|| by_name("lookahead").unwrap()).unwrap();
+                assert!(
+                    (look - opt).abs() <= 1e-9 * (1.0 + opt),
+                    "{shape:?}, {tests} tests, scrambled {scrambled}: lookahead {look}, optimum {opt}\n{}",
+                    i.to_json()
+                );
+                checked += 1;
+                let ratio = engine_cost(&i, &|| by_name("ratio").unwrap()).unwrap();
+                if ratio > opt * (1.0 + 1e-4) {
+                    ratio_above += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 80);
+    assert!(ratio_above > 0, "ratio was optimal everywhere");
+}

@@ -8,6 +8,15 @@ fn xy(p: glam::Vec2) -> Value {
     json!([p.x, p.y])
 }
 
+/// A place as `{"location": NAME}`, `{"object": ID}` or `{"sector": NAME}`.
+fn place(p: &ferret_core::Place) -> (&'static str, &str) {
+    match p {
+        ferret_core::Place::Location(n) => ("location", n),
+        ferret_core::Place::Object(n) => ("object", n),
+        ferret_core::Place::Sector(n) => ("sector", n),
+    }
+}
+
 /// One percept as a JSON object tagged by `kind`.
 pub fn percept_json(p: &Percept) -> Value {
     match p {
@@ -19,13 +28,16 @@ pub fn percept_json(p: &Percept) -> Value {
         Percept::PathCosts(paths) => json!({
             "kind": "paths",
             "from": xy(paths.from),
-            "to": paths.to.iter().map(|(place, cost)| {
-                let (what, name) = match place {
-                    ferret_core::Place::Location(n) => ("location", n),
-                    ferret_core::Place::Object(n) => ("object", n),
-                    ferret_core::Place::Sector(n) => ("sector", n),
-                };
+            "to": paths.to.iter().map(|(to, cost)| {
+                let (what, name) = place(to);
                 json!({what: name, "cost": cost})
+            }).collect::<Vec<_>>(),
+        }),
+        Percept::PlaceCosts(costs) => json!({
+            "kind": "legs",
+            "legs": costs.legs.iter().map(|(from, to, cost)| {
+                let ((a, from), (b, to)) = (place(from), place(to));
+                json!({"from": {a: from}, "to": {b: to}, "cost": cost})
             }).collect::<Vec<_>>(),
         }),
         Percept::Object(o) => json!({

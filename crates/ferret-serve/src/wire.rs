@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use ferret_core::{Decision, Observed, PathCosts, Percept, Place, Truth, Vec2};
+use ferret_core::{Decision, Observed, PathCosts, Percept, Place, PlaceCosts, Truth, Vec2};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +118,14 @@ pub enum PerceptWire {
         #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
         sectors: BTreeMap<String, f64>,
     },
+    /// What driving from one place to another costs, wherever the robot
+    /// is (path lengths around walls, a distance matrix): each leg held
+    /// until it is given again; a leg given one way stands for the way
+    /// back too, unless that is given.
+    Legs {
+        /// The legs.
+        legs: Vec<LegWire>,
+    },
     /// A graded belief about a simple feature (a detector's confidence).
     Belief {
         /// The simple feature.
@@ -129,6 +137,52 @@ pub enum PerceptWire {
         /// P(feature = value), in `[0, 1]`.
         p: f64,
     },
+}
+
+/// One leg of a `legs` percept.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LegWire {
+    /// Where it starts.
+    pub from: PlaceWire,
+    /// Where it ends.
+    pub to: PlaceWire,
+    /// What driving it costs, in metres of straight-line travel: finite,
+    /// at least 0.
+    pub cost: f64,
+}
+
+/// A place the session knows, by kind: `{"location": "gb-1/l2"}`,
+/// `{"object": "gb-2"}` or `{"sector": "kitchen"}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum PlaceWire {
+    /// An observation location of a perceived object.
+    Location(String),
+    /// A perceived object.
+    Object(String),
+    /// A perceived sector.
+    Sector(String),
+}
+
+impl From<PlaceWire> for Place {
+    fn from(p: PlaceWire) -> Place {
+        match p {
+            PlaceWire::Location(n) => Place::Location(n),
+            PlaceWire::Object(n) => Place::Object(n),
+            PlaceWire::Sector(n) => Place::Sector(n),
+        }
+    }
+}
+
+impl From<&Place> for PlaceWire {
+    fn from(p: &Place) -> PlaceWire {
+        match p {
+            Place::Location(n) => PlaceWire::Location(n.clone()),
+            Place::Object(n) => PlaceWire::Object(n.clone()),
+            Place::Sector(n) => PlaceWire::Sector(n.clone()),
+        }
+    }
 }
 
 impl From<PerceptWire> for Percept {
@@ -177,6 +231,12 @@ impl From<PerceptWire> for Percept {
                     to,
                 })
             }
+            PerceptWire::Legs { legs } => Percept::PlaceCosts(PlaceCosts {
+                legs: legs
+                    .into_iter()
+                    .map(|l| (l.from.into(), l.to.into(), l.cost))
+                    .collect(),
+            }),
             PerceptWire::Belief {
                 feature,
                 args,
@@ -244,6 +304,17 @@ impl From<&Percept> for PerceptWire {
                     sectors,
                 }
             }
+            Percept::PlaceCosts(costs) => PerceptWire::Legs {
+                legs: costs
+                    .legs
+                    .iter()
+                    .map(|(from, to, cost)| LegWire {
+                        from: from.into(),
+                        to: to.into(),
+                        cost: *cost,
+                    })
+                    .collect(),
+            },
             Percept::Belief {
                 feature,
                 args,

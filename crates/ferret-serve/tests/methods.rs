@@ -369,6 +369,14 @@ fn engine_errors_carry_the_engine_kind_and_change_nothing() {
             json!({"type": "paths", "from": [0.0, 0.0], "sectors": {"attic": 1.0}}),
             "invalid",
         ),
+        (
+            json!({"type": "legs", "legs": [{"from": {"object": "gb-1"}, "to": {"object": "gb-1"}, "cost": f64::MAX}, {"from": {"object": "gb-1"}, "to": {"sector": "attic"}, "cost": 1.0}]}),
+            "invalid",
+        ),
+        (
+            json!({"type": "legs", "legs": [{"from": {"object": "gb-1"}, "to": {"location": "gb-9/l1"}, "cost": 2.0}]}),
+            "unknown-object",
+        ),
     ];
     for (percept, kind) in cases {
         let e = c

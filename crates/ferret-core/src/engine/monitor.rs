@@ -33,6 +33,7 @@ impl Engine {
             match p {
                 Percept::Robot { at } => finite(i, "the robot's position", *at)?,
                 Percept::PathCosts(paths) => self.validate_paths(i, paths, percepts)?,
+                Percept::PlaceCosts(costs) => self.validate_place_costs(i, costs, percepts)?,
                 Percept::Sector { name, at } => {
                     if name.is_empty() {
                         return err(
@@ -220,6 +221,7 @@ impl Engine {
                     self.belief.robot = Some(*at);
                 }
                 Percept::PathCosts(paths) => self.perceive_paths(paths),
+                Percept::PlaceCosts(costs) => self.perceive_place_costs(costs),
                 Percept::Sector { name, at } => self.perceive_sector(name, *at),
                 Percept::Coverage { sector, coverage } => self.perceive_coverage(sector, *coverage),
                 Percept::Object(o) => {

@@ -8,7 +8,7 @@ use glam::Vec2;
 use super::Engine;
 use crate::error::{EngineError, EngineErrorKind};
 use crate::paths::{PathTable, PlaceKey, Undercut};
-use crate::percept::{PathCosts, Percept, Place};
+use crate::percept::{PathCosts, Percept, Place, PlaceCosts};
 
 impl Engine {
     /// Checks percept `i`, path costs: a finite `from`, every cost finite
@@ -57,6 +57,74 @@ impl Engine {
             }
         }
         Ok(())
+    }
+
+    /// Checks percept `i`, costs between places: every cost finite and at
+    /// least 0, both places of every leg known (or made known by an earlier
+    /// percept of the batch), no leg named twice.
+    pub(super) fn validate_place_costs(
+        &self,
+        i: usize,
+        costs: &PlaceCosts,
+        batch: &[Percept],
+    ) -> Result<(), EngineError> {
+        let mut seen = BTreeSet::new();
+        for (k, (from, to, cost)) in costs.legs.iter().enumerate() {
+            let err = |kind, why: String| {
+                Err(EngineError::percept(
+                    i,
+                    kind,
+                    format!("leg {k} (from {from} to {to}): {why}"),
+                ))
+            };
+            if !(cost.is_finite() && *cost >= 0.0) {
+                return err(
+                    EngineErrorKind::InvalidCost,
+                    format!("{cost} is not a cost: a cost is finite and at least 0"),
+                );
+            }
+            if !seen.insert((from, to)) {
+                return err(
+                    EngineErrorKind::Invalid,
+                    "the leg is named twice in one percept".into(),
+                );
+            }
+            for place in [from, to] {
+                if let Some((kind, why)) = self.unknown_place(place, &batch[..i]) {
+                    return err(kind, why);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Holds validated legs, each replacing the same leg held before. A
+    /// leg to a location that did not come to exist is dropped, as a path
+    /// cost to it would be.
+    pub(super) fn perceive_place_costs(&mut self, costs: &PlaceCosts) {
+        for (from, to, cost) in &costs.legs {
+            if let (Some(a), Some(b)) = (self.place_key(from), self.place_key(to)) {
+                self.belief.legs.insert((a, b), *cost);
+            }
+        }
+    }
+
+    /// The engine's key of a known place; `None` for a location that does
+    /// not exist.
+    fn place_key(&self, place: &Place) -> Option<PlaceKey> {
+        let belief = &self.belief;
+        Some(match place {
+            Place::Object(id) => PlaceKey::Object(belief.object(id)?),
+            Place::Location(name) => {
+                let (object, index) = belief.parse_location(name)?;
+                let have = belief.objects[object as usize].viewpoints.len() as u32;
+                (index < have).then_some(PlaceKey::Location { object, index })?
+            }
+            Place::Sector(name) => {
+                let s = belief.sectors.iter().position(|s| &s.name == name)?;
+                PlaceKey::Sector(s as u32)
+            }
+        })
     }
 
     /// Why `place` is not one the engine knows (nor `earlier` percepts of
@@ -116,25 +184,10 @@ impl Engine {
     /// that did not come to exist (an object new in the batch placed fewer)
     /// is dropped, as an observation of it would be.
     pub(super) fn perceive_paths(&mut self, paths: &PathCosts) {
-        let belief = &self.belief;
         let costs: BTreeMap<PlaceKey, f64> = paths
             .to
             .iter()
-            .filter_map(|(place, cost)| {
-                let key = match place {
-                    Place::Object(id) => PlaceKey::Object(belief.object(id)?),
-                    Place::Location(name) => {
-                        let (object, index) = belief.parse_location(name)?;
-                        let have = belief.objects[object as usize].viewpoints.len() as u32;
-                        (index < have).then_some(PlaceKey::Location { object, index })?
-                    }
-                    Place::Sector(name) => {
-                        let s = belief.sectors.iter().position(|s| &s.name == name)?;
-                        PlaceKey::Sector(s as u32)
-                    }
-                };
-                Some((key, *cost))
-            })
+            .filter_map(|(place, cost)| Some((self.place_key(place)?, *cost)))
             .collect();
         self.belief.paths = Some(PathTable {
             from: paths.from,

@@ -62,8 +62,10 @@ struct Programme {
 
 impl Programme {
     /// The programme over `formula`, whose leaves are `leaves` (all of
-    /// them, in declaration order, at most [`MAX_LEAVES`]).
-    fn new(formula: &Formula<'_>, leaves: Vec<NodeId>, robot: Vec2) -> Programme {
+    /// them, in declaration order, at most [`MAX_LEAVES`]); `None` when
+    /// the travel between two of the places is unknown (a place the world
+    /// gave a path cost to but no position, and no leg to or from it).
+    fn new(formula: &Formula<'_>, leaves: Vec<NodeId>, robot: Vec2) -> Option<Programme> {
         let n = leaves.len();
         // Children follow their parent in the arena: from the end, each
         // node's set is complete before its parent takes it.
@@ -76,19 +78,26 @@ impl Programme {
                 under[parent.0 as usize] |= under[k];
             }
         }
-        // One place per position: where the robot is, then each site.
-        let mut sites: Vec<Vec2> = vec![robot];
+        // One place per position: where the robot is, then each site (a
+        // leaf's own place for one only the world's costs place: a leaf
+        // without a position whose travel is not 0).
+        let mut sites: Vec<(Option<Vec2>, Option<NodeId>)> = vec![(Some(robot), None)];
         let to: Vec<Option<usize>> = leaves
             .iter()
             .map(|&id| {
-                let site = formula.leaf(id).expect("a leaf").site?;
-                Some(match sites.iter().position(|&s| s == site) {
-                    Some(i) => i,
-                    None => {
-                        sites.push(site);
-                        sites.len() - 1
-                    }
-                })
+                let leaf = formula.leaf(id).expect("a leaf");
+                let place = match leaf.site {
+                    Some(site) => (Some(site), Some(id)),
+                    None if leaf.travel > 0.0 => (None, Some(id)),
+                    None => return None,
+                };
+                let same = sites
+                    .iter()
+                    .position(|s| place.0.is_some() && s.0 == place.0);
+                Some(same.unwrap_or_else(|| {
+                    sites.push(place);
+                    sites.len() - 1
+                }))
             })
             .collect();
         let mut chain = Vec::new();
@@ -120,13 +129,21 @@ impl Programme {
                 let travel = match (from, to[i]) {
                     (_, None) => 0.0,
                     (0, Some(_)) => leaf.travel,
-                    // f64: an f32 distance overflows past 1.8e19.
-                    (_, Some(t)) => at.as_dvec2().distance(sites[t].as_dvec2()),
+                    (_, Some(t)) if t == from => 0.0,
+                    (_, Some(t)) => {
+                        let given = at.1.and_then(|a| formula.leg(a, id));
+                        // f64: an f32 distance overflows past 1.8e19.
+                        let line = match (at.0, sites[t].0) {
+                            (Some(a), Some(b)) => Some(a.as_dvec2().distance(b.as_dvec2())),
+                            _ => None,
+                        };
+                        given.or(line)?
+                    }
                 };
                 step[from * n + i] = travel + leaf.cost;
             }
         }
-        Programme {
+        Some(Programme {
             values: vec![f64::NAN; (1usize << n) * places],
             leaves,
             p,
@@ -135,7 +152,7 @@ impl Programme {
             to,
             step,
             places,
-        }
+        })
     }
 
     /// R ⊕ leaf `i` = `holds`: `None` when that verifies a candidate.
@@ -214,14 +231,11 @@ pub fn first_check(
         .iter()
         .enumerate()
         .any(|(i, a)| leaves[..i].iter().any(|b| b.1.fact == a.1.fact));
-    let unplaced = leaves
-        .iter()
-        .any(|(_, l)| l.site.is_none() && l.travel > 0.0);
-    if shared || unplaced {
+    if shared {
         return None;
     }
     let ids = leaves.into_iter().map(|(id, _)| id).collect();
-    let mut programme = Programme::new(formula, ids, robot);
+    let mut programme = Programme::new(formula, ids, robot)?;
     let all = u32::MAX >> (32 - n);
     let scores: Vec<f64> = (0..n).map(|i| -programme.q(all, 0, i)).collect();
     let pick = ties.best(&scores);

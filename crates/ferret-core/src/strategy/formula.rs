@@ -42,6 +42,7 @@ use ferret_lang::model::Junction;
 use glam::Vec2;
 
 use super::view::{CandidateView, LeafHandle, travel};
+use crate::belief::BeliefState;
 use crate::tree::{Inference, NodeKind};
 
 /// Junctions with at most this many children are reduced without a heap
@@ -148,8 +149,27 @@ pub struct Formula<'a> {
     robot: Option<Vec2>,
     /// Whether the engine gave only the candidates its bounds left.
     bounded: bool,
+    /// The belief, when the world gave costs between places
+    /// ([`crate::Percept::PlaceCosts`]), for [`Formula::leg`].
+    legs: Option<Legs<'a>>,
     nodes: Vec<FormulaNode<'a>>,
     candidates: Vec<FormulaCandidate<'a>>,
+}
+
+/// The belief a formula reads legs from: equal when it is the same one.
+#[derive(Clone, Copy)]
+struct Legs<'a>(&'a BeliefState);
+
+impl PartialEq for Legs<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.0, other.0)
+    }
+}
+
+impl std::fmt::Debug for Legs<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} legs", self.0.legs.len())
+    }
 }
 
 /// `cost / q` as the depth-first algorithm sorts by it: a free test first
@@ -234,6 +254,11 @@ impl<'a> Formula<'a> {
         let mut f = Formula {
             robot: candidates.first().and_then(|c| c.ctx.robot()),
             bounded: candidates.first().is_some_and(|c| c.ctx.bounded()),
+            legs: candidates
+                .first()
+                .map(|c| c.ctx.belief)
+                .filter(|b| !b.legs.is_empty())
+                .map(Legs),
             // The open nodes are at most the trees' nodes: one allocation.
             nodes: Vec::with_capacity(candidates.iter().map(|c| c.tree.nodes.len()).sum()),
             candidates: Vec::with_capacity(candidates.len()),
@@ -256,6 +281,16 @@ impl<'a> Formula<'a> {
             });
         }
         f
+    }
+
+    /// What the world says driving from where checking leaf `from` takes
+    /// the robot to where checking leaf `to` does costs
+    /// ([`crate::Percept::PlaceCosts`]); `None` when it gave no such leg
+    /// (nor the one back), or either is not a leaf.
+    pub fn leg(&self, from: NodeId, to: NodeId) -> Option<f64> {
+        let belief = self.legs?.0;
+        let place = |id| belief.fact_place(self.leaf(id)?.fact);
+        belief.leg_between(place(from)?, place(to)?)
     }
 
     /// The robot's position, if known.

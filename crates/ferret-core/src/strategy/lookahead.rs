@@ -206,16 +206,24 @@ impl LeafChoice for Lookahead {
         let robot = match formula.robot() {
             // At scale the engine gives the candidates ratio's bounds
             // leave (`bound_from`): ratio's choice among them.
-            Some(r) if !fixed_costs(formula) && !formula.bounded() => r,
+            Some(r) if !formula.bounded() => r,
             _ => return Ratio.choose_leaf(formula, ties),
         };
-        // Few leaves left: the optimal policy's first check.
-        if let Some((id, choice)) = exact::first_check(formula, robot, self.exact, ties) {
+        // Few leaves left, with travel: the optimal policy's first check
+        // (travel that only the world's costs place, no site, counts).
+        let travels = formula
+            .leaves()
+            .any(|(_, l)| l.site.is_some() || l.travel > 0.0);
+        if travels && let Some((id, choice)) = exact::first_check(formula, robot, self.exact, ties)
+        {
             return LeafPick {
                 leaf: formula.leaf(id).expect("a first check is a leaf").handle,
                 score: choice.score,
                 tied: choice.tied,
             };
+        }
+        if fixed_costs(formula) {
+            return Ratio.choose_leaf(formula, ties);
         }
         // The first checks: the best candidates' first leaves, the nearest.
         let n = formula.candidates().len();
@@ -288,7 +296,22 @@ impl LeafChoice for Lookahead {
         pick(deep[choice.index], choice.score, choice.tied)
     }
 
+    /// `ratio`'s, except for a candidate with travel that no site places
+    /// once the world gave legs between places
+    /// ([`crate::Percept::PlaceCosts`]): no key, so that the engine hands
+    /// every candidate to [`LeafChoice::choose_leaf`] and the exact tail
+    /// plans over all of them (ratio's key, for candidates without sites,
+    /// would have the index hand it one).
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
+        let placed_by_legs = !candidate.ctx.belief.legs.is_empty()
+            && candidate
+                .root()
+                .open_leaves()
+                .iter()
+                .any(|l| l.site().is_none() && l.travel() > 0.0);
+        if placed_by_legs {
+            return None;
+        }
         Ratio.candidate_key(candidate)
     }
 

@@ -417,6 +417,9 @@ pub fn every_method(client: &mut Client) -> String {
             {"type": "object", "id": "gb-1", "cls": "gas-bottle", "viewpoints": around(2)},
             {"type": "paths", "from": [0.0, 0.0], "locations": {"gb-1/l2": 3.0},
              "objects": {"box-1": 2.5}, "sectors": {"hall": 9.0}},
+            {"type": "legs", "legs": [
+                {"from": {"location": "gb-1/l2"}, "to": {"object": "box-1"}, "cost": 6.0},
+                {"from": {"sector": "hall"}, "to": {"location": "gb-1/l1"}, "cost": 4.5}]},
         ]}),
     );
     let d = client.ok("next_decision", json!({"session": s}));
