@@ -150,6 +150,17 @@ class PathCosts:
     def sectors(self) -> dict[str, float]: ...
 
 @final
+class Legs:
+    """What driving from one place to another costs (metres), wherever the robot is.
+
+    Each leg is ``(from_, to, cost)``, a place ``(kind, name)`` with kind
+    ``"location"``, ``"object"`` or ``"sector"``.
+    """
+    def __init__(self, legs: Sequence[tuple[tuple[str, str], tuple[str, str], float]]) -> None: ...
+    @property
+    def legs(self) -> list[tuple[tuple[str, str], tuple[str, str], float]]: ...
+
+@final
 class Belief:
     """A graded belief P(feature(args) = value) = p."""
     def __init__(self, feature: str, args: Sequence[str], value: Union[bool, str], p: float) -> None: ...
@@ -162,7 +173,7 @@ class Belief:
     @property
     def p(self) -> float: ...
 
-Percept = Union[ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Belief]
+Percept = Union[ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Legs, Belief]
 
 @final
 class RobotAction:

@@ -46,6 +46,7 @@ from ._native import (
     Explore,
     FerretError,
     InternalError,
+    Legs,
     ObjectPercept,
     Observation,
     PathCosts,
@@ -63,7 +64,7 @@ DEFAULT_TIMEOUT = 30.0
 
 # The percept classes a session sends, in the order the in-process
 # engine's TypeError names them.
-_PERCEPTS = (ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Belief)
+_PERCEPTS = (ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Legs, Belief)
 
 
 class ServerError(FerretError):
@@ -372,10 +373,18 @@ def _percept(p: object) -> dict[str, Any]:
             if getattr(p, field):
                 d[field] = dict(getattr(p, field))
         return d
+    if isinstance(p, Legs):
+        return {
+            "type": "legs",
+            "legs": [
+                {"from": {fk: fname}, "to": {tk: tname}, "cost": cost}
+                for (fk, fname), (tk, tname), cost in p.legs
+            ],
+        }
     if isinstance(p, Belief):
         return {"type": "belief", "feature": p.feature, "args": p.args, "value": p.value, "p": p.p}
     raise TypeError(
-        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts or Belief, "
+        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Legs or Belief, "
         f"not {type(p).__name__}"
     )
 

@@ -359,6 +359,24 @@ def test_path_costs_reach_a_served_engine(client):
     assert served.next_decision().candidate == here.next_decision().candidate == "cup-far"
 
 
+def test_legs_reach_a_served_engine(client):
+    # The same legs, in process and served: the same first check, which the
+    # legs changed (tests/test_engine.py).
+    domain = ferret.paper_domain()
+    here = ferret.Engine(domain, "marked", strategy="lookahead", seed=1)
+    served = client.open(domain, "marked", strategy="lookahead", seed=1)
+    percepts = [
+        ferret.RobotPose(0.0, 0.0),
+        ferret.ObjectPercept("gb-1", "gas-bottle", at=(5.0, 0.0), viewpoints=[(4.0, 0.0), (6.0, 0.0)]),
+        ferret.ObjectPercept("gb-2", "gas-bottle", at=(-5.0, 0.0), viewpoints=[(-4.0, 0.0), (-6.0, 0.0)]),
+        ferret.Legs([(("location", "gb-1/l1"), ("location", "gb-1/l2"), 40.0)]),
+    ]
+    for engine in (here, served):
+        engine.perceive(percepts)
+    a, b = here.next_decision(), served.next_decision()
+    assert (b.candidate, b.args) == (a.candidate, a.args)
+
+
 def test_config_errors_name_their_setting(client):
     domain = ferret.paper_domain()
     for kwargs, setting in [

@@ -197,3 +197,49 @@ def test_path_costs_turn_nearest_to_the_object_cheapest_to_reach():
     with pytest.raises(ferret.EngineError) as e:
         first(ferret.PathCosts((0.0, 0.0), sectors={"attic": 1.0}))
     assert e.value.kind == "invalid"
+
+
+def _two_bottles():
+    # Two gas bottles either side of the robot, two locations each.
+    return [
+        ferret.RobotPose(0.0, 0.0),
+        ferret.ObjectPercept(
+            "gb-1", "gas-bottle", at=(5.0, 0.0), properties={"shape": "gas-bottle"}, viewpoints=[(4.0, 0.0), (6.0, 0.0)]
+        ),
+        ferret.ObjectPercept(
+            "gb-2", "gas-bottle", at=(-5.0, 0.0), properties={"shape": "gas-bottle"}, viewpoints=[(-4.0, 0.0), (-6.0, 0.0)]
+        ),
+    ]
+
+
+def test_legs_between_places_reach_the_engine():
+    domain = ferret.paper_domain()
+
+    def first(*extra, seed=1):
+        engine = ferret.Engine(domain, "marked", strategy="lookahead", seed=seed)
+        engine.perceive([*_two_bottles(), *extra])
+        d = engine.next_decision()
+        return d.args[1]
+
+    # Four marks to look for, P = .5 each, equal look costs: the search
+    # stops at the first mark seen, so an order's travel counts its legs
+    # at weights 1, .5, .25, .125. Robot to A1 = gb-1/l1 or B1 = gb-2/l1
+    # 4 m, to A2 or B2 6 m; A1-A2 and B1-B2 2 m, A1-B1 8 m, A1-B2 and
+    # A2-B1 10 m, A2-B2 12 m. Without legs A1, A2, B1, B2 and B1, B2, A1, A2
+    # tie (4 + 1 + 2.5 + .25 = 7.75): the seed breaks the tie. With a wall
+    # making A1-A2 40 m, A1, B1, B2, A2 is best (4 + 4 + .5 + 1.5 = 10;
+    # B1, B2, A1, A2 12.5, B1, A1, B2, A2 12, A1, B2, B1, A2 10.75,
+    # A1 then A2 over 24), whatever the seed.
+    wall = ferret.Legs([(("location", "gb-1/l1"), ("location", "gb-1/l2"), 40.0)])
+    assert wall.legs == [(("location", "gb-1/l1"), ("location", "gb-1/l2"), 40.0)]
+    seeds = range(1, 9)
+    assert {first(seed=s) for s in seeds} == {"gb-1/l1", "gb-2/l1"}
+    assert {first(wall, seed=s) for s in seeds} == {"gb-1/l1"}
+    with pytest.raises(ValueError, match=r"leg 0: to is a place \(kind, name\) with kind 'location', 'object' or 'sector', not \"planet\""):
+        ferret.Legs([(("object", "gb-1"), ("planet", "mars"), 1.0)])
+    with pytest.raises(ferret.EngineError, match=r"leg 0 \(from object `gb-1` to object `gb-2`\): -1 is not a cost") as e:
+        first(ferret.Legs([(("object", "gb-1"), ("object", "gb-2"), -1.0)]))
+    assert (e.value.kind, e.value.percept_index) == ("invalid-cost", 3)
+    with pytest.raises(ferret.EngineError) as e:
+        first(ferret.Legs([(("object", "gb-1"), ("sector", "attic"), 1.0)]))
+    assert e.value.kind == "invalid"

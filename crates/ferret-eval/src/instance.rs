@@ -411,6 +411,34 @@ impl Instance {
         }
     }
 
+    /// The same instance with its coordinates replaced by the matrix of
+    /// the straight lines between them (`distances`, sites in test order):
+    /// the same costs, given as a robot that knows its map gives them.
+    /// `None` without coordinates (no `start`).
+    pub fn as_matrix(&self) -> Option<Instance> {
+        let mut w = self.to_wire();
+        let start = w.start.take()?;
+        let mut sites = Vec::new();
+        let mut points = vec![start];
+        for (name, t) in &mut w.tests.0 {
+            if let Some(at) = t.at.take() {
+                sites.push(name.clone());
+                points.push(at);
+            }
+        }
+        let matrix = points
+            .iter()
+            .map(|a| {
+                points
+                    .iter()
+                    .map(|b| (a[0] - b[0]).hypot(a[1] - b[1]))
+                    .collect()
+            })
+            .collect();
+        w.distances = Some(DistancesJson { sites, matrix });
+        Some(Instance::from_wire(w).expect("the matrix of a valid instance is valid"))
+    }
+
     /// The instance as JSON (the wire form of [`Instance::to_wire`]).
     pub fn to_json(&self) -> String {
         serde_json::to_string(&self.to_wire()).expect("an instance serialises")

@@ -44,29 +44,9 @@ fn with_matrix(
 }
 
 /// The same instance with its coordinates replaced by the matrix of
-/// straight lines between them (as the instance computes them).
+/// straight lines between them.
 fn as_matrix(i: &Instance) -> Instance {
-    let mut w = i.to_wire();
-    let start = w.start.take().expect("travel");
-    let mut sites = vec![];
-    let mut points = vec![start];
-    for (name, t) in &mut w.tests.0 {
-        if let Some(at) = t.at.take() {
-            sites.push(name.clone());
-            points.push(at);
-        }
-    }
-    let matrix = points
-        .iter()
-        .map(|a| {
-            points
-                .iter()
-                .map(|b| (a[0] - b[0]).hypot(a[1] - b[1]))
-                .collect()
-        })
-        .collect();
-    w.distances = Some(DistancesJson { sites, matrix });
-    Instance::from_wire(w).expect("valid")
+    i.as_matrix().expect("travel")
 }
 
 /// The strategies whose figures must not depend on how travel is given.

@@ -138,7 +138,7 @@ impl Engine {
     }
 
     /// Records percepts (any iterable of ObjectPercept, Sector, RobotPose,
-    /// Observation, Coverage, PathCosts, Belief). All are validated first: on an
+    /// Observation, Coverage, PathCosts, Legs, Belief). All are validated first: on an
     /// `EngineError` none is applied.
     fn perceive(&self, py: Python<'_>, percepts: &Bound<'_, PyAny>) -> PyResult<()> {
         let batch = crate::percepts::percepts(percepts)?;

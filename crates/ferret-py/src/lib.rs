@@ -40,6 +40,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<percepts::Observation>()?;
     m.add_class::<percepts::Coverage>()?;
     m.add_class::<percepts::PathCosts>()?;
+    m.add_class::<percepts::Legs>()?;
     m.add_class::<percepts::Belief>()?;
     m.add_class::<percepts::Undecided>()?;
     m.add("UNDECIDED", percepts::undecided(m.py())?.clone_ref(m.py()))?;

@@ -1,11 +1,11 @@
 //! The percept classes a robot bridge reports with (`ObjectPercept`,
-//! `Sector`, `RobotPose`, `Observation`, `Coverage`, `PathCosts`, `Belief`) and
+//! `Sector`, `RobotPose`, `Observation`, `Coverage`, `PathCosts`, `Legs`, `Belief`) and
 //! `UNDECIDED`; each is converted to a `ferret_core::Percept` at the edge.
 
 use std::collections::BTreeMap;
 
 use ferret_core::{Observed, Percept, Place, Vec2};
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -248,6 +248,55 @@ impl PathCosts {
     }
 }
 
+/// A place by kind and name: `("location", "gb-1/l2")`, `("object",
+/// "gb-2")` or `("sector", "kitchen")`.
+pub type PlacePair = (String, String);
+
+/// What driving from one place to another costs, wherever the robot is
+/// (path lengths round walls, a distance matrix): legs `(from_, to, cost)`,
+/// each place a pair `(kind, name)` with kind `"location"`, `"object"` or
+/// `"sector"`, each cost in metres, finite and at least 0. Each leg is held
+/// until it is given again; one given one way stands for the way back too,
+/// unless that is given. The exact tail of `lookahead` counts them where it
+/// would count straight lines.
+#[pyclass(module = "ferret", frozen, get_all)]
+#[derive(Clone)]
+pub struct Legs {
+    /// The legs, `(from_, to, cost)`.
+    pub legs: Vec<(PlacePair, PlacePair, f64)>,
+}
+
+#[pymethods]
+impl Legs {
+    #[new]
+    fn new(legs: Vec<(PlacePair, PlacePair, f64)>) -> PyResult<Legs> {
+        for (k, (from, to, _)) in legs.iter().enumerate() {
+            for (end, (kind, _)) in [("from_", from), ("to", to)] {
+                if place(kind.clone(), String::new()).is_none() {
+                    return Err(PyValueError::new_err(format!(
+                        "leg {k}: {end} is a place (kind, name) with kind 'location', 'object' or 'sector', not {kind:?}"
+                    )));
+                }
+            }
+        }
+        Ok(Legs { legs })
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Legs({:?})", self.legs)
+    }
+}
+
+/// The place of kind `kind` named `name`; `None` for an unknown kind.
+fn place(kind: String, name: String) -> Option<Place> {
+    match kind.as_str() {
+        "location" => Some(Place::Location(name)),
+        "object" => Some(Place::Object(name)),
+        "sector" => Some(Place::Sector(name)),
+        _ => None,
+    }
+}
+
 /// A graded belief about a simple feature (a detector's confidence):
 /// P(feature(args) = value) = p replaces the feature's prior for the object.
 #[pyclass(module = "ferret", frozen, get_all)]
@@ -374,6 +423,20 @@ pub fn percept(obj: &Bound<'_, PyAny>) -> PyResult<Percept> {
             to,
         }));
     }
+    if let Ok(l) = obj.cast::<Legs>() {
+        let legs = l
+            .get()
+            .legs
+            .iter()
+            .map(|((fk, fname), (tk, tname), cost)| {
+                // The constructor checked the kinds.
+                let from = place(fk.clone(), fname.clone()).expect("a place kind");
+                let to = place(tk.clone(), tname.clone()).expect("a place kind");
+                (from, to, *cost)
+            })
+            .collect();
+        return Ok(Percept::PlaceCosts(ferret_core::PlaceCosts { legs }));
+    }
     if let Ok(b) = obj.cast::<Belief>() {
         let b = b.get();
         return Ok(Percept::Belief {
@@ -388,7 +451,7 @@ pub fn percept(obj: &Bound<'_, PyAny>) -> PyResult<Percept> {
         .name()
         .map_or_else(|_| "?".to_owned(), |n| n.to_string());
     Err(PyTypeError::new_err(format!(
-        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts or Belief, not {ty}"
+        "expected ObjectPercept, Sector, RobotPose, Observation, Coverage, PathCosts, Legs or Belief, not {ty}"
     )))
 }
 
@@ -400,6 +463,7 @@ fn is_percept(obj: &Bound<'_, PyAny>) -> bool {
         || obj.is_instance_of::<Observation>()
         || obj.is_instance_of::<Coverage>()
         || obj.is_instance_of::<PathCosts>()
+        || obj.is_instance_of::<Legs>()
         || obj.is_instance_of::<Belief>()
 }
 
