@@ -17,8 +17,8 @@ use std::sync::{Arc, OnceLock};
 
 use arbitrary::Arbitrary;
 use ferret_core::{
-    ActionId, CheckMode, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept, Vec2,
-    strategy,
+    ActionId, CheckMode, Engine, EngineConfig, ObjectPercept, Observation, Observed, Percept,
+    Place, Vec2, strategy,
 };
 use ferret_fuzz::{Tally, drive};
 use ferret_lang::Domain;
@@ -93,6 +93,7 @@ enum P {
     Sector(Name, Pt),
     Coverage(Name, f64),
     PathCosts(Pt, Vec<(u8, Name, f64)>),
+    Legs(Vec<((u8, Name), (u8, Name), f64)>),
     Object {
         id: Name,
         class: u8,
@@ -198,6 +199,18 @@ fn percept(p: &P) -> Percept {
                     1 => costs.object(name.text("o-", 6), *cost),
                     _ => costs.sector(name.text("s", 3), *cost),
                 };
+            }
+            costs.into()
+        }
+        P::Legs(legs) => {
+            let place = |(what, name): &(u8, Name)| match what % 3 {
+                0 => Place::Location(format!("{}/l{}", name.text("o-", 6), what % 8)),
+                1 => Place::Object(name.text("o-", 6)),
+                _ => Place::Sector(name.text("s", 3)),
+            };
+            let mut costs = ferret_core::PlaceCosts::new();
+            for (from, to, cost) in legs {
+                costs = costs.leg(place(from), place(to), *cost);
             }
             costs.into()
         }

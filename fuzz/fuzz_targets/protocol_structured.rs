@@ -133,6 +133,7 @@ enum P {
     Sector(Name, Option<(Num, Num)>),
     Coverage(Name, Num),
     Paths((Num, Num), Vec<(u8, Name, Num)>),
+    Legs(Vec<((u8, Name), (u8, Name), Num)>),
     Object {
         id: Name,
         class: u8,
@@ -227,6 +228,20 @@ fn percept(p: &P) -> Value {
                 p[field][place] = cost.json();
             }
             p
+        }
+        P::Legs(legs) => {
+            let place = |(what, name): &(u8, Name)| match what % 4 {
+                0 => json!({"location": format!("{}/l{}", name.text("o-", 4), what % 8)}),
+                1 => json!({"object": name.text("o-", 4)}),
+                2 => json!({"sector": name.text("s", 3)}),
+                // Not a place: two kinds in one, which the wire refuses.
+                _ => json!({"object": name.text("o-", 4), "sector": name.text("s", 3)}),
+            };
+            let legs: Vec<_> = legs
+                .iter()
+                .map(|(from, to, cost)| json!({"from": place(from), "to": place(to), "cost": cost.json()}))
+                .collect();
+            json!({"type": "legs", "legs": legs})
         }
         P::Object {
             id,
