@@ -1,8 +1,6 @@
-//! Core's `lookahead`, evaluated exactly through the bridge: `ratio` with
-//! fixed costs, never below the optimum, and closer to it than `ratio`
-//! with travel.
-
-use crate::common;
+//! Core's `lookahead`, evaluated exactly through the bridge: the optimum
+//! over few tests with fixed costs and with travel, never below the
+//! optimum, and closer to it than `ratio` with travel.
 
 use ferret_core::strategy::by_name;
 use ferret_eval::generate::{Family, Shape};
@@ -14,22 +12,54 @@ fn cost(inst: &ferret_eval::Instance, name: &str) -> f64 {
     engine_cost(inst, &|| by_name(name).expect("a core strategy")).unwrap()
 }
 
-/// Without travel every decision is `ratio`'s, so the costs agree bit for
-/// bit.
+/// Without travel: up to 10 tests (the exact tail's limit, every leaf
+/// open at the start) the optimum, by ferret-eval's programme; at 11 and
+/// 12, `ratio`'s first checks and then the optimal tail, so never above
+/// `ratio` (the optimal continuation from any state costs at most
+/// `ratio`'s). And `ratio` is above the optimum on some (depth 3, where
+/// its rule is not optimal).
 #[test]
-fn with_fixed_costs_lookahead_is_ratio() {
+fn with_fixed_costs_lookahead_is_the_optimum_over_few_tests_and_never_above_ratio() {
+    let shapes = [
+        Shape::OrOfAnds,
+        Shape::AndOfOrs,
+        Shape::Depth3,
+        Shape::Random(3),
+    ];
     let mut rng = ChaCha8Rng::seed_from_u64(31);
-    for fam in common::small_families(false) {
-        for _ in 0..2 {
-            let i = fam.draw(&mut rng).unwrap();
-            assert_eq!(
-                cost(&i, "lookahead").to_bits(),
-                cost(&i, "ratio").to_bits(),
-                "{}",
-                i.to_json()
-            );
+    let (mut checked, mut ratio_above) = (0, 0);
+    for shape in shapes {
+        for tests in 1..=12 {
+            let fam = Family {
+                tests,
+                shape,
+                travel: false,
+            };
+            for _ in 0..5 {
+                let i = fam.draw(&mut rng).unwrap();
+                let opt = Optimum::solve(&i).unwrap().cost();
+                let (look, ratio) = (cost(&i, "lookahead"), cost(&i, "ratio"));
+                if tests <= 10 {
+                    assert!(
+                        (look - opt).abs() <= 1e-9 * (1.0 + opt),
+                        "{shape:?}, {tests} tests: lookahead {look}, optimum {opt}\n{}",
+                        i.to_json()
+                    );
+                }
+                assert!(
+                    look <= ratio * (1.0 + 1e-12) && look >= opt * (1.0 - 1e-12),
+                    "{shape:?}, {tests} tests: lookahead {look}, ratio {ratio}, optimum {opt}\n{}",
+                    i.to_json()
+                );
+                if ratio > opt * (1.0 + 1e-9) {
+                    ratio_above += 1;
+                }
+                checked += 1;
+            }
         }
     }
+    assert_eq!(checked, 240);
+    assert!(ratio_above > 0, "ratio was optimal everywhere");
 }
 
 /// With travel: a real policy (never below the optimum), deterministic,

@@ -69,15 +69,18 @@ impl Engine {
     /// or the strategy's decision to stop. `None`: nothing is checkable.
     ///
     /// The best candidate comes from the index when every checkable
-    /// candidate has a key; otherwise every candidate is scanned.
+    /// candidate has a key, above the strategy's
+    /// [`crate::Strategy::scan_up_to`] candidates; otherwise every
+    /// candidate is scanned.
     pub(super) fn choose_check(&mut self) -> Option<Chosen> {
         self.refresh_index();
         // The bounds decide only from the strategy's threshold on (a
         // lookahead scans below it).
+        let bound_from = self.strategy.bound_from();
         let bounded = self.belief.robot.is_some()
             && !self.index.complete()
             && self.index.bounded()
-            && self.index.indexed() >= self.strategy.bound_from();
+            && self.index.indexed() >= bound_from;
         let ctx = Context {
             domain: &self.domain,
             belief: &self.belief,
@@ -113,7 +116,9 @@ impl Engine {
                 index: c,
             }
         };
-        let (cand, pick, options) = if self.index.complete() {
+        // Few candidates: a strategy may weigh them all together.
+        let scan_up_to = strategy.scan_up_to();
+        let (cand, pick, options) = if self.index.complete() && self.index.len() > scan_up_to {
             let (c, score, tied) = self.index.best(&mut ties)?;
             let pick = Pick {
                 index: 0,

@@ -158,6 +158,17 @@ pub trait Strategy: Send {
     fn bound_from(&self) -> usize {
         0
     }
+
+    /// Up to how many checkable candidates the engine scans them all even
+    /// when every one has a key ([`Strategy::candidate_key`]), rather than
+    /// taking the best from its index. Default 0: the index whenever it is
+    /// complete. A strategy that weighs every candidate together when few
+    /// are left (`lookahead`'s exact tail, with fixed costs too) scans up
+    /// to there; above, its choice must be the keys' (the index hands it
+    /// one candidate).
+    fn scan_up_to(&self) -> usize {
+        0
+    }
 }
 
 impl<S: Strategy + ?Sized> Strategy for Box<S> {
@@ -198,5 +209,8 @@ impl<S: Strategy + ?Sized> Strategy for Box<S> {
     }
     fn bound_from(&self) -> usize {
         (**self).bound_from()
+    }
+    fn scan_up_to(&self) -> usize {
+        (**self).scan_up_to()
     }
 }

@@ -2,6 +2,8 @@
 //! re-planned on where the robot may be, and the optimal policy once few
 //! leaves are left: the best rule with travel.
 
+use glam::Vec2;
+
 use super::exact;
 use super::formula::{Formula, NodeId};
 use super::pool::{Given, Place, Pool};
@@ -11,7 +13,8 @@ use super::{CandidateView, Ties, TravelBound};
 
 /// `lookahead` (use as [`super::Steer`]`::new(Lookahead::default())`):
 /// with travel, the check of least expected cost two checks ahead; with
-/// fixed costs, `ratio` itself.
+/// fixed costs, `ratio` itself; over few leaves, with or without travel,
+/// the optimal policy's first check.
 ///
 /// `ratio` measures every check from where the robot is now, so it misses
 /// that a far check may bring the robot next to others (a cluster), and
@@ -43,15 +46,18 @@ use super::{CandidateView, Ties, TravelBound};
 /// of every candidate plus a fixed amount of work on the pool, whatever
 /// the number of candidates.
 ///
-/// - Few leaves (at most [`Lookahead::exact`], with travel, no fact shared
-///   between leaves): the first check of the optimal policy over the rest
-///   of the search, by a dynamic programme over which leaves are still
-///   relevant and where the robot is (2ⁿ × places values; 30 µs at 8
-///   leaves and 182 µs at 10 in `cargo bench -p ferret-core --bench engine
-///   -- decision/few-leaves`, idle).
-/// - Fixed costs (the robot's position unknown, or no leaf with a site):
-///   [`Ratio`]'s choice and candidate keys, which are optimal on depth-2
-///   formulas; so the engine's index serves it as it serves `ratio`.
+/// - Few leaves (at most [`Lookahead::exact`], no fact shared between
+///   leaves; with travel, or with fixed costs): the first check of the
+///   optimal policy over the rest of the search, by a dynamic programme
+///   over which leaves are still relevant and where the robot is (2ⁿ ×
+///   places values; 30 µs at 8 leaves and 182 µs at 10 in `cargo bench -p
+///   ferret-core --bench engine -- decision/few-leaves`, idle). So the
+///   engine scans up to that many candidates rather than asking its index
+///   ([`super::Strategy::scan_up_to`]): with more, there are more leaves.
+/// - Fixed costs, more leaves (the robot's position unknown, or no leaf
+///   with a site): [`Ratio`]'s choice and candidate keys, which are
+///   optimal on depth-2 formulas, not at depth 3; so the engine's index
+///   serves it as it serves `ratio`.
 /// - At scale (from [`Lookahead::bound_from`] checkable candidates on):
 ///   `ratio`'s travel bounds, and `ratio`'s choice among the candidates
 ///   they leave, so that a decision among 100 000 stays in microseconds.
@@ -76,8 +82,8 @@ pub struct Lookahead {
     /// `ratio`'s travel bounds and the choice is `ratio`'s
     /// ([`super::Strategy::bound_from`]).
     pub bound_from: usize,
-    /// Up to how many open leaves (with travel, no fact shared between
-    /// leaves) the rest of the search is solved exactly instead
+    /// Up to how many open leaves (no fact shared between leaves) the rest
+    /// of the search is solved exactly instead
     /// (a dynamic programme over which leaves are still relevant and the
     /// robot's place; at most 14 leaves, whatever is set); 0 never.
     pub exact: usize,
@@ -203,18 +209,25 @@ impl LeafChoice for Lookahead {
     }
 
     fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
-        let robot = match formula.robot() {
-            // At scale the engine gives the candidates ratio's bounds
-            // leave (`bound_from`): ratio's choice among them.
-            Some(r) if !formula.bounded() => r,
-            _ => return Ratio.choose_leaf(formula, ties),
-        };
-        // Few leaves left, with travel: the optimal policy's first check
-        // (travel that only the world's costs place, no site, counts).
-        let travels = formula
-            .leaves()
-            .any(|(_, l)| l.site.is_some() || l.travel > 0.0);
-        if travels && let Some((id, choice)) = exact::first_check(formula, robot, self.exact, ties)
+        // At scale the engine gives the candidates ratio's bounds leave
+        // (`bound_from`): ratio's choice among them.
+        if formula.bounded() {
+            return Ratio.choose_leaf(formula, ties);
+        }
+        // Few leaves left: the optimal policy's first check, with travel
+        // from the robot (travel that only the world's costs place, no
+        // site, counts), or with fixed costs, where no check moves the
+        // robot and its place does not matter. (A robot of unknown
+        // position with sites to go to: fixed costs for every strategy,
+        // `ratio`'s.)
+        let unsited = formula.leaves().all(|(_, l)| l.site.is_none());
+        if (formula.robot().is_some() || unsited)
+            && let Some((id, choice)) = exact::first_check(
+                formula,
+                formula.robot().unwrap_or(Vec2::ZERO),
+                self.exact,
+                ties,
+            )
         {
             return LeafPick {
                 leaf: formula.leaf(id).expect("a first check is a leaf").handle,
@@ -222,9 +235,9 @@ impl LeafChoice for Lookahead {
                 tied: choice.tied,
             };
         }
-        if fixed_costs(formula) {
+        let Some(robot) = formula.robot().filter(|_| !fixed_costs(formula)) else {
             return Ratio.choose_leaf(formula, ties);
-        }
+        };
         // The first checks: the best candidates' first leaves, the nearest.
         let n = formula.candidates().len();
         let keys: Vec<f64> = (0..n).map(|k| -candidate_score(formula, k)).collect();
@@ -322,5 +335,11 @@ impl LeafChoice for Lookahead {
 
     fn bound_from(&self) -> usize {
         self.bound_from
+    }
+
+    /// As many candidates as the exact tail takes leaves: with more, it
+    /// has more leaves than that, and the choice is `ratio`'s, the index's.
+    fn scan_up_to(&self) -> usize {
+        self.exact.min(exact::MAX_LEAVES)
     }
 }

@@ -113,6 +113,11 @@ pub trait LeafChoice: Send {
         0
     }
 
+    /// See [`Strategy::scan_up_to`]; default 0.
+    fn scan_up_to(&self) -> usize {
+        0
+    }
+
     /// See [`Strategy::stop`]; default: never stop.
     fn stop(&mut self, candidates: &[CandidateView<'_>], ctx: Context<'_>) -> Option<Stop> {
         let _ = (candidates, ctx);
@@ -252,5 +257,8 @@ impl<L: LeafChoice> Strategy for Steer<L> {
     }
     fn bound_from(&self) -> usize {
         self.rule.bound_from()
+    }
+    fn scan_up_to(&self) -> usize {
+        self.rule.scan_up_to()
     }
 }
