@@ -3,10 +3,11 @@
 //! where the settings ask for the paper.
 //!
 //! Why these two: with perfect checks (or a domain whose sensors are all
-//! perfect) `lookahead` is the best measured rule: `ratio` itself with
-//! fixed costs; on the travel family the optimum at 8 tests (exact over
-//! the last 10 leaves) and within 0.06 % at 12, where `ratio` is 2 %
-//! above it; and it drives less than `ratio` in the houses.
+//! perfect) `lookahead` is the best measured rule: with fixed costs the
+//! optimum over the last 10 leaves and `ratio` before (the optimum at 8
+//! tests on the depth-3 family, where `ratio` is not); on the travel
+//! family the optimum at 8 tests and within 0.06 % at 12, where `ratio`
+//! is 2 % above it; and it drives less than `ratio` in the houses.
 //! When readings are weighed as noisy (`CheckMode::Bayes` with imperfect
 //! sensor models) `ratio` is: `lookahead` values a check as if it decided
 //! its fact, once and independently of the others, and takes 0.3–1.0 more
@@ -71,7 +72,8 @@ pub fn default_choice(domain: &Domain, config: &EngineConfig) -> DefaultChoice {
                   checks ahead and plays the optimal policy over the last \
                   10 leaves: the optimum on 8-test instances, within 0.1 % \
                   on average at 12 where ratio is 2 % above it; with fixed \
-                  costs it decides as ratio, optimal at depth 2"
+                  costs it decides as ratio, optimal at depth 2, and plays \
+                  the optimal policy over the last 10 leaves"
                 .to_owned(),
         },
     }
