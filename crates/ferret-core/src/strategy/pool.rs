@@ -61,6 +61,9 @@ pub(crate) struct PoolLeaf {
     pub cost: f64,
     /// Its site's place, if it has a site.
     pub place: Option<Place>,
+    /// What driving there from the robot costs ([`super::Leaf::travel`]:
+    /// the world's path cost where it gave one).
+    pub travel: f64,
     /// The formula's node.
     pub id: NodeId,
 }
@@ -247,6 +250,7 @@ impl Pool {
                     p: l.p,
                     cost: l.cost,
                     place,
+                    travel: l.travel,
                     id,
                 }));
                 self.leaf_of.push((id, me));
@@ -287,10 +291,17 @@ impl Pool {
         &self.items
     }
 
-    /// The travel from place `from` to `leaf`'s site (0 without one).
+    /// The travel from place `from` to `leaf`'s site (0 without one): from
+    /// where the robot is (place 0), what the formula says (the world's
+    /// path cost where it gave one, round walls); between sites, the
+    /// straight line.
     fn travel(&self, from: Place, leaf: &PoolLeaf) -> f64 {
         leaf.place.map_or(0.0, |p| {
-            f64::from(self.places[from as usize].distance(self.places[p as usize]))
+            if from == 0 {
+                leaf.travel
+            } else {
+                f64::from(self.places[from as usize].distance(self.places[p as usize]))
+            }
         })
     }
 
