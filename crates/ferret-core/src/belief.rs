@@ -7,7 +7,7 @@
 //! [`Fact`], and each fact lists the leaves that read it, so a new
 //! observation touches exactly the leaves it is about.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use ferret_lang::Domain;
 use ferret_lang::model::{FeatureId, FeatureKind, SimpleFeature, ValuePrior};
@@ -151,6 +151,8 @@ pub(crate) struct BeliefState {
     /// The world's costs between places ([`crate::Percept::PlaceCosts`]),
     /// by (from, to).
     pub legs: BTreeMap<(PlaceKey, PlaceKey), f64>,
+    /// Every place a leg of `legs` starts or ends at.
+    pub leg_places: BTreeSet<PlaceKey>,
 }
 
 impl BeliefState {
@@ -340,6 +342,18 @@ impl BeliefState {
             .or_else(|| first(false, &placed))
             .or_else(|| first(true, &|a| self.arg_place(a)))
             .or_else(|| first(false, &|a| self.arg_place(a)))
+    }
+
+    /// The place checking `fact` takes the robot to when the world's costs
+    /// place it (a path cost from the robot, or a leg to or from it):
+    /// then it is a place of its own, even at no cost from the robot.
+    pub fn costed_place(&self, fact: u32) -> Option<PlaceKey> {
+        let p = self.fact_place(fact)?;
+        let from_robot = self
+            .robot
+            .and_then(|r| self.paths.as_ref()?.cost(r, p))
+            .is_some();
+        (from_robot || self.leg_places.contains(&p)).then_some(p)
     }
 
     /// The world's cost of driving from place `from` to place `to`: the

@@ -406,3 +406,109 @@ fn bad_legs_are_refused_naming_the_leg() {
         assert_eq!(checked(&mut e), before, "{bad:?} changed the engine");
     }
 }
+
+/// Four unplaced cups, P(ethanol) .7 each; path costs a 1, b 5, c 6, d 6;
+/// legs b–c and b–d 100, c–d 1, a to the others 50.
+fn four_cups() -> (Vec<Percept>, Percept) {
+    use ferret_core::{Place, PlaceCosts};
+    let mut scene = vec![robot(0.0, 0.0)];
+    for id in ["a", "b", "c", "d"] {
+        scene.push(ObjectPercept::new(id, "cup").with("shape", "cup").into());
+    }
+    scene.push(
+        PathCosts::new(Vec2::ZERO)
+            .object("a", 1.0)
+            .object("b", 5.0)
+            .object("c", 6.0)
+            .object("d", 6.0)
+            .into(),
+    );
+    let o = |id: &str| Place::Object(id.into());
+    let legs = PlaceCosts::new()
+        .leg(o("b"), o("c"), 100.0)
+        .leg(o("b"), o("d"), 100.0)
+        .leg(o("c"), o("d"), 1.0)
+        .leg(o("a"), o("b"), 50.0)
+        .leg(o("a"), o("c"), 50.0)
+        .leg(o("a"), o("d"), 50.0);
+    (scene, legs.into())
+}
+
+/// Legs that come after a decision decide the next one as if they had
+/// come with the scene: the engine re-keys the candidates no report
+/// touched (a lookahead gives the ones legs place no key, so that all of
+/// them reach its exact tail). The second method: a fresh engine told the
+/// same things at once.
+#[test]
+fn legs_given_after_a_decision_decide_as_legs_given_at_once() {
+    let (scene, legs) = four_cups();
+    let mut later = engine("ethanol-container", "lookahead");
+    later.perceive(scene.clone()).unwrap();
+    let Decision::Check(first) = later.next_decision() else {
+        panic!("expected a check")
+    };
+    let none = first.answer(ferret_core::Observed::Value("none".into()));
+    later.report(first.action, [none.clone()]).unwrap();
+    later.perceive([legs.clone()]).unwrap();
+    let mut at_once = engine("ethanol-container", "lookahead");
+    let mut all = scene;
+    all.extend([legs, none]);
+    at_once.perceive(all).unwrap();
+    assert_eq!(checked(&mut later), checked(&mut at_once));
+}
+
+/// Two places at one position keep their own legs: cups a and b at
+/// (5, 0), c at (0, 5), all 5 m from the robot; legs a→c 100, b→c 1, a→b
+/// 0 (each standing for the way back). Each check costs 8 (approach 3 +
+/// smell 5), P(ethanol) .7, the search stops at the first cup with it:
+/// a, b, c costs 13 + .3 · 8 + .09 · 9 = 16.21; c, b, a 13 + .3 · 9 + .09 ·
+/// 8 = 16.42; b, a, c 13 + 2.4 + .09 · 108 = 25.12; every other order
+/// drives the 100 m leg at weight .3. So a first (merged by position, the
+/// two places shared a's legs and the engine checked c first).
+#[test]
+fn two_places_at_one_position_keep_their_own_legs() {
+    use ferret_core::{Place, PlaceCosts};
+    let o = |id: &str| Place::Object(id.into());
+    let mut e = engine("ethanol-container", "lookahead");
+    e.perceive([
+        robot(0.0, 0.0),
+        ObjectPercept::new("a", "cup")
+            .at(Vec2::new(5.0, 0.0))
+            .with("shape", "cup")
+            .into(),
+        ObjectPercept::new("b", "cup")
+            .at(Vec2::new(5.0, 0.0))
+            .with("shape", "cup")
+            .into(),
+        ObjectPercept::new("c", "cup")
+            .at(Vec2::new(0.0, 5.0))
+            .with("shape", "cup")
+            .into(),
+        PlaceCosts::new()
+            .leg(o("a"), o("c"), 100.0)
+            .leg(o("b"), o("c"), 1.0)
+            .leg(o("a"), o("b"), 0.0)
+            .into(),
+    ])
+    .unwrap();
+    assert_eq!(checked(&mut e), "a");
+}
+
+/// A leg from a place to itself is refused: staying costs nothing.
+#[test]
+fn a_leg_from_a_place_to_itself_is_refused() {
+    use ferret_core::{Place, PlaceCosts};
+    let mut e = engine("ethanol-container", "lookahead");
+    e.perceive(wall_scene()).unwrap();
+    let here = Place::Object("gc-near".into());
+    let err = e
+        .perceive([PlaceCosts::new().leg(here.clone(), here, 5.0).into()])
+        .unwrap_err();
+    assert_eq!(err.kind(), EngineErrorKind::Invalid);
+    assert!(
+        err.to_string().contains(
+            "leg 0 (from object `gc-near` to object `gc-near`): a leg from a place to itself"
+        ),
+        "{err}"
+    );
+}

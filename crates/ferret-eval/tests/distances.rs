@@ -349,10 +349,12 @@ fn a_test_without_a_site_adds_no_travel() {
 
 /// With the matrix's legs between sites told (`Percept::PlaceCosts`),
 /// `lookahead`'s exact tail plays the optimum on matrix instances of up to
-/// 10 tests, as it does with coordinates: the matrix of the straight lines
-/// and scrambled ones (asymmetric, no triangle inequality), against
-/// ferret-eval's optimum (a second programme, over its own states). And
-/// `ratio`, which counts only the next leg, is above it on some.
+/// 10 tests, as it does with coordinates: the matrix of the straight lines,
+/// scrambled ones (asymmetric, no triangle inequality) and ones with zeros
+/// off the diagonal (a site at no cost from the start or from another is
+/// still a place of its own, with legs of its own), against ferret-eval's
+/// optimum (a second programme, over its own states). And `ratio`, which
+/// counts only the next leg, is above it on some.
 #[test]
 fn with_a_matrix_and_few_leaves_lookahead_is_the_optimum() {
     use ferret_eval::generate::{Family, Shape};
@@ -371,15 +373,15 @@ fn with_a_matrix_and_few_leaves_lookahead_is_the_optimum() {
                 shape,
                 travel: true,
             };
-            for scrambled in [false, true] {
+            for legs in ["lines", "scrambled", "zeros"] {
                 let mut w = as_matrix(&fam.draw(&mut rng).unwrap()).to_wire();
-                if scrambled {
-                    let d = w.distances.as_mut().unwrap();
-                    for (a, row) in d.matrix.iter_mut().enumerate() {
-                        for (b, x) in row.iter_mut().enumerate() {
-                            if a != b {
-                                *x = rng.random_range(0.0..20.0);
-                            }
+                let d = w.distances.as_mut().unwrap();
+                for (a, row) in d.matrix.iter_mut().enumerate() {
+                    for (b, x) in row.iter_mut().enumerate() {
+                        match legs {
+                            "scrambled" if a != b => *x = rng.random_range(0.0..20.0),
+                            "zeros" if a != b && rng.random_bool(0.4) => *x = 0.0,
+                            _ => {}
                         }
                     }
                 }
@@ -388,7 +390,7 @@ fn with_a_matrix_and_few_leaves_lookahead_is_the_optimum() {
                 let look = engine_cost(&i, &|| by_name("lookahead").unwrap()).unwrap();
                 assert!(
                     (look - opt).abs() <= 1e-9 * (1.0 + opt),
-                    "{shape:?}, {tests} tests, scrambled {scrambled}: lookahead {look}, optimum {opt}\n{}",
+                    "{shape:?}, {tests} tests, {legs}: lookahead {look}, optimum {opt}\n{}",
                     i.to_json()
                 );
                 checked += 1;
@@ -399,6 +401,18 @@ fn with_a_matrix_and_few_leaves_lookahead_is_the_optimum() {
             }
         }
     }
-    assert_eq!(checked, 80);
+    assert_eq!(checked, 120);
     assert!(ratio_above > 0, "ratio was optimal everywhere");
+    // The reviewer's case: x0 at no cost from the start, 100 from x0 to
+    // x1 but 0 back, 10 to x1 from the start. Checking x1 first (10 + 1,
+    // then 0 + 1 half the time) costs 11.5; checking x0 first (0 + 1, then
+    // 100 + 1 half the time) 51.5.
+    let i = Instance::from_json(
+        r#"{"distances":{"sites":["x0","x1"],"matrix":[[0,0,10],[100,0,100],[100,0,0]]},
+            "tests":{"x0":{"p":0.5,"cost":1},"x1":{"p":0.5,"cost":1}},
+            "candidates":[{"name":"K","feature":{"or":[{"test":"x0"},{"test":"x1"}]}}]}"#,
+    )
+    .unwrap();
+    let look = engine_cost(&i, &|| by_name("lookahead").unwrap()).unwrap();
+    assert!((look - 11.5).abs() < 1e-9, "{look}");
 }

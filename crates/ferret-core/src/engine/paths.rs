@@ -89,6 +89,12 @@ impl Engine {
                     "the leg is named twice in one percept".into(),
                 );
             }
+            if from == to {
+                return err(
+                    EngineErrorKind::Invalid,
+                    "a leg from a place to itself: staying costs nothing".into(),
+                );
+            }
             for place in [from, to] {
                 if let Some((kind, why)) = self.unknown_place(place, &batch[..i]) {
                     return err(kind, why);
@@ -105,8 +111,12 @@ impl Engine {
         for (from, to, cost) in &costs.legs {
             if let (Some(a), Some(b)) = (self.place_key(from), self.place_key(to)) {
                 self.belief.legs.insert((a, b), *cost);
+                self.belief.leg_places.extend([a, b]);
             }
         }
+        // Why rebuild: a candidate the legs place gets no key from a
+        // lookahead (`Lookahead::candidate_key`), so keys may change.
+        self.index.rebuild = true;
     }
 
     /// The engine's key of a known place; `None` for a location that does

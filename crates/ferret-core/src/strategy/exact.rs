@@ -32,6 +32,8 @@
 
 use glam::Vec2;
 
+use crate::paths::PlaceKey;
+
 use super::formula::{Formula, FormulaKind, NodeId};
 use super::ties::{Pick, Ties};
 use ferret_lang::model::Junction;
@@ -39,6 +41,17 @@ use ferret_lang::model::Junction;
 /// The most open leaves solved exactly, whatever the settings: 2¹⁴ × 15
 /// places is 245 760 values (2 MB; about 8.5 ms).
 pub const MAX_LEAVES: usize = 14;
+
+/// A place the robot may stand at in the programme.
+struct Stop {
+    /// Its position, if known.
+    at: Option<Vec2>,
+    /// The first leaf whose check takes the robot there (`None`: where
+    /// the robot is now).
+    leaf: Option<NodeId>,
+    /// The world's place, when its legs name it.
+    place: Option<PlaceKey>,
+}
 
 /// The programme over one formula.
 struct Programme {
@@ -78,24 +91,36 @@ impl Programme {
                 under[parent.0 as usize] |= under[k];
             }
         }
-        // One place per position: where the robot is, then each site (a
-        // leaf's own place for one only the world's costs place: a leaf
-        // without a position whose travel is not 0).
-        let mut sites: Vec<(Option<Vec2>, Option<NodeId>)> = vec![(Some(robot), None)];
+        // One place per position: where the robot is, then each site; with
+        // the world's legs, one per place they name (two places at one
+        // position may have different legs), and a leaf only the world's
+        // costs place is a place of its own, even at no cost from the
+        // robot (a leaf without a position whose travel is not 0 too).
+        let mut sites: Vec<Stop> = vec![Stop {
+            at: Some(robot),
+            leaf: None,
+            place: None,
+        }];
         let to: Vec<Option<usize>> = leaves
             .iter()
             .map(|&id| {
                 let leaf = formula.leaf(id).expect("a leaf");
-                let place = match leaf.site {
-                    Some(site) => (Some(site), Some(id)),
-                    None if leaf.travel > 0.0 => (None, Some(id)),
-                    None => return None,
+                let place = formula.costed_place(id);
+                if leaf.site.is_none() && place.is_none() && leaf.travel <= 0.0 {
+                    return None;
+                }
+                let stop = Stop {
+                    at: leaf.site,
+                    leaf: Some(id),
+                    place,
                 };
-                let same = sites
-                    .iter()
-                    .position(|s| place.0.is_some() && s.0 == place.0);
+                let same = sites.iter().position(|s| match (stop.place, s.place) {
+                    (Some(a), Some(b)) => a == b,
+                    (None, None) => stop.at.is_some() && s.at == stop.at,
+                    _ => false,
+                });
                 Some(same.unwrap_or_else(|| {
-                    sites.push(place);
+                    sites.push(stop);
                     sites.len() - 1
                 }))
             })
@@ -131,9 +156,9 @@ impl Programme {
                     (0, Some(_)) => leaf.travel,
                     (_, Some(t)) if t == from => 0.0,
                     (_, Some(t)) => {
-                        let given = at.1.and_then(|a| formula.leg(a, id));
+                        let given = at.leaf.and_then(|a| formula.leg(a, id));
                         // f64: an f32 distance overflows past 1.8e19.
-                        let line = match (at.0, sites[t].0) {
+                        let line = match (at.at, sites[t].at) {
                             (Some(a), Some(b)) => Some(a.as_dvec2().distance(b.as_dvec2())),
                             _ => None,
                         };

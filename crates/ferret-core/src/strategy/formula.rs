@@ -43,6 +43,7 @@ use glam::Vec2;
 
 use super::view::{CandidateView, LeafHandle, travel};
 use crate::belief::BeliefState;
+use crate::paths::PlaceKey;
 use crate::tree::{Inference, NodeKind};
 
 /// Junctions with at most this many children are reduced without a heap
@@ -291,6 +292,13 @@ impl<'a> Formula<'a> {
         let belief = self.legs?.0;
         let place = |id| belief.fact_place(self.leaf(id)?.fact);
         belief.leg_between(place(from)?, place(to)?)
+    }
+
+    /// The place leaf `id`'s check takes the robot to when the world gave
+    /// legs and its costs place it ([`BeliefState::costed_place`]); `None`
+    /// otherwise.
+    pub(crate) fn costed_place(&self, id: NodeId) -> Option<PlaceKey> {
+        self.legs?.0.costed_place(self.leaf(id)?.fact)
     }
 
     /// The robot's position, if known.

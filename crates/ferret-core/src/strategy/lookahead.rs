@@ -10,6 +10,7 @@ use super::pool::{Given, Place, Pool};
 use super::ratio::{Ratio, candidate_score};
 use super::steer::{LeafChoice, LeafPick};
 use super::{CandidateView, Ties, TravelBound};
+use crate::tree::NodeKind;
 
 /// `lookahead` (use as [`super::Steer`]`::new(Lookahead::default())`):
 /// with travel, the check of least expected cost two checks ahead; with
@@ -316,12 +317,16 @@ impl LeafChoice for Lookahead {
     /// plans over all of them (ratio's key, for candidates without sites,
     /// would have the index hand it one).
     fn candidate_key(&mut self, candidate: &CandidateView<'_>) -> Option<f64> {
-        let placed_by_legs = !candidate.ctx.belief.legs.is_empty()
-            && candidate
-                .root()
-                .open_leaves()
-                .iter()
-                .any(|l| l.site().is_none() && l.travel() > 0.0);
+        let belief = candidate.ctx.belief;
+        let placed_by_legs = !belief.legs.is_empty()
+            && candidate.tree.nodes.iter().any(|n| match n.kind {
+                NodeKind::Leaf { fact, .. } => {
+                    n.open > 0
+                        && belief.fact_site(fact).is_none()
+                        && belief.costed_place(fact).is_some()
+                }
+                NodeKind::Junction(..) => false,
+            });
         if placed_by_legs {
             return None;
         }
