@@ -139,8 +139,8 @@ pub struct PlaceCosts {
     /// The cost of driving from the first place to the second, in the unit
     /// of straight-line travel (metres), finite and at least 0. A leg is
     /// one way: the way back is a leg of its own, and when only one of the
-    /// two is given it stands for both. Naming a leg twice in one percept
-    /// is refused.
+    /// two is given it stands for both. Naming a leg twice in one percept,
+    /// or a leg from a place to itself, is refused.
     pub legs: Vec<(Place, Place, f64)>,
 }
 
