@@ -243,3 +243,26 @@ def test_legs_between_places_reach_the_engine():
     with pytest.raises(ferret.EngineError) as e:
         first(ferret.Legs([(("object", "gb-1"), ("sector", "attic"), 1.0)]))
     assert e.value.kind == "invalid"
+
+
+def test_bad_legs_are_refused_naming_the_leg():
+    ok = (("object", "a"), ("object", "b"), 1.0)
+    cases = [
+        ("gb-1", TypeError, "legs is an iterable of legs (from_, to, cost), not a str"),
+        (3, TypeError, "legs is an iterable of legs (from_, to, cost), not int"),
+        # One leg not wrapped in a list: its first item is not a leg.
+        (ok, TypeError, "leg 0: a leg is (from_, to, cost), not tuple ('object', 'a')"),
+        ([ok, (("object", "a"), 1.0)], TypeError, "leg 1: a leg is (from_, to, cost)"),
+        ([ok, (("object", 7), ("object", "b"), 1.0)], TypeError, "leg 1: from_ is a place (kind, name) of two str, not ('object', 7)"),
+        ([("object", ("object", "b"), 1.0)], TypeError, "leg 0: from_ is a place (kind, name) of two str, not 'object'"),
+        ([(("object", "a"), ("room", "b"), 1.0)], ValueError, "leg 0: to is a place (kind, name) with kind"),
+        ([(("object", "a"), ("object", "b"), True)], TypeError, "leg 0: cost is a number of metres, not bool"),
+        ([(("object", "a"), ("object", "b"), "1")], TypeError, "leg 0: cost is a number of metres, not str"),
+    ]
+    for legs, error, message in cases:
+        with pytest.raises(error) as e:
+            ferret.Legs(legs)
+        assert str(e.value).startswith(message), (legs, str(e.value))
+    # Any iterable of legs will do; an int cost is a float.
+    made = ferret.Legs(leg for leg in [(("object", "a"), ("sector", "s"), 2)])
+    assert made.legs == [(("object", "a"), ("sector", "s"), 2.0)]

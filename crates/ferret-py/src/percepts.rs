@@ -269,17 +269,68 @@ pub struct Legs {
 #[pymethods]
 impl Legs {
     #[new]
-    fn new(legs: Vec<(PlacePair, PlacePair, f64)>) -> PyResult<Legs> {
-        for (k, (from, to, _)) in legs.iter().enumerate() {
-            for (end, (kind, _)) in [("from_", from), ("to", to)] {
+    fn new(legs: &Bound<'_, PyAny>) -> PyResult<Legs> {
+        let type_name = |o: &Bound<'_, PyAny>| {
+            o.get_type()
+                .name()
+                .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+        };
+        if legs.cast::<PyString>().is_ok() {
+            return Err(PyTypeError::new_err(
+                "legs is an iterable of legs (from_, to, cost), not a str",
+            ));
+        }
+        let items = legs.try_iter().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "legs is an iterable of legs (from_, to, cost), not {}",
+                type_name(legs)
+            ))
+        })?;
+        let mut out = Vec::new();
+        for (k, item) in items.enumerate() {
+            let item = item?;
+            let parts: Vec<Bound<'_, PyAny>> = match item.try_iter() {
+                Ok(it) if item.cast::<PyString>().is_err() => it.collect::<PyResult<_>>()?,
+                _ => Vec::new(),
+            };
+            let [from, to, cost] = parts.as_slice() else {
+                return Err(PyTypeError::new_err(format!(
+                    "leg {k}: a leg is (from_, to, cost), not {} {}",
+                    type_name(&item),
+                    item.repr()
+                        .map_or_else(|_| "?".to_owned(), |r| r.to_string())
+                )));
+            };
+            let pair = |end: &str, p: &Bound<'_, PyAny>| -> PyResult<PlacePair> {
+                let bad = || {
+                    PyTypeError::new_err(format!(
+                        "leg {k}: {end} is a place (kind, name) of two str, not {}",
+                        p.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
+                    ))
+                };
+                let (kind, name): (String, String) = p.extract().map_err(|_| bad())?;
                 if place(kind.clone(), String::new()).is_none() {
                     return Err(PyValueError::new_err(format!(
                         "leg {k}: {end} is a place (kind, name) with kind 'location', 'object' or 'sector', not {kind:?}"
                     )));
                 }
+                Ok((kind, name))
+            };
+            let (from, to) = (pair("from_", from)?, pair("to", to)?);
+            if cost.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(PyTypeError::new_err(format!(
+                    "leg {k}: cost is a number of metres, not bool"
+                )));
             }
+            let cost: f64 = cost.extract().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "leg {k}: cost is a number of metres, not {}",
+                    type_name(cost)
+                ))
+            })?;
+            out.push((from, to, cost));
         }
-        Ok(Legs { legs })
+        Ok(Legs { legs: out })
     }
 
     fn __repr__(&self) -> String {
