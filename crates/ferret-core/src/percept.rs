@@ -83,7 +83,7 @@ pub struct PathCosts {
     /// one (the same `Vec2`, as the world sent it with `Percept::Robot`).
     pub from: Vec2,
     /// The cost of driving from `from` to each place, in the unit of
-    /// straight-line travel (metres), finite and at least 0. A place of
+    /// straight-line travel (metres), finite, at least 0 and at most 10¹² (as an action's cost). A place of
     /// the engine's without an entry keeps its straight line; naming one
     /// twice is refused.
     pub to: Vec<(Place, f64)>,
@@ -137,7 +137,7 @@ impl From<PathCosts> for Percept {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct PlaceCosts {
     /// The cost of driving from the first place to the second, in the unit
-    /// of straight-line travel (metres), finite and at least 0. A leg is
+    /// of straight-line travel (metres), finite, at least 0 and at most 10¹². A leg is
     /// one way: the way back is a leg of its own, and when only one of the
     /// two is given it stands for both. Naming a leg twice in one percept,
     /// or a leg from a place to itself, is refused.

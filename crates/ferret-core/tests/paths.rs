@@ -279,6 +279,11 @@ fn bad_path_costs_are_refused_naming_the_entry() {
             "inf is not a cost",
         ),
         (
+            PathCosts::new(o).object("gc-near", 1.5e12).into(),
+            EngineErrorKind::InvalidCost,
+            "1500000000000 is not a cost: a cost is finite, at least 0 and at most 1e12",
+        ),
+        (
             PathCosts::new(o).object("gb-9", 1.0).into(),
             EngineErrorKind::UnknownObject,
             "path cost 0 (to object `gb-9`): object `gb-9` was never perceived",
@@ -368,6 +373,16 @@ fn bad_legs_are_refused_naming_the_leg() {
             good.clone().leg(obj("cup-far"), obj("gc-near"), f64::NAN),
             EngineErrorKind::InvalidCost,
             "leg 1 (from object `cup-far` to object `gc-near`): NaN is not a cost",
+        ),
+        (
+            PlaceCosts::new().leg(obj("gc-near"), obj("cup-far"), 1e300),
+            EngineErrorKind::InvalidCost,
+            "leg 0 (from object `gc-near` to object `cup-far`): 1e300 is not a cost: a cost is finite, at least 0 and at most 1e12",
+        ),
+        (
+            PlaceCosts::new().leg(obj("gc-near"), obj("cup-far"), -1e-300),
+            EngineErrorKind::InvalidCost,
+            "-1e-300 is not a cost",
         ),
         (
             PlaceCosts::new().leg(obj("gc-near"), obj("gb-9"), 1.0),

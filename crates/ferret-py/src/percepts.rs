@@ -206,7 +206,7 @@ impl Coverage {
 /// What driving costs from `from_` (the robot's position, metres) to
 /// places the engine knows, e.g. path lengths around walls: observation
 /// locations (`"gb-1/l2"`), objects (by id) and sectors (by name), each a
-/// cost in metres, finite and at least 0. The engine counts them instead of
+/// cost in metres, finite, at least 0 and at most 1e12. The engine counts them instead of
 /// straight lines while the robot stays at `from_`; a `RobotPose` elsewhere
 /// makes them stale until fresh ones come.
 #[pyclass(module = "ferret", frozen, get_all)]
@@ -255,7 +255,7 @@ pub type PlacePair = (String, String);
 /// What driving from one place to another costs, wherever the robot is
 /// (path lengths round walls, a distance matrix): legs `(from_, to, cost)`,
 /// each place a pair `(kind, name)` with kind `"location"`, `"object"` or
-/// `"sector"`, each cost in metres, finite and at least 0. Each leg is held
+/// `"sector"`, each cost in metres, finite, at least 0 and at most 1e12. Each leg is held
 /// until it is given again; one given one way stands for the way back too,
 /// unless that is given. The exact tail of `lookahead` counts them where it
 /// would count straight lines.

@@ -148,7 +148,7 @@ pub struct LegWire {
     /// Where it ends.
     pub to: PlaceWire,
     /// What driving it costs, in metres of straight-line travel: finite,
-    /// at least 0.
+    /// at least 0, at most 10^12.
     pub cost: f64,
 }
 

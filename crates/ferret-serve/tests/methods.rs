@@ -370,7 +370,15 @@ fn engine_errors_carry_the_engine_kind_and_change_nothing() {
             "invalid",
         ),
         (
-            json!({"type": "legs", "legs": [{"from": {"object": "gb-1"}, "to": {"object": "gb-1"}, "cost": f64::MAX}, {"from": {"object": "gb-1"}, "to": {"sector": "attic"}, "cost": 1.0}]}),
+            json!({"type": "legs", "legs": [{"from": {"object": "gb-1"}, "to": {"location": "gb-1/l1"}, "cost": f64::MAX}]}),
+            "invalid-cost",
+        ),
+        (
+            json!({"type": "legs", "legs": [{"from": {"object": "gb-1"}, "to": {"object": "gb-1"}, "cost": 1.0}]}),
+            "invalid",
+        ),
+        (
+            json!({"type": "legs", "legs": [{"from": {"object": "gb-1"}, "to": {"sector": "attic"}, "cost": 1.0}]}),
             "invalid",
         ),
         (

@@ -3,12 +3,23 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use ferret_lang::MAX_ACTION_COST;
 use glam::Vec2;
 
 use super::Engine;
 use crate::error::{EngineError, EngineErrorKind};
 use crate::paths::{PathTable, PlaceKey, Undercut};
 use crate::percept::{PathCosts, Percept, Place, PlaceCosts};
+
+/// `x` as a message shows it: in full where that is short, else in
+/// scientific notation (`1e300`, not 301 digits).
+fn shown(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
 
 impl Engine {
     /// Checks percept `i`, path costs: a finite `from`, every cost finite
@@ -40,10 +51,13 @@ impl Engine {
                     format!("path cost {k} (to {place}): {why}"),
                 ))
             };
-            if !(cost.is_finite() && *cost >= 0.0) {
+            if !(cost.is_finite() && *cost >= 0.0 && *cost <= MAX_ACTION_COST) {
                 return err(
                     EngineErrorKind::InvalidCost,
-                    format!("{cost} is not a cost: a cost is finite and at least 0"),
+                    format!(
+                        "{} is not a cost: a cost is finite, at least 0 and at most 1e12 (as an action's), so that every sum of costs stays finite",
+                        shown(*cost)
+                    ),
                 );
             }
             if !seen.insert(place) {
@@ -77,10 +91,13 @@ impl Engine {
                     format!("leg {k} (from {from} to {to}): {why}"),
                 ))
             };
-            if !(cost.is_finite() && *cost >= 0.0) {
+            if !(cost.is_finite() && *cost >= 0.0 && *cost <= MAX_ACTION_COST) {
                 return err(
                     EngineErrorKind::InvalidCost,
-                    format!("{cost} is not a cost: a cost is finite and at least 0"),
+                    format!(
+                        "{} is not a cost: a cost is finite, at least 0 and at most 1e12 (as an action's), so that every sum of costs stays finite",
+                        shown(*cost)
+                    ),
                 );
             }
             if !seen.insert((from, to)) {
