@@ -124,7 +124,7 @@ pub enum PerceptWire {
     /// back too, unless that is given.
     Legs {
         /// The legs.
-        legs: Vec<LegWire>,
+        legs: LegList,
     },
     /// A graded belief about a simple feature (a detector's confidence).
     Belief {
@@ -137,6 +137,29 @@ pub enum PerceptWire {
         /// P(feature = value), in `[0, 1]`.
         p: f64,
     },
+}
+
+// Why not a plain `Vec`: a percept is read as a whole before its fields
+// (it is tagged by `type`), which loses the path to a bad leg; so a bad
+// leg's error names its index.
+/// The legs of a `legs` percept, in order.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+#[serde(transparent)]
+pub struct LegList(pub Vec<LegWire>);
+
+impl<'de> Deserialize<'de> for LegList {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<LegList, D::Error> {
+        let values = Vec::<serde_json::Value>::deserialize(d)?;
+        values
+            .into_iter()
+            .enumerate()
+            .map(|(k, v)| {
+                serde_json::from_value(v)
+                    .map_err(|e| serde::de::Error::custom(format!("legs[{k}]: {e}")))
+            })
+            .collect::<Result<_, _>>()
+            .map(LegList)
+    }
 }
 
 /// One leg of a `legs` percept.
@@ -233,6 +256,7 @@ impl From<PerceptWire> for Percept {
             }
             PerceptWire::Legs { legs } => Percept::PlaceCosts(PlaceCosts {
                 legs: legs
+                    .0
                     .into_iter()
                     .map(|l| (l.from.into(), l.to.into(), l.cost))
                     .collect(),
@@ -305,15 +329,17 @@ impl From<&Percept> for PerceptWire {
                 }
             }
             Percept::PlaceCosts(costs) => PerceptWire::Legs {
-                legs: costs
-                    .legs
-                    .iter()
-                    .map(|(from, to, cost)| LegWire {
-                        from: from.into(),
-                        to: to.into(),
-                        cost: *cost,
-                    })
-                    .collect(),
+                legs: LegList(
+                    costs
+                        .legs
+                        .iter()
+                        .map(|(from, to, cost)| LegWire {
+                            from: from.into(),
+                            to: to.into(),
+                            cost: *cost,
+                        })
+                        .collect(),
+                ),
             },
             Percept::Belief {
                 feature,

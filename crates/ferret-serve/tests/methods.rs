@@ -460,3 +460,44 @@ fn a_session_holds_its_last_max_trace_records() {
         json!({"records": [], "first": 0, "next": 0})
     );
 }
+
+/// A bad leg of a `legs` percept is refused naming its index (the percept
+/// is read whole, by its `type`, so the path alone stops at the percept),
+/// and the session goes on unchanged.
+#[test]
+fn a_bad_leg_is_refused_naming_its_index() {
+    let server = server();
+    let mut c = server.client();
+    let s = c.open_paper("marked");
+    c.ok(
+        "perceive",
+        json!({"session": s, "percepts": [{"type": "object", "id": "gb-1", "cls": "gas-bottle"}]}),
+    );
+    let before = c.ok("candidates", json!({"session": s}));
+    let leg = json!({"from": {"object": "gb-1"}, "to": {"location": "gb-1/l1"}, "cost": 1.0});
+    let cases = [
+        (
+            json!([leg, {"to": {"object": "gb-1"}, "cost": 2.0}]),
+            "percepts[0]: legs[1]: missing field `from`",
+        ),
+        (
+            json!([{"from": {"planet": "x"}, "to": {"object": "gb-1"}, "cost": 1.0}]),
+            "percepts[0]: legs[0]: unknown variant `planet`",
+        ),
+        (
+            json!([leg, leg, {"from": {"object": "gb-1"}, "to": {"object": "gb-1"}, "cost": "1"}]),
+            "percepts[0]: legs[2]: invalid type: string \"1\", expected f64",
+        ),
+    ];
+    for (legs, message) in cases {
+        let e = c
+            .call(
+                "perceive",
+                json!({"session": s, "percepts": [{"type": "legs", "legs": legs}]}),
+            )
+            .unwrap_err();
+        assert_eq!(e["code"], -32602, "{e}");
+        assert!(e["message"].as_str().unwrap().contains(message), "{e}");
+    }
+    assert_eq!(c.ok("candidates", json!({"session": s})), before);
+}
