@@ -239,3 +239,130 @@ fn sites_at_the_ends_of_f32_are_measured_without_overflow() {
         other => panic!("expected a check, got {other:?}"),
     }
 }
+
+/// A strategy with `lookahead`'s choices but no keys or bounds: the
+/// engine scans every candidate at every decision.
+struct Scanned(Box<dyn ferret_core::Strategy>);
+
+impl ferret_core::Strategy for Scanned {
+    fn score(&mut self, choice: &ferret_core::strategy::Choice<'_, '_>) -> f64 {
+        self.0.score(choice)
+    }
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn best_candidate(
+        &mut self,
+        c: &[ferret_core::strategy::CandidateView<'_>],
+        ties: &mut ferret_core::strategy::Ties<'_>,
+    ) -> ferret_core::strategy::Pick {
+        self.0.best_candidate(c, ties)
+    }
+    fn best_feature(
+        &mut self,
+        c: &ferret_core::strategy::CandidateView<'_>,
+        f: &[ferret_core::strategy::FeatureView<'_>],
+        ties: &mut ferret_core::strategy::Ties<'_>,
+    ) -> ferret_core::strategy::Pick {
+        self.0.best_feature(c, f, ties)
+    }
+    fn best_sub_feature(
+        &mut self,
+        c: &ferret_core::strategy::CandidateView<'_>,
+        p: &ferret_core::strategy::FeatureView<'_>,
+        s: &[ferret_core::strategy::FeatureView<'_>],
+        ties: &mut ferret_core::strategy::Ties<'_>,
+    ) -> ferret_core::strategy::Pick {
+        self.0.best_sub_feature(c, p, s, ties)
+    }
+}
+
+/// Fixed costs, depth 3 (each candidate `x0 ∧ (x1 ∨ (x2 ∧ x3))`, priors
+/// by a perceived kind, costs 3, 8, 3, 1), no positions. Above
+/// `scan_up_to` (10) candidates the index hands `lookahead` its best one,
+/// and its choice must be the keys' (`ratio`'s), as a scan of all of them
+/// gives it: the exact tail over that one candidate's 4 leaves picked
+/// another leaf (the reviewer's case: `x3` of o2 where `ratio` and the
+/// scan check `x0`). Every decision of the search, index against scan, on
+/// 11, 12 and 20 candidates, robot known or not, perfect and Bayes checks.
+#[test]
+fn with_fixed_costs_above_the_scan_the_index_decides_as_the_scan() {
+    use ferret_core::{CheckMode, EngineConfig, TieBreak};
+    let text = "domain rv;
+        t0(?o : object){ robot-actions: (a0(?o)) }
+        t1(?o : object){ robot-actions: (a1(?o)) }
+        t2(?o : object){ robot-actions: (a2(?o)) }
+        t3(?o : object){ robot-actions: (a3(?o)) }
+        tk(?o : object){ robot-actions: (ak(?o)) }
+        feature kind(?x : object) : {k1, k2, k3} by tk(?x);
+        feature x0(?x : object) by t0(?x);
+        feature x1(?x : object) by t1(?x);
+        feature x2(?x : object) by t2(?x);
+        feature x3(?x : object) by t3(?x);
+        feature h(?x : object) := (and <x2(?x)>, <x3(?x)>);
+        feature g(?x : object) := (or <x1(?x)>, <h(?x)>);
+        prior x0(?x) given kind(?x) { k1: 0.5, k2: 0.77, otherwise: 0.65 };
+        prior x1(?x) given kind(?x) { k1: 0.4, k2: 0.13, otherwise: 0.05 };
+        prior x2(?x) given kind(?x) { k1: 0.15, k2: 0.87, otherwise: 0.08 };
+        prior x3(?x) given kind(?x) { k1: 0.29, k2: 0.7, otherwise: 0.14 };
+        cost a0 = 3; cost a1 = 8; cost a2 = 3; cost a3 = 1; cost ak = 1;
+        query q = find(object(?x)):(and <x0(?x)>, <g(?x)>).";
+    let domain = std::sync::Arc::new(ferret_lang::Domain::parse(text).unwrap());
+    let query = domain.query("q").unwrap().clone();
+    let search = |scanned: bool, n: usize, robot: bool, mode: CheckMode| {
+        let la = ferret_core::strategy::by_name("lookahead").unwrap();
+        let strategy: Box<dyn ferret_core::Strategy> =
+            if scanned { Box::new(Scanned(la)) } else { la };
+        let config = EngineConfig {
+            tie_break: TieBreak::First,
+            check_mode: mode,
+            ..EngineConfig::default()
+        };
+        let mut e = Engine::builder(domain.clone(), query.clone())
+            .config(config)
+            .boxed_strategy(strategy)
+            .build();
+        let mut percepts: Vec<Percept> = Vec::new();
+        if robot {
+            percepts.push(Percept::Robot {
+                at: Vec2::new(1.0, 2.0),
+            });
+        }
+        for i in 0..n {
+            let kind = ["k1", "k2", "k3"][i % 3];
+            percepts.push(
+                ObjectPercept::new(format!("o{i}"), "thing")
+                    .with("kind", kind)
+                    .into(),
+            );
+        }
+        e.perceive(percepts).unwrap();
+        let mut seen = Vec::new();
+        for step in 0..400u64 {
+            match e.next_decision() {
+                Decision::Check(c) => {
+                    seen.push(format!("{} {:?}", c.simple_feature, c.args));
+                    // A fixed world: every fourth check reads true.
+                    let v = (step * 7 + c.args[0].len() as u64).is_multiple_of(4);
+                    e.report(c.action, [c.answer(Observed::bool(v))]).unwrap();
+                }
+                other => {
+                    seen.push(format!("{other:?}"));
+                    break;
+                }
+            }
+        }
+        seen
+    };
+    let mut compared = 0;
+    for n in [11, 12, 20] {
+        for robot in [false, true] {
+            for mode in [CheckMode::Perfect, CheckMode::Bayes] {
+                let (index, scan) = (search(false, n, robot, mode), search(true, n, robot, mode));
+                assert_eq!(index, scan, "{n} candidates, robot {robot}, {mode:?}");
+                compared += index.len();
+            }
+        }
+    }
+    assert!(compared > 100, "{compared} decisions compared");
+}

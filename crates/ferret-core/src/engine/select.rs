@@ -81,6 +81,11 @@ impl Engine {
             && !self.index.complete()
             && self.index.bounded()
             && self.index.indexed() >= bound_from;
+        // The index decides above the strategy's `scan_up_to` (a
+        // strategy may weigh few candidates together); empty, it decides
+        // that nothing is checkable without a scan.
+        let indexed = self.index.complete()
+            && (self.index.len() > self.strategy.scan_up_to() || self.index.len() == 0);
         let ctx = Context {
             domain: &self.domain,
             belief: &self.belief,
@@ -89,7 +94,9 @@ impl Engine {
             check_mode: self.config.check_mode,
             sensor_margin: self.config.sensor_margin,
             unique_odds: self.unique_odds(),
-            bounded,
+            // The strategy is handed part of the candidates: the index's
+            // best, or those the bounds leave.
+            bounded: bounded || indexed,
         };
         let mode = self.config.tie_break;
         let traced = self.config.record_trace;
@@ -116,9 +123,7 @@ impl Engine {
                 index: c,
             }
         };
-        // Few candidates: a strategy may weigh them all together.
-        let scan_up_to = strategy.scan_up_to();
-        let (cand, pick, options) = if self.index.complete() && self.index.len() > scan_up_to {
+        let (cand, pick, options) = if indexed {
             let (c, score, tied) = self.index.best(&mut ties)?;
             let pick = Pick {
                 index: 0,

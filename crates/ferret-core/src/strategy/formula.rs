@@ -148,7 +148,7 @@ pub struct MegaTest {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Formula<'a> {
     robot: Option<Vec2>,
-    /// Whether the engine gave only the candidates its bounds left.
+    /// Whether the engine gave only part of the candidates.
     bounded: bool,
     /// The belief, when the world gave costs between places
     /// ([`crate::Percept::PlaceCosts`]), for [`Formula::leg`].
@@ -306,8 +306,9 @@ impl<'a> Formula<'a> {
         self.robot
     }
 
-    /// Whether the candidates are those the strategy's bounds left
-    /// ([`super::Context::bounded`]), not all of them.
+    /// Whether the candidates are part of them, the index's best or those
+    /// the strategy's bounds left ([`super::Context::bounded`]), not all
+    /// of them.
     pub fn bounded(&self) -> bool {
         self.bounded
     }

@@ -210,8 +210,10 @@ impl LeafChoice for Lookahead {
     }
 
     fn choose_leaf(&mut self, formula: &Formula<'_>, ties: &mut Ties<'_>) -> LeafPick {
-        // At scale the engine gives the candidates ratio's bounds leave
-        // (`bound_from`): ratio's choice among them.
+        // At scale the engine gives the index's best candidate by ratio's
+        // key (fixed costs, above `scan_up_to` candidates) or those ratio's
+        // bounds leave (`bound_from`): ratio's choice among them, as the
+        // keys and bounds promise.
         if formula.bounded() {
             return Ratio.choose_leaf(formula, ties);
         }

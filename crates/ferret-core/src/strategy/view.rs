@@ -51,8 +51,8 @@ pub struct Context<'a> {
     pub(crate) sensor_margin: f64,
     /// The sum of all candidates' match odds when the target is unique.
     pub(crate) unique_odds: Option<OddsTally>,
-    /// Whether the candidates were chosen by their bounds (see
-    /// [`Context::bounded`]).
+    /// Whether the candidates were chosen by the index or by their bounds
+    /// (see [`Context::bounded`]).
     pub(crate) bounded: bool,
 }
 
@@ -85,12 +85,14 @@ impl<'a> Context<'a> {
         self.decision
     }
 
-    /// Whether this decision is made on the candidates the strategy's
-    /// bounds leave ([`super::Strategy::candidate_bound`], from
-    /// [`super::Strategy::bound_from`] checkable candidates on) rather than
-    /// on all of them: a strategy whose choice weighs several candidates
-    /// together must then choose by each candidate's own score, as its
-    /// bounds promise.
+    /// Whether this decision is made on part of the candidates rather than
+    /// on all of them: the index's best by key
+    /// ([`super::Strategy::candidate_key`], above
+    /// [`super::Strategy::scan_up_to`] candidates), or those the
+    /// strategy's bounds leave ([`super::Strategy::candidate_bound`], from
+    /// [`super::Strategy::bound_from`] checkable candidates on). A strategy
+    /// whose choice weighs several candidates together must then choose by
+    /// each candidate's own score, as its keys and bounds promise.
     pub fn bounded(&self) -> bool {
         self.bounded
     }
