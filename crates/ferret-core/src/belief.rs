@@ -261,13 +261,8 @@ impl BeliefState {
     /// Where checking a fact takes the robot: its first location argument
     /// with a known position, else its first object argument with one.
     pub fn fact_site(&self, fact: u32) -> Option<Vec2> {
-        let args = &self.facts[fact as usize].key.args;
-        let located = |want_location: bool| {
-            args.iter()
-                .filter(|a| matches!(a, ArgKey::Location { .. }) == want_location)
-                .find_map(|a| self.arg_position(a))
-        };
-        located(true).or_else(|| located(false))
+        let arg = self.first_arg(fact, |a| self.arg_position(a).is_some())?;
+        self.arg_position(arg)
     }
 
     /// What driving from the robot to where checking `fact` takes it
@@ -281,13 +276,35 @@ impl BeliefState {
         let Some(robot) = self.robot else {
             return 0.0;
         };
+        self.placed_arg(fact)
+            .and_then(|a| self.leg(robot, self.arg_place(a), self.arg_position(a)))
+            .unwrap_or(0.0)
+    }
+
+    /// The argument whose place checking `fact` takes the robot to, as
+    /// [`BeliefState::travel`] measures it: the first location argument,
+    /// else the first object argument, that the engine can place (a
+    /// position, or a path cost from the robot's position).
+    fn placed_arg(&self, fact: u32) -> Option<&ArgKey> {
+        let costed = |a: &ArgKey| {
+            let table = self.paths.as_ref();
+            self.robot
+                .zip(self.arg_place(a))
+                .is_some_and(|(r, p)| table.and_then(|t| t.cost(r, p)).is_some())
+        };
+        self.first_arg(fact, |a| self.arg_position(a).is_some() || costed(a))
+    }
+
+    /// `fact`'s first location argument that `keep` keeps, else its first
+    /// object argument that it keeps.
+    fn first_arg(&self, fact: u32, keep: impl Fn(&ArgKey) -> bool) -> Option<&ArgKey> {
         let args = &self.facts[fact as usize].key.args;
-        let leg = |want_location: bool| {
+        let first = |want_location: bool| {
             args.iter()
                 .filter(|a| matches!(a, ArgKey::Location { .. }) == want_location)
-                .find_map(|a| self.leg(robot, self.arg_place(a), self.arg_position(a)))
+                .find(|a| keep(a))
         };
-        leg(true).or_else(|| leg(false)).unwrap_or(0.0)
+        first(true).or_else(|| first(false))
     }
 
     /// What driving from the robot to sector `sector`'s point costs, as
@@ -324,24 +341,10 @@ impl BeliefState {
     /// robot); with no such argument, the first place argument (which then
     /// only a [`crate::Percept::PlaceCosts`] leg can place).
     pub fn fact_place(&self, fact: u32) -> Option<PlaceKey> {
-        let args = &self.facts[fact as usize].key.args;
-        let placed = |a: &ArgKey| {
-            let place = self.arg_place(a)?;
-            let costed = self
-                .robot
-                .and_then(|r| self.paths.as_ref()?.cost(r, place))
-                .is_some();
-            (costed || self.arg_position(a).is_some()).then_some(place)
-        };
-        let first = |want_location: bool, f: &dyn Fn(&ArgKey) -> Option<PlaceKey>| {
-            args.iter()
-                .filter(|a| matches!(a, ArgKey::Location { .. }) == want_location)
-                .find_map(f)
-        };
-        first(true, &placed)
-            .or_else(|| first(false, &placed))
-            .or_else(|| first(true, &|a| self.arg_place(a)))
-            .or_else(|| first(false, &|a| self.arg_place(a)))
+        let arg = self
+            .placed_arg(fact)
+            .or_else(|| self.first_arg(fact, |a| self.arg_place(a).is_some()))?;
+        self.arg_place(arg)
     }
 
     /// The place checking `fact` takes the robot to when the world's costs

@@ -176,14 +176,48 @@ pub enum Place {
     Sector(String),
 }
 
+impl Place {
+    /// The place's kind as the wire and the Python package name it:
+    /// `location`, `object` or `sector`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Place::Location(_) => "location",
+            Place::Object(_) => "object",
+            Place::Sector(_) => "sector",
+        }
+    }
+
+    /// Its name: the location's, the object's id or the sector's.
+    pub fn name(&self) -> &str {
+        match self {
+            Place::Location(n) | Place::Object(n) | Place::Sector(n) => n,
+        }
+    }
+
+    /// The place of kind `kind` ([`Place::kind`]) named `name`; `None` for
+    /// another kind.
+    ///
+    /// ```
+    /// use ferret_core::Place;
+    /// let p = Place::of_kind("location", "gb-1/l2").unwrap();
+    /// assert_eq!((p.kind(), p.name()), ("location", "gb-1/l2"));
+    /// assert_eq!(Place::of_kind("room", "kitchen"), None);
+    /// ```
+    pub fn of_kind(kind: &str, name: impl Into<String>) -> Option<Place> {
+        let name = name.into();
+        match kind {
+            "location" => Some(Place::Location(name)),
+            "object" => Some(Place::Object(name)),
+            "sector" => Some(Place::Sector(name)),
+            _ => None,
+        }
+    }
+}
+
 impl std::fmt::Display for Place {
     /// `location gb-1/l2`, `object gb-1`, `sector kitchen`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Place::Location(n) => write!(f, "location `{n}`"),
-            Place::Object(n) => write!(f, "object `{n}`"),
-            Place::Sector(n) => write!(f, "sector `{n}`"),
-        }
+        write!(f, "{} `{}`", self.kind(), self.name())
     }
 }
 

@@ -18,12 +18,7 @@ use rand::{RngExt, SeedableRng};
 /// some edge values (p of 0 or 1, cost 0) mixed in.
 fn small_instances(seed: u64, count: usize, max_tests: usize) -> Vec<InstanceJson> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let shapes = [
-        Shape::OrOfAnds,
-        Shape::AndOfOrs,
-        Shape::Depth3,
-        Shape::Random(3),
-    ];
+    let shapes = common::SHAPES;
     (0..count)
         .map(|k| {
             let family = Family {

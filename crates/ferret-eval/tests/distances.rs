@@ -357,13 +357,8 @@ fn a_test_without_a_site_adds_no_travel() {
 /// counts only the next leg, is above it on some.
 #[test]
 fn with_a_matrix_and_few_leaves_lookahead_is_the_optimum() {
-    use ferret_eval::generate::{Family, Shape};
-    let shapes = [
-        Shape::OrOfAnds,
-        Shape::AndOfOrs,
-        Shape::Depth3,
-        Shape::Random(3),
-    ];
+    use ferret_eval::generate::Family;
+    let shapes = common::SHAPES;
     let mut rng = ChaCha8Rng::seed_from_u64(20_261_219);
     let (mut checked, mut ratio_above) = (0, 0);
     for shape in shapes {

@@ -2,6 +2,7 @@
 //! over few tests with fixed costs and with travel, never below the
 //! optimum, and closer to it than `ratio` with travel.
 
+use crate::common;
 use ferret_core::strategy::by_name;
 use ferret_eval::generate::{Family, Shape};
 use ferret_eval::{Optimum, engine_cost};
@@ -20,12 +21,7 @@ fn cost(inst: &ferret_eval::Instance, name: &str) -> f64 {
 /// its rule is not optimal).
 #[test]
 fn with_fixed_costs_lookahead_is_the_optimum_over_few_tests_and_never_above_ratio() {
-    let shapes = [
-        Shape::OrOfAnds,
-        Shape::AndOfOrs,
-        Shape::Depth3,
-        Shape::Random(3),
-    ];
+    let shapes = common::SHAPES;
     let mut rng = ChaCha8Rng::seed_from_u64(31);
     let (mut checked, mut ratio_above) = (0, 0);
     for shape in shapes {
@@ -108,12 +104,7 @@ fn with_travel_and_few_leaves_lookahead_is_the_optimum() {
             ..Lookahead::default()
         }))
     };
-    let shapes = [
-        Shape::OrOfAnds,
-        Shape::AndOfOrs,
-        Shape::Depth3,
-        Shape::Random(3),
-    ];
+    let shapes = common::SHAPES;
     let mut rng = ChaCha8Rng::seed_from_u64(20_261_218);
     let (mut checked, mut two_step_above) = (0, 0);
     for shape in shapes {

@@ -8,15 +8,6 @@ fn xy(p: glam::Vec2) -> Value {
     json!([p.x, p.y])
 }
 
-/// A place as `{"location": NAME}`, `{"object": ID}` or `{"sector": NAME}`.
-fn place(p: &ferret_core::Place) -> (&'static str, &str) {
-    match p {
-        ferret_core::Place::Location(n) => ("location", n),
-        ferret_core::Place::Object(n) => ("object", n),
-        ferret_core::Place::Sector(n) => ("sector", n),
-    }
-}
-
 /// One percept as a JSON object tagged by `kind`.
 pub fn percept_json(p: &Percept) -> Value {
     match p {
@@ -29,15 +20,13 @@ pub fn percept_json(p: &Percept) -> Value {
             "kind": "paths",
             "from": xy(paths.from),
             "to": paths.to.iter().map(|(to, cost)| {
-                let (what, name) = place(to);
-                json!({what: name, "cost": cost})
+                json!({to.kind(): to.name(), "cost": cost})
             }).collect::<Vec<_>>(),
         }),
         Percept::PlaceCosts(costs) => json!({
             "kind": "legs",
             "legs": costs.legs.iter().map(|(from, to, cost)| {
-                let ((a, from), (b, to)) = (place(from), place(to));
-                json!({"from": {a: from}, "to": {b: to}, "cost": cost})
+                json!({"from": {from.kind(): from.name()}, "to": {to.kind(): to.name()}, "cost": cost})
             }).collect::<Vec<_>>(),
         }),
         Percept::Object(o) => json!({

@@ -309,7 +309,7 @@ impl Legs {
                     ))
                 };
                 let (kind, name): (String, String) = p.extract().map_err(|_| bad())?;
-                if place(kind.clone(), String::new()).is_none() {
+                if Place::of_kind(&kind, "").is_none() {
                     return Err(PyValueError::new_err(format!(
                         "leg {k}: {end} is a place (kind, name) with kind 'location', 'object' or 'sector', not {kind:?}"
                     )));
@@ -335,16 +335,6 @@ impl Legs {
 
     fn __repr__(&self) -> String {
         format!("Legs({:?})", self.legs)
-    }
-}
-
-/// The place of kind `kind` named `name`; `None` for an unknown kind.
-fn place(kind: String, name: String) -> Option<Place> {
-    match kind.as_str() {
-        "location" => Some(Place::Location(name)),
-        "object" => Some(Place::Object(name)),
-        "sector" => Some(Place::Sector(name)),
-        _ => None,
     }
 }
 
@@ -481,8 +471,8 @@ pub fn percept(obj: &Bound<'_, PyAny>) -> PyResult<Percept> {
             .iter()
             .map(|((fk, fname), (tk, tname), cost)| {
                 // The constructor checked the kinds.
-                let from = place(fk.clone(), fname.clone()).expect("a place kind");
-                let to = place(tk.clone(), tname.clone()).expect("a place kind");
+                let from = Place::of_kind(fk, fname.as_str()).expect("a place kind");
+                let to = Place::of_kind(tk, tname.as_str()).expect("a place kind");
                 (from, to, *cost)
             })
             .collect();

@@ -11,19 +11,27 @@ use crate::error::{EngineError, EngineErrorKind};
 use crate::paths::{PathTable, PlaceKey, Undercut};
 use crate::percept::{PathCosts, Percept, Place, PlaceCosts};
 
-/// `x` as a message shows it: in full where that is short, else in
-/// scientific notation (`1e300`, not 301 digits).
-fn shown(x: f64) -> String {
-    if !x.is_finite() || x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
-        x.to_string()
-    } else {
-        format!("{x:e}")
+/// Why `cost` is not a travel cost the world may give, if it is not: a
+/// cost is finite, at least 0 and at most an action's largest, so that
+/// every sum of costs stays finite. The value is shown in full where that
+/// is short, else in scientific notation (`1e300`, not 301 digits).
+fn not_a_cost(cost: f64) -> Option<String> {
+    if cost.is_finite() && (0.0..=MAX_ACTION_COST).contains(&cost) {
+        return None;
     }
+    let shown = if !cost.is_finite() || cost == 0.0 || (1e-4..1e15).contains(&cost.abs()) {
+        cost.to_string()
+    } else {
+        format!("{cost:e}")
+    };
+    Some(format!(
+        "{shown} is not a cost: a cost is finite, at least 0 and at most 1e12 (as an action's), so that every sum of costs stays finite"
+    ))
 }
 
 impl Engine {
-    /// Checks percept `i`, path costs: a finite `from`, every cost finite
-    /// and at least 0, every place one the engine knows or that an earlier
+    /// Checks percept `i`, path costs: a finite `from`, every cost a cost
+    /// ([`not_a_cost`]), every place one the engine knows or that an earlier
     /// percept of the batch makes known, none named twice.
     pub(super) fn validate_paths(
         &self,
@@ -51,14 +59,8 @@ impl Engine {
                     format!("path cost {k} (to {place}): {why}"),
                 ))
             };
-            if !(cost.is_finite() && *cost >= 0.0 && *cost <= MAX_ACTION_COST) {
-                return err(
-                    EngineErrorKind::InvalidCost,
-                    format!(
-                        "{} is not a cost: a cost is finite, at least 0 and at most 1e12 (as an action's), so that every sum of costs stays finite",
-                        shown(*cost)
-                    ),
-                );
+            if let Some(why) = not_a_cost(*cost) {
+                return err(EngineErrorKind::InvalidCost, why);
             }
             if !seen.insert(place) {
                 return err(
@@ -73,8 +75,8 @@ impl Engine {
         Ok(())
     }
 
-    /// Checks percept `i`, costs between places: every cost finite and at
-    /// least 0, both places of every leg known (or made known by an earlier
+    /// Checks percept `i`, costs between places: every cost a cost
+    /// ([`not_a_cost`]), both places of every leg known (or made known by an earlier
     /// percept of the batch), no leg named twice.
     pub(super) fn validate_place_costs(
         &self,
@@ -91,14 +93,8 @@ impl Engine {
                     format!("leg {k} (from {from} to {to}): {why}"),
                 ))
             };
-            if !(cost.is_finite() && *cost >= 0.0 && *cost <= MAX_ACTION_COST) {
-                return err(
-                    EngineErrorKind::InvalidCost,
-                    format!(
-                        "{} is not a cost: a cost is finite, at least 0 and at most 1e12 (as an action's), so that every sum of costs stays finite",
-                        shown(*cost)
-                    ),
-                );
+            if let Some(why) = not_a_cost(*cost) {
+                return err(EngineErrorKind::InvalidCost, why);
             }
             if !seen.insert((from, to)) {
                 return err(

@@ -18,13 +18,14 @@
 //! and every leaf of the highest node its outcome decides (by deciding a
 //! junction, or by being the junction's last relevant child).
 //! d is what the formula gives from the robot ([`Leaf::travel`]: the
-//! world's path cost when it gave one), and the straight line between
-//! sites, as the lookahead's pool measures it. Leaves are independent
-//! (Eq. 2), as every strategy here takes them. Left to the lookahead: a
-//! formula where two leaves read one fact (in one candidate, or a
-//! relation's fact in several: the programme would count it twice), and
-//! one with a leaf the world gives a path cost to but no position (where
-//! the check leaves the robot is unknown).
+//! world's path cost when it gave one), and between places the world's
+//! legs ([`crate::Percept::PlaceCosts`]) where it gave them, else the
+//! straight line between sites, as the lookahead's pool measures it.
+//! Leaves are independent (Eq. 2), as every strategy here takes them. Left
+//! to the lookahead: a formula where two leaves read one fact (in one
+//! candidate, or a relation's fact in several: the programme would count
+//! it twice), and one where the travel between two places is unknown (a
+//! place only a path cost from the robot places, no leg to the others).
 //!
 //! The table has 2ⁿ × places entries, filled on demand (the exact optimum
 //! of `ferret-eval` has the same states); n is capped by [`MAX_LEAVES`]
@@ -46,10 +47,7 @@ pub const MAX_LEAVES: usize = 14;
 struct Stop {
     /// Its position, if known.
     at: Option<Vec2>,
-    /// The first leaf whose check takes the robot there (`None`: where
-    /// the robot is now).
-    leaf: Option<NodeId>,
-    /// The world's place, when its legs name it.
+    /// The world's place, when its costs place it (legs are between these).
     place: Option<PlaceKey>,
 }
 
@@ -98,7 +96,6 @@ impl Programme {
         // robot (a leaf without a position whose travel is not 0 too).
         let mut sites: Vec<Stop> = vec![Stop {
             at: Some(robot),
-            leaf: None,
             place: None,
         }];
         let to: Vec<Option<usize>> = leaves
@@ -111,7 +108,6 @@ impl Programme {
                 }
                 let stop = Stop {
                     at: leaf.site,
-                    leaf: Some(id),
                     place,
                 };
                 let same = sites.iter().position(|s| match (stop.place, s.place) {
@@ -156,12 +152,15 @@ impl Programme {
                     (0, Some(_)) => leaf.travel,
                     (_, Some(t)) if t == from => 0.0,
                     (_, Some(t)) => {
-                        let given = at.leaf.and_then(|a| formula.leg(a, id));
+                        let given = at
+                            .place
+                            .zip(sites[t].place)
+                            .and_then(|(a, b)| formula.leg(a, b));
                         // f64: an f32 distance overflows past 1.8e19.
-                        let line = match (at.at, sites[t].at) {
-                            (Some(a), Some(b)) => Some(a.as_dvec2().distance(b.as_dvec2())),
-                            _ => None,
-                        };
+                        let line = at
+                            .at
+                            .zip(sites[t].at)
+                            .map(|(a, b)| a.as_dvec2().distance(b.as_dvec2()));
                         given.or(line)?
                     }
                 };
@@ -238,8 +237,9 @@ impl Programme {
 /// robot at its position, every open leaf's outcome to come), by `ties`
 /// on −(expected cost to the end of the search); `None` when the formula
 /// has more than `max_leaves` leaves (or [`MAX_LEAVES`]), two leaves read
-/// one fact, a leaf has a path cost but no site, or nothing is left to
-/// check.
+/// one fact, the travel between two of its places is unknown (a place only
+/// a path cost from the robot places, with no leg to the others), or
+/// nothing is left to check.
 pub fn first_check(
     formula: &Formula<'_>,
     robot: Vec2,

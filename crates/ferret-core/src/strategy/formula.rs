@@ -284,14 +284,11 @@ impl<'a> Formula<'a> {
         f
     }
 
-    /// What the world says driving from where checking leaf `from` takes
-    /// the robot to where checking leaf `to` does costs
+    /// What the world says driving from place `from` to place `to` costs
     /// ([`crate::Percept::PlaceCosts`]); `None` when it gave no such leg
-    /// (nor the one back), or either is not a leaf.
-    pub fn leg(&self, from: NodeId, to: NodeId) -> Option<f64> {
-        let belief = self.legs?.0;
-        let place = |id| belief.fact_place(self.leaf(id)?.fact);
-        belief.leg_between(place(from)?, place(to)?)
+    /// (nor the one back).
+    pub(crate) fn leg(&self, from: PlaceKey, to: PlaceKey) -> Option<f64> {
+        self.legs?.0.leg_between(from, to)
     }
 
     /// The place leaf `id`'s check takes the robot to when the world gave

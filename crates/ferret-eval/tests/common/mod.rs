@@ -34,13 +34,16 @@ pub fn wire(p: &[f64], cost: &[f64], features: Vec<FeatureJson>) -> InstanceJson
 }
 
 /// Small families, shape-major: every shape, 1 to 6 tests.
+/// The four shapes the random instances of the tests are drawn in.
+pub const SHAPES: [Shape; 4] = [
+    Shape::OrOfAnds,
+    Shape::AndOfOrs,
+    Shape::Depth3,
+    Shape::Random(3),
+];
+
 pub fn small_families(travel: bool) -> Vec<Family> {
-    let shapes = [
-        Shape::OrOfAnds,
-        Shape::AndOfOrs,
-        Shape::Depth3,
-        Shape::Random(3),
-    ];
+    let shapes = SHAPES;
     shapes
         .into_iter()
         .flat_map(|shape| {
